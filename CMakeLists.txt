@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(dmiasim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DMIASIM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(DMIASIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
+option(DMIASIM_WITH_RENDER "Build the OSMesa frame renderer" ON)
+option(DMIASIM_WERROR "Treat warnings as errors" OFF)
+
+find_package(box2d CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+if(DMIASIM_WITH_RENDER)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
+if(NOT TARGET yaml-cpp::yaml-cpp)
+  add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)  # yaml-cpp 0.7 exports no namespace
+endif()
+
+# Every dmiasim target gets the same warnings through this interface target.
+add_library(dmiasim_warnings INTERFACE)
+target_compile_options(dmiasim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${DMIASIM_WERROR}>:-Werror>)
+add_library(dmiasim::warnings ALIAS dmiasim_warnings)
+
+# dmiasim_module(NAME SOURCES... DEPS ...): a static library dmiasim_NAME aliased dmiasim::NAME.
+function(dmiasim_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(dmiasim_${name} STATIC ${M_SOURCES})
+  add_library(dmiasim::${name} ALIAS dmiasim_${name})
+  target_include_directories(dmiasim_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:include/dmiasim>)
+  target_link_libraries(dmiasim_${name} PUBLIC ${M_DEPS} PRIVATE dmiasim_warnings ${M_PRIVATE_DEPS})
+  set_target_properties(dmiasim_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  set_property(GLOBAL APPEND PROPERTY DMIASIM_MODULES dmiasim_${name})
+endfunction()
+
+add_subdirectory(src)
+if(DMIASIM_WITH_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(src/app)
+
+if(DMIASIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DMIASIM_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+# One static library per module; each folder's CMakeLists.txt declares its own.
+# Order follows the data flow: core -> scenario -> model -> lattice/cost -> planner -> physics -> sim.
+foreach(dir core scenario model lattice cost planner physics sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+dmiasim_module(cost SOURCES cost.cc DEPS dmiasim::lattice)

@@ -1,0 +1,110 @@
+#include "cost/cost.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <unordered_set>
+
+#include "lattice/lattice.h"
+
+namespace dmiasim {
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+}
+
+double move_length(const CostModel& m, int dir) {
+  return (m.metric == Metric::Octile && (dir & 1)) ? kSqrt2 : 1.0;
+}
+
+int near_obstacle(const Lattice& lat, Cell c) {
+  for (int d = 0; d < 8; ++d) {
+    if (lat.occupied(Cell{c.x + kDirX[d], c.y + kDirY[d]})) return 1;
+  }
+  return 0;
+}
+
+double step_cost(const CostModel& m, const Lattice& lat, int prev_dir, int dir, Cell to) {
+  double c = m.weights.distance * move_length(m, dir);
+  if (prev_dir != kNoDir && prev_dir != dir) c += m.weights.turn;
+  if (m.weights.clearance != 0.0 && near_obstacle(lat, to)) c += m.weights.clearance;
+  return c;
+}
+
+CostBreakdown evaluate(const CostModel& m, const Lattice& lat, std::span<const Cell> path) {
+  CostBreakdown b;
+  int prev = kNoDir;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Cell a = path[i - 1], c = path[i];
+    const int d = direction_of(a, c);
+    if (d < 0) {
+      b.distance += std::hypot(double(c.x - a.x), double(c.y - a.y));
+      if (prev != kNoDir) ++b.turns;
+      prev = kNoDir;  // a jump has no direction; the next move counts as a turn
+    } else {
+      b.distance += move_length(m, d);
+      if (prev != kNoDir && prev != d) ++b.turns;
+      prev = d;
+    }
+    b.clearance += near_obstacle(lat, c);
+  }
+  b.total = m.weights.distance * b.distance + m.weights.turn * b.turns + m.weights.clearance * b.clearance;
+  return b;
+}
+
+bool move_allowed(const CostModel& m, const Lattice& lat, Cell a, Cell b) {
+  const int d = direction_of(a, b);
+  if (d < 0) return false;
+  if ((d & 1) && m.connectivity == Connectivity::Four) return false;
+  if (!lat.free(b)) return false;
+  if (d & 1) {  // no corner cutting: both orthogonal neighbours free
+    if (!lat.free(Cell{b.x, a.y}) || !lat.free(Cell{a.x, b.y})) return false;
+  }
+  return true;
+}
+
+PathCheck check_path(const CostModel& m, const Lattice& lat, std::span<const Cell> path) {
+  if (path.empty()) return PathCheck::Empty;
+  std::unordered_set<Cell, CellHash> seen;
+  seen.reserve(path.size() * 2);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Cell c = path[i];
+    if (!lat.inside(c)) return PathCheck::OutOfBounds;
+    if (!seen.insert(c).second) return PathCheck::Repeat;
+    if (i == 0) continue;
+    if (lat.occupied(c)) return PathCheck::Occupied;
+    const Cell a = path[i - 1];
+    const int d = direction_of(a, c);
+    if (d < 0 || ((d & 1) && m.connectivity == Connectivity::Four)) return PathCheck::NotContiguous;
+    if ((d & 1) && (!lat.free(Cell{c.x, a.y}) || !lat.free(Cell{a.x, c.y}))) return PathCheck::CornerCut;
+  }
+  return PathCheck::Ok;
+}
+
+double heuristic(const CostModel& m, Cell a, Cell b) {
+  const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
+  double h;
+  if (m.connectivity == Connectivity::Four) {
+    h = dx + dy;
+  } else if (m.metric == Metric::Unit) {
+    h = std::max(dx, dy);
+  } else {
+    h = std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
+  }
+  return m.weights.distance * h;
+}
+
+std::string_view to_string(PathCheck c) {
+  switch (c) {
+    case PathCheck::Ok: return "ok";
+    case PathCheck::Empty: return "empty";
+    case PathCheck::OutOfBounds: return "out of bounds";
+    case PathCheck::NotContiguous: return "not contiguous";
+    case PathCheck::Repeat: return "repeated cell";
+    case PathCheck::Occupied: return "occupied cell";
+    case PathCheck::CornerCut: return "corner cut";
+  }
+  return "?";
+}
+
+std::string_view to_string(Metric m) { return m == Metric::Unit ? "unit" : "octile"; }
+
+}  // namespace dmiasim

@@ -1,0 +1,78 @@
+// F(P), the path cost of paper eq. 2-3, and the rules every path must obey. The single place where
+// cost is computed: every planner and every report calls these functions.
+//
+// F = w_distance * distance + w_turn * turns + w_clearance * clearance, where
+//   distance  (A): the sum of move lengths (metric `unit`: every move 1, as in the paper;
+//                  `octile`: diagonal moves sqrt 2);
+//   turns     (C, smoothness): direction changes between consecutive moves;
+//   clearance (B): entered cells (every cell but the first) 8-adjacent to an occupied cell.
+//                  Outside the lattice is not an obstacle.
+#pragma once
+
+#include <span>
+#include <string_view>
+
+#include "core/cell.h"
+
+namespace dmiasim {
+
+class Lattice;
+
+enum class Metric { Unit, Octile };
+
+struct CostWeights {
+  double distance = 1.0;   ///< per unit of move length
+  double turn = 1.0;       ///< per direction change
+  double clearance = 1.0;  ///< per entered cell next to an obstacle
+};
+
+struct CostModel {
+  Connectivity connectivity = Connectivity::Eight;
+  Metric metric = Metric::Unit;
+  CostWeights weights;
+};
+
+struct CostBreakdown {
+  double distance = 0.0;
+  int turns = 0;
+  int clearance = 0;
+  double total = 0.0;  ///< F
+};
+
+/// Length of the move in direction index d (see kDirX/kDirY).
+double move_length(const CostModel& m, int dir);
+
+/// The cost of stepping into cell `to` by direction `dir`, coming in with direction `prev_dir`
+/// (kNoDir for the first move): the edge cost A* and friends search over.
+double step_cost(const CostModel& m, const Lattice& lat, int prev_dir, int dir, Cell to);
+
+/// 1 if `c` is 8-adjacent to an occupied cell (the clearance term B), else 0.
+int near_obstacle(const Lattice& lat, Cell c);
+
+/// F(P) and its breakdown on `lat`. The path need not be valid (planners score infeasible
+/// antibodies too); non-adjacent steps are charged their Euclidean length and count as turns.
+CostBreakdown evaluate(const CostModel& m, const Lattice& lat, std::span<const Cell> path);
+
+enum class PathCheck {
+  Ok,
+  Empty,
+  OutOfBounds,
+  NotContiguous,  ///< a step that is not a move allowed by the connectivity
+  Repeat,         ///< a cell visited twice
+  Occupied,       ///< an occupied cell other than the first
+  CornerCut,      ///< a diagonal move with an orthogonal neighbour occupied
+};
+std::string_view to_string(PathCheck c);
+
+/// Whether `path` is a valid path on `lat` (the first cell may be occupied: it is the robot's).
+PathCheck check_path(const CostModel& m, const Lattice& lat, std::span<const Cell> path);
+
+/// Whether the single move a->b is allowed (adjacency per connectivity, b free, no corner cut).
+bool move_allowed(const CostModel& m, const Lattice& lat, Cell a, Cell b);
+
+/// Admissible lower bound of F from a to b on an empty lattice (distance part only).
+double heuristic(const CostModel& m, Cell a, Cell b);
+
+std::string_view to_string(Metric m);
+
+}  // namespace dmiasim

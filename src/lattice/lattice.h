@@ -1,0 +1,68 @@
+// The planning lattice: W x H square cells of side cell_m, each free or occupied.
+// Occupancy = static map cells + a per-cell count of the moving bodies that overlap the cell.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/cell.h"
+
+namespace dmiasim {
+
+class Lattice {
+ public:
+  Lattice() = default;
+  /// width x height cells of side cell_m metres, all free.
+  Lattice(int width, int height, double cell_m);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double cell_m() const { return cell_m_; }
+  int size() const { return width_ * height_; }
+
+  bool inside(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_; }
+  int index(Cell c) const { return c.y * width_ + c.x; }
+  Cell cell(int index) const { return {index % width_, index / width_}; }
+
+  /// Occupied: a static cell, or overlapped by at least one moving body. Outside is not occupied.
+  bool occupied(Cell c) const { return inside(c) && occ_[index(c)] != 0; }
+  bool occupied(int index) const { return occ_[index] != 0; }
+  bool is_static(Cell c) const { return inside(c) && static_[index(c)] != 0; }
+  bool is_static(int index) const { return static_[index] != 0; }
+  /// Free: inside the lattice and not occupied.
+  bool free(Cell c) const { return inside(c) && occ_[index(c)] == 0; }
+
+  void set_static(Cell c, bool blocked);
+  /// One more / one fewer moving body overlaps cell `index`.
+  void add_dynamic(int index);
+  void remove_dynamic(int index);
+  /// Replaces the dynamic occupancy with exactly these cells (each counted once); used by tests
+  /// and by the GPPC patch replay. Static cells are kept.
+  void set_dynamic_cells(std::span<const Cell> cells);
+  void clear_dynamic();
+
+  /// 0/1 per cell, row-major from the bottom row: the combined occupancy.
+  const std::vector<std::uint8_t>& occupancy() const { return occ_; }
+  const std::vector<std::uint8_t>& static_cells() const { return static_; }
+
+  /// Cell centre in world metres.
+  Vec2 centre(Cell c) const { return {(c.x + 0.5) * cell_m_, (c.y + 0.5) * cell_m_}; }
+  /// The cell containing a world point (may be outside the lattice).
+  Cell cell_at(const Vec2& p) const;
+
+  /// Bumped on every change of occupancy; planners use it to notice a changed lattice.
+  std::uint64_t revision() const { return revision_; }
+
+ private:
+  void refresh(int index);
+
+  int width_ = 0, height_ = 0;
+  double cell_m_ = 1.0;
+  std::vector<std::uint8_t> static_;   // 1 = static obstacle
+  std::vector<std::uint16_t> count_;   // moving bodies overlapping the cell
+  std::vector<std::uint8_t> occ_;      // static_ || count_ > 0
+  std::uint64_t revision_ = 0;
+};
+
+}  // namespace dmiasim

@@ -1,0 +1,62 @@
+// The physics module: the only code that includes Box2D. It moves the obstacles (kinematic
+// movers, dynamic bouncing bodies, crawlers, scheduled changes) and the kinematic robot through
+// fixed time steps and reports which obstacles overlap the robot.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/cell.h"
+#include "model/model.h"
+
+namespace dmiasim {
+
+/// An obstacle's outline in world metres, for rasterising and drawing.
+struct BodyOutline {
+  std::vector<std::vector<Vec2>> polygons_m;  ///< convex pieces (crawler: one square per cell)
+  std::vector<Vec2> circle_centres_m;
+  std::vector<double> circle_radii_m;
+};
+
+struct BodyState {
+  bool present = true;
+  Vec2 position_m = Vec2::Zero();
+  double angle_rad = 0.0;
+  /// The pose, presence or cells changed during the last step() (re-rasterise it).
+  bool moved = true;
+  std::vector<Cell> crawler_cells;  ///< crawlers only, head first
+};
+
+class PhysicsWorld {
+ public:
+  /// Builds the Box2D world: static map cells and the lattice border as static walls, one body
+  /// per obstacle, the robot as a kinematic circle at the start cell's centre. The obstacle
+  /// random stream is Rng(model.spec.seed, "obstacles"), independent of the planner.
+  explicit PhysicsWorld(const Model& model);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  /// Advances from step `step_index - 1` to `step_index`: applies the schedule for step_index,
+  /// moves crawlers and kinematic movers, runs one Box2D step of dt_s. `robot_target_m` is where
+  /// the robot must be at the end of this step (the sim moves it kinematically).
+  void step(long step_index, const Vec2& robot_target_m);
+
+  int body_count() const;
+  const BodyState& body(int i) const;
+  /// The world-space outline of obstacle i (empty when not present).
+  void outline(int i, BodyOutline& out) const;
+  /// Lattice cell indices obstacle i overlaps now (exact, positive area), appended to out.
+  void cells(int i, std::vector<int>& out) const;
+
+  Vec2 robot_position() const;
+  /// Indices of the obstacles whose bodies overlap the robot's disc now; -1 stands for the
+  /// static map (walls and map cells).
+  std::vector<int> robot_overlaps() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dmiasim

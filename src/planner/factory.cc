@@ -1,0 +1,1 @@
+// (being written: the planner factory; see factory.h)

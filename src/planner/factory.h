@@ -1,0 +1,21 @@
+// Makes a planner by the name the scenario and CLI use: astar, dstar-lite, dmia, ais.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/planner.h"
+#include "scenario/spec.h"
+
+namespace dmiasim {
+
+/// The planner names, in the order the CLI lists them.
+const std::vector<std::string>& planner_names();
+
+/// A planner configured from the scenario's planner section. Randomised planners draw from
+/// their own stream Rng(seed, "planner.<name>"). Returns null for an unknown name.
+std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerSpec& spec, std::uint64_t seed);
+
+}  // namespace dmiasim

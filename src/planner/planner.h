@@ -1,0 +1,93 @@
+// The one planner interface (after OMPL's Planner::solve): every planner (astar, dstar-lite,
+// dmia, ais) takes the same request, stops on the same termination condition, and answers with
+// a status, a path and its cost from the shared cost model.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/cell.h"
+#include "cost/cost.h"
+
+namespace dmiasim {
+
+class Lattice;
+
+enum class PlanStatus {
+  Exact,        ///< the optimum of F (exact planners)
+  Approximate,  ///< a feasible path, not proven optimal (randomised planners)
+  NoPath,       ///< no feasible path exists from start to goal
+  Timeout,      ///< the termination condition hit before any feasible path was found
+  InvalidStart,
+  InvalidGoal,
+};
+std::string_view to_string(PlanStatus s);
+inline bool has_path(PlanStatus s) { return s == PlanStatus::Exact || s == PlanStatus::Approximate; }
+
+/// When a planner must stop: a wall-time budget and/or an iteration (generation) cap.
+struct Termination {
+  double budget_ms = std::numeric_limits<double>::infinity();  ///< wall time, ms
+  long max_iterations = std::numeric_limits<long>::max();       ///< expansions or generations
+};
+
+/// Definition 3: the danger points (path cells found occupied) and the danger radius R in cells.
+struct DangerInfo {
+  std::vector<Cell> points;
+  /// Index in the memory cell of each danger point (Definition 4's j), same order as points.
+  std::vector<int> path_indices;
+  int radius = 0;
+};
+
+struct PlanRequest {
+  const Lattice* lattice = nullptr;  ///< current occupancy (never null)
+  const CostModel* cost = nullptr;   ///< never null
+  Cell start;                        ///< the robot's cell (may be occupied: it is the robot's)
+  Cell goal;
+  /// The current memory cell P^M from the start cell to the goal (empty at the first plan).
+  const Path* memory = nullptr;
+  DangerInfo danger;
+  Termination termination;
+  /// Step index of the simulation (for logging); -1 outside a simulation.
+  long step = -1;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::NoPath;
+  Path path;            ///< start..goal when has_path(status)
+  CostBreakdown cost;   ///< evaluate() of path on the request's lattice
+  long iterations = 0;  ///< node expansions (search) or generations (clonal)
+  int generations = 0;  ///< clonal planners: generations run (0 for search planners)
+  int radius_used = 0;  ///< clonal planners: the danger radius finally used (after widening)
+  bool global_fallback = false;          ///< DMIA: fell back to a global search
+  std::vector<double> best_f_per_generation;  ///< clonal planners: best F after each generation
+  double wall_ms = 0.0;                  ///< filled in by the caller
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  /// The planner's name as the scenario and CLI spell it.
+  virtual std::string_view name() const = 0;
+  virtual PlanResult solve(const PlanRequest& request) = 0;
+  /// Forget incremental state (a new problem). Default: nothing to forget.
+  virtual void reset() {}
+};
+
+/// A monotonic stopwatch in milliseconds.
+class Stopwatch {
+ public:
+  Stopwatch() : t0_(std::chrono::steady_clock::now()) {}
+  double elapsed_ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace dmiasim

@@ -1,0 +1,184 @@
+// ScenarioSpec: the plain structs a scenario file becomes. Only scenario/loader.cc includes
+// yaml-cpp; everything downstream reads these. Units are in the field names; every default here
+// is the documented default (scenarios/README.md). Keys in the YAML file mirror the field names.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/cell.h"
+#include "core/error.h"
+#include "cost/cost.h"
+
+namespace dmiasim {
+
+/// `map:` the static map. Exactly one of rows / file, or neither (an empty map).
+struct MapSpec {
+  /// Inline ASCII rows, top row (y = height-1) first. '.' free, '#' or '@' blocked (others in doc).
+  std::vector<std::string> rows;
+  std::string file;         ///< as written in the scenario (relative to the scenario's folder)
+  std::string file_resolved;///< absolute path after resolution
+  std::string format;       ///< "ascii" (inline), "movingai" (.map); loader fills it in
+  /// Blocked cells after loading, row-major from the bottom row (y up), width*height entries.
+  std::vector<std::uint8_t> blocked;
+  SourceLoc loc;
+};
+
+enum class ShapeKind { Polygon, Box, Circle };
+
+/// A body's shape in its own frame (metres, origin at the body's position).
+struct ShapeSpec {
+  ShapeKind kind = ShapeKind::Box;
+  std::vector<Vec2> vertices_m;  ///< Polygon: a simple polygon, any orientation, >= 3 vertices
+  double half_width_m = 0.5;     ///< Box
+  double half_height_m = 0.5;    ///< Box
+  double radius_m = 0.5;         ///< Circle
+};
+
+struct PoseSpec {
+  Vec2 position_m = Vec2::Zero();
+  double angle_deg = 0.0;
+};
+
+enum class MotionKind {
+  Static,     ///< never moves (but may be scheduled)
+  Velocity,   ///< kinematic, constant linear and angular velocity
+  Waypoints,  ///< kinematic, follows waypoints at a speed
+  Dynamic,    ///< a Box2D dynamic body: bounces off walls and other bodies
+  Crawler,    ///< a chain of lattice squares crawling a square per step or staying (paper O1..O8)
+};
+
+enum class WaypointMode { Loop, PingPong, Once };
+
+struct WaypointsSpec {
+  std::vector<Vec2> points_m;  ///< positions of the body's origin; the first is the start
+  double speed_mps = 1.0;
+  WaypointMode mode = WaypointMode::Loop;
+};
+
+struct DynamicSpec {
+  Vec2 velocity_mps = Vec2::Zero();
+  double angular_velocity_dps = 0.0;
+  double restitution = 1.0;  ///< 1 = perfectly elastic bounce
+  double friction = 0.0;
+  double density_kgpm2 = 1.0;
+};
+
+struct CrawlerSpec {
+  std::vector<Cell> cells;        ///< head first; 4-connected chain, no repeats, all free
+  double move_probability = 0.5;  ///< chance per step to crawl one square (else stay)
+};
+
+enum class ScheduleAction { Appear, Disappear, Jump };
+
+/// A scheduled change: at `step` the obstacle appears, disappears or jumps to a pose (or, for a
+/// crawler, to new cells). Written as `at_step` or `at_s` (converted to the first step >= at_s).
+struct ScheduleSpec {
+  long step = 0;
+  ScheduleAction action = ScheduleAction::Jump;
+  PoseSpec pose;            ///< Jump of a non-crawler
+  std::vector<Cell> cells;  ///< Jump of a crawler
+  SourceLoc loc;
+};
+
+struct ObstacleSpec {
+  std::string id;
+  MotionKind motion = MotionKind::Static;
+  ShapeSpec shape;  ///< unused by crawlers (their shape is their cells)
+  PoseSpec pose;    ///< initial pose (Waypoints: defaults to the first waypoint)
+  Vec2 velocity_mps = Vec2::Zero();  ///< Velocity
+  double angular_velocity_dps = 0.0; ///< Velocity
+  WaypointsSpec waypoints;
+  DynamicSpec dynamic;
+  CrawlerSpec crawler;
+  bool present = true;  ///< present at step 0 (false: appears later by schedule)
+  std::vector<ScheduleSpec> schedule;
+  SourceLoc loc;
+};
+
+struct RobotSpec {
+  Cell start;
+  Cell goal;
+  /// Speed along the path. <= 0 in the file is an error; default: one cell per step (cell_m/dt_s).
+  double speed_mps = 0.0;
+  double radius_m = 0.0;  ///< default 0.3 * cell_m
+  /// Only moving obstacles within this range are perceived; 0 = the whole map is known (paper).
+  double sensor_range_m = 0.0;
+  SourceLoc loc;
+};
+
+/// Parameters shared by the two clonal planners (DMIA-PP and AIS-PP).
+struct ClonalParams {
+  int clones = 50;              ///< N: clones of the memory cell (Step 3)
+  int population = 50;          ///< Q: population size of eq. 4 (Step 7)
+  int selected = 10;            ///< Step 6: how many of the best are kept
+  double clonal_rate = 0.9;     ///< T_c: probability a selected antibody is cloned
+  double mutation_rate = 0.2;   ///< T_m: probability a clone is mutated
+  double crossover_rate = 0.2;  ///< probability of a crossover per pair
+  int stall_generations = 10;   ///< g*: stop when the best is unchanged this many generations
+  int max_generations = 300;    ///< generation cap
+  double budget_ms = 0.0;       ///< wall-time budget per event; 0 = none
+  double infeasible_penalty = 1000.0;  ///< added to F per occupied cell (eq. 3 affinity)
+};
+
+struct DmiaParams : ClonalParams {
+  int danger_radius = 4;  ///< R in cells (Definition 3)
+  int max_radius = 64;    ///< widening stops here, then a global search
+};
+
+struct AisParams : ClonalParams {};
+
+struct PlannerSpec {
+  std::string algorithm = "dmia";  ///< astar | dstar-lite | dmia | ais
+  DmiaParams dmia;
+  AisParams ais;
+  SourceLoc loc;
+};
+
+enum class FramesMode { None, Events, Every };
+
+struct OutputSpec {
+  FramesMode frames = FramesMode::Events;
+  int frame_width_px = 800;  ///< frame width; height follows the lattice's aspect ratio
+  int pixels_per_cell = 0;   ///< if > 0, overrides frame_width_px
+  bool dump_lattice = false;
+};
+
+struct ExpectSpec {
+  std::optional<std::string> outcome;  ///< reached | timeout | no_path
+  std::optional<long> collisions_max;
+  std::optional<long> replans_min;
+  std::optional<long> replans_max;
+  std::optional<double> f_max;
+  std::optional<long> steps_max;
+  SourceLoc loc;
+  bool any() const {
+    return outcome || collisions_max || replans_min || replans_max || f_max || steps_max;
+  }
+};
+
+struct ScenarioSpec {
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  int width = 0;          ///< cells; default: the map's width
+  int height = 0;         ///< cells; default: the map's height
+  double cell_m = 1.0;
+  double dt_s = 0.1;
+  long max_steps = 1000;
+  CostModel cost;
+  MapSpec map;
+  std::vector<ObstacleSpec> obstacles;
+  RobotSpec robot;
+  PlannerSpec planner;
+  OutputSpec output;
+  ExpectSpec expect;
+
+  std::string source_file;  ///< the scenario file as given
+  std::string source_text;  ///< its bytes (for the sha256 in summary.json)
+};
+
+}  // namespace dmiasim

@@ -1,0 +1,1 @@
+dmiasim_test(core_test SOURCES rng_test.cc error_test.cc DEPS dmiasim::core)
