@@ -63,3 +63,27 @@ if(DMIASIM_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# ---- install: the binary, the module libraries, their headers and a CMake package ----------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+get_property(_dmiasim_modules GLOBAL PROPERTY DMIASIM_MODULES)
+install(TARGETS ${_dmiasim_modules} dmiasim_warnings EXPORT dmiasimTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set_target_properties(dmiasim_warnings PROPERTIES EXPORT_NAME warnings)
+if(TARGET dmiasim)
+  install(TARGETS dmiasim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dmiasim FILES_MATCHING PATTERN "*.h")
+if(DMIASIM_WITH_RENDER)
+  install(DIRECTORY render/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dmiasim/render FILES_MATCHING PATTERN "*.h")
+endif()
+install(EXPORT dmiasimTargets NAMESPACE dmiasim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmiasim)
+set(DMIASIM_CONFIG_WITH_RENDER ${DMIASIM_WITH_RENDER})
+configure_package_config_file(cmake/dmiasimConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dmiasimConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmiasim)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dmiasimConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dmiasimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/dmiasimConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmiasim)
