@@ -1,0 +1,1 @@
+dmiasim_module(planner_astar SOURCES astar.cc DEPS dmiasim::planner)

@@ -1,0 +1,1 @@
+dmiasim_test(astar_test SOURCES astar_test.cc DEPS dmiasim::planner_astar dmiasim::core)

@@ -1,0 +1,262 @@
+#include "planner/astar/astar.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <vector>
+
+#include "core/rng.h"
+#include "lattice/lattice.h"
+
+namespace dmiasim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The reference: plain Dijkstra over (cell, incoming direction) using only the cost model's
+// move_allowed() and step_cost(). Returns the minimum F over the goal's states (kInf: no path).
+double dijkstra_f(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
+  if (start == goal) return 0.0;
+  const int n = lat.size();
+  std::vector<double> dist(static_cast<std::size_t>(n) * 9, kInf);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  const int s0 = lat.index(start) * 9 + kNoDir;
+  dist[s0] = 0.0;
+  q.push({0.0, s0});
+  while (!q.empty()) {
+    const auto [d, s] = q.top();
+    q.pop();
+    if (d > dist[s]) continue;
+    const Cell a = lat.cell(s / 9);
+    if (a == goal) return d;
+    for (int dir = 0; dir < 8; ++dir) {
+      const Cell b{a.x + kDirX[dir], a.y + kDirY[dir]};
+      if (!move_allowed(m, lat, a, b)) continue;
+      const double nd = d + step_cost(m, lat, s % 9, dir, b);
+      const int t = lat.index(b) * 9 + dir;
+      if (nd < dist[t]) {
+        dist[t] = nd;
+        q.push({nd, t});
+      }
+    }
+  }
+  return kInf;
+}
+
+Lattice random_lattice(Rng& rng, int w, int h, double density) {
+  Lattice lat(w, h, 1.0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (rng.bernoulli(density)) lat.set_static({x, y}, true);
+    }
+  }
+  return lat;
+}
+
+double random_weight(Rng& rng) {
+  // A third of the weights are zero, so that the collapsed (no-turn) search is exercised too.
+  if (rng.uniform() < 0.33) return 0.0;
+  return rng.uniform_int(0, 1) ? double(rng.uniform_int(1, 3)) : 0.1 + 2.0 * rng.uniform();
+}
+
+TEST(AStar, MatchesBruteForceDijkstraOnRandomLattices) {
+  Rng rng(2024, "test.astar.random");
+  AStarPlanner planner;  // one planner for all queries: its buffers are reused across sizes
+  int with_path = 0, no_path = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int w = rng.uniform_int(2, 10), h = rng.uniform_int(2, 10);
+    const Lattice lat = random_lattice(rng, w, h, 0.45 * rng.uniform());
+    CostModel m;
+    m.connectivity = rng.uniform_int(0, 1) ? Connectivity::Eight : Connectivity::Four;
+    m.metric = rng.uniform_int(0, 1) ? Metric::Octile : Metric::Unit;
+    m.weights = {0.1 + 2.0 * rng.uniform(), random_weight(rng), random_weight(rng)};
+    if (trial % 7 == 0) m.weights.distance = 1.0;
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};  // may be occupied
+    Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal)) continue;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    const PlanResult r = planner.solve(req);
+    const double want = dijkstra_f(lat, m, start, goal);
+    if (want == kInf) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      EXPECT_TRUE(r.path.empty());
+      ++no_path;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
+    ASSERT_FALSE(r.path.empty());
+    EXPECT_EQ(r.path.front(), start);
+    EXPECT_EQ(r.path.back(), goal);
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+    EXPECT_DOUBLE_EQ(evaluate(m, lat, r.path).total, r.cost.total);
+    if (start != goal) {
+      EXPECT_GE(r.iterations, 1);
+    }
+  }
+  EXPECT_GT(with_path, 300);
+  EXPECT_GT(no_path, 20);
+}
+
+Lattice from_rows(const std::vector<std::string>& rows_top_first) {
+  const int h = static_cast<int>(rows_top_first.size());
+  const int w = static_cast<int>(rows_top_first[0].size());
+  Lattice lat(w, h, 1.0);
+  for (int r = 0; r < h; ++r) {
+    for (int x = 0; x < w; ++x) {
+      if (rows_top_first[r][x] == '#') lat.set_static({x, h - 1 - r}, true);
+    }
+  }
+  return lat;
+}
+
+TEST(AStar, StraightCorridorPinnedNumbers) {
+  const Lattice lat = from_rows({
+      "#######",
+      ".......",
+      "#######",
+  });
+  CostModel m;  // unit metric, 8-connected, all weights 1
+  const PlanResult r = plan_exact(lat, m, {0, 1}, {6, 1});
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_EQ(r.path.size(), 7u);
+  EXPECT_DOUBLE_EQ(r.cost.distance, 6.0);
+  EXPECT_EQ(r.cost.turns, 0);
+  EXPECT_EQ(r.cost.clearance, 6);  // every entered cell lies next to a wall
+  EXPECT_DOUBLE_EQ(r.cost.total, 12.0);
+}
+
+TEST(AStar, PrefersFewerTurnsWhenTurnsCost) {
+  // From the bottom-left to the top-right of an empty 5x5: with turns weighted, the path with
+  // one turn (an L) beats every staircase; unit metric makes the diagonal as long as two sides.
+  const Lattice lat(5, 5, 1.0);
+  CostModel m;
+  m.connectivity = Connectivity::Four;
+  m.weights = {1.0, 1.0, 0.0};
+  const PlanResult r = plan_exact(lat, m, {0, 0}, {4, 4});
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_DOUBLE_EQ(r.cost.distance, 8.0);
+  EXPECT_EQ(r.cost.turns, 1);
+  EXPECT_DOUBLE_EQ(r.cost.total, 9.0);
+  // 8-connected with the octile metric: the straight diagonal, no turns.
+  m.connectivity = Connectivity::Eight;
+  m.metric = Metric::Octile;
+  const PlanResult d = plan_exact(lat, m, {0, 0}, {4, 4});
+  EXPECT_NEAR(d.cost.total, 4 * std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(d.path.size(), 5u);
+}
+
+TEST(AStar, NoCornerCutting) {
+  const Lattice lat = from_rows({
+      ".#",
+      "..",
+  });
+  CostModel m;
+  m.weights = {1.0, 0.0, 0.0};
+  // (0,1) -> (1,0) diagonally would cut the corner of the blocked (1,1).
+  const PlanResult r = plan_exact(lat, m, {0, 1}, {1, 0});
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_EQ(r.path.size(), 3u);  // around through (0,0), not the diagonal past (1,1)
+  EXPECT_EQ(r.path[1], (Cell{0, 0}));
+}
+
+TEST(AStar, EnclosedGoalIsNoPath) {
+  const Lattice lat = from_rows({
+      ".....",
+      "..#..",
+      ".#.#.",
+      "..#..",
+      ".....",
+  });
+  CostModel m;
+  const PlanResult r = plan_exact(lat, m, {0, 0}, {2, 2});
+  EXPECT_EQ(r.status, PlanStatus::NoPath);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_GT(r.iterations, 0);
+  // 4-connected too, and from a walled-in start.
+  m.connectivity = Connectivity::Four;
+  EXPECT_EQ(plan_exact(lat, m, {2, 2}, {0, 0}).status, PlanStatus::NoPath);
+}
+
+TEST(AStar, StartEqualsGoalIsOneCellAtZeroCost) {
+  const Lattice lat(4, 4, 1.0);
+  CostModel m;
+  const PlanResult r = plan_exact(lat, m, {2, 1}, {2, 1});
+  EXPECT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_EQ(r.path, (Path{{2, 1}}));
+  EXPECT_EQ(r.cost.total, 0.0);
+}
+
+TEST(AStar, OccupiedStartIsTheRobotsAndAllowed) {
+  Lattice lat(4, 1, 1.0);
+  lat.add_dynamic(lat.index({0, 0}));  // the robot's own footprint
+  CostModel m;
+  m.weights = {1.0, 1.0, 0.0};
+  const PlanResult r = plan_exact(lat, m, {0, 0}, {3, 0});
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_EQ(r.path.size(), 4u);
+  EXPECT_DOUBLE_EQ(r.cost.total, 3.0);
+}
+
+TEST(AStar, InvalidStartAndGoal) {
+  Lattice lat(4, 4, 1.0);
+  lat.set_static({3, 3}, true);
+  CostModel m;
+  EXPECT_EQ(plan_exact(lat, m, {-1, 0}, {1, 1}).status, PlanStatus::InvalidStart);
+  EXPECT_EQ(plan_exact(lat, m, {0, 4}, {1, 1}).status, PlanStatus::InvalidStart);
+  EXPECT_EQ(plan_exact(lat, m, {0, 0}, {3, 3}).status, PlanStatus::InvalidGoal);
+  EXPECT_EQ(plan_exact(lat, m, {0, 0}, {4, 0}).status, PlanStatus::InvalidGoal);
+  EXPECT_EQ(plan_exact(lat, m, {9, 9}, {3, 3}).status, PlanStatus::InvalidStart);  // start first
+}
+
+TEST(AStar, IterationCapGivesTimeout) {
+  const Lattice lat(50, 50, 1.0);
+  CostModel m;
+  AStarPlanner planner;
+  PlanRequest req;
+  req.lattice = &lat;
+  req.cost = &m;
+  req.start = {0, 0};
+  req.goal = {49, 49};
+  req.termination.max_iterations = 5;
+  const PlanResult r = planner.solve(req);
+  EXPECT_EQ(r.status, PlanStatus::Timeout);
+  EXPECT_EQ(r.iterations, 5);
+  req.termination.budget_ms = 0.0;  // a spent budget is only noticed at the first check
+  req.termination.max_iterations = std::numeric_limits<long>::max();
+  req.goal = {49, 0};
+  const PlanResult quick = planner.solve(req);
+  EXPECT_EQ(quick.status, PlanStatus::Exact);  // 49 expansions: below the first check
+}
+
+TEST(AStar, DeterministicAcrossRunsAndReuse) {
+  Rng rng(5, "test.astar.determinism");
+  const Lattice lat = random_lattice(rng, 40, 40, 0.2);
+  CostModel m;
+  Cell goal{39, 39};
+  for (int i = 0; lat.occupied(goal); ++i) goal = {39 - i, 39};
+  AStarPlanner a;
+  PlanRequest req;
+  req.lattice = &lat;
+  req.cost = &m;
+  req.start = {0, 0};
+  req.goal = goal;
+  const PlanResult first = a.solve(req);
+  const PlanResult again = a.solve(req);
+  const PlanResult fresh = plan_exact(lat, m, {0, 0}, goal);
+  EXPECT_EQ(first.path, again.path);
+  EXPECT_EQ(first.path, fresh.path);
+  EXPECT_EQ(first.iterations, fresh.iterations);
+}
+
+}  // namespace
+}  // namespace dmiasim
