@@ -1,0 +1,456 @@
+#include "planner/dstar_lite/dstar_lite.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cstring>
+#include <limits>
+
+#include "lattice/lattice.h"
+
+// The graph. A state is (cell, incoming direction d in 0..7), plus (start cell, kNoDir) for the
+// robot, exactly as A* searches. The edge (c, d_in) -> (c + dir(d), d) exists when move_allowed()
+// and costs step_cost(d_in, d, c + dir(d)); the turn term is why the direction must be in the state.
+//
+// The backward search. D* Lite computes g(s) = cost from s to the goal, searching from the goal
+// towards the start. Every (goal, d) state is a goal: a path ends as soon as it enters the goal
+// cell, whatever the direction. Rather than a virtual goal joined by zero-cost edges, all of them
+// are goals with rhs = 0 (the same thing with the virtual node folded in). The predecessors of
+// (c', d) all sit in the one cell c = c' - dir(d): (c, d_in) for every d_in, plus (c, kNoDir) when
+// c is the start. Successors of (c, d_in) are (c + dir(d), d) for the allowed moves d.
+//
+// The start. Only the current start's kNoDir state is part of the graph. When the robot moves,
+// k_m grows by h(old start, new start) (the key modifier of the paper), the old start state is
+// dropped from the queue and the new one gets g = inf and a fresh rhs from its successors.
+//
+// Occupied cells. No move enters one, so their states are unreachable; they are given no out
+// edges (rhs = inf) and never expanded, except the start state: the robot's own cell may be
+// occupied and it may still leave it.
+//
+// Changes. A cell x changing occupancy changes: the moves into x; the diagonal moves that cut
+// x's corner; and the clearance term of the moves into x's 8 neighbours. All those edges leave
+// cells within Chebyshev distance 2 of x, so every state of that 5x5 block gets its rhs recomputed.
+
+namespace dmiasim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kSlots = 9;              // incoming directions 0..7 and kNoDir
+constexpr std::uint8_t kOcc = 1;       // occupied on the lattice
+constexpr std::uint8_t kPad = 2;       // the ring of padding around the lattice
+constexpr std::uint8_t kNear = 4;      // 8-adjacent to an occupied cell (clearance term B)
+constexpr std::uint8_t kBlocked = kOcc | kPad;
+constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
+
+bool same_model(const CostModel& a, const CostModel& b) {
+  return a.connectivity == b.connectivity && a.metric == b.metric && a.weights.distance == b.weights.distance &&
+         a.weights.turn == b.weights.turn && a.weights.clearance == b.weights.clearance;
+}
+
+}  // namespace
+
+Cell DStarLitePlanner::cell_of(std::size_t p) const {
+  return {static_cast<int>(p % static_cast<std::size_t>(pw_)) - 1,
+          static_cast<int>(p / static_cast<std::size_t>(pw_)) - 1};
+}
+
+std::size_t DStarLitePlanner::padded(Cell c) const {
+  return static_cast<std::size_t>(c.y + 1) * static_cast<std::size_t>(pw_) + static_cast<std::size_t>(c.x + 1);
+}
+
+bool DStarLitePlanner::is_goal(std::uint32_t s) const { return s / kSlots == goal_p_ && s % kSlots != kNoDir; }
+
+bool DStarLitePlanner::has_out_edges(std::uint32_t s) const {
+  return !(grid_[s / kSlots] & kOcc) || s == start_state_;
+}
+
+// move_allowed() on the padded grid: the target free and, diagonally, no corner cut.
+bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
+  const std::size_t to = from + static_cast<std::size_t>(offset_[dir]);
+  if (grid_[to] & kBlocked) return false;
+  if (dir & 1) {
+    const std::size_t side_x = from + static_cast<std::size_t>(kDirX[dir]);
+    const std::size_t side_y = from + static_cast<std::size_t>(kDirY[dir] * pw_);
+    if ((grid_[side_x] | grid_[side_y]) & kBlocked) return false;
+  }
+  return true;
+}
+
+double DStarLitePlanner::cost(int in_dir, int dir, std::size_t to) const {
+  return cost_[in_dir][dir][(grid_[to] & kNear) ? 1 : 0];
+}
+
+double DStarLitePlanner::edge_cost(Cell from, int in_dir, int dir) const {
+  assert(initialised_ && in_dir >= 0 && in_dir <= kNoDir && dir >= 0 && dir < 8);
+  if (from.x < 0 || from.y < 0 || from.x >= width_ || from.y >= height_) return kInf;
+  if ((dir & 1) && model_.connectivity == Connectivity::Four) return kInf;
+  const std::size_t p = padded(from);
+  if (!move_open(p, dir)) return kInf;
+  return cost(in_dir, dir, p + static_cast<std::size_t>(offset_[dir]));
+}
+
+// rhs(s) = min over successors s' of c(s, s') + g(s') (paper eq. for rhs; 0 at the goals).
+double DStarLitePlanner::compute_rhs(std::uint32_t s) const {
+  if (is_goal(s)) return 0.0;
+  if (!has_out_edges(s)) return kInf;
+  const std::size_t p = s / kSlots;
+  const int in_dir = static_cast<int>(s % kSlots);
+  double best = kInf;
+  for (int d = 0; d < 8; d += dir_step_) {
+    if (!move_open(p, d)) continue;
+    const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
+    const double v = cost(in_dir, d, q) + g_[q * kSlots + static_cast<std::size_t>(d)];
+    if (v < best) best = v;
+  }
+  return best;
+}
+
+// CalculateKey: [min(g, rhs) + h(s_start, s) + k_m; min(g, rhs)].
+DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
+  const double m = std::min(g_[s], rhs_[s]);
+  return {m + heuristic(model_, start_, cell_of(s / kSlots)) + km_, m};
+}
+
+// UpdateVertex, queue part: queued with its key iff inconsistent.
+void DStarLitePlanner::update_vertex(std::uint32_t s) {
+  if (g_[s] != rhs_[s]) {
+    heap_set(s, key_of(s));
+  } else if (heap_pos_[s] >= 0) {
+    heap_remove(s);
+  }
+}
+
+bool DStarLitePlanner::less(const Entry& a, const Entry& b) {
+  if (a.key.k1 != b.key.k1) return a.key.k1 < b.key.k1;
+  if (a.key.k2 != b.key.k2) return a.key.k2 < b.key.k2;
+  return a.state < b.state;  // deterministic ties
+}
+
+void DStarLitePlanner::sift_up(std::size_t i) {
+  const Entry e = heap_[i];
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 2;
+    if (!less(e, heap_[parent])) break;
+    heap_[i] = heap_[parent];
+    heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
+    i = parent;
+  }
+  heap_[i] = e;
+  heap_pos_[e.state] = static_cast<std::int32_t>(i);
+}
+
+void DStarLitePlanner::sift_down(std::size_t i) {
+  const Entry e = heap_[i];
+  const std::size_t n = heap_.size();
+  for (;;) {
+    std::size_t child = 2 * i + 1;
+    if (child >= n) break;
+    if (child + 1 < n && less(heap_[child + 1], heap_[child])) ++child;
+    if (!less(heap_[child], e)) break;
+    heap_[i] = heap_[child];
+    heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
+    i = child;
+  }
+  heap_[i] = e;
+  heap_pos_[e.state] = static_cast<std::int32_t>(i);
+}
+
+void DStarLitePlanner::heap_set(std::uint32_t s, Key k) {
+  const std::int32_t pos = heap_pos_[s];
+  if (pos < 0) {
+    heap_.push_back({k, s});
+    sift_up(heap_.size() - 1);
+    return;
+  }
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const Entry old = heap_[i];
+  heap_[i].key = k;
+  if (less(heap_[i], old)) {
+    sift_up(i);
+  } else {
+    sift_down(i);
+  }
+}
+
+void DStarLitePlanner::heap_remove(std::uint32_t s) {
+  const std::int32_t pos = heap_pos_[s];
+  assert(pos >= 0);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  heap_pos_[s] = -1;
+  const Entry last = heap_.back();
+  heap_.pop_back();
+  if (i == heap_.size()) return;
+  heap_[i] = last;
+  heap_pos_[last.state] = pos;
+  sift_up(i);
+  sift_down(static_cast<std::size_t>(heap_pos_[last.state]));
+}
+
+void DStarLitePlanner::reset() {
+  initialised_ = false;
+  heap_.clear();
+  km_ = 0.0;
+  total_expansions_ = 0;
+}
+
+// Initialize() of the paper, plus our own padded copy of the lattice.
+void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
+  model_ = m;
+  width_ = lat.width();
+  height_ = lat.height();
+  pw_ = width_ + 2;
+  const std::size_t cells = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(height_ + 2);
+  dir_step_ = m.connectivity == Connectivity::Eight ? 1 : 2;
+  for (int d = 0; d < 8; ++d) offset_[d] = kDirY[d] * pw_ + kDirX[d];
+
+  // The edge costs straight from step_cost(): on a probe lattice its centre (1,1) is clear of
+  // obstacles, on the other it has an occupied corner. step_cost sees the lattice only through that.
+  Lattice clear_probe(3, 3, 1.0), near_probe(3, 3, 1.0);
+  near_probe.set_static(Cell{0, 0}, true);
+  for (int in = 0; in < kSlots; ++in) {
+    for (int d = 0; d < 8; ++d) {
+      cost_[in][d][0] = step_cost(m, clear_probe, in, d, Cell{1, 1});
+      cost_[in][d][1] = step_cost(m, near_probe, in, d, Cell{1, 1});
+    }
+  }
+
+  occ_copy_ = lat.occupancy();
+  grid_.assign(cells, kPad);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      grid_[padded(Cell{x, y})] = occ_copy_[static_cast<std::size_t>(y * width_ + x)] ? kOcc : 0;
+    }
+  }
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      if (near_obstacle(lat, Cell{x, y})) grid_[padded(Cell{x, y})] |= kNear;
+    }
+  }
+  mark_.assign(cells, 0);
+  mark_epoch_ = 0;
+
+  const std::size_t states = cells * kSlots;
+  assert(states < std::numeric_limits<std::uint32_t>::max());
+  g_.assign(states, kInf);
+  rhs_.assign(states, kInf);
+  heap_pos_.assign(states, -1);
+  heap_.clear();
+  km_ = 0.0;
+  goal_ = goal;
+  goal_p_ = padded(goal);
+  start_ = start;
+  start_state_ = static_cast<std::uint32_t>(padded(start) * kSlots + kNoDir);
+  for (int d = 0; d < 8; d += dir_step_) {
+    const auto s = static_cast<std::uint32_t>(goal_p_ * kSlots + static_cast<std::size_t>(d));
+    rhs_[s] = 0.0;
+    update_vertex(s);
+  }
+  initialised_ = true;
+}
+
+// Finds the cells whose occupancy changed since the last call, updates the padded grid, then
+// recomputes rhs of every state whose out edges may have changed (the 5x5 block of each change).
+void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
+  const std::vector<std::uint8_t>& occ = lat.occupancy();
+  if (std::memcmp(occ.data(), occ_copy_.data(), occ.size()) == 0) return;
+  std::vector<std::size_t> changed;
+  for (std::size_t i = 0; i < occ.size(); ++i) {
+    if (occ[i] == occ_copy_[i]) continue;
+    occ_copy_[i] = occ[i];
+    const Cell c{static_cast<int>(i % static_cast<std::size_t>(width_)),
+                 static_cast<int>(i / static_cast<std::size_t>(width_))};
+    const std::size_t p = padded(c);
+    grid_[p] = static_cast<std::uint8_t>((grid_[p] & ~kOcc) | (occ[i] ? kOcc : 0));
+    changed.push_back(p);
+  }
+  if (++mark_epoch_ == 0) {
+    std::fill(mark_.begin(), mark_.end(), 0);
+    mark_epoch_ = 1;
+  }
+  std::vector<std::size_t> touched;
+  for (const std::size_t p : changed) {
+    const Cell c = cell_of(p);
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if (n.x < 0 || n.y < 0 || n.x >= width_ || n.y >= height_) continue;
+        const std::size_t q = padded(n);
+        if (mark_[q] == mark_epoch_) continue;
+        mark_[q] = mark_epoch_;
+        touched.push_back(q);
+      }
+    }
+  }
+  // The clearance bit can only change within one cell of a change.
+  for (const std::size_t q : touched) {
+    bool near = false;
+    for (int d = 0; d < 8 && !near; ++d) {
+      near = (grid_[q + static_cast<std::size_t>(offset_[d])] & kOcc) != 0;
+    }
+    grid_[q] = static_cast<std::uint8_t>((grid_[q] & ~kNear) | (near ? kNear : 0));
+  }
+  for (const std::size_t q : touched) {
+    const std::size_t first = q * kSlots;
+    for (int d = 0; d < 8; d += dir_step_) {
+      const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(d));
+      if (is_goal(s)) continue;
+      rhs_[s] = compute_rhs(s);
+      update_vertex(s);
+    }
+    const auto s = static_cast<std::uint32_t>(first + kNoDir);
+    if (s == start_state_) {
+      rhs_[s] = compute_rhs(s);
+      update_vertex(s);
+    }
+  }
+}
+
+// The robot moved: k_m += h(s_last, s_start) (paper, the main loop), swap the start state.
+void DStarLitePlanner::move_start(Cell start) {
+  if (start == start_) return;
+  km_ += heuristic(model_, start_, start);
+  if (heap_pos_[start_state_] >= 0) heap_remove(start_state_);
+  start_ = start;
+  start_state_ = static_cast<std::uint32_t>(padded(start) * kSlots + kNoDir);
+  g_[start_state_] = kInf;
+  rhs_[start_state_] = compute_rhs(start_state_);
+  update_vertex(start_state_);
+}
+
+// ComputeShortestPath of the optimised D* Lite (Koenig & Likhachev 2002, Fig. 4).
+bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expansions) {
+  const Stopwatch clock;
+  while (!heap_.empty()) {
+    const std::uint32_t start = start_state_;
+    const Entry top = heap_.front();
+    const Key k_start = key_of(start);
+    const bool top_below_start = top.key.k1 < k_start.k1 || (top.key.k1 == k_start.k1 && top.key.k2 < k_start.k2);
+    if (!top_below_start && rhs_[start] <= g_[start]) break;
+    if (expansions >= term.max_iterations ||
+        (expansions > 0 && expansions % kCheckEvery == 0 && clock.elapsed_ms() > term.budget_ms)) {
+      return false;
+    }
+    const std::uint32_t u = top.state;
+    const Key k_new = key_of(u);
+    if (top.key.k1 < k_new.k1 || (top.key.k1 == k_new.k1 && top.key.k2 < k_new.k2)) {
+      heap_set(u, k_new);  // its key went stale as k_m grew
+      continue;
+    }
+    ++expansions;
+    const std::size_t q = u / kSlots;
+    const int d = static_cast<int>(u % kSlots);
+    // The predecessors of u = (q, d) are the states of cell p = q - dir(d), if the move p -> q is open.
+    const bool has_preds = d != kNoDir && (grid_[q] & kBlocked) == 0;
+    const std::size_t p = has_preds ? q - static_cast<std::size_t>(offset_[d]) : 0;
+    const bool preds_open = has_preds && (grid_[p] & kPad) == 0 && move_open(p, d);
+    if (g_[u] > rhs_[u]) {  // overconsistent: settle it, relax the predecessors
+      g_[u] = rhs_[u];
+      heap_remove(u);
+      if (!preds_open) continue;
+      for (int in = 0; in <= kNoDir; ++in) {
+        if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
+        const auto s = static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in));
+        if (is_goal(s) || !has_out_edges(s)) continue;
+        const double v = cost(in, d, q) + g_[u];
+        if (v < rhs_[s]) {
+          rhs_[s] = v;
+          update_vertex(s);
+        }
+      }
+    } else {  // underconsistent: raise it to inf, recompute whoever depended on it
+      const double g_old = g_[u];
+      g_[u] = kInf;
+      if (preds_open) {
+        for (int in = 0; in <= kNoDir; ++in) {
+          if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
+          const auto s = static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in));
+          if (is_goal(s) || !has_out_edges(s)) continue;
+          if (rhs_[s] == cost(in, d, q) + g_old) {
+            rhs_[s] = compute_rhs(s);
+            update_vertex(s);
+          }
+        }
+      }
+      if (!is_goal(u)) rhs_[u] = compute_rhs(u);
+      update_vertex(u);
+    }
+  }
+  return true;
+}
+
+// From the start, always to the successor minimising c(s, s') + g(s') (lowest direction on ties).
+bool DStarLitePlanner::extract_path(Path& path) const {
+  path.clear();
+  path.push_back(start_);
+  std::uint32_t s = start_state_;
+  const std::size_t max_steps = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  while (s / kSlots != goal_p_) {
+    if (path.size() > max_steps) return false;
+    const std::size_t p = s / kSlots;
+    const int in_dir = static_cast<int>(s % kSlots);
+    double best = kInf;
+    std::uint32_t next = 0;
+    for (int d = 0; d < 8; d += dir_step_) {
+      if (!move_open(p, d)) continue;
+      const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
+      const auto n = static_cast<std::uint32_t>(q * kSlots + static_cast<std::size_t>(d));
+      const double v = cost(in_dir, d, q) + g_[n];
+      if (v < best) {
+        best = v;
+        next = n;
+      }
+    }
+    if (best == kInf) return false;
+    s = next;
+    path.push_back(cell_of(s / kSlots));
+  }
+  return true;
+}
+
+PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
+  assert(request.lattice && request.cost);
+  const Lattice& lat = *request.lattice;
+  const CostModel& m = *request.cost;
+  PlanResult result;
+  const Cell start = request.start, goal = request.goal;
+  if (!lat.inside(start)) {
+    result.status = PlanStatus::InvalidStart;
+    return result;
+  }
+  if (!lat.inside(goal) || lat.occupied(goal)) {
+    result.status = PlanStatus::InvalidGoal;
+    return result;
+  }
+  if (start == goal) {
+    result.status = PlanStatus::Exact;
+    result.path = {start};
+    result.cost = evaluate(m, lat, result.path);
+    return result;
+  }
+
+  if (!initialised_ || goal != goal_ || lat.width() != width_ || lat.height() != height_ ||
+      !same_model(m, model_)) {
+    initialise(lat, m, start, goal);
+  } else {
+    sync_occupancy(lat);
+    move_start(start);
+  }
+
+  long expansions = 0;
+  const bool done = compute_shortest_path(request.termination, expansions);
+  result.iterations = expansions;
+  total_expansions_ += expansions;
+  if (!done) {
+    result.status = PlanStatus::Timeout;
+    return result;
+  }
+  if (g_[start_state_] == kInf || !extract_path(result.path)) {
+    result.path.clear();
+    result.status = PlanStatus::NoPath;
+    return result;
+  }
+  result.status = PlanStatus::Exact;
+  result.cost = evaluate(m, lat, result.path);
+  return result;
+}
+
+}  // namespace dmiasim

@@ -1,0 +1,88 @@
+// D* Lite (Koenig & Likhachev 2002, the optimised version of their Fig. 4) on exactly A*'s search
+// graph: states (cell, incoming direction), edge cost step_cost(), moves move_allowed(). It keeps
+// its search between solve() calls and repairs only what a changed cell or a moved start touches.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "planner/planner.h"
+
+namespace dmiasim {
+
+class DStarLitePlanner final : public Planner {
+ public:
+  std::string_view name() const override { return "dstar-lite"; }
+
+  /// Ignores request.memory and request.danger. The search is kept while the goal, the lattice
+  /// size and the cost model stay the same; changed cells are found by diffing the lattice
+  /// occupancy against the planner's copy from the previous call, and a moved start is handled
+  /// with the k_m key modifier. Honours request.termination (iterations = vertex expansions of
+  /// this call): a hit gives Timeout and the next call resumes the interrupted search.
+  PlanResult solve(const PlanRequest& request) override;
+
+  /// Forgets the search: the next solve() starts from scratch.
+  void reset() override;
+
+  /// The cost of the edge from (from, in_dir) moving in direction dir, as this planner sees it
+  /// on its copy of the lattice from the last solve() (infinity if the move is not allowed).
+  /// For tests: it must agree with move_allowed() and step_cost() on that lattice.
+  double edge_cost(Cell from, int in_dir, int dir) const;
+
+  /// Vertex expansions since the last reset (diagnostics).
+  long total_expansions() const { return total_expansions_; }
+
+ private:
+  struct Key {
+    double k1, k2;
+  };
+  struct Entry {
+    Key key;
+    std::uint32_t state;
+  };
+
+  void initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal);
+  void sync_occupancy(const Lattice& lat);
+  void move_start(Cell start);
+  /// Returns false if the termination condition stopped it before the start was consistent.
+  bool compute_shortest_path(const Termination& term, long& expansions);
+  bool extract_path(Path& path) const;
+
+  double compute_rhs(std::uint32_t s) const;
+  double cost(int in_dir, int dir, std::size_t to) const;
+  bool is_goal(std::uint32_t s) const;
+  bool has_out_edges(std::uint32_t s) const;
+  bool move_open(std::size_t from, int dir) const;
+  Key key_of(std::uint32_t s) const;
+  void update_vertex(std::uint32_t s);
+  Cell cell_of(std::size_t p) const;
+  std::size_t padded(Cell c) const;
+
+  // Indexed binary min-heap on (k1, k2, state).
+  static bool less(const Entry& a, const Entry& b);
+  void heap_set(std::uint32_t s, Key k);
+  void heap_remove(std::uint32_t s);
+  void sift_up(std::size_t i);
+  void sift_down(std::size_t i);
+
+  bool initialised_ = false;
+  CostModel model_;
+  int width_ = 0, height_ = 0, pw_ = 0;  // lattice size; pw_ = padded row length
+  Cell goal_, start_;
+  std::size_t goal_p_ = 0;
+  std::uint32_t start_state_ = 0;
+  double km_ = 0.0;  // k_m: the sum of h(s_last, s_start) over the start's moves
+  std::vector<std::uint8_t> occ_copy_;  // lattice occupancy at the last solve, row-major
+  std::vector<std::uint8_t> grid_;      // padded cells: occupied / padding / near-obstacle bits
+  std::vector<double> g_, rhs_;         // per state = padded cell * 9 + incoming dir
+  std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued
+  std::vector<Entry> heap_;
+  std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
+  std::uint32_t mark_epoch_ = 0;
+  double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)
+  int offset_[8] = {};                  // padded index step per direction
+  int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
+  long total_expansions_ = 0;
+};
+
+}  // namespace dmiasim
