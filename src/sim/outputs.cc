@@ -1,1 +1,204 @@
-// (being written)
+#include "sim/outputs.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "lattice/pgm.h"
+#include "scenario/loader.h"
+#include "sim/sha256.h"
+
+namespace dmiasim {
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json cells_json(const std::vector<Cell>& cells) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Cell c : cells) a.push_back({c.x, c.y});
+  return a;
+}
+
+nlohmann::json cost_json(const CostBreakdown& c) {
+  return {{"distance", c.distance}, {"turns", c.turns}, {"clearance", c.clearance}, {"total", c.total}};
+}
+
+std::FILE* open_or_throw(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw OutputError("cannot create " + path + ": " + std::strerror(errno));
+  return f;
+}
+
+void write_line(std::FILE* f, const std::string& line, const char* what) {
+  if (std::fputs(line.c_str(), f) < 0 || std::fputc('\n', f) == EOF || std::fflush(f) != 0) {
+    throw OutputError(std::string("cannot write ") + what + ": " + std::strerror(errno));
+  }
+}
+
+std::string padded(long v, int width) {
+  std::string s = std::to_string(v);
+  if (static_cast<int>(s.size()) < width) s.insert(0, static_cast<std::size_t>(width) - s.size(), '0');
+  return s;
+}
+
+}  // namespace
+
+std::string default_output_dir(const ScenarioSpec& spec) {
+  return "out/" + (spec.name.empty() ? std::string("scenario") : spec.name);
+}
+
+WallStats wall_stats(std::vector<double> wall_ms) {
+  WallStats w;
+  if (wall_ms.empty()) return w;
+  std::sort(wall_ms.begin(), wall_ms.end());
+  for (double v : wall_ms) w.total_ms += v;
+  const std::size_t n = wall_ms.size();
+  w.median_ms = n % 2 == 1 ? wall_ms[n / 2] : 0.5 * (wall_ms[n / 2 - 1] + wall_ms[n / 2]);
+  // Nearest-rank 95th percentile.
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n)));
+  w.p95_ms = wall_ms[std::max<std::size_t>(rank, 1) - 1];
+  w.max_ms = wall_ms.back();
+  return w;
+}
+
+std::string event_stem(const PlanEvent& ev) {
+  return "event_" + padded(ev.index, 4) + "_step_" + padded(ev.step, 5);
+}
+
+std::string step_stem(long step) { return "step_" + padded(step, 5); }
+
+nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) {
+  const PlanResult& r = ev.result;
+  nlohmann::json j;
+  j["event"] = ev.index;
+  j["step"] = ev.step;
+  j["time_s"] = ev.time_s;
+  j["trigger"] = std::string(to_string(ev.trigger));
+  j["start"] = {ev.start.x, ev.start.y};
+  j["danger_points"] = cells_json(ev.danger.points);
+  j["danger_path_indices"] = ev.danger.path_indices;
+  j["danger_radius"] = ev.danger.radius;
+  j["planner"] = ev.planner;
+  j["status"] = std::string(to_string(r.status));
+  j["wall_ms"] = r.wall_ms;
+  j["iterations"] = r.iterations;
+  j["generations"] = r.generations;
+  j["radius_used"] = r.radius_used;
+  j["global_fallback"] = r.global_fallback;
+  j["best_f_per_generation"] = r.best_f_per_generation;
+  j["path"] = cells_json(has_path(r.status) ? r.path : Path{});
+  j["cost"] = cost_json(r.cost);
+  j["lattice"] = lattice_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(lattice_file);
+  return j;
+}
+
+nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
+  const Model& m = sim.model();
+  const SimState& s = sim.state();
+  const nlohmann::json effective = spec_to_json(m.spec);
+  nlohmann::json j;
+  j["version"] = version;
+  j["scenario_file"] = m.spec.source_file;
+  j["scenario"] = effective;
+  j["scenario_sha256"] = sha256_hex(effective.dump());
+  j["seed"] = m.spec.seed;
+  j["planner"] = std::string(sim.planner().name());
+  j["outcome"] = std::string(to_string(s.outcome));
+  j["steps"] = s.step;
+  j["sim_time_s"] = s.time_s;
+  nlohmann::json list = nlohmann::json::array();
+  for (const Collision& c : s.collisions) list.push_back({{"step", c.step}, {"obstacle", c.id}});
+  j["collisions"] = {{"count", s.collisions.size()}, {"list", list}};
+  j["danger_signals"] = s.danger_signals;
+  j["replans"] = s.replans;
+  j["executed"] = {{"distance", s.executed.distance},
+                   {"turns", s.executed.turns},
+                   {"clearance", s.executed.clearance},
+                   {"F", s.executed.total},
+                   {"cells", s.entered.size()}};
+  const WallStats w = wall_stats(s.plan_wall_ms);
+  j["planner_wall_ms"] = {{"total_ms", w.total_ms}, {"median_ms", w.median_ms}, {"p95_ms", w.p95_ms}, {"max_ms", w.max_ms}};
+  j["events"] = sim.events().size();
+  return j;
+}
+
+RunWriter::RunWriter(OutputOptions options) : opt_(std::move(options)) {
+  tmp_dir_ = opt_.dir + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(tmp_dir_, ec);
+  fs::create_directories(tmp_dir_, ec);
+  if (ec) throw OutputError("cannot create " + tmp_dir_ + ": " + ec.message());
+  if (opt_.dump_lattice) fs::create_directories(tmp_dir_ + "/lattice", ec);
+  if (!ec && opt_.frames != FramesMode::None) fs::create_directories(tmp_dir_ + "/frames", ec);
+  if (ec) throw OutputError("cannot create a folder in " + tmp_dir_ + ": " + ec.message());
+  events_ = open_or_throw(tmp_dir_ + "/events.jsonl");
+  trajectory_ = open_or_throw(tmp_dir_ + "/trajectory.csv");
+  write_line(trajectory_, "step,time_s,x_m,y_m,cell_x,cell_y", "trajectory.csv");
+}
+
+RunWriter::~RunWriter() {
+  if (events_ != nullptr) std::fclose(events_);
+  if (trajectory_ != nullptr) std::fclose(trajectory_);
+  if (!finished_) {
+    std::error_code ec;
+    fs::remove_all(tmp_dir_, ec);
+  }
+}
+
+void RunWriter::write_frame(const Snapshot& snap, const std::string& name) {
+  if (!opt_.frame_writer) return;
+  opt_.frame_writer(snap, tmp_dir_ + "/frames/" + name + ".png");
+}
+
+void RunWriter::on_event(const Simulation& sim, const PlanEvent& ev) {
+  std::string lattice_file;
+  if (opt_.dump_lattice) {
+    lattice_file = "lattice/" + event_stem(ev) + ".pgm";
+    try {
+      write_pgm(sim.state().lattice, tmp_dir_ + "/" + lattice_file);
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+  }
+  write_line(events_, event_json(ev, lattice_file).dump(), "events.jsonl");
+  if (opt_.frames != FramesMode::None) write_frame(sim.snapshot(&ev), event_stem(ev));
+}
+
+void RunWriter::on_step(const Simulation& sim) {
+  const SimState& s = sim.state();
+  char line[160];
+  std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%d,%d", s.step, s.time_s, s.robot_m.x(), s.robot_m.y(),
+                s.robot_cell.x, s.robot_cell.y);
+  write_line(trajectory_, line, "trajectory.csv");
+  if (opt_.frames == FramesMode::Every) write_frame(sim.snapshot(), step_stem(s.step));
+}
+
+nlohmann::json RunWriter::finish(const Simulation& sim) {
+  nlohmann::json summary = summary_json(sim, opt_.version);
+  const std::string path = tmp_dir_ + "/summary.json";
+  std::FILE* f = open_or_throw(path);
+  const std::string text = summary.dump(2) + "\n";
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw OutputError("cannot write " + path);
+  if (std::fclose(events_) != 0) throw OutputError("cannot write events.jsonl");
+  events_ = nullptr;
+  if (std::fclose(trajectory_) != 0) throw OutputError("cannot write trajectory.csv");
+  trajectory_ = nullptr;
+
+  std::error_code ec;
+  if (fs::exists(opt_.dir, ec)) {
+    if (!opt_.force) throw OutputError(opt_.dir + " exists (use --force to replace it)");
+    fs::remove_all(opt_.dir, ec);
+    if (ec) throw OutputError("cannot remove " + opt_.dir + ": " + ec.message());
+  }
+  fs::rename(tmp_dir_, opt_.dir, ec);
+  if (ec) throw OutputError("cannot rename " + tmp_dir_ + " to " + opt_.dir + ": " + ec.message());
+  finished_ = true;
+  return summary;
+}
+
+}  // namespace dmiasim

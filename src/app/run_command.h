@@ -1,0 +1,38 @@
+// `dmiasim run SCENARIO.yaml ...`: load, compile, simulate, write the outputs, check expectations.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace dmiasim {
+
+struct RunOptions {
+  std::string scenario;
+  std::string out_dir;  ///< empty: out/<scenario name>
+  bool force = false;
+  std::string planner;  ///< empty: the scenario's
+  std::optional<std::uint64_t> seed;
+  std::optional<long> max_steps;
+  std::string frames;  ///< empty: the scenario's output.frames
+  bool dump_lattice = false;
+  bool check = false;
+  bool quiet = false;
+  std::vector<std::string> sets;  ///< extra key.path=value overrides
+};
+
+/// Runs one scenario; returns the process exit code (kExitOk, kExitCheckFailed, kExitBadInput,
+/// kExitInternal). Messages go to stdout (results) and stderr (errors).
+int run_scenario(const RunOptions& options);
+
+/// Adds the `run` subcommand to `app`; when it is chosen, `action` is set to run it.
+void add_run_command(CLI::App& app, std::function<int()>& action);
+
+}  // namespace dmiasim

@@ -1,0 +1,85 @@
+// What `dmiasim run` writes: summary.json, events.jsonl, trajectory.csv, and optionally lattice
+// PGM dumps and PNG frames. Everything goes into DIR.tmp-<pid> and is renamed to DIR at the end,
+// so a reader never sees half a run.
+#pragma once
+
+#include <cstdio>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "model/model.h"
+#include "sim/simulation.h"
+#include "sim/snapshot.h"
+
+namespace dmiasim {
+
+/// An output file or folder could not be written (the CLI exits 3).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Draws a snapshot into a PNG file at the given path (the renderer, owned by the caller).
+using FrameWriter = std::function<void(const Snapshot&, const std::string& path)>;
+
+struct OutputOptions {
+  std::string dir;            ///< the final output folder
+  bool force = false;         ///< replace an existing dir
+  FramesMode frames = FramesMode::None;
+  bool dump_lattice = false;
+  std::string version;        ///< program version for summary.json
+  FrameWriter frame_writer;   ///< required when frames != None
+};
+
+/// "out/<scenario name>".
+std::string default_output_dir(const ScenarioSpec& spec);
+
+/// Numbers of the planner's wall time over all events, ms.
+struct WallStats {
+  double total_ms = 0.0, median_ms = 0.0, p95_ms = 0.0, max_ms = 0.0;
+};
+WallStats wall_stats(std::vector<double> wall_ms);
+
+/// One events.jsonl line (without the newline). `lattice_file` empty -> null.
+nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file);
+
+/// The summary.json object (keys sorted; only the planner_wall_ms fields vary between runs).
+nlohmann::json summary_json(const Simulation& sim, const std::string& version);
+
+/// "event_0003_step_00016" / "step_00016".
+std::string event_stem(const PlanEvent& ev);
+std::string step_stem(long step);
+
+/// Writes a run as it happens. Construct (creates the temporary folder), attach as the
+/// simulation's observer, run, then finish() to write the summary and move the folder in place.
+class RunWriter final : public SimObserver {
+ public:
+  /// Throws OutputError when the temporary folder cannot be made.
+  explicit RunWriter(OutputOptions options);
+  ~RunWriter() override;  ///< removes the temporary folder unless finish() succeeded
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  void on_event(const Simulation& sim, const PlanEvent& event) override;
+  void on_step(const Simulation& sim) override;
+
+  /// Writes summary.json and renames the temporary folder to options.dir (replacing it only
+  /// with force). Returns the summary. Throws OutputError.
+  nlohmann::json finish(const Simulation& sim);
+
+  const std::string& temp_dir() const { return tmp_dir_; }
+
+ private:
+  void write_frame(const Snapshot& snap, const std::string& name);
+
+  OutputOptions opt_;
+  std::string tmp_dir_;
+  std::FILE* events_ = nullptr;
+  std::FILE* trajectory_ = nullptr;
+  bool finished_ = false;
+};
+
+}  // namespace dmiasim
