@@ -9,6 +9,7 @@
 namespace dmiasim {
 namespace {
 constexpr double kSqrt2 = 1.4142135623730951;
+constexpr int kJump = -1;  // "direction" of a non-adjacent step: differs from every move
 }
 
 double move_length(const CostModel& m, int dir) {
@@ -38,7 +39,7 @@ CostBreakdown evaluate(const CostModel& m, const Lattice& lat, std::span<const C
     if (d < 0) {
       b.distance += std::hypot(double(c.x - a.x), double(c.y - a.y));
       if (prev != kNoDir) ++b.turns;
-      prev = kNoDir;  // a jump has no direction; the next move counts as a turn
+      prev = kJump;  // a jump has no direction; the next move counts as a turn
     } else {
       b.distance += move_length(m, d);
       if (prev != kNoDir && prev != d) ++b.turns;
