@@ -3,6 +3,8 @@
 
 #include <functional>
 #include <iostream>
+#include <memory>
+#include <string>
 
 #include "app/run_command.h"
 #include "core/error.h"
@@ -15,6 +17,27 @@
 #define DMIASIM_VERSION "0.0.0"
 #endif
 
+namespace {
+
+#ifdef DMIASIM_HAVE_SCEN_COMMAND
+// `dmiasim scen FILE.scen [--map FILE.map]`: the work is in app/scen_command.cc.
+void add_scen_command(CLI::App& app, std::function<int()>& action) {
+  struct Args {
+    std::string scen, map;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* scen = app.add_subcommand(
+      "scen", "Run every query of a MovingAI .scen file with the exact planner and compare with the stored optima");
+  scen->add_option("scen", args->scen, "MovingAI version-1 .scen file")->required();
+  scen->add_option("--map", args->map, "Use this .map instead of the one the .scen names");
+  scen->callback([args, &action] {
+    action = [args] { return dmiasim::run_scen_command(args->scen, args->map, std::cout, std::cerr); };
+  });
+}
+#endif
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"dmiasim: a 2D robot path-planning simulator for the Danger Model Immune Algorithm (DMIA-PP)"};
   app.set_version_flag("--version", "dmiasim " DMIASIM_VERSION);
@@ -24,7 +47,7 @@ int main(int argc, char** argv) {
   // One registration per subcommand file; compare, sweep and report join here.
   dmiasim::add_run_command(app, action);
 #ifdef DMIASIM_HAVE_SCEN_COMMAND
-  dmiasim::add_scen_command(app, action);
+  add_scen_command(app, action);
 #endif
 
   try {
