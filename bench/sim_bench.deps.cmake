@@ -1,0 +1,1 @@
+set(DMIASIM_BENCH_DEPS_sim_bench dmiasim::sim)
