@@ -135,6 +135,7 @@ int run_scenario(const RunOptions& o) {
       for (const std::string& f : rep.failures) std::printf("%s\n", f.c_str());
       if (!rep.ok()) {
         std::printf("check: %zu of %d expectations failed\n", rep.failures.size(), rep.checked);
+        std::fflush(stdout);
         return kExitCheckFailed;
       }
       std::printf("check: %d expectations passed\n", rep.checked);
