@@ -3,6 +3,7 @@
 // names file:line:col (1-based), the key path and what would be accepted instead.
 #include "scenario/loader.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -456,6 +457,27 @@ SourceLoc mark_loc(const std::string& file, const YAML::Mark& m) {
   return {file, m.line + 1, m.column + 1};
 }
 
+/// The first tab in a line's leading whitespace, on lines 1..last_line: the usual cause of a
+/// syntax error that yaml-cpp reports as something vaguer.
+std::optional<SourceLoc> leading_tab(const std::string& text, const std::string& file, int last_line) {
+  int line = 1;
+  bool at_indent = true;
+  int col = 1;
+  for (char ch : text) {
+    if (line > last_line) break;
+    if (ch == '\n') {
+      ++line;
+      col = 1;
+      at_indent = true;
+      continue;
+    }
+    if (at_indent && ch == '\t') return SourceLoc{file, line, col};
+    if (ch != ' ') at_indent = false;
+    ++col;
+  }
+  return std::nullopt;
+}
+
 /// Parses `text` (one document, no aliases) into a node. `where` is how errors name it.
 YAML::Node parse_yaml(const std::string& text, const std::string& file, const std::string& key_path) {
   const bool cli = file == kSetFile;
@@ -476,10 +498,16 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file, const st
       }
     }
     return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(where(e.mark), key_path, "YAML nesting is too deep",
+                     "a scenario needs only a few levels of maps and lists");
   } catch (const YAML::ParserException& e) {
     if (cli) {
       throw InputError({file, 0, 0}, key_path, "cannot parse the value as YAML: " + e.msg,
                        "write a number, a name or a flow list such as [5, 6]");
+    }
+    if (const std::optional<SourceLoc> tab = leading_tab(text, file, e.mark.line + 1)) {
+      throw InputError(*tab, key_path, "tab character in the indentation", "YAML indents with spaces only");
     }
     throw InputError(mark_loc(file, e.mark), key_path, "YAML syntax error: " + e.msg,
                      "check the indentation, quotes and brackets here");

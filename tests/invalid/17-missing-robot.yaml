@@ -1,0 +1,1 @@
+lattice: {width: 8, height: 8}

@@ -1,0 +1,8 @@
+﻿name: ok-bom
+lattice: {width: 4, height: 3}
+map:
+  rows:
+    - "...."
+    - ".#.."
+    - "...."
+robot: {start: [0, 0], goal: [3, 2]}
