@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -10,9 +11,145 @@
 namespace dmiasim {
 namespace {
 
+using Entry = AStarPlanner::Entry;
+using Node = AStarPlanner::Node;
+
 constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around the lattice
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
+constexpr int kMaxBuckets = 1 << 16;
+
+// Binary min-heap on f; among equal f the deeper entry (larger g) first, then the lower state,
+// so ties are broken the same way on every run.
+struct Later {
+  bool operator()(const Entry& a, const Entry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.g != b.g) return a.g < b.g;
+    return a.state > b.state;
+  }
+};
+
+struct HeapQueue {
+  std::vector<Entry>& v;
+  Later later;  // a function object, so the heap's comparisons inline
+  bool empty() const { return v.empty(); }
+  void push(const Entry& e) {
+    v.push_back(e);
+    std::push_heap(v.begin(), v.end(), later);
+  }
+  Entry pop() {
+    std::pop_heap(v.begin(), v.end(), later);
+    const Entry e = v.back();
+    v.pop_back();
+    return e;
+  }
+};
+
+// Dial's bucket queue for integral f (costs counted in quanta): a ring of buckets wide enough
+// for the largest f increase of one move; last in, first out within a bucket.
+struct BucketQueue {
+  std::vector<std::vector<Entry>>& b;
+  std::size_t count = 0;
+  double cur_f = 0.0;  // f of the bucket being drained; never decreases (consistent heuristic)
+  std::size_t slot(double f) const { return static_cast<std::size_t>(f) % b.size(); }
+  bool empty() const { return count == 0; }
+  void push(const Entry& e) {
+    assert(e.f >= cur_f && e.f - cur_f < static_cast<double>(b.size()));
+    b[slot(e.f)].push_back(e);
+    ++count;
+  }
+  Entry pop() {
+    while (b[slot(cur_f)].empty()) cur_f += 1.0;
+    std::vector<Entry>& bucket = b[slot(cur_f)];
+    const Entry e = bucket.back();
+    bucket.pop_back();
+    --count;
+    return e;
+  }
+};
+
+// The multiplier that makes every step cost an integer, or 0 when there is none small enough.
+double integral_scale(const CostModel& m, bool turns_on, bool clearance_on) {
+  if (m.metric == Metric::Octile && m.connectivity == Connectivity::Eight) return 0.0;  // sqrt 2
+  for (double k : {1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 16.0, 20.0, 25.0, 32.0, 50.0, 64.0, 100.0}) {
+    bool ok = true;
+    double sum = 0.0;
+    for (double w : {m.weights.distance, turns_on ? m.weights.turn : 0.0, clearance_on ? m.weights.clearance : 0.0}) {
+      const double q = w * k;
+      if (!(q >= 0.0) || std::abs(q - std::round(q)) > 1e-9 * std::max(1.0, q)) ok = false;
+      sum += std::round(q);
+    }
+    // Ring size: a move's cost plus the heuristic's largest drop (one distance weight).
+    if (ok && sum + std::round(m.weights.distance * k) + 1.0 <= kMaxBuckets) return k;
+  }
+  return 0.0;
+}
+
+struct Search {
+  const std::uint8_t* grid;
+  Node* nodes;
+  std::uint32_t epoch;
+  int pw;  // padded width
+  int slots;
+  bool turns_on, clearance_on, diagonals;
+  int offset[8];
+  double move_cost[8];
+  double turn_cost, clear_cost;
+  double scale;  // quanta per unit of cost in bucket mode, else 1
+  bool round_h;
+  const CostModel* model;
+  Cell goal;
+  Termination term;
+  const Stopwatch* clock;
+  long expansions = 0;
+  bool timed_out = false;
+
+  double h(std::size_t p) const {
+    const Cell c{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
+    const double v = heuristic(*model, c, goal) * scale;
+    return round_h ? std::round(v) : v;
+  }
+
+  // Returns the goal's state, or -1 (no path, or stopped: see timed_out).
+  template <class Queue>
+  std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
+    q.push({h(start_s / slots), 0.0, start_s});
+    const int dir_step = diagonals ? 1 : 2;
+    while (!q.empty()) {
+      const Entry e = q.pop();
+      if (e.g > nodes[e.state].g) continue;  // stale: a cheaper entry for this state came later
+      const std::size_t p = e.state / slots;
+      if (p == goal_p) return e.state;
+      if (expansions >= term.max_iterations ||
+          (expansions > 0 && expansions % kCheckEvery == 0 && clock->elapsed_ms() > term.budget_ms)) {
+        timed_out = true;
+        return -1;
+      }
+      ++expansions;
+      const int in_slot = static_cast<int>(e.state % slots);
+      const int in_dir = turns_on ? in_slot : kNoDir;
+      for (int d = 0; d < 8; d += dir_step) {
+        const std::size_t nq = p + offset[d];
+        const std::uint8_t code = grid[nq];
+        if (code & kBlocked) continue;
+        // move_allowed(): a diagonal move needs both orthogonal neighbours free (no corner cut).
+        if ((d & 1) && ((grid[p + kDirX[d]] | grid[p + static_cast<std::ptrdiff_t>(kDirY[d]) * pw]) & kBlocked)) {
+          continue;
+        }
+        // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
+        double ng = e.g + move_cost[d];
+        if (in_dir != kNoDir && in_dir != d) ng += turn_cost;
+        if (clearance_on && (code & kNear)) ng += clear_cost;
+        const std::uint32_t s = static_cast<std::uint32_t>(nq * slots + (turns_on ? d : 0));
+        Node& n = nodes[s];
+        if (n.stamp == epoch && n.g <= ng) continue;
+        n = {ng, epoch, static_cast<std::uint8_t>(d | (in_slot << 4))};
+        q.push({ng + h(nq), ng, s});
+      }
+    }
+    return -1;
+  }
+};
 
 }  // namespace
 
@@ -20,6 +157,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   assert(request.lattice && request.cost);
   const Lattice& lat = *request.lattice;
   const CostModel& m = *request.cost;
+  assert(m.weights.distance >= 0 && m.weights.turn >= 0 && m.weights.clearance >= 0);
   const Stopwatch clock;
   PlanResult result;
   const Cell start = request.start, goal = request.goal;
@@ -75,95 +213,80 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool turns_on = m.weights.turn != 0.0;
   const int slots = turns_on ? 9 : 1;
   const std::size_t states = cells * slots;
-  if (stamp_.size() < states) {
-    g_.resize(states);
-    parent_.resize(states);
-    stamp_.assign(states, 0);
+  assert(states < std::numeric_limits<std::uint32_t>::max());
+  if (nodes_.size() < states) {
+    nodes_.assign(states, Node{0.0, 0, 0});
     epoch_ = 0;
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (Node& n : nodes_) n.stamp = 0;
     epoch_ = 1;
   }
 
-  int offset[8];
-  double move_cost[8];
+  // Integral weights (the paper's 1/1/1 on the unit metric) go through the bucket queue in
+  // exact integer quanta; anything else through the binary heap.
+  const double k = integral_scale(m, turns_on, clearance_on);
+  const bool bucketed = k > 0.0;
+  const double scale = bucketed ? k : 1.0;
+  auto quant = [&](double v) { return bucketed ? std::round(v * scale) : v; };
+
+  Search s;
+  s.grid = grid_.data();
+  s.nodes = nodes_.data();
+  s.epoch = epoch_;
+  s.pw = pw;
+  s.slots = slots;
+  s.turns_on = turns_on;
+  s.clearance_on = clearance_on;
+  s.diagonals = m.connectivity == Connectivity::Eight;
   for (int d = 0; d < 8; ++d) {
-    offset[d] = kDirY[d] * pw + kDirX[d];
-    move_cost[d] = m.weights.distance * move_length(m, d);
+    s.offset[d] = kDirY[d] * pw + kDirX[d];
+    s.move_cost[d] = quant(m.weights.distance * move_length(m, d));
   }
-  const bool diagonals = m.connectivity == Connectivity::Eight;
-  const int dir_step = diagonals ? 1 : 2;
-  const double turn_w = m.weights.turn, clear_w = m.weights.clearance;
+  s.turn_cost = quant(m.weights.turn);
+  s.clear_cost = quant(m.weights.clearance);
+  s.scale = scale;
+  s.round_h = bucketed;
+  s.model = &m;
+  s.goal = goal;
+  s.term = request.termination;
+  s.clock = &clock;
+
   auto padded = [pw](Cell c) { return static_cast<std::size_t>(c.y + 1) * pw + (c.x + 1); };
-  auto to_cell = [pw](std::size_t p) {
-    return Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
-  };
-  const std::size_t goal_p = padded(goal);
-
-  heap_.clear();
-  const std::size_t start_p = padded(start);
+  const std::size_t start_p = padded(start), goal_p = padded(goal);
   const std::uint32_t start_s = static_cast<std::uint32_t>(start_p * slots + (turns_on ? kNoDir : 0));
-  g_[start_s] = 0.0;
-  parent_[start_s] = -1;
-  stamp_[start_s] = epoch_;
-  heap_.push_back({heuristic(m, start, goal), 0.0, start_s});
+  nodes_[start_s] = {0.0, epoch_, 0};
 
-  // Min-heap order on f; among equal f the deeper entry (larger g) first, then the lower state
-  // index, so ties are broken the same way on every run.
-  const auto later = [](const Entry& a, const Entry& b) {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.g != b.g) return a.g < b.g;
-    return a.state > b.state;
-  };
-  long expansions = 0;
-  std::int64_t found = -1;
-  bool timed_out = false;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), later);
-    const Entry e = heap_.back();
-    heap_.pop_back();
-    if (e.g > g_[e.state]) continue;  // stale: a cheaper entry for this state was expanded
-    const std::size_t p = e.state / slots;
-    if (p == goal_p) {
-      found = e.state;
-      break;
-    }
-    if (expansions >= request.termination.max_iterations ||
-        (expansions % kCheckEvery == 0 && expansions > 0 &&
-         clock.elapsed_ms() > request.termination.budget_ms)) {
-      timed_out = true;
-      break;
-    }
-    ++expansions;
-    const int in_dir = turns_on ? static_cast<int>(e.state % 9) : kNoDir;
-    for (int d = 0; d < 8; d += dir_step) {
-      const std::size_t q = p + offset[d];
-      const std::uint8_t code = grid_[q];
-      if (code & kBlocked) continue;
-      // Step 2 of move_allowed: no corner cutting on a diagonal move.
-      if ((d & 1) && ((grid_[p + kDirX[d]] | grid_[p + kDirY[d] * pw]) & kBlocked)) continue;
-      double g = e.g + move_cost[d];
-      if (in_dir != kNoDir && in_dir != d) g += turn_w;
-      if (clearance_on && (code & kNear)) g += clear_w;
-      const std::uint32_t s = static_cast<std::uint32_t>(q * slots + (turns_on ? d : 0));
-      if (stamp_[s] == epoch_ && g_[s] <= g) continue;
-      stamp_[s] = epoch_;
-      g_[s] = g;
-      parent_[s] = static_cast<std::int64_t>(e.state);
-      heap_.push_back({g + heuristic(m, to_cell(q), goal), g, s});
-      std::push_heap(heap_.begin(), heap_.end(), later);
-    }
+  std::int64_t found;
+  if (bucketed) {
+    const std::size_t ring = static_cast<std::size_t>(s.move_cost[0] * 2 + s.turn_cost + s.clear_cost) + 1;
+    if (buckets_.size() < ring) buckets_.resize(ring);
+    for (auto& b : buckets_) b.clear();
+    BucketQueue q{buckets_};
+    q.cur_f = s.h(start_p);
+    // Only the first `ring` buckets are used; a larger ring left from an earlier solve is
+    // harmless because slot() takes the modulus of the whole vector.
+    found = s.run(q, start_s, goal_p);
+  } else {
+    heap_.clear();
+    HeapQueue q{heap_, Later{}};
+    found = s.run(q, start_s, goal_p);
   }
 
-  result.iterations = expansions;
+  result.iterations = s.expansions;
   if (found < 0) {
-    result.status = timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
+    result.status = s.timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
     return result;
   }
-  for (std::int64_t s = found; s >= 0; s = parent_[static_cast<std::size_t>(s)]) {
-    result.path.push_back(to_cell(static_cast<std::size_t>(s) / slots));
+  // Walk the parent links back to the start state.
+  std::size_t st = static_cast<std::size_t>(found);
+  while (st != start_s) {
+    const std::size_t p = st / slots;
+    result.path.push_back({static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1});
+    const int d = nodes_[st].parent & 15, prev_slot = nodes_[st].parent >> 4;
+    st = (p - s.offset[d]) * slots + prev_slot;
   }
+  result.path.push_back(start);
   std::reverse(result.path.begin(), result.path.end());
   result.status = PlanStatus::Exact;
   result.cost = evaluate(m, lat, result.path);

@@ -16,20 +16,26 @@ class AStarPlanner final : public Planner {
   /// node expansions; a budget hit before the goal gives Timeout).
   PlanResult solve(const PlanRequest& request) override;
 
- private:
-  // Scratch buffers reused across calls (sized to the lattice on demand).
-  // States are padded cell * slots + incoming direction (slots = 9, or 1 when turns are free).
-  std::vector<double> g_;
-  std::vector<std::int64_t> parent_;  ///< previous state, -1 at the start
-  std::vector<std::uint32_t> stamp_;  ///< g_/parent_ are valid for this solve when == epoch_
-  std::uint32_t epoch_ = 0;
-  std::vector<std::uint8_t> grid_;      ///< padded lattice: blocked / near-obstacle bits
-  std::vector<std::uint8_t> row_near_;  ///< scratch for the near-obstacle dilation
+  /// A queue entry and a search record (public only so that astar.cc's helpers can name them).
   struct Entry {
     double f, g;
     std::uint32_t state;
   };
-  std::vector<Entry> heap_;
+  struct Node {
+    double g;             ///< cost so far (in quanta when the bucket queue runs)
+    std::uint32_t stamp;  ///< g and parent are valid for this solve when == epoch_
+    std::uint8_t parent;  ///< bits 0-3 the move's direction, bits 4-7 the parent's slot
+  };
+
+ private:
+  // Scratch buffers reused across calls (sized to the lattice on demand). States are
+  // padded cell * slots + slot, slot = incoming direction (slots = 9), or 0 when turns are free.
+  std::vector<Node> nodes_;  ///< one record per state: one cache line per lookup
+  std::uint32_t epoch_ = 0;
+  std::vector<std::uint8_t> grid_;           ///< padded lattice: blocked / near-obstacle bits
+  std::vector<std::uint8_t> row_near_;       ///< scratch for the near-obstacle dilation
+  std::vector<Entry> heap_;                  ///< binary heap on f (any weights)
+  std::vector<std::vector<Entry>> buckets_;  ///< bucket queue on integral f (integral weights)
 };
 
 /// Convenience: the optimum of F from start to goal on `lat` (status Exact or NoPath).

@@ -107,6 +107,42 @@ TEST(AStar, MatchesBruteForceDijkstraOnRandomLattices) {
   EXPECT_GT(no_path, 20);
 }
 
+TEST(AStar, IntegralWeightsMatchBruteForce) {
+  // Weights that are whole multiples of a quantum (1, 1/2, 1/4) on moves of length 1 take the
+  // bucket-queue path; it must give the same optimum as the heap.
+  Rng rng(77, "test.astar.integral");
+  AStarPlanner planner;
+  const double choices[] = {0.0, 0.25, 0.5, 1.0, 2.0, 3.0};
+  int with_path = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int w = rng.uniform_int(2, 11), h = rng.uniform_int(2, 11);
+    const Lattice lat = random_lattice(rng, w, h, 0.4 * rng.uniform());
+    CostModel m;
+    m.connectivity = rng.uniform_int(0, 1) ? Connectivity::Eight : Connectivity::Four;
+    m.metric = m.connectivity == Connectivity::Four && rng.uniform_int(0, 1) ? Metric::Octile : Metric::Unit;
+    m.weights = {choices[rng.uniform_int(2, 5)], choices[rng.uniform_int(0, 5)], choices[rng.uniform_int(0, 5)]};
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal)) continue;
+    const double want = dijkstra_f(lat, m, start, goal);
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    const PlanResult r = planner.solve(req);
+    if (want == kInf) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+  }
+  EXPECT_GT(with_path, 200);
+}
+
 Lattice from_rows(const std::vector<std::string>& rows_top_first) {
   const int h = static_cast<int>(rows_top_first.size());
   const int w = static_cast<int>(rows_top_first[0].size());
