@@ -28,9 +28,7 @@ double off_line_m(const Vec2& a, const Vec2& b, const Vec2& c) {
 
 // A vertex this close to the line through its neighbours counts as collinear: a float ulp or so
 // at the coordinate's magnitude (Box2D works in float), and never less than a micrometre.
-double collinear_tol_m(const Vec2& p) {
-  return 1e-6 + 4e-7 * std::max(std::abs(p.x()), std::abs(p.y()));
-}
+double collinear_tol_m(const Vec2& p) { return 1e-6 + 4e-7 * std::max(std::abs(p.x()), std::abs(p.y())); }
 
 bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
@@ -41,8 +39,7 @@ bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 bool segments_touch(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double d1 = orient(c, d, a), d2 = orient(c, d, b);
   const double d3 = orient(a, b, c), d4 = orient(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
   if (d1 == 0 && on_segment(a, c, d)) return true;
   if (d2 == 0 && on_segment(b, c, d)) return true;
   if (d3 == 0 && on_segment(c, a, b)) return true;
@@ -89,7 +86,8 @@ bool make_box2d_safe(std::vector<Vec2>& piece) {
       const Vec2& a = piece[(i + n - 1) % n];
       const Vec2& c = piece[(i + 1) % n];
       const bool too_close = (piece[i] - c).norm() < kMinPieceVertexGap_m;
-      const bool flat = orient(a, piece[i], c) <= 0 || off_line_m(a, piece[i], c) <= collinear_tol_m(piece[i]);
+      const bool flat =
+          orient(a, piece[i], c) <= 0 || off_line_m(a, piece[i], c) <= collinear_tol_m(piece[i]);
       if (too_close || flat) {
         piece.erase(piece.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
@@ -187,8 +185,7 @@ double signed_area(std::span<const Vec2> poly) {
   return 0.5 * twice;
 }
 
-std::optional<std::string> polygon_problem(std::span<const Vec2> poly, double min_edge_m,
-                                           int max_vertices) {
+std::optional<std::string> polygon_problem(std::span<const Vec2> poly, double min_edge_m, int max_vertices) {
   // Vertex and edge numbers in messages are 1-based; edge i joins vertex i and vertex i+1.
   const int n = static_cast<int>(poly.size());
   if (n < 3) return "has " + std::to_string(n) + " vertices; a polygon needs at least 3";
@@ -240,8 +237,9 @@ std::optional<std::string> polygon_problem(std::span<const Vec2> poly, double mi
       const double t = std::clamp((poly[i] - poly[j]).dot(e) / e.squaredNorm(), 0.0, 1.0);
       const double gap_m = (poly[j] + t * e - poly[i]).norm();
       if (gap_m < min_edge_m)
-        return "vertex " + std::to_string(i + 1) + " is " + fmt_m(gap_m) + " m from edge " + std::to_string(j + 1) +
-               "; keep vertices at least " + fmt_m(min_edge_m) + " m from edges they are not on";
+        return "vertex " + std::to_string(i + 1) + " is " + fmt_m(gap_m) + " m from edge " +
+               std::to_string(j + 1) + "; keep vertices at least " + fmt_m(min_edge_m) +
+               " m from edges they are not on";
     }
   }
   return std::nullopt;

@@ -85,7 +85,8 @@ TEST(PolygonProblem, Messages) {
             "edge 3 is 0.001 m long; edges must be at least 0.01 m");
   EXPECT_EQ(polygon_problem(V{{0, 0}, {1, 0}, {1, 1}, {0.5, 2}, {0, NAN}}).value(), "vertex 5 is not finite");
   V many(1500);
-  for (int i = 0; i < 1500; ++i) many[i] = {std::cos(i * 2 * std::numbers::pi / 1500), std::sin(i * 2 * std::numbers::pi / 1500)};
+  for (int i = 0; i < 1500; ++i)
+    many[i] = {std::cos(i * 2 * std::numbers::pi / 1500), std::sin(i * 2 * std::numbers::pi / 1500)};
   EXPECT_EQ(polygon_problem(many).value(), "has 1500 vertices; at most 1024");
   // A spike doubling back along its own edge.
   EXPECT_EQ(polygon_problem(V{{0, 0}, {2, 0}, {1, 0}, {1, 1}}).value(),
@@ -116,7 +117,8 @@ TEST(ConvexDecompose, LShape) {
 
 TEST(ConvexDecompose, RegularPolygonWithManyVerticesSplitsUnderTheCap) {
   std::vector<Vec2> v;
-  for (int i = 0; i < 40; ++i) v.push_back({3 * std::cos(i * 2 * std::numbers::pi / 40), 3 * std::sin(i * 2 * std::numbers::pi / 40)});
+  for (int i = 0; i < 40; ++i)
+    v.push_back({3 * std::cos(i * 2 * std::numbers::pi / 40), 3 * std::sin(i * 2 * std::numbers::pi / 40)});
   ASSERT_FALSE(polygon_problem(v));
   const auto pieces = convex_decompose(v);
   check_pieces(v, pieces);
