@@ -1,1 +1,1 @@
-dmiasim_module(physics SOURCES world.cc DEPS dmiasim::model dmiasim::lattice PRIVATE_DEPS box2d::box2d)
+dmiasim_module(physics SOURCES world.cc static_walls.cc DEPS dmiasim::model dmiasim::lattice PRIVATE_DEPS box2d::box2d)

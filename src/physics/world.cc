@@ -1,1 +1,549 @@
-// (being written)
+// The Box2D world behind PhysicsWorld. Kinematic movers follow their motion law exactly: each
+// step computes the law's pose in double precision, gives the body the velocity that reaches it
+// (so Box2D pushes dynamic bodies out of the way), and after the Box2D step puts the body exactly
+// there with SetTransform. That also sidesteps b2_maxTranslation (2 m per step): a mover faster
+// than 2 m / dt_s would be clamped by the solver, but the SetTransform after the step restores
+// the law's pose, so its motion stays exact (only its push on dynamic bodies is clamped).
+#include "physics/world.h"
+
+#include <box2d/b2_distance.h>
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <utility>
+
+#include "core/rng.h"
+#include "lattice/rasterise.h"
+#include "physics/static_walls.h"
+
+namespace dmiasim {
+namespace {
+
+// Fixture userData.pointer: 0 = the robot, 1 = a wall or map cell, i + 2 = obstacle i.
+constexpr std::uintptr_t kRobotTag = 0;
+constexpr std::uintptr_t kWallTag = 1;
+std::uintptr_t obstacle_tag(int i) { return static_cast<std::uintptr_t>(i) + 2; }
+
+constexpr double kPi = std::numbers::pi;
+double rad(double deg) { return deg * kPi / 180.0; }
+
+b2Vec2 to_b2(const Vec2& v) { return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
+Vec2 from_b2(const b2Vec2& v) { return Vec2(v.x, v.y); }
+
+Vec2 rotate(const Vec2& v, double angle_rad) {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
+bool same_bits(const b2Transform& a, const b2Transform& b) {
+  const float fa[4] = {a.p.x, a.p.y, a.q.s, a.q.c};
+  const float fb[4] = {b.p.x, b.p.y, b.q.s, b.q.c};
+  return std::memcmp(fa, fb, sizeof fa) == 0;
+}
+
+// Arc-length position along a waypoint polyline at distance s_m from the start.
+Vec2 along(const std::vector<Vec2>& pts, bool closed, double s_m) {
+  const std::size_t n = pts.size();
+  const std::size_t segments = closed ? n : n - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const Vec2& a = pts[i];
+    const Vec2& b = pts[(i + 1) % n];
+    const double len_m = (b - a).norm();
+    if (s_m <= len_m) return len_m > 0 ? Vec2(a + (b - a) * (s_m / len_m)) : a;
+    s_m -= len_m;
+  }
+  return closed ? pts.front() : pts.back();
+}
+
+double polyline_length_m(const std::vector<Vec2>& pts, bool closed) {
+  double len_m = 0;
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) len_m += (pts[i + 1] - pts[i]).norm();
+  if (closed && n > 1) len_m += (pts.front() - pts.back()).norm();
+  return len_m;
+}
+
+}  // namespace
+
+struct PhysicsWorld::Impl {
+  struct Obstacle {
+    const ObstacleSpec* spec = nullptr;
+    const ObstacleModel* om = nullptr;
+    b2Body* body = nullptr;        // every kind but crawlers
+    std::vector<b2Body*> squares;  // crawlers: one kinematic body per cell, head first
+    BodyState state;
+    // Kinematic laws run from an anchor pose at an anchor step (the start, or the last jump).
+    long anchor_step = 0;
+    Vec2 anchor_m = Vec2::Zero();
+    double anchor_rad = 0;
+    Vec2 waypoint_offset_m = Vec2::Zero();
+    // Targets of the current step for kinematic bodies.
+    Vec2 target_m = Vec2::Zero();
+    double target_rad = 0;
+  };
+
+  Model model;
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  b2Body* walls = nullptr;
+  b2Body* robot = nullptr;
+  Vec2 robot_m = Vec2::Zero();
+  Rng rng;
+  std::vector<Obstacle> obs;
+
+  explicit Impl(const Model& m) : model(m), rng(m.spec.seed, "obstacles") {}
+
+  double dt_s() const { return model.spec.dt_s; }
+  Vec2 cell_centre(Cell c) const { return {(c.x + 0.5) * model.cell_m, (c.y + 0.5) * model.cell_m}; }
+  bool is_static_cell(Cell c) const {
+    return model.static_blocked[static_cast<std::size_t>(c.y) * model.width + c.x] != 0;
+  }
+  bool inside(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < model.width && c.y < model.height; }
+
+  void add_wall_box(double x0_m, double y0_m, double x1_m, double y1_m) {
+    b2PolygonShape box;
+    const Vec2 centre((x0_m + x1_m) / 2, (y0_m + y1_m) / 2);
+    box.SetAsBox(static_cast<float>((x1_m - x0_m) / 2), static_cast<float>((y1_m - y0_m) / 2), to_b2(centre),
+                 0.0f);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.userData.pointer = kWallTag;
+    walls->CreateFixture(&fd);
+  }
+
+  void build_walls() {
+    b2BodyDef bd;
+    bd.type = b2_staticBody;
+    walls = world.CreateBody(&bd);
+    const double w_m = model.width * model.cell_m, h_m = model.height * model.cell_m;
+    const double t_m = model.cell_m;  // border thickness
+    add_wall_box(-t_m, -t_m, 0, h_m + t_m);
+    add_wall_box(w_m, -t_m, w_m + t_m, h_m + t_m);
+    add_wall_box(0, -t_m, w_m, 0);
+    add_wall_box(0, h_m, w_m, h_m + t_m);
+    // Map cells only: fixed obstacles are bodies of their own (their true shapes).
+    const auto& map = model.spec.map.blocked;
+    if (map.size() != static_cast<std::size_t>(model.width) * model.height) return;
+    for (const CellRect& r : merge_blocked_cells(map, model.width, model.height))
+      add_wall_box(r.x0 * model.cell_m, r.y0 * model.cell_m, r.x1 * model.cell_m, r.y1 * model.cell_m);
+  }
+
+  b2Body* make_square(Cell c, int index, bool enabled) {
+    b2BodyDef bd;
+    bd.type = b2_kinematicBody;
+    bd.position = to_b2(cell_centre(c));
+    bd.enabled = enabled;
+    b2Body* b = world.CreateBody(&bd);
+    b2PolygonShape box;
+    const float half = static_cast<float>(model.cell_m / 2);
+    box.SetAsBox(half, half);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.userData.pointer = obstacle_tag(index);
+    b->CreateFixture(&fd);
+    return b;
+  }
+
+  void set_crawler_cells(int i, const std::vector<Cell>& cells) {
+    Obstacle& o = obs[i];
+    while (o.squares.size() > cells.size()) {
+      world.DestroyBody(o.squares.back());
+      o.squares.pop_back();
+    }
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (k < o.squares.size())
+        o.squares[k]->SetTransform(to_b2(cell_centre(cells[k])), 0.0f);
+      else
+        o.squares.push_back(make_square(cells[k], i, o.state.present));
+    }
+    o.state.crawler_cells = cells;
+    o.state.position_m = cells.empty() ? Vec2::Zero() : cell_centre(cells.front());
+  }
+
+  void build_obstacle(int i) {
+    Obstacle& o = obs[i];
+    const ObstacleSpec& s = *o.spec;
+    o.state.present = s.present;
+    if (s.motion == MotionKind::Crawler) {
+      set_crawler_cells(i, s.crawler.cells);
+      return;
+    }
+    b2BodyDef bd;
+    switch (s.motion) {
+      case MotionKind::Static:
+        bd.type = b2_staticBody;
+        break;
+      case MotionKind::Velocity:
+      case MotionKind::Waypoints:
+        bd.type = b2_kinematicBody;
+        break;
+      case MotionKind::Dynamic:
+        bd.type = b2_dynamicBody;
+        break;
+      case MotionKind::Crawler:
+        break;
+    }
+    o.anchor_m = s.motion == MotionKind::Waypoints ? s.waypoints.points_m.front() : s.pose.position_m;
+    o.anchor_rad = rad(s.pose.angle_deg);
+    o.state.position_m = o.anchor_m;
+    o.state.angle_rad = o.anchor_rad;
+    bd.position = to_b2(o.anchor_m);
+    bd.angle = static_cast<float>(std::remainder(o.anchor_rad, 2 * kPi));
+    bd.enabled = s.present;
+    if (s.motion == MotionKind::Dynamic) {
+      bd.bullet = true;
+      bd.linearDamping = 0.0f;
+      bd.angularDamping = 0.0f;
+      bd.linearVelocity = to_b2(s.dynamic.velocity_mps);
+      bd.angularVelocity = static_cast<float>(rad(s.dynamic.angular_velocity_dps));
+    }
+    o.body = world.CreateBody(&bd);
+    b2FixtureDef fd;
+    fd.userData.pointer = obstacle_tag(i);
+    if (s.motion == MotionKind::Dynamic) {
+      fd.density = static_cast<float>(s.dynamic.density_kgpm2);
+      fd.friction = static_cast<float>(s.dynamic.friction);
+      fd.restitution = static_cast<float>(s.dynamic.restitution);
+      // Bounce at any speed: the default threshold (1 m/s) makes slow impacts inelastic.
+      fd.restitutionThreshold = 0.0f;
+    }
+    if (s.shape.kind == ShapeKind::Circle) {
+      b2CircleShape circle;
+      circle.m_radius = static_cast<float>(s.shape.radius_m);
+      fd.shape = &circle;
+      o.body->CreateFixture(&fd);
+    } else {
+      for (const auto& piece : o.om->pieces_m) {
+        b2Vec2 pts[b2_maxPolygonVertices];
+        assert(piece.size() >= 3 && piece.size() <= b2_maxPolygonVertices);
+        for (std::size_t k = 0; k < piece.size(); ++k) pts[k] = to_b2(piece[k]);
+        b2PolygonShape poly;
+        poly.Set(pts, static_cast<int32>(piece.size()));
+        fd.shape = &poly;
+        o.body->CreateFixture(&fd);
+      }
+    }
+  }
+
+  void apply_schedule(long k) {
+    for (int i = 0; i < static_cast<int>(obs.size()); ++i) {
+      Obstacle& o = obs[i];
+      for (const ScheduleSpec& e : o.spec->schedule) {
+        if (e.step != k) continue;
+        switch (e.action) {
+          case ScheduleAction::Appear:
+            set_present(i, true);
+            break;
+          case ScheduleAction::Disappear:
+            set_present(i, false);
+            break;
+          case ScheduleAction::Jump:
+            jump(i, e, k);
+            break;
+        }
+      }
+    }
+  }
+
+  void set_present(int i, bool present) {
+    Obstacle& o = obs[i];
+    o.state.present = present;
+    if (o.body) o.body->SetEnabled(present);
+    for (b2Body* b : o.squares) b->SetEnabled(present);
+  }
+
+  void jump(int i, const ScheduleSpec& e, long k) {
+    Obstacle& o = obs[i];
+    if (o.spec->motion == MotionKind::Crawler) {
+      set_crawler_cells(i, e.cells);
+      return;
+    }
+    const Vec2 p = e.pose.position_m;
+    const double a = rad(e.pose.angle_deg);
+    if (o.spec->motion == MotionKind::Waypoints) {
+      // The whole path moves with the body: it carries on along the shifted polyline.
+      o.waypoint_offset_m = p - waypoint_position(o, k);
+    }
+    o.anchor_step = k;
+    o.anchor_m = p;
+    o.anchor_rad = a;
+    o.state.position_m = p;
+    o.state.angle_rad = a;
+    o.body->SetTransform(to_b2(p), static_cast<float>(std::remainder(a, 2 * kPi)));
+  }
+
+  // Without the jump offset.
+  Vec2 waypoint_position(const Obstacle& o, long k) const {
+    const WaypointsSpec& w = o.spec->waypoints;
+    const std::vector<Vec2>& pts = w.points_m;
+    if (pts.size() < 2 || w.speed_mps <= 0) return pts.front();
+    const double s_m = w.speed_mps * static_cast<double>(k) * dt_s();
+    switch (w.mode) {
+      case WaypointMode::Loop: {
+        const double len_m = polyline_length_m(pts, true);
+        return len_m > 0 ? along(pts, true, std::fmod(s_m, len_m)) : pts.front();
+      }
+      case WaypointMode::PingPong: {
+        const double len_m = polyline_length_m(pts, false);
+        if (len_m <= 0) return pts.front();
+        double t_m = std::fmod(s_m, 2 * len_m);
+        if (t_m > len_m) t_m = 2 * len_m - t_m;
+        return along(pts, false, t_m);
+      }
+      case WaypointMode::Once:
+        return along(pts, false, std::min(s_m, polyline_length_m(pts, false)));
+    }
+    return pts.front();
+  }
+
+  void crawl(int i) {
+    Obstacle& o = obs[i];
+    std::vector<Cell> cells = o.state.crawler_cells;
+    if (!o.state.present || cells.empty()) return;
+    if (!rng.bernoulli(o.spec->crawler.move_probability)) return;
+    const Cell head = cells.front();
+    Cell options[4];
+    int n_options = 0;
+    for (int d = 0; d < 8; d += 2) {  // +x, +y, -x, -y
+      const Cell c{head.x + kDirX[d], head.y + kDirY[d]};
+      if (!inside(c) || is_static_cell(c)) continue;
+      // The tail cell is being vacated this very step, so the head may enter it.
+      if (std::find(cells.begin(), cells.end() - 1, c) != cells.end() - 1) continue;
+      options[n_options++] = c;
+    }
+    if (n_options == 0) return;
+    const Cell next = options[rng.uniform_int(0, n_options - 1)];
+    cells.pop_back();
+    cells.insert(cells.begin(), next);
+    o.state.crawler_cells = std::move(cells);
+    o.state.position_m = cell_centre(o.state.crawler_cells.front());
+  }
+
+  // Velocity that takes a kinematic body from where it is to (p, a) in one step.
+  void drive(b2Body* b, const Vec2& p, double a) {
+    const Vec2 v = (p - from_b2(b->GetPosition())) / dt_s();
+    const double w = std::remainder(a - b->GetAngle(), 2 * kPi) / dt_s();
+    b->SetLinearVelocity(to_b2(v));
+    b->SetAngularVelocity(static_cast<float>(w));
+  }
+
+  void step(long k, const Vec2& robot_target_m) {
+    struct Before {
+      bool present;
+      Vec2 p;
+      double a;
+      b2Transform xf;
+      std::vector<Cell> cells;
+    };
+    std::vector<Before> before(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const Obstacle& o = obs[i];
+      before[i] = {o.state.present, o.state.position_m, o.state.angle_rad,
+                   o.body ? o.body->GetTransform() : b2Transform(), o.state.crawler_cells};
+    }
+
+    apply_schedule(k);
+    for (int i = 0; i < static_cast<int>(obs.size()); ++i)
+      if (obs[i].spec->motion == MotionKind::Crawler) crawl(i);
+
+    for (Obstacle& o : obs) {
+      switch (o.spec->motion) {
+        case MotionKind::Velocity: {
+          const double t_s = static_cast<double>(k - o.anchor_step) * dt_s();
+          o.target_m = o.anchor_m + o.spec->velocity_mps * t_s;
+          o.target_rad = o.anchor_rad + rad(o.spec->angular_velocity_dps) * t_s;
+          drive(o.body, o.target_m, o.target_rad);
+          break;
+        }
+        case MotionKind::Waypoints:
+          o.target_m = waypoint_position(o, k) + o.waypoint_offset_m;
+          o.target_rad = o.anchor_rad;
+          drive(o.body, o.target_m, o.target_rad);
+          break;
+        case MotionKind::Crawler:
+          for (std::size_t q = 0; q < o.squares.size(); ++q)
+            drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
+          break;
+        case MotionKind::Static:
+        case MotionKind::Dynamic:
+          break;
+      }
+    }
+
+    world.Step(static_cast<float>(dt_s()), 8, 3);
+
+    // Put kinematic bodies exactly where their laws say.
+    for (Obstacle& o : obs) {
+      switch (o.spec->motion) {
+        case MotionKind::Velocity:
+        case MotionKind::Waypoints:
+          o.body->SetTransform(to_b2(o.target_m), static_cast<float>(std::remainder(o.target_rad, 2 * kPi)));
+          o.state.position_m = o.target_m;
+          o.state.angle_rad = o.target_rad;
+          break;
+        case MotionKind::Crawler:
+          for (std::size_t q = 0; q < o.squares.size(); ++q) {
+            o.squares[q]->SetTransform(to_b2(cell_centre(o.state.crawler_cells[q])), 0.0f);
+            o.squares[q]->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+          }
+          break;
+        case MotionKind::Dynamic:
+          o.state.position_m = from_b2(o.body->GetPosition());
+          o.state.angle_rad = o.body->GetAngle();
+          break;
+        case MotionKind::Static:
+          break;
+      }
+    }
+    robot->SetTransform(to_b2(robot_target_m), 0.0f);
+    robot_m = robot_target_m;
+
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      Obstacle& o = obs[i];
+      const Before& b = before[i];
+      bool moved = b.present != o.state.present;
+      if (o.state.present || b.present) {
+        if (o.spec->motion == MotionKind::Dynamic)
+          moved = moved || !same_bits(b.xf, o.body->GetTransform());
+        else if (o.spec->motion == MotionKind::Crawler)
+          moved = moved || b.cells != o.state.crawler_cells;
+        else
+          moved = moved || b.p != o.state.position_m || b.a != o.state.angle_rad;
+      }
+      o.state.moved = moved;
+    }
+  }
+
+  void outline(int i, BodyOutline& out) const {
+    out.polygons_m.clear();
+    out.circle_centres_m.clear();
+    out.circle_radii_m.clear();
+    const Obstacle& o = obs[i];
+    if (!o.state.present) return;
+    if (o.spec->motion == MotionKind::Crawler) {
+      const double half_m = model.cell_m / 2;
+      for (Cell c : o.state.crawler_cells) {
+        const Vec2 m = cell_centre(c);
+        out.polygons_m.push_back({m + Vec2(-half_m, -half_m), m + Vec2(half_m, -half_m),
+                                  m + Vec2(half_m, half_m), m + Vec2(-half_m, half_m)});
+      }
+      return;
+    }
+    if (o.spec->shape.kind == ShapeKind::Circle) {
+      out.circle_centres_m.push_back(o.state.position_m);
+      out.circle_radii_m.push_back(o.spec->shape.radius_m);
+      return;
+    }
+    for (const auto& piece : o.om->pieces_m) {
+      std::vector<Vec2> world_m;
+      world_m.reserve(piece.size());
+      for (const Vec2& v : piece) world_m.push_back(o.state.position_m + rotate(v, o.state.angle_rad));
+      out.polygons_m.push_back(std::move(world_m));
+    }
+  }
+
+  std::vector<int> robot_overlaps() const {
+    const double r_m = model.spec.robot.radius_m;
+    b2AABB box;
+    box.lowerBound = to_b2(robot_m - Vec2(r_m, r_m));
+    box.upperBound = to_b2(robot_m + Vec2(r_m, r_m));
+    struct Collect : b2QueryCallback {
+      std::vector<b2Fixture*> found;
+      bool ReportFixture(b2Fixture* f) override {
+        found.push_back(f);
+        return true;
+      }
+    } collect;
+    world.QueryAABB(&collect, box);
+
+    b2CircleShape disc;
+    disc.m_radius = static_cast<float>(r_m);
+    b2Transform robot_xf;
+    robot_xf.Set(to_b2(robot_m), 0.0f);
+    std::vector<int> hits;
+    for (b2Fixture* f : collect.found) {
+      const std::uintptr_t tag = f->GetUserData().pointer;
+      if (tag == kRobotTag) continue;
+      const int who = tag == kWallTag ? -1 : static_cast<int>(tag - 2);
+      if (std::find(hits.begin(), hits.end(), who) != hits.end()) continue;
+      // Distance between the cores (disc centre, polygon without Box2D's skin, circle centre):
+      // the overlap is positive when it is below the radii by more than float noise.
+      b2DistanceInput in;
+      in.proxyA.Set(&disc, 0);
+      in.proxyB.Set(f->GetShape(), 0);
+      in.transformA = robot_xf;
+      in.transformB = f->GetBody()->GetTransform();
+      in.useRadii = false;
+      b2SimplexCache cache;
+      cache.count = 0;
+      b2DistanceOutput outp;
+      b2Distance(&outp, &cache, &in);
+      const double other_r_m = f->GetType() == b2Shape::e_circle ? f->GetShape()->m_radius : 0.0;
+      if (outp.distance < r_m + other_r_m - 1e-5) hits.push_back(who);
+    }
+    std::sort(hits.begin(), hits.end());
+    return hits;
+  }
+};
+
+PhysicsWorld::PhysicsWorld(const Model& model) : impl_(std::make_unique<Impl>(model)) {
+  Impl& w = *impl_;
+  w.build_walls();
+  w.obs.resize(w.model.obstacles.size());
+  for (std::size_t i = 0; i < w.obs.size(); ++i) {
+    w.obs[i].om = &w.model.obstacles[i];
+    w.obs[i].spec = &w.model.spec.obstacles[w.model.obstacles[i].spec_index];
+  }
+  for (int i = 0; i < static_cast<int>(w.obs.size()); ++i) w.build_obstacle(i);
+
+  b2BodyDef bd;
+  bd.type = b2_kinematicBody;
+  w.robot_m = w.cell_centre(w.model.spec.robot.start);
+  bd.position = to_b2(w.robot_m);
+  w.robot = w.world.CreateBody(&bd);
+  b2CircleShape disc;
+  disc.m_radius = static_cast<float>(w.model.spec.robot.radius_m);
+  b2FixtureDef fd;
+  fd.shape = &disc;
+  fd.isSensor = true;
+  fd.filter.maskBits = 0;  // no contacts: overlaps are found by explicit tests
+  fd.userData.pointer = kRobotTag;
+  w.robot->CreateFixture(&fd);
+
+  // Entries at step 0 hold for the initial state.
+  w.apply_schedule(0);
+}
+
+PhysicsWorld::~PhysicsWorld() = default;
+
+void PhysicsWorld::step(long step_index, const Vec2& robot_target_m) {
+  impl_->step(step_index, robot_target_m);
+}
+
+int PhysicsWorld::body_count() const { return static_cast<int>(impl_->obs.size()); }
+
+const BodyState& PhysicsWorld::body(int i) const { return impl_->obs.at(i).state; }
+
+void PhysicsWorld::outline(int i, BodyOutline& out) const { impl_->outline(i, out); }
+
+void PhysicsWorld::cells(int i, std::vector<int>& out) const {
+  BodyOutline shape;
+  impl_->outline(i, shape);
+  const Model& m = impl_->model;
+  const std::size_t first = out.size();
+  for (const auto& poly : shape.polygons_m) rasterise_convex(poly, m.width, m.height, m.cell_m, out);
+  for (std::size_t c = 0; c < shape.circle_centres_m.size(); ++c)
+    rasterise_circle(shape.circle_centres_m[c], shape.circle_radii_m[c], m.width, m.height, m.cell_m, out);
+  // Pieces of one body may share cells: each cell once.
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()), out.end());
+}
+
+Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
+
+std::vector<int> PhysicsWorld::robot_overlaps() const { return impl_->robot_overlaps(); }
+
+}  // namespace dmiasim

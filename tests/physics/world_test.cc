@@ -1,0 +1,490 @@
+#include "physics/world.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/rng.h"
+#include "physics/static_walls.h"
+
+namespace dmiasim {
+namespace {
+
+ScenarioSpec empty_spec(int w, int h, double dt_s = 0.1) {
+  ScenarioSpec s;
+  s.width = w;
+  s.height = h;
+  s.dt_s = dt_s;
+  s.robot.start = {0, 0};
+  s.robot.goal = {w - 1, h - 1};
+  return s;
+}
+
+ObstacleSpec box_at(const std::string& id, MotionKind motion, Vec2 pos_m, double half_m = 0.5) {
+  ObstacleSpec o;
+  o.id = id;
+  o.motion = motion;
+  o.shape.kind = ShapeKind::Box;
+  o.shape.half_width_m = half_m;
+  o.shape.half_height_m = half_m;
+  o.pose.position_m = pos_m;
+  return o;
+}
+
+ObstacleSpec ball_at(const std::string& id, Vec2 pos_m, Vec2 v_mps, double r_m) {
+  ObstacleSpec o;
+  o.id = id;
+  o.motion = MotionKind::Dynamic;
+  o.shape.kind = ShapeKind::Circle;
+  o.shape.radius_m = r_m;
+  o.pose.position_m = pos_m;
+  o.dynamic.velocity_mps = v_mps;
+  return o;
+}
+
+// Robot parked in the start cell's centre.
+Vec2 park(const Model& m) {
+  return {(m.spec.robot.start.x + 0.5) * m.cell_m, (m.spec.robot.start.y + 0.5) * m.cell_m};
+}
+
+TEST(PhysicsWorld, VelocityMoverPoseIsExact) {
+  ScenarioSpec s = empty_spec(40, 40);
+  ObstacleSpec o = box_at("mover", MotionKind::Velocity, {2.0, 3.0});
+  o.velocity_mps = {0.37, 0.21};
+  o.angular_velocity_dps = 30;
+  s.obstacles.push_back(o);
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  for (long k = 1; k <= 500; ++k) {
+    w.step(k, park(m));
+    const double t_s = static_cast<double>(k) * 0.1;
+    ASSERT_EQ(w.body(0).position_m, Vec2(2.0, 3.0) + Vec2(0.37, 0.21) * t_s) << k;
+    ASSERT_EQ(w.body(0).angle_rad, 30 * M_PI / 180 * t_s) << k;
+    ASSERT_TRUE(w.body(0).moved);
+  }
+}
+
+TEST(PhysicsWorld, FastMoverIsNotClampedToTwoMetresPerStep) {
+  ScenarioSpec s = empty_spec(200, 5);
+  ObstacleSpec o = box_at("bullet", MotionKind::Velocity, {2.5, 2.5}, 0.4);
+  o.velocity_mps = {30.0, 0.0};  // 3 m per step at dt 0.1
+  s.obstacles.push_back(o);
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  for (long k = 1; k <= 50; ++k) w.step(k, park(m));
+  EXPECT_DOUBLE_EQ(w.body(0).position_m.x(), 152.5);
+  std::vector<int> cells;
+  w.cells(0, cells);
+  EXPECT_EQ(cells, (std::vector<int>{2 * 200 + 152}));
+  // The Box2D body is there too: the robot placed on it overlaps it.
+  w.step(51, {155.5, 2.5});
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{0});
+}
+
+Model waypoint_model(WaypointMode mode) {
+  ScenarioSpec s = empty_spec(10, 10, 0.5);
+  ObstacleSpec o = box_at("wp", MotionKind::Waypoints, {0, 0}, 0.2);
+  o.pose.angle_deg = 15;
+  o.waypoints.points_m = {{2, 2}, {6, 2}, {6, 5}};  // legs of 4 m and 3 m, closing leg 5 m
+  o.waypoints.speed_mps = 1.0;
+  o.waypoints.mode = mode;
+  s.obstacles.push_back(o);
+  return compile(s);
+}
+
+std::vector<Vec2> run_waypoints(WaypointMode mode, std::vector<long> at) {
+  const Model m = waypoint_model(mode);
+  PhysicsWorld w(m);
+  std::vector<Vec2> out;
+  EXPECT_EQ(w.body(0).position_m, Vec2(2, 2));
+  for (long k = 1; k <= at.back(); ++k) {
+    w.step(k, park(m));
+    EXPECT_DOUBLE_EQ(w.body(0).angle_rad, 15 * M_PI / 180);
+    if (std::find(at.begin(), at.end(), k) != at.end()) out.push_back(w.body(0).position_m);
+  }
+  return out;
+}
+
+void expect_near(const Vec2& a, const Vec2& b) {
+  EXPECT_NEAR(a.x(), b.x(), 1e-9);
+  EXPECT_NEAR(a.y(), b.y(), 1e-9);
+}
+
+TEST(PhysicsWorld, WaypointsLoop) {
+  // 0.5 m per step.
+  const auto p = run_waypoints(WaypointMode::Loop, {3, 14, 20, 24, 26});
+  expect_near(p[0], {3.5, 2});
+  expect_near(p[1], {6, 5});
+  expect_near(p[2], {3.6, 3.2});  // 3 m along the closing leg back to the first point
+  expect_near(p[3], {2, 2});
+  expect_near(p[4], {3, 2});
+}
+
+TEST(PhysicsWorld, WaypointsPingPong) {
+  const auto p = run_waypoints(WaypointMode::PingPong, {14, 16, 24, 28, 30});
+  expect_near(p[0], {6, 5});
+  expect_near(p[1], {6, 4});
+  expect_near(p[2], {4, 2});
+  expect_near(p[3], {2, 2});
+  expect_near(p[4], {3, 2});
+}
+
+TEST(PhysicsWorld, WaypointsOnce) {
+  const auto p = run_waypoints(WaypointMode::Once, {10, 14, 15, 100});
+  expect_near(p[0], {6, 3});
+  expect_near(p[1], {6, 5});
+  expect_near(p[2], {6, 5});
+  expect_near(p[3], {6, 5});
+}
+
+TEST(PhysicsWorld, WaypointMoverStopsBeingMovedAtTheEnd) {
+  const Model m = waypoint_model(WaypointMode::Once);
+  PhysicsWorld w(m);
+  for (long k = 1; k <= 13; ++k) w.step(k, park(m));
+  EXPECT_TRUE(w.body(0).moved);
+  w.step(14, park(m));
+  EXPECT_TRUE(w.body(0).moved);
+  w.step(15, park(m));
+  EXPECT_FALSE(w.body(0).moved);
+}
+
+TEST(PhysicsWorld, DynamicBallBouncesBetweenWallsAndStaysInside) {
+  ScenarioSpec s = empty_spec(0, 0);
+  s.map.rows = {"#..........#", "#..........#", "#....#.....#", "#..........#"};
+  s.robot.start = {1, 0};
+  s.robot.goal = {10, 3};
+  const double r_m = 0.3;
+  s.obstacles.push_back(ball_at("ball", {3.5, 1.5}, {4.0, 1.3}, r_m));
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  int x_reversals = 0, y_reversals = 0;
+  double late_max_step_m = 0;
+  Vec2 prev = w.body(0).position_m, prev_d = Vec2::Zero();
+  for (long k = 1; k <= 10000; ++k) {
+    w.step(k, park(m));
+    const Vec2 p = w.body(0).position_m;
+    // Inside the two wall columns and the lattice, up to Box2D's slop (0.005 m) and skin (0.01 m).
+    ASSERT_GT(p.x(), 1.0 + r_m - 0.03) << k;
+    ASSERT_LT(p.x(), 11.0 - r_m + 0.03) << k;
+    ASSERT_GT(p.y(), r_m - 0.03) << k;
+    ASSERT_LT(p.y(), 4.0 - r_m + 0.03) << k;
+    const Vec2 d = p - prev;
+    if (d.x() * prev_d.x() < 0) ++x_reversals;
+    if (d.y() * prev_d.y() < 0) ++y_reversals;
+    prev = p;
+    prev_d = d;
+    if (k > 9900) late_max_step_m = std::max(late_max_step_m, d.norm());
+  }
+  // About 4 km in 1000 s across a room 9.4 m wide and 3.4 m high.
+  EXPECT_GT(x_reversals, 100);
+  EXPECT_GT(y_reversals, 100);
+  // Elastic and frictionless: it keeps its speed (the longest of the last 100 steps).
+  EXPECT_NEAR(late_max_step_m / 0.1, Vec2(4.0, 1.3).norm(), 0.2);
+}
+
+TEST(PhysicsWorld, TwoDynamicBallsCollide) {
+  ScenarioSpec s = empty_spec(20, 10);
+  s.obstacles.push_back(ball_at("a", {5, 5}, {2, 0}, 0.5));
+  s.obstacles.push_back(ball_at("b", {12, 5}, {-2, 0}, 0.5));
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  for (long k = 1; k <= 40; ++k) {
+    w.step(k, park(m));
+    ASSERT_GE(w.body(1).position_m.x() - w.body(0).position_m.x(), 1.0 - 0.03)
+        << "balls passed through each other";
+  }
+  // Equal masses, elastic head-on impact after 1.5 s: they swap velocities.
+  const Vec2 a0 = w.body(0).position_m, b0 = w.body(1).position_m;
+  w.step(41, park(m));
+  EXPECT_NEAR((w.body(0).position_m - a0).x() / 0.1, -2.0, 0.05);
+  EXPECT_NEAR((w.body(1).position_m - b0).x() / 0.1, 2.0, 0.05);
+  EXPECT_NEAR(w.body(0).position_m.y(), 5.0, 1e-4);
+}
+
+TEST(PhysicsWorld, KinematicMoverPushesDynamicBody) {
+  ScenarioSpec s = empty_spec(30, 10);
+  ObstacleSpec pusher = box_at("pusher", MotionKind::Velocity, {3, 5}, 1.0);
+  pusher.velocity_mps = {2, 0};
+  s.obstacles.push_back(pusher);
+  ObstacleSpec ball = ball_at("ball", {6, 5}, {0, 0}, 0.5);
+  ball.dynamic.restitution = 0;
+  s.obstacles.push_back(ball);
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  EXPECT_FALSE([&] {
+    w.step(1, park(m));
+    return w.body(1).moved;
+  }());  // a dynamic body at rest has not moved
+  for (long k = 2; k <= 60; ++k) w.step(k, park(m));
+  // The pusher's front face is at 3 + 12 + 1 = 16 m: the ball is ahead of it.
+  EXPECT_GE(w.body(1).position_m.x(), 16.0 + 0.5 - 0.05);
+}
+
+struct CrawlerRun {
+  std::vector<std::vector<Cell>> cells;  // per step, from step 0
+};
+
+Model crawler_model(std::uint64_t seed, double p) {
+  ScenarioSpec s = empty_spec(0, 0);
+  s.seed = seed;
+  // 15 x 15 with walls inside; the crawler starts on the free bottom-left row.
+  s.map.rows = {"...............", "..#.......#....", "..#..###..#....", "..#.......#....",
+                ".......#.......", "...##..#..###..", "...............", "#####...#####..",
+                "...............", "..#....#....#..", "..#....#....#..", "..######.......",
+                "...............", "...#.....#.....", "..............."};
+  s.robot.start = {14, 14};
+  s.robot.goal = {14, 13};
+  ObstacleSpec c;
+  c.id = "worm";
+  c.motion = MotionKind::Crawler;
+  for (int x = 7; x >= 0; --x) c.crawler.cells.push_back({x, 0});  // O1..O8, head at (7, 0)
+  c.crawler.move_probability = p;
+  s.obstacles.push_back(c);
+  return compile(s);
+}
+
+CrawlerRun run_crawler(const Model& m, long steps) {
+  PhysicsWorld w(m);
+  CrawlerRun run;
+  run.cells.push_back(w.body(0).crawler_cells);
+  for (long k = 1; k <= steps; ++k) {
+    w.step(k, park(m));
+    run.cells.push_back(w.body(0).crawler_cells);
+  }
+  return run;
+}
+
+TEST(PhysicsWorld, CrawlerStaysAValidChainAndMovesWithItsProbability) {
+  // A crawler can box its own head in for good (walls and its body on every side), so the
+  // statistics pool 30 seeds and count only the steps where the head had somewhere to go.
+  const double p = 0.3;
+  long could_move = 0, moved = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Model m = crawler_model(seed, p);
+    const CrawlerRun run = run_crawler(m, 1000);
+    for (std::size_t k = 0; k < run.cells.size(); ++k) {
+      const auto& cells = run.cells[k];
+      ASSERT_EQ(cells.size(), 8u);
+      std::set<Cell> seen;
+      for (std::size_t j = 0; j < cells.size(); ++j) {
+        const Cell c = cells[j];
+        ASSERT_TRUE(c.x >= 0 && c.y >= 0 && c.x < 15 && c.y < 15) << k;
+        ASSERT_EQ(m.static_blocked[c.y * 15 + c.x], 0) << "crawler on a static cell at step " << k;
+        ASSERT_TRUE(seen.insert(c).second) << "repeated cell at step " << k;
+        if (j > 0) {
+          ASSERT_EQ(std::abs(c.x - cells[j - 1].x) + std::abs(c.y - cells[j - 1].y), 1) << k;
+        }
+      }
+      if (k == 0) continue;
+      const auto& before = run.cells[k - 1];
+      // Did the head have an allowed neighbour before this step?
+      bool option = false;
+      for (int d = 0; d < 8; d += 2) {
+        const Cell n{before[0].x + kDirX[d], before[0].y + kDirY[d]};
+        if (n.x < 0 || n.y < 0 || n.x >= 15 || n.y >= 15 || m.static_blocked[n.y * 15 + n.x]) continue;
+        if (std::find(before.begin(), before.end() - 1, n) != before.end() - 1) continue;
+        option = true;
+      }
+      could_move += option;
+      if (cells != before) {
+        ++moved;
+        ASSERT_TRUE(option);
+        ASSERT_EQ(std::abs(cells[0].x - before[0].x) + std::abs(cells[0].y - before[0].y), 1);
+        for (std::size_t j = 1; j < cells.size(); ++j)
+          ASSERT_EQ(cells[j], before[j - 1]) << "body must follow";
+      }
+    }
+  }
+  ASSERT_GT(could_move, 5000);
+  // Binomial(could_move, p): within 5 standard deviations.
+  const double n = static_cast<double>(could_move);
+  EXPECT_NEAR(static_cast<double>(moved), p * n, 5 * std::sqrt(n * p * (1 - p)));
+}
+
+TEST(PhysicsWorld, CrawlerIsDeterministicPerSeed) {
+  const CrawlerRun a = run_crawler(crawler_model(42, 0.5), 300);
+  const CrawlerRun b = run_crawler(crawler_model(42, 0.5), 300);
+  const CrawlerRun c = run_crawler(crawler_model(43, 0.5), 300);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_NE(a.cells, c.cells);
+}
+
+TEST(PhysicsWorld, CrawlerCellsAndOutline) {
+  const Model m = crawler_model(1, 1.0);
+  PhysicsWorld w(m);
+  BodyOutline out;
+  w.outline(0, out);
+  ASSERT_EQ(out.polygons_m.size(), 8u);
+  EXPECT_EQ(out.polygons_m[0][0], Vec2(7, 0));
+  std::vector<int> cells;
+  w.cells(0, cells);
+  EXPECT_EQ(cells, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  // The robot on the crawler's head overlaps it.
+  w.step(1, {7.5, 0.5});
+  const Cell head = w.body(0).crawler_cells[0];
+  w.step(2, {(head.x + 0.5), (head.y + 0.5)});
+  const Cell head2 = w.body(0).crawler_cells[1];  // where the head was, now the second square
+  EXPECT_EQ(head2, head);
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{0});
+}
+
+TEST(PhysicsWorld, ScheduleAppearJumpDisappear) {
+  ScenarioSpec s = empty_spec(20, 20);
+  ObstacleSpec o = box_at("door", MotionKind::Static, {5.5, 5.5});
+  o.present = false;
+  ScheduleSpec appear, jump, gone;
+  appear.step = 5;
+  appear.action = ScheduleAction::Appear;
+  jump.step = 8;
+  jump.action = ScheduleAction::Jump;
+  jump.pose.position_m = {10.5, 12.5};
+  jump.pose.angle_deg = 45;
+  gone.step = 12;
+  gone.action = ScheduleAction::Disappear;
+  o.schedule = {appear, jump, gone};
+  s.obstacles.push_back(o);
+  // A crawler that jumps at step 0 (applies to the initial state) and at step 3.
+  ObstacleSpec c;
+  c.id = "worm";
+  c.motion = MotionKind::Crawler;
+  c.crawler.cells = {{1, 1}, {1, 2}};
+  c.crawler.move_probability = 0;
+  ScheduleSpec c0, c3;
+  c0.step = 0;
+  c0.cells = {{3, 3}, {3, 4}};
+  c3.step = 3;
+  c3.cells = {{9, 9}, {10, 9}, {11, 9}};
+  c.schedule = {c0, c3};
+  s.obstacles.push_back(c);
+  const Model m = compile(s);
+  EXPECT_FALSE(m.obstacles[0].fixed);
+  PhysicsWorld w(m);
+  EXPECT_FALSE(w.body(0).present);
+  EXPECT_EQ(w.body(1).crawler_cells, (std::vector<Cell>{{3, 3}, {3, 4}}));
+  BodyOutline out;
+  for (long k = 1; k <= 15; ++k) {
+    w.step(k, park(m));
+    const bool present = k >= 5 && k < 12;
+    EXPECT_EQ(w.body(0).present, present) << k;
+    EXPECT_EQ(w.body(0).moved, k == 5 || k == 8 || k == 12) << k;
+    EXPECT_EQ(w.body(1).moved, k == 3) << k;
+    w.outline(0, out);
+    EXPECT_EQ(out.polygons_m.size(), present ? 1u : 0u) << k;
+    std::vector<int> cells;
+    w.cells(0, cells);
+    if (k == 5) {
+      EXPECT_EQ(cells, std::vector<int>{5 * 20 + 5});
+    }
+    // Rotated 45 degrees about (10.5, 12.5): the cell and its four side neighbours.
+    if (k == 9) {
+      EXPECT_EQ(cells,
+                (std::vector<int>{11 * 20 + 10, 12 * 20 + 9, 12 * 20 + 10, 12 * 20 + 11, 13 * 20 + 10}));
+    }
+    if (!present) {
+      EXPECT_TRUE(cells.empty());
+    }
+  }
+  EXPECT_EQ(w.body(0).position_m, Vec2(10.5, 12.5));
+  EXPECT_EQ(w.body(1).crawler_cells, (std::vector<Cell>{{9, 9}, {10, 9}, {11, 9}}));
+}
+
+TEST(PhysicsWorld, RobotOverlapsNameTheObstacleOrTheMap) {
+  ScenarioSpec s = empty_spec(0, 0);
+  s.map.rows = {"..........", "..........", "......#...", "......#...", ".........."};
+  s.robot.start = {0, 0};
+  s.robot.goal = {9, 4};
+  s.obstacles.push_back(box_at("fixed", MotionKind::Static, {1.5, 3.5}));
+  ObstacleSpec mover = box_at("mover", MotionKind::Velocity, {3.0, 1.5});
+  mover.velocity_mps = {1.0, 0};  // at step 10 it is centred at (4.0, 1.5)
+  s.obstacles.push_back(mover);
+  ObstacleSpec disc = ball_at("disc", {8.5, 0.5}, {0, 0}, 0.4);
+  s.obstacles.push_back(disc);
+  const Model m = compile(s);
+  EXPECT_TRUE(m.obstacles[0].fixed);
+  PhysicsWorld w(m);
+  EXPECT_TRUE(w.robot_overlaps().empty());
+  for (long k = 1; k <= 9; ++k) w.step(k, park(m));
+  w.step(10, {4.5, 1.5});  // kinematic robot on a kinematic mover: found by the explicit test
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{1});
+  w.step(11, {6.5, 2.5});  // the map cell (6, 2)
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{-1});
+  w.step(12, {1.5, 2.9});  // 0.3 m radius reaches into the fixed box above (y > 3)
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{0});
+  w.step(13, {1.5, 2.6});  // 0.1 m clear of it
+  EXPECT_TRUE(w.robot_overlaps().empty());
+  w.step(14, {8.5, 1.2});  // disc of 0.4 at (8.5, 0.5): 0.7 m apart, radii sum 0.7: touching only
+  EXPECT_TRUE(w.robot_overlaps().empty());
+  w.step(15, {8.5, 1.1});
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{2});
+  w.step(16, {0.2, 0.5});  // the left border wall
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{-1});
+  // At step 20 the mover spans x in (4.5, 5.5), y in (1, 2); the map cell (6, 1) is 0.5 m on.
+  for (long k = 17; k <= 19; ++k) w.step(k, park(m));
+  w.step(20, {5.75, 1.5});
+  EXPECT_EQ(w.robot_overlaps(), (std::vector<int>{-1, 1}));
+}
+
+TEST(StaticWalls, RectanglesCoverExactlyTheBlockedCells) {
+  for (int trial = 0; trial < 3; ++trial) {
+    const int w = 512, h = 512;
+    Rng rng(static_cast<std::uint64_t>(trial), "walls");
+    std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w) * h);
+    for (auto& b : blocked) b = rng.bernoulli(0.2) ? 1 : 0;
+    if (trial == 2) {
+      // Rooms: long walls merge into a handful of rectangles.
+      std::fill(blocked.begin(), blocked.end(), 0);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) blocked[y * w + x] = (x % 64 < 4 || y % 64 < 4) ? 1 : 0;
+    }
+    const auto rects = merge_blocked_cells(blocked, w, h);
+    std::vector<int> cover(blocked.size(), 0);
+    for (const CellRect& r : rects)
+      for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) ++cover[y * w + x];
+    for (std::size_t i = 0; i < blocked.size(); ++i) ASSERT_EQ(cover[i], blocked[i]) << i;
+    const long n_blocked = std::count(blocked.begin(), blocked.end(), 1);
+    if (trial < 2)
+      EXPECT_LT(static_cast<long>(rects.size()), n_blocked * 85 / 100);
+    else
+      EXPECT_LE(rects.size(), 8u * 8u + 8u);
+  }
+}
+
+TEST(PhysicsWorld, LargeRandomMapBuildsAndReportsMapOverlaps) {
+  const int n = 512;
+  ScenarioSpec s = empty_spec(n, n);
+  Rng rng(5, "map");
+  s.map.blocked.resize(static_cast<std::size_t>(n) * n);
+  for (auto& b : s.map.blocked) b = rng.bernoulli(0.2) ? 1 : 0;
+  s.map.blocked[0] = 0;
+  s.map.blocked[s.map.blocked.size() - 1] = 0;
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  int checked_blocked = 0, checked_free = 0;
+  for (int i = 0; i < n * n && (checked_blocked < 50 || checked_free < 50); i += 331) {
+    const Cell c{i % n, i / n};
+    bool clear = true;  // the cell and its 8 neighbours are free
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell q{c.x + dx, c.y + dy};
+        if (q.x < 0 || q.y < 0 || q.x >= n || q.y >= n || m.static_blocked[q.y * n + q.x]) clear = false;
+      }
+    const bool blocked = m.static_blocked[i] != 0;
+    if (!blocked && !clear) continue;
+    w.step(1 + checked_blocked + checked_free, {c.x + 0.5, c.y + 0.5});
+    if (blocked) {
+      EXPECT_EQ(w.robot_overlaps(), std::vector<int>{-1}) << c.x << "," << c.y;
+      ++checked_blocked;
+    } else {
+      EXPECT_TRUE(w.robot_overlaps().empty()) << c.x << "," << c.y;
+      ++checked_free;
+    }
+  }
+  EXPECT_GE(checked_blocked, 50);
+  EXPECT_GE(checked_free, 10);
+}
+
+}  // namespace
+}  // namespace dmiasim
