@@ -1,0 +1,21 @@
+#include "planner/clonal/ais.h"
+
+namespace dmiasim {
+
+AisPlanner::AisPlanner(const AisParams& params, std::uint64_t seed)
+    : params_(params), seed_(seed), rng_(seed, "planner.ais") {}
+
+void AisPlanner::reset() { rng_ = Rng(seed_, "planner.ais"); }
+
+PlanResult AisPlanner::solve(const PlanRequest& request) {
+  ClonalMode mode;
+  mode.scope = MutationScope::WholePath;
+  mode.radius = kReach;
+  mode.max_radius = kMaxReach;
+  mode.idle_without_danger = false;
+  PlanRequest req = request;
+  req.danger.radius = 0;  // the danger radius is DMIA's; AIS mutates with its own reach
+  return solve_clonal(req, params_, mode, rng_, ws_);
+}
+
+}  // namespace dmiasim

@@ -1,0 +1,284 @@
+#include "planner/clonal/clonal_search.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cstdlib>
+#include <numeric>
+
+#include "lattice/lattice.h"
+#include "planner/astar/astar.h"
+
+namespace dmiasim {
+
+void ClonalSearch::mutate_clone(Antibody& ab, const ClonalParams& params, MutationScope scope, int radius,
+                                const DangerArea& area, ScoreContext& sc, Rng& rng) {
+  // A few tries for the one sure mutation: a draw can pick a segment that reconnects unchanged.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (ops_.mutate(ab, scope, radius, area, sc, rng)) break;
+  }
+  for (int extra = 0; extra < kMaxExtraMutations && rng.bernoulli(params.mutation_rate); ++extra) {
+    ops_.mutate(ab, scope, radius, area, sc, rng);
+  }
+}
+
+ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalParams& params, MutationScope scope,
+                                        int radius, const DangerArea& area, ScoreContext& sc, Rng& rng,
+                                        ClonalLimits& limits, std::vector<double>& best_per_generation) {
+  const int n_clones = std::max(1, params.clones);
+  const int q_total = std::max(1, params.population);
+  const int n_selected = std::max(1, params.selected);
+  Outcome out;
+  out.best = memory;
+  parents_.resize(1);
+  parents_[0] = memory;
+  // Step 3: N clones of the memory cell.
+  clones_.resize(static_cast<std::size_t>(n_clones));
+  for (Antibody& c : clones_) c = memory;
+  int stall = 0;
+  for (;;) {
+    // Step 4: danger mutation (or whole-path mutation), crossover, then duplicates removed below.
+    for (Antibody& c : clones_) mutate_clone(c, params, scope, radius, area, sc, rng);
+    for (std::size_t i = 0; i + 1 < clones_.size(); i += 2) {
+      if (rng.bernoulli(params.crossover_rate)) ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng);
+    }
+    for (Antibody& c : clones_) c.hash = path_hash(c.path);
+    ++out.generations;
+    ++limits.generations_done;
+
+    // Rank the mutated clones together with the last selected ones (elitist: the best never
+    // gets lost, so "unchanged for g* generations" is well defined), lowest affinity first.
+    const int n_c = static_cast<int>(clones_.size()), n_all = n_c + static_cast<int>(parents_.size());
+    auto at = [&](int i) -> const Antibody& {
+      return i < n_c ? clones_[static_cast<std::size_t>(i)] : parents_[static_cast<std::size_t>(i - n_c)];
+    };
+    order_.resize(static_cast<std::size_t>(n_all));
+    std::iota(order_.begin(), order_.end(), 0);
+    std::sort(order_.begin(), order_.end(), [&](int u, int v) {
+      const Antibody &x = at(u), &y = at(v);
+      if (x.affinity != y.affinity) return x.affinity < y.affinity;
+      if (x.hash != y.hash) return x.hash < y.hash;
+      return u < v;
+    });
+    int unique = 0;
+    for (int k = 0; k < n_all; ++k) {
+      const Antibody& x = at(order_[static_cast<std::size_t>(k)]);
+      if (unique > 0) {
+        const Antibody& prev = at(order_[static_cast<std::size_t>(unique - 1)]);
+        if (prev.hash == x.hash && prev.path == x.path) continue;  // Step 4: delete the same one
+      }
+      order_[static_cast<std::size_t>(unique++)] = order_[static_cast<std::size_t>(k)];
+    }
+    const Antibody& gen_best = at(order_[0]);
+    if (gen_best.affinity < out.best.affinity - 1e-9) {
+      out.best = gen_best;
+      stall = 0;
+    } else {
+      ++stall;
+    }
+    best_per_generation.push_back(out.best.affinity);
+
+    // Step 5: the best unchanged for g* generations, or a cap or the time budget.
+    if (stall >= std::max(1, params.stall_generations) || out.generations >= params.max_generations ||
+        limits.exhausted()) {
+      break;
+    }
+
+    // Step 6: keep the `selected` best.
+    const int n_keep = std::min(n_selected, unique);
+    next_parents_.resize(static_cast<std::size_t>(n_keep));
+    for (int k = 0; k < n_keep; ++k) next_parents_[static_cast<std::size_t>(k)] = at(order_[static_cast<std::size_t>(k)]);
+    parents_.swap(next_parents_);
+
+    // Step 7: each selected antibody proliferates with probability T_c; those that do share the Q
+    // clones by eq. 4 with fitness_i = 1 / (1 + A_i - A_min), which is 1 for the best and falls as
+    // the affinity A (our F plus penalties, lower is better) grows. At least the best proliferates.
+    const double a_min = parents_[0].affinity;
+    fitness_.assign(parents_.size(), 0.0);
+    bool any = false;
+    for (std::size_t i = 0; i < parents_.size(); ++i) {
+      if (rng.bernoulli(params.clonal_rate)) {
+        fitness_[i] = 1.0 / (1.0 + parents_[i].affinity - a_min);
+        any = true;
+      }
+    }
+    if (!any) fitness_[0] = 1.0;
+    clone_counts(fitness_, q_total, counts_);
+    clones_.resize(static_cast<std::size_t>(q_total));
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < parents_.size(); ++i) {
+      for (int c = 0; c < counts_[i]; ++c) clones_[k++] = parents_[i];
+    }
+    assert(k == clones_.size());
+  }
+  return out;
+}
+
+Path initial_memory(const PlanRequest& request, std::vector<int>& loop_scratch) {
+  const Lattice& lat = *request.lattice;
+  const Connectivity conn = request.cost->connectivity;
+  const Cell start = request.start, goal = request.goal;
+  const Path* mem = request.memory;
+  if (mem == nullptr || mem->empty()) return straight_line(start, goal, conn);  // Fig. 2
+  Path out;
+  if (mem->front() == start) {
+    out = *mem;
+  } else {
+    std::size_t nearest = 0;
+    int best = -1;
+    for (std::size_t i = 0; i < mem->size(); ++i) {
+      const Cell c = (*mem)[i];
+      const int d = std::max(std::abs(c.x - start.x), std::abs(c.y - start.y));
+      if (best < 0 || d <= best) {
+        best = d;
+        nearest = i;
+      }
+    }
+    out = straight_line(start, (*mem)[nearest], conn);
+    out.insert(out.end(), mem->begin() + static_cast<std::ptrdiff_t>(nearest) + 1, mem->end());
+  }
+  const auto at_goal = std::find(out.begin(), out.end(), goal);
+  if (at_goal != out.end()) {
+    out.erase(at_goal + 1, out.end());
+  } else {
+    const Path tail = straight_line(out.back(), goal, conn);
+    out.insert(out.end(), tail.begin() + 1, tail.end());
+  }
+  remove_loops(out, lat.width(), lat.height(), loop_scratch);
+  return out;
+}
+
+bool reachable(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, ClonalWorkspace& ws) {
+  const std::size_t cells = static_cast<std::size_t>(lat.size());
+  if (ws.seen_stamp.size() != cells) {
+    ws.seen_stamp.assign(cells, 0);
+    ws.seen_epoch = 0;
+  }
+  if (++ws.seen_epoch == 0) {
+    std::fill(ws.seen_stamp.begin(), ws.seen_stamp.end(), 0);
+    ws.seen_epoch = 1;
+  }
+  ws.queue.clear();
+  ws.queue.push_back(lat.index(start));
+  ws.seen_stamp[static_cast<std::size_t>(lat.index(start))] = ws.seen_epoch;
+  const int step = cost.connectivity == Connectivity::Eight ? 1 : 2;
+  for (std::size_t head = 0; head < ws.queue.size(); ++head) {
+    const Cell c = lat.cell(ws.queue[head]);
+    if (c == goal) return true;
+    for (int d = 0; d < 8; d += step) {
+      const Cell q{c.x + kDirX[d], c.y + kDirY[d]};
+      if (!move_allowed(cost, lat, c, q)) continue;
+      const int qi = lat.index(q);
+      if (ws.seen_stamp[static_cast<std::size_t>(qi)] == ws.seen_epoch) continue;
+      ws.seen_stamp[static_cast<std::size_t>(qi)] = ws.seen_epoch;
+      ws.queue.push_back(qi);
+    }
+  }
+  return false;
+}
+
+PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, const ClonalMode& mode,
+                        Rng& rng, ClonalWorkspace& ws) {
+  assert(request.lattice && request.cost);
+  const Lattice& lat = *request.lattice;
+  const CostModel& m = *request.cost;
+  const Stopwatch clock;
+  PlanResult result;
+  const Cell start = request.start, goal = request.goal;
+  // The same answers as the exact planner for bad ends.
+  if (!lat.inside(start)) {
+    result.status = PlanStatus::InvalidStart;
+    return result;
+  }
+  if (!lat.inside(goal) || lat.occupied(goal)) {
+    result.status = PlanStatus::InvalidGoal;
+    return result;
+  }
+  if (start == goal) {
+    result.status = PlanStatus::Exact;  // F = 0: nothing can be cheaper
+    result.path = {start};
+    result.cost = evaluate(m, lat, result.path);
+    return result;
+  }
+
+  ws.score.reset(lat, m, params.infeasible_penalty);
+  Antibody memory;
+  memory.path = initial_memory(request, ws.loops);
+  ws.score.score(memory);
+
+  // Step 0 / Definition 2: the danger points are the signalled ones plus every cell of the memory
+  // cell that is occupied (or entered by an illegal move).
+  std::vector<Cell> points;
+  for (const Cell c : request.danger.points) {
+    if (lat.inside(c)) points.push_back(c);
+  }
+  auto add_violations = [&](const Path& p) {
+    for (int k = 1; k < static_cast<int>(p.size()); ++k) {
+      if (ws.score.move(p, k).violations > 0) points.push_back(p[static_cast<std::size_t>(k)]);
+    }
+  };
+  add_violations(memory.path);
+  int radius = std::max(1, request.danger.radius > 0 ? request.danger.radius : mode.radius);
+  result.radius_used = radius;
+
+  // Step 2: no danger signal, nothing to do.
+  if (mode.idle_without_danger && points.empty() && memory.feasible()) {
+    result.status = PlanStatus::Approximate;
+    result.path = memory.path;
+    result.cost = evaluate(m, lat, result.path);
+    return result;
+  }
+
+  ClonalLimits limits;
+  limits.clock = &clock;
+  limits.budget_ms = request.termination.budget_ms;
+  if (params.budget_ms > 0.0) limits.budget_ms = std::min(limits.budget_ms, params.budget_ms);
+  limits.max_generations = request.termination.max_iterations;
+
+  bool found = false, checked_reachable = false;
+  Antibody best;
+  for (;;) {
+    if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, radius);
+    ClonalSearch::Outcome run = ws.search.run(memory, params, mode.scope, radius, ws.area, ws.score, rng, limits,
+                                              result.best_f_per_generation);
+    result.generations += run.generations;
+    result.radius_used = radius;
+    if (run.best.feasible()) {
+      best = std::move(run.best);
+      found = true;
+      break;
+    }
+    if (!checked_reachable) {
+      checked_reachable = true;
+      if (!reachable(lat, m, start, goal, ws)) {
+        result.status = PlanStatus::NoPath;
+        result.iterations = result.generations;
+        return result;
+      }
+    }
+    if (radius >= mode.max_radius || limits.exhausted()) break;
+    // Nothing feasible inside this area: double R and go on from the best so far.
+    radius = std::min(2 * radius, std::max(radius, mode.max_radius));
+    memory = std::move(run.best);
+    add_violations(memory.path);
+  }
+
+  result.iterations = result.generations;
+  if (found) {
+    result.path = std::move(best.path);
+    result.status = PlanStatus::Approximate;
+  } else {
+    // Last resort: the global exact search (past the budget if need be: never an infeasible path).
+    PlanResult exact = plan_exact(lat, m, start, goal);
+    if (!has_path(exact.status)) {
+      result.status = exact.status;
+      return result;
+    }
+    result.path = std::move(exact.path);
+    result.status = PlanStatus::Approximate;
+    result.global_fallback = true;
+  }
+  result.cost = evaluate(m, lat, result.path);
+  return result;
+}
+
+}  // namespace dmiasim

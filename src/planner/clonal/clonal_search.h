@@ -1,0 +1,90 @@
+// The clonal selection loop of DMIA-PP and AIS-PP (paper Steps 3-7) and the solve() they share:
+// the memory cell, the danger area, widening R when nothing feasible was found, and the global
+// fallback. The two planners differ only in MutationScope (and their parameter defaults).
+#pragma once
+
+#include <vector>
+
+#include "core/rng.h"
+#include "planner/clonal/antibody.h"
+#include "planner/clonal/operators.h"
+#include "planner/planner.h"
+#include "scenario/spec.h"
+
+namespace dmiasim {
+
+/// When a run of Step 5 must stop besides g* (shared by all widening rounds of one solve()).
+struct ClonalLimits {
+  const Stopwatch* clock = nullptr;
+  double budget_ms = 0.0;      ///< +inf: none
+  long max_generations = 0;    ///< over the whole solve() (request.termination.max_iterations)
+  long generations_done = 0;   ///< so far in this solve()
+  bool exhausted() const {
+    return generations_done >= max_generations || clock->elapsed_ms() >= budget_ms;
+  }
+};
+
+/// Steps 3-7 with their buffers (reused across generations and calls).
+class ClonalSearch {
+ public:
+  struct Outcome {
+    Antibody best;
+    int generations = 0;
+  };
+  /// From memory cell `memory` (scored), runs generations until Step 5 stops; appends the best
+  /// affinity after each generation to `best_per_generation`.
+  Outcome run(const Antibody& memory, const ClonalParams& params, MutationScope scope, int radius,
+              const DangerArea& area, ScoreContext& sc, Rng& rng, ClonalLimits& limits,
+              std::vector<double>& best_per_generation);
+
+  /// Step 4 on one clone: one mutation always (an unchanged clone would only be removed as a
+  /// duplicate), then one more with probability T_m each time, at most kMaxExtraMutations more.
+  void mutate_clone(Antibody& ab, const ClonalParams& params, MutationScope scope, int radius,
+                    const DangerArea& area, ScoreContext& sc, Rng& rng);
+
+  static constexpr int kMaxExtraMutations = 3;
+
+ private:
+  Operators ops_;
+  std::vector<Antibody> clones_, parents_, next_parents_;
+  std::vector<int> order_, counts_;
+  std::vector<double> fitness_;
+  std::vector<char> proliferates_;
+};
+
+/// How the shared solve() runs for one planner.
+struct ClonalMode {
+  MutationScope scope = MutationScope::DangerArea;
+  int radius = 4;       ///< R (DMIA: the danger radius; AIS: the reach of a mutation)
+  int max_radius = 64;  ///< widening stops here, then the exact search
+  /// DMIA (Step 2): with no danger point and a feasible memory cell, s = 0 and the memory cell is
+  /// returned as it is. AIS has no danger signal and always optimises.
+  bool idle_without_danger = true;
+};
+
+/// Everything a clonal planner keeps between calls.
+struct ClonalWorkspace {
+  ScoreContext score;
+  DangerArea area;
+  ClonalSearch search;
+  std::vector<std::uint32_t> seen_stamp;  // reachability BFS
+  std::uint32_t seen_epoch = 0;
+  std::vector<int> queue;
+  std::vector<int> loops;  // remove_loops scratch
+};
+
+/// The memory cell this solve starts from (from request.start to request.goal): request.memory
+/// spliced, or the straight line of Fig. 2 when there is none. Splice: if the memory does not
+/// start at the start cell, a straight line joins the start to the memory cell nearest to it
+/// (Chebyshev distance; the later one on ties) and the memory continues from there; if it does
+/// not end at the goal, a straight line joins its end to the goal; loops are then removed.
+Path initial_memory(const PlanRequest& request, std::vector<int>& loop_scratch);
+
+/// Whether a feasible path from start to goal exists (BFS over move_allowed).
+bool reachable(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, ClonalWorkspace& ws);
+
+/// The solve() of both clonal planners.
+PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, const ClonalMode& mode,
+                        Rng& rng, ClonalWorkspace& ws);
+
+}  // namespace dmiasim

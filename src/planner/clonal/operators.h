@@ -1,0 +1,99 @@
+// The operators DMIA-PP and AIS-PP share: the danger area (Definition 3), mutation by cutting a
+// segment and reconnecting its ends (Definition 4 when confined to the danger area), crossover,
+// and the clone counts of eq. 4.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/cell.h"
+#include "core/rng.h"
+#include "planner/clonal/antibody.h"
+
+namespace dmiasim {
+
+class Lattice;
+
+/// Definition 3: the cells (x, y) with x0-R < x < x0+R and y0-R < y < y0+R around any danger
+/// point (x0, y0), kept as a stamped lattice mask.
+class DangerArea {
+ public:
+  void build(const Lattice& lat, std::span<const Cell> points, int radius);
+  bool contains(Cell c) const {
+    return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_ &&
+           stamp_[static_cast<std::size_t>(c.y) * width_ + c.x] == epoch_;
+  }
+  int radius() const { return radius_; }
+  const std::vector<Cell>& points() const { return points_; }
+
+ private:
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t epoch_ = 0;
+  int width_ = 0, height_ = 0, radius_ = 0;
+  std::vector<Cell> points_;
+};
+
+/// Where a mutation may act.
+enum class MutationScope {
+  DangerArea,  ///< DMIA-PP (Definition 4): anchored at a danger point, new cells inside the area
+  WholePath,   ///< AIS-PP: anchored anywhere along the path, no area
+};
+
+/// The mutation and crossover operators with their scratch buffers (reused across calls: no heap
+/// churn per generation once warm).
+class Operators {
+ public:
+  /// One mutation of `ab` in place: pick an anchor index j (DangerArea: an occupied cell of the
+  /// antibody if it has any, as in Definition 4, else any of its cells inside the area; WholePath:
+  /// any index), pick a in [j-R, j-1] and b in [j+1, j+R], cut path(a, b) out and reconnect path[a]
+  /// to path[b] by reconnect(). DangerArea: [a, b] is shrunk so every replaced cell lies in the
+  /// area, and every new cell does too. Updates f / violations / affinity incrementally (hash is
+  /// left stale). False if nothing changed.
+  bool mutate(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
+              Rng& rng);
+
+  /// The randomised reconnection: a least-affinity route from path[a] to path[b] through the
+  /// allowed cells of the box `anchor` +- radius, either direct or through a random via cell
+  /// (probability 1/2). Allowed: inside the lattice and the box, inside the area for DangerArea,
+  /// and not a kept cell of the path (index <= a or > b), so no loop with the kept part can form;
+  /// loops between the two legs are removed. Occupied cells and corner cuts may be used, at the
+  /// eq. 3 penalty each, only when nothing free connects. Writes path[a..b]'s replacement
+  /// (both ends included) to `segment`.
+  bool reconnect(std::span<const Cell> path, int a, int b, Cell anchor, int radius, MutationScope scope,
+                 const DangerArea& area, ScoreContext& sc, Rng& rng, Path& segment);
+
+  /// Crossover: at a cell both antibodies visit (inside the area for DangerArea) after which they
+  /// differ, swap their tails; loops that form are removed. Rescores both. False if no such cell.
+  bool crossover(Antibody& x, Antibody& y, MutationScope scope, const DangerArea& area, ScoreContext& sc,
+                 Rng& rng);
+
+ private:
+  struct Entry {
+    double f, g;
+    std::uint32_t state;
+  };
+  // Local A* over (cell, incoming direction) in the current box; appends from..to to `out`
+  // (without `from` if `skip_first`). out_dir: the fixed move after `to` (-1: none).
+  bool search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out, bool skip_first);
+
+  // The current box and which of its cells may be entered.
+  int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;
+  std::vector<std::uint8_t> enterable_;
+  std::vector<double> g_;
+  std::vector<std::int32_t> parent_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t epoch_ = 0;
+  std::vector<Entry> heap_;
+  Path segment_, spliced_, leg_;
+  std::vector<int> seen_;          // remove_loops scratch
+  std::vector<std::uint32_t> pos_stamp_;
+  std::vector<int> pos_;           // crossover: position of a cell in the other parent
+  std::uint32_t pos_epoch_ = 0;
+};
+
+/// eq. 4: N_i = Q * fitness_i / sum(fitness), rounded by largest remainder so the counts sum to
+/// exactly `total` (equal shares if every fitness is 0).
+void clone_counts(std::span<const double> fitness, int total, std::vector<int>& counts);
+
+}  // namespace dmiasim

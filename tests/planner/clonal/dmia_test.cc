@@ -1,0 +1,214 @@
+#include "planner/clonal/dmia.h"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "planner_problems.h"
+
+namespace dmiasim {
+namespace {
+
+using testing_maps::Problem;
+
+constexpr int kSeeds = 25;
+
+// Every returned path is valid and scored by evaluate(); the clonal bookkeeping is consistent.
+void expect_sound(const PlanResult& r, const Problem& p) {
+  ASSERT_TRUE(has_path(r.status)) << p.name << ": " << to_string(r.status);
+  EXPECT_EQ(r.status, PlanStatus::Approximate);
+  ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+  EXPECT_EQ(r.path.front(), p.start);
+  EXPECT_EQ(r.path.back(), p.goal);
+  EXPECT_DOUBLE_EQ(r.cost.total, evaluate(p.cost, p.lat, r.path).total);
+  EXPECT_EQ(r.iterations, r.generations);
+  EXPECT_EQ(static_cast<int>(r.best_f_per_generation.size()), r.generations);
+  for (std::size_t g = 1; g < r.best_f_per_generation.size(); ++g) {
+    if (r.radius_used == p.danger.radius) {
+      EXPECT_LE(r.best_f_per_generation[g], r.best_f_per_generation[g - 1]);  // elitist within a round
+    }
+  }
+}
+
+TEST(Dmia, ReplanAroundABlockedMemoryCell) {
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  ASSERT_GE(problems.size(), 10u);
+  std::vector<double> ratios;
+  int fallbacks = 0;
+  for (const Problem& p : problems) {
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+      DmiaParams params;
+      DmiaPlanner planner(params, seed);
+      const PlanResult r = planner.solve(testing_maps::request_for(p));
+      expect_sound(r, p);
+      if (!has_path(r.status)) continue;
+      EXPECT_GE(r.generations, params.stall_generations);
+      fallbacks += r.global_fallback ? 1 : 0;
+      ratios.push_back(r.cost.total / p.f_star);
+      EXPECT_GE(r.cost.total, p.f_star - 1e-9);
+    }
+  }
+  ASSERT_EQ(ratios.size(), problems.size() * kSeeds);  // success rate 100%
+  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
+  const double med = testing_maps::median(ratios);
+  std::printf("DMIA replan: %zu runs, mean F/F* %.4f, median %.4f, max %.4f, global fallbacks %d\n",
+              ratios.size(), mean, med, *std::max_element(ratios.begin(), ratios.end()), fallbacks);
+  EXPECT_LE(mean, 1.10);
+  EXPECT_LE(med, 1.05);
+}
+
+TEST(Dmia, FirstPlanFromTheStraightLine) {
+  std::vector<double> ratios;
+  for (std::uint64_t map_seed = 1; map_seed <= 6; ++map_seed) {
+    Problem p;
+    p.name = "first plan, random15 seed " + std::to_string(map_seed);
+    p.start = {1, 1};
+    p.goal = {38, 37};
+    p.lat = testing_maps::random_map(40, 40, 0.15, map_seed, p.start, p.goal);
+    const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
+    if (!has_path(exact.status)) continue;
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+      DmiaPlanner planner(DmiaParams{}, seed);
+      PlanRequest req = testing_maps::request_for(p);
+      req.memory = nullptr;  // first plan: the straight line of Fig. 2
+      const PlanResult r = planner.solve(req);
+      ASSERT_TRUE(has_path(r.status)) << p.name;
+      ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+      ratios.push_back(r.cost.total / exact.cost.total);
+    }
+  }
+  ASSERT_FALSE(ratios.empty());
+  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
+  std::printf("DMIA first plan: %zu runs, mean F/F* %.4f, median %.4f\n", ratios.size(), mean,
+              testing_maps::median(ratios));
+  // Cells the line does not put in danger are never changed (Definition 4): only a loose bound.
+  EXPECT_LE(mean, 1.6);
+}
+
+TEST(Dmia, NoPathExactlyWhenTheExactPlannerSaysSo) {
+  // The goal (12, 5) is walled in; the straight line runs into the wall.
+  Lattice lat(20, 11, 1.0);
+  for (int x = 10; x <= 14; ++x) {
+    lat.set_static({x, 3}, true);
+    lat.set_static({x, 7}, true);
+  }
+  for (int y = 3; y <= 7; ++y) {
+    lat.set_static({10, y}, true);
+    lat.set_static({14, y}, true);
+  }
+  CostModel m;
+  for (const Cell goal : {Cell{12, 5}, Cell{18, 5}}) {
+    const PlanResult exact = plan_exact(lat, m, {1, 5}, goal);
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      DmiaPlanner planner(DmiaParams{}, seed);
+      PlanRequest req;
+      req.lattice = &lat;
+      req.cost = &m;
+      req.start = {1, 5};
+      req.goal = goal;
+      const PlanResult r = planner.solve(req);
+      EXPECT_EQ(has_path(r.status), has_path(exact.status));
+      if (!has_path(exact.status)) {
+        EXPECT_EQ(r.status, PlanStatus::NoPath);
+      } else {
+        EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
+      }
+    }
+  }
+  // An occupied goal is the exact planner's InvalidGoal too.
+  DmiaPlanner planner(DmiaParams{}, 1);
+  PlanRequest req;
+  req.lattice = &lat;
+  req.cost = &m;
+  req.start = {1, 5};
+  req.goal = {10, 5};
+  EXPECT_EQ(planner.solve(req).status, plan_exact(lat, m, req.start, req.goal).status);
+}
+
+TEST(Dmia, WidensTheDangerAreaWhenItMustGoFar) {
+  // A long wall across the straight line: no detour fits in R = 4, so R doubles.
+  Lattice lat(40, 30, 1.0);
+  for (int y = 3; y < 30; ++y) lat.set_static({20, y}, true);
+  CostModel m;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    DmiaPlanner planner(DmiaParams{}, seed);
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = {2, 25};
+    req.goal = {37, 25};
+    const PlanResult r = planner.solve(req);
+    ASSERT_TRUE(has_path(r.status));
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
+    EXPECT_TRUE(r.radius_used > 4 || r.global_fallback);
+  }
+}
+
+TEST(Dmia, NoDangerMeansNothingToDo) {
+  const Lattice lat(10, 10, 1.0);
+  CostModel m;
+  const Path memory = straight_line({0, 0}, {9, 9}, Connectivity::Eight);
+  PlanRequest req;
+  req.lattice = &lat;
+  req.cost = &m;
+  req.start = {0, 0};
+  req.goal = {9, 9};
+  req.memory = &memory;
+  DmiaPlanner planner(DmiaParams{}, 1);
+  const PlanResult r = planner.solve(req);
+  EXPECT_EQ(r.status, PlanStatus::Approximate);
+  EXPECT_EQ(r.path, memory);  // Step 2: s = 0
+  EXPECT_EQ(r.generations, 0);
+}
+
+TEST(Dmia, SplicesAMemoryCellThatMissesTheStart) {
+  std::vector<Problem> problems = testing_maps::replan_problems(4);
+  Problem& p = problems.front();
+  // The robot stands one cell off its memory cell, three cells along it.
+  Cell start = p.memory[3];
+  for (int d = 0; d < 8; ++d) {
+    const Cell c{start.x + kDirX[d], start.y + kDirY[d]};
+    if (p.lat.free(c) && std::find(p.memory.begin(), p.memory.end(), c) == p.memory.end()) {
+      start = c;
+      break;
+    }
+  }
+  ASSERT_NE(start, p.memory[3]);
+  p.start = start;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    DmiaPlanner planner(DmiaParams{}, seed);
+    const PlanResult r = planner.solve(testing_maps::request_for(p));
+    ASSERT_TRUE(has_path(r.status));
+    EXPECT_EQ(r.path.front(), start);
+    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok);
+  }
+}
+
+TEST(Dmia, SameSeedSamePath) {
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  for (const Problem& p : problems) {
+    DmiaPlanner a(DmiaParams{}, 42), b(DmiaParams{}, 42);
+    const PlanResult ra = a.solve(testing_maps::request_for(p));
+    const PlanResult rb = b.solve(testing_maps::request_for(p));
+    EXPECT_EQ(ra.path, rb.path) << p.name;
+    EXPECT_EQ(ra.best_f_per_generation, rb.best_f_per_generation) << p.name;
+    a.reset();
+    EXPECT_EQ(a.solve(testing_maps::request_for(p)).path, ra.path) << p.name;
+  }
+}
+
+TEST(Dmia, HonoursTheGenerationCap) {
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  for (const Problem& p : problems) {
+    DmiaPlanner planner(DmiaParams{}, 5);
+    PlanRequest req = testing_maps::request_for(p);
+    req.termination.max_iterations = 3;
+    const PlanResult r = planner.solve(req);
+    ASSERT_TRUE(has_path(r.status));
+    EXPECT_LE(r.generations, 3);
+    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok);
+  }
+}
+
+}  // namespace
+}  // namespace dmiasim

@@ -1,0 +1,174 @@
+#include "planner/clonal/operators.h"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <set>
+
+#include "lattice/lattice.h"
+#include "test_maps.h"
+
+namespace dmiasim {
+namespace {
+
+// A 24 x 11 room with a 3 x 3 block on the straight line y = 5 from (0,5) to (23,5).
+Lattice blocked_room() {
+  Lattice lat(24, 11, 1.0);
+  testing_maps::block_square(lat, {11, 5}, 3, {0, 5}, {23, 5});
+  return lat;
+}
+
+bool valid_shape(const Path& p, Connectivity conn) {
+  std::set<Cell> seen;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!seen.insert(p[i]).second) return false;
+    if (i == 0) continue;
+    const int d = direction_of(p[i - 1], p[i]);
+    if (d < 0 || (conn == Connectivity::Four && (d & 1))) return false;
+  }
+  return true;
+}
+
+std::vector<Cell> outside(const Path& p, const DangerArea& area) {
+  std::vector<Cell> out;
+  for (const Cell c : p) {
+    if (!area.contains(c)) out.push_back(c);
+  }
+  return out;
+}
+
+TEST(DangerArea, StrictSquareOfDefinition3) {
+  const Lattice lat(20, 20, 1.0);
+  DangerArea area;
+  const std::vector<Cell> pts = {{10, 10}};
+  area.build(lat, pts, 3);
+  int count = 0;
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 20; ++x) count += area.contains({x, y}) ? 1 : 0;
+  }
+  EXPECT_EQ(count, 25);  // x0-3 < x < x0+3: 5 x 5
+  EXPECT_TRUE(area.contains({8, 12}));
+  EXPECT_FALSE(area.contains({7, 10}));
+  EXPECT_FALSE(area.contains({10, 13}));
+}
+
+TEST(DangerMutation, NeverChangesCellsOutsideTheArea) {
+  for (const Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
+    const Lattice lat = blocked_room();
+    CostModel m;
+    m.connectivity = conn;
+    ScoreContext sc;
+    sc.reset(lat, m, 1000.0);
+    Antibody memory;
+    memory.path = straight_line({0, 5}, {23, 5}, conn);
+    sc.score(memory);
+    std::vector<Cell> points;
+    for (std::size_t k = 1; k < memory.path.size(); ++k) {
+      if (lat.occupied(memory.path[k])) points.push_back(memory.path[k]);
+    }
+    ASSERT_EQ(points.size(), 3u);
+    DangerArea area;
+    area.build(lat, points, 4);
+    const std::vector<Cell> kept = outside(memory.path, area);
+    Operators ops;
+    int changed = 0, feasible = 0;
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+      Rng rng(seed, "test.mutation");
+      Antibody ab = memory;
+      for (int rep = 0; rep < 4; ++rep) {
+        if (!ops.mutate(ab, MutationScope::DangerArea, 4, area, sc, rng)) continue;
+        ++changed;
+        ASSERT_TRUE(valid_shape(ab.path, conn));
+        EXPECT_EQ(ab.path.front(), memory.path.front());
+        EXPECT_EQ(ab.path.back(), memory.path.back());
+        // Outside the area the path is the memory cell's, cell for cell and in order.
+        ASSERT_EQ(outside(ab.path, area), kept) << "seed " << seed;
+        // The incremental affinity is the full one.
+        Antibody full = ab;
+        sc.score(full);
+        ASSERT_NEAR(ab.f, full.f, 1e-6);
+        ASSERT_EQ(ab.violations, full.violations);
+      }
+      if (ab.feasible()) ++feasible;
+    }
+    EXPECT_GT(changed, 400);
+    EXPECT_GT(feasible, 100);  // a 3 x 3 block is passable inside R = 4
+  }
+}
+
+TEST(WholePathMutation, TouchesAnywhere) {
+  const Lattice lat(64, 9, 1.0);
+  CostModel m;
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  Antibody memory;
+  memory.path = straight_line({0, 4}, {63, 4}, Connectivity::Eight);
+  sc.score(memory);
+  DangerArea none;
+  none.build(lat, {}, 4);
+  Operators ops;
+  int thirds[3] = {0, 0, 0};
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    Rng rng(seed, "test.ais");
+    Antibody ab = memory;
+    if (!ops.mutate(ab, MutationScope::WholePath, 4, none, sc, rng)) continue;
+    ASSERT_TRUE(valid_shape(ab.path, Connectivity::Eight));
+    std::size_t i = 0;
+    while (i < ab.path.size() && ab.path[i] == memory.path[i]) ++i;
+    ++thirds[std::min<std::size_t>(2, i * 3 / memory.path.size())];
+  }
+  for (const int t : thirds) EXPECT_GT(t, 10);
+
+  // The same antibody under DMIA with no danger point has nothing to mutate.
+  Rng rng(1, "test.ais");
+  Antibody ab = memory;
+  EXPECT_FALSE(ops.mutate(ab, MutationScope::DangerArea, 4, none, sc, rng));
+}
+
+TEST(Crossover, SwapsTailsAndStaysAPath) {
+  const Lattice lat(12, 12, 1.0);
+  CostModel m;
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  Antibody x, y;
+  x.path = {{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 3}, {5, 3}, {6, 4}, {7, 5}};
+  y.path = {{0, 0}, {1, 0}, {2, 1}, {3, 2}, {3, 3}, {3, 4}, {4, 5}, {5, 5}, {6, 5}, {7, 5}};
+  sc.score(x);
+  sc.score(y);
+  DangerArea none;
+  none.build(lat, {}, 1);
+  Operators ops;
+  Rng rng(3, "test.crossover");
+  ASSERT_TRUE(ops.crossover(x, y, MutationScope::WholePath, none, sc, rng));
+  // The only shared interior cell with different successors is (3,3).
+  EXPECT_EQ(x.path, (Path{{0, 0}, {1, 1}, {2, 2}, {3, 3}, {3, 4}, {4, 5}, {5, 5}, {6, 5}, {7, 5}}));
+  EXPECT_EQ(y.path, (Path{{0, 0}, {1, 0}, {2, 1}, {3, 2}, {3, 3}, {4, 3}, {5, 3}, {6, 4}, {7, 5}}));
+  EXPECT_NEAR(x.affinity, evaluate(m, lat, x.path).total, 1e-9);
+  // Under DMIA the crossing cell must lie in the danger area.
+  DangerArea far;
+  const std::vector<Cell> pts = {{10, 10}};
+  far.build(lat, pts, 2);
+  EXPECT_FALSE(ops.crossover(x, y, MutationScope::DangerArea, far, sc, rng));
+}
+
+TEST(CloneCounts, Eq4SumsToQ) {
+  Rng rng(7, "test.counts");
+  std::vector<int> counts;
+  for (int trial = 0; trial < 500; ++trial) {
+    const int n = rng.uniform_int(1, 12), q = rng.uniform_int(1, 80);
+    std::vector<double> fit(static_cast<std::size_t>(n));
+    for (double& f : fit) f = rng.bernoulli(0.2) ? 0.0 : rng.uniform();
+    clone_counts(fit, q, counts);
+    ASSERT_EQ(std::accumulate(counts.begin(), counts.end(), 0), q);
+    const double sum = std::accumulate(fit.begin(), fit.end(), 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double share = sum > 0 ? q * fit[static_cast<std::size_t>(i)] / sum : double(q) / n;
+      EXPECT_LE(std::abs(counts[static_cast<std::size_t>(i)] - share), 1.0);  // rounding only
+    }
+  }
+  clone_counts(std::vector<double>{3.0, 1.0}, 50, counts);
+  EXPECT_EQ(counts, (std::vector<int>{38, 12}));  // 37.5 -> 38 (earlier on the tie), 12.5 -> 12
+}
+
+}  // namespace
+}  // namespace dmiasim
