@@ -339,8 +339,9 @@ std::string int_range_text(long long lo, long long hi) {
   return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
 }
 
-long long read_int(const Reader& r, const YAML::Node& n, const std::string& path, long long lo, long long hi) {
-  const std::string allowed = "allowed: " + int_range_text(lo, hi);
+long long read_int(const Reader& r, const YAML::Node& n, const std::string& path, long long lo, long long hi,
+                   const std::string& allowed_text = "") {
+  const std::string allowed = "allowed: " + (allowed_text.empty() ? int_range_text(lo, hi) : allowed_text);
   if (!n.IsScalar() || is_quoted(n)) r.fail(n, path, "expected an integer, got " + describe(n), allowed);
   const std::string& t = n.Scalar();
   std::string_view s = t;
@@ -427,8 +428,9 @@ Cell read_cell(const Reader& r, const YAML::Node& n, const std::string& path) {
            "write two integers, e.g. [3, 4] (x right, y up, (0, 0) bottom-left)");
   }
   const long long lim = std::numeric_limits<int>::max();
-  return {static_cast<int>(read_int(r, n[0], index_path(path, 0), -lim, lim)),
-          static_cast<int>(read_int(r, n[1], index_path(path, 1), -lim, lim))};
+  const std::string what = "an integer cell coordinate";
+  return {static_cast<int>(read_int(r, n[0], index_path(path, 0), -lim, lim, what)),
+          static_cast<int>(read_int(r, n[1], index_path(path, 1), -lim, lim, what))};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1281,6 +1283,18 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
     j["map"] = {{"file", s.map.file}};
   } else if (!s.map.rows.empty()) {
     j["map"] = {{"rows", s.map.rows}};
+  } else if (std::any_of(s.map.blocked.begin(), s.map.blocked.end(), [](std::uint8_t b) { return b != 0; }) &&
+             s.map.blocked.size() == static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height)) {
+    // A spec built in code with only the blocked array: write it as rows, top row first.
+    std::vector<std::string> rows;
+    for (int y = s.height - 1; y >= 0; --y) {
+      std::string row;
+      for (int x = 0; x < s.width; ++x) {
+        row += s.map.blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(s.width) + static_cast<std::size_t>(x)] ? '#' : '.';
+      }
+      rows.push_back(std::move(row));
+    }
+    j["map"] = {{"rows", rows}};
   }
   json obstacles = json::array();
   for (const ObstacleSpec& o : s.obstacles) {
@@ -1342,8 +1356,9 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   j["obstacles"] = obstacles;
   j["robot"] = {{"start", cell_json(s.robot.start)},
                 {"goal", cell_json(s.robot.goal)},
-                {"speed_mps", s.robot.speed_mps},
-                {"radius_m", s.robot.radius_m},
+                // A spec built in code may leave these at 0 ("default"): write the default out.
+                {"speed_mps", s.robot.speed_mps > 0.0 ? s.robot.speed_mps : s.cell_m / s.dt_s},
+                {"radius_m", s.robot.radius_m > 0.0 ? s.robot.radius_m : 0.3 * s.cell_m},
                 {"sensor_range_m", s.robot.sensor_range_m}};
   json dmia = clonal_json(s.planner.dmia);
   dmia["danger_radius"] = s.planner.dmia.danger_radius;

@@ -488,3 +488,27 @@ TEST(ScenarioLoader, LoadsFromFileWithRelativeMap) {
 
 }  // namespace
 }  // namespace dmiasim
+
+namespace dmiasim {
+namespace {
+
+// Specs built in code (sim/scenes.h) leave robot speed and radius at 0 and may carry only the
+// blocked array: spec_to_json still writes a file that loads.
+TEST(ScenarioLoader, SpecToJsonOfACodeBuiltSpec) {
+  ScenarioSpec s;
+  s.name = "coded";
+  s.width = 3;
+  s.height = 2;
+  s.map.blocked = {0, 1, 0, 0, 0, 0};  // (1, 0) blocked
+  s.robot.start = {0, 0};
+  s.robot.goal = {2, 1};
+  const nlohmann::json j = spec_to_json(s);
+  EXPECT_EQ(j["map"]["rows"], nlohmann::json::array({"...", ".#."}));
+  EXPECT_EQ(j["robot"]["speed_mps"], 10.0);
+  const ScenarioSpec back = load_scenario_text(j.dump(), "coded.yaml", "");
+  EXPECT_EQ(back.map.blocked, s.map.blocked);
+  EXPECT_DOUBLE_EQ(back.robot.radius_m, 0.3);
+}
+
+}  // namespace
+}  // namespace dmiasim

@@ -68,7 +68,7 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
   EXPECT_EQ(error_of({{"planner.algorithm", "rrt"}}),
             "--set: planner.algorithm: unknown planner 'rrt'; allowed: astar, dstar-lite, dmia, ais");
   EXPECT_EQ(error_of({{"robot.goal", "[5, x]"}}),
-            "--set: robot.goal[1]: expected an integer, got 'x'; allowed: an integer in [-2147483647, 2147483647]");
+            "--set: robot.goal[1]: expected an integer, got 'x'; allowed: an integer cell coordinate");
   EXPECT_EQ(error_of({{"robot.goal", "[10, 0]"}}),
             "--set: robot.goal: cell (10, 0) is outside the 10 x 10 lattice; allowed: x in [0, 9], y in [0, 9]");
   EXPECT_EQ(error_of({{"obstacles[5].id", "x"}}), "--set: obstacles[5]: index 5 is out of range; the list has 3 entries");
