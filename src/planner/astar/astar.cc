@@ -18,9 +18,10 @@ constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around th
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
+constexpr double kSqrt2 = 1.4142135623730951;
 
-// Binary min-heap on f; among equal f the deeper entry (larger g) first, then the lower state,
-// so ties are broken the same way on every run.
+// Heap order on f; among equal f the deeper entry (larger g) first, then the lower state, so
+// ties are broken the same way on every run.
 struct Later {
   bool operator()(const Entry& a, const Entry& b) const {
     if (a.f != b.f) return a.f > b.f;
@@ -29,19 +30,42 @@ struct Later {
   }
 };
 
-struct HeapQueue {
-  std::vector<Entry>& v;
-  Later later;  // a function object, so the heap's comparisons inline
-  bool empty() const { return v.empty(); }
+// Any weights: a ring of f-bands of width `band` (the cheapest move), only the band being
+// drained kept as a binary heap. The heap stays small (one band, not the whole open list); f
+// never drops below the current band (consistent heuristic), so the order is exact.
+struct BandQueue {
+  std::vector<std::vector<Entry>>& ring;
+  double band;
+  std::int64_t cur = 0;  // absolute index of the band being drained
+  std::size_t count = 0;
+  Later later;
+  std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) % ring.size()]; }
+  bool empty() const { return count == 0; }
   void push(const Entry& e) {
+    // max(): rounding may put a successor a hair below the band being drained.
+    const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f / band));
+    assert(b - cur < static_cast<std::int64_t>(ring.size()));
+    std::vector<Entry>& v = at(b);
     v.push_back(e);
-    std::push_heap(v.begin(), v.end(), later);
+    if (b == cur) std::push_heap(v.begin(), v.end(), later);
+    ++count;
   }
   Entry pop() {
+    while (at(cur).empty()) {
+      ++cur;
+      std::vector<Entry>& next = at(cur);
+      std::make_heap(next.begin(), next.end(), later);
+    }
+    std::vector<Entry>& v = at(cur);
     std::pop_heap(v.begin(), v.end(), later);
     const Entry e = v.back();
     v.pop_back();
+    --count;
     return e;
+  }
+  void start(double f0) {
+    cur = static_cast<std::int64_t>(f0 / band);
+    for (auto& v : ring) v.clear();
   }
 };
 
@@ -223,8 +247,8 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     epoch_ = 1;
   }
 
-  // Integral weights (the paper's 1/1/1 on the unit metric) go through the bucket queue in
-  // exact integer quanta; anything else through the binary heap.
+  // Integral weights (the paper's 1/1/1 on the unit metric) go through Dial's bucket queue in
+  // exact integer quanta; anything else through the banded heap.
   const double k = integral_scale(m, turns_on, clearance_on);
   const bool bucketed = k > 0.0;
   const double scale = bucketed ? k : 1.0;
@@ -264,12 +288,24 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     for (auto& b : buckets_) b.clear();
     BucketQueue q{buckets_};
     q.cur_f = s.h(start_p);
-    // Only the first `ring` buckets are used; a larger ring left from an earlier solve is
-    // harmless because slot() takes the modulus of the whole vector.
+    // A larger ring left from an earlier solve is harmless: slot() takes the modulus of its size.
     found = s.run(q, start_s, goal_p);
   } else {
-    heap_.clear();
-    HeapQueue q{heap_, Later{}};
+    // Band width: the cheapest move; ring: a move's largest f increase (its cost plus the
+    // heuristic's largest drop), in bands.
+    const double diag = s.diagonals ? s.move_cost[1] : s.move_cost[0];
+    const double cheapest = std::min(s.move_cost[0], diag);
+    const double widest = std::max(s.move_cost[0], diag) + s.turn_cost + s.clear_cost;
+    double band = cheapest > 0.0 ? cheapest : 1.0;
+    double span = (widest + kSqrt2 * m.weights.distance) / band + 2.0;
+    if (span > kMaxBuckets) {  // a few very large weights: wider bands, a bigger heap per band
+      band *= span / kMaxBuckets;
+      span = kMaxBuckets;
+    }
+    const std::size_t ring = static_cast<std::size_t>(span) + 1;
+    if (buckets_.size() != ring) buckets_.resize(ring);
+    BandQueue q{buckets_, band, 0, 0, Later{}};
+    q.start(s.h(start_p));
     found = s.run(q, start_s, goal_p);
   }
 

@@ -34,8 +34,8 @@ class AStarPlanner final : public Planner {
   std::uint32_t epoch_ = 0;
   std::vector<std::uint8_t> grid_;           ///< padded lattice: blocked / near-obstacle bits
   std::vector<std::uint8_t> row_near_;       ///< scratch for the near-obstacle dilation
-  std::vector<Entry> heap_;                  ///< binary heap on f (any weights)
-  std::vector<std::vector<Entry>> buckets_;  ///< bucket queue on integral f (integral weights)
+  /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
+  std::vector<std::vector<Entry>> buckets_;
 };
 
 /// Convenience: the optimum of F from start to goal on `lat` (status Exact or NoPath).
