@@ -7,17 +7,14 @@
 #include <string>
 
 #include "model/model.h"
+#include "render/render_error.h"
 #include "sim/snapshot.h"
 
 namespace dmiasim {
 
-/// OSMesa missing or failing, or a frame that could not be written: a clear message, never a crash.
-class RenderError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// Frame size for a model: width from OutputSpec (or pixels_per_cell), height by aspect ratio.
+/// height_px = round(width_px * H / W) for the lattice plus a text strip below it (see
+/// render/scene/layout.h: text_strip_px).
 struct FrameSize {
   int width_px = 800;
   int height_px = 800;

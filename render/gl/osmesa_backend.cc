@@ -1,0 +1,316 @@
+// The OSMesa backend: the only code that includes GL or OSMesa headers.
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/gl/backend.h"
+#include "render/render_error.h"
+#include "render/scene/tessellate.h"
+
+namespace dmiasim {
+
+const char* to_string(AntiAlias aa) {
+  switch (aa) {
+    case AntiAlias::None: return "no antialiasing";
+    case AntiAlias::Msaa4: return "4x MSAA";
+    case AntiAlias::Supersample2: return "2x supersampling";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kMsaaSamples = 4;  // llvmpipe's maximum
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec2 a_pos_px;
+layout(location = 1) in vec4 a_rgba;
+uniform vec2 u_size_px;
+out vec4 v_rgba;
+void main() {
+  // Image pixels (y down) -> clip space (y up): image row 0 lands on the framebuffer's top row.
+  gl_Position = vec4(a_pos_px.x / u_size_px.x * 2.0 - 1.0, 1.0 - a_pos_px.y / u_size_px.y * 2.0, 0.0, 1.0);
+  v_rgba = a_rgba;
+}
+)";
+
+const char* kFragmentShader = R"(#version 330 core
+in vec4 v_rgba;
+out vec4 o_rgba;
+void main() { o_rgba = v_rgba; }
+)";
+
+/// Owns an OSMesa context and the tiny default framebuffer it must be bound to.
+class Context {
+ public:
+  Context() {
+    setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);  // PITFALLS: single-threaded llvmpipe is fastest here
+    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                           OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (ctx_ == nullptr) ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);  // legacy call
+    if (ctx_ == nullptr) {
+      throw RenderError("OSMesa: could not create an off-screen OpenGL context (is libosmesa6 "
+                        "installed and working? try LIBGL_DEBUG=verbose)");
+    }
+    buffer_.assign(kSide * kSide * 4, 0);
+    make_current();
+  }
+  ~Context() {
+    if (ctx_ != nullptr) OSMesaDestroyContext(ctx_);
+  }
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  void make_current() {
+    if (OSMesaGetCurrentContext() == ctx_) return;
+    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, kSide, kSide)) {
+      throw RenderError("OSMesa: could not make the context current");
+    }
+  }
+
+ private:
+  static constexpr int kSide = 16;  // we draw into FBOs; the default framebuffer is never used
+  OSMesaContext ctx_ = nullptr;
+  std::vector<unsigned char> buffer_;
+};
+
+/// A GL object name with its delete call; the context must be current when it is destroyed.
+template <void (*Delete)(GLuint)>
+class Name {
+ public:
+  Name() = default;
+  explicit Name(GLuint id) : id_(id) {}
+  ~Name() { reset(); }
+  Name(Name&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  Name& operator=(Name&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, 0);
+    }
+    return *this;
+  }
+  GLuint get() const { return id_; }
+  void reset() {
+    if (id_ != 0) Delete(id_);
+    id_ = 0;
+  }
+
+ private:
+  GLuint id_ = 0;
+};
+
+void delete_buffer(GLuint id) { glDeleteBuffers(1, &id); }
+void delete_vertex_array(GLuint id) { glDeleteVertexArrays(1, &id); }
+void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+void delete_program(GLuint id) { glDeleteProgram(id); }
+void delete_shader(GLuint id) { glDeleteShader(id); }
+
+using Buffer = Name<delete_buffer>;
+using VertexArray = Name<delete_vertex_array>;
+using Framebuffer = Name<delete_framebuffer>;
+using Renderbuffer = Name<delete_renderbuffer>;
+using Program = Name<delete_program>;
+using Shader = Name<delete_shader>;
+
+void check_gl(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) {
+    throw RenderError(std::string("OpenGL error 0x") + std::to_string(e) + " in " + where);
+  }
+}
+
+Shader compile(GLenum type, const char* src) {
+  Shader s(glCreateShader(type));
+  glShaderSource(s.get(), 1, &src, nullptr);
+  glCompileShader(s.get());
+  GLint ok = 0;
+  glGetShaderiv(s.get(), GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = "";
+    glGetShaderInfoLog(s.get(), sizeof log, nullptr, log);
+    throw RenderError(std::string("OpenGL shader does not compile: ") + log);
+  }
+  return s;
+}
+
+/// A colour target: a framebuffer with one RGBA8 renderbuffer, optionally multisampled.
+struct Target {
+  Framebuffer fbo;
+  Renderbuffer colour;
+  int width = 0, height = 0, samples = 0;
+
+  void create(int w, int h, int n_samples) {
+    colour.reset();
+    fbo.reset();
+    GLuint id = 0;
+    glGenRenderbuffers(1, &id);
+    colour = Renderbuffer(id);
+    glBindRenderbuffer(GL_RENDERBUFFER, id);
+    if (n_samples > 0) {
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n_samples, GL_RGBA8, w, h);
+    } else {
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    }
+    glGenFramebuffers(1, &id);
+    fbo = Framebuffer(id);
+    glBindFramebuffer(GL_FRAMEBUFFER, id);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour.get());
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      throw RenderError("OpenGL: a " + std::to_string(w) + "x" + std::to_string(h) +
+                        " framebuffer is incomplete (status " + std::to_string(status) + ")");
+    }
+    width = w;
+    height = h;
+    samples = n_samples;
+    check_gl("creating a framebuffer");
+  }
+};
+
+class OsmesaBackend final : public RenderBackend {
+ public:
+  explicit OsmesaBackend(const BackendOptions& options) : options_(options) {
+    const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    if (version == nullptr) {
+      throw RenderError("OSMesa: glGetString returned NULL (is libGL linked next to libOSMesa?)");
+    }
+    description_ = std::string("OSMesa, OpenGL ") + version + ", " + (renderer ? renderer : "?") +
+                   ", " + to_string(options_.antialias);
+
+    const Shader vs = compile(GL_VERTEX_SHADER, kVertexShader);
+    const Shader fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    program_ = Program(glCreateProgram());
+    glAttachShader(program_.get(), vs.get());
+    glAttachShader(program_.get(), fs.get());
+    glLinkProgram(program_.get());
+    GLint ok = 0;
+    glGetProgramiv(program_.get(), GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[1024] = "";
+      glGetProgramInfoLog(program_.get(), sizeof log, nullptr, log);
+      throw RenderError(std::string("OpenGL shader program does not link: ") + log);
+    }
+    size_uniform_ = glGetUniformLocation(program_.get(), "u_size_px");
+
+    GLuint id = 0;
+    glGenVertexArrays(1, &id);  // the core profile draws nothing without a VAO
+    vao_ = VertexArray(id);
+    glGenBuffers(1, &id);
+    vbo_ = Buffer(id);
+    glBindVertexArray(vao_.get());
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(0));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, colour)));
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    check_gl("setting up");
+  }
+
+  ~OsmesaBackend() override {
+    try {
+      ctx_.make_current();  // the GL names below are deleted in this context
+    } catch (...) {
+    }
+  }
+
+  void begin(FrameSize size) override {
+    if (size.width_px <= 0 || size.height_px <= 0) throw RenderError("frame size must be positive");
+    ctx_.make_current();
+    if (size.width_px == resolve_.width && size.height_px == resolve_.height) return;
+    GLint max_side = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_side);
+    const int scale = options_.antialias == AntiAlias::Supersample2 ? 2 : 1;
+    if (size.width_px * scale > max_side || size.height_px * scale > max_side) {
+      throw RenderError("frame " + std::to_string(size.width_px) + "x" + std::to_string(size.height_px) +
+                        " exceeds the GL limit of " + std::to_string(max_side) + " px");
+    }
+    resolve_.create(size.width_px, size.height_px, 0);
+    switch (options_.antialias) {
+      case AntiAlias::None: break;
+      case AntiAlias::Msaa4: draw_target_.create(size.width_px, size.height_px, kMsaaSamples); break;
+      case AntiAlias::Supersample2: draw_target_.create(2 * size.width_px, 2 * size.height_px, 0); break;
+    }
+  }
+
+  void draw(const Scene& scene) override {
+    if (scene.width_px != resolve_.width || scene.height_px != resolve_.height) {
+      throw RenderError("scene size differs from the size given to begin()");
+    }
+    ctx_.make_current();
+    const Target& target = options_.antialias == AntiAlias::None ? resolve_ : draw_target_;
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
+    glViewport(0, 0, target.width, target.height);
+    const Rgba bg = scene.background;
+    glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, bg.a / 255.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+
+    vertices_.clear();
+    tessellate(scene, vertices_);
+    if (!vertices_.empty()) {
+      glUseProgram(program_.get());
+      glUniform2f(size_uniform_, static_cast<float>(scene.width_px), static_cast<float>(scene.height_px));
+      glBindVertexArray(vao_.get());
+      glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(Vertex)),
+                   vertices_.data(), GL_STREAM_DRAW);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
+    }
+    if (options_.antialias != AntiAlias::None) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_target_.fbo.get());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_.fbo.get());
+      glBlitFramebuffer(0, 0, draw_target_.width, draw_target_.height, 0, 0, resolve_.width,
+                        resolve_.height, GL_COLOR_BUFFER_BIT,
+                        options_.antialias == AntiAlias::Supersample2 ? GL_LINEAR : GL_NEAREST);
+    }
+    check_gl("drawing");
+  }
+
+  void read(Image& out) override {
+    ctx_.make_current();
+    out.width = resolve_.width;
+    out.height = resolve_.height;
+    out.channels = 4;
+    out.bottom_up = true;  // GL's rows start at the bottom
+    out.data.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_.fbo.get());
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, out.width, out.height, GL_RGBA, GL_UNSIGNED_BYTE, out.data.data());
+    check_gl("reading pixels");
+  }
+
+  std::string description() const override { return description_; }
+
+ private:
+  // Declared first so it is destroyed last, after every GL name below.
+  Context ctx_;
+  BackendOptions options_;
+  std::string description_;
+  Program program_;
+  GLint size_uniform_ = -1;
+  VertexArray vao_;
+  Buffer vbo_;
+  Target resolve_;      // single-sample, what read() reads
+  Target draw_target_;  // the multisampled or double-size target (unused without antialiasing)
+  std::vector<Vertex> vertices_;
+};
+
+}  // namespace
+
+std::unique_ptr<RenderBackend> make_osmesa_backend(const BackendOptions& options) {
+  return std::make_unique<OsmesaBackend>(options);
+}
+
+}  // namespace dmiasim

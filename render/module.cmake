@@ -1,0 +1,23 @@
+# The frame renderer, in four libraries so each third-party library has one owner:
+#   render_scene  Model + Snapshot -> shapes -> triangles, the font, the frame layout (no GL)
+#   render_image  PNG write/read and golden compares (the only includer of png.h)
+#   render_gl     the OSMesa backend (the only includer of GL/OSMesa headers; never libGL)
+#   render        make_frame_renderer, the glue the simulation links
+# Only headers of model/sim/physics/planner are used, so the scene links just lattice and core.
+dmiasim_module(render_scene
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/scene/font.cc ${CMAKE_CURRENT_LIST_DIR}/scene/layout.cc
+          ${CMAKE_CURRENT_LIST_DIR}/scene/scene.cc ${CMAKE_CURRENT_LIST_DIR}/scene/tessellate.cc
+  DEPS dmiasim::lattice dmiasim::core)
+dmiasim_module(render_image
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/image/png.cc ${CMAKE_CURRENT_LIST_DIR}/image/compare.cc
+  DEPS dmiasim::core PRIVATE_DEPS PNG::PNG)
+dmiasim_module(render_gl
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/gl/osmesa_backend.cc
+  DEPS dmiasim::render_scene PRIVATE_DEPS PkgConfig::OSMESA)
+dmiasim_module(render
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/frame_renderer.cc
+  DEPS dmiasim::render_scene dmiasim::render_image dmiasim::render_gl)
+# Hand-made frames for the tests, the golden image and the benchmark; not linked by the app.
+dmiasim_module(render_samples
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/samples/samples.cc
+  DEPS dmiasim::lattice dmiasim::core)

@@ -1,0 +1,140 @@
+// The OSMesa backend, checked by reading pixels at known places of a hand-made frame.
+#include "render/gl/backend.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "render/offscreen.h"
+#include "render/samples/samples.h"
+
+namespace dmiasim {
+namespace {
+
+// The tiny sample (4 x 3 cells) at 400 x 322: 100 px cells, a 22 px strip.
+constexpr FrameSize kSize{400, 322};
+
+Rgba over(Rgba dst, Rgba src) {  // the backend's blend: src alpha over an opaque dst
+  const auto mix = [&](std::uint8_t d, std::uint8_t s) {
+    return static_cast<std::uint8_t>(std::lround((s * src.a + d * (255 - src.a)) / 255.0));
+  };
+  return {mix(dst.r, src.r), mix(dst.g, src.g), mix(dst.b, src.b), 255};
+}
+
+::testing::AssertionResult near(Rgba got, Rgba want, int tol) {
+  const int d = std::max({std::abs(got.r - want.r), std::abs(got.g - want.g), std::abs(got.b - want.b)});
+  if (d <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "got (" << int(got.r) << "," << int(got.g) << "," << int(got.b)
+                                       << ") want (" << int(want.r) << "," << int(want.g) << ","
+                                       << int(want.b) << ")";
+}
+
+class RenderBackendTest : public ::testing::TestWithParam<AntiAlias> {};
+
+TEST_P(RenderBackendTest, PixelsAtKnownPlaces) {
+  BackendOptions opt;
+  opt.antialias = GetParam();
+  const auto backend = make_osmesa_backend(opt);
+  EXPECT_NE(backend->description().find("OpenGL"), std::string::npos) << backend->description();
+
+  const samples::SampleFrame f = samples::tiny();
+  Image img;
+  render_frame(f.model, f.snap, kSize, *backend, img);
+  ASSERT_EQ(img.width, 400);
+  ASSERT_EQ(img.height, 322);
+  ASSERT_EQ(img.channels, 4);
+  const Palette pal;
+  EXPECT_TRUE(near(img.at(50, 250), pal.static_cell, 1)) << "obstacle cell (0,0)";
+  EXPECT_TRUE(near(img.at(250, 150), pal.path, 1)) << "path cell (2,1)";
+  EXPECT_TRUE(near(img.at(150, 200), pal.path, 1)) << "path between (1,0) and (1,1)";
+  EXPECT_TRUE(near(img.at(50, 50), pal.background, 1)) << "empty cell (0,2)";
+  EXPECT_TRUE(near(img.at(350, 50), pal.background, 1)) << "empty cell (3,2)";
+  EXPECT_TRUE(near(img.at(320, 120), pal.goal, 1)) << "goal cell (3,1), off the path";
+  EXPECT_TRUE(near(img.at(150, 250), pal.robot, 1)) << "robot at the start";
+  EXPECT_TRUE(near(img.at(120, 280), pal.start, 1)) << "start cell, outside the robot";
+  const Rgba body_fill{pal.body_moving.r, pal.body_moving.g, pal.body_moving.b, pal.body_fill_alpha};
+  EXPECT_TRUE(near(img.at(250, 50), over(over(pal.background, pal.moving_cell), body_fill), 2))
+      << "a moving body's cell under its translucent outline";
+  EXPECT_TRUE(near(img.at(399, 321), pal.strip, 1)) << "text strip";
+  EXPECT_TRUE(near(img.at(100, 50), pal.grid, 1)) << "grid line between cells (0,2) and (1,2)";
+}
+
+TEST_P(RenderBackendTest, RendersTwiceTheSameAndResizes) {
+  BackendOptions opt;
+  opt.antialias = GetParam();
+  const auto backend = make_osmesa_backend(opt);
+  const samples::SampleFrame f = samples::handmade();
+  Image a, b, c;
+  render_frame(f.model, f.snap, {320, 262}, *backend, a);
+  render_frame(f.model, f.snap, {160, 142}, *backend, c);
+  render_frame(f.model, f.snap, {320, 262}, *backend, b);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(c.width, 160);
+  EXPECT_EQ(c.height, 142);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllAntialiasing, RenderBackendTest,
+                         ::testing::Values(AntiAlias::None, AntiAlias::Msaa4, AntiAlias::Supersample2),
+                         [](const auto& p) {
+                           switch (p.param) {
+                             case AntiAlias::None: return std::string("None");
+                             case AntiAlias::Msaa4: return std::string("Msaa4");
+                             case AntiAlias::Supersample2: return std::string("Supersample2");
+                           }
+                           return std::string("unknown");
+                         });
+
+TEST(RenderBackend, AntialiasingSoftensEdges) {
+  const samples::SampleFrame f = samples::tiny();
+  BackendOptions opt;
+  opt.antialias = AntiAlias::None;
+  Image hard, soft;
+  render_frame(f.model, f.snap, kSize, *make_osmesa_backend(opt), hard);
+  opt.antialias = AntiAlias::Msaa4;
+  render_frame(f.model, f.snap, kSize, *make_osmesa_backend(opt), soft);
+  // Along the robot's rim: aliased pixels are rim or background; smoothed ones take values between.
+  const Palette pal;
+  int between_hard = 0, between_soft = 0;
+  for (int x = 100; x < 200; ++x)
+    for (int y = 200; y < 300; ++y) {
+      const auto is_between = [&](Rgba p) {
+        return !near(p, pal.robot_edge, 2) && !near(p, pal.robot, 2) && !near(p, pal.start, 2) &&
+               !near(p, pal.path, 2) && !near(p, pal.trail, 2);
+      };
+      between_hard += is_between(hard.at(x, y)) ? 1 : 0;
+      between_soft += is_between(soft.at(x, y)) ? 1 : 0;
+    }
+  EXPECT_GT(between_soft, between_hard + 20);
+}
+
+TEST(RenderBackend, TwoContextsSideBySide) {
+  const samples::SampleFrame f = samples::handmade();
+  const auto one = make_osmesa_backend();
+  const auto two = make_osmesa_backend();
+  Image a, b;
+  render_frame(f.model, f.snap, {320, 262}, *one, a);
+  render_frame(f.model, f.snap, {320, 262}, *two, b);
+  EXPECT_EQ(a.data, b.data);
+  render_frame(f.model, f.snap, {320, 262}, *one, b);
+  EXPECT_EQ(a.data, b.data);
+}
+
+TEST(RenderBackend, BadSizesThrowRenderError) {
+  const auto backend = make_osmesa_backend();
+  EXPECT_THROW(backend->begin({0, 10}), RenderError);
+  EXPECT_THROW(backend->begin({100000, 10}), RenderError);
+  backend->begin({64, 64});
+  Scene s;
+  s.width_px = 32;
+  s.height_px = 32;
+  EXPECT_THROW(backend->draw(s), RenderError);
+}
+
+TEST(RenderBackend, SingleThreadedLlvmpipeUnlessTheUserSaysOtherwise) {
+  const auto backend = make_osmesa_backend();
+  const char* v = std::getenv("LP_NUM_THREADS");
+  ASSERT_NE(v, nullptr);
+}
+
+}  // namespace
+}  // namespace dmiasim
