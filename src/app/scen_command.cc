@@ -40,7 +40,11 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string cell_str(Cell c) { return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + ")"; }
+std::string cell_str(Cell c) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "(%d,%d)", c.x, c.y);
+  return buf;
+}
 
 struct LoadedMap {
   GridMap grid;

@@ -19,6 +19,7 @@ constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearan
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
 constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Heap order on f; among equal f the deeper entry (larger g) first, then the lower state, so
 // ties are broken the same way on every run.
@@ -103,8 +104,8 @@ double integral_scale(const CostModel& m, bool turns_on, bool clearance_on) {
       if (!(q >= 0.0) || std::abs(q - std::round(q)) > 1e-9 * std::max(1.0, q)) ok = false;
       sum += std::round(q);
     }
-    // Ring size: a move's cost plus the heuristic's largest drop (one distance weight).
-    if (ok && sum + std::round(m.weights.distance * k) + 1.0 <= kMaxBuckets) return k;
+    // The ring must hold a move's largest f increase: under twice the sum of the weights.
+    if (ok && 2.0 * sum + 1.0 <= kMaxBuckets) return k;
   }
   return 0.0;
 }
@@ -128,10 +129,55 @@ struct Search {
   long expansions = 0;
   bool timed_out = false;
 
+  const double* hcell = nullptr;  // exact cell-level cost to the goal (turns ignored), or null
+
   double h(std::size_t p) const {
+    if (hcell) return hcell[p];
     const Cell c{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
     const double v = heuristic(*model, c, goal) * scale;
     return round_h ? std::round(v) : v;
+  }
+
+  bool out_of_budget() {
+    if (expansions >= term.max_iterations ||
+        (expansions > 0 && expansions % kCheckEvery == 0 && clock->elapsed_ms() > term.budget_ms)) {
+      timed_out = true;
+    }
+    return timed_out;
+  }
+
+  // Dijkstra backwards from the goal over cells with turns ignored: out[p] = the least cost of
+  // distance and clearance from p to the goal (+inf when the goal cannot be reached). A lower
+  // bound of the true cost-to-go of every state of p, and a consistent one: the A* heuristic
+  // when turns are weighted. The caller marks an occupied start free for this search (a
+  // relaxation: the bound stays admissible, and symmetric, which bounds a move's f increase).
+  // Returns false when the budget ran out.
+  template <class Queue>
+  bool reverse(Queue& q, double* out, std::size_t goal_p) {
+    const int dir_step = diagonals ? 1 : 2;
+    out[goal_p] = 0.0;
+    q.push({0.0, 0.0, static_cast<std::uint32_t>(goal_p)});
+    while (!q.empty()) {
+      const Entry e = q.pop();
+      const std::size_t b = e.state;
+      if (e.g > out[b]) continue;
+      if (out_of_budget()) return false;
+      ++expansions;
+      const double enter = e.g + ((clearance_on && (grid[b] & kNear)) ? clear_cost : 0.0);
+      for (int d = 0; d < 8; d += dir_step) {
+        const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
+        if (grid[a] & kBlocked) continue;
+        if ((d & 1) && ((grid[a + kDirX[d]] | grid[a + static_cast<std::ptrdiff_t>(kDirY[d]) * pw]) & kBlocked)) {
+          continue;
+        }
+        const double nd = enter + move_cost[d];
+        if (nd < out[a]) {
+          out[a] = nd;
+          q.push({nd, nd, static_cast<std::uint32_t>(a)});
+        }
+      }
+    }
+    return true;
   }
 
   // Returns the goal's state, or -1 (no path, or stopped: see timed_out).
@@ -144,11 +190,7 @@ struct Search {
       if (e.g > nodes[e.state].g) continue;  // stale: a cheaper entry for this state came later
       const std::size_t p = e.state / slots;
       if (p == goal_p) return e.state;
-      if (expansions >= term.max_iterations ||
-          (expansions > 0 && expansions % kCheckEvery == 0 && clock->elapsed_ms() > term.budget_ms)) {
-        timed_out = true;
-        return -1;
-      }
+      if (out_of_budget()) return -1;
       ++expansions;
       const int in_slot = static_cast<int>(e.state % slots);
       const int in_dir = turns_on ? in_slot : kNoDir;
@@ -165,6 +207,7 @@ struct Search {
         if (in_dir != kNoDir && in_dir != d) ng += turn_cost;
         if (clearance_on && (code & kNear)) ng += clear_cost;
         const std::uint32_t s = static_cast<std::uint32_t>(nq * slots + (turns_on ? d : 0));
+        if (hcell && hcell[nq] == kInf) continue;  // the goal cannot be reached from there
         Node& n = nodes[s];
         if (n.stamp == epoch && n.g <= ng) continue;
         n = {ng, epoch, static_cast<std::uint8_t>(d | (in_slot << 4))};
@@ -281,32 +324,57 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const std::uint32_t start_s = static_cast<std::uint32_t>(start_p * slots + (turns_on ? kNoDir : 0));
   nodes_[start_s] = {0.0, epoch_, 0};
 
-  std::int64_t found;
-  if (bucketed) {
-    const std::size_t ring = static_cast<std::size_t>(s.move_cost[0] * 2 + s.turn_cost + s.clear_cost) + 1;
-    if (buckets_.size() < ring) buckets_.resize(ring);
-    for (auto& b : buckets_) b.clear();
-    BucketQueue q{buckets_};
-    q.cur_f = s.h(start_p);
-    // A larger ring left from an earlier solve is harmless: slot() takes the modulus of its size.
+  // Weighted turns make the distance-only heuristic weak (the clearance term is most of F on a
+  // cluttered map): search backwards over cells first for an exact turn-free cost-to-go.
+  const bool two_phase = turns_on;
+  if (two_phase) {
+    hcell_.assign(cells, kInf);
+    s.hcell = hcell_.data();
+  }
+  std::int64_t found = -1;
+  auto search = [&](auto make_queue) {
+    if (two_phase) {
+      auto rq = make_queue(0.0);
+      const std::uint8_t start_code = grid_[start_p];
+      grid_[start_p] = static_cast<std::uint8_t>(start_code & ~kBlocked);
+      const bool done = s.reverse(rq, hcell_.data(), goal_p);
+      grid_[start_p] = start_code;
+      if (!done) return;
+      if (hcell_[start_p] == kInf) return;  // no path
+    }
+    auto q = make_queue(s.h(start_p));
     found = s.run(q, start_s, goal_p);
+  };
+  if (bucketed) {
+    // Ring: a move's largest f increase, its cost plus the heuristic's largest drop (at most
+    // the cost of the move back).
+    const std::size_t ring = static_cast<std::size_t>(2 * (s.move_cost[0] + s.clear_cost) + s.turn_cost) + 1;
+    if (buckets_.size() < ring) buckets_.resize(ring);
+    // A larger ring left from an earlier solve is harmless: slot() takes the modulus of its size.
+    search([&](double f0) {
+      for (auto& b : buckets_) b.clear();
+      BucketQueue q{buckets_};
+      q.cur_f = f0;
+      return q;
+    });
   } else {
-    // Band width: the cheapest move; ring: a move's largest f increase (its cost plus the
-    // heuristic's largest drop), in bands.
+    // Band width: the cheapest move; ring: a move's largest f increase, in bands.
     const double diag = s.diagonals ? s.move_cost[1] : s.move_cost[0];
     const double cheapest = std::min(s.move_cost[0], diag);
     const double widest = std::max(s.move_cost[0], diag) + s.turn_cost + s.clear_cost;
     double band = cheapest > 0.0 ? cheapest : 1.0;
-    double span = (widest + kSqrt2 * m.weights.distance) / band + 2.0;
+    double span = (2.0 * widest + kSqrt2 * m.weights.distance) / band + 2.0;
     if (span > kMaxBuckets) {  // a few very large weights: wider bands, a bigger heap per band
       band *= span / kMaxBuckets;
       span = kMaxBuckets;
     }
     const std::size_t ring = static_cast<std::size_t>(span) + 1;
     if (buckets_.size() != ring) buckets_.resize(ring);
-    BandQueue q{buckets_, band, 0, 0, Later{}};
-    q.start(s.h(start_p));
-    found = s.run(q, start_s, goal_p);
+    search([&](double f0) {
+      BandQueue q{buckets_, band, 0, 0, Later{}};
+      q.start(f0);
+      return q;
+    });
   }
 
   result.iterations = s.expansions;

@@ -34,6 +34,7 @@ class AStarPlanner final : public Planner {
   std::uint32_t epoch_ = 0;
   std::vector<std::uint8_t> grid_;           ///< padded lattice: blocked / near-obstacle bits
   std::vector<std::uint8_t> row_near_;       ///< scratch for the near-obstacle dilation
+  std::vector<double> hcell_;                ///< per padded cell: turn-free cost to the goal
   /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
   std::vector<std::vector<Entry>> buckets_;
 };

@@ -267,11 +267,18 @@ TEST(AStar, IterationCapGivesTimeout) {
   const PlanResult r = planner.solve(req);
   EXPECT_EQ(r.status, PlanStatus::Timeout);
   EXPECT_EQ(r.iterations, 5);
-  req.termination.budget_ms = 0.0;  // a spent budget is only noticed at the first check
+  // A spent budget is noticed at the first check, after 1024 expansions: a 50x50 search (with
+  // turns weighted, a backward pass over all 2500 cells first) times out, a 20x20 one does not.
+  req.termination.budget_ms = 0.0;
   req.termination.max_iterations = std::numeric_limits<long>::max();
   req.goal = {49, 0};
+  EXPECT_EQ(planner.solve(req).status, PlanStatus::Timeout);
+  const Lattice small(20, 20, 1.0);
+  req.lattice = &small;
+  req.goal = {19, 0};
   const PlanResult quick = planner.solve(req);
-  EXPECT_EQ(quick.status, PlanStatus::Exact);  // 49 expansions: below the first check
+  EXPECT_EQ(quick.status, PlanStatus::Exact);
+  EXPECT_LT(quick.iterations, 1024);
 }
 
 TEST(AStar, DeterministicAcrossRunsAndReuse) {
