@@ -168,5 +168,31 @@ TEST(ConvexDecompose, Comb) {
   }
 }
 
+TEST(ConvexDecompose, Spiral) {
+  // A strip 1 m wide wound twice round: far from star-shaped, every piece must stay inside it.
+  std::vector<Vec2> outer, inner;
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 4 * std::numbers::pi * i / 200;
+    const double r = 1.5 + 0.5 * t;
+    outer.push_back({(r + 0.5) * std::cos(t), (r + 0.5) * std::sin(t)});
+    inner.push_back({(r - 0.5) * std::cos(t), (r - 0.5) * std::sin(t)});
+  }
+  std::vector<Vec2> v = outer;
+  v.insert(v.end(), inner.rbegin(), inner.rend());
+  ASSERT_FALSE(polygon_problem(v)) << *polygon_problem(v);
+  check_pieces(v, convex_decompose(v));
+}
+
+TEST(ConvexDecompose, MaximumSizeStar) {
+  Rng rng(13, "big");
+  std::vector<Vec2> v;
+  do {
+    v = star(rng, 1024, 20.0, 40.0, Vec2(0, 0));
+  } while (polygon_problem(v));
+  const auto pieces = convex_decompose(v);
+  check_pieces(v, pieces);
+  EXPECT_LT(pieces.size(), 1024u);
+}
+
 }  // namespace
 }  // namespace dmiasim

@@ -426,6 +426,71 @@ TEST(PhysicsWorld, RobotOverlapsNameTheObstacleOrTheMap) {
   EXPECT_EQ(w.robot_overlaps(), (std::vector<int>{-1, 1}));
 }
 
+TEST(PhysicsWorld, JumpsReanchorKinematicLaws) {
+  ScenarioSpec s = empty_spec(40, 40);
+  ObstacleSpec v = box_at("v", MotionKind::Velocity, {2, 2});
+  v.velocity_mps = {1, 0};
+  ScheduleSpec j;
+  j.step = 10;
+  j.pose.position_m = {20, 20};
+  v.schedule.push_back(j);
+  s.obstacles.push_back(v);
+  ObstacleSpec wp = box_at("wp", MotionKind::Waypoints, {0, 0}, 0.2);
+  wp.waypoints.points_m = {{2, 30}, {12, 30}};
+  wp.waypoints.mode = WaypointMode::Once;
+  wp.waypoints.speed_mps = 1;
+  j.pose.position_m = {5, 10};
+  j.pose.angle_deg = 90;
+  wp.schedule.push_back(j);
+  s.obstacles.push_back(wp);
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  for (long k = 1; k <= 9; ++k) w.step(k, park(m));
+  expect_near(w.body(0).position_m, {2.9, 2});
+  w.step(10, park(m));
+  expect_near(w.body(0).position_m, {20, 20});
+  expect_near(w.body(1).position_m, {5, 10});
+  EXPECT_DOUBLE_EQ(w.body(1).angle_rad, M_PI / 2);
+  for (long k = 11; k <= 15; ++k) w.step(k, park(m));
+  expect_near(w.body(0).position_m, {20.5, 20});
+  // The waypoint path moved with the body: 0.5 m further along it.
+  expect_near(w.body(1).position_m, {5.5, 10});
+  for (long k = 16; k <= 200; ++k) w.step(k, park(m));
+  expect_near(w.body(1).position_m, {12 - 2 + 5 - 1, 10});  // the shifted last point (14, 10)
+}
+
+TEST(PhysicsWorld, AbsentBodiesAreNotOverlappedAndDoNotCollide) {
+  ScenarioSpec s = empty_spec(20, 10);
+  ObstacleSpec door = box_at("door", MotionKind::Static, {10, 5}, 1.0);
+  door.present = false;
+  ScheduleSpec appear;
+  appear.step = 5;
+  appear.action = ScheduleAction::Appear;
+  door.schedule.push_back(appear);
+  s.obstacles.push_back(door);
+  // A ball that passes the door's place before it appears, then bounces off it on the way back.
+  s.obstacles.push_back(ball_at("ball", {7, 5}, {20, 0}, 0.4));
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  w.step(1, {10, 5});
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{});
+  const double x1 = w.body(1).position_m.x();
+  EXPECT_GT(x1, 8.9);
+  w.step(2, {10, 5});
+  EXPECT_GT(w.body(1).position_m.x(), 10.9);  // straight through the absent door
+  for (long k = 3; k <= 5; ++k) w.step(k, {10, 5});
+  EXPECT_EQ(w.robot_overlaps(), std::vector<int>{0});
+  // Bounce off the right wall (x = 20), then off the door's right face (x = 11).
+  double max_x = 0, min_x_after = 100;
+  for (long k = 6; k <= 20; ++k) {
+    w.step(k, park(m));
+    max_x = std::max(max_x, w.body(1).position_m.x());
+    min_x_after = std::min(min_x_after, w.body(1).position_m.x());
+  }
+  EXPECT_LT(max_x, 20.0 - 0.4 + 0.03);
+  EXPECT_GT(min_x_after, 11.0 + 0.4 - 0.03);
+}
+
 TEST(StaticWalls, RectanglesCoverExactlyTheBlockedCells) {
   for (int trial = 0; trial < 3; ++trial) {
     const int w = 512, h = 512;
