@@ -3,7 +3,9 @@
 // (so Box2D pushes dynamic bodies out of the way), and after the Box2D step puts the body exactly
 // there with SetTransform. That also sidesteps b2_maxTranslation (2 m per step): a mover faster
 // than 2 m / dt_s would be clamped by the solver, but the SetTransform after the step restores
-// the law's pose, so its motion stays exact (only its push on dynamic bodies is clamped).
+// the law's pose, so its motion stays exact (only its push on dynamic bodies is clamped). The
+// same holds for b2_maxRotation (90 degrees per step). Dynamic bodies have no law to restore:
+// Box2D clamps them to 2 m per step, i.e. to 2 / dt_s m/s (20 m/s at dt_s = 0.1).
 #include "physics/world.h"
 
 #include <box2d/b2_distance.h>
@@ -299,6 +301,9 @@ struct PhysicsWorld::Impl {
     return pts.front();
   }
 
+  // The paper's crawling obstacle O1..O8 ("Algorithms comparison"): each step it crawls forward
+  // a square or stays. Draws come from the one "obstacles" stream, crawlers in file order, and
+  // only while present, so they never depend on the planner or the robot.
   void crawl(int i) {
     Obstacle& o = obs[i];
     std::vector<Cell> cells = o.state.crawler_cells;
