@@ -194,5 +194,22 @@ TEST(ConvexDecompose, MaximumSizeStar) {
   EXPECT_LT(pieces.size(), 1024u);
 }
 
+TEST(ConvexDecompose, RandomVertexSoupAcceptedOnlyWhenSimple) {
+  // Random vertex lists are mostly self-intersecting; whatever polygon_problem accepts must
+  // decompose into pieces that tile it (a missed crossing would break the area sum).
+  Rng rng(14, "soup");
+  int accepted = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int n = rng.uniform_int(3, 9);
+    std::vector<Vec2> v;
+    for (int i = 0; i < n; ++i) v.push_back({rng.uniform_int(0, 6) * 0.5, rng.uniform_int(0, 6) * 0.5});
+    if (polygon_problem(v)) continue;
+    ++accepted;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    check_pieces(v, convex_decompose(v));
+  }
+  EXPECT_GT(accepted, 200);
+}
+
 }  // namespace
 }  // namespace dmiasim

@@ -491,6 +491,35 @@ TEST(PhysicsWorld, AbsentBodiesAreNotOverlappedAndDoNotCollide) {
   EXPECT_GT(min_x_after, 11.0 + 0.4 - 0.03);
 }
 
+TEST(PhysicsWorld, SameModelSameMotion) {
+  ScenarioSpec s = empty_spec(30, 20);
+  s.seed = 9;
+  Rng rng(9, "scene");
+  for (int i = 0; i < 6; ++i)
+    s.obstacles.push_back(ball_at(std::string(1, 'b').append(std::to_string(i)), {3.0 + 4 * i, 10.0},
+                                  {rng.uniform() * 6 - 3, rng.uniform() * 6 - 3}, 0.6));
+  ObstacleSpec c;
+  c.id = "worm";
+  c.motion = MotionKind::Crawler;
+  c.crawler.cells = {{5, 3}, {4, 3}, {3, 3}};
+  s.obstacles.push_back(c);
+  const Model m = compile(s);
+  auto trace = [&] {
+    PhysicsWorld w(m);
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the poses' bits
+    for (long k = 1; k <= 500; ++k) {
+      w.step(k, park(m));
+      for (int i = 0; i < w.body_count(); ++i) {
+        const double vals[3] = {w.body(i).position_m.x(), w.body(i).position_m.y(), w.body(i).angle_rad};
+        const auto* bytes = reinterpret_cast<const unsigned char*>(vals);
+        for (std::size_t b = 0; b < sizeof vals; ++b) h = (h ^ bytes[b]) * 1099511628211ull;
+      }
+    }
+    return h;
+  };
+  EXPECT_EQ(trace(), trace());
+}
+
 TEST(StaticWalls, RectanglesCoverExactlyTheBlockedCells) {
   for (int trial = 0; trial < 3; ++trial) {
     const int w = 512, h = 512;
