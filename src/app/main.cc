@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "app/compare_command.h"
 #include "app/run_command.h"
 #include "core/error.h"
 #if __has_include("app/scen_command.h")
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
 
   // One registration per subcommand file; compare, sweep and report join here.
   dmiasim::add_run_command(app, action);
+  dmiasim::add_compare_command(app, action);
 #ifdef DMIASIM_HAVE_SCEN_COMMAND
   add_scen_command(app, action);
 #endif

@@ -1,0 +1,84 @@
+#include "app/compare_command.h"
+
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "core/error.h"
+#include "scenario/loader.h"
+#include "sim/compare.h"
+#include "sim/outputs.h"
+
+namespace dmiasim {
+
+int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::ostream& err) {
+  CompareOptions co;
+  try {
+    co.scenario = o.scenario;
+    co.planners = parse_planner_list(o.planners);
+    co.seeds = parse_seeds(o.seeds);
+    co.equal_time = o.equal_time;
+    for (const std::string& kv : o.sets) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw InputError({}, "--set", "'" + kv + "' is not KEY.PATH=VALUE", "e.g. --set planner.dmia.danger_radius=2");
+      }
+      co.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+  } catch (const InputError& e) {
+    err << "dmiasim compare: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  try {
+    // The output folder is checked before hours of runs, and again when it is written.
+    const std::string name = load_scenario_file(co.scenario, co.sets).name;
+    const std::string dir = o.out_dir.empty() ? default_compare_dir(name) : o.out_dir;
+    std::error_code ec;
+    if (std::filesystem::exists(dir, ec) && !o.force) {
+      err << "dmiasim compare: " << dir << " exists; use --force to replace it\n";
+      return kExitBadInput;
+    }
+    if (!o.quiet) {
+      co.progress = [&err](std::size_t done, std::size_t total) {
+        err << "\rdmiasim compare: run " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+      };
+    }
+    const CompareResult res = run_compare(co);
+    write_compare(res, dir, o.force);
+    out << compare_table(res) << "output in " << dir << "\n";
+    out.flush();
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const OutputError& e) {
+    err << "dmiasim compare: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    err << "dmiasim compare: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+void add_compare_command(CLI::App& app, std::function<int()>& action) {
+  auto opts = std::make_shared<CompareCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "Run several planners over several seeds on one scenario and tabulate them (paper Table 1)");
+  cmd->add_option("scenario", opts->scenario, "Scenario file (YAML)")->required();
+  cmd->add_option("--planners", opts->planners, "Comma-separated planners (default dmia,ais,astar,dstar-lite)");
+  cmd->add_option("--seeds", opts->seeds, "Seeds: 1-20, 1,3,5 or 7 (default 1-20)");
+  cmd->add_flag("--equal-time", opts->equal_time,
+                "Give ais, at each event, the wall time dmia used at the same event of the same seed; "
+                "ais's stall rule is switched off so it uses the whole budget (paper, Table 1)");
+  cmd->add_option("--out", opts->out_dir, "Output folder (default out/compare-<scenario name>)");
+  cmd->add_flag("--force", opts->force, "Replace the output folder if it exists");
+  cmd->add_option("--set", opts->sets, "Override any scenario key for every run: KEY.PATH=VALUE (repeatable)");
+  cmd->add_flag("-q,--quiet", opts->quiet, "No progress on stderr");
+  cmd->callback([opts, &action] { action = [opts] { return run_compare_command(*opts, std::cout, std::cerr); }; });
+}
+
+}  // namespace dmiasim
