@@ -335,6 +335,16 @@ struct PhysicsWorld::Impl {
     b->SetAngularVelocity(static_cast<float>(w));
   }
 
+  // Puts a kinematic body on (p, a) if the Box2D step left it measurably elsewhere.
+  static void settle(b2Body* b, const Vec2& p, double a) {
+    const double off_m = (from_b2(b->GetPosition()) - p).norm();
+    const double off_rad = std::abs(std::remainder(b->GetAngle() - a, 2 * kPi));
+    // Float resolution at the body's coordinates, and never below a micrometre.
+    const double tol_m = 1e-6 + 4e-7 * p.lpNorm<Eigen::Infinity>();
+    if (off_m > tol_m || off_rad > 1e-6)
+      b->SetTransform(to_b2(p), static_cast<float>(std::remainder(a, 2 * kPi)));
+  }
+
   void step(long k, const Vec2& robot_target_m) {
     struct Before {
       bool present;
@@ -380,20 +390,20 @@ struct PhysicsWorld::Impl {
 
     world.Step(static_cast<float>(dt_s()), 8, 3);
 
-    // Put kinematic bodies exactly where their laws say.
+    // The state holds the laws' exact poses; the Box2D bodies are re-placed only when the solver
+    // left them off target (a b2_maxTranslation / b2_maxRotation clamp). Re-placing every body
+    // every step would shrink its predicted broad-phase box and re-insert it in the tree again.
     for (Obstacle& o : obs) {
       switch (o.spec->motion) {
         case MotionKind::Velocity:
         case MotionKind::Waypoints:
-          o.body->SetTransform(to_b2(o.target_m), static_cast<float>(std::remainder(o.target_rad, 2 * kPi)));
+          settle(o.body, o.target_m, o.target_rad);
           o.state.position_m = o.target_m;
           o.state.angle_rad = o.target_rad;
           break;
         case MotionKind::Crawler:
-          for (std::size_t q = 0; q < o.squares.size(); ++q) {
-            o.squares[q]->SetTransform(to_b2(cell_centre(o.state.crawler_cells[q])), 0.0f);
-            o.squares[q]->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
-          }
+          for (std::size_t q = 0; q < o.squares.size(); ++q)
+            settle(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
           break;
         case MotionKind::Dynamic:
           o.state.position_m = from_b2(o.body->GetPosition());
