@@ -10,15 +10,13 @@
 
 namespace dmiasim {
 
-void ClonalSearch::mutate_clone(Antibody& ab, const ClonalParams& params, MutationScope scope, int radius,
-                                const DangerArea& area, ScoreContext& sc, Rng& rng) {
-  // A few tries for the one sure mutation: a draw can pick a segment that reconnects unchanged.
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    if (ops_.mutate(ab, scope, radius, area, sc, rng)) break;
+bool ClonalSearch::mutate_clone(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
+                                ScoreContext& sc, Rng& rng) {
+  // A few tries: a draw can pick a segment that reconnects to exactly what was there.
+  for (int attempt = 0; attempt < kMutationTries; ++attempt) {
+    if (ops_.mutate(ab, scope, radius, area, sc, rng)) return true;
   }
-  for (int extra = 0; extra < kMaxExtraMutations && rng.bernoulli(params.mutation_rate); ++extra) {
-    ops_.mutate(ab, scope, radius, area, sc, rng);
-  }
+  return false;
 }
 
 ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalParams& params, MutationScope scope,
@@ -27,27 +25,42 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
   const int n_clones = std::max(1, params.clones);
   const int q_total = std::max(1, params.population);
   const int n_selected = std::max(1, params.selected);
+  ops_.begin_run();
   Outcome out;
   out.best = memory;
   parents_.resize(1);
   parents_[0] = memory;
-  // Step 3: N clones of the memory cell.
-  clones_.resize(static_cast<std::size_t>(n_clones));
-  for (Antibody& c : clones_) c = memory;
+  counts_.assign(1, n_clones);  // Step 3: N clones of the memory cell
   int stall = 0;
   for (;;) {
-    // Step 4: danger mutation (or whole-path mutation), crossover, then duplicates removed below.
-    for (Antibody& c : clones_) mutate_clone(c, params, scope, radius, area, sc, rng);
-    for (std::size_t i = 0; i + 1 < clones_.size(); i += 2) {
+    // Steps 3/7 + 4: clone each parent counts_[i] times and mutate each clone with probability
+    // T_m. A clone left unmutated (or that reconnects unchanged) is a copy of its parent, which
+    // is in the pool already: Step 4 would delete it as "the same one", so it is never built.
+    // If the draw mutates none, one clone of the best is mutated, so every generation explores.
+    std::size_t n_active = 0;
+    auto spawn = [&](const Antibody& parent) {
+      if (n_active == clones_.size()) clones_.emplace_back();
+      Antibody& c = clones_[n_active];
+      c = parent;
+      if (mutate_clone(c, scope, radius, area, sc, rng)) ++n_active;
+    };
+    for (std::size_t i = 0; i < parents_.size(); ++i) {
+      for (int k = 0; k < counts_[i]; ++k) {
+        if (rng.bernoulli(params.mutation_rate)) spawn(parents_[i]);
+      }
+    }
+    if (n_active == 0) spawn(parents_[0]);
+    // Crossover of consecutive pairs with probability T_x.
+    for (std::size_t i = 0; i + 1 < n_active; i += 2) {
       if (rng.bernoulli(params.crossover_rate)) ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng);
     }
-    for (Antibody& c : clones_) c.hash = path_hash(c.path);
+    for (std::size_t i = 0; i < n_active; ++i) clones_[i].hash = path_hash(clones_[i].path);
     ++out.generations;
     ++limits.generations_done;
 
     // Rank the mutated clones together with the last selected ones (elitist: the best never
     // gets lost, so "unchanged for g* generations" is well defined), lowest affinity first.
-    const int n_c = static_cast<int>(clones_.size()), n_all = n_c + static_cast<int>(parents_.size());
+    const int n_c = static_cast<int>(n_active), n_all = n_c + static_cast<int>(parents_.size());
     auto at = [&](int i) -> const Antibody& {
       return i < n_c ? clones_[static_cast<std::size_t>(i)] : parents_[static_cast<std::size_t>(i - n_c)];
     };
@@ -103,12 +116,6 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
     }
     if (!any) fitness_[0] = 1.0;
     clone_counts(fitness_, q_total, counts_);
-    clones_.resize(static_cast<std::size_t>(q_total));
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < parents_.size(); ++i) {
-      for (int c = 0; c < counts_[i]; ++c) clones_[k++] = parents_[i];
-    }
-    assert(k == clones_.size());
   }
   return out;
 }

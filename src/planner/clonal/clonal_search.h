@@ -37,19 +37,18 @@ class ClonalSearch {
               const DangerArea& area, ScoreContext& sc, Rng& rng, ClonalLimits& limits,
               std::vector<double>& best_per_generation);
 
-  /// Step 4 on one clone: one mutation always (an unchanged clone would only be removed as a
-  /// duplicate), then one more with probability T_m each time, at most kMaxExtraMutations more.
-  void mutate_clone(Antibody& ab, const ClonalParams& params, MutationScope scope, int radius,
-                    const DangerArea& area, ScoreContext& sc, Rng& rng);
+  /// Step 4 on one clone: one mutation (Operators::mutate), retried up to kMutationTries times
+  /// when the draw happens to reconnect the segment unchanged. False if it stayed unchanged.
+  bool mutate_clone(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
+                    Rng& rng);
 
-  static constexpr int kMaxExtraMutations = 3;
+  static constexpr int kMutationTries = 3;
 
  private:
   Operators ops_;
   std::vector<Antibody> clones_, parents_, next_parents_;
   std::vector<int> order_, counts_;
   std::vector<double> fitness_;
-  std::vector<char> proliferates_;
 };
 
 /// How the shared solve() runs for one planner.

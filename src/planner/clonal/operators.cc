@@ -33,11 +33,54 @@ void DangerArea::build(const Lattice& lat, std::span<const Cell> points, int rad
   }
 }
 
+namespace {
+constexpr std::uint8_t kEnter = 1;  // may be entered (the target is always enterable)
+constexpr std::uint8_t kOcc = 2;    // not free: occupied (or outside the lattice)
+constexpr std::uint8_t kNear = 4;   // clearance term B: 8-adjacent to an occupied cell
+}  // namespace
+
+namespace {
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  std::uint64_t z = h ^ (v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+std::uint64_t cell_key(Cell c) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x)) << 32) | static_cast<std::uint32_t>(c.y);
+}
+}  // namespace
+
+void Operators::begin_run() {
+  if (cache_.size() != kCacheSize) cache_.resize(kCacheSize);
+  if (++cache_epoch_ == 0) {
+    for (CacheEntry& e : cache_) e.epoch = 0;
+    cache_epoch_ = 1;
+  }
+}
+
 bool Operators::search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out,
                        bool skip_first) {
-  const Lattice& lat = sc.lattice();
+  if (cache_.size() != kCacheSize) begin_run();
+  const std::uint64_t key = mix(mix(mix(box_key_, cell_key(from)), cell_key(to)),
+                                static_cast<std::uint64_t>((in_dir + 1) * 16 + (out_dir + 1)));
+  CacheEntry& slot = cache_[key & (kCacheSize - 1)];
+  if (slot.epoch == cache_epoch_ && slot.key == key) {
+    if (slot.found) out.insert(out.end(), slot.cells.begin() + (skip_first ? 1 : 0), slot.cells.end());
+    return slot.found;
+  }
+  slot.epoch = cache_epoch_;
+  slot.key = key;
+  slot.cells.clear();
+  slot.found = search_uncached(from, in_dir, to, out_dir, sc, slot.cells);
+  if (slot.found) out.insert(out.end(), slot.cells.begin() + (skip_first ? 1 : 0), slot.cells.end());
+  return slot.found;
+}
+
+bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out) {
   const CostModel& m = sc.cost();
-  const std::size_t states = static_cast<std::size_t>(bw_) * bh_ * 9;
+  const int pw = bw_ + 2, ph = bh_ + 2;  // the box with a ring that is never entered
+  const std::size_t states = static_cast<std::size_t>(pw) * ph * 9;
   if (stamp_.size() < states) {
     g_.resize(states);
     parent_.resize(states);
@@ -48,101 +91,146 @@ bool Operators::search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext
     std::fill(stamp_.begin(), stamp_.end(), 0);
     epoch_ = 1;
   }
-  auto in_box = [&](Cell c) {
-    return c.x >= bx0_ && c.y >= by0_ && c.x < bx0_ + bw_ && c.y < by0_ + bh_;
-  };
-  auto local = [&](Cell c) { return (c.y - by0_) * bw_ + (c.x - bx0_); };
-  auto cell_of = [&](int li) { return Cell{bx0_ + li % bw_, by0_ + li / bw_}; };
+  auto pidx = [&](Cell c) { return (c.y - by0_ + 1) * pw + (c.x - bx0_ + 1); };
+  auto cell_of = [&](int p) { return Cell{bx0_ - 1 + p % pw, by0_ - 1 + p / pw}; };
   // Ties: lower f first, then the deeper entry, then the lower state, for a fixed order.
   const auto later = [](const Entry& x, const Entry& y) {
     if (x.f != y.f) return x.f > y.f;
     if (x.g != y.g) return x.g < y.g;
     return x.state > y.state;
   };
-  const int dir_step = m.connectivity == Connectivity::Eight ? 1 : 2;
+  const bool eight = m.connectivity == Connectivity::Eight;
+  const int dir_step = eight ? 1 : 2;
   const double wd = m.weights.distance, wt = m.weights.turn, wc = m.weights.clearance;
   const double penalty = sc.penalty();
+  const double diag_extra = (m.metric == Metric::Octile) ? (move_length(m, 1) - 1.0) : 0.0;
+  int offset[8];
+  double move_cost[8];
+  for (int d = 0; d < 8; ++d) {
+    offset[d] = kDirY[d] * pw + kDirX[d];
+    move_cost[d] = wd * move_length(m, d);
+  }
+  const int target = pidx(to);
+  const int tx = target % pw, ty = target / pw;
+  // Admissible and consistent: the distance part of F, plus one turn when the target is not
+  // straight ahead along the incoming direction.
+  auto h = [&](int p, int d) {
+    const int ddx = tx - p % pw, ddy = ty - p / pw;
+    const int ax = std::abs(ddx), ay = std::abs(ddy);
+    double v;
+    if (!eight) {
+      v = ax + ay;
+    } else {
+      v = std::max(ax, ay) + diag_extra * std::min(ax, ay);
+    }
+    v *= wd;
+    if (d != kNoDir && (ax | ay) != 0) {
+      const int k = std::max(ax, ay);
+      if (ddx != k * kDirX[d] || ddy != k * kDirY[d]) v += wt;
+    }
+    return v;
+  };
 
   heap_.clear();
-  const auto s0 = static_cast<std::uint32_t>(local(from) * 9 + (in_dir < 0 ? kNoDir : in_dir));
+  const int p0 = pidx(from);
+  const int d0 = in_dir < 0 ? kNoDir : in_dir;
+  const auto s0 = static_cast<std::uint32_t>(p0 * 9 + d0);
   stamp_[s0] = epoch_;
   g_[s0] = 0.0;
   parent_[s0] = -1;
-  heap_.push_back({heuristic(m, from, to), 0.0, s0});
+  heap_.push_back({h(p0, d0), 0.0, s0});
+  const std::uint8_t* code = codes_.data();
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), later);
     const Entry e = heap_.back();
     heap_.pop_back();
     if (e.g > g_[e.state]) continue;  // stale entry
-    const int li = static_cast<int>(e.state / 9);
-    const Cell c = cell_of(li);
-    if (c == to) {
+    const int p = static_cast<int>(e.state / 9);
+    if (p == target) {
       const std::size_t mark = out.size();
       for (std::int32_t s = static_cast<std::int32_t>(e.state); s >= 0; s = parent_[static_cast<std::size_t>(s)]) {
         out.push_back(cell_of(s / 9));
       }
       std::reverse(out.begin() + static_cast<std::ptrdiff_t>(mark), out.end());
-      if (skip_first) out.erase(out.begin() + static_cast<std::ptrdiff_t>(mark));
       return true;
     }
     const int d_in = static_cast<int>(e.state % 9);
     for (int d = 0; d < 8; d += dir_step) {
-      const Cell q{c.x + kDirX[d], c.y + kDirY[d]};
-      if (!in_box(q)) continue;
-      const int lq = local(q);
-      if (q != to && !enterable_[static_cast<std::size_t>(lq)]) continue;
+      const int q = p + offset[d];
+      const std::uint8_t cq = code[q];
+      if (q != target && !(cq & kEnter)) continue;
       // The move's eq. 3 cost (as step_cost) plus the penalty for what makes it infeasible.
-      double cost = wd * move_length(m, d) + (d_in != kNoDir && d_in != d ? wt : 0.0) + wc * sc.near(q);
-      int viol = lat.occupied(q) ? 1 : 0;
-      if ((d & 1) && (!lat.free(Cell{q.x, c.y}) || !lat.free(Cell{c.x, q.y}))) ++viol;  // corner cut
+      double cost = move_cost[d] + (d_in != kNoDir && d_in != d ? wt : 0.0) + ((cq & kNear) ? wc : 0.0);
+      int viol = (cq & kOcc) ? 1 : 0;
+      if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & kOcc)) ++viol;  // corner cut
       cost += penalty * viol;
-      if (q == to && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
-      const auto ns = static_cast<std::uint32_t>(lq * 9 + d);
+      if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
+      const auto ns = static_cast<std::uint32_t>(q * 9 + d);
       const double ng = e.g + cost;
       if (stamp_[ns] == epoch_ && g_[ns] <= ng) continue;
       stamp_[ns] = epoch_;
       g_[ns] = ng;
       parent_[ns] = static_cast<std::int32_t>(e.state);
-      heap_.push_back({ng + heuristic(m, q, to), ng, ns});
+      heap_.push_back({ng + h(q, d), ng, ns});
       std::push_heap(heap_.begin(), heap_.end(), later);
     }
   }
   return false;
 }
 
-bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor, int radius,
+bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor, Cell anchor2, int radius,
                           MutationScope scope, const DangerArea& area, ScoreContext& sc, Rng& rng,
                           Path& segment) {
   const Lattice& lat = sc.lattice();
   const int n = static_cast<int>(path.size());
   assert(0 <= a && a < b && b < n);
   const Cell ca = path[a], cb = path[b];
-  // The box around the anchor, grown to hold both ends, clipped to the lattice.
-  const int x0 = std::max(0, std::min({anchor.x - radius, ca.x, cb.x}));
-  const int y0 = std::max(0, std::min({anchor.y - radius, ca.y, cb.y}));
-  const int x1 = std::min(lat.width() - 1, std::max({anchor.x + radius, ca.x, cb.x}));
-  const int y1 = std::min(lat.height() - 1, std::max({anchor.y + radius, ca.y, cb.y}));
   if (!lat.inside(ca) || !lat.inside(cb)) return false;
+  // The box around the anchors, grown to hold path[a..b], clipped to the lattice.
+  int x0 = std::min(anchor.x, anchor2.x) - radius, x1 = std::max(anchor.x, anchor2.x) + radius;
+  int y0 = std::min(anchor.y, anchor2.y) - radius, y1 = std::max(anchor.y, anchor2.y) + radius;
+  for (int i = a; i <= b; ++i) {
+    x0 = std::min(x0, path[i].x);
+    x1 = std::max(x1, path[i].x);
+    y0 = std::min(y0, path[i].y);
+    y1 = std::max(y1, path[i].y);
+  }
+  x0 = std::max(0, x0);
+  y0 = std::max(0, y0);
+  x1 = std::min(lat.width() - 1, x1);
+  y1 = std::min(lat.height() - 1, y1);
   bx0_ = x0;
   by0_ = y0;
   bw_ = x1 - x0 + 1;
   bh_ = y1 - y0 + 1;
-  const std::size_t cells = static_cast<std::size_t>(bw_) * bh_;
-  enterable_.resize(cells);
+  const int pw = bw_ + 2, ph = bh_ + 2;
+  codes_.assign(static_cast<std::size_t>(pw) * ph, kOcc);  // the ring: never entered
   for (int y = y0; y <= y1; ++y) {
-    std::uint8_t* row = enterable_.data() + static_cast<std::size_t>(y - y0) * bw_;
+    std::uint8_t* row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
     for (int x = x0; x <= x1; ++x) {
-      row[x - x0] = (scope == MutationScope::WholePath || area.contains(Cell{x, y})) ? 1 : 0;
+      const Cell c{x, y};
+      std::uint8_t v = 0;
+      if (scope == MutationScope::WholePath || area.contains(c)) v |= kEnter;
+      if (!lat.free(c)) v |= kOcc;
+      if (sc.near(c)) v |= kNear;
+      row[x - x0] = v;
     }
   }
   // Kept cells (index <= a or > b) may not be entered: the new part cannot loop with the rest.
+  auto code_at = [&](Cell c) -> std::uint8_t& {
+    return codes_[static_cast<std::size_t>(c.y - y0 + 1) * pw + (c.x - x0 + 1)];
+  };
+  // The search depends on the box and on which of its cells are blocked (a set: xor of keys).
+  std::uint64_t blocked = 0;
   auto block = [&](Cell c) {
     if (c.x >= x0 && c.y >= y0 && c.x <= x1 && c.y <= y1) {
-      enterable_[static_cast<std::size_t>(c.y - y0) * bw_ + (c.x - x0)] = 0;
+      code_at(c) &= static_cast<std::uint8_t>(~kEnter);
+      blocked ^= mix(0, cell_key(c));
     }
   };
   for (int i = 0; i <= a; ++i) block(path[i]);
   for (int i = b + 1; i < n; ++i) block(path[i]);
+  box_key_ = mix(mix(mix(blocked, cell_key({x0, y0})), cell_key({x1, y1})), static_cast<std::uint64_t>(scope));
 
   const int in_dir = a >= 1 ? direction_of(path[a - 1], ca) : -1;
   const int out_dir = b + 1 < n ? direction_of(cb, path[b + 1]) : -1;
@@ -152,8 +240,9 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
     // Through a random free via cell of the box: a different route than the direct optimum.
     for (int attempt = 0; attempt < 4 && !found; ++attempt) {
       const Cell v{rng.uniform_int(x0, x1), rng.uniform_int(y0, y1)};
-      if (v == ca || v == cb || !lat.free(v)) continue;
-      if (!enterable_[static_cast<std::size_t>(v.y - y0) * bw_ + (v.x - x0)]) continue;
+      if (v == ca || v == cb) continue;
+      const std::uint8_t cv = code_at(v);
+      if (!(cv & kEnter) || (cv & kOcc)) continue;
       if (!search(ca, in_dir, v, -1, sc, segment, false)) {
         segment.clear();
         continue;
@@ -179,26 +268,37 @@ bool Operators::mutate(Antibody& ab, MutationScope scope, int radius, const Dang
   const int n = static_cast<int>(p.size());
   if (n < 2) return false;
   const int r = std::max(1, radius);
-  int j = -1;
+  int j = -1, j2 = -1;  // j <= j2: the segment runs from before j to after j2
   if (scope == MutationScope::DangerArea) {
-    // Definition 4: anchor at a point of the antibody that is 1 (occupied) in the area; once
-    // there is none, at any of its cells in the area, so a feasible antibody keeps improving.
+    // Definition 4: anchor at points of the antibody that are 1 (occupied) in the area; once
+    // there are none, at any of its cells in the area, so a feasible antibody keeps improving.
+    // Two anchors are drawn so that the ranges [j-R, j+R] of neighbouring danger points join
+    // into one segment (a block usually covers several consecutive path cells).
     int count = 0;
     for (int k = 1; k < n; ++k) {
-      if (lat.occupied(p[k]) && area.contains(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
+      if (lat.occupied(p[k]) && area.contains(p[k])) {
+        ++count;
+        if (rng.uniform_int(0, count - 1) == 0) j = k;
+        if (rng.uniform_int(0, count - 1) == 0) j2 = k;
+      }
     }
     if (count == 0) {
       for (int k = 0; k < n; ++k) {
-        if (area.contains(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
+        if (area.contains(p[k])) {
+          ++count;
+          if (rng.uniform_int(0, count - 1) == 0) j = k;
+          if (rng.uniform_int(0, count - 1) == 0) j2 = k;
+        }
       }
     }
     if (count == 0) return false;
+    if (j2 < j) std::swap(j, j2);
   } else {
-    j = rng.uniform_int(0, n - 1);
+    j = j2 = rng.uniform_int(0, n - 1);
   }
-  // Definition 4's index range [j-R, j+R].
+  // Definition 4's index range [j-R, j+R] (joined with [j2-R, j2+R]).
   int a = std::max(0, j - rng.uniform_int(1, r));
-  int b = std::min(n - 1, j + rng.uniform_int(1, r));
+  int b = std::min(n - 1, j2 + rng.uniform_int(1, r));
   if (scope == MutationScope::DangerArea) {
     // Only cells inside the danger area may be replaced: stop [a, b] at the first cell outside.
     for (int i = j - 1; i > a; --i) {
@@ -215,7 +315,7 @@ bool Operators::mutate(Antibody& ab, MutationScope scope, int radius, const Dang
     }
   }
   if (b <= a) return false;
-  if (!reconnect(p, a, b, p[j], r, scope, area, sc, rng, segment_)) return false;
+  if (!reconnect(p, a, b, p[j], p[std::min(j2, b)], r, scope, area, sc, rng, segment_)) return false;
   const int old_len = b - a + 1;
   if (static_cast<int>(segment_.size()) == old_len &&
       std::equal(segment_.begin(), segment_.end(), p.begin() + a)) {

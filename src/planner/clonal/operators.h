@@ -44,9 +44,9 @@ enum class MutationScope {
 /// churn per generation once warm).
 class Operators {
  public:
-  /// One mutation of `ab` in place: pick an anchor index j (DangerArea: an occupied cell of the
+  /// One mutation of `ab` in place: pick anchor indices j <= j2 (DangerArea: occupied cells of the
   /// antibody if it has any, as in Definition 4, else any of its cells inside the area; WholePath:
-  /// any index), pick a in [j-R, j-1] and b in [j+1, j+R], cut path(a, b) out and reconnect path[a]
+  /// one index, j2 = j), pick a in [j-R, j-1] and b in [j2+1, j2+R], cut path(a, b) out and reconnect path[a]
   /// to path[b] by reconnect(). DangerArea: [a, b] is shrunk so every replaced cell lies in the
   /// area, and every new cell does too. Updates f / violations / affinity incrementally (hash is
   /// left stale). False if nothing changed.
@@ -54,19 +54,23 @@ class Operators {
               Rng& rng);
 
   /// The randomised reconnection: a least-affinity route from path[a] to path[b] through the
-  /// allowed cells of the box `anchor` +- radius, either direct or through a random via cell
+  /// allowed cells of the box around `anchor` and `anchor2` (+- radius), either direct or through a random via cell
   /// (probability 1/2). Allowed: inside the lattice and the box, inside the area for DangerArea,
   /// and not a kept cell of the path (index <= a or > b), so no loop with the kept part can form;
   /// loops between the two legs are removed. Occupied cells and corner cuts may be used, at the
   /// eq. 3 penalty each, only when nothing free connects. Writes path[a..b]'s replacement
   /// (both ends included) to `segment`.
-  bool reconnect(std::span<const Cell> path, int a, int b, Cell anchor, int radius, MutationScope scope,
+  bool reconnect(std::span<const Cell> path, int a, int b, Cell anchor, Cell anchor2, int radius,
+                 MutationScope scope,
                  const DangerArea& area, ScoreContext& sc, Rng& rng, Path& segment);
 
   /// Crossover: at a cell both antibodies visit (inside the area for DangerArea) after which they
   /// differ, swap their tails; loops that form are removed. Rescores both. False if no such cell.
   bool crossover(Antibody& x, Antibody& y, MutationScope scope, const DangerArea& area, ScoreContext& sc,
                  Rng& rng);
+
+  /// Forgets the remembered local searches; call whenever the lattice, cost or area may differ.
+  void begin_run();
 
  private:
   struct Entry {
@@ -76,15 +80,28 @@ class Operators {
   // Local A* over (cell, incoming direction) in the current box; appends from..to to `out`
   // (without `from` if `skip_first`). out_dir: the fixed move after `to` (-1: none).
   bool search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out, bool skip_first);
+  bool search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out);
 
-  // The current box and which of its cells may be entered.
+  // The current box, and per cell of it (with a one-cell ring) what a move into it meets.
   int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;
-  std::vector<std::uint8_t> enterable_;
+  std::vector<std::uint8_t> codes_;
   std::vector<double> g_;
   std::vector<std::int32_t> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t epoch_ = 0;
   std::vector<Entry> heap_;
+  // Local searches are deterministic given (box, blocked cells, ends, directions): converged
+  // populations ask the same ones again and again, so results are remembered within a run.
+  struct CacheEntry {
+    std::uint64_t key = 0;
+    std::uint32_t epoch = 0;
+    bool found = false;
+    Path cells;
+  };
+  static constexpr std::size_t kCacheSize = 1024;  // direct-mapped, a power of 2
+  std::vector<CacheEntry> cache_;
+  std::uint32_t cache_epoch_ = 0;
+  std::uint64_t box_key_ = 0;
   Path segment_, spliced_, leg_;
   std::vector<int> seen_;          // remove_loops scratch
   std::vector<std::uint32_t> pos_stamp_;

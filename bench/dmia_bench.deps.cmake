@@ -1,0 +1,1 @@
+set(DMIASIM_BENCH_DEPS_dmia_bench dmiasim::planner_clonal dmiasim::planner_astar dmiasim::lattice dmiasim::core)
