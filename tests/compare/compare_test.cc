@@ -1,0 +1,285 @@
+// The comparison engine (sim/compare.h): row keys, exactness of astar, identical obstacle motion
+// across planners, determinism, the equal-time budgets, seed and planner list parsing, outputs.
+#include "sim/compare.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "planner/factory.h"
+#include "sim/outputs.h"
+
+namespace dmiasim {
+namespace {
+namespace fs = std::filesystem;
+
+// A small crawler world: a 4-square crawler wanders across the row the robot crosses, slowly
+// enough (0.3 cells per step) that it lands on the path and forces replans.
+constexpr const char* kScenario = R"(name: compare-small
+seed: 1
+dt_s: 0.1
+max_steps: 120
+cost: {connectivity: 8, metric: unit}
+map:
+  rows:
+    - ".............."
+    - ".............."
+    - "...##....##..."
+    - "...##....##..."
+    - ".............."
+    - "......##......"
+    - "......##......"
+    - ".............."
+    - ".............."
+    - "...##....##..."
+    - "...##....##..."
+    - ".............."
+    - ".............."
+    - ".............."
+obstacles:
+  - id: crawler
+    type: crawler
+    crawler: {cells: [[6, 9], [6, 10], [7, 10], [8, 10]], move_probability: 0.8}
+robot: {start: [0, 8], goal: [13, 8], speed_mps: 3.0}
+planner: {algorithm: dmia}
+)";
+
+class CompareTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = (fs::temp_directory_path() / ("compare_test-" + std::to_string(::getpid()))).string();
+    fs::create_directories(dir_);
+    file_ = dir_ + "/small.yaml";
+    std::ofstream(file_) << kScenario;
+    result_ = new CompareResult(run_compare(options()));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    result_ = nullptr;
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  static CompareOptions options(bool equal_time = false) {
+    CompareOptions o;
+    o.scenario = file_;
+    o.planners = {"dmia", "ais", "astar", "dstar-lite"};
+    o.seeds = {1, 2, 3};
+    o.equal_time = equal_time;
+    return o;
+  }
+  static std::string dir_, file_;
+  static CompareResult* result_;
+};
+std::string CompareTest::dir_, CompareTest::file_;
+CompareResult* CompareTest::result_ = nullptr;
+
+/// The json without the wall-time fields (every key ending in _ms), which vary between runs.
+nlohmann::json without_wall_times(nlohmann::json j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string& k = it.key();
+      if (k.size() >= 3 && k.compare(k.size() - 3, 3, "_ms") == 0) continue;
+      out[k] = without_wall_times(it.value());
+    }
+    return out;
+  }
+  if (j.is_array()) {
+    for (auto& v : j) v = without_wall_times(v);
+  }
+  return j;
+}
+
+TEST_F(CompareTest, JsonHasARowPerPlannerWithTheTableKeys) {
+  const nlohmann::json j = compare_json(*result_);
+  ASSERT_TRUE(j.contains("settings"));
+  EXPECT_EQ(j["settings"]["seeds"].size(), 3u);
+  ASSERT_TRUE(j["rows"].is_object());
+  EXPECT_EQ(j["rows"].size(), 4u);
+  for (const char* p : {"dmia", "ais", "astar", "dstar-lite"}) {
+    ASSERT_TRUE(j["rows"].contains(p)) << p;
+    const nlohmann::json& row = j["rows"][p];
+    for (const char* k : {"distance", "turns", "clearance", "f", "success", "collisions", "replans", "median_ms",
+                          "p95_ms", "ratio_mean", "ratio_median", "runs", "reached", "events", "ratio_events"}) {
+      EXPECT_TRUE(row.contains(k)) << p << "." << k;
+    }
+    EXPECT_EQ(row["runs"], 3);
+  }
+  EXPECT_EQ(j["runs"].size(), 12u);
+}
+
+TEST_F(CompareTest, AstarIsExactlyOptimalAtEveryEvent) {
+  const CompareRow& row = result_->rows[2];
+  ASSERT_EQ(row.planner, "astar");
+  ASSERT_TRUE(row.ratio_mean && row.ratio_median);
+  EXPECT_EQ(*row.ratio_mean, 1.0);
+  EXPECT_EQ(*row.ratio_median, 1.0);
+  EXPECT_EQ(row.ratio_events, row.events);
+  for (const CompareRun& r : result_->runs) {
+    if (r.planner != "astar") continue;
+    for (const CompareEvent& e : r.events) {
+      ASSERT_TRUE(e.ratio());
+      EXPECT_EQ(*e.ratio(), 1.0);
+    }
+  }
+}
+
+TEST_F(CompareTest, NoPlannerBeatsTheExactOptimum) {
+  for (const CompareRun& r : result_->runs) {
+    for (const CompareEvent& e : r.events) {
+      if (const auto q = e.ratio()) {
+        EXPECT_GE(*q, 1.0 - 1e-12) << r.planner << " seed " << r.seed;
+      }
+    }
+  }
+}
+
+TEST_F(CompareTest, RatesAndMeansAreInRange) {
+  for (const CompareRow& row : result_->rows) {
+    EXPECT_GE(row.success, 0.0) << row.planner;
+    EXPECT_LE(row.success, 1.0) << row.planner;
+    EXPECT_GE(row.collisions, 0.0);
+    EXPECT_GE(row.replans, 0.0);
+    EXPECT_LE(row.median_ms, row.p95_ms);
+    EXPECT_EQ(row.events, [&] {
+      int n = 0;
+      for (const CompareRun& r : result_->runs) n += r.planner == row.planner ? static_cast<int>(r.events.size()) : 0;
+      return n;
+    }());
+  }
+  long replans = 0;
+  for (const CompareRun& r : result_->runs) replans += r.replans;
+  EXPECT_GT(replans, 0);  // the crawler does land on paths: F/F* is measured beyond the first plan
+  // The exact planners reach the goal in this open world on every seed.
+  EXPECT_EQ(result_->rows[2].success, 1.0);
+  EXPECT_EQ(result_->rows[3].success, 1.0);
+}
+
+TEST_F(CompareTest, ObstaclesMoveTheSameWayForEveryPlanner) {
+  long moved_total = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const CompareRun* ref = nullptr;
+    for (const CompareRun& r : result_->runs) {
+      if (r.seed != seed) continue;
+      if (ref == nullptr) {
+        ref = &r;
+        continue;
+      }
+      const std::size_t n = std::min(ref->obstacle_trace.size(), r.obstacle_trace.size());
+      ASSERT_GT(n, 5u);
+      long moved_ref = 0, moved = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        ASSERT_EQ(ref->obstacle_trace[k], r.obstacle_trace[k]) << r.planner << " seed " << seed << " step " << k;
+        if (k > 0) {
+          moved_ref += ref->obstacle_trace[k] != ref->obstacle_trace[k - 1];
+          moved += r.obstacle_trace[k] != r.obstacle_trace[k - 1];
+        }
+      }
+      EXPECT_EQ(moved_ref, moved);
+      moved_total += moved;
+    }
+  }
+  EXPECT_GT(moved_total, 0);  // the crawler did crawl
+}
+
+TEST_F(CompareTest, TwoRunsGiveTheSameJsonApartFromWallTimes) {
+  const CompareResult again = run_compare(options());
+  EXPECT_EQ(without_wall_times(compare_json(*result_)).dump(), without_wall_times(compare_json(again)).dump());
+}
+
+TEST_F(CompareTest, EqualTimeGivesAisDmiasWallTimePerEvent) {
+  CompareOptions o = options(true);
+  o.planners = {"ais", "dmia"};  // dmia still runs first
+  o.seeds = {2};
+  const CompareResult r = run_compare(o);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[0].planner, "dmia");
+  EXPECT_EQ(r.rows[0].planner, "ais");  // rows keep the requested order
+  const CompareRun& dmia = r.runs[0];
+  const CompareRun& ais = r.runs[1];
+  std::vector<double> walls;
+  for (const CompareEvent& e : dmia.events) walls.push_back(e.wall_ms);
+  const double median = wall_stats(walls).median_ms;
+  for (std::size_t i = 0; i < ais.events.size(); ++i) {
+    EXPECT_EQ(ais.events[i].budget_ms, i < walls.size() ? walls[i] : median) << i;
+  }
+  for (const CompareEvent& e : dmia.events) EXPECT_TRUE(std::isinf(e.budget_ms));
+}
+
+TEST_F(CompareTest, EqualTimeNeedsBothClonalPlanners) {
+  CompareOptions o = options(true);
+  o.planners = {"ais", "astar"};
+  EXPECT_THROW(run_compare(o), InputError);
+}
+
+TEST_F(CompareTest, WritesThreeFilesAndRefusesAnExistingFolder) {
+  const std::string out = dir_ + "/out";
+  write_compare(*result_, out, false);
+  for (const char* f : {"compare.json", "compare.csv", "compare.md"}) EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  EXPECT_THROW(write_compare(*result_, out, false), OutputError);
+  EXPECT_NO_THROW(write_compare(*result_, out, true));
+  std::ifstream csv(out + "/compare.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 5);  // header + 4 planners
+  const std::string table = compare_table(*result_);
+  EXPECT_NE(table.find("F/F* median"), std::string::npos);
+}
+
+// A planner that records the budget it was given.
+class RecordingPlanner final : public Planner {
+ public:
+  explicit RecordingPlanner(std::vector<double>& seen) : seen_(seen) {}
+  std::string_view name() const override { return "recording"; }
+  PlanResult solve(const PlanRequest& request) override {
+    seen_.push_back(request.termination.budget_ms);
+    return {};
+  }
+
+ private:
+  std::vector<double>& seen_;
+};
+
+TEST(BudgetedPlanner, SetsTheBudgetPerCallThenTheFallback) {
+  std::vector<double> seen;
+  BudgetedPlanner p(std::make_unique<RecordingPlanner>(seen), {3.0, 5.0}, 4.0);
+  EXPECT_EQ(p.name(), "recording");
+  PlanRequest req;
+  req.termination.budget_ms = 99.0;
+  for (int i = 0; i < 4; ++i) p.solve(req);
+  EXPECT_EQ(seen, (std::vector<double>{3.0, 5.0, 4.0, 4.0}));
+  EXPECT_EQ(req.termination.budget_ms, 99.0);  // the caller's request is untouched
+  p.reset();
+  p.solve(req);
+  EXPECT_EQ(seen.back(), 3.0);
+}
+
+TEST(ParseSeeds, RangesListsAndSingles) {
+  EXPECT_EQ(parse_seeds("1-5"), (std::vector<std::uint64_t>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(parse_seeds("1,3,5"), (std::vector<std::uint64_t>{1, 3, 5}));
+  EXPECT_EQ(parse_seeds("7"), (std::vector<std::uint64_t>{7}));
+  EXPECT_EQ(parse_seeds("1-2,9"), (std::vector<std::uint64_t>{1, 2, 9}));
+  for (const char* bad : {"", "a", "3-1", "1,,2", "1,1", "-4", "1-", "1.5", "0-200000"}) {
+    EXPECT_THROW(parse_seeds(bad), InputError) << bad;
+  }
+  try {
+    parse_seeds("3-1");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key_path(), "--seeds");
+  }
+}
+
+TEST(ParsePlannerList, KnownNamesOnce) {
+  EXPECT_EQ(parse_planner_list("dmia,astar"), (std::vector<std::string>{"dmia", "astar"}));
+  EXPECT_THROW(parse_planner_list("dmia,rrt"), InputError);
+  EXPECT_THROW(parse_planner_list("dmia,dmia"), InputError);
+  EXPECT_THROW(parse_planner_list(""), InputError);
+}
+
+}  // namespace
+}  // namespace dmiasim
