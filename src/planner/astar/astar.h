@@ -13,7 +13,8 @@ class AStarPlanner final : public Planner {
  public:
   std::string_view name() const override { return "astar"; }
   /// Ignores request.memory and request.danger. Honours request.termination (iterations =
-  /// node expansions; a budget hit before the goal gives Timeout).
+  /// node expansions, counting the backward pass over cells that runs first when turns are
+  /// weighted; a budget hit before the goal gives Timeout, checked every 1024 expansions).
   PlanResult solve(const PlanRequest& request) override;
 
   /// A queue entry and a search record (public only so that astar.cc's helpers can name them).
