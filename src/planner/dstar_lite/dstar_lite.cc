@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -323,8 +324,16 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const std::uint32_t start = start_state_;
     const Entry top = heap_.front();
     const Key k_start = key_of(start);
-    const bool top_below_start = top.key.k1 < k_start.k1 || (top.key.k1 == k_start.k1 && top.key.k2 < k_start.k2);
-    if (!top_below_start && rhs_[start] <= g_[start]) break;
+    // The paper's TopKey < CalculateKey(s_start), made safe against rounding: sums of
+    // non-integer weights along different routes make exact k1 ties come out a few ulps apart,
+    // and stopping on the wrong side of a tie leaves stale g ahead of the robot. So every state
+    // with k1 up to the start's (within a relative 1e-9) is expanded, whatever its k2. With a
+    // consistent h, a tied state with k2 >= the start's can only lie in the start cell: the
+    // extra work is a handful of states.
+    const double slack = 1e-9 * std::max(1.0, std::abs(k_start.k1));
+    const bool top_below_start = top.key.k1 <= k_start.k1 + slack;
+    // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
+    if (!top_below_start && rhs_[start] == g_[start]) break;
     if (expansions >= term.max_iterations ||
         (expansions > 0 && expansions % kCheckEvery == 0 && clock.elapsed_ms() > term.budget_ms)) {
       return false;

@@ -1,0 +1,380 @@
+#include "planner/dstar_lite/dstar_lite.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "lattice/lattice.h"
+#include "planner/astar/astar.h"
+
+namespace dmiasim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTol = 1e-9;  // F agreement with the exact planner
+
+Lattice random_lattice(Rng& rng, int w, int h, double density) {
+  Lattice lat(w, h, 1.0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (rng.bernoulli(density)) lat.set_static({x, y}, true);
+    }
+  }
+  return lat;
+}
+
+// A serpentine: horizontal walls every 4 rows, each with a 2-cell gap at alternating ends.
+Lattice corridor_lattice(int w, int h) {
+  Lattice lat(w, h, 1.0);
+  int wall = 0;
+  for (int y = 3; y < h - 1; y += 4, ++wall) {
+    for (int x = 0; x < w; ++x) {
+      const bool gap = (wall % 2 == 0) ? x >= w - 2 : x < 2;
+      if (!gap) lat.set_static({x, y}, true);
+    }
+  }
+  return lat;
+}
+
+Cell random_free_cell(Rng& rng, const Lattice& lat) {
+  for (;;) {
+    const Cell c{rng.uniform_int(0, lat.width() - 1), rng.uniform_int(0, lat.height() - 1)};
+    if (lat.free(c)) return c;
+  }
+}
+
+CostModel random_model(Rng& rng, Connectivity conn, Metric metric) {
+  CostModel m;
+  m.connectivity = conn;
+  m.metric = metric;
+  m.weights.distance = 0.5 + 1.5 * rng.uniform();
+  m.weights.turn = rng.bernoulli(0.2) ? 0.0 : 2.0 * rng.uniform();
+  m.weights.clearance = rng.bernoulli(0.15) ? 0.0 : 0.1 + 1.9 * rng.uniform();
+  return m;
+}
+
+PlanRequest request(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
+  PlanRequest r;
+  r.lattice = &lat;
+  r.cost = &m;
+  r.start = start;
+  r.goal = goal;
+  return r;
+}
+
+void toggle(Lattice& lat, Cell c) {
+  if (lat.inside(c)) lat.set_static(c, !lat.is_static(c));
+}
+
+void toggle_block(Lattice& lat, Cell centre, int half) {
+  for (int dy = -half; dy <= half; ++dy) {
+    for (int dx = -half; dx <= half; ++dx) toggle(lat, Cell{centre.x + dx, centre.y + dy});
+  }
+}
+
+// D* Lite's answer must be the exact optimum, a valid path from start to goal, scored by evaluate().
+void expect_matches_exact(const PlanResult& d, const Lattice& lat, const CostModel& m, Cell start, Cell goal,
+                          const std::string& where) {
+  const PlanResult a = plan_exact(lat, m, start, goal);
+  ASSERT_EQ(to_string(d.status), to_string(a.status)) << where;
+  if (!has_path(a.status)) {
+    EXPECT_TRUE(d.path.empty()) << where;
+    return;
+  }
+  ASSERT_FALSE(d.path.empty()) << where;
+  EXPECT_EQ(d.path.front(), start) << where;
+  EXPECT_EQ(d.path.back(), goal) << where;
+  EXPECT_EQ(to_string(check_path(m, lat, d.path)), to_string(PathCheck::Ok)) << where;
+  EXPECT_NEAR(d.cost.total, a.cost.total, kTol) << where;
+  EXPECT_EQ(d.cost.total, evaluate(m, lat, d.path).total) << where;
+}
+
+TEST(DStarLite, Name) { EXPECT_EQ(DStarLitePlanner().name(), "dstar-lite"); }
+
+TEST(DStarLite, EdgeCostsAgreeWithCostModel) {
+  Rng rng(7, "test.dstar.edges");
+  for (int round = 0; round < 8; ++round) {
+    const Connectivity conn = round % 2 ? Connectivity::Four : Connectivity::Eight;
+    const Metric metric = (round / 2) % 2 ? Metric::Octile : Metric::Unit;
+    const CostModel m = random_model(rng, conn, metric);
+    Lattice lat = random_lattice(rng, 12, 9, 0.3);
+    const Cell start = random_free_cell(rng, lat), goal = random_free_cell(rng, lat);
+    DStarLitePlanner planner;
+    for (int change = 0; change < 3; ++change) {
+      planner.solve(request(lat, m, start, goal));
+      if (start == goal) break;
+      for (int y = 0; y < lat.height(); ++y) {
+        for (int x = 0; x < lat.width(); ++x) {
+          const Cell a{x, y};
+          for (int in = 0; in <= kNoDir; ++in) {
+            for (int d = 0; d < 8; ++d) {
+              const Cell b{x + kDirX[d], y + kDirY[d]};
+              const double want = move_allowed(m, lat, a, b) ? step_cost(m, lat, in, d, b) : kInf;
+              ASSERT_EQ(planner.edge_cost(a, in, d), want) << x << "," << y << " in " << in << " dir " << d;
+            }
+          }
+        }
+      }
+      for (int k = 0; k < 6; ++k) toggle(lat, random_free_cell(rng, lat));
+      if (lat.occupied(goal)) toggle(lat, goal);
+    }
+  }
+}
+
+TEST(DStarLite, MatchesAStarFromScratch) {
+  Rng rng(11, "test.dstar.scratch");
+  for (int round = 0; round < 24; ++round) {
+    const CostModel m = random_model(rng, round % 2 ? Connectivity::Four : Connectivity::Eight,
+                                     (round / 2) % 2 ? Metric::Octile : Metric::Unit);
+    const Lattice lat = random_lattice(rng, rng.uniform_int(8, 40), rng.uniform_int(8, 40), 0.25);
+    const Cell start = random_free_cell(rng, lat), goal = random_free_cell(rng, lat);
+    DStarLitePlanner planner;
+    expect_matches_exact(planner.solve(request(lat, m, start, goal)), lat, m, start, goal,
+                         "round " + std::to_string(round));
+  }
+}
+
+TEST(DStarLite, InvalidRequestsAsAStar) {
+  Lattice lat(10, 10, 1.0);
+  lat.set_static({5, 5}, true);
+  const CostModel m;
+  DStarLitePlanner planner;
+  EXPECT_EQ(planner.solve(request(lat, m, {-1, 0}, {3, 3})).status, PlanStatus::InvalidStart);
+  EXPECT_EQ(planner.solve(request(lat, m, {0, 0}, {10, 3})).status, PlanStatus::InvalidGoal);
+  EXPECT_EQ(planner.solve(request(lat, m, {0, 0}, {5, 5})).status, PlanStatus::InvalidGoal);
+  const PlanResult same = planner.solve(request(lat, m, {2, 2}, {2, 2}));
+  EXPECT_EQ(same.status, PlanStatus::Exact);
+  const Path only_start = {Cell{2, 2}};
+  EXPECT_EQ(same.path, only_start);
+  // The robot's own cell may be occupied.
+  const PlanResult from_occupied = planner.solve(request(lat, m, {5, 5}, {8, 8}));
+  expect_matches_exact(from_occupied, lat, m, {5, 5}, {8, 8}, "occupied start");
+}
+
+TEST(DStarLite, NoChangeGivesSamePathWithoutExpansions) {
+  Rng rng(3, "test.dstar.nochange");
+  const Lattice lat = random_lattice(rng, 48, 48, 0.2);
+  const CostModel m;
+  const Cell start{0, 0}, goal{47, 47};
+  Lattice clear = lat;
+  clear.set_static(start, false);
+  clear.set_static(goal, false);
+  DStarLitePlanner planner;
+  const PlanResult first = planner.solve(request(clear, m, start, goal));
+  ASSERT_EQ(first.status, PlanStatus::Exact);
+  EXPECT_GT(first.iterations, 100);
+  const PlanResult again = planner.solve(request(clear, m, start, goal));
+  EXPECT_EQ(again.status, PlanStatus::Exact);
+  EXPECT_EQ(again.path, first.path);
+  EXPECT_EQ(again.iterations, 0);
+}
+
+TEST(DStarLite, ChangeOnPathTriggersDetour) {
+  Lattice lat(20, 20, 1.0);
+  CostModel m;
+  m.weights = {1.0, 0.5, 0.25};
+  const Cell start{2, 10}, goal{17, 10};
+  DStarLitePlanner planner;
+  const PlanResult before = planner.solve(request(lat, m, start, goal));
+  ASSERT_EQ(before.status, PlanStatus::Exact);
+  ASSERT_EQ(before.path.size(), 16u);  // straight along y = 10
+  const Cell blocked{10, 10};
+  ASSERT_NE(std::find(before.path.begin(), before.path.end(), blocked), before.path.end());
+  lat.set_static(blocked, true);
+  const PlanResult after = planner.solve(request(lat, m, start, goal));
+  ASSERT_EQ(after.status, PlanStatus::Exact);
+  EXPECT_EQ(std::find(after.path.begin(), after.path.end(), blocked), after.path.end());
+  EXPECT_GT(after.cost.total, before.cost.total);
+  EXPECT_GT(after.iterations, 0);
+  DStarLitePlanner fresh;
+  const long scratch = fresh.solve(request(lat, m, start, goal)).iterations;
+  EXPECT_LE(after.iterations, scratch);
+  expect_matches_exact(after, lat, m, start, goal, "detour");
+  // Removing the obstacle gives the straight path back.
+  lat.set_static(blocked, false);
+  const PlanResult restored = planner.solve(request(lat, m, start, goal));
+  EXPECT_EQ(restored.path, before.path);
+  // An obstacle right in front of the robot (D* Lite's home ground): a small local repair.
+  const Cell ahead{4, 10};
+  lat.set_static(ahead, true);
+  const PlanResult near = planner.solve(request(lat, m, start, goal));
+  expect_matches_exact(near, lat, m, start, goal, "near detour");
+  EXPECT_EQ(std::find(near.path.begin(), near.path.end(), ahead), near.path.end());
+  DStarLitePlanner fresh_near;
+  const long scratch_near = fresh_near.solve(request(lat, m, start, goal)).iterations;
+  EXPECT_LT(near.iterations * 4, scratch_near);
+}
+
+TEST(DStarLite, MovingStartAlongPathIsCheap) {
+  Rng rng(5, "test.dstar.move");
+  Lattice lat = random_lattice(rng, 64, 64, 0.2);
+  const CostModel m;
+  const Cell goal{60, 60};
+  lat.set_static(goal, false);
+  lat.set_static({2, 2}, false);
+  DStarLitePlanner planner;
+  PlanResult r = planner.solve(request(lat, m, {2, 2}, goal));
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  const long first = r.iterations;
+  long moves = 0, replan_expansions = 0;
+  while (r.path.size() > 2 && moves < 40) {
+    const Cell next = r.path[1];
+    r = planner.solve(request(lat, m, next, goal));
+    expect_matches_exact(r, lat, m, next, goal, "move " + std::to_string(moves));
+    ++moves;
+    replan_expansions += r.iterations;
+  }
+  ASSERT_GT(moves, 20);
+  EXPECT_LT(replan_expansions / moves, first / 20);  // on average well under 5% of a fresh search
+}
+
+TEST(DStarLite, NoPathThenOpened) {
+  Lattice lat(16, 12, 1.0);
+  for (int y = 0; y < 12; ++y) lat.set_static({8, y}, true);
+  const CostModel m;
+  DStarLitePlanner planner;
+  const Cell start{2, 6}, goal{13, 6};
+  EXPECT_EQ(planner.solve(request(lat, m, start, goal)).status, PlanStatus::NoPath);
+  EXPECT_EQ(planner.solve(request(lat, m, start, goal)).status, PlanStatus::NoPath);
+  lat.set_static({8, 3}, false);
+  expect_matches_exact(planner.solve(request(lat, m, start, goal)), lat, m, start, goal, "opened");
+  lat.set_static({8, 3}, true);
+  EXPECT_EQ(planner.solve(request(lat, m, start, goal)).status, PlanStatus::NoPath);
+}
+
+TEST(DStarLite, TimeoutResumesOnNextCall) {
+  Rng rng(9, "test.dstar.timeout");
+  Lattice lat = random_lattice(rng, 40, 40, 0.2);
+  const CostModel m;
+  const Cell start{1, 1}, goal{38, 38};
+  lat.set_static(start, false);
+  lat.set_static(goal, false);
+  DStarLitePlanner planner;
+  PlanRequest req = request(lat, m, start, goal);
+  req.termination.max_iterations = 50;
+  const PlanResult cut = planner.solve(req);
+  EXPECT_EQ(cut.status, PlanStatus::Timeout);
+  EXPECT_EQ(cut.iterations, 50);
+  long total = cut.iterations;
+  PlanResult r;
+  for (int i = 0; i < 1000; ++i) {
+    r = planner.solve(req);
+    total += r.iterations;
+    if (r.status != PlanStatus::Timeout) break;
+  }
+  expect_matches_exact(r, lat, m, start, goal, "resumed");
+  DStarLitePlanner fresh;
+  EXPECT_EQ(fresh.solve(request(lat, m, start, goal)).iterations, total);
+}
+
+TEST(DStarLite, NewGoalOrSizeOrModelResets) {
+  Rng rng(13, "test.dstar.reset");
+  Lattice lat = random_lattice(rng, 30, 30, 0.2);
+  CostModel m;
+  const Cell start{0, 0}, g1{29, 29}, g2{29, 0};
+  for (Cell c : {start, g1, g2}) lat.set_static(c, false);
+  DStarLitePlanner planner;
+  expect_matches_exact(planner.solve(request(lat, m, start, g1)), lat, m, start, g1, "g1");
+  expect_matches_exact(planner.solve(request(lat, m, start, g2)), lat, m, start, g2, "g2");
+  m.weights.turn = 3.0;
+  expect_matches_exact(planner.solve(request(lat, m, start, g2)), lat, m, start, g2, "model");
+  m.connectivity = Connectivity::Four;
+  expect_matches_exact(planner.solve(request(lat, m, start, g2)), lat, m, start, g2, "four");
+  Lattice small(20, 20, 1.0);
+  const Cell g3{19, 19};
+  expect_matches_exact(planner.solve(request(small, m, start, g3)), small, m, start, g3, "size");
+  planner.reset();
+  EXPECT_EQ(planner.total_expansions(), 0);
+  const long again = planner.solve(request(small, m, start, g3)).iterations;
+  DStarLitePlanner fresh;
+  EXPECT_EQ(fresh.solve(request(small, m, start, g3)).iterations, again);
+}
+
+// The differential test: many random changes, each followed by an incremental replan that must
+// agree with a from-scratch A* on the same lattice.
+struct MapCase {
+  std::string kind;  // "random", "corridor", "open"
+  Connectivity conn;
+  Metric metric;
+};
+
+class DStarLiteDifferential : public ::testing::TestWithParam<MapCase> {};
+
+TEST_P(DStarLiteDifferential, AgreesWithAStarAfterEveryChange) {
+  const MapCase mc = GetParam();
+  long checks = 0, incremental_expansions = 0, scratch_expansions = 0;
+  for (int map = 0; map < 3; ++map) {
+    Rng rng(1000 + static_cast<std::uint64_t>(map),
+            "test.dstar.diff." + mc.kind + std::to_string(int(mc.conn)) + std::string(to_string(mc.metric)));
+    Lattice lat;
+    if (mc.kind == "random") {
+      const int size = rng.uniform_int(24, 64);
+      lat = random_lattice(rng, size, rng.uniform_int(24, 64), 0.2 + 0.1 * rng.uniform());
+    } else if (mc.kind == "corridor") {
+      lat = corridor_lattice(rng.uniform_int(24, 48), rng.uniform_int(24, 40));
+    } else {
+      lat = Lattice(rng.uniform_int(24, 48), rng.uniform_int(24, 48), 1.0);
+    }
+    const CostModel m = random_model(rng, mc.conn, mc.metric);
+    Cell start = random_free_cell(rng, lat);
+    const Cell goal = random_free_cell(rng, lat);
+    DStarLitePlanner planner;
+    PlanResult r = planner.solve(request(lat, m, start, goal));
+    expect_matches_exact(r, lat, m, start, goal, mc.kind + " initial");
+    for (int change = 0; change < 60; ++change) {
+      const std::string where = mc.kind + " map " + std::to_string(map) + " change " + std::to_string(change);
+      if (rng.bernoulli(0.3) && r.path.size() > 1) {
+        start = r.path[1];  // the robot steps along its path
+      }
+      const int blocks = rng.bernoulli(0.2) ? rng.uniform_int(2, 4) : 1;
+      for (int b = 0; b < blocks; ++b) {
+        Cell centre;
+        if (r.path.size() > 2 && rng.bernoulli(0.4)) {
+          centre = r.path[static_cast<std::size_t>(rng.uniform_int(1, static_cast<int>(r.path.size()) - 1))];
+        } else {
+          centre = {rng.uniform_int(0, lat.width() - 1), rng.uniform_int(0, lat.height() - 1)};
+        }
+        toggle_block(lat, centre, rng.uniform_int(0, 1));
+      }
+      // Mostly keep the goal free; now and then leave it covered (both planners say InvalidGoal).
+      if (lat.occupied(goal) && rng.bernoulli(0.8)) lat.set_static(goal, false);
+      r = planner.solve(request(lat, m, start, goal));
+      expect_matches_exact(r, lat, m, start, goal, where + " start " + std::to_string(start.x) + "," +
+                           std::to_string(start.y) + (lat.occupied(start) ? " occupied" : " free") + " goal " +
+                           std::to_string(goal.x) + "," + std::to_string(goal.y));
+      if (::testing::Test::HasFatalFailure()) return;
+      ++checks;
+      if (has_path(r.status)) {
+        incremental_expansions += r.iterations;
+        DStarLitePlanner fresh;
+        scratch_expansions += fresh.solve(request(lat, m, start, goal)).iterations;
+      }
+    }
+  }
+  EXPECT_EQ(checks, 180);
+  // Incremental repairs must cost less than searching again (statistically, over all changes).
+  EXPECT_LT(incremental_expansions, scratch_expansions);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Maps, DStarLiteDifferential,
+    ::testing::Values(MapCase{"random", Connectivity::Eight, Metric::Unit},
+                      MapCase{"random", Connectivity::Eight, Metric::Octile},
+                      MapCase{"random", Connectivity::Four, Metric::Unit},
+                      MapCase{"random", Connectivity::Four, Metric::Octile},
+                      MapCase{"corridor", Connectivity::Eight, Metric::Octile},
+                      MapCase{"corridor", Connectivity::Four, Metric::Unit},
+                      MapCase{"open", Connectivity::Eight, Metric::Unit},
+                      MapCase{"open", Connectivity::Four, Metric::Octile}),
+    [](const ::testing::TestParamInfo<MapCase>& param_info) {
+      const MapCase& p = param_info.param;
+      return p.kind + "_" + (p.conn == Connectivity::Eight ? "8" : "4") + "_" + std::string(to_string(p.metric));
+    });
+
+}  // namespace
+}  // namespace dmiasim
