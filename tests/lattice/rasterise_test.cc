@@ -228,6 +228,20 @@ TEST(Rasterise, RandomLatticeAlignedPolygonsMatchBruteForce) {
   }
 }
 
+TEST(Rasterise, ManyVerticesAndEitherOrientation) {
+  // More vertices than the rasteriser keeps on the stack, and a clockwise copy of each shape.
+  Rng rng(5, "test.rasterise.many");
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = rng.uniform_int(17, 60);
+    const Poly p = posed(regular(n, 0.5 + 4.0 * rng.uniform()), {12 * rng.uniform(), 9 * rng.uniform()},
+                         rng.uniform());
+    const std::set<int> want = brute_polygon(p, 12, 9, 1.0);
+    ASSERT_EQ(fast_polygon(p, 12, 9, 1.0), want) << "trial " << trial;
+    const Poly cw(p.rbegin(), p.rend());
+    ASSERT_EQ(fast_polygon(cw, 12, 9, 1.0), want) << "trial " << trial;
+  }
+}
+
 TEST(Rasterise, RandomCirclesMatchBruteForce) {
   Rng rng(3, "test.rasterise.circles");
   for (double cell_m : {1.0, 0.5, 0.37, 0.1}) {
