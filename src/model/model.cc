@@ -29,7 +29,7 @@ std::vector<std::vector<Vec2>> body_pieces(const ObstacleSpec& o, const std::str
   switch (o.shape.kind) {
     case ShapeKind::Polygon: {
       if (auto problem = polygon_problem(o.shape.vertices_m))
-        throw InputError(o.loc, key + ".shape.vertices_m", "the polygon " + *problem,
+        throw InputError(o.loc, key + ".shape.polygon", "the polygon " + *problem,
                          "list the outline's corners in order, without crossings");
       pieces = convex_decompose(o.shape.vertices_m);
       break;
@@ -38,15 +38,15 @@ std::vector<std::vector<Vec2>> body_pieces(const ObstacleSpec& o, const std::str
       const double hw = o.shape.half_width_m, hh = o.shape.half_height_m;
       // Box2D needs an edge of at least b2_linearSlop (0.005 m); 0.005 m half sides keep clear of it.
       if (!(hw >= 0.005) || !(hh >= 0.005) || !std::isfinite(hw) || !std::isfinite(hh))
-        throw InputError(o.loc, key + ".shape", "the box's half sizes must be at least 0.005 m",
-                         "give half_width_m and half_height_m >= 0.005");
+        throw InputError(o.loc, key + ".shape.box", "the box must be at least 0.01 m on each side",
+                         "give box: [width, height] of at least 0.01 m");
       pieces.push_back({{-hw, -hh}, {hw, -hh}, {hw, hh}, {-hw, hh}});
       break;
     }
     case ShapeKind::Circle:
       if (!(o.shape.radius_m >= 0.005) || !std::isfinite(o.shape.radius_m))
-        throw InputError(o.loc, key + ".shape.radius_m", "the circle's radius must be at least 0.005 m",
-                         "give a larger radius_m");
+        throw InputError(o.loc, key + ".shape.circle", "the circle's radius must be at least 0.005 m",
+                         "give circle: a radius of at least 0.005 m");
       break;
   }
   return pieces;

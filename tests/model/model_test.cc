@@ -143,7 +143,7 @@ TEST(Compile, BadPolygonIsAnInputError) {
   p.shape.kind = ShapeKind::Polygon;
   p.shape.vertices_m = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
   s.obstacles.push_back(p);
-  EXPECT_NE(error_of(s).find("obstacles[0].shape.vertices_m: the polygon edges 1 and 3 cross"),
+  EXPECT_NE(error_of(s).find("obstacles[0].shape.polygon: the polygon edges 1 and 3 cross"),
             std::string::npos);
 }
 
