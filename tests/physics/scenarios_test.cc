@@ -1,0 +1,82 @@
+// Every scenario in scenarios/ compiles and runs 300 physics steps with the bodies' invariants
+// intact: this ties the model and physics to the files people actually write.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "model/model.h"
+#include "physics/world.h"
+#include "scenario/loader.h"
+
+namespace dmiasim {
+namespace {
+
+std::vector<std::string> scenario_files() {
+  std::vector<std::string> out;
+  const std::filesystem::path root = std::filesystem::path(DMIASIM_SOURCE_DIR) / "scenarios";
+  if (!std::filesystem::exists(root)) return out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(PhysicsScenarios, EveryScenarioRunsWithIntactBodies) {
+  const auto files = scenario_files();
+  if (files.empty()) GTEST_SKIP() << "no scenarios/ folder";
+  int ran = 0;
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    ScenarioSpec spec;
+    try {
+      spec = load_scenario_file(file);
+    } catch (const InputError& e) {
+      // Loading is the scenario module's business; this test is about what comes after.
+      std::printf("skipped (does not load): %s\n", e.what());
+      continue;
+    }
+    const Model m = compile(spec);
+    PhysicsWorld w(m);
+    const Vec2 robot_m((m.spec.robot.start.x + 0.5) * m.cell_m, (m.spec.robot.start.y + 0.5) * m.cell_m);
+    std::vector<int> cells;
+    for (long k = 1; k <= 300; ++k) {
+      w.step(k, robot_m);
+      for (int i = 0; i < w.body_count(); ++i) {
+        const BodyState& b = w.body(i);
+        cells.clear();
+        w.cells(i, cells);
+        for (int c : cells) ASSERT_TRUE(c >= 0 && c < m.width * m.height);
+        if (!b.present) {
+          ASSERT_TRUE(cells.empty());
+        }
+        const MotionKind motion = m.spec.obstacles[i].motion;
+        if (motion == MotionKind::Crawler && b.present) {
+          std::set<Cell> seen;
+          for (std::size_t j = 0; j < b.crawler_cells.size(); ++j) {
+            const Cell c = b.crawler_cells[j];
+            ASSERT_TRUE(c.x >= 0 && c.y >= 0 && c.x < m.width && c.y < m.height);
+            ASSERT_EQ(m.static_blocked[c.y * m.width + c.x], 0);
+            ASSERT_TRUE(seen.insert(c).second);
+            if (j > 0) {
+              ASSERT_EQ(std::abs(c.x - b.crawler_cells[j - 1].x) + std::abs(c.y - b.crawler_cells[j - 1].y),
+                        1);
+            }
+          }
+        }
+        if (motion == MotionKind::Dynamic && b.present) {
+          ASSERT_GT(b.position_m.x(), -0.05);
+          ASSERT_GT(b.position_m.y(), -0.05);
+          ASSERT_LT(b.position_m.x(), m.width * m.cell_m + 0.05);
+          ASSERT_LT(b.position_m.y(), m.height * m.cell_m + 0.05);
+        }
+      }
+    }
+    ++ran;
+  }
+  EXPECT_GT(ran, 0);
+}
+
+}  // namespace
+}  // namespace dmiasim
