@@ -252,16 +252,32 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
 // recomputes rhs of every state whose out edges may have changed (the 5x5 block of each change).
 void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
   const std::vector<std::uint8_t>& occ = lat.occupancy();
-  if (std::memcmp(occ.data(), occ_copy_.data(), occ.size()) == 0) return;
   std::vector<std::size_t> changed;
-  for (std::size_t i = 0; i < occ.size(); ++i) {
-    if (occ[i] == occ_copy_[i]) continue;
+  const std::size_t cells = occ.size();
+  for (std::size_t i = 0; i < cells;) {
+    // Skip equal 8-byte words: changes are few and local.
+    if (i + 8 <= cells) {
+      std::uint64_t a, b;
+      std::memcpy(&a, occ.data() + i, 8);
+      std::memcpy(&b, occ_copy_.data() + i, 8);
+      if (a == b) {
+        i += 8;
+        continue;
+      }
+    }
+    const std::size_t end = std::min(cells, i + 8);
+    for (; i < end; ++i) {
+      if (occ[i] != occ_copy_[i]) changed.push_back(i);
+    }
+  }
+  if (changed.empty()) return;
+  for (std::size_t& i : changed) {
     occ_copy_[i] = occ[i];
     const Cell c{static_cast<int>(i % static_cast<std::size_t>(width_)),
                  static_cast<int>(i / static_cast<std::size_t>(width_))};
     const std::size_t p = padded(c);
     grid_[p] = static_cast<std::uint8_t>((grid_[p] & ~kOcc) | (occ[i] ? kOcc : 0));
-    changed.push_back(p);
+    i = p;  // from here on, changed holds padded indices
   }
   if (++mark_epoch_ == 0) {
     std::fill(mark_.begin(), mark_.end(), 0);
