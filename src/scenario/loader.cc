@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -94,6 +95,20 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 /// The allowed name closest to `got`, if it is close enough to be a likely typo.
 std::optional<std::string> closest(std::string_view got, const std::vector<std::string>& allowed) {
+  auto lower = [](std::string_view v) {
+    std::string out(v);
+    for (char& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return out;
+  };
+  const std::string g = lower(got);
+  for (const auto& name : allowed) {
+    if (lower(name) == g) return name;  // only the case differs
+  }
+  if (g.size() >= 3) {
+    for (const auto& name : allowed) {
+      if (lower(name).rfind(g, 0) == 0) return name;  // a shortened name: dstar -> dstar-lite
+    }
+  }
   std::optional<std::string> best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& name : allowed) {
@@ -103,7 +118,7 @@ std::optional<std::string> closest(std::string_view got, const std::vector<std::
       best = name;
     }
   }
-  const std::size_t tolerance = std::max<std::size_t>(2, got.size() / 3);
+  const std::size_t tolerance = std::max<std::size_t>(1, (got.size() + 2) / 3);
   if (best && best_d <= tolerance) return best;
   return std::nullopt;
 }
