@@ -1,6 +1,7 @@
 #include "planner/astar/astar.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
@@ -35,16 +36,16 @@ struct Later {
 // drained kept as a binary heap. The heap stays small (one band, not the whole open list); f
 // never drops below the current band (consistent heuristic), so the order is exact.
 struct BandQueue {
-  std::vector<std::vector<Entry>>& ring;
-  double band;
+  std::vector<std::vector<Entry>>& ring;  // a power-of-two size, so a mask picks the slot
+  double per_band;                        // 1 / band width (multiplying keeps the order of f)
   std::int64_t cur = 0;  // absolute index of the band being drained
   std::size_t count = 0;
   Later later;
-  std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) % ring.size()]; }
+  std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
   void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the band being drained.
-    const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f / band));
+    const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f * per_band));
     assert(b - cur < static_cast<std::int64_t>(ring.size()));
     std::vector<Entry>& v = at(b);
     v.push_back(e);
@@ -65,7 +66,7 @@ struct BandQueue {
     return e;
   }
   void start(double f0) {
-    cur = static_cast<std::int64_t>(f0 / band);
+    cur = static_cast<std::int64_t>(f0 * per_band);
     for (auto& v : ring) v.clear();
   }
 };
@@ -73,10 +74,10 @@ struct BandQueue {
 // Dial's bucket queue for integral f (costs counted in quanta): a ring of buckets wide enough
 // for the largest f increase of one move; last in, first out within a bucket.
 struct BucketQueue {
-  std::vector<std::vector<Entry>>& b;
+  std::vector<std::vector<Entry>>& b;  // a power-of-two size, so a mask picks the slot
   std::size_t count = 0;
   double cur_f = 0.0;  // f of the bucket being drained; never decreases (consistent heuristic)
-  std::size_t slot(double f) const { return static_cast<std::size_t>(f) % b.size(); }
+  std::size_t slot(double f) const { return static_cast<std::size_t>(f) & (b.size() - 1); }
   bool empty() const { return count == 0; }
   void push(const Entry& e) {
     assert(e.f >= cur_f && e.f - cur_f < static_cast<double>(b.size()));
@@ -348,9 +349,8 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   if (bucketed) {
     // Ring: a move's largest f increase, its cost plus the heuristic's largest drop (at most
     // the cost of the move back).
-    const std::size_t ring = static_cast<std::size_t>(2 * (s.move_cost[0] + s.clear_cost) + s.turn_cost) + 1;
-    if (buckets_.size() < ring) buckets_.resize(ring);
-    // A larger ring left from an earlier solve is harmless: slot() takes the modulus of its size.
+    const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(2 * (s.move_cost[0] + s.clear_cost) + s.turn_cost) + 1);
+    if (buckets_.size() < ring) buckets_.resize(ring);  // a larger ring from an earlier solve serves too
     search([&](double f0) {
       for (auto& b : buckets_) b.clear();
       BucketQueue q{buckets_};
@@ -368,10 +368,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       band *= span / kMaxBuckets;
       span = kMaxBuckets;
     }
-    const std::size_t ring = static_cast<std::size_t>(span) + 1;
-    if (buckets_.size() != ring) buckets_.resize(ring);
+    const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
+    if (buckets_.size() < ring) buckets_.resize(ring);
     search([&](double f0) {
-      BandQueue q{buckets_, band, 0, 0, Later{}};
+      BandQueue q{buckets_, 1.0 / band, 0, 0, Later{}};
       q.start(f0);
       return q;
     });
