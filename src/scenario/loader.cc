@@ -667,6 +667,9 @@ void apply_override(YAML::Node& root, Reader& r, const std::string& key_path, co
     }
     const YAML::Node& view = cur;  // const lookup: does not insert the key
     const bool existed = static_cast<bool>(view[step.key]);
+    if (!existed && !last && steps[s + 1].is_index) {
+      throw InputError({kSetFile, 0, 0}, here, "no such list in the scenario", "an index needs a list that exists");
+    }
     if (last) {
       cur[step.key] = value;
     } else if (!existed) {

@@ -72,6 +72,8 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
   EXPECT_EQ(error_of({{"robot.goal", "[10, 0]"}}),
             "--set: robot.goal: cell (10, 0) is outside the 10 x 10 lattice; allowed: x in [0, 9], y in [0, 9]");
   EXPECT_EQ(error_of({{"obstacles[5].id", "x"}}), "--set: obstacles[5]: index 5 is out of range; the list has 3 entries");
+  EXPECT_EQ(error_of({{"planner.dmia.clones[0]", "1"}}),
+            "--set: planner.dmia.clones: no such list in the scenario; an index needs a list that exists");
   EXPECT_EQ(error_of({{"robot.start.x", "1"}}), "--set: robot.start.x: robot.start is a list, not a map; set keys only inside maps");
   EXPECT_EQ(error_of({{"robot..goal", "1"}}),
             "--set: robot..goal: bad key path; write keys separated by dots and list entries as [index], e.g. "
