@@ -90,8 +90,11 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
     }
     best_per_generation.push_back(out.best.affinity);
 
-    // Step 5: the best unchanged for g* generations, or a cap or the time budget.
-    if (stall >= std::max(1, params.stall_generations) || out.generations >= params.max_generations ||
+    // Step 5: the best unchanged for g* generations, or a cap or the time budget. While nothing
+    // feasible has been found, a shorter stall ends the run: solve_clonal() then widens R.
+    const int stall_limit = out.best.feasible() ? std::max(1, params.stall_generations)
+                                                : std::clamp(params.stall_generations, 1, kInfeasibleStall);
+    if (stall >= stall_limit || out.generations >= params.max_generations ||
         limits.exhausted()) {
       break;
     }

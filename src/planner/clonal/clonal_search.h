@@ -43,6 +43,9 @@ class ClonalSearch {
                     Rng& rng);
 
   static constexpr int kMutationTries = 3;
+  /// Generations without progress after which a run with no feasible antibody gives up (so that
+  /// R is widened soon rather than after g* futile generations).
+  static constexpr int kInfeasibleStall = 3;
 
  private:
   Operators ops_;

@@ -77,6 +77,41 @@ bool Operators::search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext
   return slot.found;
 }
 
+bool Operators::free_route(int from, int to, bool eight, int pw) {
+  const std::size_t cells = codes_.size();
+  if (flood_stamp_.size() < cells) {
+    flood_stamp_.assign(cells, 0);
+    flood_epoch_ = 0;
+  }
+  if (++flood_epoch_ == 0) {
+    std::fill(flood_stamp_.begin(), flood_stamp_.end(), 0);
+    flood_epoch_ = 1;
+  }
+  if (codes_[static_cast<std::size_t>(to)] & kOcc) return false;
+  const int step = eight ? 1 : 2;
+  flood_.clear();
+  flood_.push_back(from);
+  flood_stamp_[static_cast<std::size_t>(from)] = flood_epoch_;
+  for (std::size_t head = 0; head < flood_.size(); ++head) {
+    const int p = flood_[head];
+    for (int d = 0; d < 8; d += step) {
+      const int q = p + kDirY[d] * pw + kDirX[d];
+      const std::uint8_t cq = codes_[static_cast<std::size_t>(q)];
+      if (cq & kOcc) continue;
+      if (q != to && !(cq & kEnter)) continue;
+      if ((d & 1) && ((codes_[static_cast<std::size_t>(p + kDirX[d])] |
+                       codes_[static_cast<std::size_t>(p + kDirY[d] * pw)]) & kOcc)) {
+        continue;  // corner cut
+      }
+      if (q == to) return true;
+      if (flood_stamp_[static_cast<std::size_t>(q)] == flood_epoch_) continue;
+      flood_stamp_[static_cast<std::size_t>(q)] = flood_epoch_;
+      flood_.push_back(q);
+    }
+  }
+  return false;
+}
+
 bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out) {
   const CostModel& m = sc.cost();
   const int pw = bw_ + 2, ph = bh_ + 2;  // the box with a ring that is never entered
@@ -133,7 +168,10 @@ bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, Sco
 
   heap_.clear();
   const int p0 = pidx(from);
-  const int d0 = in_dir < 0 ? kNoDir : in_dir;
+  // Without a free route the result is infeasible anyway: search cells only (no turn states),
+  // which is 9 times smaller, for the fewest penalties.
+  const bool turn_states = free_route(p0, target, eight, pw);
+  const int d0 = (in_dir < 0 || !turn_states) ? kNoDir : in_dir;
   const auto s0 = static_cast<std::uint32_t>(p0 * 9 + d0);
   stamp_[s0] = epoch_;
   g_[s0] = 0.0;
@@ -165,13 +203,13 @@ bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, Sco
       if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & kOcc)) ++viol;  // corner cut
       cost += penalty * viol;
       if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
-      const auto ns = static_cast<std::uint32_t>(q * 9 + d);
+      const auto ns = static_cast<std::uint32_t>(q * 9 + (turn_states ? d : kNoDir));
       const double ng = e.g + cost;
       if (stamp_[ns] == epoch_ && g_[ns] <= ng) continue;
       stamp_[ns] = epoch_;
       g_[ns] = ng;
       parent_[ns] = static_cast<std::int32_t>(e.state);
-      heap_.push_back({ng + h(q, d), ng, ns});
+      heap_.push_back({ng + h(q, turn_states ? d : kNoDir), ng, ns});
       std::push_heap(heap_.begin(), heap_.end(), later);
     }
   }
@@ -272,27 +310,27 @@ bool Operators::mutate(Antibody& ab, MutationScope scope, int radius, const Dang
   if (scope == MutationScope::DangerArea) {
     // Definition 4: anchor at points of the antibody that are 1 (occupied) in the area; once
     // there are none, at any of its cells in the area, so a feasible antibody keeps improving.
-    // Two anchors are drawn so that the ranges [j-R, j+R] of neighbouring danger points join
-    // into one segment (a block usually covers several consecutive path cells).
+    // A second anchor j2 in [j, j+2R] lets the ranges [j-R, j+R] of neighbouring danger points
+    // join into one segment (a block usually covers several consecutive path cells).
+    bool occupied_mode = true;
+    auto is_anchor = [&](int k) {
+      return area.contains(p[k]) && (!occupied_mode || (k >= 1 && lat.occupied(p[k])));
+    };
     int count = 0;
     for (int k = 1; k < n; ++k) {
-      if (lat.occupied(p[k]) && area.contains(p[k])) {
-        ++count;
-        if (rng.uniform_int(0, count - 1) == 0) j = k;
-        if (rng.uniform_int(0, count - 1) == 0) j2 = k;
-      }
+      if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j = k;
     }
     if (count == 0) {
+      occupied_mode = false;
       for (int k = 0; k < n; ++k) {
-        if (area.contains(p[k])) {
-          ++count;
-          if (rng.uniform_int(0, count - 1) == 0) j = k;
-          if (rng.uniform_int(0, count - 1) == 0) j2 = k;
-        }
+        if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j = k;
       }
     }
     if (count == 0) return false;
-    if (j2 < j) std::swap(j, j2);
+    count = 0;
+    for (int k = j; k < n && k <= j + 2 * r; ++k) {
+      if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j2 = k;
+    }
   } else {
     j = j2 = rng.uniform_int(0, n - 1);
   }

@@ -46,7 +46,7 @@ class Operators {
  public:
   /// One mutation of `ab` in place: pick anchor indices j <= j2 (DangerArea: occupied cells of the
   /// antibody if it has any, as in Definition 4, else any of its cells inside the area; WholePath:
-  /// one index, j2 = j), pick a in [j-R, j-1] and b in [j2+1, j2+R], cut path(a, b) out and reconnect path[a]
+  /// one index, j2 = j; j2 - j <= 2R), pick a in [j-R, j-1] and b in [j2+1, j2+R], cut path(a, b) out and reconnect path[a]
   /// to path[b] by reconnect(). DangerArea: [a, b] is shrunk so every replaced cell lies in the
   /// area, and every new cell does too. Updates f / violations / affinity incrementally (hash is
   /// left stale). False if nothing changed.
@@ -81,6 +81,8 @@ class Operators {
   // (without `from` if `skip_first`). out_dir: the fixed move after `to` (-1: none).
   bool search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out, bool skip_first);
   bool search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out);
+  // Whether padded cell `to` is reachable from `from` over free enterable cells (a flood fill).
+  bool free_route(int from, int to, bool eight, int pw);
 
   // The current box, and per cell of it (with a one-cell ring) what a move into it meets.
   int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;
@@ -90,6 +92,9 @@ class Operators {
   std::vector<std::uint32_t> stamp_;
   std::uint32_t epoch_ = 0;
   std::vector<Entry> heap_;
+  std::vector<std::uint32_t> flood_stamp_;
+  std::uint32_t flood_epoch_ = 0;
+  std::vector<int> flood_;
   // Local searches are deterministic given (box, blocked cells, ends, directions): converged
   // populations ask the same ones again and again, so results are remembered within a run.
   struct CacheEntry {
