@@ -1,0 +1,54 @@
+# Paper Fig. 5: on-line navigation in environment E2. The robot plans at the start cell, climbs
+# the left edge past cell (1, 7) over a long block, and replans when obstacles land on its path at
+# steps 7, 16 and 22.
+# The paper gives no coordinates: the 30 x 24 lattice, the obstacles and the jumps are our own
+# design after its description (five obstacles, changes at t7, t16, t22, the robot passing (1, 7)).
+name: fig5-online-e2
+description: >
+  E2: a long block along the bottom sends the robot up the left edge through (1, 7); two boxes
+  close the row above the block at step 7, a bar rises across the way at step 16 and a box sits
+  on the descent to the goal at step 22.
+seed: 1
+dt_s: 0.1
+max_steps: 250
+cost: {connectivity: 8, metric: unit, w_distance: 1, w_turn: 1, w_clearance: 1}
+lattice: {width: 30, height: 24, cell_m: 1.0}
+obstacles:
+  - id: O1
+    type: static
+    shape: {box: [2, 4]}
+    pose: {position_m: [6.0, 20.0]}
+    schedule:
+      - {at_step: 7, action: jump, pose: {position_m: [10.0, 9.0]}}
+  - id: O2
+    type: static
+    shape: {box: [2, 4]}
+    pose: {position_m: [12.0, 20.0]}
+    schedule:
+      - {at_step: 7, action: jump, pose: {position_m: [17.0, 9.0]}}
+  - id: O3
+    type: static
+    shape: {box: [1.5, 9]}
+    pose: {position_m: [27.0, 19.0]}
+    schedule:
+      - {at_step: 16, action: jump, pose: {position_m: [22.0, 11.5]}}
+  - id: O4
+    type: static
+    shape: {box: [4, 1.5]}
+    pose: {position_m: [5.0, 14.0]}
+    schedule:
+      - {at_step: 22, action: jump, pose: {position_m: [27.0, 5.0]}}
+  - id: O5
+    type: static  # a long block with a lip on the left: the robot climbs the corridor x = 1
+    shape: {polygon: [[0, 0], [26, 0], [26, 7], [2, 7], [2, 1], [1, 1], [1, 9], [0, 9]]}
+robot: {start: [1, 1], goal: [27, 2]}
+planner: {algorithm: dmia}
+output: {frames: events}
+# Margins for the randomised planner, from seeds 1-20: F 66..73, 3 replans, no collision, <= 51 steps.
+expect:
+  outcome: reached
+  collisions_max: 0
+  replans_min: 3
+  replans_max: 5
+  f_max: 80
+  steps_max: 70
