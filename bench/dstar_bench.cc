@@ -2,11 +2,13 @@
 // obstacles, seeded; or open), 8-connected, all weights 1. Each iteration is one step of a run:
 // the robot walks 2 cells along its current path, the 3x3 block dropped two replans ago is lifted,
 // a new 3x3 block lands on the path 8 cells ahead of the robot, and both planners replan on the
-// same lattice. The reported time is D* Lite's replan; the counters give both medians.
+// same lattice. The reported time is D* Lite's replan (wall); the counters give both medians, in
+// wall time and in thread CPU time (steadier when the machine is shared).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <deque>
 #include <vector>
 
@@ -43,6 +45,13 @@ Lattice make_lattice(bool random_obstacles) {
   return lat;
 }
 
+// This thread's CPU time in ms: on a shared, loaded machine it leaves out the time spent descheduled.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -72,7 +81,7 @@ void BM_LocalChangeReplan(benchmark::State& state) {
   Cell robot = kStart;
   PlanResult current = dstar.solve(request(lat, m, robot));
   std::deque<std::vector<Cell>> blocks;  // cells each live block made occupied
-  std::vector<double> dstar_ms, astar_ms;
+  std::vector<double> dstar_ms, astar_ms, dstar_cpu_ms, astar_cpu_ms;  // wall and thread-CPU times
   double dstar_expansions = 0, astar_expansions = 0;
   long restarts = 0;
 
@@ -105,10 +114,14 @@ void BM_LocalChangeReplan(benchmark::State& state) {
     blocks.push_back(std::move(placed));
 
     const Stopwatch d_clock;
+    const double d_cpu0 = thread_cpu_ms();
     PlanResult d = dstar.solve(request(lat, m, robot));
+    const double d_cpu = thread_cpu_ms() - d_cpu0;
     const double d_ms = d_clock.elapsed_ms();
     const Stopwatch a_clock;
+    const double a_cpu0 = thread_cpu_ms();
     const PlanResult a = astar.solve(request(lat, m, robot));
+    const double a_cpu = thread_cpu_ms() - a_cpu0;
     const double a_ms = a_clock.elapsed_ms();
     benchmark::DoNotOptimize(a.cost.total);
 
@@ -119,15 +132,21 @@ void BM_LocalChangeReplan(benchmark::State& state) {
     state.SetIterationTime(d_ms * 1e-3);
     dstar_ms.push_back(d_ms);
     astar_ms.push_back(a_ms);
+    dstar_cpu_ms.push_back(d_cpu);
+    astar_cpu_ms.push_back(a_cpu);
     dstar_expansions += static_cast<double>(d.iterations);
     astar_expansions += static_cast<double>(a.iterations);
     current = std::move(d);
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, dstar_ms.size()));
   const double dm = median(dstar_ms), am = median(astar_ms);
+  const double dc = median(dstar_cpu_ms), ac = median(astar_cpu_ms);
   state.counters["dstar_median_ms"] = dm;
   state.counters["astar_median_ms"] = am;
   state.counters["speedup"] = dm > 0 ? am / dm : 0.0;
+  state.counters["dstar_cpu_median_ms"] = dc;
+  state.counters["astar_cpu_median_ms"] = ac;
+  state.counters["cpu_speedup"] = dc > 0 ? ac / dc : 0.0;
   state.counters["dstar_expansions"] = dstar_expansions / n;
   state.counters["astar_expansions"] = astar_expansions / n;
   state.counters["runs"] = static_cast<double>(restarts + 1);

@@ -120,16 +120,11 @@ void DStarLitePlanner::update_vertex(std::uint32_t s) {
   }
 }
 
-bool DStarLitePlanner::less(const Entry& a, const Entry& b) {
-  if (a.key.k1 != b.key.k1) return a.key.k1 < b.key.k1;
-  if (a.key.k2 != b.key.k2) return a.key.k2 < b.key.k2;
-  return a.state < b.state;  // deterministic ties
-}
-
+// A 4-ary heap: shallower than a binary one, and the 4 children share a cache line or two.
 void DStarLitePlanner::sift_up(std::size_t i) {
   const Entry e = heap_[i];
   while (i > 0) {
-    const std::size_t parent = (i - 1) / 2;
+    const std::size_t parent = (i - 1) / 4;
     if (!less(e, heap_[parent])) break;
     heap_[i] = heap_[parent];
     heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
@@ -143,13 +138,17 @@ void DStarLitePlanner::sift_down(std::size_t i) {
   const Entry e = heap_[i];
   const std::size_t n = heap_.size();
   for (;;) {
-    std::size_t child = 2 * i + 1;
-    if (child >= n) break;
-    if (child + 1 < n && less(heap_[child + 1], heap_[child])) ++child;
-    if (!less(heap_[child], e)) break;
-    heap_[i] = heap_[child];
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    std::size_t best = first;
+    const std::size_t last = std::min(n, first + 4);
+    for (std::size_t c = first + 1; c < last; ++c) {
+      if (less(heap_[c], heap_[best])) best = c;
+    }
+    if (!less(heap_[best], e)) break;
+    heap_[i] = heap_[best];
     heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-    i = child;
+    i = best;
   }
   heap_[i] = e;
   heap_pos_[e.state] = static_cast<std::int32_t>(i);

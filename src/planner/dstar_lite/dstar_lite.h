@@ -58,8 +58,12 @@ class DStarLitePlanner final : public Planner {
   Cell cell_of(std::size_t p) const;
   std::size_t padded(Cell c) const;
 
-  // Indexed binary min-heap on (k1, k2, state).
-  static bool less(const Entry& a, const Entry& b);
+  // Indexed 4-ary min-heap on (k1, k2, state); the state breaks ties deterministically.
+  static bool less(const Entry& a, const Entry& b) {
+    if (a.key.k1 != b.key.k1) return a.key.k1 < b.key.k1;
+    if (a.key.k2 != b.key.k2) return a.key.k2 < b.key.k2;
+    return a.state < b.state;
+  }
   void heap_set(std::uint32_t s, Key k);
   void heap_remove(std::uint32_t s);
   void sift_up(std::size_t i);
