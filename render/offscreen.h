@@ -11,7 +11,7 @@
 namespace dmiasim {
 
 /// The antialiasing make_frame_renderer(model, size) uses (see render/README.md for the numbers).
-inline constexpr AntiAlias kDefaultAntiAlias = AntiAlias::Msaa4;
+inline constexpr AntiAlias kDefaultAntiAlias = AntiAlias::Feather;
 
 /// make_frame_renderer with explicit backend options.
 std::unique_ptr<FrameRenderer> make_frame_renderer(const Model& model, FrameSize size,

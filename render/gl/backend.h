@@ -13,12 +13,13 @@
 namespace dmiasim {
 
 /// How edges are smoothed. Msaa4: 4-sample renderbuffer resolved by a blit. Supersample2: drawn
-/// at twice the size and box-filtered down by a linear blit. None: aliased.
-enum class AntiAlias { None, Msaa4, Supersample2 };
+/// at twice the size and box-filtered down by a linear blit. Feather: single-sample, lines and
+/// circles carry 1 px alpha fringes (see tessellate.h). None: aliased.
+enum class AntiAlias { None, Msaa4, Supersample2, Feather };
 const char* to_string(AntiAlias aa);
 
 struct BackendOptions {
-  AntiAlias antialias = AntiAlias::Msaa4;
+  AntiAlias antialias = AntiAlias::Feather;  // the fastest smooth option measured (render/README.md)
 };
 
 class RenderBackend {

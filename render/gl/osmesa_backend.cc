@@ -20,6 +20,7 @@ const char* to_string(AntiAlias aa) {
     case AntiAlias::None: return "no antialiasing";
     case AntiAlias::Msaa4: return "4x MSAA";
     case AntiAlias::Supersample2: return "2x supersampling";
+    case AntiAlias::Feather: return "feathered edges";
   }
   return "?";
 }
@@ -142,6 +143,21 @@ Shader compile(GLenum type, const char* src) {
   return s;
 }
 
+Program link(const Shader& vs, const Shader& fs) {
+  Program p(glCreateProgram());
+  glAttachShader(p.get(), vs.get());
+  glAttachShader(p.get(), fs.get());
+  glLinkProgram(p.get());
+  GLint ok = 0;
+  glGetProgramiv(p.get(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = "";
+    glGetProgramInfoLog(p.get(), sizeof log, nullptr, log);
+    throw RenderError(std::string("OpenGL shader program does not link: ") + log);
+  }
+  return p;
+}
+
 /// A colour target: a framebuffer with one RGBA8 renderbuffer, optionally multisampled.
 struct Target {
   Framebuffer fbo;
@@ -188,18 +204,7 @@ class OsmesaBackend final : public RenderBackend {
                    ", " + to_string(options_.antialias);
 
     const Shader vs = compile(GL_VERTEX_SHADER, kVertexShader);
-    const Shader fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-    program_ = Program(glCreateProgram());
-    glAttachShader(program_.get(), vs.get());
-    glAttachShader(program_.get(), fs.get());
-    glLinkProgram(program_.get());
-    GLint ok = 0;
-    glGetProgramiv(program_.get(), GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[1024] = "";
-      glGetProgramInfoLog(program_.get(), sizeof log, nullptr, log);
-      throw RenderError(std::string("OpenGL shader program does not link: ") + log);
-    }
+    program_ = link(vs, compile(GL_FRAGMENT_SHADER, kFragmentShader));
     size_uniform_ = glGetUniformLocation(program_.get(), "u_size_px");
 
     GLuint id = 0;
@@ -239,7 +244,8 @@ class OsmesaBackend final : public RenderBackend {
     }
     resolve_.create(size.width_px, size.height_px, 0);
     switch (options_.antialias) {
-      case AntiAlias::None: break;
+      case AntiAlias::None:
+      case AntiAlias::Feather: break;
       case AntiAlias::Msaa4: draw_target_.create(size.width_px, size.height_px, kMsaaSamples); break;
       case AntiAlias::Supersample2: draw_target_.create(2 * size.width_px, 2 * size.height_px, 0); break;
     }
@@ -250,25 +256,33 @@ class OsmesaBackend final : public RenderBackend {
       throw RenderError("scene size differs from the size given to begin()");
     }
     ctx_.make_current();
-    const Target& target = options_.antialias == AntiAlias::None ? resolve_ : draw_target_;
-    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
+    const Target& target = multisampled() ? draw_target_ : resolve_;
     glViewport(0, 0, target.width, target.height);
-    const Rgba bg = scene.background;
-    glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, bg.a / 255.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
 
-    vertices_.clear();
-    tessellate(scene, vertices_);
-    if (!vertices_.empty()) {
-      glUseProgram(program_.get());
-      glUniform2f(size_uniform_, static_cast<float>(scene.width_px), static_cast<float>(scene.height_px));
-      glBindVertexArray(vao_.get());
-      glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(Vertex)),
-                   vertices_.data(), GL_STREAM_DRAW);
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
+    // The background and the grid (the leading Grid shapes) rarely change between frames: drawn
+    // once into a cached target and copied in by a blit, since llvmpipe pays per 4x4 block touched
+    // and 1 px grid lines touch thousands. Single-sample targets only (a blit cannot fill samples).
+    std::size_t first = 0;
+    while (first < scene.shapes.size() && scene.shapes[first].kind == DrawKind::Grid) ++first;
+    if (!multisampled() && first > 0) {
+      if (!cache_matches(scene, first)) {
+        if (cache_.width != target.width || cache_.height != target.height) cache_.create(target.width, target.height, 0);
+        glBindFramebuffer(GL_FRAMEBUFFER, cache_.fbo.get());
+        clear_and_draw(scene, 0, first);
+        remember_cache(scene, first);
+      }
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_.fbo.get());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo.get());
+      glBlitFramebuffer(0, 0, cache_.width, cache_.height, 0, 0, target.width, target.height,
+                        GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
+      draw_shapes(scene, first, scene.shapes.size());
+    } else {
+      glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
+      clear_and_draw(scene, 0, scene.shapes.size());
     }
-    if (options_.antialias != AntiAlias::None) {
+
+    if (multisampled()) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_target_.fbo.get());
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_.fbo.get());
       glBlitFramebuffer(0, 0, draw_target_.width, draw_target_.height, 0, 0, resolve_.width,
@@ -294,12 +308,68 @@ class OsmesaBackend final : public RenderBackend {
   std::string description() const override { return description_; }
 
  private:
+  void clear_and_draw(const Scene& scene, std::size_t from, std::size_t to) {
+    const Rgba bg = scene.background;
+    glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, bg.a / 255.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    draw_shapes(scene, from, to);
+  }
+
+  /// Shapes [from, to) of the scene as one batch of triangles into the bound framebuffer.
+  void draw_shapes(const Scene& scene, std::size_t from, std::size_t to) {
+    vertices_.clear();
+    const TessellateOptions topt{options_.antialias == AntiAlias::Feather};
+    for (std::size_t i = from; i < to; ++i) tessellate(scene.shapes[i], vertices_, topt);
+    if (vertices_.empty()) return;
+    glUseProgram(program_.get());
+    glUniform2f(size_uniform_, static_cast<float>(scene.width_px), static_cast<float>(scene.height_px));
+    glBindVertexArray(vao_.get());
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(Vertex)),
+                 vertices_.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
+  }
+
+  /// What the cached target holds: the background colour and the leading grid shapes.
+  struct CacheKey {
+    Rgba background;
+    std::vector<float> numbers;  // per grid: colour, corners, cells
+    bool valid = false;
+  };
+  static std::vector<float> grid_numbers(const Scene& scene, std::size_t count) {
+    std::vector<float> n;
+    for (std::size_t i = 0; i < count; ++i) {
+      const Shape& g = scene.shapes[i];
+      const Rgba c = g.colour;
+      n.insert(n.end(), {float(c.r), float(c.g), float(c.b), float(c.a), float(g.grid_cols), float(g.grid_rows)});
+      for (Px p : g.points) n.insert(n.end(), {p.x, p.y});
+    }
+    return n;
+  }
+  bool cache_matches(const Scene& scene, std::size_t count) const {
+    return cache_key_.valid && cache_key_.background == scene.background &&
+           cache_.width == resolve_.width && cache_.height == resolve_.height &&
+           cache_key_.numbers == grid_numbers(scene, count);
+  }
+  void remember_cache(const Scene& scene, std::size_t count) {
+    cache_key_.background = scene.background;
+    cache_key_.numbers = grid_numbers(scene, count);
+    cache_key_.valid = true;
+  }
+
+  /// Drawn into draw_target_ and blitted into resolve_ (else drawn into resolve_ directly).
+  bool multisampled() const {
+    return options_.antialias == AntiAlias::Msaa4 || options_.antialias == AntiAlias::Supersample2;
+  }
+
   // Declared first so it is destroyed last, after every GL name below.
   Context ctx_;
   BackendOptions options_;
   std::string description_;
   Program program_;
   GLint size_uniform_ = -1;
+  Target cache_;        // background + grid, copied into each frame
+  CacheKey cache_key_;
   VertexArray vao_;
   Buffer vbo_;
   Target resolve_;      // single-sample, what read() reads

@@ -10,6 +10,10 @@
 
 namespace dmiasim {
 
+float grid_edge_px(float origin_px, double cell_px, int k, float last_px) {
+  return std::min(std::floor(origin_px + static_cast<float>(k * cell_px) + 0.5f), last_px);
+}
+
 int Scene::count(Layer layer) const {
   return static_cast<int>(std::count_if(shapes.begin(), shapes.end(),
                                         [&](const Shape& s) { return s.layer == layer; }));
@@ -64,14 +68,16 @@ class Builder {
  public:
   Builder(const FrameLayout& layout, Scene& scene) : l_(layout), scene_(scene) {}
 
-  /// Cell-aligned rectangle covering cells [x0, x1) x [y0, y1) (y up).
+  /// Cell-aligned rectangle covering cells [x0, x1) x [y0, y1) (y up), its edges on whole
+  /// pixels so that neighbouring cells meet without seams and need no antialiasing.
   void cell_rect(int x0, int y0, int x1, int y1, Rgba c, Layer layer) {
-    const float px0 = static_cast<float>(x0 * l_.cell_w_px);
-    const float px1 = static_cast<float>(x1 * l_.cell_w_px);
-    const float py_top = static_cast<float>(l_.map_height_px - y1 * l_.cell_h_px);
-    const float py_bot = static_cast<float>(l_.map_height_px - y0 * l_.cell_h_px);
-    rect(px0, py_top, px1, py_bot, c, layer);
+    rect(edge_x(x0), edge_y(y1), edge_x(x1), edge_y(y0), c, layer);
   }
+
+  /// The pixel column where cell column x starts (x = lattice_w: the right edge).
+  float edge_x(int x) const { return std::floor(static_cast<float>(x * l_.cell_w_px) + 0.5f); }
+  /// The pixel row where cell row y ends below (y = 0: the map's bottom edge).
+  float edge_y(int y) const { return std::floor(static_cast<float>((l_.lattice_h - y) * l_.cell_h_px) + 0.5f); }
 
   void rect(float x0, float y0, float x1, float y1, Rgba c, Layer layer) {
     Shape s;
@@ -240,19 +246,17 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
     b.cell_runs(moving, pal.moving_cell, Layer::MovingCells);
   }
 
-  // Grid lines on cell borders, only where a cell is at least 6 px; snapped to whole pixels so
-  // they stay 1 px sharp without antialiasing.
+  // Grid lines on cell borders, only where a cell is at least 6 px: one pixel wide, on the
+  // same whole-pixel edges as the cells. One shape: the GL backend draws it as a single quad.
   if (cell_px >= 6.0f) {
-    const float map_h = static_cast<float>(l.map_height_px);
-    for (int x = 0; x <= l.lattice_w; ++x) {
-      const float px = std::clamp(std::floor(static_cast<float>(x * l.cell_w_px)), 0.0f,
-                                  static_cast<float>(l.width_px - 1));
-      b.rect(px, 0.0f, px + 1.0f, map_h, pal.grid, Layer::Grid);
-    }
-    for (int y = 0; y <= l.lattice_h; ++y) {
-      const float py = std::clamp(std::floor(static_cast<float>(map_h - y * l.cell_h_px)), 0.0f, map_h - 1.0f);
-      b.rect(0.0f, py, static_cast<float>(l.width_px), py + 1.0f, pal.grid, Layer::Grid);
-    }
+    Shape grid;
+    grid.kind = DrawKind::Grid;
+    grid.layer = Layer::Grid;
+    grid.colour = pal.grid;
+    grid.points = {{0.0f, 0.0f}, {static_cast<float>(l.width_px), static_cast<float>(l.map_height_px)}};
+    grid.grid_cols = l.lattice_w;
+    grid.grid_rows = l.lattice_h;
+    scene.shapes.push_back(std::move(grid));
   }
 
   // Definition 3: the danger area of point (x0, y0) is every cell with x0-R < x < x0+R and

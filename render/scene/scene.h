@@ -15,10 +15,10 @@ namespace dmiasim {
 
 /// Draw order, back to front. Shapes are drawn sorted by layer, in insertion order within one.
 enum class Layer : int {
-  Background = 0,
+  Background = 0,  ///< the clear colour (no shapes)
+  Grid,            ///< lattice lines, under the cells (backends may cache background + grid)
   StaticCells,
-  MovingCells,   ///< lattice cells occupied by moving bodies
-  Grid,
+  MovingCells,     ///< lattice cells occupied by moving bodies
   DangerArea,
   Endpoints,     ///< start and goal cells
   Trail,
@@ -36,7 +36,12 @@ enum class DrawKind {
   Polyline,  ///< stroked line through points, `width_px` wide, round joins
   Circle,    ///< filled disc at points[0] of radius_px
   Text,      ///< text at points[0] (top-left), glyph pixels of size text_px
+  Grid,      ///< lattice lines: grid_cols x grid_rows cells from points[0] (top-left) to points[1]
 };
+
+/// Where grid line k (0..cells) of a grid starting at origin_px with cells of cell_px lies: a
+/// whole pixel, the last line pulled inside the last pixel `last_px`. Cells use the same edges.
+float grid_edge_px(float origin_px, double cell_px, int k, float last_px);
 
 struct Shape {
   DrawKind kind = DrawKind::Polygon;
@@ -48,6 +53,8 @@ struct Shape {
   float radius_px = 0.0f;  ///< Circle
   std::string text;        ///< Text
   float text_px = 1.0f;    ///< Text: size of one font pixel
+  int grid_cols = 0;       ///< Grid: cells across
+  int grid_rows = 0;       ///< Grid: cells down
 };
 
 struct Scene {

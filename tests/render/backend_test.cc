@@ -74,37 +74,41 @@ TEST_P(RenderBackendTest, RendersTwiceTheSameAndResizes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllAntialiasing, RenderBackendTest,
-                         ::testing::Values(AntiAlias::None, AntiAlias::Msaa4, AntiAlias::Supersample2),
+                         ::testing::Values(AntiAlias::None, AntiAlias::Msaa4, AntiAlias::Supersample2,
+                                           AntiAlias::Feather),
                          [](const auto& p) {
                            switch (p.param) {
                              case AntiAlias::None: return std::string("None");
                              case AntiAlias::Msaa4: return std::string("Msaa4");
                              case AntiAlias::Supersample2: return std::string("Supersample2");
+                             case AntiAlias::Feather: return std::string("Feather");
                            }
                            return std::string("unknown");
                          });
 
 TEST(RenderBackend, AntialiasingSoftensEdges) {
   const samples::SampleFrame f = samples::tiny();
-  BackendOptions opt;
-  opt.antialias = AntiAlias::None;
-  Image hard, soft;
-  render_frame(f.model, f.snap, kSize, *make_osmesa_backend(opt), hard);
-  opt.antialias = AntiAlias::Msaa4;
-  render_frame(f.model, f.snap, kSize, *make_osmesa_backend(opt), soft);
-  // Along the robot's rim: aliased pixels are rim or background; smoothed ones take values between.
   const Palette pal;
-  int between_hard = 0, between_soft = 0;
-  for (int x = 100; x < 200; ++x)
-    for (int y = 200; y < 300; ++y) {
-      const auto is_between = [&](Rgba p) {
-        return !near(p, pal.robot_edge, 2) && !near(p, pal.robot, 2) && !near(p, pal.start, 2) &&
-               !near(p, pal.path, 2) && !near(p, pal.trail, 2);
-      };
-      between_hard += is_between(hard.at(x, y)) ? 1 : 0;
-      between_soft += is_between(soft.at(x, y)) ? 1 : 0;
-    }
-  EXPECT_GT(between_soft, between_hard + 20);
+  // Around the robot's rim: aliased pixels take one of the drawn colours; smoothed ones mix them.
+  const auto mixed_pixels = [&](AntiAlias aa) {
+    BackendOptions opt;
+    opt.antialias = aa;
+    Image img;
+    render_frame(f.model, f.snap, kSize, *make_osmesa_backend(opt), img);
+    int n = 0;
+    for (int x = 100; x < 200; ++x)
+      for (int y = 200; y < 300; ++y) {
+        const Rgba p = img.at(x, y);
+        n += (!near(p, pal.robot_edge, 2) && !near(p, pal.robot, 2) && !near(p, pal.start, 2) &&
+              !near(p, pal.path, 2) && !near(p, pal.trail, 2) && !near(p, pal.grid, 2))
+                 ? 1 : 0;
+      }
+    return n;
+  };
+  const int hard = mixed_pixels(AntiAlias::None);
+  EXPECT_GT(mixed_pixels(AntiAlias::Msaa4), hard + 20);
+  EXPECT_GT(mixed_pixels(AntiAlias::Supersample2), hard + 20);
+  EXPECT_GT(mixed_pixels(AntiAlias::Feather), hard + 20);
 }
 
 TEST(RenderBackend, TwoContextsSideBySide) {

@@ -159,11 +159,33 @@ TEST(RenderScene, WithoutALatticeTheModelsStaticMapIsDrawn) {
 TEST(RenderScene, GridLinesOnlyWhenCellsAreAtLeastSixPixels) {
   const samples::SampleFrame f = samples::tiny();
   const Scene big = build_scene(f.model, f.snap, kTinySize);
-  EXPECT_EQ(big.count(Layer::Grid), (4 + 1) + (3 + 1));
-  for (const Shape* g : on(big, Layer::Grid)) EXPECT_EQ(g->colour, Palette{}.grid);
+  const auto grid = on(big, Layer::Grid);
+  ASSERT_EQ(grid.size(), 1u);
+  EXPECT_EQ(grid[0]->kind, DrawKind::Grid);
+  EXPECT_EQ(grid[0]->colour, Palette{}.grid);
+  EXPECT_EQ(grid[0]->grid_cols, 4);
+  EXPECT_EQ(grid[0]->grid_rows, 3);
+  EXPECT_FLOAT_EQ(grid[0]->points[1].x, 400.0f);
+  EXPECT_FLOAT_EQ(grid[0]->points[1].y, 300.0f);
   // 24 px wide: 6 px cells, still drawn; 20 px: 5 px cells, none.
-  EXPECT_EQ(build_scene(f.model, f.snap, {24, 18 + 22}).count(Layer::Grid), 9);
+  EXPECT_EQ(build_scene(f.model, f.snap, {24, 18 + 22}).count(Layer::Grid), 1);
   EXPECT_EQ(build_scene(f.model, f.snap, {20, 15 + 22}).count(Layer::Grid), 0);
+}
+
+TEST(RenderScene, GridEdgesAreWholePixelsSharedWithCells) {
+  EXPECT_FLOAT_EQ(grid_edge_px(0.0f, 12.5, 1, 799.0f), 13.0f);  // 12.5 rounds up
+  EXPECT_FLOAT_EQ(grid_edge_px(0.0f, 12.5, 2, 799.0f), 25.0f);
+  EXPECT_FLOAT_EQ(grid_edge_px(0.0f, 12.5, 64, 799.0f), 799.0f);  // the last line stays inside
+  // A 64-cell lattice at 800 px with a border wall: the wall cell (0,1) ends at column 13, where
+  // grid line 1 is drawn.
+  samples::SampleFrame f = samples::cluttered(64, 64, 0, 1);
+  f.snap = Snapshot{};
+  f.snap.lattice = f.lattice.get();
+  const Scene s = build_scene(f.model, f.snap, {800, 813});
+  const Shape* wall = on(s, Layer::StaticCells)[1];  // row 0 is one run; row 1 starts with (0,1)
+  float max_x = 0;
+  for (Px p : wall->points) max_x = std::max(max_x, p.x);
+  EXPECT_FLOAT_EQ(max_x, 13.0f);
 }
 
 TEST(RenderScene, DangerAreaFollowsDefinition3) {

@@ -35,26 +35,71 @@ TEST(RenderTessellate, RectangleIsTwoTriangles) {
   for (const Vertex& x : v) EXPECT_EQ(x.colour, (Rgba{1, 2, 3, 4}));
 }
 
-TEST(RenderTessellate, ThinLineIsOneQuadPerSegment) {
+TEST(RenderTessellate, LinesAreMitredStrips) {
   Shape s = shape(DrawKind::Polyline, {{0, 0}, {10, 0}, {10, 10}});
-  s.width_px = 2;  // thin: no round joins
+  s.width_px = 2;
   std::vector<Vertex> v;
   tessellate(s, v);
-  ASSERT_EQ(v.size(), 12u);
+  ASSERT_EQ(v.size(), 12u);              // one quad per segment, the corner mitred
   EXPECT_NEAR(area(v), 2 * 10 * 2.0, 1e-4);
-  s.closed = true;  // a third segment back to the start
+  s.points = {{0, 0}, {10, 0}, {10, 10}, {0, 10}};
+  s.closed = true;  // a square outline: four mitred quads
   v.clear();
   tessellate(s, v);
-  EXPECT_EQ(v.size(), 18u);
+  EXPECT_EQ(v.size(), 24u);
+  EXPECT_NEAR(area(v), 4 * 10 * 2.0, 1e-4);
+  s.points = {{0, 0}, {5, 0}, {5, 0}, {10, 0}};  // repeated points are dropped
+  s.closed = false;
+  v.clear();
+  tessellate(s, v);
+  EXPECT_NEAR(area(v), 10 * 2.0, 1e-4);
 }
 
-TEST(RenderTessellate, BoldLinesGetRoundJoins) {
-  Shape s = shape(DrawKind::Polyline, {{0, 0}, {100, 0}, {100, 100}});
+TEST(RenderTessellate, SharpTurnsGetARoundJoin) {
+  Shape s = shape(DrawKind::Polyline, {{0, 0}, {100, 0}, {0, 5}});  // almost back on itself
   s.width_px = 10;
   std::vector<Vertex> v;
   tessellate(s, v);
-  const int fan = circle_segments(5.0f);
-  EXPECT_EQ(v.size(), static_cast<std::size_t>(12 + 3 * fan));  // 2 quads, 1 join
+  EXPECT_EQ(v.size(), static_cast<std::size_t>(12 + 3 * circle_segments(5.0f)));
+  for (const Vertex& x : v) EXPECT_LT(x.x, 106.0f);  // no mitre spike
+}
+
+// Integral of alpha over the triangles, in pixels: alpha is linear on each triangle.
+double coverage(const std::vector<Vertex>& v) {
+  double c = 0;
+  for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
+    const double a = std::abs((v[i + 1].x - v[i].x) * (v[i + 2].y - v[i].y) - (v[i + 2].x - v[i].x) * (v[i + 1].y - v[i].y)) / 2.0;
+    c += a * (v[i].colour.a + v[i + 1].colour.a + v[i + 2].colour.a) / (3.0 * 255.0);
+  }
+  return c;
+}
+
+TEST(RenderTessellate, FeatheringKeepsTheCoverage) {
+  Shape line = shape(DrawKind::Polyline, {{10, 10}, {110, 10}, {110, 60}});
+  line.colour.a = 255;
+  line.width_px = 4;
+  std::vector<Vertex> hard, soft;
+  tessellate(line, hard);
+  tessellate(line, soft, TessellateOptions{true});
+  EXPECT_GT(soft.size(), hard.size());
+  EXPECT_NEAR(coverage(soft), coverage(hard), 0.01 * coverage(hard));
+  double lo_x = 1e9;
+  for (const Vertex& x : soft) lo_x = std::min<double>(lo_x, x.x);
+  EXPECT_FLOAT_EQ(static_cast<float>(lo_x), 10.0f);  // butt end, no cap
+
+  Shape dot = shape(DrawKind::Circle, {{50, 50}});
+  dot.colour.a = 255;
+  dot.radius_px = 6;
+  hard.clear();
+  soft.clear();
+  tessellate(dot, hard);
+  tessellate(dot, soft, TessellateOptions{true});
+  EXPECT_NEAR(coverage(soft), coverage(hard), 0.02 * coverage(hard));
+  // Sub-pixel lines fade rather than vanish.
+  line.width_px = 0.5f;
+  soft.clear();
+  tessellate(line, soft, TessellateOptions{true});
+  EXPECT_NEAR(coverage(soft), 0.5 * 150.0, 0.05 * 75.0);
 }
 
 TEST(RenderTessellate, CircleAreaIsCloseToPiRSquared) {
@@ -68,7 +113,7 @@ TEST(RenderTessellate, CircleAreaIsCloseToPiRSquared) {
   EXPECT_EQ(circle_segments(1000.0f), 128);
 }
 
-TEST(RenderTessellate, TextCoversExactlyTheGlyphPixels) {
+TEST(RenderTessellate, TextCoversExactlyTheGlyphPixelsOnce) {
   Shape s = shape(DrawKind::Text, {{5, 7}});
   s.text = "Hi!";
   s.text_px = 3;
@@ -78,12 +123,26 @@ TEST(RenderTessellate, TextCoversExactlyTheGlyphPixels) {
   for (char c : s.text)
     for (int row = 0; row < font::kGlyphH; ++row)
       for (int col = 0; col < font::kGlyphW; ++col) ink += font::glyph_pixel(c, col, row) ? 1 : 0;
-  EXPECT_NEAR(area(v), ink * 9.0, 1e-3);
+  EXPECT_NEAR(area(v), ink * 9.0, 1e-3);  // no glyph pixel drawn twice, none missed
+  EXPECT_LT(v.size() / 6, static_cast<std::size_t>(ink));  // rectangles merge pixels
   for (const Vertex& x : v) {
     EXPECT_GE(x.x, 5.0f);
     EXPECT_LE(x.x, 5.0f + 3.0f * static_cast<float>(font::text_width(s.text)));
     EXPECT_GE(x.y, 7.0f);
     EXPECT_LE(x.y, 7.0f + 3.0f * font::kGlyphH);
+  }
+}
+
+TEST(RenderTessellate, GridFallsBackToOneQuadPerLine) {
+  Shape g = shape(DrawKind::Grid, {{0, 0}, {40, 30}});
+  g.grid_cols = 4;
+  g.grid_rows = 3;
+  std::vector<Vertex> v;
+  tessellate(g, v);
+  EXPECT_EQ(v.size(), 6u * (5 + 4));
+  for (const Vertex& x : v) {
+    EXPECT_LE(x.x, 40.0f);
+    EXPECT_LE(x.y, 30.0f);
   }
 }
 

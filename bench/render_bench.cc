@@ -1,0 +1,113 @@
+// Frames per second of the renderer on one core (LP_NUM_THREADS=0): a 64 x 64 lattice with 20
+// obstacles at 800 and 1600 px wide. Frame = build scene + draw + readback + PNG encode.
+// Targets: >= 150 fps at 800, >= 40 fps at 1600. Run: build/<dir>/bench/render_bench
+// Rates ("fps") are per CPU second of this process, i.e. on one core, so that a busy shared
+// machine does not hide the cost; the second argument is the AntiAlias (0 none, 1 4x MSAA,
+// 2 2x supersampling, 3 feathered edges: the default).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "render/image/png.h"
+#include "render/offscreen.h"
+#include "render/samples/samples.h"
+#include "render/scene/scene.h"
+#include "render/scene/tessellate.h"
+
+namespace dmiasim {
+namespace {
+
+const samples::SampleFrame& frame() {
+  static const samples::SampleFrame f = samples::cluttered(64, 64, 20, 1);
+  return f;
+}
+
+FrameSize size_for(int width_px) {
+  OutputSpec out;
+  out.frame_width_px = width_px;
+  return frame_size(frame().model, out);
+}
+
+AntiAlias aa_of(std::int64_t i) { return static_cast<AntiAlias>(i); }
+
+void label(benchmark::State& state, FrameSize size, AntiAlias aa) {
+  state.SetLabel(std::to_string(size.width_px) + "x" + std::to_string(size.height_px) + " " + to_string(aa));
+}
+
+// The whole frame: scene, draw, readback, PNG encode (to memory).
+void BM_Frame(benchmark::State& state) {
+  const FrameSize size = size_for(static_cast<int>(state.range(0)));
+  BackendOptions opt;
+  opt.antialias = aa_of(state.range(1));
+  const auto backend = make_osmesa_backend(opt);
+  Image img;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    render_frame(frame().model, frame().snap, size, *backend, img);
+    bytes = encode_png(img).size();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["png_kB"] = static_cast<double>(bytes) / 1024.0;
+  label(state, size, opt.antialias);
+}
+BENCHMARK(BM_Frame)->ArgsProduct({{800, 1600}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
+
+// The same, written to a file the way FrameRenderer::write_png does (tmp + rename).
+void BM_FrameToFile(benchmark::State& state) {
+  const FrameSize size = size_for(static_cast<int>(state.range(0)));
+  const auto renderer = make_frame_renderer(frame().model, size);
+  const std::string path = (std::filesystem::temp_directory_path() / "dmiasim_render_bench.png").string();
+  for (auto _ : state) renderer->write_png(frame().snap, path);
+  std::remove(path.c_str());
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  label(state, size, kDefaultAntiAlias);
+}
+BENCHMARK(BM_FrameToFile)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond);
+
+// The parts: the scene stage alone, the GL part alone, the PNG encode alone.
+void BM_SceneAndTessellate(benchmark::State& state) {
+  const FrameSize size = size_for(static_cast<int>(state.range(0)));
+  std::vector<Vertex> v;
+  for (auto _ : state) {
+    v.clear();
+    tessellate(build_scene(frame().model, frame().snap, size), v);
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.counters["triangles"] = static_cast<double>(v.size() / 3);
+}
+BENCHMARK(BM_SceneAndTessellate)->Arg(800)->Unit(benchmark::kMicrosecond);
+
+void BM_DrawAndRead(benchmark::State& state) {
+  const FrameSize size = size_for(static_cast<int>(state.range(0)));
+  BackendOptions opt;
+  opt.antialias = aa_of(state.range(1));
+  const auto backend = make_osmesa_backend(opt);
+  const Scene scene = build_scene(frame().model, frame().snap, size);
+  Image img;
+  for (auto _ : state) {
+    backend->begin(size);
+    backend->draw(scene);
+    backend->read(img);
+    benchmark::DoNotOptimize(img.data.data());
+  }
+  label(state, size, opt.antialias);
+}
+BENCHMARK(BM_DrawAndRead)->ArgsProduct({{800, 1600}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
+
+void BM_EncodePng(benchmark::State& state) {
+  const FrameSize size = size_for(static_cast<int>(state.range(0)));
+  const auto backend = make_osmesa_backend();
+  Image img;
+  render_frame(frame().model, frame().snap, size, *backend, img);
+  for (auto _ : state) benchmark::DoNotOptimize(encode_png(img).size());
+  label(state, size, kDefaultAntiAlias);
+}
+BENCHMARK(BM_EncodePng)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace dmiasim
+
+BENCHMARK_MAIN();
