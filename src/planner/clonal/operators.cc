@@ -387,18 +387,29 @@ bool Operators::crossover(Antibody& x, Antibody& y, MutationScope scope, const D
     std::fill(pos_stamp_.begin(), pos_stamp_.end(), 0);
     pos_epoch_ = 1;
   }
-  for (int q = 1; q + 1 < ny; ++q) {
+  // DangerArea: the children must keep every cell outside the area, so the cut must come after
+  // as many outside cells in x as in y (else a tail swap could skip or repeat a stretch of them).
+  const bool danger = scope == MutationScope::DangerArea;
+  outside_before_.resize(static_cast<std::size_t>(ny));
+  int outside = 0;
+  for (int q = 0; q + 1 < ny; ++q) {
     const Cell c = y.path[q];
-    if (!lat.inside(c)) continue;
+    outside_before_[static_cast<std::size_t>(q)] = outside;
+    if (danger && !area.contains(c)) ++outside;
+    if (q == 0 || !lat.inside(c)) continue;
     pos_stamp_[lat.index(c)] = pos_epoch_;
     pos_[lat.index(c)] = q;
   }
   int count = 0, cut_x = -1, cut_y = -1;
+  outside = danger && !area.contains(x.path[0]) ? 1 : 0;
   for (int p = 1; p + 1 < nx; ++p) {
     const Cell c = x.path[p];
+    const int outside_before_p = outside;
+    if (danger && !area.contains(c)) ++outside;
     if (!lat.inside(c) || pos_stamp_[lat.index(c)] != pos_epoch_) continue;
-    if (scope == MutationScope::DangerArea && !area.contains(c)) continue;
+    if (danger && !area.contains(c)) continue;
     const int q = pos_[lat.index(c)];
+    if (danger && outside_before_[static_cast<std::size_t>(q)] != outside_before_p) continue;
     if (x.path[p + 1] == y.path[q + 1]) continue;  // same next cell: swapping changes nothing here
     if (rng.uniform_int(0, count++) == 0) {
       cut_x = p;

@@ -111,6 +111,7 @@ class Operators {
   std::vector<int> seen_;          // remove_loops scratch
   std::vector<std::uint32_t> pos_stamp_;
   std::vector<int> pos_;           // crossover: position of a cell in the other parent
+  std::vector<int> outside_before_;  // crossover: cells outside the area before each index
   std::uint32_t pos_epoch_ = 0;
 };
 

@@ -52,7 +52,7 @@ TEST(DangerArea, StrictSquareOfDefinition3) {
   EXPECT_FALSE(area.contains({10, 13}));
 }
 
-TEST(DangerMutation, NeverChangesCellsOutsideTheArea) {
+TEST(DangerMutation, NeverChangesCellsOutsideTheAreaNorDoesCrossover) {
   for (const Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
     const Lattice lat = blocked_room();
     CostModel m;
@@ -90,6 +90,16 @@ TEST(DangerMutation, NeverChangesCellsOutsideTheArea) {
         ASSERT_EQ(ab.violations, full.violations);
       }
       if (ab.feasible()) ++feasible;
+      // Crossover with another mutant keeps the outside cells too.
+      Antibody other = memory;
+      for (int rep = 0; rep < 3; ++rep) ops.mutate(other, MutationScope::DangerArea, 4, area, sc, rng);
+      Antibody x = ab;
+      if (ops.crossover(x, other, MutationScope::DangerArea, area, sc, rng)) {
+        ASSERT_TRUE(valid_shape(x.path, conn));
+        ASSERT_TRUE(valid_shape(other.path, conn));
+        ASSERT_EQ(outside(x.path, area), kept) << "seed " << seed;
+        ASSERT_EQ(outside(other.path, area), kept) << "seed " << seed;
+      }
     }
     EXPECT_GT(changed, 400);
     EXPECT_GT(feasible, 100);  // a 3 x 3 block is passable inside R = 4
