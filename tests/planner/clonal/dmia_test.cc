@@ -218,3 +218,37 @@ TEST(Dmia, HonoursTheGenerationCap) {
 
 }  // namespace
 }  // namespace dmiasim
+
+namespace dmiasim {
+namespace {
+
+TEST(Dmia, ATinyBudgetStillGivesAFeasiblePath) {
+  const std::vector<testing_maps::Problem> problems = testing_maps::replan_problems(4);
+  for (const testing_maps::Problem& p : problems) {
+    DmiaPlanner planner(DmiaParams{}, 11);
+    PlanRequest req = testing_maps::request_for(p);
+    req.termination.budget_ms = 1e-6;  // over before the first generation ends
+    const PlanResult r = planner.solve(req);
+    ASSERT_TRUE(has_path(r.status)) << p.name;
+    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+    EXPECT_EQ(r.generations, 1);  // Step 5 checks the budget after each generation
+  }
+}
+
+TEST(Dmia, OctileMetric) {
+  std::vector<testing_maps::Problem> problems = testing_maps::replan_problems(4);
+  for (testing_maps::Problem& p : problems) {
+    p.cost.metric = Metric::Octile;
+    const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
+    ASSERT_TRUE(has_path(exact.status));
+    DmiaPlanner planner(DmiaParams{}, 2);
+    const PlanResult r = planner.solve(testing_maps::request_for(p));
+    ASSERT_TRUE(has_path(r.status)) << p.name;
+    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+    EXPECT_GE(r.cost.total, exact.cost.total - 1e-9);
+    EXPECT_LE(r.cost.total, 1.25 * exact.cost.total) << p.name;
+  }
+}
+
+}  // namespace
+}  // namespace dmiasim
