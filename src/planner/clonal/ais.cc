@@ -13,6 +13,7 @@ PlanResult AisPlanner::solve(const PlanRequest& request) {
   mode.radius = kReach;
   mode.max_radius = kMaxReach;
   mode.idle_without_danger = false;
+  mode.infeasible_stall = 0;  // the full g*
   PlanRequest req = request;
   req.danger.radius = 0;  // the danger radius is DMIA's; AIS mutates with its own reach
   return solve_clonal(req, params_, mode, rng_, ws_);

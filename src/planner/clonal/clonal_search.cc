@@ -21,7 +21,8 @@ bool ClonalSearch::mutate_clone(Antibody& ab, MutationScope scope, int radius, c
 
 ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalParams& params, MutationScope scope,
                                         int radius, const DangerArea& area, ScoreContext& sc, Rng& rng,
-                                        ClonalLimits& limits, std::vector<double>& best_per_generation) {
+                                        ClonalLimits& limits, std::vector<double>& best_per_generation,
+                                        int infeasible_stall) {
   const int n_clones = std::max(1, params.clones);
   const int q_total = std::max(1, params.population);
   const int n_selected = std::max(1, params.selected);
@@ -92,8 +93,8 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
 
     // Step 5: the best unchanged for g* generations, or a cap or the time budget. While nothing
     // feasible has been found, a shorter stall ends the run: solve_clonal() then widens R.
-    const int stall_limit = out.best.feasible() ? std::max(1, params.stall_generations)
-                                                : std::clamp(params.stall_generations, 1, kInfeasibleStall);
+    const int g_star = std::max(1, params.stall_generations);
+    const int stall_limit = (out.best.feasible() || infeasible_stall <= 0) ? g_star : std::min(g_star, infeasible_stall);
     if (stall >= stall_limit || out.generations >= params.max_generations ||
         limits.exhausted()) {
       break;
@@ -249,7 +250,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   for (;;) {
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, radius);
     ClonalSearch::Outcome run = ws.search.run(memory, params, mode.scope, radius, ws.area, ws.score, rng, limits,
-                                              result.best_f_per_generation);
+                                              result.best_f_per_generation, mode.infeasible_stall);
     result.generations += run.generations;
     result.radius_used = radius;
     if (run.best.feasible()) {

@@ -33,9 +33,11 @@ class ClonalSearch {
   };
   /// From memory cell `memory` (scored), runs generations until Step 5 stops; appends the best
   /// affinity after each generation to `best_per_generation`.
+  /// While no antibody is feasible, `infeasible_stall` (if > 0) generations without progress
+  /// end the run instead of g*.
   Outcome run(const Antibody& memory, const ClonalParams& params, MutationScope scope, int radius,
               const DangerArea& area, ScoreContext& sc, Rng& rng, ClonalLimits& limits,
-              std::vector<double>& best_per_generation);
+              std::vector<double>& best_per_generation, int infeasible_stall = 0);
 
   /// Step 4 on one clone: one mutation (Operators::mutate), retried up to kMutationTries times
   /// when the draw happens to reconnect the segment unchanged. False if it stayed unchanged.
@@ -43,9 +45,6 @@ class ClonalSearch {
                     Rng& rng);
 
   static constexpr int kMutationTries = 3;
-  /// Generations without progress after which a run with no feasible antibody gives up (so that
-  /// R is widened soon rather than after g* futile generations).
-  static constexpr int kInfeasibleStall = 3;
 
  private:
   Operators ops_;
@@ -62,6 +61,10 @@ struct ClonalMode {
   /// DMIA (Step 2): with no danger point and a feasible memory cell, s = 0 and the memory cell is
   /// returned as it is. AIS has no danger signal and always optimises.
   bool idle_without_danger = true;
+  /// DMIA: generations without progress after which a run with no feasible antibody gives up,
+  /// so R is widened soon (every mutation is aimed at the danger, so more rarely helps). 0 = g*
+  /// (AIS: a mutation anywhere hits the danger only now and then, so it gets the full g*).
+  int infeasible_stall = 3;
 };
 
 /// Everything a clonal planner keeps between calls.
