@@ -7,7 +7,9 @@
 #include <string>
 
 #include "app/compare_command.h"
+#include "app/report_command.h"
 #include "app/run_command.h"
+#include "app/sweep_command.h"
 #include "core/error.h"
 #if __has_include("app/scen_command.h")
 #include "app/scen_command.h"
@@ -48,6 +50,8 @@ int main(int argc, char** argv) {
   // One registration per subcommand file; compare, sweep and report join here.
   dmiasim::add_run_command(app, action);
   dmiasim::add_compare_command(app, action);
+  dmiasim::add_sweep_command(app, action);
+  dmiasim::add_report_command(app, action);
 #ifdef DMIASIM_HAVE_SCEN_COMMAND
   add_scen_command(app, action);
 #endif

@@ -5,13 +5,19 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <memory>
 #include <ostream>
+#include <sstream>
+#include <vector>
 
 #include "core/error.h"
 #include "lattice/lattice.h"
 #include "planner/astar/astar.h"
+#include "planner/dstar_lite/dstar_lite.h"
 #include "planner/planner.h"
+#include "scenario/gppc.h"
 #include "scenario/movingai.h"
 
 namespace dmiasim {
@@ -19,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kRelTolerance = 1e-4;  // the stored lengths carry 8 decimals
+constexpr double kRelTolerance = 1e-4;  // the stored lengths carry 8 or more decimals
 
 // The map a query names: relative to the .scen's folder, else its base name in that folder.
 std::string resolve_map(const std::string& scen_path, const ScenQuery& q) {
@@ -46,70 +52,214 @@ std::string cell_str(Cell c) {
   return buf;
 }
 
+std::string seconds(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", ms / 1000.0);
+  return buf;
+}
+
 struct LoadedMap {
   GridMap grid;
   Lattice lattice;
 };
 
-}  // namespace
+// One planner under test and its tally.
+struct Runner {
+  std::unique_ptr<Planner> planner;
+  long queries = 0;
+  int mismatches = 0;
+  double wall_ms = 0.0;
+  long expansions = 0;
+  long kept = 0;  // D* Lite: queries whose goal was the previous query's (its search survives)
+  bool have_goal = false;
+  Cell last_goal;
+};
 
-int run_scen_command(const std::string& scen_path, const std::string& map_override, std::ostream& out,
-                     std::ostream& err) {
+std::vector<Runner> make_runners(const std::string& which, const std::string& scen_path) {
+  std::vector<Runner> rs;
+  if (which == "astar" || which == "both") rs.emplace_back().planner = std::make_unique<AStarPlanner>();
+  if (which == "dstar-lite" || which == "both") rs.emplace_back().planner = std::make_unique<DStarLitePlanner>();
+  if (rs.empty()) {
+    throw InputError(SourceLoc{}, "--planner", "unknown planner '" + which + "' for " + scen_path,
+                     "allowed: astar, dstar-lite, both");
+  }
+  return rs;
+}
+
+// Solves one query with `r` and tallies it; expected < 0 means the file says there is no path.
+void run_query(Runner& r, const PlanRequest& req, double expected, const std::string& where, bool name_planner,
+               std::ostream& out) {
+  if (r.planner->name() == "dstar-lite") {
+    if (r.have_goal && r.last_goal == req.goal) ++r.kept;
+    r.have_goal = true;
+    r.last_goal = req.goal;
+  }
   const Stopwatch clock;
-  const std::string scen_name = fs::path(scen_path).filename().string();
-  try {
-    const ScenFile scen = load_movingai_scen(scen_path);
-    std::map<std::string, LoadedMap> maps;  // by resolved path: most files name one map
-    CostModel cost;
-    cost.connectivity = Connectivity::Eight;
-    cost.metric = Metric::Octile;
-    cost.weights = {1.0, 0.0, 0.0};
-    AStarPlanner planner;
-    int mismatches = 0;
-    for (const ScenQuery& q : scen.queries) {
-      const std::string map_path = map_override.empty() ? resolve_map(scen_path, q) : map_override;
-      auto it = maps.find(map_path);
-      if (it == maps.end()) {
-        LoadedMap m;
-        m.grid = load_movingai_map(map_path);
-        m.lattice = Lattice(m.grid.width, m.grid.height, 1.0);
-        for (int i = 0; i < m.grid.width * m.grid.height; ++i) {
-          if (m.grid.blocked[i]) m.lattice.set_static(m.lattice.cell(i), true);
+  const PlanResult res = r.planner->solve(req);
+  r.wall_ms += clock.elapsed_ms();
+  r.expansions += res.iterations;
+  ++r.queries;
+  const std::string suffix = name_planner ? " (" + std::string(r.planner->name()) + ")" : "";
+  const bool found = res.status == PlanStatus::Exact;
+  const bool no_path = res.status == PlanStatus::NoPath || res.status == PlanStatus::InvalidStart ||
+                       res.status == PlanStatus::InvalidGoal;
+  if (expected < 0.0) {
+    if (!no_path) {
+      ++r.mismatches;
+      out << where << ", got " << (found ? fmt(res.cost.total) : std::string(to_string(res.status))) << suffix << "\n";
+    }
+    return;
+  }
+  if (!found) {
+    ++r.mismatches;
+    out << where << ", got " << to_string(res.status) << suffix << "\n";
+    return;
+  }
+  const double got = res.cost.total;
+  if (std::abs(got - expected) > kRelTolerance * std::max(1.0, std::abs(expected))) {
+    ++r.mismatches;
+    out << where << ", got " << fmt(got) << suffix << "\n";
+  }
+}
+
+void print_totals(const std::string& scen_name, const std::vector<Runner>& rs, bool name_planner, double total_ms,
+                  std::ostream& out) {
+  const long astar_expansions = rs.front().planner->name() == "astar" ? rs.front().expansions : -1;
+  for (const Runner& r : rs) {
+    out << scen_name << ": " << r.queries << " queries, " << r.mismatches << " mismatches, "
+        << seconds(name_planner ? r.wall_ms : total_ms) << " s";
+    if (name_planner) {
+      out << " with " << r.planner->name() << ", " << r.expansions << " expansions";
+      if (r.planner->name() == "dstar-lite") {
+        if (astar_expansions > 0) {
+          char pct[32];
+          std::snprintf(pct, sizeof pct, "%.1f", 100.0 * static_cast<double>(r.expansions) / static_cast<double>(astar_expansions));
+          out << " (" << pct << "% of A*'s)";
         }
-        it = maps.emplace(map_path, std::move(m)).first;
-      }
-      const LoadedMap& m = it->second;
-      if (q.map_width != m.grid.width || q.map_height != m.grid.height) {
-        throw InputError(SourceLoc{scen_path, q.line, 0}, "",
-                         "the query is for a " + std::to_string(q.map_width) + "x" + std::to_string(q.map_height) +
-                             " map but " + map_path + " is " + std::to_string(m.grid.width) + "x" +
-                             std::to_string(m.grid.height),
-                         "check the map name or --map");
-      }
-      PlanRequest req;
-      req.lattice = &m.lattice;
-      req.cost = &cost;
-      req.start = to_lattice(q.start_file, m.grid.height);
-      req.goal = to_lattice(q.goal_file, m.grid.height);
-      const PlanResult r = planner.solve(req);
-      const std::string where = scen_name + ":" + std::to_string(q.line) + ": start " + cell_str(q.start_file) +
-                                " goal " + cell_str(q.goal_file) + ": expected " + fmt(q.optimal_length);
-      if (r.status != PlanStatus::Exact) {
-        ++mismatches;
-        out << where << ", got " << to_string(r.status) << "\n";
-        continue;
-      }
-      const double got = r.cost.total;
-      if (std::abs(got - q.optimal_length) > kRelTolerance * std::max(1.0, std::abs(q.optimal_length))) {
-        ++mismatches;
-        out << where << ", got " << fmt(got) << "\n";
+        out << ", search kept on " << r.kept << " of " << r.queries << " queries (same goal as the previous)";
       }
     }
-    char secs[32];
-    std::snprintf(secs, sizeof secs, "%.2f", clock.elapsed_ms() / 1000.0);
-    out << scen_name << ": " << scen.queries.size() << " queries, " << mismatches << " mismatches, " << secs
-        << " s\n";
-    return mismatches == 0 ? kExitOk : kExitCheckFailed;
+    out << "\n";
+  }
+}
+
+CostModel scen_cost() {
+  CostModel cost;
+  cost.connectivity = Connectivity::Eight;
+  cost.metric = Metric::Octile;
+  cost.weights = {1.0, 0.0, 0.0};
+  return cost;
+}
+
+int run_version1(const std::string& scen_path, const std::string& map_override, const std::string& which,
+                 std::ostream& out) {
+  const Stopwatch clock;
+  const std::string scen_name = fs::path(scen_path).filename().string();
+  const ScenFile scen = load_movingai_scen(scen_path);
+  std::map<std::string, LoadedMap> maps;  // by resolved path: most files name one map
+  const CostModel cost = scen_cost();
+  std::vector<Runner> runners = make_runners(which, scen_path);
+  const bool name_planner = which != "astar";
+  for (const ScenQuery& q : scen.queries) {
+    const std::string map_path = map_override.empty() ? resolve_map(scen_path, q) : map_override;
+    auto it = maps.find(map_path);
+    if (it == maps.end()) {
+      LoadedMap m;
+      m.grid = load_movingai_map(map_path);
+      m.lattice = Lattice(m.grid.width, m.grid.height, 1.0);
+      for (int i = 0; i < m.grid.width * m.grid.height; ++i) {
+        if (m.grid.blocked[i]) m.lattice.set_static(m.lattice.cell(i), true);
+      }
+      it = maps.emplace(map_path, std::move(m)).first;
+    }
+    const LoadedMap& m = it->second;
+    if (q.map_width != m.grid.width || q.map_height != m.grid.height) {
+      throw InputError(SourceLoc{scen_path, q.line, 0}, "",
+                       "the query is for a " + std::to_string(q.map_width) + "x" + std::to_string(q.map_height) +
+                           " map but " + map_path + " is " + std::to_string(m.grid.width) + "x" +
+                           std::to_string(m.grid.height),
+                       "check the map name or --map");
+    }
+    PlanRequest req;
+    req.lattice = &m.lattice;
+    req.cost = &cost;
+    req.start = to_lattice(q.start_file, m.grid.height);
+    req.goal = to_lattice(q.goal_file, m.grid.height);
+    const std::string where = scen_name + ":" + std::to_string(q.line) + ": start " + cell_str(q.start_file) +
+                              " goal " + cell_str(q.goal_file) + ": expected " + fmt(q.optimal_length);
+    for (Runner& r : runners) run_query(r, req, q.optimal_length, where, name_planner, out);
+  }
+  print_totals(scen_name, runners, name_planner, clock.elapsed_ms(), out);
+  const bool ok = std::all_of(runners.begin(), runners.end(), [](const Runner& r) { return r.mismatches == 0; });
+  return ok ? kExitOk : kExitCheckFailed;
+}
+
+// The patch file named in the header: relative to the .scen's folder, else its base name there.
+std::string resolve_patch(const std::string& scen_path, const GppcScen& scen) {
+  const fs::path dir = fs::path(scen_path).parent_path();
+  const fs::path named = fs::path(scen.patch_file).is_absolute() ? fs::path(scen.patch_file) : dir / scen.patch_file;
+  if (fs::is_regular_file(named)) return named.string();
+  const fs::path base = dir / fs::path(scen.patch_file).filename();
+  if (fs::is_regular_file(base)) return base.string();
+  throw InputError(SourceLoc{scen_path, 5, 7}, "", "patch file '" + scen.patch_file + "' not found (looked for " +
+                                                       named.string() + ")",
+                   "put the .patch file next to the .scen");
+}
+
+// GPPC dynamic track: replay the commands in order on one lattice that starts all passable.
+int run_version2(const std::string& scen_path, const std::string& text, const std::string& which,
+                 std::ostream& out) {
+  const Stopwatch clock;
+  const std::string scen_name = fs::path(scen_path).filename().string();
+  const GppcScen scen = parse_gppc_scen(text, scen_path);
+  const std::vector<GppcPatch> patches = load_gppc_patches(resolve_patch(scen_path, scen));
+  check_gppc_commands(scen, patches, scen_path);
+  const CostModel cost = scen_cost();
+  std::vector<Runner> runners = make_runners(which, scen_path);
+  Lattice lat(scen.width, scen.height, 1.0);
+  long patch_count = 0;
+  for (const GppcCommand& c : scen.commands) {
+    if (c.kind == GppcCommand::Kind::Patch) {
+      apply_patch(lat, patches[static_cast<std::size_t>(c.patch_id)], c.at_file);
+      ++patch_count;
+      continue;
+    }
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &cost;
+    req.start = to_lattice(c.start_file, scen.height);
+    req.goal = to_lattice(c.goal_file, scen.height);
+    const std::string where = scen_name + ":" + std::to_string(c.line) + ": start " + cell_str(c.start_file) +
+                              " goal " + cell_str(c.goal_file) + ": expected " +
+                              (c.cost < 0.0 ? std::string("no path") : fmt(c.cost));
+    for (Runner& r : runners) run_query(r, req, c.cost, where, true, out);
+  }
+  out << scen_name << ": " << patch_count << " patches replayed on a " << scen.width << "x" << scen.height
+      << " map, " << seconds(clock.elapsed_ms()) << " s in all\n";
+  print_totals(scen_name, runners, true, clock.elapsed_ms(), out);
+  const bool ok = std::all_of(runners.begin(), runners.end(), [](const Runner& r) { return r.mismatches == 0; });
+  return ok ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+int run_scen_command(const std::string& scen_path, const std::string& map_override, const std::string& planner,
+                     std::ostream& out, std::ostream& err) {
+  try {
+    std::string text;
+    {
+      std::error_code ec;
+      const auto bytes = fs::file_size(scen_path, ec);
+      // Oversized or unreadable files go to the version-1 reader, which reports them.
+      if (!ec && bytes <= (64u << 20)) {
+        std::ifstream in(scen_path, std::ios::binary);
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        text = ss.str();
+      }
+    }
+    if (is_gppc_version2(text)) return run_version2(scen_path, text, planner.empty() ? "both" : planner, out);
+    return run_version1(scen_path, map_override, planner.empty() ? "astar" : planner, out);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
@@ -117,6 +267,11 @@ int run_scen_command(const std::string& scen_path, const std::string& map_overri
     err << "internal error: " << e.what() << "\n";
     return kExitInternal;
   }
+}
+
+int run_scen_command(const std::string& scen_path, const std::string& map_override, std::ostream& out,
+                     std::ostream& err) {
+  return run_scen_command(scen_path, map_override, "", out, err);
 }
 
 }  // namespace dmiasim

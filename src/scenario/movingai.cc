@@ -199,8 +199,8 @@ ScenFile parse_scen(const std::string& text, const std::string& file_name) {
       const std::string_view v = t[1].text;
       if (v == "2" || v == "2.0") {
         fail(file_name, n, t[1].col,
-             "version 2 (GPPC dynamic) scenarios are not supported by `dmiasim scen` yet",
-             "use a version 1 scenario file");
+             "version 2 (GPPC dynamic) scenario where a version 1 file was expected",
+             "read it with load_gppc_scen / `dmiasim scen`, which replays its patch file");
       }
       if (v != "1" && v != "1.0") {
         fail(file_name, n, t[1].col, "unsupported scenario version " + quoted(v), "use a version 1 scenario file");

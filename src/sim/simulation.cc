@@ -257,7 +257,8 @@ bool Simulation::step() {
   const long k = s.step + 1;
   world_->step(k, target_m);
   s.step = k;
-  s.time_s = static_cast<double>(k) * model_.spec.dt_s;
+  // Rounded to the nanosecond so 58 * 0.1 prints as 5.8, not 5.800000000000001.
+  s.time_s = std::round(static_cast<double>(k) * model_.spec.dt_s * 1e9) / 1e9;
   s.robot_m = target_m;
   s.trail_m.push_back(target_m);
   rasterise(false);

@@ -139,8 +139,8 @@ TEST(MovingAiScen, BadLinesAndVersions) {
             "b.scen:2:17: the goal lies outside the map's 3x2 cells; each line is: bucket map width height "
             "start_x start_y goal_x goal_y optimal_length");
   EXPECT_EQ(error_of("version 2\nheight 3\n"),
-            "b.scen:1:9: version 2 (GPPC dynamic) scenarios are not supported by `dmiasim scen` yet; use a "
-            "version 1 scenario file");
+            "b.scen:1:9: version 2 (GPPC dynamic) scenario where a version 1 file was expected; read it with "
+            "load_gppc_scen / `dmiasim scen`, which replays its patch file");
   EXPECT_EQ(error_of("version 7\n"), "b.scen:1:9: unsupported scenario version '7'; use a version 1 scenario file");
 }
 
@@ -236,15 +236,6 @@ TEST(ScenCommand, MovingAiVersionOneFilesHaveNoMismatches) {
     EXPECT_NE(out.str().find(" 0 mismatches"), std::string::npos) << out.str();
     std::cout << out.str();
   }
-}
-
-TEST(ScenCommand, MovingAiVersionTwoFileIsExitTwo) {
-  const std::string dir = movingai_dir();
-  const fs::path v2 = fs::path(dir) / "gppc-dynamic" / "dao_arena2.scen";
-  if (!fs::is_regular_file(v2)) GTEST_SKIP() << "MovingAI data not found at " << dir;
-  std::ostringstream out, err;
-  EXPECT_EQ(run_scen_command(v2.string(), "", out, err), 2);
-  EXPECT_NE(err.str().find("version 2 (GPPC dynamic) scenarios are not supported"), std::string::npos) << err.str();
 }
 
 }  // namespace

@@ -1,2 +1,5 @@
 dmiasim_test(scenario_loader_test SOURCES loader_test.cc overrides_test.cc limits_test.cc readme_test.cc
   DEPS dmiasim::scenario nlohmann_json::nlohmann_json)
+# GPPC dynamic track parsers and `dmiasim scen` on version-2 files; scen_command.cc is linked in directly.
+dmiasim_test(scenario_gppc_test SOURCES gppc_test.cc ${PROJECT_SOURCE_DIR}/src/app/scen_command.cc
+  DEPS dmiasim::scenario dmiasim::planner_astar dmiasim::planner_dstar_lite dmiasim::lattice)

@@ -132,7 +132,7 @@ TEST(Outputs, RunWritesEveryFileAndMovesTheFolderInPlace) {
   EXPECT_EQ(line_count(dir / "events.jsonl"), static_cast<std::size_t>(events));
   const long steps = summary["steps"].get<long>();
   EXPECT_EQ(line_count(dir / "trajectory.csv"), static_cast<std::size_t>(steps + 2));  // header + steps 0..N
-  EXPECT_EQ(slurp(dir / "trajectory.csv").substr(0, 34), "step,time_s,x_m,y_m,cell_x,cell_y\n0");
+  EXPECT_EQ(slurp(dir / "trajectory.csv").substr(0, 35), "step,time_s,x_m,y_m,cell_x,cell_y\n0");
   std::size_t pgms = 0;
   for (const auto& e : fs::directory_iterator(dir / "lattice")) {
     if (e.path().extension() == ".pgm") ++pgms;

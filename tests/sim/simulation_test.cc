@@ -166,7 +166,9 @@ TEST(Simulation, DangerPointsAreOccupiedCellsOfTheRemainingMemoryCell) {
       EXPECT_EQ(ev.old_path[static_cast<std::size_t>(j)], ev.danger.points[i]);
     }
     EXPECT_EQ(ev.old_path.front(), ev.start);
-    if (has_path(ev.result.status)) EXPECT_EQ(ev.result.path.front(), ev.start);
+    if (has_path(ev.result.status)) {
+      EXPECT_EQ(ev.result.path.front(), ev.start);
+    }
   }
   EXPECT_EQ(danger_events, s.danger_signals);
   EXPECT_EQ(s.replans, static_cast<long>(sim->events().size()) - 1);
@@ -251,7 +253,9 @@ TEST(Simulation, CollisionsAreCountedOncePerContact) {
   EXPECT_LE(s.collisions.size(), 6u);
   for (std::size_t i = 0; i < s.collisions.size(); ++i) {
     EXPECT_EQ(s.collisions[i].id, "sweeper");
-    if (i > 0) EXPECT_GT(s.collisions[i].step, s.collisions[i - 1].step + 1);
+    if (i > 0) {
+      EXPECT_GT(s.collisions[i].step, s.collisions[i - 1].step + 1);
+    }
   }
 }
 

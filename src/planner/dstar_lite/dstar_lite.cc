@@ -49,23 +49,23 @@ bool same_model(const CostModel& a, const CostModel& b) {
 
 }  // namespace
 
-Cell DStarLitePlanner::cell_of(std::size_t p) const {
+inline Cell DStarLitePlanner::cell_of(std::size_t p) const {
   return {static_cast<int>(p % static_cast<std::size_t>(pw_)) - 1,
           static_cast<int>(p / static_cast<std::size_t>(pw_)) - 1};
 }
 
-std::size_t DStarLitePlanner::padded(Cell c) const {
+inline std::size_t DStarLitePlanner::padded(Cell c) const {
   return static_cast<std::size_t>(c.y + 1) * static_cast<std::size_t>(pw_) + static_cast<std::size_t>(c.x + 1);
 }
 
-bool DStarLitePlanner::is_goal(std::uint32_t s) const { return s / kSlots == goal_p_ && s % kSlots != kNoDir; }
+inline bool DStarLitePlanner::is_goal(std::uint32_t s) const { return s / kSlots == goal_p_ && s % kSlots != kNoDir; }
 
-bool DStarLitePlanner::has_out_edges(std::uint32_t s) const {
+inline bool DStarLitePlanner::has_out_edges(std::uint32_t s) const {
   return !(grid_[s / kSlots] & kOcc) || s == start_state_;
 }
 
 // move_allowed() on the padded grid: the target free and, diagonally, no corner cut.
-bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
+inline bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
   const std::size_t to = from + static_cast<std::size_t>(offset_[dir]);
   if (grid_[to] & kBlocked) return false;
   if (dir & 1) {
@@ -76,7 +76,7 @@ bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
   return true;
 }
 
-double DStarLitePlanner::cost(int in_dir, int dir, std::size_t to) const {
+inline double DStarLitePlanner::cost(int in_dir, int dir, std::size_t to) const {
   return cost_[in_dir][dir][(grid_[to] & kNear) ? 1 : 0];
 }
 
@@ -99,21 +99,21 @@ double DStarLitePlanner::compute_rhs(std::uint32_t s) const {
   for (int d = 0; d < 8; d += dir_step_) {
     if (!move_open(p, d)) continue;
     const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
-    const double v = cost(in_dir, d, q) + g_[q * kSlots + static_cast<std::size_t>(d)];
+    const double v = cost(in_dir, d, q) + node_[q * kSlots + static_cast<std::size_t>(d)].g;
     if (v < best) best = v;
   }
   return best;
 }
 
 // CalculateKey: [min(g, rhs) + h(s_start, s) + k_m; min(g, rhs)].
-DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
-  const double m = std::min(g_[s], rhs_[s]);
+inline DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
+  const double m = std::min(node_[s].g, node_[s].rhs);
   return {m + heuristic(model_, start_, cell_of(s / kSlots)) + km_, m};
 }
 
 // UpdateVertex, queue part: queued with its key iff inconsistent.
 void DStarLitePlanner::update_vertex(std::uint32_t s) {
-  if (g_[s] != rhs_[s]) {
+  if (node_[s].g != node_[s].rhs) {
     heap_set(s, key_of(s));
   } else if (heap_pos_[s] >= 0) {
     heap_remove(s);
@@ -230,8 +230,7 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
 
   const std::size_t states = cells * kSlots;
   assert(states < std::numeric_limits<std::uint32_t>::max());
-  g_.assign(states, kInf);
-  rhs_.assign(states, kInf);
+  node_.assign(states, Node{kInf, kInf});
   heap_pos_.assign(states, -1);
   heap_.clear();
   km_ = 0.0;
@@ -241,7 +240,7 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   start_state_ = static_cast<std::uint32_t>(padded(start) * kSlots + kNoDir);
   for (int d = 0; d < 8; d += dir_step_) {
     const auto s = static_cast<std::uint32_t>(goal_p_ * kSlots + static_cast<std::size_t>(d));
-    rhs_[s] = 0.0;
+    node_[s].rhs = 0.0;
     update_vertex(s);
   }
   initialised_ = true;
@@ -309,12 +308,12 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
     for (int d = 0; d < 8; d += dir_step_) {
       const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(d));
       if (is_goal(s)) continue;
-      rhs_[s] = compute_rhs(s);
+      node_[s].rhs = compute_rhs(s);
       update_vertex(s);
     }
     const auto s = static_cast<std::uint32_t>(first + kNoDir);
     if (s == start_state_) {
-      rhs_[s] = compute_rhs(s);
+      node_[s].rhs = compute_rhs(s);
       update_vertex(s);
     }
   }
@@ -327,8 +326,8 @@ void DStarLitePlanner::move_start(Cell start) {
   if (heap_pos_[start_state_] >= 0) heap_remove(start_state_);
   start_ = start;
   start_state_ = static_cast<std::uint32_t>(padded(start) * kSlots + kNoDir);
-  g_[start_state_] = kInf;
-  rhs_[start_state_] = compute_rhs(start_state_);
+  node_[start_state_].g = kInf;
+  node_[start_state_].rhs = compute_rhs(start_state_);
   update_vertex(start_state_);
 }
 
@@ -348,7 +347,7 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const double slack = 1e-9 * std::max(1.0, std::abs(k_start.k1));
     const bool top_below_start = top.key.k1 <= k_start.k1 + slack;
     // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
-    if (!top_below_start && rhs_[start] == g_[start]) break;
+    if (!top_below_start && node_[start].rhs == node_[start].g) break;
     if (expansions >= term.max_iterations ||
         (expansions > 0 && expansions % kCheckEvery == 0 && clock.elapsed_ms() > term.budget_ms)) {
       return false;
@@ -366,35 +365,35 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const bool has_preds = d != kNoDir && (grid_[q] & kBlocked) == 0;
     const std::size_t p = has_preds ? q - static_cast<std::size_t>(offset_[d]) : 0;
     const bool preds_open = has_preds && (grid_[p] & kPad) == 0 && move_open(p, d);
-    if (g_[u] > rhs_[u]) {  // overconsistent: settle it, relax the predecessors
-      g_[u] = rhs_[u];
+    if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
+      node_[u].g = node_[u].rhs;
       heap_remove(u);
       if (!preds_open) continue;
       for (int in = 0; in <= kNoDir; ++in) {
         if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
         const auto s = static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in));
         if (is_goal(s) || !has_out_edges(s)) continue;
-        const double v = cost(in, d, q) + g_[u];
-        if (v < rhs_[s]) {
-          rhs_[s] = v;
+        const double v = cost(in, d, q) + node_[u].g;
+        if (v < node_[s].rhs) {
+          node_[s].rhs = v;
           update_vertex(s);
         }
       }
     } else {  // underconsistent: raise it to inf, recompute whoever depended on it
-      const double g_old = g_[u];
-      g_[u] = kInf;
+      const double g_old = node_[u].g;
+      node_[u].g = kInf;
       if (preds_open) {
         for (int in = 0; in <= kNoDir; ++in) {
           if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
           const auto s = static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in));
           if (is_goal(s) || !has_out_edges(s)) continue;
-          if (rhs_[s] == cost(in, d, q) + g_old) {
-            rhs_[s] = compute_rhs(s);
+          if (node_[s].rhs == cost(in, d, q) + g_old) {
+            node_[s].rhs = compute_rhs(s);
             update_vertex(s);
           }
         }
       }
-      if (!is_goal(u)) rhs_[u] = compute_rhs(u);
+      if (!is_goal(u)) node_[u].rhs = compute_rhs(u);
       update_vertex(u);
     }
   }
@@ -417,7 +416,7 @@ bool DStarLitePlanner::extract_path(Path& path) const {
       if (!move_open(p, d)) continue;
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
       const auto n = static_cast<std::uint32_t>(q * kSlots + static_cast<std::size_t>(d));
-      const double v = cost(in_dir, d, q) + g_[n];
+      const double v = cost(in_dir, d, q) + node_[n].g;
       if (v < best) {
         best = v;
         next = n;
@@ -467,7 +466,7 @@ PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
     result.status = PlanStatus::Timeout;
     return result;
   }
-  if (g_[start_state_] == kInf || !extract_path(result.path)) {
+  if (node_[start_state_].g == kInf || !extract_path(result.path)) {
     result.path.clear();
     result.status = PlanStatus::NoPath;
     return result;

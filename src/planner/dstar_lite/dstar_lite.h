@@ -78,7 +78,10 @@ class DStarLitePlanner final : public Planner {
   double km_ = 0.0;  // k_m: the sum of h(s_last, s_start) over the start's moves
   std::vector<std::uint8_t> occ_copy_;  // lattice occupancy at the last solve, row-major
   std::vector<std::uint8_t> grid_;      // padded cells: occupied / padding / near-obstacle bits
-  std::vector<double> g_, rhs_;         // per state = padded cell * 9 + incoming dir
+  struct Node {
+    double g, rhs;  // side by side: the search reads both of a state together
+  };
+  std::vector<Node> node_;              // per state = padded cell * 9 + incoming dir
   std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued
   std::vector<Entry> heap_;
   std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update

@@ -1,0 +1,238 @@
+#include "sweep/report.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "sweep/results.h"
+
+namespace dmiasim {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::optional<double> as_number(const std::string& s) {
+  double v = 0.0;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+std::string param_text(const json& params, const std::string& key) {
+  if (!params.is_object() || !params.contains(key)) return "";
+  const json& v = params[key];
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+// Numbers before text, numbers by value, text by bytes.
+bool value_less(const std::string& a, const std::string& b) {
+  const auto na = as_number(a), nb = as_number(b);
+  if (na && nb) return *na < *nb || (*na == *nb && a < b);
+  if (na != nb) return na.has_value();
+  return a < b;
+}
+
+bool params_less(const json& a, const json& b, const std::vector<std::string>& keys) {
+  for (const std::string& k : keys) {
+    const std::string va = param_text(a, k), vb = param_text(b, k);
+    if (va != vb) return value_less(va, vb);
+  }
+  return false;
+}
+
+double number_at(const json& j, std::initializer_list<const char*> path) {
+  const json* cur = &j;
+  for (const char* k : path) {
+    if (!cur->is_object() || !cur->contains(k)) return 0.0;
+    cur = &(*cur)[k];
+  }
+  return cur->is_number() ? cur->get<double>() : 0.0;
+}
+
+std::string string_at(const json& j, const char* a) {
+  return j.is_object() && j.contains(a) && j[a].is_string() ? j[a].get<std::string>() : "";
+}
+
+bool reached(const json& rec) { return string_at(rec.value("summary", json::object()), "outcome") == "reached"; }
+
+std::uint64_t seed_of(const json& rec) { return rec.contains("seed") && rec["seed"].is_number_unsigned() ? rec["seed"].get<std::uint64_t>() : 0; }
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string num(double v, int precision) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string cell(const MeanCi& m, int precision) {
+  if (m.n == 0) return "—";
+  if (!m.has_ci()) return num(m.mean, precision) + " (n=1)";
+  return num(m.mean, precision) + " ± " + num(m.half_width, precision);
+}
+
+std::string md_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::vector<json> sorted_records(const std::vector<json>& records) {
+  const std::vector<std::string> keys = param_keys(records);
+  std::vector<json> out = records;
+  std::stable_sort(out.begin(), out.end(), [&](const json& a, const json& b) {
+    const json pa = a.value("params", json::object()), pb = b.value("params", json::object());
+    if (params_less(pa, pb, keys)) return true;
+    if (params_less(pb, pa, keys)) return false;
+    return seed_of(a) < seed_of(b);
+  });
+  return out;
+}
+
+}  // namespace
+
+MergedResults merge_results(const std::vector<std::string>& dirs) {
+  MergedResults m;
+  std::set<std::string> seen;
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    const std::string path = fs::is_directory(d, ec) ? (fs::path(d) / "results.jsonl").string() : d;
+    if (!fs::is_regular_file(path, ec)) throw SweepIoError(path + ": no results file (is " + d + " a sweep folder?)");
+    const ResultsScan s = read_results(path);
+    if (s.truncated_tail) m.warnings.push_back(path + ": the last line is incomplete (an interrupted run); ignored");
+    for (std::size_t line : s.bad_lines) {
+      m.warnings.push_back(path + ":" + std::to_string(line) + ": not a result line; ignored");
+    }
+    for (const json& r : s.records) {
+      if (seen.insert(r["run_id"].get<std::string>()).second) {
+        m.records.push_back(r);
+      } else {
+        ++m.duplicates;
+      }
+    }
+  }
+  return m;
+}
+
+std::vector<std::string> param_keys(const std::vector<json>& records) {
+  std::set<std::string> keys;
+  for (const json& r : records) {
+    if (!r.contains("params") || !r["params"].is_object()) continue;
+    for (auto it = r["params"].begin(); it != r["params"].end(); ++it) keys.insert(it.key());
+  }
+  return {keys.begin(), keys.end()};
+}
+
+std::vector<ReportRow> group_results(const std::vector<json>& records) {
+  const std::vector<json> sorted = sorted_records(records);
+  std::vector<ReportRow> rows;
+  std::vector<std::vector<const json*>> members;
+  std::map<std::string, std::size_t> index;  // params dump -> row
+  for (const json& r : sorted) {
+    const json params = r.value("params", json::object());
+    const auto [it, fresh] = index.emplace(params.dump(), rows.size());
+    if (fresh) {
+      rows.emplace_back();
+      rows.back().params = params;
+      members.emplace_back();
+    }
+    members[it->second].push_back(&r);
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ReportRow& row = rows[i];
+    std::vector<double> f, dist, turns, clear, success, replans, collisions, median;
+    for (const json* r : members[i]) {
+      const json s = r->value("summary", json::object());
+      ++row.runs;
+      const bool ok = reached(*r);
+      success.push_back(ok ? 1.0 : 0.0);
+      if (ok) {
+        ++row.reached;
+        f.push_back(number_at(s, {"executed", "F"}));
+        dist.push_back(number_at(s, {"executed", "distance"}));
+        turns.push_back(number_at(s, {"executed", "turns"}));
+        clear.push_back(number_at(s, {"executed", "clearance"}));
+      }
+      replans.push_back(number_at(s, {"replans"}));
+      collisions.push_back(number_at(s, {"collisions", "count"}));
+      median.push_back(number_at(s, {"planner_wall_ms", "median_ms"}));
+    }
+    row.f = mean_ci95(f);
+    row.distance = mean_ci95(dist);
+    row.turns = mean_ci95(turns);
+    row.clearance = mean_ci95(clear);
+    row.success = mean_ci95(success);
+    row.replans = mean_ci95(replans);
+    row.collisions = mean_ci95(collisions);
+    row.median_ms = mean_ci95(median);
+  }
+  return rows;
+}
+
+std::string report_csv(const std::vector<json>& records) {
+  const std::vector<std::string> keys = param_keys(records);
+  std::string out = "run_id";
+  for (const std::string& k : keys) out += "," + csv_field(k);
+  out += ",seed,planner,outcome,reached,F,distance,turns,clearance,cells,steps,replans,danger_signals,"
+         "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms\n";
+  for (const json& r : sorted_records(records)) {
+    const json s = r.value("summary", json::object());
+    const json params = r.value("params", json::object());
+    out += csv_field(string_at(r, "run_id"));
+    for (const std::string& k : keys) out += "," + csv_field(param_text(params, k));
+    out += "," + std::to_string(seed_of(r));
+    out += "," + csv_field(string_at(s, "planner"));
+    out += "," + csv_field(string_at(s, "outcome"));
+    out += std::string(",") + (reached(r) ? "1" : "0");
+    for (auto path : {std::initializer_list<const char*>{"executed", "F"}, {"executed", "distance"},
+                      {"executed", "turns"}, {"executed", "clearance"}, {"executed", "cells"}, {"steps"},
+                      {"replans"}, {"danger_signals"}, {"collisions", "count"}, {"events"},
+                      {"planner_wall_ms", "median_ms"}, {"planner_wall_ms", "p95_ms"},
+                      {"planner_wall_ms", "total_ms"}}) {
+      out += "," + shortest(number_at(s, path));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string report_markdown(const std::vector<ReportRow>& rows, const std::vector<std::string>& keys) {
+  std::string out;
+  out += "Means with 95% confidence intervals (Student t, n - 1 degrees of freedom). F, distance, turns and "
+         "clearance are over the runs that reached the goal; the rest over all runs. Plan ms: each run's "
+         "median planning-event wall time.\n\n";
+  std::string head = "|", rule = "|";
+  for (const std::string& k : keys) {
+    head += " " + md_escape(k) + " |";
+    rule += "---|";
+  }
+  head += " runs | success | F | distance | turns | clearance | replans | collisions | plan ms |\n";
+  rule += "---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  out += head + rule;
+  for (const ReportRow& r : rows) {
+    std::string line = "|";
+    for (const std::string& k : keys) line += " " + md_escape(param_text(r.params, k)) + " |";
+    line += " " + std::to_string(r.runs) + " | " + cell(r.success, 2) + " | " + cell(r.f, 2) + " | " +
+            cell(r.distance, 2) + " | " + cell(r.turns, 2) + " | " + cell(r.clearance, 2) + " | " +
+            cell(r.replans, 2) + " | " + cell(r.collisions, 2) + " | " + cell(r.median_ms, 3) + " |\n";
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace dmiasim
