@@ -8,8 +8,10 @@ std::string format_input_error(const SourceLoc& loc, const std::string& key_path
   if (!loc.file.empty()) {
     out += loc.file;
     if (loc.line > 0) {
-      out += ":" + std::to_string(loc.line);
-      if (loc.col > 0) out += ":" + std::to_string(loc.col);
+      // append() rather than `":" + to_string(...)`: GCC 12 warns (-Wrestrict, a known false
+      // positive) on the temporary concatenation.
+      out.append(":").append(std::to_string(loc.line));
+      if (loc.col > 0) out.append(":").append(std::to_string(loc.col));
     }
     out += ": ";
   }
