@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/interrupt.h"
 #include "planner/factory.h"
 
 namespace dmiasim {
@@ -16,6 +17,7 @@ std::string_view to_string(Outcome o) {
     case Outcome::Reached: return "reached";
     case Outcome::Timeout: return "timeout";
     case Outcome::NoPath: return "no_path";
+    case Outcome::Interrupted: return "interrupted";
   }
   return "?";
 }
@@ -292,8 +294,18 @@ bool Simulation::step() {
 
 void Simulation::run() {
   start();
-  while (step()) {
+  // The signal handler only sets a flag; the step in progress always completes.
+  while (!done()) {
+    if (interrupt_requested()) {
+      interrupt();
+      break;
+    }
+    step();
   }
+}
+
+void Simulation::interrupt() {
+  if (!done()) state_.outcome = Outcome::Interrupted;
 }
 
 Snapshot Simulation::snapshot(const PlanEvent* event) const {

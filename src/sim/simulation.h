@@ -30,7 +30,8 @@
 
 namespace dmiasim {
 
-enum class Outcome { Running, Reached, Timeout, NoPath };
+/// Interrupted: SIGINT/SIGTERM (core/interrupt.h) arrived; the run stopped after a whole step.
+enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted };
 std::string_view to_string(Outcome o);
 
 enum class Trigger { Initial, Danger, Blocked };
@@ -109,8 +110,11 @@ class Simulation {
   void start();
   /// Advances one step k = state.step + 1. Returns false once the run is over (outcome set).
   bool step();
-  /// start() then step() until the run ends or max_steps.
+  /// start() then step() until the run ends or max_steps. Between steps it polls
+  /// interrupt_requested() and, once a signal arrived, ends with Outcome::Interrupted.
   void run();
+  /// Ends a running simulation with Outcome::Interrupted (no-op once it is over).
+  void interrupt();
 
   const Model& model() const { return model_; }
   const SimState& state() const { return state_; }
