@@ -1,6 +1,6 @@
 # The frame renderer, in four libraries so each third-party library has one owner:
 #   render_scene  Model + Snapshot -> shapes -> triangles, the font, the frame layout (no GL)
-#   render_image  PNG write/read and golden compares (the only includer of png.h)
+#   render_image  PNG write/read (wrapping dmiasim::image, the only libpng user) and golden compares
 #   render_gl     the OSMesa backend (the only includer of GL/OSMesa headers; never libGL)
 #   render        make_frame_renderer, the glue the simulation links
 # Only headers of model/sim/physics/planner are used, so the scene links just lattice and core.
@@ -10,7 +10,7 @@ dmiasim_module(render_scene
   DEPS dmiasim::lattice dmiasim::core)
 dmiasim_module(render_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/image/png.cc ${CMAKE_CURRENT_LIST_DIR}/image/compare.cc
-  DEPS dmiasim::core PRIVATE_DEPS PNG::PNG)
+  DEPS dmiasim::image dmiasim::core)
 dmiasim_module(render_gl
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/gl/osmesa_backend.cc
   DEPS dmiasim::render_scene PRIVATE_DEPS PkgConfig::OSMESA)

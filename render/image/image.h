@@ -4,16 +4,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "image/raster.h"
 #include "render/scene/types.h"
 
 namespace dmiasim {
 
-struct Image {
-  int width = 0;
-  int height = 0;
-  int channels = 4;        ///< 3 (RGB) or 4 (RGBA), 8 bits each
-  bool bottom_up = false;  ///< row 0 of `data` is the image's bottom row (GL's order)
-  std::vector<std::uint8_t> data;  ///< width * height * channels bytes, rows tightly packed
+/// The image module's 8-bit raster (width, height, channels 3 or 4, bottom_up, data) with a
+/// pixel accessor in the scene's colour type.
+struct Image : image::Raster {
 
   /// The pixel at column x, row y counted from the top, whatever the storage order.
   Rgba at(int x, int y) const {

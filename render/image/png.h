@@ -1,16 +1,17 @@
-// PNG files from frames (libpng; this module is its only includer). Written for speed: zlib level
-// 1 and the UP filter only, which measured 3-4x faster than the defaults for our flat frames.
+// PNG files from frames: the renderer's face of the image module (src/image/png.h, the only
+// includer of libpng), with the renderer's Image and RenderError.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "image/png.h"
 #include "render/image/image.h"
 
 namespace dmiasim {
 
-enum class PngColour { Rgb, Rgba };
+using image::PngColour;
 
 /// Encodes `img` (RGB or RGBA, either row order) to PNG bytes, top row first in the file.
 /// An RGBA image written as Rgb drops its alpha. Throws RenderError.

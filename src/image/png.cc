@@ -1,0 +1,406 @@
+#include "image/png.h"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+
+namespace dmiasim::image {
+namespace {
+
+// Plain data shared with libpng's callbacks; nothing here has a destructor, so a longjmp out of
+// libpng can never skip one.
+struct ErrorState {
+  char message[256] = "";
+};
+
+struct Sink {
+  std::FILE* file = nullptr;                 // either a file ...
+  std::vector<std::uint8_t>* bytes = nullptr;  // ... or memory
+  int write_errno = 0;
+};
+
+[[noreturn]] void on_error(png_structp png, png_const_charp msg) {
+  auto* st = static_cast<ErrorState*>(png_get_error_ptr(png));
+  if (st != nullptr && st->message[0] == '\0') std::snprintf(st->message, sizeof st->message, "%s", msg);
+  png_longjmp(png, 1);
+}
+
+void on_warning(png_structp, png_const_charp) {}
+
+void on_write(png_structp png, png_bytep data, png_size_t n) {
+  auto* sink = static_cast<Sink*>(png_get_io_ptr(png));
+  bool failed = false;
+  if (sink->file != nullptr) {
+    errno = 0;
+    if (std::fwrite(data, 1, n, sink->file) != n) {
+      sink->write_errno = errno != 0 ? errno : EIO;
+      failed = true;
+    }
+  } else {
+    try {
+      sink->bytes->insert(sink->bytes->end(), data, data + n);
+    } catch (...) {
+      sink->write_errno = ENOMEM;
+      failed = true;
+    }
+  }
+  // Raised outside the catch block: a longjmp must not leave a handler.
+  if (failed) png_error(png, sink->write_errno == ENOMEM ? "out of memory" : "write failed");
+}
+
+void on_flush(png_structp png) {
+  auto* sink = static_cast<Sink*>(png_get_io_ptr(png));
+  if (sink->file != nullptr && std::fflush(sink->file) != 0) {
+    sink->write_errno = errno != 0 ? errno : EIO;
+    png_error(png, "write failed");
+  }
+}
+
+// The only frame with setjmp: C types only, and no variable changes between setjmp and longjmp.
+bool encode_rows(Sink* sink, ErrorState* err, png_bytep* rows, int w, int h, int in_channels,
+                 bool rgb_out) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, on_error, on_warning);
+  if (png == nullptr) {
+    std::snprintf(err->message, sizeof err->message, "libpng could not start a writer");
+    return false;
+  }
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    std::snprintf(err->message, sizeof err->message, "libpng could not start a writer");
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, sink, on_write, on_flush);
+  png_set_compression_level(png, 1);                           // PITFALLS: level 1 ...
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);    // ... with the UP filter only
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
+               rgb_out ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_write_info(png, info);
+  if (rgb_out && in_channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER);  // drops alpha bytes
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+std::vector<png_bytep> row_pointers(const Raster& img) {
+  const std::size_t stride = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.channels);
+  std::vector<png_bytep> rows(static_cast<std::size_t>(img.height));
+  auto* base = const_cast<std::uint8_t*>(img.data.data());  // libpng reads rows, never writes them
+  for (int y = 0; y < img.height; ++y) {
+    const int src = img.bottom_up ? img.height - 1 - y : y;
+    rows[static_cast<std::size_t>(y)] = base + static_cast<std::size_t>(src) * stride;
+  }
+  return rows;
+}
+
+void check_image(const Raster& img, PngColour colour, const std::string& what) {
+  if (img.width <= 0 || img.height <= 0 || (img.channels != 3 && img.channels != 4) ||
+      img.data.size() != static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
+                             static_cast<std::size_t>(img.channels)) {
+    throw ImageError(what + ": not a valid 8-bit RGB/RGBA image");
+  }
+  if (colour == PngColour::Rgba && img.channels != 4) {
+    throw ImageError(what + ": RGBA output needs a 4-channel image");
+  }
+}
+
+void encode_to(Sink& sink, const Raster& img, PngColour colour, const std::string& what) {
+  check_image(img, colour, what);
+  std::vector<png_bytep> rows = row_pointers(img);
+  ErrorState err;
+  if (!encode_rows(&sink, &err, rows.data(), img.width, img.height, img.channels,
+                   colour == PngColour::Rgb)) {
+    std::string msg = what + ": " + err.message;
+    if (sink.write_errno != 0) msg += std::string(" (") + std::strerror(sink.write_errno) + ")";
+    throw ImageError(msg);
+  }
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_png(const Raster& img, PngColour colour) {
+  std::vector<std::uint8_t> out;
+  out.reserve(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) / 4 + 1024);
+  Sink sink;
+  sink.bytes = &out;
+  encode_to(sink, img, colour, "PNG encoding");
+  return out;
+}
+
+void write_png_file(const Raster& img, const std::string& path, PngColour colour) {
+  const std::string tmp = path + ".tmp";
+  const std::string what = "cannot write frame " + path;
+  std::FILE* raw = std::fopen(tmp.c_str(), "wb");
+  if (raw == nullptr) {
+    throw ImageError(what + ": cannot create " + tmp + ": " + std::strerror(errno));
+  }
+  std::unique_ptr<std::FILE, FileCloser> file(raw);
+  std::setvbuf(raw, nullptr, _IOFBF, 1 << 20);  // fewer, larger writes
+  try {
+    Sink sink;
+    sink.file = raw;
+    encode_to(sink, img, colour, what);
+    if (std::fflush(raw) != 0) throw ImageError(what + ": " + std::strerror(errno));
+  } catch (...) {
+    file.reset();
+    std::remove(tmp.c_str());
+    throw;
+  }
+  // Disk-full errors can surface only when the stream is closed.
+  if (std::fclose(file.release()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw ImageError(what + ": closing " + tmp + ": " + std::strerror(e));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw ImageError(what + ": renaming " + tmp + ": " + std::strerror(e));
+  }
+}
+
+namespace {
+
+// libpng's simplified reader handles its own longjmp; we only map its result.
+Raster decode_with(png_image& pi, const std::string& what, const void* mem, std::size_t mem_size,
+                  const char* file) {
+  const int ok = file != nullptr ? png_image_begin_read_from_file(&pi, file)
+                                 : png_image_begin_read_from_memory(&pi, mem, mem_size);
+  if (!ok) {
+    std::string msg = what + ": " + pi.message;
+    png_image_free(&pi);
+    throw ImageError(msg);
+  }
+  Raster img;
+  img.width = static_cast<int>(pi.width);
+  img.height = static_cast<int>(pi.height);
+  img.channels = (pi.format & PNG_FORMAT_FLAG_ALPHA) != 0 ? 4 : 3;
+  pi.format = img.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+  img.data.resize(PNG_IMAGE_SIZE(pi));
+  if (!png_image_finish_read(&pi, nullptr, img.data.data(), 0, nullptr)) {
+    std::string msg = what + ": " + pi.message;
+    png_image_free(&pi);
+    throw ImageError(msg);
+  }
+  return img;
+}
+
+}  // namespace
+
+Raster read_png_file(const std::string& path) {
+  png_image pi;
+  std::memset(&pi, 0, sizeof pi);
+  pi.version = PNG_IMAGE_VERSION;
+  return decode_with(pi, "cannot read PNG " + path, nullptr, 0, path.c_str());
+}
+
+Raster decode_png(const std::vector<std::uint8_t>& bytes) {
+  png_image pi;
+  std::memset(&pi, 0, sizeof pi);
+  pi.version = PNG_IMAGE_VERSION;
+  return decode_with(pi, "cannot decode PNG", bytes.data(), bytes.size(), nullptr);
+}
+
+
+namespace {
+
+bool encode_sample_rows(Sink* sink, ErrorState* err, png_bytep* rows, int w, int h, int colour_type, int depth) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, on_error, on_warning);
+  if (png == nullptr) return false;
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, sink, on_write, on_flush);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), depth, colour_type,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_png_map(const SampleImage& img) {
+  if (img.width <= 0 || img.height <= 0 || img.channels < 1 || img.channels > 4 ||
+      (img.maxval != 255 && img.maxval != 65535) ||
+      img.samples.size() != static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
+                                static_cast<std::size_t>(img.channels)) {
+    throw ImageError("PNG encoding: not a valid map image (1-4 channels, maxval 255 or 65535)");
+  }
+  static const int kTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                               PNG_COLOR_TYPE_RGB_ALPHA};
+  const std::size_t bps = img.maxval == 255 ? 1 : 2;
+  std::vector<std::uint8_t> buf(img.samples.size() * bps);
+  for (std::size_t i = 0; i < img.samples.size(); ++i) {
+    if (bps == 1) {
+      buf[i] = static_cast<std::uint8_t>(img.samples[i]);
+    } else {
+      buf[2 * i] = static_cast<std::uint8_t>(img.samples[i] >> 8);
+      buf[2 * i + 1] = static_cast<std::uint8_t>(img.samples[i] & 0xff);
+    }
+  }
+  const std::size_t stride = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.channels) * bps;
+  std::vector<png_bytep> rows(static_cast<std::size_t>(img.height));
+  for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = buf.data() + y * stride;
+  std::vector<std::uint8_t> out;
+  Sink sink;
+  sink.bytes = &out;
+  ErrorState err;
+  if (!encode_sample_rows(&sink, &err, rows.data(), img.width, img.height, kTypes[img.channels - 1],
+                          bps == 1 ? 8 : 16)) {
+    throw ImageError(std::string("PNG encoding: ") + err.message);
+  }
+  return out;
+}
+
+// ---- the map reader: libpng's progressive-free low-level API over memory ---------------------
+
+bool is_png(const std::uint8_t* bytes, std::size_t size) {
+  return size >= 8 && png_sig_cmp(bytes, 0, 8) == 0;
+}
+
+namespace {
+
+// Plain data only (see ErrorState): a longjmp out of libpng may pass through on_read.
+struct MapSource {
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+  std::size_t pos = 0;     ///< bytes handed to libpng so far: where an error happened
+  bool truncated = false;  ///< libpng asked for bytes past the end
+  char message[256] = "";
+};
+
+[[noreturn]] void on_map_error(png_structp png, png_const_charp msg) {
+  auto* src = static_cast<MapSource*>(png_get_error_ptr(png));
+  if (src->message[0] == '\0') std::snprintf(src->message, sizeof src->message, "%s", msg);
+  png_longjmp(png, 1);
+}
+
+void on_map_read(png_structp png, png_bytep out, png_size_t n) {
+  auto* src = static_cast<MapSource*>(png_get_io_ptr(png));
+  if (n > src->size - src->pos) {
+    src->truncated = true;
+    png_error(png, "truncated");
+  }
+  std::memcpy(out, src->data + src->pos, n);
+  src->pos += n;
+}
+
+struct MapHeader {
+  png_uint_32 width = 0, height = 0;
+  int channels = 0, bit_depth = 0;
+};
+
+// Phase 1: signature, IHDR and the chunks before the image data; sets the transforms.
+bool map_begin(png_structp png, png_infop info, MapHeader* h) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_read_fn(png, png_get_error_ptr(png), on_map_read);
+  png_read_info(png, info);
+  png_set_expand(png);  // palette -> RGB, tRNS -> alpha, 1/2/4-bit grey -> 8 bits
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  h->width = png_get_image_width(png, info);
+  h->height = png_get_image_height(png, info);
+  h->channels = png_get_channels(png, info);
+  h->bit_depth = png_get_bit_depth(png, info);
+  return true;
+}
+
+// Phase 2: the rows (the buffer is allocated by the caller between the phases).
+bool map_rows(png_structp png, png_infop info, png_bytep* rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
+  png_read_end(png, info);
+  return true;
+}
+
+}  // namespace
+
+SampleImage decode_png_map(const std::uint8_t* bytes, std::size_t size, const std::string& file) {
+  if (!is_png(bytes, size)) {
+    throw InputError({file, 0, 0}, "", "not a PNG file (the first 8 bytes are not the PNG signature)",
+                     "give a PNG or PGM image");
+  }
+  MapSource src;
+  src.data = bytes;
+  src.size = size;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &src, on_map_error, on_warning);
+  if (png == nullptr) throw ImageError("libpng could not start a reader");
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    throw ImageError("libpng could not start a reader");
+  }
+  struct Guard {
+    png_structp* png;
+    png_infop* info;
+    ~Guard() { png_destroy_read_struct(png, info, nullptr); }
+  } guard{&png, &info};
+  auto fail = [&](const char* phase) {
+    if (src.truncated) {
+      throw InputError({file, 0, 0}, "",
+                       std::string("truncated PNG: the file ends at byte ") + std::to_string(size) + " in the " + phase,
+                       "the file is cut short; copy or export it again");
+    }
+    throw InputError({file, 0, 0}, "",
+                     std::string("damaged PNG at byte ") + std::to_string(src.pos) + " (in the " + phase + "): " + src.message,
+                     "the file is corrupt; export it again");
+  };
+  MapHeader h;
+  if (!map_begin(png, info, &h)) fail("header");
+  const long long pixels = static_cast<long long>(h.width) * static_cast<long long>(h.height);
+  if (pixels > kMaxMapPixels) {
+    throw InputError({file, 0, 0}, "",
+                     "image is " + std::to_string(h.width) + " x " + std::to_string(h.height) + " pixels",
+                     "allowed: at most 16777216 pixels (e.g. 4096 x 4096)");
+  }
+  const std::size_t bps = h.bit_depth == 16 ? 2 : 1;
+  const std::size_t stride = static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.channels) * bps;
+  std::vector<std::uint8_t> buf(stride * h.height);
+  std::vector<png_bytep> rows(h.height);
+  for (png_uint_32 y = 0; y < h.height; ++y) rows[y] = buf.data() + y * stride;
+  if (!map_rows(png, info, rows.data())) fail("image data");
+
+  SampleImage img;
+  img.width = static_cast<int>(h.width);
+  img.height = static_cast<int>(h.height);
+  img.channels = h.channels;
+  img.maxval = h.bit_depth == 16 ? 65535 : 255;
+  img.samples.resize(static_cast<std::size_t>(pixels) * static_cast<std::size_t>(h.channels));
+  if (bps == 2) {
+    for (std::size_t i = 0; i < img.samples.size(); ++i) {
+      img.samples[i] = static_cast<std::uint16_t>((buf[2 * i] << 8) | buf[2 * i + 1]);  // PNG is big endian
+    }
+  } else {
+    std::copy(buf.begin(), buf.end(), img.samples.begin());
+  }
+  return img;
+}
+
+}  // namespace dmiasim::image
