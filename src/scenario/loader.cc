@@ -23,6 +23,7 @@
 
 #include "model/polygon.h"
 #include "scenario/movingai.h"
+#include "scenario/rosmap.h"
 
 namespace dmiasim {
 namespace {
@@ -698,6 +699,8 @@ const std::vector<std::string> kModeNames = {"loop", "pingpong", "once"};
 const std::vector<std::string> kActionNames = {"appear", "disappear", "jump"};
 const std::vector<std::string> kFramesNames = {"none", "events", "every"};
 const std::vector<std::string> kMetricNames = {"unit", "octile"};
+const std::vector<std::string> kMapKeys = {"rows", "file", "ros", "image", "occupied_thresh", "free_thresh", "negate", "mode"};
+const std::vector<std::string> kRosModeNames = {"trinary", "scale", "raw"};
 const std::vector<std::string> kOutcomeNames = {"reached", "timeout", "no_path"};
 const std::vector<std::string> kClonalKeys = {"clones",          "population",        "selected",
                                               "clonal_rate",     "mutation_rate",     "crossover_rate",
@@ -738,7 +741,7 @@ class Loader {
       lattice.emplace(r_, *n, "lattice", std::vector<std::string>{"width", "height", "cell_m"});
       if (auto c = lattice->get("cell_m")) s.cell_m = read_number(r_, *c, "lattice.cell_m", kPositive);
     }
-    if (auto n = top.get("map")) read_map(*n, s);
+    if (auto n = top.get("map")) read_map(*n, s, lattice && lattice->has("cell_m"));
     read_size(top, lattice, s);
     if (s.map.blocked.empty()) s.map.blocked.assign(static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height), 0);
 
@@ -766,20 +769,100 @@ class Loader {
   }
 
   // -- map ----------------------------------------------------------------------------------
-  void read_map(const YAML::Node& n, ScenarioSpec& s) {
-    Fields f(r_, n, "map", {"rows", "file"});
+  void read_map(const YAML::Node& n, ScenarioSpec& s, bool cell_m_given) {
+    Fields f(r_, n, "map", kMapKeys);
     MapSpec& m = s.map;
     m.loc = r_.loc(n);
-    const bool rows = f.has("rows"), file = f.has("file");
-    if (rows == file) {
-      r_.fail(n, "map", rows ? "has both rows and file" : "has neither rows nor file",
-              "give exactly one: rows: [...] (inline ASCII) or file: <path to a MovingAI .map>");
+    std::vector<std::string> sources;
+    for (const char* k : {"rows", "file", "ros", "image"}) {
+      if (f.has(k)) sources.push_back(k);
     }
-    if (rows) {
+    if (sources.size() != 1) {
+      r_.fail(n, "map", sources.empty() ? "has none of rows, file, ros, image" : "has both " + sources[0] + " and " + sources[1],
+              "give exactly one: rows: [...] (inline ASCII), file: <MovingAI .map>, ros: <map_server .yaml> or "
+              "image: <PGM or PNG>");
+    }
+    if (sources[0] != "image") {
+      for (const char* k : {"occupied_thresh", "free_thresh", "negate", "mode"}) {
+        if (f.has(k)) {
+          r_.fail(f.key_node(k), f.path(k), "only for map.image",
+                  sources[0] == "ros" ? "the ROS YAML sets it; remove it here" : "remove it");
+        }
+      }
+    }
+    if (sources[0] == "rows") {
       read_rows(*f.get("rows"), s);
-    } else {
+    } else if (sources[0] == "file") {
       read_map_file(*f.get("file"), s);
+    } else if (sources[0] == "ros") {
+      read_ros_map(*f.get("ros"), s, cell_m_given);
+    } else {
+      read_image_map(f, s);
     }
+  }
+
+  /// A map file named by `key` (relative to the scenario's folder): checked, resolved, returned.
+  fs::path map_path(const YAML::Node& n, const std::string& key, const std::string& what, MapSpec& m) {
+    m.file = read_string(r_, n, key);
+    if (m.file.empty()) r_.fail(n, key, "empty path", "write the path of " + what);
+    fs::path p(m.file);
+    if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    const auto st = fs::status(p, ec);
+    if (ec || !fs::exists(st)) {
+      r_.fail(n, key, "file not found: " + p.string(), "relative paths start at the scenario file's folder");
+    }
+    if (!fs::is_regular_file(st)) r_.fail(n, key, "not a regular file: " + p.string(), "give the path of " + what);
+    const std::uintmax_t bytes = fs::file_size(p, ec);
+    if (ec) r_.fail(n, key, "cannot read " + p.string(), "check the file's permissions");
+    if (bytes > kMaxMapBytes) {
+      r_.fail(n, key, "map file is " + std::to_string(bytes) + " bytes", "allowed: at most 64 MiB (67108864 bytes)");
+    }
+    m.file_resolved = fs::absolute(p, ec).lexically_normal().string();
+    if (ec) m.file_resolved = p.string();
+    return p;
+  }
+
+  void take_grid(const YAML::Node& n, const std::string& key, GridMap g, ScenarioSpec& s) {
+    check_cells(n, key, g.width, g.height);
+    s.width = g.width;
+    s.height = g.height;
+    s.map.blocked = std::move(g.blocked);
+  }
+
+  void read_ros_map(const YAML::Node& n, ScenarioSpec& s, bool cell_m_given) {
+    const fs::path p = map_path(n, "map.ros", "a ROS map_server .yaml file", s.map);
+    MapSpec& m = s.map;
+    m.format = "ros";
+    RosMapYaml info;
+    GridMap g = load_ros_map(p.string(), p.string(), &info);  // errors name the YAML's or the image's position
+    std::error_code ec;
+    m.image_resolved = fs::absolute(info.image_resolved, ec).lexically_normal().string();
+    m.occupancy = info.rule;
+    m.resolution_m = info.resolution_m;
+    m.origin = info.origin;
+    if (!cell_m_given) s.cell_m = info.resolution_m;
+    take_grid(n, "map.ros", std::move(g), s);
+  }
+
+  void read_image_map(const Fields& f, ScenarioSpec& s) {
+    MapSpec& m = s.map;
+    OccupancyRule& rule = m.occupancy;
+    if (auto v = f.get("occupied_thresh")) rule.occupied_thresh = read_number(r_, *v, "map.occupied_thresh", kProbability);
+    if (auto v = f.get("free_thresh")) rule.free_thresh = read_number(r_, *v, "map.free_thresh", kProbability);
+    if (auto v = f.get("negate")) rule.negate = read_bool(r_, *v, "map.negate");
+    if (auto v = f.get("mode")) rule.mode = static_cast<RosMapMode>(read_enum(r_, *v, "map.mode", kRosModeNames, "mode"));
+    if (rule.free_thresh > rule.occupied_thresh) {
+      const YAML::Node at = f.has("free_thresh") ? *f.get("free_thresh") : *f.get("occupied_thresh");
+      r_.fail(at, f.has("free_thresh") ? "map.free_thresh" : "map.occupied_thresh",
+              "free_thresh " + fmt_double(rule.free_thresh) + " is above occupied_thresh " + fmt_double(rule.occupied_thresh),
+              "free_thresh must be <= occupied_thresh");
+    }
+    const YAML::Node n = *f.get("image");
+    const fs::path p = map_path(n, "map.image", "a PGM or PNG image", m);
+    m.format = "image";
+    take_grid(n, "map.image", load_occupancy_image(p.string(), p.string(), rule), s);
   }
 
   void read_rows(const YAML::Node& n, ScenarioSpec& s) {
@@ -821,37 +904,19 @@ class Loader {
   }
 
   void read_map_file(const YAML::Node& n, ScenarioSpec& s) {
-    MapSpec& m = s.map;
-    m.file = read_string(r_, n, "map.file");
-    if (m.file.empty()) r_.fail(n, "map.file", "empty path", "write the path of a MovingAI .map file");
-    fs::path p(m.file);
-    if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
-    p = p.lexically_normal();
-    std::error_code ec;
-    const auto st = fs::status(p, ec);
-    if (ec || !fs::exists(st)) {
-      r_.fail(n, "map.file", "file not found: " + p.string(), "relative paths start at the scenario file's folder");
-    }
-    if (!fs::is_regular_file(st)) r_.fail(n, "map.file", "not a regular file: " + p.string(), "give the path of a .map file");
-    const std::uintmax_t bytes = fs::file_size(p, ec);
-    if (ec) r_.fail(n, "map.file", "cannot read " + p.string(), "check the file's permissions");
-    if (bytes > kMaxMapBytes) {
-      r_.fail(n, "map.file", "map file is " + std::to_string(bytes) + " bytes", "allowed: at most 64 MiB (67108864 bytes)");
-    }
+    const fs::path p = map_path(n, "map.file", "a MovingAI .map file", s.map);
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     if (ext != ".map") {
+      const bool yaml = ext == ".yaml" || ext == ".yml";
+      const bool img = ext == ".pgm" || ext == ".png" || ext == ".ppm";
       r_.fail(n, "map.file", "unknown map format '" + printable(ext.empty() ? p.filename().string() : ext) + "'",
-              "allowed: a MovingAI .map file");
+              yaml  ? "for a ROS map_server YAML write map: {ros: " + s.map.file + "}"
+              : img ? "for an occupancy image write map: {image: " + s.map.file + "}"
+                    : "allowed: a MovingAI .map file (or map.ros, map.image)");
     }
-    m.format = "movingai";
-    m.file_resolved = fs::absolute(p, ec).lexically_normal().string();
-    if (ec) m.file_resolved = p.string();
-    GridMap g = load_movingai_map(p.string());  // its own errors name the map file's line and column
-    check_cells(n, "map.file", g.width, g.height);
-    s.width = g.width;
-    s.height = g.height;
-    m.blocked = std::move(g.blocked);
+    s.map.format = "movingai";
+    take_grid(n, "map.file", load_movingai_map(p.string()), s);  // its own errors name the map's line and column
   }
 
   void check_cells(const YAML::Node& at, const std::string& path, long long w, long long h) {
@@ -1226,6 +1291,85 @@ nlohmann::json clonal_json(const ClonalParams& c) {
 }  // namespace
 
 // -------------------------------------------------------------------------------------------------
+// ROS map_server YAML (declared in scenario/rosmap.h): read with the scenario's own checks.
+
+RosMapYaml read_ros_map_yaml(const std::string& path, const std::string& shown) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({shown, 0, 0}, "", "cannot open the ROS map YAML", "check the path and its permissions");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  std::string text = buf.str();
+  if (text.size() > kMaxScenarioBytes) {
+    throw InputError({shown, 0, 0}, "", "ROS map YAML is " + std::to_string(text.size()) + " bytes",
+                     "allowed: at most 16 MiB (16777216 bytes)");
+  }
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 BOM
+  try {
+    check_text(text, shown);
+  } catch (const InputError& e) {  // the same check as for scenarios, with this file's fix
+    throw InputError(e.loc(), "", e.problem(), "a ROS map YAML is a UTF-8 text file (was the image given instead?)");
+  }
+  std::string lf;
+  lf.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') continue;
+    lf += text[i];
+  }
+  Reader r(shown);
+  const YAML::Node root = parse_yaml(lf, shown, "");
+  if (!root.IsDefined() || root.IsNull()) {
+    r.fail_at({shown, 0, 0}, "", "the ROS map YAML is empty",
+              "write image, resolution, origin, occupied_thresh, free_thresh and negate");
+  }
+  static const std::vector<std::string> kRosKeys = {"image", "resolution", "origin", "occupied_thresh",
+                                                     "free_thresh", "negate", "mode"};
+  Fields f(r, root, "", kRosKeys);
+  RosMapYaml y;
+  const YAML::Node image = f.need("image", "<the PGM or PNG file, relative to this YAML>");
+  y.image = read_string(r, image, "image");
+  if (y.image.empty()) r.fail(image, "image", "empty path", "write the PGM or PNG file's path");
+  y.resolution_m = read_number(r, f.need("resolution", "<metres per pixel, e.g. 0.05>"), "resolution", kPositive);
+  const YAML::Node origin = f.need("origin", "[x_m, y_m, yaw_rad]");
+  if (!origin.IsSequence() || origin.size() != 3) {
+    r.fail(origin, "origin", "expected [x, y, yaw], got " + (origin.IsSequence() ? "a list of " + std::to_string(origin.size()) : describe(origin)),
+           "write three numbers: the lower-left pixel's pose in metres and radians, e.g. [-10, -10, 0]");
+  }
+  for (std::size_t i = 0; i < 3; ++i) y.origin[i] = read_number(r, origin[i], index_path("origin", i), kAnyNumber);
+  const YAML::Node occ = f.need("occupied_thresh", "<a probability, e.g. 0.65>");
+  y.rule.occupied_thresh = read_number(r, occ, "occupied_thresh", kProbability);
+  const YAML::Node fre = f.need("free_thresh", "<a probability, e.g. 0.196>");
+  y.rule.free_thresh = read_number(r, fre, "free_thresh", kProbability);
+  if (y.rule.free_thresh > y.rule.occupied_thresh) {
+    r.fail(fre, "free_thresh", "free_thresh " + fre.Scalar() + " is above occupied_thresh " + occ.Scalar(),
+           "free_thresh must be <= occupied_thresh");
+  }
+  const YAML::Node neg = f.need("negate", "0 (black is occupied) or 1 (white is occupied)");
+  if (neg.IsScalar() && !is_quoted(neg) && (neg.Scalar() == "0" || neg.Scalar() == "1")) {
+    y.rule.negate = neg.Scalar() == "1";
+  } else if (neg.IsScalar() && !is_quoted(neg) && (neg.Scalar() == "true" || neg.Scalar() == "false")) {
+    y.rule.negate = neg.Scalar() == "true";
+  } else {
+    r.fail(neg, "negate", "expected 0 or 1, got " + describe(neg), "allowed: 0, 1 (or false, true)");
+  }
+  if (auto v = f.get("mode")) y.rule.mode = static_cast<RosMapMode>(read_enum(r, *v, "mode", kRosModeNames, "mode"));
+
+  fs::path img(y.image);
+  if (img.is_relative()) img = fs::path(path).parent_path() / img;
+  img = img.lexically_normal();
+  y.image_resolved = img.string();
+  std::error_code ec;
+  const auto st = fs::status(img, ec);
+  if (ec || !fs::exists(st)) r.fail(image, "image", "file not found: " + img.string(), "relative paths start at this YAML file's folder");
+  if (!fs::is_regular_file(st)) r.fail(image, "image", "not a regular file: " + img.string(), "give a PGM or PNG file");
+  const std::uintmax_t bytes = fs::file_size(img, ec);
+  if (ec) r.fail(image, "image", "cannot read " + img.string(), "check the file's permissions");
+  if (bytes > kMaxMapBytes) {
+    r.fail(image, "image", "image file is " + std::to_string(bytes) + " bytes", "allowed: at most 64 MiB (67108864 bytes)");
+  }
+  return y;
+}
+
+// -------------------------------------------------------------------------------------------------
 
 ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
                                 const Overrides& overrides) {
@@ -1297,7 +1441,15 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
                {"w_distance", s.cost.weights.distance},
                {"w_turn", s.cost.weights.turn},
                {"w_clearance", s.cost.weights.clearance}};
-  if (!s.map.file.empty()) {
+  if (s.map.format == "ros") {
+    j["map"] = {{"ros", s.map.file}};
+  } else if (s.map.format == "image") {
+    j["map"] = {{"image", s.map.file},
+                {"occupied_thresh", s.map.occupancy.occupied_thresh},
+                {"free_thresh", s.map.occupancy.free_thresh},
+                {"negate", s.map.occupancy.negate},
+                {"mode", kRosModeNames[static_cast<std::size_t>(s.map.occupancy.mode)]}};
+  } else if (!s.map.file.empty()) {
     j["map"] = {{"file", s.map.file}};
   } else if (!s.map.rows.empty()) {
     j["map"] = {{"rows", s.map.rows}};

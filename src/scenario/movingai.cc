@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -55,9 +56,22 @@ std::vector<Token> split_fields(std::string_view l) {
 
 bool blank(std::string_view l) { return split_fields(l).empty(); }
 
+// Control and non-ASCII bytes are shown as \xNN and long text is cut, so a binary file gives a
+// one-line, printable message.
 std::string quoted(std::string_view s) {
   std::string r(1, '\'');  // built by appends: GCC 12 warns falsely (-Wrestrict) on "'" + str
-  r.append(s);
+  constexpr std::size_t kMaxShown = 40;
+  for (std::size_t i = 0; i < s.size() && i < kMaxShown; ++i) {
+    const auto u = static_cast<unsigned char>(s[i]);
+    if (u < 0x20 || u >= 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      r.append(buf);
+    } else {
+      r.push_back(s[i]);
+    }
+  }
+  if (s.size() > kMaxShown) r.append("...");
   r.push_back('\'');
   return r;
 }

@@ -3,6 +3,7 @@
 // is the documented default (scenarios/README.md). Keys in the YAML file mirror the field names.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -15,13 +16,30 @@
 
 namespace dmiasim {
 
-/// `map:` the static map. Exactly one of rows / file, or neither (an empty map).
+enum class RosMapMode { Trinary, Scale, Raw };
+
+/// How an occupancy image's pixels become cells (ROS map_server's rules; scenario/rosmap.h).
+struct OccupancyRule {
+  double occupied_thresh = 0.65;  ///< p above this: occupied
+  double free_thresh = 0.196;     ///< p below this: free; in between: unknown, blocked here
+  bool negate = false;            ///< white is occupied instead of black
+  RosMapMode mode = RosMapMode::Trinary;
+};
+
+/// `map:` the static map. Exactly one of rows / file / ros / image, or none (an empty map).
 struct MapSpec {
   /// Inline ASCII rows, top row (y = height-1) first. '.' free, '#' or '@' blocked (others in doc).
   std::vector<std::string> rows;
-  std::string file;         ///< as written in the scenario (relative to the scenario's folder)
+  /// The map file as written in the scenario (relative to the scenario's folder): the MovingAI
+  /// .map (`file:`), the ROS YAML (`ros:`) or the PGM/PNG image (`image:`).
+  std::string file;
   std::string file_resolved;///< absolute path after resolution
-  std::string format;       ///< "ascii" (inline), "movingai" (.map); loader fills it in
+  /// "ascii" (inline), "movingai" (.map), "ros" (map_server YAML), "image"; loader fills it in
+  std::string format;
+  OccupancyRule occupancy;  ///< image: from the scenario's keys; ros: from the YAML
+  std::string image_resolved;  ///< ros: the image the YAML names (absolute)
+  double resolution_m = 0.0;   ///< ros: metres per pixel (the cell size unless lattice.cell_m is given)
+  std::array<double, 3> origin = {0.0, 0.0, 0.0};  ///< ros: [x_m, y_m, yaw_rad]; recorded, not applied
   /// Blocked cells after loading, row-major from the bottom row (y up), width*height entries.
   std::vector<std::uint8_t> blocked;
   SourceLoc loc;

@@ -3,3 +3,6 @@ dmiasim_test(scenario_loader_test SOURCES loader_test.cc overrides_test.cc limit
 # GPPC dynamic track parsers and `dmiasim scen` on version-2 files; scen_command.cc is linked in directly.
 dmiasim_test(scenario_gppc_test SOURCES gppc_test.cc ${PROJECT_SOURCE_DIR}/src/app/scen_command.cc
   DEPS dmiasim::scenario dmiasim::planner_astar dmiasim::planner_dstar_lite dmiasim::lattice)
+# ROS map_server maps and occupancy images as scenario maps.
+dmiasim_test(scenario_rosmap_test SOURCES rosmap_test.cc
+  DEPS dmiasim::scenario dmiasim::image nlohmann_json::nlohmann_json)

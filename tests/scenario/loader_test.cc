@@ -416,9 +416,11 @@ TEST(ScenarioLoaderErrors, Maps) {
   EXPECT_EQ(error_of("map: {rows: ['...', '.x.']}\nrobot: {start: [0, 0], goal: [1, 1]}\n"),
             "t.yaml:1:23: map.rows[1]: unknown map character 'x' at column 2; allowed: '.' free; '#', '@', 'O', 'T', 'W' blocked");
   EXPECT_EQ(error_of("map: {rows: ['..'], file: a.map}\nrobot: {start: [0, 0], goal: [1, 0]}\n"),
-            "t.yaml:1:6: map: has both rows and file; give exactly one: rows: [...] (inline ASCII) or file: <path to a MovingAI .map>");
+            "t.yaml:1:6: map: has both rows and file; give exactly one: rows: [...] (inline ASCII), file: <MovingAI .map>, "
+            "ros: <map_server .yaml> or image: <PGM or PNG>");
   EXPECT_EQ(error_of("map: {}\nrobot: {start: [0, 0], goal: [1, 0]}\n"),
-            "t.yaml:1:6: map: has neither rows nor file; give exactly one: rows: [...] (inline ASCII) or file: <path to a MovingAI .map>");
+            "t.yaml:1:6: map: has none of rows, file, ros, image; give exactly one: rows: [...] (inline ASCII), file: "
+            "<MovingAI .map>, ros: <map_server .yaml> or image: <PGM or PNG>");
   EXPECT_EQ(error_of("map: {file: no/such.map}\nrobot: {start: [0, 0], goal: [1, 0]}\n"),
             "t.yaml:1:13: map.file: file not found: no/such.map; relative paths start at the scenario file's folder");
   EXPECT_EQ(error_of("lattice: {width: 3}\nmap: {rows: ['..']}\nrobot: {start: [0, 0], goal: [1, 0]}\n"),
