@@ -144,7 +144,7 @@ SampleImage decode_pnm(const std::uint8_t* bytes, std::size_t size, const std::s
       if (c.at_end()) {
         throw InputError(c.loc(), "",
                          "the file ends after " + std::to_string(i) + " of " + std::to_string(count) + " samples",
-                         "a " + std::to_string(w) + " x " + std::to_string(h) + " image needs " +
+                         "an image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels needs " +
                              std::to_string(count) + " samples");
       }
       const SourceLoc at = c.loc();
@@ -176,8 +176,9 @@ SampleImage decode_pnm(const std::uint8_t* bytes, std::size_t size, const std::s
                      "truncated PGM: the samples start at byte " + std::to_string(start) + " and need " +
                          std::to_string(need) + " bytes, the file has " + std::to_string(have) + " (it ends at byte " +
                          std::to_string(size) + ")",
-                     "the file is cut short; a " + std::to_string(w) + " x " + std::to_string(h) + " image with maxval " +
-                         std::to_string(maxval) + " has " + std::to_string(need) + " bytes of samples");
+                     "the file is cut short; an image of " + std::to_string(w) + " x " + std::to_string(h) +
+                         " pixels with maxval " + std::to_string(maxval) + " has " + std::to_string(need) +
+                         " bytes of samples");
   }
   const std::uint8_t* p = bytes + start;
   for (std::size_t i = 0; i < count; ++i) {

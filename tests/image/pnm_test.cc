@@ -86,7 +86,7 @@ TEST(ImagePnm, ErrorsInTheHeaderNameLineAndColumn) {
 TEST(ImagePnm, TruncatedBinarySamplesNameTheByteOffset) {
   EXPECT_EQ(error_of(std::string("P5 4 4 255\n") + std::string(10, '\x01')),
             "m.pgm: truncated PGM: the samples start at byte 11 and need 16 bytes, the file has 10 (it ends at "
-            "byte 21); the file is cut short; a 4 x 4 image with maxval 255 has 16 bytes of samples");
+            "byte 21); the file is cut short; an image of 4 x 4 pixels with maxval 255 has 16 bytes of samples");
   EXPECT_EQ(error_of(std::string("P5 2 1 1000\n") + std::string("\x00\x10\x03\xe9", 4)),
             "m.pgm: sample 1001 at byte 14 is larger than the maxval 1000; samples are 0 to maxval");
 }
@@ -94,7 +94,7 @@ TEST(ImagePnm, TruncatedBinarySamplesNameTheByteOffset) {
 TEST(ImagePnm, PlainSampleErrorsNameLineAndColumn) {
   EXPECT_EQ(error_of("P2 2 2 9\n0 1\n2 10\n"), "m.pgm:3:3: sample 10 is larger than the maxval 9; samples are 0 to maxval");
   EXPECT_EQ(error_of("P2 2 2 9\n0 1\n2\n"),
-            "m.pgm:4:1: the file ends after 3 of 4 samples; a 2 x 2 image needs 4 samples");
+            "m.pgm:4:1: the file ends after 3 of 4 samples; an image of 2 x 2 pixels needs 4 samples");
   EXPECT_EQ(error_of("P2 2 1 9\n0 1 2\n"),
             "m.pgm:2:5: more data after the last of 2 samples; check the width and height in the header");
   EXPECT_EQ(error_of("P2 2 1 9\n0 a\n"),
