@@ -228,6 +228,10 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     }
   };
   add_violations(memory.path);
+  const bool first_plan = request.memory == nullptr || request.memory->empty();
+  if (first_plan && mode.whole_initial_line_in_danger) {
+    points.insert(points.end(), memory.path.begin() + 1, memory.path.end());
+  }
   int radius = std::max(1, request.danger.radius > 0 ? request.danger.radius : mode.radius);
   result.radius_used = radius;
 
@@ -271,6 +275,23 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     radius = std::min(2 * radius, std::max(radius, mode.max_radius));
     memory = std::move(run.best);
     add_violations(memory.path);
+  }
+
+  // Quality widening: the detour that is best inside the area of radius R may still be far from
+  // the best path (the optimum can leave the area). Go on from the converged best at 2R, 4R, ...
+  // while a round lowers F, within max_radius and the budget.
+  while (found && mode.widen_while_improving && radius < mode.max_radius && !limits.exhausted()) {
+    const int wider = std::min(2 * radius, mode.max_radius);
+    if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
+    ClonalParams round = params;
+    if (mode.widen_stall > 0) round.stall_generations = std::min(params.stall_generations, mode.widen_stall);
+    ClonalSearch::Outcome run = ws.search.run(best, round, mode.scope, wider, ws.area, ws.score, rng, limits,
+                                              result.best_f_per_generation, mode.infeasible_stall);
+    result.generations += run.generations;
+    radius = wider;
+    result.radius_used = wider;
+    if (!(run.best.feasible() && run.best.affinity < best.affinity - 1e-9)) break;
+    best = std::move(run.best);
   }
 
   result.iterations = result.generations;

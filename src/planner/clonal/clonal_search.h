@@ -65,6 +65,14 @@ struct ClonalMode {
   /// so R is widened soon (every mutation is aimed at the danger, so more rarely helps). 0 = g*
   /// (AIS: a mutation anywhere hits the danger only now and then, so it gets the full g*).
   int infeasible_stall = 3;
+  /// DMIA: once a feasible best has converged at R, run again at 2R (up to max_radius) from it
+  /// while the wider round still lowers F; the area stays centred on the danger points.
+  bool widen_while_improving = true;
+  /// Generations without progress that end a wider round (the first round keeps g*).
+  int widen_stall = 2;
+  /// DMIA, first plan (no memory cell): every cell of the straight line P_0^M is a danger point
+  /// (Step 1 sets s = 1 for the whole "inappropriate" path), not only its occupied cells.
+  bool whole_initial_line_in_danger = true;
 };
 
 /// Everything a clonal planner keeps between calls.
