@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "sweep/sweep.h"
 #ifdef DMIASIM_HAVE_RENDER
 #include "render/frame_renderer.h"
@@ -51,6 +52,9 @@ int run_sweep_command(const SweepCommandOptions& c, std::ostream& out, std::ostr
     };
   };
 #endif
+  // SIGINT/SIGTERM: no new run starts, running ones stop at their next step and are not written,
+  // results.jsonl stays complete, the exit code is 130/143 (run_sweep returns it).
+  install_interrupt_handlers();
   try {
     return run_sweep(o, out, err);
 #ifdef DMIASIM_HAVE_RENDER

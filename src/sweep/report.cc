@@ -59,7 +59,12 @@ std::string string_at(const json& j, const char* a) {
 
 bool reached(const json& rec) { return string_at(rec.value("summary", json::object()), "outcome") == "reached"; }
 
-std::uint64_t seed_of(const json& rec) { return rec.contains("seed") && rec["seed"].is_number_unsigned() ? rec["seed"].get<std::uint64_t>() : 0; }
+// A parsed file gives unsigned numbers; records built in memory may hold signed ones.
+std::uint64_t seed_of(const json& rec) {
+  if (!rec.contains("seed") || !rec["seed"].is_number_integer()) return 0;
+  const json& s = rec["seed"];
+  return s.is_number_unsigned() ? s.get<std::uint64_t>() : static_cast<std::uint64_t>(std::max<std::int64_t>(0, s.get<std::int64_t>()));
+}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -212,25 +217,29 @@ std::string report_csv(const std::vector<json>& records) {
 }
 
 std::string report_markdown(const std::vector<ReportRow>& rows, const std::vector<std::string>& keys) {
-  std::string out;
-  out += "Means with 95% confidence intervals (Student t, n - 1 degrees of freedom). F, distance, turns and "
-         "clearance are over the runs that reached the goal; the rest over all runs. Plan ms: each run's "
-         "median planning-event wall time.\n\n";
+  // Built with append(): GCC 12 gives a -Wrestrict false positive on long `" " + a + " | "` chains.
+  auto column = [](std::string& line, const std::string& text) { line.append(" ").append(text).append(" |"); };
+  std::string out =
+      "Means with 95% confidence intervals (Student t, n - 1 degrees of freedom). F, distance, turns and "
+      "clearance are over the runs that reached the goal; the rest over all runs. Plan ms: each run's "
+      "median planning-event wall time.\n\n";
   std::string head = "|", rule = "|";
   for (const std::string& k : keys) {
-    head += " " + md_escape(k) + " |";
-    rule += "---|";
+    column(head, md_escape(k));
+    rule.append("---|");
   }
-  head += " runs | success | F | distance | turns | clearance | replans | collisions | plan ms |\n";
-  rule += "---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  out += head + rule;
+  head.append(" runs | success | F | distance | turns | clearance | replans | collisions | plan ms |\n");
+  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  out.append(head).append(rule);
   for (const ReportRow& r : rows) {
     std::string line = "|";
-    for (const std::string& k : keys) line += " " + md_escape(param_text(r.params, k)) + " |";
-    line += " " + std::to_string(r.runs) + " | " + cell(r.success, 2) + " | " + cell(r.f, 2) + " | " +
-            cell(r.distance, 2) + " | " + cell(r.turns, 2) + " | " + cell(r.clearance, 2) + " | " +
-            cell(r.replans, 2) + " | " + cell(r.collisions, 2) + " | " + cell(r.median_ms, 3) + " |\n";
-    out += line;
+    for (const std::string& k : keys) column(line, md_escape(param_text(r.params, k)));
+    column(line, std::to_string(r.runs));
+    for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.collisions}) {
+      column(line, cell(*m, 2));
+    }
+    column(line, cell(r.median_ms, 3));
+    out.append(line).append("\n");
   }
   return out;
 }

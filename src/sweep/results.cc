@@ -47,22 +47,36 @@ ResultsScan read_results(const std::string& path) {
   return scan_results(buf.str());
 }
 
-ResultsAppender::ResultsAppender(const std::string& path, std::size_t keep_bytes, bool fsync_each)
-    : path_(path), fsync_each_(fsync_each) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+ResultsAppender::ResultsAppender(const std::string& path, bool fsync_each) : path_(path), fsync_each_(fsync_each) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw SweepIoError("cannot open " + path + ": " + std::strerror(errno));
+  auto fail = [&](const std::string& what, int err) {
+    ::close(fd_);
+    fd_ = -1;
+    return SweepIoError(what + " " + path + ": " + std::strerror(err));
+  };
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
-    if (err == EWOULDBLOCK) throw SweepIoError(path + " is locked by another running sweep; give each sweep its own --out");
-    throw SweepIoError("cannot lock " + path + ": " + std::strerror(err));
+    if (err == EWOULDBLOCK) {
+      ::close(fd_);
+      fd_ = -1;
+      throw SweepIoError(path + " is locked by another running sweep; give each sweep its own --out");
+    }
+    throw fail("cannot lock", err);
   }
-  if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0) {
-    const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
-    throw SweepIoError("cannot truncate " + path + ": " + std::strerror(err));
+  std::string text;
+  char buf[1 << 16];
+  for (off_t at = 0;;) {
+    const ssize_t n = ::pread(fd_, buf, sizeof buf, at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw fail("cannot read", errno);
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    at += n;
+  }
+  existing_ = scan_results(text);
+  if (existing_.good_bytes != text.size() && ::ftruncate(fd_, static_cast<off_t>(existing_.good_bytes)) != 0) {
+    throw fail("cannot truncate", errno);
   }
 }
 

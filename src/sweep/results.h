@@ -38,12 +38,16 @@ ResultsScan read_results(const std::string& path);
 /// same folder is refused), one write() per line under a mutex, so lines never interleave.
 class ResultsAppender {
  public:
-  /// Opens (creating) `path`, takes the lock and cuts the file to `keep_bytes` (drops a torn
-  /// last line). Throws SweepIoError.
-  ResultsAppender(const std::string& path, std::size_t keep_bytes, bool fsync_each = false);
+  /// Opens (creating) `path` and takes the lock; then, under the lock, reads what is there
+  /// (existing()) and cuts the file after its last complete line (drops a torn last line), so
+  /// nothing can be appended between the read and the cut. Throws SweepIoError.
+  explicit ResultsAppender(const std::string& path, bool fsync_each = false);
   ~ResultsAppender();
   ResultsAppender(const ResultsAppender&) = delete;
   ResultsAppender& operator=(const ResultsAppender&) = delete;
+
+  /// The results that were in the file when it was opened.
+  const ResultsScan& existing() const { return existing_; }
 
   /// Writes `line` plus a newline. Thread-safe. Throws SweepIoError.
   void append(const std::string& line);
@@ -52,6 +56,7 @@ class ResultsAppender {
   std::string path_;
   int fd_ = -1;
   bool fsync_each_ = false;
+  ResultsScan existing_;
   std::mutex mutex_;
 };
 

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/compare.h"
@@ -176,14 +178,13 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   if (const int rc = check_manifest(o.out_dir, o.scenario, err); rc != kExitOk) return rc;
   const std::string results_path = (fs::path(o.out_dir) / "results.jsonl").string();
   std::unique_ptr<ResultsAppender> appender;
-  ResultsScan done_scan;
   try {
-    done_scan = read_results(results_path);
-    appender = std::make_unique<ResultsAppender>(results_path, done_scan.good_bytes, o.fsync);
+    appender = std::make_unique<ResultsAppender>(results_path, o.fsync);
   } catch (const SweepIoError& e) {
     err << "dmiasim sweep: " << e.what() << "\n";
     return kExitInternal;
   }
+  const ResultsScan& done_scan = appender->existing();
   if (done_scan.truncated_tail) {
     err << "dmiasim sweep: " << results_path << ": dropped an incomplete last line (an interrupted run); it runs again\n";
   }
@@ -230,7 +231,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   }
 
   // ---- The runs: worker threads take the next run; the main thread draws the progress. ----
-  std::atomic<std::size_t> next{0}, finished{0}, errors{0};
+  std::atomic<std::size_t> next{0}, finished{0}, errors{0}, written{0}, interrupted_runs{0};
+  std::atomic<unsigned> active{0};  // workers still running
   std::atomic<bool> io_failed{false};
   std::mutex done_mutex;
   std::condition_variable done_cv;
@@ -259,12 +261,19 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       sim.run();
       summary = summary_json(sim, o.version);
     }
+    // A run cut short by SIGINT/SIGTERM is not a result: it is not written and runs again on resume.
+    if (summary.value("outcome", "") == "interrupted") {
+      ++interrupted_runs;
+      return;
+    }
     appender->append(result_line(r, summary));
+    ++written;
     check_run(r, summary);
   };
   auto worker = [&] {
     for (;;) {
-      if (io_failed) break;
+      // After SIGINT/SIGTERM no new run starts; the running ones end at their next step.
+      if (io_failed || interrupt_requested()) break;
       const std::size_t i = next++;
       if (i >= todo.size()) break;
       const SweepRun& r = *todo[i];
@@ -285,17 +294,22 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       ++finished;
       done_cv.notify_all();
     }
+    --active;
+    done_cv.notify_all();
   };
 
   const auto t0 = Clock::now();
   auto progress_text = [&](bool as_bar) {
-    const std::size_t n = finished, total = todo.size();
+    const std::size_t n = finished - interrupted_runs, total = todo.size();  // a cut-short run is not done
     const std::size_t failed = errors + check_failures;
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::string eta = "--";
     if (n > 0 && n < total) eta = duration_text(elapsed_s / static_cast<double>(n) * static_cast<double>(total - n));
     if (n == total) eta = "done in " + duration_text(elapsed_s);
-    if (!as_bar) return "sweep: " + std::to_string(n) + "/" + std::to_string(total) + " done, " + std::to_string(failed) + " failed";
+    if (!as_bar) {
+      return "sweep: " + std::to_string(n) + "/" + std::to_string(total) + " runs done, " + std::to_string(failed) +
+             " failed, " + (n == total ? eta : "ETA " + eta);
+    }
     constexpr std::size_t kWidth = 30;
     const std::size_t filled = total == 0 ? kWidth : n * kWidth / total;
     return "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] " + std::to_string(n) + "/" +
@@ -303,38 +317,56 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   };
 
   std::vector<std::thread> threads;
+  active = todo.empty() ? 0u : jobs;
   for (unsigned t = 0; t < jobs && !todo.empty(); ++t) threads.emplace_back(worker);
   {
+    // Lines style: one line per tenth of the runs (and at least every progress_every_s seconds
+    // while something changed), so a log file stays short whatever the sweep's size.
+    const std::size_t line_every = std::max<std::size_t>(1, (todo.size() + 9) / 10);
+    std::size_t last_line_runs = 0;
     auto last_line = Clock::now();
     std::unique_lock<std::mutex> lock(done_mutex);
-    while (finished < todo.size() && !(io_failed && next >= todo.size())) {
-      done_cv.wait_for(lock, std::chrono::milliseconds(bar ? 200 : 500));
-      if (io_failed) break;
+    while (active > 0) {
+      done_cv.wait_for(lock, std::chrono::milliseconds(bar ? 200 : 100));
       if (bar) {
         std::lock_guard<std::mutex> elock(err_mutex);
-        err << "\r" << progress_text(true);
+        err << "\r\033[K" << progress_text(true);
         err.flush();
-      } else if (o.progress == ProgressStyle::Lines &&
-                 std::chrono::duration<double>(Clock::now() - last_line).count() >= o.progress_every_s) {
-        last_line = Clock::now();
-        message(progress_text(false));
+      } else if (o.progress == ProgressStyle::Lines) {
+        const std::size_t n = finished;
+        const bool step = n / line_every > last_line_runs / line_every && n < todo.size();
+        const bool slow = n != last_line_runs &&
+                          std::chrono::duration<double>(Clock::now() - last_line).count() >= o.progress_every_s;
+        if (step || slow) {
+          last_line_runs = n;
+          last_line = Clock::now();
+          message(progress_text(false));
+        }
       }
     }
   }
   for (std::thread& t : threads) t.join();
+  const bool interrupted = interrupt_requested();
   if (bar) {
-    err << "\r" << progress_text(true) << "\n";
+    err << "\r\033[K" << progress_text(true) << "\n";
   } else if (o.progress == ProgressStyle::Lines) {
     err << progress_text(false) << "\n";
   }
   err.flush();
 
-  const std::size_t ran_ok = finished - errors;
+  if (interrupted) {
+    // Always said, even with --quiet: the sweep is incomplete and the user should know how to go on.
+    err << "dmiasim sweep: interrupted by " << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT") << "; "
+        << written << " runs written, " << (todo.size() - written - errors) << " left (" << interrupted_runs
+        << " stopped mid-run, not written); run the same command again to resume\n";
+    err.flush();
+  }
   if (o.progress != ProgressStyle::None) {
-    out << "sweep: " << ran_ok << " runs written, " << skipped << " skipped (already done), " << errors << " errors, "
+    out << "sweep: " << written << " runs written, " << skipped << " skipped (already done), " << errors << " errors, "
         << check_failures << " failed --check; results in " << results_path << "\n";
     out.flush();
   }
+  if (interrupted) return interrupt_exit_code();
   if (io_failed || errors > 0) return kExitInternal;
   if (check_failures > 0) return kExitCheckFailed;
   return kExitOk;

@@ -1,0 +1,47 @@
+# cmake -P: install the build tree into a fresh prefix, check what landed there, then configure,
+# build and run tests/install/consumer against the installed package only.
+# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD GENERATOR SCENARIO VERSION
+file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(run_out "${out}" PARENT_SCOPE)
+endfunction()
+
+run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}")
+
+include(GNUInstallDirs)
+foreach(f bin/dmiasim include/dmiasim/core/error.h include/dmiasim/cost/cost.h include/dmiasim/sweep/sweep.h
+          include/dmiasim/sim/simulation.h)
+  if(NOT EXISTS "${PREFIX}/${f}")
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+file(GLOB cfg "${PREFIX}/lib*/cmake/dmiasim/dmiasimConfig.cmake")
+file(GLOB libs "${PREFIX}/lib*/libdmiasim_*.a")
+if(NOT cfg)
+  message(FATAL_ERROR "no dmiasimConfig.cmake under ${PREFIX}/lib*/cmake/dmiasim")
+endif()
+foreach(lib core scenario model lattice cost planner planners physics sim sweep_core sweep)
+  if(NOT "${libs}" MATCHES "libdmiasim_${lib}\\.a")
+    message(FATAL_ERROR "library libdmiasim_${lib}.a not installed (have: ${libs})")
+  endif()
+endforeach()
+
+run("${PREFIX}/bin/dmiasim" --version)
+if(NOT run_out STREQUAL "dmiasim ${VERSION}\n")
+  message(FATAL_ERROR "installed dmiasim --version printed '${run_out}'")
+endif()
+
+# The consumer sees only the prefix (and the system packages dmiasim depends on).
+run(${CMAKE_COMMAND} -S "${CONSUMER_SRC}" -B "${CONSUMER_BUILD}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release
+    "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+run(${CMAKE_COMMAND} --build "${CONSUMER_BUILD}")
+run("${CONSUMER_BUILD}/consumer" "${SCENARIO}")
+message(STATUS "consumer: ${run_out}")
+if(NOT run_out MATCHES "^outcome reached ")
+  message(FATAL_ERROR "unexpected consumer output: ${run_out}")
+endif()
+file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")

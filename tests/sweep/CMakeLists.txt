@@ -1,0 +1,24 @@
+# Mirrors src/sweep: the pure pieces (grid, stats, results file, report) and the sweep engine.
+dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep_core dmiasim::sim)
+dmiasim_test(sweep_stats_test SOURCES stats_test.cc DEPS dmiasim::sweep_core)
+dmiasim_test(sweep_results_test SOURCES results_test.cc DEPS dmiasim::sweep_core)
+dmiasim_test(sweep_report_test SOURCES report_test.cc DEPS dmiasim::sweep_core)
+dmiasim_test(sweep_engine_test SOURCES sweep_test.cc DEPS dmiasim::sweep)
+
+if(TARGET dmiasim)
+  # The dmiasim binary itself: SIGINT/SIGTERM sent to a running `dmiasim sweep`, then a resume.
+  dmiasim_test(sweep_interrupt_test SOURCES interrupt_test.cc DEPS dmiasim::sweep_core dmiasim::sim)
+  target_compile_definitions(sweep_interrupt_test PRIVATE DMIASIM_BIN="$<TARGET_FILE:dmiasim>")
+  add_dependencies(sweep_interrupt_test dmiasim)
+
+  # Sharding with GNU parallel: the union of --shard K/3 equals the unsharded sweep.
+  # The script exits 77 (skipped) when /usr/bin/parallel is absent.
+  add_test(NAME sweep/shards_with_gnu_parallel
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shard_parallel_test.sh $<TARGET_FILE:dmiasim>
+      ${PROJECT_SOURCE_DIR}/scenarios/examples/crawler.yaml ${CMAKE_CURRENT_BINARY_DIR}/shard_parallel)
+  set_tests_properties(sweep/shards_with_gnu_parallel PROPERTIES SKIP_RETURN_CODE 77)
+
+  # Every subcommand answers --help with exit 0 and a usage line; --version prints the version.
+  add_test(NAME app/help_on_every_subcommand
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:dmiasim> ${PROJECT_VERSION})
+endif()
