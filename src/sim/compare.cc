@@ -87,6 +87,7 @@ class CompareObserver final : public SimObserver {
     ce.wall_ms = ev.result.wall_ms;
     ce.budget_ms = kInf;
     ce.has_path = has_path(ev.result.status) && !ev.result.path.empty();
+    ce.global_fallback = ev.result.global_fallback;
     if (ce.has_path) ce.f = evaluate(spec.cost, lat, ev.result.path).total;
     const PlanResult exact = plan_exact(lat, spec.cost, ev.start, spec.robot.goal);
     if (has_path(exact.status)) ce.f_star = exact.cost.total;
@@ -184,6 +185,7 @@ const std::vector<Column>& columns() {
       {"p95 ms", [](const CompareRow& r) { return fmt(r.p95_ms, 3); }},
       {"F/F* mean", [](const CompareRow& r) { return fmt(r.ratio_mean, 4); }},
       {"F/F* median", [](const CompareRow& r) { return fmt(r.ratio_median, 4); }},
+      {"fallbacks", [](const CompareRow& r) { return std::to_string(r.global_fallbacks); }},
   };
   return cols;
 }
@@ -300,6 +302,7 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
       walls.push_back(e.wall_ms);
       if (const auto q = e.ratio()) ratios.push_back(*q);
       if (!e.has_path && e.f_star) ++row.events_without_path;
+      if (e.global_fallback) ++row.global_fallbacks;
     }
   }
   if (row.runs == 0) return row;
@@ -403,6 +406,7 @@ nlohmann::json compare_json(const CompareResult& res) {
     row["p95_ms"] = r.p95_ms;
     row["ratio_events"] = r.ratio_events;
     row["events_without_path"] = r.events_without_path;
+    row["global_fallbacks"] = r.global_fallbacks;
     row["ratio_mean"] = opt_json(r.ratio_mean);
     row["ratio_median"] = opt_json(r.ratio_median);
     rows[r.planner] = row;
@@ -437,6 +441,9 @@ nlohmann::json compare_json(const CompareResult& res) {
     }
     x["event_wall_ms"] = walls;
     x["event_budget_ms"] = budgets;
+    nlohmann::json fallbacks = nlohmann::json::array();
+    for (const CompareEvent& e : r.events) fallbacks.push_back(e.global_fallback);
+    x["event_global_fallback"] = fallbacks;
     runs.push_back(x);
   }
   j["runs"] = runs;
@@ -446,13 +453,13 @@ nlohmann::json compare_json(const CompareResult& res) {
 std::string compare_csv(const CompareResult& res) {
   std::ostringstream s;
   s << "planner,runs,reached,success,distance,turns,clearance,f,collisions,replans,events,median_ms,p95_ms,"
-       "ratio_events,ratio_mean,ratio_median\n";
+       "ratio_events,ratio_mean,ratio_median,global_fallbacks\n";
   const auto o = [](const std::optional<double>& v) { return v ? fmt(v, 6) : std::string(); };
   for (const CompareRow& r : res.rows) {
     s << r.planner << ',' << r.runs << ',' << r.reached << ',' << fmt(r.success, 6) << ',' << o(r.distance) << ','
       << o(r.turns) << ',' << o(r.clearance) << ',' << o(r.f) << ',' << fmt(r.collisions, 6) << ','
       << fmt(r.replans, 6) << ',' << r.events << ',' << fmt(r.median_ms, 6) << ',' << fmt(r.p95_ms, 6) << ','
-      << r.ratio_events << ',' << o(r.ratio_mean) << ',' << o(r.ratio_median) << '\n';
+      << r.ratio_events << ',' << o(r.ratio_mean) << ',' << o(r.ratio_median) << ',' << r.global_fallbacks << '\n';
   }
   return s.str();
 }
@@ -464,7 +471,8 @@ std::string compare_markdown(const CompareResult& res) {
   s << "- seeds: " << seeds_text(res.options.seeds) << " (" << res.options.seeds.size() << ")\n";
   s << "- equal time: " << (res.options.equal_time ? "yes (ais gets dmia's per-event wall time; g* off)" : "no") << "\n";
   for (const auto& [k, v] : res.options.sets) s << "- set: `" << k << "=" << v << "`\n";
-  s << "- distance, turns, clearance, F: means over runs that reached the goal; F/F* over planning events\n\n";
+  s << "- distance, turns, clearance, F: means over runs that reached the goal; F/F* over planning events;"
+       " fallbacks: events answered by the clonal planners' last-resort exact search\n\n";
   s << "| planner |";
   for (const Column& c : columns()) s << ' ' << c.title << " |";
   s << "\n|---|";

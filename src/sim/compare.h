@@ -69,6 +69,7 @@ struct CompareEvent {
   bool has_path = false;   ///< the planner returned a path
   double f = 0.0;          ///< F of the returned path on the lattice the planner saw
   std::optional<double> f_star;  ///< the exact optimum there (none: no path exists)
+  bool global_fallback = false;  ///< dmia/ais: the path came from the last-resort exact search
   /// F / F*, when both exist and F* > 0.
   std::optional<double> ratio() const;
 };
@@ -102,6 +103,7 @@ struct CompareRow {
   double median_ms = 0.0, p95_ms = 0.0;  ///< over all events of all runs
   int ratio_events = 0;                  ///< events with an F/F*
   int events_without_path = 0;           ///< events where the planner returned no path but one existed
+  int global_fallbacks = 0;              ///< events answered by the clonal planners' exact fallback
   std::optional<double> ratio_mean, ratio_median;
 };
 

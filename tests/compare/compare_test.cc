@@ -104,12 +104,44 @@ TEST_F(CompareTest, JsonHasARowPerPlannerWithTheTableKeys) {
     ASSERT_TRUE(j["rows"].contains(p)) << p;
     const nlohmann::json& row = j["rows"][p];
     for (const char* k : {"distance", "turns", "clearance", "f", "success", "collisions", "replans", "median_ms",
-                          "p95_ms", "ratio_mean", "ratio_median", "runs", "reached", "events", "ratio_events"}) {
+                          "p95_ms", "ratio_mean", "ratio_median", "runs", "reached", "events", "ratio_events",
+                          "global_fallbacks"}) {
       EXPECT_TRUE(row.contains(k)) << p << "." << k;
     }
     EXPECT_EQ(row["runs"], 3);
   }
   EXPECT_EQ(j["runs"].size(), 12u);
+}
+
+TEST(CompareAggregate, MedianEventRatioAndFallbackCount) {
+  // Two dmia runs: event ratios 1.0, 1.2, 3.0 and 1.1 (mean 1.575, median of four 1.15); one
+  // event came from the exact fallback; an event without a path where one existed is counted.
+  auto event = [](double f, std::optional<double> f_star, bool fallback) {
+    CompareEvent e;
+    e.has_path = f > 0.0;
+    e.f = f;
+    e.f_star = f_star;
+    e.global_fallback = fallback;
+    return e;
+  };
+  CompareRun a, b, other;
+  a.planner = b.planner = "dmia";
+  other.planner = "ais";
+  a.outcome = "reached";
+  b.outcome = "timeout";
+  a.events = {event(10.0, 10.0, false), event(12.0, 10.0, true), event(30.0, 10.0, false)};
+  b.events = {event(11.0, 10.0, false), event(0.0, 10.0, false)};
+  other.events = {event(50.0, 10.0, true)};
+  const CompareRow row = aggregate("dmia", {a, other, b});
+  EXPECT_EQ(row.runs, 2);
+  EXPECT_EQ(row.reached, 1);
+  EXPECT_EQ(row.events, 5);
+  EXPECT_EQ(row.ratio_events, 4);
+  ASSERT_TRUE(row.ratio_median && row.ratio_mean);
+  EXPECT_NEAR(*row.ratio_median, 1.15, 1e-12);
+  EXPECT_NEAR(*row.ratio_mean, 1.575, 1e-12);
+  EXPECT_EQ(row.global_fallbacks, 1);
+  EXPECT_EQ(row.events_without_path, 1);
 }
 
 TEST_F(CompareTest, AstarIsExactlyOptimalAtEveryEvent) {
