@@ -4,7 +4,14 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,20 +54,56 @@ out vec4 o_rgba;
 void main() { o_rgba = v_rgba; }
 )";
 
+constexpr const char* kNoContext = "OSMesa: could not create an off-screen OpenGL context";
+constexpr const char* kNoContextHint = "is libosmesa6 installed and working? check GALLIUM_DRIVER "
+                                       "and LIBGL_* in the environment; try LIBGL_DEBUG=verbose";
+
+OSMesaContext create_osmesa_context() {
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (ctx == nullptr) ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);  // legacy call
+  return ctx;
+}
+
+/// Mesa 22.3's OSMesa dereferences a null screen when no gallium driver loads (e.g. GALLIUM_DRIVER
+/// naming a missing one): a SIGSEGV inside OSMesaCreateContextAttribs, not a null return. So the
+/// first context of a process is made in a forked child first; a child that crashes becomes a
+/// RenderError here. Once per process (it is a fact about the installation, ~15 ms); an empty
+/// string means the probe passed (or could not fork, and the real call decides).
+const std::string& context_probe_failure() {
+  static const std::string failure = [] {
+    const pid_t pid = fork();
+    if (pid < 0) return std::string();
+    if (pid == 0) {
+      const rlimit no_core{0, 0};
+      setrlimit(RLIMIT_CORE, &no_core);  // a crash here is expected, not worth a core file
+      OSMesaContext ctx = create_osmesa_context();
+      _exit(ctx != nullptr ? 0 : 1);  // no destructors, no atexit handlers of the parent
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0) {
+      if (errno != EINTR) return std::string();
+    }
+    if (WIFSIGNALED(status)) {
+      return std::string(kNoContext) + ": creating one crashed a probe process (signal " +
+             std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) + "); " + kNoContextHint;
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return std::string(kNoContext) + " (" + kNoContextHint + ")";
+    return std::string();
+  }();
+  return failure;
+}
+
 /// Owns an OSMesa context and the tiny default framebuffer it must be bound to.
 class Context {
  public:
   Context() {
     setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);  // PITFALLS: single-threaded llvmpipe is fastest here
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                           OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
-    if (ctx_ == nullptr) ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);  // legacy call
-    if (ctx_ == nullptr) {
-      throw RenderError("OSMesa: could not create an off-screen OpenGL context (is libosmesa6 "
-                        "installed and working? try LIBGL_DEBUG=verbose)");
-    }
+    if (const std::string& failure = context_probe_failure(); !failure.empty()) throw RenderError(failure);
+    ctx_ = create_osmesa_context();
+    if (ctx_ == nullptr) throw RenderError(std::string(kNoContext) + " (" + kNoContextHint + ")");
     buffer_.assign(kSide * kSide * 4, 0);
     make_current();
   }

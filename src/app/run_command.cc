@@ -47,6 +47,11 @@ int run_scenario(const RunOptions& o) {
   if (!o.planner.empty()) overrides.emplace_back("planner.algorithm", o.planner);
   if (o.seed) overrides.emplace_back("seed", std::to_string(*o.seed));
   if (o.max_steps) overrides.emplace_back("max_steps", std::to_string(*o.max_steps));
+  // Frame size: validated like output.frame_width_px / output.pixels_per_cell in the file. A
+  // width alone also clears the file's pixels_per_cell, which would otherwise win.
+  if (o.frame_width_px && !o.pixels_per_cell) overrides.emplace_back("output.pixels_per_cell", "0");
+  if (o.frame_width_px) overrides.emplace_back("output.frame_width_px", std::to_string(*o.frame_width_px));
+  if (o.pixels_per_cell) overrides.emplace_back("output.pixels_per_cell", std::to_string(*o.pixels_per_cell));
   for (const std::string& kv : o.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -167,6 +172,9 @@ void add_run_command(CLI::App& app, std::function<int()>& action) {
   run->add_option("--max-steps", opts->max_steps, "Override max_steps");
   run->add_option("--frames", opts->frames, "PNG frames: none, events or every (default: output.frames)")
       ->check(CLI::IsMember({"none", "events", "every"}));
+  run->add_option("--frame-width", opts->frame_width_px, "Frame width in px (output.frame_width_px)");
+  run->add_option("--pixels-per-cell", opts->pixels_per_cell,
+                  "Frame width as pixels per lattice cell (output.pixels_per_cell; wins over --frame-width)");
   run->add_flag("--dump-lattice", opts->dump_lattice, "Write the lattice as PGM at every planning event");
   run->add_flag("--check", opts->check, "Check the scenario's expect: block; exit 1 if one fails");
   run->add_option("--set", opts->sets, "Override any scenario key: KEY.PATH=VALUE (repeatable)");

@@ -22,6 +22,8 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<long> max_steps;
   std::string frames;  ///< empty: the scenario's output.frames
+  std::optional<long> frame_width_px;   ///< --frame-width: output.frame_width_px (and pixels_per_cell 0)
+  std::optional<long> pixels_per_cell;  ///< --pixels-per-cell: output.pixels_per_cell
   bool dump_lattice = false;
   bool check = false;
   bool quiet = false;
