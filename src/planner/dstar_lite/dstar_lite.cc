@@ -27,6 +27,10 @@
 // edges (rhs = inf) and never expanded, except the start state: the robot's own cell may be
 // occupied and it may still leave it.
 //
+// Free turns. With w_turn = 0 no cost depends on the incoming direction, so the 8 direction
+// states of a cell would carry the same g: the search then has one state per cell (slots_ = 1,
+// as A* does), whose predecessors are the states of its open neighbours.
+//
 // Changes. A cell x changing occupancy changes: the moves into x; the diagonal moves that cut
 // x's corner; and the clearance term of the moves into x's 8 neighbours. All those edges leave
 // cells within Chebyshev distance 2 of x, so every state of that 5x5 block gets its rhs recomputed.
@@ -58,10 +62,23 @@ inline std::size_t DStarLitePlanner::padded(Cell c) const {
   return static_cast<std::size_t>(c.y + 1) * static_cast<std::size_t>(pw_) + static_cast<std::size_t>(c.x + 1);
 }
 
-inline bool DStarLitePlanner::is_goal(std::uint32_t s) const { return s / kSlots == goal_p_ && s % kSlots != kNoDir; }
+// slots_ is 1 or kSlots; the branch keeps the division by a constant.
+inline std::size_t DStarLitePlanner::cell_index(std::uint32_t s) const { return slots_ == 1 ? s : s / kSlots; }
+
+inline int DStarLitePlanner::dir_of(std::uint32_t s) const {
+  return slots_ == 1 ? kNoDir : static_cast<int>(s % kSlots);
+}
+
+inline std::uint32_t DStarLitePlanner::state(std::size_t p, int d) const {
+  return static_cast<std::uint32_t>(slots_ == 1 ? p : p * kSlots + static_cast<std::size_t>(d));
+}
+
+inline bool DStarLitePlanner::is_goal(std::uint32_t s) const {
+  return cell_index(s) == goal_p_ && (slots_ == 1 || dir_of(s) != kNoDir);
+}
 
 inline bool DStarLitePlanner::has_out_edges(std::uint32_t s) const {
-  return !(grid_[s / kSlots] & kOcc) || s == start_state_;
+  return !(grid_[cell_index(s)] & kOcc) || s == start_state_;
 }
 
 // move_allowed() on the padded grid: the target free and, diagonally, no corner cut.
@@ -93,13 +110,13 @@ double DStarLitePlanner::edge_cost(Cell from, int in_dir, int dir) const {
 double DStarLitePlanner::compute_rhs(std::uint32_t s) const {
   if (is_goal(s)) return 0.0;
   if (!has_out_edges(s)) return kInf;
-  const std::size_t p = s / kSlots;
-  const int in_dir = static_cast<int>(s % kSlots);
+  const std::size_t p = cell_index(s);
+  const int in_dir = dir_of(s);
   double best = kInf;
   for (int d = 0; d < 8; d += dir_step_) {
     if (!move_open(p, d)) continue;
     const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
-    const double v = cost(in_dir, d, q) + node_[q * kSlots + static_cast<std::size_t>(d)].g;
+    const double v = cost(in_dir, d, q) + node_[state(q, d)].g;
     if (v < best) best = v;
   }
   return best;
@@ -108,7 +125,7 @@ double DStarLitePlanner::compute_rhs(std::uint32_t s) const {
 // CalculateKey: [min(g, rhs) + h(s_start, s) + k_m; min(g, rhs)].
 inline DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
   const double m = std::min(node_[s].g, node_[s].rhs);
-  return {m + heuristic(model_, start_, cell_of(s / kSlots)) + km_, m};
+  return {m + heuristic(model_, start_, cell_of(cell_index(s))) + km_, m};
 }
 
 // UpdateVertex, queue part: queued with its key iff inconsistent.
@@ -220,7 +237,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
       grid_[padded(Cell{x, y})] = occ_copy_[static_cast<std::size_t>(y * width_ + x)] ? kOcc : 0;
     }
   }
-  for (int y = 0; y < height_; ++y) {
+  // The near bit only selects the clearance term: without it, both cost_ columns are equal.
+  for (int y = 0; y < height_ && m.weights.clearance != 0.0; ++y) {
     for (int x = 0; x < width_; ++x) {
       if (near_obstacle(lat, Cell{x, y})) grid_[padded(Cell{x, y})] |= kNear;
     }
@@ -228,7 +246,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   mark_.assign(cells, 0);
   mark_epoch_ = 0;
 
-  const std::size_t states = cells * kSlots;
+  slots_ = m.weights.turn == 0.0 ? 1 : kSlots;
+  const std::size_t states = cells * static_cast<std::size_t>(slots_);
   assert(states < std::numeric_limits<std::uint32_t>::max());
   node_.assign(states, Node{kInf, kInf});
   heap_pos_.assign(states, -1);
@@ -237,9 +256,9 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   goal_ = goal;
   goal_p_ = padded(goal);
   start_ = start;
-  start_state_ = static_cast<std::uint32_t>(padded(start) * kSlots + kNoDir);
-  for (int d = 0; d < 8; d += dir_step_) {
-    const auto s = static_cast<std::uint32_t>(goal_p_ * kSlots + static_cast<std::size_t>(d));
+  start_state_ = state(padded(start), kNoDir);
+  for (int d = 0; d < (slots_ == 1 ? 1 : 8); d += dir_step_) {
+    const std::uint32_t s = state(goal_p_, d);
     node_[s].rhs = 0.0;
     update_vertex(s);
   }
@@ -304,6 +323,13 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
     grid_[q] = static_cast<std::uint8_t>((grid_[q] & ~kNear) | (near ? kNear : 0));
   }
   for (const std::size_t q : touched) {
+    if (slots_ == 1) {
+      const std::uint32_t s = state(q, kNoDir);
+      if (is_goal(s)) continue;
+      node_[s].rhs = compute_rhs(s);
+      update_vertex(s);
+      continue;
+    }
     const std::size_t first = q * kSlots;
     for (int d = 0; d < 8; d += dir_step_) {
       const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(d));
@@ -323,9 +349,21 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
 void DStarLitePlanner::move_start(Cell start) {
   if (start == start_) return;
   km_ += heuristic(model_, start_, start);
+  if (slots_ == 1) {
+    // One state per cell: the old and new start states are ordinary vertices, so they stay in
+    // the graph; only their out edges change if their cell is occupied (the start may leave it).
+    const std::uint32_t old = start_state_;
+    start_ = start;
+    start_state_ = state(padded(start), kNoDir);
+    node_[old].rhs = compute_rhs(old);
+    update_vertex(old);
+    node_[start_state_].rhs = compute_rhs(start_state_);
+    update_vertex(start_state_);
+    return;
+  }
   if (heap_pos_[start_state_] >= 0) heap_remove(start_state_);
   start_ = start;
-  start_state_ = static_cast<std::uint32_t>(padded(start) * kSlots + kNoDir);
+  start_state_ = state(padded(start), kNoDir);
   node_[start_state_].g = kInf;
   node_[start_state_].rhs = compute_rhs(start_state_);
   update_vertex(start_state_);
@@ -359,40 +397,50 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       continue;
     }
     ++expansions;
-    const std::size_t q = u / kSlots;
-    const int d = static_cast<int>(u % kSlots);
-    // The predecessors of u = (q, d) are the states of cell p = q - dir(d), if the move p -> q is open.
-    const bool has_preds = d != kNoDir && (grid_[q] & kBlocked) == 0;
-    const std::size_t p = has_preds ? q - static_cast<std::size_t>(offset_[d]) : 0;
-    const bool preds_open = has_preds && (grid_[p] & kPad) == 0 && move_open(p, d);
+    const std::size_t q = cell_index(u);
+    // The predecessors of u = (q, d) are the states of cell p = q - dir(d), if the move p -> q is
+    // open; with one slot per cell, the states of every open neighbour p = q - dir(d).
+    auto for_each_pred = [&](auto&& fn) {
+      if ((grid_[q] & kBlocked) != 0) return;
+      auto via = [&](int d) {
+        const std::size_t p = q - static_cast<std::size_t>(offset_[d]);
+        if ((grid_[p] & kPad) != 0 || !move_open(p, d)) return;
+        if (slots_ == 1) {
+          fn(state(p, kNoDir), kNoDir, d);
+          return;
+        }
+        for (int in = 0; in <= kNoDir; ++in) {
+          if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
+          fn(static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in)), in, d);
+        }
+      };
+      if (slots_ == 1) {
+        for (int d = 0; d < 8; d += dir_step_) via(d);
+      } else if (dir_of(u) != kNoDir) {
+        via(dir_of(u));
+      }
+    };
     if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
       node_[u].g = node_[u].rhs;
       heap_remove(u);
-      if (!preds_open) continue;
-      for (int in = 0; in <= kNoDir; ++in) {
-        if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
-        const auto s = static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in));
-        if (is_goal(s) || !has_out_edges(s)) continue;
+      for_each_pred([&](std::uint32_t s, int in, int d) {
+        if (is_goal(s) || !has_out_edges(s)) return;
         const double v = cost(in, d, q) + node_[u].g;
         if (v < node_[s].rhs) {
           node_[s].rhs = v;
           update_vertex(s);
         }
-      }
+      });
     } else {  // underconsistent: raise it to inf, recompute whoever depended on it
       const double g_old = node_[u].g;
       node_[u].g = kInf;
-      if (preds_open) {
-        for (int in = 0; in <= kNoDir; ++in) {
-          if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
-          const auto s = static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in));
-          if (is_goal(s) || !has_out_edges(s)) continue;
-          if (node_[s].rhs == cost(in, d, q) + g_old) {
-            node_[s].rhs = compute_rhs(s);
-            update_vertex(s);
-          }
+      for_each_pred([&](std::uint32_t s, int in, int d) {
+        if (is_goal(s) || !has_out_edges(s)) return;
+        if (node_[s].rhs == cost(in, d, q) + g_old) {
+          node_[s].rhs = compute_rhs(s);
+          update_vertex(s);
         }
-      }
+      });
       if (!is_goal(u)) node_[u].rhs = compute_rhs(u);
       update_vertex(u);
     }
@@ -406,16 +454,16 @@ bool DStarLitePlanner::extract_path(Path& path) const {
   path.push_back(start_);
   std::uint32_t s = start_state_;
   const std::size_t max_steps = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  while (s / kSlots != goal_p_) {
+  while (cell_index(s) != goal_p_) {
     if (path.size() > max_steps) return false;
-    const std::size_t p = s / kSlots;
-    const int in_dir = static_cast<int>(s % kSlots);
+    const std::size_t p = cell_index(s);
+    const int in_dir = dir_of(s);
     double best = kInf;
     std::uint32_t next = 0;
     for (int d = 0; d < 8; d += dir_step_) {
       if (!move_open(p, d)) continue;
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
-      const auto n = static_cast<std::uint32_t>(q * kSlots + static_cast<std::size_t>(d));
+      const std::uint32_t n = state(q, d);
       const double v = cost(in_dir, d, q) + node_[n].g;
       if (v < best) {
         best = v;
@@ -424,7 +472,7 @@ bool DStarLitePlanner::extract_path(Path& path) const {
     }
     if (best == kInf) return false;
     s = next;
-    path.push_back(cell_of(s / kSlots));
+    path.push_back(cell_of(cell_index(s)));
   }
   return true;
 }

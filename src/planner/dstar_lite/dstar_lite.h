@@ -57,6 +57,9 @@ class DStarLitePlanner final : public Planner {
   void update_vertex(std::uint32_t s);
   Cell cell_of(std::size_t p) const;
   std::size_t padded(Cell c) const;
+  std::size_t cell_index(std::uint32_t s) const;   // the padded cell of state s
+  int dir_of(std::uint32_t s) const;               // its incoming direction (kNoDir when slots_ == 1)
+  std::uint32_t state(std::size_t p, int d) const;  // the state of padded cell p entered by d
 
   // Indexed 4-ary min-heap on (k1, k2, state); the state breaks ties deterministically.
   static bool less(const Entry& a, const Entry& b) {
@@ -81,7 +84,7 @@ class DStarLitePlanner final : public Planner {
   struct Node {
     double g, rhs;  // side by side: the search reads both of a state together
   };
-  std::vector<Node> node_;              // per state = padded cell * 9 + incoming dir
+  std::vector<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
   std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued
   std::vector<Entry> heap_;
   std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
@@ -89,6 +92,7 @@ class DStarLitePlanner final : public Planner {
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)
   int offset_[8] = {};                  // padded index step per direction
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
+  int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
   long total_expansions_ = 0;
 };
 
