@@ -9,5 +9,6 @@ add_test(NAME install/consumer_project
     -DGENERATOR=${CMAKE_GENERATOR}
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/examples/static-map.yaml
     -DVERSION=${PROJECT_VERSION}
+    -DWITH_RENDER=${DMIASIM_WITH_RENDER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install/consumer_project PROPERTIES TIMEOUT 600)

@@ -1,6 +1,6 @@
 # cmake -P: install the build tree into a fresh prefix, check what landed there, then configure,
 # build and run tests/install/consumer against the installed package only.
-# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD GENERATOR SCENARIO VERSION
+# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD GENERATOR SCENARIO VERSION WITH_RENDER
 file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -12,7 +12,6 @@ endfunction()
 
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}")
 
-include(GNUInstallDirs)
 foreach(f bin/dmiasim include/dmiasim/core/error.h include/dmiasim/cost/cost.h include/dmiasim/sweep/sweep.h
           include/dmiasim/sim/simulation.h)
   if(NOT EXISTS "${PREFIX}/${f}")
@@ -37,7 +36,8 @@ endif()
 
 # The consumer sees only the prefix (and the system packages dmiasim depends on).
 run(${CMAKE_COMMAND} -S "${CONSUMER_SRC}" -B "${CONSUMER_BUILD}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release
-    "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+    "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+    "-DDMIASIM_CONSUMER_EXPECT_RENDER=${WITH_RENDER}")
 run(${CMAKE_COMMAND} --build "${CONSUMER_BUILD}")
 run("${CONSUMER_BUILD}/consumer" "${SCENARIO}")
 message(STATUS "consumer: ${run_out}")

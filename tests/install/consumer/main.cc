@@ -8,6 +8,7 @@
 #include "model/model.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
+#include "sweep/grid.h"
 #include "sweep/stats.h"
 
 int main(int argc, char** argv) {
@@ -22,9 +23,10 @@ int main(int argc, char** argv) {
     const auto& s = sim.state();
     const dmiasim::CostBreakdown f = dmiasim::evaluate(model.spec.cost, s.lattice, s.entered);
     const dmiasim::MeanCi ci = dmiasim::mean_ci95({f.total, s.executed.total});
-    std::printf("outcome %s steps %ld cells %zu F %.3f (sim %.3f, mean %.3f)\n",
+    const auto runs = dmiasim::expand({dmiasim::parse_axis("planner.algorithm=dmia,ais")}, {1, 2, 3});
+    std::printf("outcome %s steps %ld cells %zu F %.3f (sim %.3f, mean %.3f), a sweep of %zu runs\n",
                 std::string(dmiasim::to_string(s.outcome)).c_str(), s.step, s.entered.size(), f.total,
-                s.executed.total, ci.mean);
+                s.executed.total, ci.mean, runs.size());
     return s.outcome == dmiasim::Outcome::Reached ? 0 : 1;
   } catch (const dmiasim::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
