@@ -10,6 +10,7 @@
 #include <memory>
 #include <ostream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
@@ -122,6 +123,35 @@ void run_query(Runner& r, const PlanRequest& req, double expected, const std::st
   }
 }
 
+// Every runner on one query. With two planners (astar and dstar-lite) the second runs on its own
+// thread: they only read the lattice, each keeps its own tally, and their lines are printed in
+// runner order, so the output is the same as running them one after the other.
+void run_all(std::vector<Runner>& rs, const PlanRequest& req, double expected, const std::string& where,
+             bool name_planner, std::ostream& out) {
+  if (rs.size() != 2) {
+    for (Runner& r : rs) run_query(r, req, expected, where, name_planner, out);
+    return;
+  }
+  std::ostringstream second;
+  std::exception_ptr failed;
+  std::thread t([&] {
+    try {
+      run_query(rs[1], req, expected, where, name_planner, second);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  });
+  try {
+    run_query(rs[0], req, expected, where, name_planner, out);
+  } catch (...) {
+    t.join();
+    throw;
+  }
+  t.join();
+  if (failed) std::rethrow_exception(failed);
+  out << second.str();
+}
+
 void print_totals(const std::string& scen_name, const std::vector<Runner>& rs, bool name_planner, double total_ms,
                   std::ostream& out) {
   const long astar_expansions = rs.front().planner->name() == "astar" ? rs.front().expansions : -1;
@@ -187,7 +217,7 @@ int run_version1(const std::string& scen_path, const std::string& map_override, 
     req.goal = to_lattice(q.goal_file, m.grid.height);
     const std::string where = scen_name + ":" + std::to_string(q.line) + ": start " + cell_str(q.start_file) +
                               " goal " + cell_str(q.goal_file) + ": expected " + fmt(q.optimal_length);
-    for (Runner& r : runners) run_query(r, req, q.optimal_length, where, name_planner, out);
+    run_all(runners, req, q.optimal_length, where, name_planner, out);
   }
   print_totals(scen_name, runners, name_planner, clock.elapsed_ms(), out);
   const bool ok = std::all_of(runners.begin(), runners.end(), [](const Runner& r) { return r.mismatches == 0; });
@@ -232,7 +262,7 @@ int run_version2(const std::string& scen_path, const std::string& text, const st
     const std::string where = scen_name + ":" + std::to_string(c.line) + ": start " + cell_str(c.start_file) +
                               " goal " + cell_str(c.goal_file) + ": expected " +
                               (c.cost < 0.0 ? std::string("no path") : fmt(c.cost));
-    for (Runner& r : runners) run_query(r, req, c.cost, where, true, out);
+    run_all(runners, req, c.cost, where, true, out);
   }
   out << scen_name << ": " << patch_count << " patches replayed on a " << scen.width << "x" << scen.height
       << " map, " << seconds(clock.elapsed_ms()) << " s in all\n";
