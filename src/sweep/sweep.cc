@@ -313,7 +313,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     constexpr std::size_t kWidth = 30;
     const std::size_t filled = total == 0 ? kWidth : n * kWidth / total;
     return "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] " + std::to_string(n) + "/" +
-           std::to_string(total) + " runs, " + std::to_string(failed) + " failed, ETA " + eta;
+           std::to_string(total) + " runs, " + std::to_string(failed) + " failed, " + (n == total ? eta : "ETA " + eta);
   };
 
   std::vector<std::thread> threads;

@@ -300,7 +300,7 @@ TEST_F(SweepEngine, ABarRedrawnInPlaceOnATerminal) {
   ASSERT_EQ(run(), kExitOk) << err_.str();
   const std::string e = err_.str();
   EXPECT_NE(e.find("\r\033[K["), std::string::npos);
-  EXPECT_NE(e.find("] 6/6 runs, 0 failed, ETA done in "), std::string::npos) << e;
+  EXPECT_NE(e.find("] 6/6 runs, 0 failed, done in "), std::string::npos) << e;
 }
 
 TEST_F(SweepEngine, QuietPrintsNothing) {
