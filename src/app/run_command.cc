@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "model/model.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
@@ -119,6 +120,9 @@ int run_scenario(const RunOptions& o) {
     Simulation sim(*model, std::move(planner));
     RunWriter writer(oo);
     sim.set_observer(&writer);
+    // From here SIGINT/SIGTERM end the run after the current step with outcome "interrupted";
+    // the outputs are still finished and moved into place, and the exit code is 128 + signal.
+    install_interrupt_handlers();
     sim.run();
     const nlohmann::json summary = writer.finish(sim);
     sim.set_observer(nullptr);
@@ -128,6 +132,11 @@ int run_scenario(const RunOptions& o) {
       std::printf("%s: %s after %ld steps (%.2f s), %ld replans, %zu collisions, F = %g; output in %s\n",
                   spec.name.c_str(), std::string(to_string(s.outcome)).c_str(), s.step, s.time_s, s.replans,
                   s.collisions.size(), s.executed.total, out_dir.c_str());
+    }
+    if (s.outcome == Outcome::Interrupted) {
+      if (o.check) std::printf("check: not run, the run was interrupted\n");
+      std::fflush(stdout);
+      return interrupt_exit_code();
     }
     if (o.check) {
       RunResult r;

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <memory>
 #include <string>
 
+#include "core/interrupt.h"
 #include "cost/cost.h"
 #include "model/model.h"
 #include "planner/factory.h"
@@ -327,6 +329,53 @@ TEST(Simulation, SnapshotDescribesTheCurrentMoment) {
   EXPECT_EQ(snap.path.front(), sim.state().robot_cell);
   EXPECT_EQ(snap.path.back(), spec.robot.goal);
   EXPECT_EQ(snap.planner, "astar");
+}
+
+// Requests an interrupt once the given step has completed, as a signal handler would.
+class InterruptAt final : public SimObserver {
+ public:
+  explicit InterruptAt(long step) : step_(step) {}
+  void on_event(const Simulation&, const PlanEvent&) override {}
+  void on_step(const Simulation& sim) override {
+    ++steps_seen;
+    if (sim.state().step == step_) request_interrupt(SIGINT);
+  }
+  long steps_seen = 0;
+
+ private:
+  long step_;
+};
+
+TEST(Simulation, InterruptEndsTheRunAfterTheCurrentStep) {
+  clear_interrupt();
+  const Model m = compiled(empty_scene());  // reached at step 61 when left alone
+  InterruptAt obs(7);
+  auto sim = run(m, &obs);
+  clear_interrupt();
+  EXPECT_EQ(sim->state().outcome, Outcome::Interrupted);
+  EXPECT_EQ(to_string(sim->state().outcome), "interrupted");
+  EXPECT_EQ(sim->state().step, 7);
+  EXPECT_EQ(obs.steps_seen, 8);  // step 0 and steps 1..7, each completed
+  EXPECT_EQ(sim->state().trail_m.size(), 8u);
+}
+
+TEST(Simulation, InterruptBeforeTheFirstStepKeepsTheInitialPlan) {
+  clear_interrupt();
+  request_interrupt(SIGTERM);
+  const Model m = compiled(empty_scene());
+  auto sim = run(m);
+  clear_interrupt();
+  EXPECT_EQ(sim->state().outcome, Outcome::Interrupted);
+  EXPECT_EQ(sim->state().step, 0);
+  EXPECT_EQ(sim->events().size(), 1u);
+}
+
+TEST(Simulation, InterruptAfterTheEndChangesNothing) {
+  clear_interrupt();
+  const Model m = compiled(empty_scene());
+  auto sim = run(m);
+  sim->interrupt();
+  EXPECT_EQ(sim->state().outcome, Outcome::Reached);
 }
 
 }  // namespace
