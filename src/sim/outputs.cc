@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 #include "lattice/pgm.h"
 #include "scenario/loader.h"
@@ -132,17 +133,29 @@ RunWriter::RunWriter(OutputOptions options) : opt_(std::move(options)) {
   fs::remove_all(tmp_dir_, ec);
   fs::create_directories(tmp_dir_, ec);
   if (ec) throw OutputError("cannot create " + tmp_dir_ + ": " + ec.message());
-  if (opt_.dump_lattice) fs::create_directories(tmp_dir_ + "/lattice", ec);
-  if (!ec && opt_.frames != FramesMode::None) fs::create_directories(tmp_dir_ + "/frames", ec);
-  if (ec) throw OutputError("cannot create a folder in " + tmp_dir_ + ": " + ec.message());
-  events_ = open_or_throw(tmp_dir_ + "/events.jsonl");
-  trajectory_ = open_or_throw(tmp_dir_ + "/trajectory.csv");
-  write_line(trajectory_, "step,time_s,x_m,y_m,cell_x,cell_y", "trajectory.csv");
+  try {
+    if (opt_.dump_lattice) fs::create_directories(tmp_dir_ + "/lattice", ec);
+    if (!ec && opt_.frames != FramesMode::None) fs::create_directories(tmp_dir_ + "/frames", ec);
+    if (ec) throw OutputError("cannot create a folder in " + tmp_dir_ + ": " + ec.message());
+    events_ = open_or_throw(tmp_dir_ + "/events.jsonl");
+    trajectory_ = open_or_throw(tmp_dir_ + "/trajectory.csv");
+    write_line(trajectory_, "step,time_s,x_m,y_m,cell_x,cell_y", "trajectory.csv");
+  } catch (...) {
+    // The destructor does not run for a half-made object: close and remove here.
+    close_files();
+    fs::remove_all(tmp_dir_, ec);
+    throw;
+  }
+}
+
+void RunWriter::close_files() {
+  if (events_ != nullptr) std::fclose(events_);
+  if (trajectory_ != nullptr) std::fclose(trajectory_);
+  events_ = trajectory_ = nullptr;
 }
 
 RunWriter::~RunWriter() {
-  if (events_ != nullptr) std::fclose(events_);
-  if (trajectory_ != nullptr) std::fclose(trajectory_);
+  close_files();
   if (!finished_) {
     std::error_code ec;
     fs::remove_all(tmp_dir_, ec);
@@ -182,12 +195,15 @@ nlohmann::json RunWriter::finish(const Simulation& sim) {
   const std::string path = tmp_dir_ + "/summary.json";
   std::FILE* f = open_or_throw(path);
   const std::string text = summary.dump(2) + "\n";
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw OutputError("cannot write " + path);
-  if (std::fclose(events_) != 0) throw OutputError("cannot write events.jsonl");
-  events_ = nullptr;
-  if (std::fclose(trajectory_) != 0) throw OutputError("cannot write trajectory.csv");
-  trajectory_ = nullptr;
+  int err = 0;
+  if (std::fwrite(text.data(), 1, text.size(), f) != text.size()) err = errno != 0 ? errno : EIO;
+  // A full disk may only show when the buffer is flushed at close.
+  if (std::fclose(f) != 0 && err == 0) err = errno != 0 ? errno : EIO;
+  if (err != 0) throw OutputError("cannot write summary.json (" + path + "): " + std::strerror(err));
+  std::FILE* events = std::exchange(events_, nullptr);
+  if (std::fclose(events) != 0) throw OutputError(std::string("cannot write events.jsonl: ") + std::strerror(errno));
+  std::FILE* trajectory = std::exchange(trajectory_, nullptr);
+  if (std::fclose(trajectory) != 0) throw OutputError(std::string("cannot write trajectory.csv: ") + std::strerror(errno));
 
   std::error_code ec;
   if (fs::exists(opt_.dir, ec)) {

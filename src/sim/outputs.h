@@ -74,6 +74,7 @@ class RunWriter final : public SimObserver {
 
  private:
   void write_frame(const Snapshot& snap, const std::string& name);
+  void close_files();
 
   OutputOptions opt_;
   std::string tmp_dir_;
