@@ -1,10 +1,14 @@
-// DMIA-PP replan after a local change, against AIS-PP on the same problem: a 256 x 256 lattice
-// with ~15% random static obstacles, the optimal path as memory cell, then a 3 x 3 obstacle
-// dropped on its middle (the target: DMIA-PP median replan <= 5 ms).
+// DMIA-PP replan after a local change, against AIS-PP on the same problems: a 256 x 256 lattice
+// with ~15% random static obstacles (8-connected, unit metric, all weights 1), the optimal path as
+// memory cell, then a 3 x 3 obstacle dropped on it at one of kChanges places along it (1/9 .. 8/9
+// of its length; repetition k uses place k mod kChanges). One replan per repetition, so the
+// median aggregate is the median replan (the target: DMIA-PP median <= 5 ms); Google
+// Benchmark reports wall and CPU time.
 // Counters: F/F* of the result, generations, global fallbacks, the radius finally used.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <vector>
 
 #include "core/rng.h"
 #include "lattice/lattice.h"
@@ -24,8 +28,11 @@ struct Scene {
   double f_star = 0.0;
 };
 
-// The same scene for every benchmark; map_seed picks the random obstacles.
-Scene make_scene(std::uint64_t map_seed) {
+constexpr int kChanges = 8;
+
+// The same scenes for every benchmark; map_seed picks the random obstacles, `place` (0..kChanges-1)
+// where along the optimal path the 3 x 3 block lands.
+Scene make_scene(std::uint64_t map_seed, int place) {
   for (;; ++map_seed) {
     Scene s;
     s.lat = Lattice(256, 256, 1.0);
@@ -39,7 +46,7 @@ Scene make_scene(std::uint64_t map_seed) {
     const PlanResult before = plan_exact(s.lat, s.cost, s.start, s.goal);
     if (!has_path(before.status)) continue;
     s.memory = before.path;
-    const Cell mid = s.memory[s.memory.size() / 2];
+    const Cell mid = s.memory[s.memory.size() * static_cast<std::size_t>(place + 1) / (kChanges + 1)];
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) s.lat.set_static({mid.x + dx, mid.y + dy}, true);
     }
@@ -57,14 +64,19 @@ Scene make_scene(std::uint64_t map_seed) {
   }
 }
 
-const Scene& scene() {
-  static const Scene s = make_scene(1);
-  return s;
+const Scene& scene(int place) {
+  static const std::vector<Scene> scenes = [] {
+    std::vector<Scene> v;
+    for (int k = 0; k < kChanges; ++k) v.push_back(make_scene(1, k));
+    return v;
+  }();
+  return scenes[static_cast<std::size_t>(place % kChanges)];
 }
 
 template <class PlannerT, class ParamsT>
 void replan(benchmark::State& state) {
-  const Scene& s = scene();
+  static std::uint64_t seed = 0;  // a new seed and the next place per repetition
+  const Scene& s = scene(static_cast<int>(seed % kChanges));
   PlanRequest req;
   req.lattice = &s.lat;
   req.cost = &s.cost;
@@ -72,7 +84,6 @@ void replan(benchmark::State& state) {
   req.goal = s.goal;
   req.memory = &s.memory;
   req.danger = s.danger;
-  static std::uint64_t seed = 0;  // a new seed per repetition
   double ratio_sum = 0.0, gens = 0.0, fallbacks = 0.0, radius = 0.0;
   long n = 0;
   PlannerT planner(ParamsT{}, 1);
@@ -101,7 +112,7 @@ void replan(benchmark::State& state) {
 void BM_DmiaReplan3x3(benchmark::State& state) { replan<DmiaPlanner, DmiaParams>(state); }
 void BM_AisReplan3x3(benchmark::State& state) { replan<AisPlanner, AisParams>(state); }
 void BM_AStarExactReplan(benchmark::State& state) {
-  const Scene& s = scene();
+  const Scene& s = scene(kChanges / 2);
   for (auto _ : state) {
     const PlanResult r = plan_exact(s.lat, s.cost, s.start, s.goal);
     benchmark::DoNotOptimize(r.path.data());
@@ -109,8 +120,8 @@ void BM_AStarExactReplan(benchmark::State& state) {
 }
 
 // One replan per repetition, so the aggregates give the median replan time and mean F/F*.
-BENCHMARK(BM_DmiaReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(41)->ReportAggregatesOnly(true);
-BENCHMARK(BM_AisReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(21)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DmiaReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
+BENCHMARK(BM_AisReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(24)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AStarExactReplan)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -215,6 +215,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   Antibody memory;
   memory.path = initial_memory(request, ws.loops);
   ws.score.score(memory);
+  const double memory_f = memory.f;  // the memory cell's F terms, before any repair
 
   // Step 0 / Definition 2: the danger points are the signalled ones plus every cell of the memory
   // cell that is occupied (or entered by an illegal move).
@@ -279,8 +280,14 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
 
   // Quality widening: the detour that is best inside the area of radius R may still be far from
   // the best path (the optimum can leave the area). Go on from the converged best at 2R, 4R, ...
-  // while a round lowers F, within max_radius and the budget.
-  while (found && mode.widen_while_improving && radius < mode.max_radius && !limits.exhausted()) {
+  // while a round lowers F by widen_gain, within max_radius and the budget. Skipped when the
+  // repair of a memory cell costs little over its own F: if that was optimal before the change
+  // (new obstacles only raise F*), a wider area cannot gain more than this difference.
+  // The first plan's straight line was never a good path (its F even counts cells inside
+  // obstacles), so there the bound does not apply.
+  auto worth_widening = [&] { return first_plan || best.f - memory_f > mode.widen_gain * best.f; };
+  while (found && mode.widen_while_improving && radius < mode.max_radius && !limits.exhausted() &&
+         worth_widening()) {
     const int wider = std::min(2 * radius, mode.max_radius);
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
     ClonalParams round = params;
@@ -291,7 +298,9 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     radius = wider;
     result.radius_used = wider;
     if (!(run.best.feasible() && run.best.affinity < best.affinity - 1e-9)) break;
+    const bool paid = run.best.affinity < best.affinity - mode.widen_gain * best.affinity;
     best = std::move(run.best);
+    if (!paid) break;
   }
 
   result.iterations = result.generations;

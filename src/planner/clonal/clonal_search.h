@@ -70,6 +70,10 @@ struct ClonalMode {
   bool widen_while_improving = true;
   /// Generations without progress that end a wider round (the first round keeps g*).
   int widen_stall = 2;
+  /// Widening goes on only while it can pay: the best still costs more than the memory cell's own
+  /// F (its terms, ignoring the danger) by this fraction of F, and the last wider round lowered F
+  /// by at least this fraction.
+  double widen_gain = 0.01;
   /// DMIA, first plan (no memory cell): every cell of the straight line P_0^M is a danger point
   /// (Step 1 sets s = 1 for the whole "inappropriate" path), not only its occupied cells.
   bool whole_initial_line_in_danger = true;
