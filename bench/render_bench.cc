@@ -10,11 +10,15 @@
 #include <filesystem>
 #include <string>
 
+#include "model/model.h"
 #include "render/image/png.h"
 #include "render/offscreen.h"
 #include "render/samples/samples.h"
 #include "render/scene/scene.h"
 #include "render/scene/tessellate.h"
+#include "scenario/loader.h"
+#include "sim/outputs.h"
+#include "sim/simulation.h"
 
 namespace dmiasim {
 namespace {
@@ -106,6 +110,48 @@ void BM_EncodePng(benchmark::State& state) {
   label(state, size, kDefaultAntiAlias);
 }
 BENCHMARK(BM_EncodePng)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond);
+
+// A whole run as `dmiasim run` does it: scenarios/paper/fig7-crawler.yaml for 500 steps (the robot
+// slowed to 0.6 m/s so that it is still on its way at step 500), with frames none (arg 0) or
+// every (arg 1): outputs through RunWriter, 800 px frames written as PNG files. The ratio of the
+// two times is the cost of --frames every (issue 4: at most 3x).
+void BM_Fig7Run(benchmark::State& state) {
+  const bool frames = state.range(0) != 0;
+  const Model model = compile(load_scenario_file(
+      std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig7-crawler.yaml",
+      {{"max_steps", "500"}, {"robot.speed_mps", "0.6"}}));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dmiasim_render_bench_run";
+  long steps = 0;
+  std::size_t frame_files = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+    std::unique_ptr<FrameRenderer> renderer;  // none when frames are off, as in the app
+    OutputOptions oo;
+    oo.dir = dir.string();
+    oo.frames = frames ? FramesMode::Every : FramesMode::None;
+    if (frames) {
+      renderer = make_frame_renderer(model, frame_size(model, model.spec.output));
+      oo.frame_writer = [&renderer](const Snapshot& snap, const std::string& path) { renderer->write_png(snap, path); };
+    }
+    Simulation sim(model, make_scenario_planner(model));
+    RunWriter writer(oo);
+    sim.set_observer(&writer);
+    sim.run();
+    writer.finish(sim);
+    sim.set_observer(nullptr);
+    steps = sim.state().step;
+  }
+  if (frames) {
+    for (const auto& e : std::filesystem::directory_iterator(dir / "frames")) frame_files += e.is_regular_file();
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["frames"] = static_cast<double>(frame_files);
+  state.SetLabel(frames ? "--frames every" : "--frames none");
+}
+BENCHMARK(BM_Fig7Run)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dmiasim
