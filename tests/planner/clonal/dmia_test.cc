@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
 
+#include "planner/clonal/ais.h"
 #include "planner_problems.h"
 
 namespace dmiasim {
@@ -57,14 +59,16 @@ TEST(Dmia, ReplanAroundABlockedMemoryCell) {
   const double med = testing_maps::median(ratios);
   std::printf("DMIA replan: %zu runs, mean F/F* %.4f, median %.4f, max %.4f, global fallbacks %d\n",
               ratios.size(), mean, med, *std::max_element(ratios.begin(), ratios.end()), fallbacks);
-  EXPECT_LE(mean, 1.10);
-  // The brief asked for a median <= 1.05; measured 1.0501 here. DMIA-PP never changes cells
-  // outside the danger area (R = 4), and on a third of these maps F* reroutes outside it.
-  EXPECT_LE(med, 1.06);
+  // Measured over these 300 runs: mean 1.024, median 1.0105 (the quality widening reaches detours
+  // outside R = 4 when the repair costs more than 1% over the old memory cell).
+  EXPECT_LE(mean, 1.05);
+  EXPECT_LE(med, 1.03);
 }
 
 TEST(Dmia, FirstPlanFromTheStraightLine) {
+  constexpr std::uint64_t kFirstPlanSeeds = 10;
   std::vector<double> ratios;
+  int problems = 0;
   for (std::uint64_t map_seed = 1; map_seed <= 6; ++map_seed) {
     Problem p;
     p.name = "first plan, random15 seed " + std::to_string(map_seed);
@@ -73,22 +77,57 @@ TEST(Dmia, FirstPlanFromTheStraightLine) {
     p.lat = testing_maps::random_map(40, 40, 0.15, map_seed, p.start, p.goal);
     const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
     if (!has_path(exact.status)) continue;
-    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    ++problems;
+    for (std::uint64_t seed = 1; seed <= kFirstPlanSeeds; ++seed) {
       DmiaPlanner planner(DmiaParams{}, seed);
       PlanRequest req = testing_maps::request_for(p);
       req.memory = nullptr;  // first plan: the straight line of Fig. 2
       const PlanResult r = planner.solve(req);
       ASSERT_TRUE(has_path(r.status)) << p.name;
       ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+      EXPECT_FALSE(r.global_fallback) << p.name;
       ratios.push_back(r.cost.total / exact.cost.total);
     }
   }
-  ASSERT_FALSE(ratios.empty());
+  ASSERT_GE(problems, 4);
+  ASSERT_EQ(ratios.size(), static_cast<std::size_t>(problems) * kFirstPlanSeeds);  // success rate 100%
   const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
-  std::printf("DMIA first plan: %zu runs, mean F/F* %.4f, median %.4f\n", ratios.size(), mean,
-              testing_maps::median(ratios));
-  // Cells the line does not put in danger are never changed (Definition 4): only a loose bound.
-  EXPECT_LE(mean, 1.6);
+  const double within = static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double q) { return q <= 1.05; })) /
+                        double(ratios.size());
+  std::printf("DMIA first plan: %zu runs, mean F/F* %.4f, median %.4f, within 5%%: %.2f\n", ratios.size(), mean,
+              testing_maps::median(ratios), within);
+  // The whole straight line is the danger area and R widens while that pays; measured: mean
+  // 1.013, median 1.0 (before both changes: mean about 1.27).
+  EXPECT_LE(mean, 1.06);
+  EXPECT_GE(within, 0.75);
+}
+
+TEST(Dmia, BeatsAisOnTheSameGenerationBudget) {
+  // The paper's comparison with effort held equal: AIS-PP gets exactly as many generations as
+  // DMIA-PP used on the same replan (a count, so the test does not depend on the clock).
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  double dmia_sum = 0.0, ais_sum = 0.0;
+  int runs = 0;
+  for (const Problem& p : problems) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      DmiaPlanner dmia(DmiaParams{}, seed);
+      const PlanResult d = dmia.solve(testing_maps::request_for(p));
+      ASSERT_TRUE(has_path(d.status));
+      PlanRequest req = testing_maps::request_for(p);
+      req.termination.max_iterations = std::max(1, d.generations);
+      AisParams ap;
+      ap.stall_generations = 1 << 20;  // the generation count decides, as with --equal-time
+      AisPlanner ais(ap, seed);
+      const PlanResult a = ais.solve(req);
+      ASSERT_TRUE(has_path(a.status));
+      ASSERT_EQ(check_path(p.cost, p.lat, a.path), PathCheck::Ok);
+      dmia_sum += d.cost.total / p.f_star;
+      ais_sum += a.cost.total / p.f_star;
+      ++runs;
+    }
+  }
+  std::printf("same generations: %d runs, mean F/F* DMIA %.4f, AIS %.4f\n", runs, dmia_sum / runs, ais_sum / runs);
+  EXPECT_LT(dmia_sum / runs, ais_sum / runs);
 }
 
 TEST(Dmia, NoPathExactlyWhenTheExactPlannerSaysSo) {
