@@ -35,6 +35,16 @@ int run_report_command(const ReportCommandOptions& o, std::ostream& out, std::os
     err << "dmiasim report: give at least one sweep folder\n";
     return kExitBadInput;
   }
+  // A folder without results is a wrong argument (exit 2), not an I/O failure.
+  for (const std::string& d : o.dirs) {
+    std::error_code ec;
+    const fs::path p = fs::is_directory(d, ec) ? fs::path(d) / "results.jsonl" : fs::path(d);
+    if (!fs::is_regular_file(p, ec)) {
+      err << "dmiasim report: " << p.string() << ": no results file; give sweep folders (dmiasim sweep --out DIR) "
+          << "or results.jsonl files\n";
+      return kExitBadInput;
+    }
+  }
   MergedResults merged;
   try {
     merged = merge_results(o.dirs);
@@ -69,6 +79,7 @@ void add_report_command(CLI::App& app, std::function<int()>& action) {
   CLI::App* cmd = app.add_subcommand("report", "Merge sweep folders into a per-run CSV and a Markdown table of means with 95% CIs");
   cmd->add_option("dirs", opts->dirs, "Sweep folders (or results.jsonl files); run ids seen twice count once")->required();
   cmd->add_option("--out", opts->out_prefix, "Write PREFIX.csv and PREFIX.md (default <first DIR>/report)");
+  cmd->footer("Exit codes: 0 ok, 2 a folder without results.jsonl or no finished runs, 3 a read or write error.");
   cmd->callback([opts, &action] { action = [opts] { return run_report_command(*opts, std::cout, std::cerr); }; });
 }
 

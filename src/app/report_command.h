@@ -18,8 +18,9 @@ struct ReportCommandOptions {
   std::string out_prefix;  ///< empty: <first DIR>/report
 };
 
-/// Writes PREFIX.csv and PREFIX.md and prints the table; returns kExitOk, kExitBadInput
-/// (no runs at all) or kExitInternal (a folder without results, or a file not written).
+/// Writes PREFIX.csv and PREFIX.md and prints the table; returns kExitOk, kExitBadInput (a
+/// folder without results.jsonl, or no finished runs at all) or kExitInternal (a file that
+/// cannot be read or written).
 int run_report_command(const ReportCommandOptions& options, std::ostream& out, std::ostream& err);
 
 /// Adds the `report` subcommand to `app`; when it is chosen, `action` is set to run it.

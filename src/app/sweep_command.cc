@@ -85,6 +85,10 @@ void add_sweep_command(CLI::App& app, std::function<int()>& action) {
   cmd->add_flag("--check", opts->check, "Check each run against the scenario's expect: block; exit 1 if one fails");
   cmd->add_flag("--fsync", opts->fsync, "fsync results.jsonl after every line");
   cmd->add_flag("-q,--quiet", opts->quiet, "No progress and no closing line; only errors");
+  cmd->footer(
+      "Rerunning the same command resumes: runs already in DIR/results.jsonl are skipped.\n"
+      "Exit codes: 0 ok, 1 a --check expectation failed, 2 bad input, 3 I/O or internal error,\n"
+      "130/143 interrupted by SIGINT/SIGTERM (results.jsonl stays complete; rerun to resume).");
   cmd->callback([opts, &action] { action = [opts] { return run_sweep_command(*opts, std::cout, std::cerr); }; });
 }
 

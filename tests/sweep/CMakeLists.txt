@@ -22,3 +22,7 @@ if(TARGET dmiasim)
   add_test(NAME app/help_on_every_subcommand
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:dmiasim> ${PROJECT_VERSION})
 endif()
+
+# `dmiasim report` through run_report_command(); report_command.cc is linked in directly (no main()).
+dmiasim_test(sweep_report_command_test SOURCES report_command_test.cc ${PROJECT_SOURCE_DIR}/src/app/report_command.cc
+  DEPS dmiasim::sweep_core CLI11::CLI11)
