@@ -1,0 +1,79 @@
+// The bad-input corpus (tests/invalid) through the real binary: `dmiasim run NN-name.yaml --out
+// DIR`, run from the corpus folder, must exit 2, print exactly the .expected line first on
+// stderr and nothing on stdout, and create nothing; the OK cases must run (exit 0).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "subprocess.h"
+
+namespace dmiasim {
+namespace {
+namespace fs = std::filesystem;
+namespace sp = testing_subprocess;
+
+fs::path corpus_dir() { return fs::path(DMIASIM_SOURCE_DIR) / "tests" / "invalid"; }
+
+std::vector<std::string> corpus_cases() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(corpus_dir(), ec)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string first_line(const std::string& text) {
+  std::string line = text.substr(0, text.find('\n'));
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return line;
+}
+
+class CliCorpus : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    std::string name = GetParam();
+    dir_ = fs::temp_directory_path() / ("dmiasim_cli_corpus_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "scratch");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_P(CliCorpus, ExitsTwoWithTheMessageAndWritesNothing) {
+  const std::string name = GetParam();
+  const std::string expected = first_line(sp::read_all((corpus_dir() / (name + ".expected")).string()));
+  const fs::path out = dir_ / "out";
+  const sp::Result r =
+      sp::run({"run", name + ".yaml", "--out", out.string(), "--frames", "none", "-q"}, dir_ / "scratch", corpus_dir().string());
+  if (expected == "OK") {
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::is_directory(out));
+    return;
+  }
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(first_line(r.err), expected);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename(), "scratch") << "written for bad input: " << e.path();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, CliCorpus, ::testing::ValuesIn(corpus_cases()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string id = "c" + param_info.param;
+                           for (char& ch : id) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return id;
+                         });
+
+}  // namespace
+}  // namespace dmiasim

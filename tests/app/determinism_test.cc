@@ -1,0 +1,133 @@
+// Determinism of `dmiasim run` (the real binary): the same scenario run twice gives byte-identical
+// trajectory.csv, summary.json but for planner_wall_ms, and events.jsonl but for each line's
+// wall_ms, for every planner and with dynamic Box2D bodies, a crawler and a mover in one scene.
+// One trajectory's SHA-256 is pinned (Box2D's determinism test habit).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/sha256.h"
+#include "subprocess.h"
+
+namespace dmiasim {
+namespace {
+namespace fs = std::filesystem;
+namespace sp = testing_subprocess;
+
+// Dynamic bodies bouncing among walls, a crawler and a kinematic mover, all near the diagonal.
+constexpr const char* kMixedScenario = R"(name: mixed
+seed: 5
+dt_s: 0.05
+max_steps: 400
+cost: {connectivity: 8, metric: unit}
+lattice: {width: 20, height: 16}
+obstacles:
+  - {id: ball, type: dynamic, shape: {circle: 0.6}, pose: {position_m: [6.0, 8.0]},
+     dynamic: {velocity_mps: [3.0, 2.0]}}
+  - {id: crate, type: dynamic, shape: {box: [1.0, 1.0]}, pose: {position_m: [14.0, 5.0], angle_deg: 20},
+     dynamic: {velocity_mps: [-1.5, 2.0], angular_velocity_dps: 45}}
+  - {id: worm, type: crawler, crawler: {cells: [[9, 7], [9, 8], [10, 8], [11, 8]], move_probability: 0.5}}
+  - {id: patrol, type: waypoints, shape: {box: [0.8, 0.8]},
+     waypoints: {points_m: [[4.5, 12.5], [16.5, 3.5]], speed_mps: 2, mode: pingpong}}
+robot: {start: [1, 1], goal: [18, 14], speed_mps: 10.0}
+)";
+
+std::string strip_wall(const std::string& summary_text) {
+  nlohmann::json j = nlohmann::json::parse(summary_text);
+  j.erase("planner_wall_ms");
+  return j.dump(2);
+}
+
+std::string strip_wall_lines(const std::string& jsonl) {
+  std::istringstream in(jsonl);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    j.erase("wall_ms");
+    out += j.dump() + "\n";
+  }
+  return out;
+}
+
+class Determinism : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {
+ protected:
+  void SetUp() override {
+    std::string id = std::get<0>(GetParam()) + "_" + std::get<1>(GetParam());
+    for (char& c : id) {
+      if (c == '/' || c == '.') c = '_';
+    }
+    dir_ = fs::temp_directory_path() / ("dmiasim_determinism_" + std::to_string(::getpid()) + "_" + id);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "scratch");
+    std::ofstream(dir_ / "mixed.yaml") << kMixedScenario;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string scenario() const {
+    const std::string& s = std::get<0>(GetParam());
+    return s == "mixed" ? (dir_ / "mixed.yaml").string() : std::string(DMIASIM_SOURCE_DIR) + "/scenarios/" + s;
+  }
+
+  fs::path run(const std::string& name) {
+    const fs::path out = dir_ / name;
+    const sp::Result r =
+        sp::run({"run", scenario(), "--out", out.string(), "--planner", std::get<1>(GetParam()), "--frames", "none", "-q"},
+                dir_ / "scratch");
+    EXPECT_EQ(r.code, 0) << r.err;
+    return out;
+  }
+
+  fs::path dir_;
+};
+
+TEST_P(Determinism, TwoRunsGiveTheSameFiles) {
+  const fs::path a = run("a"), b = run("b");
+  EXPECT_EQ(sp::read_all((a / "trajectory.csv").string()), sp::read_all((b / "trajectory.csv").string()));
+  EXPECT_EQ(strip_wall(sp::read_all((a / "summary.json").string())),
+            strip_wall(sp::read_all((b / "summary.json").string())));
+  EXPECT_EQ(strip_wall_lines(sp::read_all((a / "events.jsonl").string())),
+            strip_wall_lines(sp::read_all((b / "events.jsonl").string())));
+  // The summary must not differ anywhere else: its other bytes are the same text.
+  EXPECT_FALSE(sp::read_all((a / "events.jsonl").string()).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Planners, Determinism,
+    ::testing::Combine(::testing::Values("mixed", "examples/crawler.yaml", "examples/bouncing.yaml"),
+                       ::testing::Values("dmia", "ais", "astar", "dstar-lite")),
+    [](const ::testing::TestParamInfo<std::tuple<std::string, std::string>>& p) {
+      std::string id = std::get<0>(p.param) + "_" + std::get<1>(p.param);
+      for (char& c : id) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return id;
+    });
+
+// The trajectory of the mixed scene with A* (reached after 50 steps, 2 replans, 1 collision):
+// Box2D 2.4.1 stepping, rasterisation and planning pinned by hash. A change here means the
+// simulation's numbers changed; builds where it was checked: see the commit that last set it.
+TEST(DeterminismPinned, MixedSceneTrajectoryHash) {
+  const fs::path dir = fs::temp_directory_path() / ("dmiasim_determinism_pinned_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scratch");
+  std::ofstream(dir / "mixed.yaml") << kMixedScenario;
+  const sp::Result r = sp::run(
+      {"run", (dir / "mixed.yaml").string(), "--out", (dir / "out").string(), "--planner", "astar", "--frames", "none", "-q"},
+      dir / "scratch");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string traj = sp::read_all((dir / "out" / "trajectory.csv").string());
+  EXPECT_EQ(sha256_hex(traj), "21b19a4590f40a8acdc0922ef71d91e654396749901675ffb467648316da8218");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dmiasim
