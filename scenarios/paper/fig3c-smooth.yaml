@@ -29,10 +29,10 @@ obstacles:
 robot: {start: [2, 2], goal: [27, 27]}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner: over seeds 1-20 DMIA-PP ends on one side of P3 or the other
-# (a local optimum); f_max admits both.
+# Margins for the randomised planner: over seeds 1-20 DMIA-PP finds F = 46 (the optimum) every time,
+# 41..46 steps; f_max leaves 2 for a worse local optimum.
 expect:
   outcome: reached
   collisions_max: 0
   replans_max: 0
-  f_max: 58
+  f_max: 48

@@ -43,11 +43,11 @@ obstacles:
 robot: {start: [1, 1], goal: [28, 28]}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 49..60, 3 replans, no collision, <= 50 steps.
+# Margins for the randomised planner, from seeds 1-20: F 47..51, 3 replans, no collision, 45 steps.
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 3
   replans_max: 5
-  f_max: 66
-  steps_max: 70
+  f_max: 54
+  steps_max: 55

@@ -44,11 +44,11 @@ obstacles:
 robot: {start: [1, 1], goal: [27, 2]}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 66..73, 3 replans, no collision, <= 51 steps.
+# Margins for the randomised planner, from seeds 1-20: F 61..63, 3 replans, no collision, 52..58 steps.
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 3
   replans_max: 5
-  f_max: 80
+  f_max: 66
   steps_max: 70

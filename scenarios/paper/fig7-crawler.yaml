@@ -55,11 +55,11 @@ obstacles:
 robot: {start: [0, 0], goal: [31, 31], speed_mps: 3.0}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 54..88, 0..14 replans, <= 2 collisions (the crawler walks into the robot), <= 230 steps.
+# Margins for the randomised planner, from seeds 1-20: F 45..58, 0..4 replans, <= 3 collisions (the crawler walks into the robot), 156..206 steps.
 expect:
   outcome: reached
   collisions_max: 4
   replans_min: 0
-  replans_max: 25
-  f_max: 100
-  steps_max: 300
+  replans_max: 10
+  f_max: 70
+  steps_max: 250
