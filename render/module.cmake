@@ -11,9 +11,12 @@ dmiasim_module(render_scene
 dmiasim_module(render_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/image/png.cc ${CMAKE_CURRENT_LIST_DIR}/image/compare.cc
   DEPS dmiasim::image dmiasim::core)
+# libOSMesa is dlopen()ed at the first context (gl/osmesa_backend.cc), not linked: only its headers.
 dmiasim_module(render_gl
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/gl/osmesa_backend.cc
-  DEPS dmiasim::render_scene PRIVATE_DEPS PkgConfig::OSMESA)
+  DEPS dmiasim::render_scene PRIVATE_DEPS ${CMAKE_DL_LIBS})
+target_include_directories(dmiasim_render_gl PRIVATE
+  $<TARGET_PROPERTY:PkgConfig::OSMESA,INTERFACE_INCLUDE_DIRECTORIES>)
 dmiasim_module(render
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/frame_renderer.cc
   DEPS dmiasim::render_scene dmiasim::render_image dmiasim::render_gl)

@@ -1,9 +1,13 @@
-// The OSMesa backend: the only code that includes GL or OSMesa headers.
+// The OSMesa backend: the only code that includes GL or OSMesa headers. libOSMesa is loaded with
+// dlopen when the first context is made, not linked: a run without frames never loads it (nor the
+// LLVM it pulls in, ~150 ms of process start), and a missing libosmesa6 is a RenderError, not a
+// loader failure before main. The headers only give the types (decltype of each prototype).
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <dlfcn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,6 +38,53 @@ const char* to_string(AntiAlias aa) {
 
 namespace {
 
+// Every OSMesa and GL entry point the backend calls, looked up in libOSMesa (which exports the gl*
+// symbols itself; PITFALLS: never libGL next to it).
+#define DMIASIM_OSMESA_ENTRY_POINTS(X) X(OSMesaCreateContextAttribs) X(OSMesaCreateContextExt) X(OSMesaDestroyContext) X(OSMesaGetCurrentContext) X(OSMesaMakeCurrent)
+#define DMIASIM_GL_ENTRY_POINTS(X) X(glAttachShader) X(glBindBuffer) X(glBindFramebuffer) X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate) X(glBlitFramebuffer) X(glBufferData) X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) X(glDrawArrays) X(glEnable) X(glEnableVertexAttribArray) X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers) X(glGenRenderbuffers) X(glGenVertexArrays) X(glGetError) X(glGetIntegerv) X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetShaderiv) X(glGetString) X(glGetUniformLocation) X(glLinkProgram) X(glPixelStorei) X(glReadPixels) X(glRenderbufferStorage) X(glRenderbufferStorageMultisample) X(glShaderSource) X(glUniform2f) X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
+
+struct Api {
+#define X(f) decltype(&::f) f = nullptr;
+  DMIASIM_OSMESA_ENTRY_POINTS(X)
+  DMIASIM_GL_ENTRY_POINTS(X)
+#undef X
+  std::string error;  ///< empty when every entry point was found
+};
+
+Api load_api() {
+  Api a;
+  void* lib = nullptr;
+  std::string why;
+  // DMIASIM_OSMESA_LIBRARY: an OSMesa elsewhere (e.g. an older Mesa in its own prefix).
+  const char* chosen = std::getenv("DMIASIM_OSMESA_LIBRARY");
+  std::vector<const char*> names = {"libOSMesa.so.8", "libOSMesa.so"};
+  if (chosen != nullptr && *chosen != '\0') names = {chosen};
+  for (const char* name : names) {
+    lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);  // never closed: LLVM does not like being unloaded
+    if (lib != nullptr) break;
+    const char* e = dlerror();
+    if (why.empty() && e != nullptr) why = e;
+  }
+  if (lib == nullptr) {
+    a.error = "OSMesa: cannot load libOSMesa (" + why + "); install libosmesa6, or run with --frames none";
+    return a;
+  }
+#define X(f)                                                                     \
+  a.f = reinterpret_cast<decltype(a.f)>(dlsym(lib, #f));                         \
+  if (a.f == nullptr && a.error.empty()) a.error = "OSMesa: libOSMesa has no " #f;
+  DMIASIM_OSMESA_ENTRY_POINTS(X)
+  DMIASIM_GL_ENTRY_POINTS(X)
+#undef X
+  return a;
+}
+
+/// The entry points, loaded once per process on first use (a fact about the installation).
+const Api& api() {
+  static const Api a = load_api();
+  return a;
+}
+
+
 constexpr int kMsaaSamples = 4;  // llvmpipe's maximum
 
 const char* kVertexShader = R"(#version 330 core
@@ -62,8 +113,8 @@ OSMesaContext create_osmesa_context() {
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (ctx == nullptr) ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);  // legacy call
+  OSMesaContext ctx = api().OSMesaCreateContextAttribs(attribs, nullptr);
+  if (ctx == nullptr) ctx = api().OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);  // legacy call
   return ctx;
 }
 
@@ -101,6 +152,7 @@ class Context {
  public:
   Context() {
     setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);  // PITFALLS: single-threaded llvmpipe is fastest here
+    if (!api().error.empty()) throw RenderError(api().error);  // loaded before the probe forks
     if (const std::string& failure = context_probe_failure(); !failure.empty()) throw RenderError(failure);
     ctx_ = create_osmesa_context();
     if (ctx_ == nullptr) throw RenderError(std::string(kNoContext) + " (" + kNoContextHint + ")");
@@ -108,14 +160,14 @@ class Context {
     make_current();
   }
   ~Context() {
-    if (ctx_ != nullptr) OSMesaDestroyContext(ctx_);
+    if (ctx_ != nullptr) api().OSMesaDestroyContext(ctx_);
   }
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
   void make_current() {
-    if (OSMesaGetCurrentContext() == ctx_) return;
-    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, kSide, kSide)) {
+    if (api().OSMesaGetCurrentContext() == ctx_) return;
+    if (!api().OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, kSide, kSide)) {
       throw RenderError("OSMesa: could not make the context current");
     }
   }
@@ -151,12 +203,12 @@ class Name {
   GLuint id_ = 0;
 };
 
-void delete_buffer(GLuint id) { glDeleteBuffers(1, &id); }
-void delete_vertex_array(GLuint id) { glDeleteVertexArrays(1, &id); }
-void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
-void delete_program(GLuint id) { glDeleteProgram(id); }
-void delete_shader(GLuint id) { glDeleteShader(id); }
+void delete_buffer(GLuint id) { api().glDeleteBuffers(1, &id); }
+void delete_vertex_array(GLuint id) { api().glDeleteVertexArrays(1, &id); }
+void delete_framebuffer(GLuint id) { api().glDeleteFramebuffers(1, &id); }
+void delete_renderbuffer(GLuint id) { api().glDeleteRenderbuffers(1, &id); }
+void delete_program(GLuint id) { api().glDeleteProgram(id); }
+void delete_shader(GLuint id) { api().glDeleteShader(id); }
 
 using Buffer = Name<delete_buffer>;
 using VertexArray = Name<delete_vertex_array>;
@@ -166,36 +218,36 @@ using Program = Name<delete_program>;
 using Shader = Name<delete_shader>;
 
 void check_gl(const char* where) {
-  const GLenum e = glGetError();
+  const GLenum e = api().glGetError();
   if (e != GL_NO_ERROR) {
     throw RenderError(std::string("OpenGL error 0x") + std::to_string(e) + " in " + where);
   }
 }
 
 Shader compile(GLenum type, const char* src) {
-  Shader s(glCreateShader(type));
-  glShaderSource(s.get(), 1, &src, nullptr);
-  glCompileShader(s.get());
+  Shader s(api().glCreateShader(type));
+  api().glShaderSource(s.get(), 1, &src, nullptr);
+  api().glCompileShader(s.get());
   GLint ok = 0;
-  glGetShaderiv(s.get(), GL_COMPILE_STATUS, &ok);
+  api().glGetShaderiv(s.get(), GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[1024] = "";
-    glGetShaderInfoLog(s.get(), sizeof log, nullptr, log);
+    api().glGetShaderInfoLog(s.get(), sizeof log, nullptr, log);
     throw RenderError(std::string("OpenGL shader does not compile: ") + log);
   }
   return s;
 }
 
 Program link(const Shader& vs, const Shader& fs) {
-  Program p(glCreateProgram());
-  glAttachShader(p.get(), vs.get());
-  glAttachShader(p.get(), fs.get());
-  glLinkProgram(p.get());
+  Program p(api().glCreateProgram());
+  api().glAttachShader(p.get(), vs.get());
+  api().glAttachShader(p.get(), fs.get());
+  api().glLinkProgram(p.get());
   GLint ok = 0;
-  glGetProgramiv(p.get(), GL_LINK_STATUS, &ok);
+  api().glGetProgramiv(p.get(), GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[1024] = "";
-    glGetProgramInfoLog(p.get(), sizeof log, nullptr, log);
+    api().glGetProgramInfoLog(p.get(), sizeof log, nullptr, log);
     throw RenderError(std::string("OpenGL shader program does not link: ") + log);
   }
   return p;
@@ -211,19 +263,19 @@ struct Target {
     colour.reset();
     fbo.reset();
     GLuint id = 0;
-    glGenRenderbuffers(1, &id);
+    api().glGenRenderbuffers(1, &id);
     colour = Renderbuffer(id);
-    glBindRenderbuffer(GL_RENDERBUFFER, id);
+    api().glBindRenderbuffer(GL_RENDERBUFFER, id);
     if (n_samples > 0) {
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n_samples, GL_RGBA8, w, h);
+      api().glRenderbufferStorageMultisample(GL_RENDERBUFFER, n_samples, GL_RGBA8, w, h);
     } else {
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      api().glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
     }
-    glGenFramebuffers(1, &id);
+    api().glGenFramebuffers(1, &id);
     fbo = Framebuffer(id);
-    glBindFramebuffer(GL_FRAMEBUFFER, id);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour.get());
-    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    api().glBindFramebuffer(GL_FRAMEBUFFER, id);
+    api().glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour.get());
+    const GLenum status = api().glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       throw RenderError("OpenGL: a " + std::to_string(w) + "x" + std::to_string(h) +
                         " framebuffer is incomplete (status " + std::to_string(status) + ")");
@@ -238,8 +290,8 @@ struct Target {
 class OsmesaBackend final : public RenderBackend {
  public:
   explicit OsmesaBackend(const BackendOptions& options) : options_(options) {
-    const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const char* version = reinterpret_cast<const char*>(api().glGetString(GL_VERSION));
+    const char* renderer = reinterpret_cast<const char*>(api().glGetString(GL_RENDERER));
     if (version == nullptr) {
       throw RenderError("OSMesa: glGetString returned NULL (is libGL linked next to libOSMesa?)");
     }
@@ -248,22 +300,22 @@ class OsmesaBackend final : public RenderBackend {
 
     const Shader vs = compile(GL_VERTEX_SHADER, kVertexShader);
     program_ = link(vs, compile(GL_FRAGMENT_SHADER, kFragmentShader));
-    size_uniform_ = glGetUniformLocation(program_.get(), "u_size_px");
+    size_uniform_ = api().glGetUniformLocation(program_.get(), "u_size_px");
 
     GLuint id = 0;
-    glGenVertexArrays(1, &id);  // the core profile draws nothing without a VAO
+    api().glGenVertexArrays(1, &id);  // the core profile draws nothing without a VAO
     vao_ = VertexArray(id);
-    glGenBuffers(1, &id);
+    api().glGenBuffers(1, &id);
     vbo_ = Buffer(id);
-    glBindVertexArray(vao_.get());
-    glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(0));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+    api().glBindVertexArray(vao_.get());
+    api().glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
+    api().glEnableVertexAttribArray(0);
+    api().glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(0));
+    api().glEnableVertexAttribArray(1);
+    api().glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
                           reinterpret_cast<void*>(offsetof(Vertex, colour)));
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    api().glEnable(GL_BLEND);
+    api().glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     check_gl("setting up");
   }
 
@@ -279,7 +331,7 @@ class OsmesaBackend final : public RenderBackend {
     ctx_.make_current();
     if (size.width_px == resolve_.width && size.height_px == resolve_.height) return;
     GLint max_side = 0;
-    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_side);
+    api().glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_side);
     const int scale = options_.antialias == AntiAlias::Supersample2 ? 2 : 1;
     if (size.width_px * scale > max_side || size.height_px * scale > max_side) {
       throw RenderError("frame " + std::to_string(size.width_px) + "x" + std::to_string(size.height_px) +
@@ -300,7 +352,7 @@ class OsmesaBackend final : public RenderBackend {
     }
     ctx_.make_current();
     const Target& target = multisampled() ? draw_target_ : resolve_;
-    glViewport(0, 0, target.width, target.height);
+    api().glViewport(0, 0, target.width, target.height);
 
     // The background and the grid (the leading Grid shapes) rarely change between frames: drawn
     // once into a cached target and copied in by a blit, since llvmpipe pays per 4x4 block touched
@@ -310,25 +362,25 @@ class OsmesaBackend final : public RenderBackend {
     if (!multisampled() && first > 0) {
       if (!cache_matches(scene, first)) {
         if (cache_.width != target.width || cache_.height != target.height) cache_.create(target.width, target.height, 0);
-        glBindFramebuffer(GL_FRAMEBUFFER, cache_.fbo.get());
+        api().glBindFramebuffer(GL_FRAMEBUFFER, cache_.fbo.get());
         clear_and_draw(scene, 0, first);
         remember_cache(scene, first);
       }
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_.fbo.get());
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo.get());
-      glBlitFramebuffer(0, 0, cache_.width, cache_.height, 0, 0, target.width, target.height,
+      api().glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_.fbo.get());
+      api().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo.get());
+      api().glBlitFramebuffer(0, 0, cache_.width, cache_.height, 0, 0, target.width, target.height,
                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
-      glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
+      api().glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
       draw_shapes(scene, first, scene.shapes.size());
     } else {
-      glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
+      api().glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
       clear_and_draw(scene, 0, scene.shapes.size());
     }
 
     if (multisampled()) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_target_.fbo.get());
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_.fbo.get());
-      glBlitFramebuffer(0, 0, draw_target_.width, draw_target_.height, 0, 0, resolve_.width,
+      api().glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_target_.fbo.get());
+      api().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_.fbo.get());
+      api().glBlitFramebuffer(0, 0, draw_target_.width, draw_target_.height, 0, 0, resolve_.width,
                         resolve_.height, GL_COLOR_BUFFER_BIT,
                         options_.antialias == AntiAlias::Supersample2 ? GL_LINEAR : GL_NEAREST);
     }
@@ -342,9 +394,9 @@ class OsmesaBackend final : public RenderBackend {
     out.channels = 4;
     out.bottom_up = true;  // GL's rows start at the bottom
     out.data.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 4);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_.fbo.get());
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, out.width, out.height, GL_RGBA, GL_UNSIGNED_BYTE, out.data.data());
+    api().glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_.fbo.get());
+    api().glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    api().glReadPixels(0, 0, out.width, out.height, GL_RGBA, GL_UNSIGNED_BYTE, out.data.data());
     check_gl("reading pixels");
   }
 
@@ -353,8 +405,8 @@ class OsmesaBackend final : public RenderBackend {
  private:
   void clear_and_draw(const Scene& scene, std::size_t from, std::size_t to) {
     const Rgba bg = scene.background;
-    glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, bg.a / 255.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    api().glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, bg.a / 255.0f);
+    api().glClear(GL_COLOR_BUFFER_BIT);
     draw_shapes(scene, from, to);
   }
 
@@ -364,13 +416,13 @@ class OsmesaBackend final : public RenderBackend {
     const TessellateOptions topt{options_.antialias == AntiAlias::Feather};
     for (std::size_t i = from; i < to; ++i) tessellate(scene.shapes[i], vertices_, topt);
     if (vertices_.empty()) return;
-    glUseProgram(program_.get());
-    glUniform2f(size_uniform_, static_cast<float>(scene.width_px), static_cast<float>(scene.height_px));
-    glBindVertexArray(vao_.get());
-    glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(Vertex)),
+    api().glUseProgram(program_.get());
+    api().glUniform2f(size_uniform_, static_cast<float>(scene.width_px), static_cast<float>(scene.height_px));
+    api().glBindVertexArray(vao_.get());
+    api().glBindBuffer(GL_ARRAY_BUFFER, vbo_.get());
+    api().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(Vertex)),
                  vertices_.data(), GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
+    api().glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
   }
 
   /// What the cached target holds: the background colour and the leading grid shapes.

@@ -145,6 +145,21 @@ TEST_F(RunFrames, FailingOsmesaIsAClearErrorNotACrash) {
   EXPECT_TRUE(folders().empty());
 }
 
+// No libOSMesa at all (DMIASIM_OSMESA_LIBRARY points the loader at a file that is not there, as
+// on a machine without libosmesa6): frames are refused with a message, a run without frames works.
+TEST_F(RunFrames, MissingOsmesaIsAClearErrorAndFramesNoneStillRuns) {
+  const std::string env = "DMIASIM_OSMESA_LIBRARY=" + (dir_ / "no" / "libOSMesa.so.8").string();
+  const Child c = run({kFig7, "--out", (dir_ / "m").string(), "--frames", "events", "--max-steps", "5"}, env);
+  ASSERT_TRUE(c.exited) << "killed by signal " << c.signal << ": " << c.err;
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_NE(c.err.find("OSMesa: cannot load libOSMesa"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("install libosmesa6"), std::string::npos) << c.err;
+  EXPECT_TRUE(folders().empty());
+  const Child none = run({kFig7, "--out", (dir_ / "n").string(), "--frames", "none", "--max-steps", "5"}, env);
+  EXPECT_EQ(none.code, 0) << none.err;
+  EXPECT_TRUE(fs::exists(dir_ / "n" / "summary.json"));
+}
+
 // With frames none the renderer factory is never called: the same broken OSMesa that fails the
 // run above (a context creation would fail and exit 3) does not matter at all.
 TEST_F(RunFrames, FramesNoneNeverStartsTheRenderer) {
