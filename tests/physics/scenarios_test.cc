@@ -17,8 +17,12 @@ std::vector<std::string> scenario_files() {
   std::vector<std::string> out;
   const std::filesystem::path root = std::filesystem::path(DMIASIM_SOURCE_DIR) / "scenarios";
   if (!std::filesystem::exists(root)) return out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
-    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
+  // scenarios/maps/ holds map files (ROS map_server YAMLs among them), not scenarios.
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
+    if (e.path().parent_path().filename() == "maps") continue;
+    out.push_back(e.path().string());
+  }
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -33,8 +37,8 @@ TEST(PhysicsScenarios, EveryScenarioRunsWithIntactBodies) {
     try {
       spec = load_scenario_file(file);
     } catch (const InputError& e) {
-      // Loading is the scenario module's business; this test is about what comes after.
-      std::printf("skipped (does not load): %s\n", e.what());
+      // Every shipped scenario must load; the loader's own tests say why one does not.
+      ADD_FAILURE() << "does not load: " << e.what();
       continue;
     }
     const Model m = compile(spec);
