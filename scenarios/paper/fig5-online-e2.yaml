@@ -44,7 +44,7 @@ obstacles:
 robot: {start: [1, 1], goal: [27, 2]}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 61..63, 3 replans, no collision, 52..58 steps.
+# Margins for the randomised planner, from seeds 1-20: F 61, 3 replans, no collision, 56..58 steps.
 expect:
   outcome: reached
   collisions_max: 0

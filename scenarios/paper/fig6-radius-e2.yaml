@@ -44,7 +44,7 @@ planner:
   algorithm: dmia
   dmia: {danger_radius: 4}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 61..63, 3 replans, no collision, 52..58 steps (R = 4).
+# Margins for the randomised planner, from seeds 1-20: F 61, 3 replans, no collision, 56..58 steps (R = 4).
 expect:
   outcome: reached
   collisions_max: 0

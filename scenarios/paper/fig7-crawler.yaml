@@ -55,7 +55,7 @@ obstacles:
 robot: {start: [0, 0], goal: [31, 31], speed_mps: 3.0}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 45..58, 0..4 replans, <= 3 collisions (the crawler walks into the robot), 156..206 steps.
+# Margins for the randomised planner, from seeds 1-20: F 45..61, 0..6 replans, <= 3 collisions (the crawler walks into the robot), 156..206 steps.
 expect:
   outcome: reached
   collisions_max: 4

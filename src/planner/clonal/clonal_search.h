@@ -69,7 +69,7 @@ struct ClonalMode {
   /// while the wider round still lowers F; the area stays centred on the danger points.
   bool widen_while_improving = true;
   /// Generations without progress that end a wider round (the first round keeps g*).
-  int widen_stall = 1;
+  int widen_stall = 2;
   /// Widening goes on only while it can pay: the best still costs more than the memory cell's own
   /// F (its terms, ignoring the danger) by this fraction of F, and the last wider round lowered F
   /// by at least this fraction.

@@ -25,10 +25,14 @@ void expect_sound(const PlanResult& r, const Problem& p) {
   EXPECT_DOUBLE_EQ(r.cost.total, evaluate(p.cost, p.lat, r.path).total);
   EXPECT_EQ(r.iterations, r.generations);
   EXPECT_EQ(static_cast<int>(r.best_f_per_generation.size()), r.generations);
+  // Elitist, and every widening round (feasibility or quality) starts from the best so far.
   for (std::size_t g = 1; g < r.best_f_per_generation.size(); ++g) {
-    if (r.radius_used == p.danger.radius) {
-      EXPECT_LE(r.best_f_per_generation[g], r.best_f_per_generation[g - 1]);  // elitist within a round
-    }
+    EXPECT_LE(r.best_f_per_generation[g], r.best_f_per_generation[g - 1]);
+  }
+  EXPECT_GE(r.radius_used, p.danger.radius);
+  EXPECT_LE(r.radius_used, DmiaParams{}.max_radius);
+  if (!r.best_f_per_generation.empty() && !r.global_fallback) {
+    EXPECT_DOUBLE_EQ(r.best_f_per_generation.back(), r.cost.total);  // the last entry is the result
   }
 }
 
@@ -55,6 +59,7 @@ TEST(Dmia, ReplanAroundABlockedMemoryCell) {
                 evaluate(p.cost, p.lat, p.memory).total, problem_sum / kSeeds);
   }
   ASSERT_EQ(ratios.size(), problems.size() * kSeeds);  // success rate 100%
+  EXPECT_EQ(fallbacks, 0);
   const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
   const double med = testing_maps::median(ratios);
   std::printf("DMIA replan: %zu runs, mean F/F* %.4f, median %.4f, max %.4f, global fallbacks %d\n",
