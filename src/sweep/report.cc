@@ -191,25 +191,27 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
 
 std::string report_csv(const std::vector<json>& records) {
   const std::vector<std::string> keys = param_keys(records);
+  // append(), not `"," + text`: GCC 12 gives a -Wrestrict false positive on the latter.
   std::string out = "run_id";
-  for (const std::string& k : keys) out += "," + csv_field(k);
+  auto field = [&out](const std::string& text) { out.append(",").append(text); };
+  for (const std::string& k : keys) field(csv_field(k));
   out += ",seed,planner,outcome,reached,F,distance,turns,clearance,cells,steps,replans,danger_signals,"
          "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms\n";
   for (const json& r : sorted_records(records)) {
     const json s = r.value("summary", json::object());
     const json params = r.value("params", json::object());
     out += csv_field(string_at(r, "run_id"));
-    for (const std::string& k : keys) out += "," + csv_field(param_text(params, k));
-    out += "," + std::to_string(seed_of(r));
-    out += "," + csv_field(string_at(s, "planner"));
-    out += "," + csv_field(string_at(s, "outcome"));
-    out += std::string(",") + (reached(r) ? "1" : "0");
+    for (const std::string& k : keys) field(csv_field(param_text(params, k)));
+    field(std::to_string(seed_of(r)));
+    field(csv_field(string_at(s, "planner")));
+    field(csv_field(string_at(s, "outcome")));
+    field(reached(r) ? "1" : "0");
     for (auto path : {std::initializer_list<const char*>{"executed", "F"}, {"executed", "distance"},
                       {"executed", "turns"}, {"executed", "clearance"}, {"executed", "cells"}, {"steps"},
                       {"replans"}, {"danger_signals"}, {"collisions", "count"}, {"events"},
                       {"planner_wall_ms", "median_ms"}, {"planner_wall_ms", "p95_ms"},
                       {"planner_wall_ms", "total_ms"}}) {
-      out += "," + shortest(number_at(s, path));
+      field(shortest(number_at(s, path)));
     }
     out += "\n";
   }

@@ -239,7 +239,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   const FramesMode frames_mode = *frames;
   const bool per_run_files = frames_mode != FramesMode::None || o.keep_runs;
 
-  auto execute = [&](const SweepRun& r) {
+  // Returns false for a run cut short by SIGINT/SIGTERM.
+  auto execute = [&](const SweepRun& r) -> bool {
     const Model model = compile(load_scenario_file(o.scenario, overrides_of(r.params, r.seed)));
     std::unique_ptr<Planner> planner = make_scenario_planner(model);
     Simulation sim(model, std::move(planner));
@@ -262,13 +263,11 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       summary = summary_json(sim, o.version);
     }
     // A run cut short by SIGINT/SIGTERM is not a result: it is not written and runs again on resume.
-    if (summary.value("outcome", "") == "interrupted") {
-      ++interrupted_runs;
-      return;
-    }
+    if (summary.value("outcome", "") == "interrupted") return false;
     appender->append(result_line(r, summary));
     ++written;
     check_run(r, summary);
+    return true;
   };
   auto worker = [&] {
     for (;;) {
@@ -277,8 +276,9 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       const std::size_t i = next++;
       if (i >= todo.size()) break;
       const SweepRun& r = *todo[i];
+      bool cut_short = false;
       try {
-        execute(r);
+        cut_short = !execute(r);
       } catch (const SweepIoError& e) {
         io_failed = true;
         ++errors;
@@ -292,6 +292,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
                 "): internal error: " + e.what());
       }
       ++finished;
+      if (cut_short) ++interrupted_runs;  // after finished: a reader of both never sees more cut than finished
       done_cv.notify_all();
     }
     --active;
@@ -300,20 +301,28 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   const auto t0 = Clock::now();
   auto progress_text = [&](bool as_bar) {
-    const std::size_t n = finished - interrupted_runs, total = todo.size();  // a cut-short run is not done
+    const std::size_t cut = interrupted_runs;  // read first (it is incremented after finished)
+    const std::size_t n = finished - cut, total = todo.size();  // a cut-short run is not done
     const std::size_t failed = errors + check_failures;
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::string eta = "--";
-    if (n > 0 && n < total) eta = duration_text(elapsed_s / static_cast<double>(n) * static_cast<double>(total - n));
-    if (n == total) eta = "done in " + duration_text(elapsed_s);
+    // Built with append(): GCC 12 gives a -Wrestrict false positive on `"..." + str` chains here.
+    std::string eta;
+    if (n == total) {
+      eta.append("done in ").append(duration_text(elapsed_s));
+    } else {
+      eta.append("ETA ").append(n > 0 ? duration_text(elapsed_s / static_cast<double>(n) * static_cast<double>(total - n)) : "--");
+    }
+    std::string text;
     if (!as_bar) {
-      return "sweep: " + std::to_string(n) + "/" + std::to_string(total) + " runs done, " + std::to_string(failed) +
-             " failed, " + (n == total ? eta : "ETA " + eta);
+      text.append("sweep: ").append(std::to_string(n)).append("/").append(std::to_string(total)).append(" runs done, ");
+      text.append(std::to_string(failed)).append(" failed, ").append(eta);
+      return text;
     }
     constexpr std::size_t kWidth = 30;
     const std::size_t filled = total == 0 ? kWidth : n * kWidth / total;
-    return "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] " + std::to_string(n) + "/" +
-           std::to_string(total) + " runs, " + std::to_string(failed) + " failed, " + (n == total ? eta : "ETA " + eta);
+    text.append("[").append(filled, '#').append(kWidth - filled, '.').append("] ").append(std::to_string(n)).append("/");
+    text.append(std::to_string(total)).append(" runs, ").append(std::to_string(failed)).append(" failed, ").append(eta);
+    return text;
   };
 
   std::vector<std::thread> threads;
