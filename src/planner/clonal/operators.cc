@@ -169,8 +169,9 @@ bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, Sco
   heap_.clear();
   const int p0 = pidx(from);
   // Without a free route the result is infeasible anyway: search cells only (no turn states),
-  // which is 9 times smaller, for the fewest penalties.
-  const bool turn_states = free_route(p0, target, eight, pw);
+  // which is 9 times smaller, for the fewest penalties. Turns that cost nothing (w_turn = 0) need
+  // no turn states either.
+  const bool turn_states = wt != 0.0 && free_route(p0, target, eight, pw);
   const int d0 = (in_dir < 0 || !turn_states) ? kNoDir : in_dir;
   const auto s0 = static_cast<std::uint32_t>(p0 * 9 + d0);
   stamp_[s0] = epoch_;
