@@ -294,5 +294,30 @@ TEST(Dmia, OctileMetric) {
   }
 }
 
+TEST(Dmia, FreeTurnsSearchCellsOnly) {
+  // w_turn = 0 (Fig. 3a/3b criteria): the local search drops its turn states; F must still be
+  // the cost model's and close to the optimum over seeds.
+  std::vector<testing_maps::Problem> problems = testing_maps::replan_problems(4);
+  std::vector<double> ratios;
+  for (testing_maps::Problem& p : problems) {
+    p.cost.weights.turn = 0.0;
+    const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
+    ASSERT_TRUE(has_path(exact.status));
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      DmiaPlanner planner(DmiaParams{}, seed);
+      const PlanResult r = planner.solve(testing_maps::request_for(p));
+      ASSERT_TRUE(has_path(r.status)) << p.name;
+      ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+      EXPECT_DOUBLE_EQ(r.cost.total, evaluate(p.cost, p.lat, r.path).total);
+      EXPECT_GE(r.cost.total, exact.cost.total - 1e-9);
+      ratios.push_back(r.cost.total / exact.cost.total);
+    }
+  }
+  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
+  std::printf("DMIA w_turn = 0: %zu runs, mean F/F* %.4f, median %.4f\n", ratios.size(), mean,
+              testing_maps::median(ratios));
+  EXPECT_LE(mean, 1.05);
+}
+
 }  // namespace
 }  // namespace dmiasim
