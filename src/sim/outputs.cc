@@ -206,14 +206,24 @@ nlohmann::json RunWriter::finish(const Simulation& sim) {
   if (std::fclose(trajectory) != 0) throw OutputError(std::string("cannot write trajectory.csv: ") + std::strerror(errno));
 
   std::error_code ec;
+  // With force, the old folder is moved aside first and removed only once the new one is in
+  // place, so a failed rename leaves the old run where it was.
+  std::string old_dir;
   if (fs::exists(opt_.dir, ec)) {
     if (!opt_.force) throw OutputError(opt_.dir + " exists (use --force to replace it)");
-    fs::remove_all(opt_.dir, ec);
-    if (ec) throw OutputError("cannot remove " + opt_.dir + ": " + ec.message());
+    old_dir = opt_.dir + ".old-" + std::to_string(::getpid());
+    fs::remove_all(old_dir, ec);
+    fs::rename(opt_.dir, old_dir, ec);
+    if (ec) throw OutputError("cannot move " + opt_.dir + " aside to replace it: " + ec.message());
   }
   fs::rename(tmp_dir_, opt_.dir, ec);
-  if (ec) throw OutputError("cannot rename " + tmp_dir_ + " to " + opt_.dir + ": " + ec.message());
+  if (ec) {
+    const std::string why = ec.message();
+    if (!old_dir.empty()) fs::rename(old_dir, opt_.dir, ec);
+    throw OutputError("cannot rename " + tmp_dir_ + " to " + opt_.dir + ": " + why);
+  }
   finished_ = true;
+  if (!old_dir.empty()) fs::remove_all(old_dir, ec);
   return summary;
 }
 
