@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "scenario/text_fields.h"
 #include "lattice/lattice.h"
 
 namespace dmiasim {
@@ -17,83 +18,18 @@ namespace {
 
 constexpr int kMaxSide = 1 << 15;                    // cells, as the .map reader allows
 constexpr long long kMaxCells = 16'777'216;          // the loader's lattice limit
-constexpr std::uintmax_t kMaxFileBytes = 64u << 20;  // 64 MiB, the loader's map file limit
 
-struct Line {
-  std::string_view text;  // without the line break (and a CR before it)
-  int number = 0;         // 1-based
-};
+using text::blank;
+using text::fail;
+using text::Line;
+using text::parse_double;
+using text::parse_int;
+using text::quoted;
+using text::split_fields;
+using text::split_lines;
+using text::Token;
 
-std::vector<Line> split_lines(std::string_view text) {
-  std::vector<Line> lines;
-  std::size_t pos = 0;
-  int number = 1;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view l = text.substr(pos, end - pos);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    lines.push_back({l, number++});
-    pos = end + 1;
-  }
-  return lines;
-}
-
-struct Token {
-  std::string_view text;
-  int col = 0;  // 1-based
-};
-
-std::vector<Token> split_fields(std::string_view l) {
-  std::vector<Token> out;
-  std::size_t i = 0;
-  while (i < l.size()) {
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
-    if (i >= l.size()) break;
-    const std::size_t s = i;
-    while (i < l.size() && l[i] != ' ' && l[i] != '\t') ++i;
-    out.push_back({l.substr(s, i - s), static_cast<int>(s) + 1});
-  }
-  return out;
-}
-
-std::string quoted(std::string_view s) {
-  std::string r(1, '\'');
-  r.append(s);
-  r.push_back('\'');
-  return r;
-}
-
-[[noreturn]] void fail(const std::string& file, int line, int col, const std::string& problem, const std::string& fix) {
-  throw InputError(SourceLoc{file, line, col}, "", problem, fix);
-}
-
-bool parse_int(std::string_view s, int& v) {
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
-}
-
-bool parse_double(std::string_view s, double& v) {
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
-}
-
-std::string read_file(const std::string& path, const char* what) {
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > kMaxFileBytes) {
-    fail(path, 0, 0, std::string(what) + " is " + std::to_string(bytes) + " bytes",
-         "allowed: at most 64 MiB (67108864 bytes)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    fail(path, 0, 0, std::string("cannot open ") + what + ": " + std::strerror(err), "check the path");
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_file(const std::string& path, const char* what) { return text::read_text_file(path, what); }
 
 // Walks the non-blank lines of a file.
 class Cursor {

@@ -9,100 +9,24 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "scenario/text_fields.h"
 
 namespace dmiasim {
 namespace {
 
 constexpr int kMaxSide = 1 << 15;  // cells; far above any MovingAI map
 
-struct Line {
-  std::string_view text;  // without the line break (and without a CR before it)
-  int number = 0;         // 1-based
-};
+using text::blank;
+using text::fail;
+using text::Line;
+using text::parse_double;
+using text::parse_int;
+using text::quoted;
+using text::split_fields;
+using text::split_lines;
+using text::Token;
 
-std::vector<Line> split_lines(std::string_view text) {
-  std::vector<Line> lines;
-  std::size_t pos = 0;
-  int number = 1;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    const bool last = end == std::string_view::npos;
-    if (last) end = text.size();
-    std::string_view l = text.substr(pos, end - pos);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);  // CRLF files
-    lines.push_back({l, number++});
-    pos = end + 1;
-  }
-  return lines;
-}
-
-struct Token {
-  std::string_view text;
-  int col = 0;  // 1-based
-};
-
-std::vector<Token> split_fields(std::string_view l) {
-  std::vector<Token> out;
-  std::size_t i = 0;
-  while (i < l.size()) {
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
-    if (i >= l.size()) break;
-    const std::size_t s = i;
-    while (i < l.size() && l[i] != ' ' && l[i] != '\t') ++i;
-    out.push_back({l.substr(s, i - s), static_cast<int>(s) + 1});
-  }
-  return out;
-}
-
-bool blank(std::string_view l) { return split_fields(l).empty(); }
-
-// Control and non-ASCII bytes are shown as \xNN and long text is cut, so a binary file gives a
-// one-line, printable message.
-std::string quoted(std::string_view s) {
-  std::string r(1, '\'');  // built by appends: GCC 12 warns falsely (-Wrestrict) on "'" + str
-  constexpr std::size_t kMaxShown = 40;
-  for (std::size_t i = 0; i < s.size() && i < kMaxShown; ++i) {
-    const auto u = static_cast<unsigned char>(s[i]);
-    if (u < 0x20 || u >= 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      r.append(buf);
-    } else {
-      r.push_back(s[i]);
-    }
-  }
-  if (s.size() > kMaxShown) r.append("...");
-  r.push_back('\'');
-  return r;
-}
-
-[[noreturn]] void fail(const std::string& file, int line, int col, const std::string& problem,
-                       const std::string& fix) {
-  throw InputError(SourceLoc{file, line, col}, "", problem, fix);
-}
-
-bool parse_int(std::string_view s, int& v) {
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
-}
-
-bool parse_double(std::string_view s, double& v) {
-  // from_chars for double is in libstdc++ 11+; it rejects "inf"/"nan" spelled oddly, as wanted.
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
-}
-
-std::string read_file(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(SourceLoc{path, 0, 0}, "", std::string("cannot open ") + what + ": " + std::strerror(err),
-                     "check the path");
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_file(const std::string& path, const char* what) { return text::read_text_file(path, what); }
 
 }  // namespace
 
