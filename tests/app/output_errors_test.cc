@@ -4,6 +4,7 @@
 // 3, and leaves neither the final folder nor the temporary one behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,8 +88,12 @@ TEST_F(OutputErrors, ReadOnlyFileSystemIsAnIoError) {
   EXPECT_NE(r.err.find("dmiasim run: cannot create /proc/self/dmiasim-out.tmp-"), std::string::npos) << r.err;
 }
 
-// For each of the three files every run writes: a file-size limit just below its full size
-// (and at or above the other two) makes exactly that file fail.
+// The wall-time numbers in summary.json and events.jsonl vary in length from run to run: a limit
+// is this far below a file's measured size, and this far above the others'.
+std::uintmax_t slack(std::uintmax_t size) { return std::max<std::uintmax_t>(256, size / 10); }
+
+// For each of the three files every run writes: a file-size limit below its full size (and
+// above the other two) makes exactly that file fail.
 TEST_F(OutputErrors, FullDiskOnEachFileIsAnIoErrorAndLeavesNothing) {
   const auto sizes = full_run_sizes({"--frames", "none"});
   ASSERT_EQ(sizes.size(), 3u);
@@ -98,9 +103,9 @@ TEST_F(OutputErrors, FullDiskOnEachFileIsAnIoErrorAndLeavesNothing) {
     for (const auto& [n2, s2] : sizes) {
       if (n2 != name) others = std::max(others, s2);
     }
-    if (size <= others + 1) continue;  // not the largest: cannot fail it alone
+    if (size <= others + slack(size) + slack(others)) continue;  // cannot fail it alone
     ++tried;
-    const sp::Result r = run_limited({"--frames", "none"}, static_cast<long long>(size - 1));
+    const sp::Result r = run_limited({"--frames", "none"}, static_cast<long long>(size - slack(size)));
     EXPECT_EQ(r.code, kExitIo) << name << ": " << r.err;
     EXPECT_NE(r.err.find("dmiasim run: cannot write"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(name), std::string::npos) << "the message should name " << name << ": " << r.err;
@@ -130,7 +135,7 @@ TEST_F(OutputErrors, FailedFrameWriteIsAnIoErrorAndLeavesNothing) {
     }
   }
   ASSERT_NE(smallest_png, UINTMAX_MAX) << "no frames were written";
-  if (smallest_png <= largest_other + 1) {
+  if (smallest_png <= largest_other + slack(largest_other) + 1) {
     GTEST_SKIP() << "frames (" << smallest_png << " bytes) are not larger than the other files (" << largest_other << ")";
   }
   const sp::Result r = run_limited({"--frames", "events"}, static_cast<long long>(smallest_png - 1));
