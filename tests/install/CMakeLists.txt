@@ -10,5 +10,6 @@ add_test(NAME install/consumer_project
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/examples/static-map.yaml
     -DVERSION=${PROJECT_VERSION}
     -DWITH_RENDER=${DMIASIM_WITH_RENDER}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install/consumer_project PROPERTIES TIMEOUT 600)
