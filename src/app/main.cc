@@ -23,18 +23,27 @@
 namespace {
 
 #ifdef DMIASIM_HAVE_SCEN_COMMAND
-// `dmiasim scen FILE.scen [--map FILE.map]`: the work is in app/scen_command.cc.
+// `dmiasim scen FILE.scen [--map FILE.map] [--planner astar|dstar-lite|both]`: the work is in
+// app/scen_command.cc.
 void add_scen_command(CLI::App& app, std::function<int()>& action) {
   struct Args {
-    std::string scen, map;
+    std::string scen, map, planner;
   };
   auto args = std::make_shared<Args>();
   CLI::App* scen = app.add_subcommand(
-      "scen", "Run every query of a MovingAI .scen file with the exact planner and compare with the stored optima");
-  scen->add_option("scen", args->scen, "MovingAI version-1 .scen file")->required();
-  scen->add_option("--map", args->map, "Use this .map instead of the one the .scen names");
+      "scen",
+      "Run every query of a MovingAI .scen file (version 1, or GPPC dynamic version 2 with its patches) with the "
+      "exact planners and compare with the stored optima; exit 1 on a mismatch");
+  scen->add_option("scen", args->scen, "MovingAI version-1 .scen file or GPPC version-2 .scen (its .patch beside it)")
+      ->required();
+  scen->add_option("--map", args->map, "Use this .map instead of the one a version-1 .scen names");
+  scen->add_option("--planner", args->planner,
+                   "astar (from scratch per query), dstar-lite (one instance, incremental across patches) or both "
+                   "(default: astar on version 1, both on version 2)");
   scen->callback([args, &action] {
-    action = [args] { return dmiasim::run_scen_command(args->scen, args->map, std::cout, std::cerr); };
+    action = [args] {
+      return dmiasim::run_scen_command(args->scen, args->map, args->planner, std::cout, std::cerr);
+    };
   });
 }
 #endif
