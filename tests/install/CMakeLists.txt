@@ -1,5 +1,13 @@
 # `cmake --install` into a temporary prefix, then a small consumer project (consumer/) built with
 # find_package(dmiasim) against it and run. Needs the whole build (every installed target).
+# The consumer is built with the same compiler and sanitizer flags as the libraries it links:
+# DMIASIM_FUZZ (the asan preset) adds them per directory, not in CMAKE_CXX_FLAGS.
+set(_consumer_cxx_flags "${CMAKE_CXX_FLAGS}")
+set(_consumer_link_flags "${CMAKE_EXE_LINKER_FLAGS}")
+if(DMIASIM_FUZZ)
+  string(APPEND _consumer_cxx_flags " -fsanitize=address,undefined")
+  string(APPEND _consumer_link_flags " -fsanitize=address,undefined")
+endif()
 add_test(NAME install/consumer_project
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -10,6 +18,7 @@ add_test(NAME install/consumer_project
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/examples/static-map.yaml
     -DVERSION=${PROJECT_VERSION}
     -DWITH_RENDER=${DMIASIM_WITH_RENDER}
-    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DCXX_FLAGS=${_consumer_cxx_flags}" "-DLINKER_FLAGS=${_consumer_link_flags}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install/consumer_project PROPERTIES TIMEOUT 600)

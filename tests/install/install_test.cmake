@@ -1,6 +1,7 @@
 # cmake -P: install the build tree into a fresh prefix, check what landed there, then configure,
 # build and run tests/install/consumer against the installed package only.
-# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD GENERATOR SCENARIO VERSION WITH_RENDER CXX_FLAGS LINKER_FLAGS
+# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD GENERATOR SCENARIO VERSION WITH_RENDER CXX_COMPILER CXX_FLAGS
+#    LINKER_FLAGS
 file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -39,6 +40,7 @@ run(${CMAKE_COMMAND} -S "${CONSUMER_SRC}" -B "${CONSUMER_BUILD}" -G "${GENERATOR
     "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
     "-DDMIASIM_CONSUMER_EXPECT_RENDER=${WITH_RENDER}"
     # The build's own flags: a sanitizer build's libraries need the sanitizer runtime.
+    "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
     "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 run(${CMAKE_COMMAND} --build "${CONSUMER_BUILD}")
 run("${CONSUMER_BUILD}/consumer" "${SCENARIO}")
