@@ -84,6 +84,7 @@ bool encode_rows(Sink* sink, ErrorState* err, png_bytep* rows, int w, int h, int
   }
   png_set_write_fn(png, sink, on_write, on_flush);
   png_set_compression_level(png, 1);                           // PITFALLS: level 1 ...
+  png_set_compression_buffer_size(png, 1u << 17);              // one IDAT per 128 KiB, not per 8 KiB: ~4% per frame
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);    // ... with the UP filter only
   png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
                rgb_out ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
