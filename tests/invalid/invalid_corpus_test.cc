@@ -11,29 +11,16 @@
 #include <vector>
 
 #include "scenario/loader.h"
+#include "corpus.h"
 
 namespace dmiasim {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path corpus_dir() { return fs::path(DMIASIM_SOURCE_DIR) / "tests" / "invalid"; }
-
-std::vector<std::string> corpus_cases() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(corpus_dir(), ec)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-std::string first_line(const std::string& text) {
-  std::string line = text.substr(0, text.find('\n'));
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  return line;
-}
+using corpus::corpus_cases;
+using corpus::corpus_dir;
+using corpus::first_line;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
