@@ -156,7 +156,9 @@ SampleFrame cluttered(int width, int height, int obstacles, std::uint64_t seed) 
       for (int y = std::max(1, lo.y); y <= std::min(height - 2, hi.y); ++y)
         for (int x = std::max(1, lo.x); x <= std::min(width - 2, hi.x); ++x) block(f, {x, y});
     } else {
-      BodySnapshot b = box_body("o" + std::to_string(i), kinds[(i / 2) % 4], c, hw, hh, rng.uniform() * std::numbers::pi);
+      std::string id = "o";  // appended, not "o" + ...: GCC 12's -Wrestrict false positive
+      id.append(std::to_string(i));
+      BodySnapshot b = box_body(id, kinds[(i / 2) % 4], c, hw, hh, rng.uniform() * std::numbers::pi);
       occupy(f, b);
       f.snap.bodies.push_back(std::move(b));
     }

@@ -55,9 +55,10 @@ class RunFrames : public ::testing::Test {
 
   /// Runs `env ENV dmiasim run ARGS -q` with `exec`, so a signal in dmiasim is seen as one.
   Child run(const std::vector<std::string>& args, const std::string& env = "") const {
-    std::string cmd = "exec env " + env + " " + quote(DMIASIM_BIN) + " run";
-    for (const std::string& a : args) cmd += " " + quote(a);
-    cmd += " -q 2>" + quote((dir_ / "stderr.txt").string()) + " >/dev/null";
+    std::string cmd = "exec env ";  // built by appends: GCC 12's -Wrestrict false positive on "..." + str
+    cmd.append(env).append(" ").append(quote(DMIASIM_BIN)).append(" run");
+    for (const std::string& a : args) cmd.append(" ").append(quote(a));
+    cmd.append(" -q 2>").append(quote((dir_ / "stderr.txt").string())).append(" >/dev/null");
     const int status = std::system(cmd.c_str());
     Child c;
     c.exited = WIFEXITED(status);
