@@ -29,7 +29,6 @@ using text::split_fields;
 using text::split_lines;
 using text::Token;
 
-std::string read_file(const std::string& path, const char* what) { return text::read_text_file(path, what); }
 
 // Walks the non-blank lines of a file.
 class Cursor {
@@ -171,7 +170,9 @@ GppcScen parse_gppc_scen(const std::string& text, const std::string& file_name) 
   return s;
 }
 
-GppcScen load_gppc_scen(const std::string& path) { return parse_gppc_scen(read_file(path, "scenario file"), path); }
+GppcScen load_gppc_scen(const std::string& path) {
+  return parse_gppc_scen(text::read_text_file(path, "scenario file"), path);
+}
 
 std::vector<GppcPatch> parse_gppc_patches(const std::string& text, const std::string& file_name) {
   const char* fix = "a patch file is 'type patch', 'patches N', then N blocks 'patch i', 'height h', 'width w', 'map', h rows";
@@ -253,7 +254,7 @@ std::vector<GppcPatch> parse_gppc_patches(const std::string& text, const std::st
 }
 
 std::vector<GppcPatch> load_gppc_patches(const std::string& path) {
-  return parse_gppc_patches(read_file(path, "patch file"), path);
+  return parse_gppc_patches(text::read_text_file(path, "patch file"), path);
 }
 
 void check_gppc_commands(const GppcScen& scen, const std::vector<GppcPatch>& patches, const std::string& scen_file) {

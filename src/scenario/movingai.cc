@@ -26,7 +26,6 @@ using text::split_fields;
 using text::split_lines;
 using text::Token;
 
-std::string read_file(const std::string& path, const char* what) { return text::read_text_file(path, what); }
 
 }  // namespace
 
@@ -119,7 +118,7 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
 }
 
 GridMap load_movingai_map(const std::string& path) {
-  return parse_movingai_map(read_file(path, "map file"), path);
+  return parse_movingai_map(text::read_text_file(path, "map file"), path);
 }
 
 namespace {
@@ -188,7 +187,7 @@ ScenFile parse_scen(const std::string& text, const std::string& file_name) {
 }  // namespace
 
 ScenFile load_movingai_scen(const std::string& path) {
-  return parse_scen(read_file(path, "scenario file"), path);
+  return parse_scen(text::read_text_file(path, "scenario file"), path);
 }
 
 }  // namespace dmiasim
