@@ -80,19 +80,6 @@ PathCheck check_path(const CostModel& m, const Lattice& lat, std::span<const Cel
   return PathCheck::Ok;
 }
 
-double heuristic(const CostModel& m, Cell a, Cell b) {
-  const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
-  double h;
-  if (m.connectivity == Connectivity::Four) {
-    h = dx + dy;
-  } else if (m.metric == Metric::Unit) {
-    h = std::max(dx, dy);
-  } else {
-    h = std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
-  }
-  return m.weights.distance * h;
-}
-
 std::string_view to_string(PathCheck c) {
   switch (c) {
     case PathCheck::Ok: return "ok";

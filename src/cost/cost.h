@@ -70,8 +70,21 @@ PathCheck check_path(const CostModel& m, const Lattice& lat, std::span<const Cel
 /// Whether the single move a->b is allowed (adjacency per connectivity, b free, no corner cut).
 bool move_allowed(const CostModel& m, const Lattice& lat, Cell a, Cell b);
 
-/// Admissible lower bound of F from a to b on an empty lattice (distance part only).
-double heuristic(const CostModel& m, Cell a, Cell b);
+/// Admissible lower bound of F from a to b on an empty lattice (distance part only). Inline:
+/// the incremental planners call it for every key they compute.
+inline double heuristic(const CostModel& m, Cell a, Cell b) {
+  const int dx = a.x > b.x ? a.x - b.x : b.x - a.x;
+  const int dy = a.y > b.y ? a.y - b.y : b.y - a.y;
+  double h;
+  if (m.connectivity == Connectivity::Four) {
+    h = dx + dy;
+  } else if (m.metric == Metric::Unit) {
+    h = dx > dy ? dx : dy;
+  } else {
+    h = (dx > dy ? dx : dy) + (1.4142135623730951 - 1.0) * (dx < dy ? dx : dy);  // sqrt 2 - 1
+  }
+  return m.weights.distance * h;
+}
 
 std::string_view to_string(Metric m);
 

@@ -1,23 +1,101 @@
 #include "lattice/lattice.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
+#include <utility>
 
 namespace dmiasim {
+namespace {
+
+std::uint64_t next_lineage() {
+  static std::atomic<std::uint64_t> counter{0};
+  return counter.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+
+}  // namespace
+
+Lattice::Lattice() : lineage_(next_lineage()) {}
 
 Lattice::Lattice(int width, int height, double cell_m)
     : width_(width), height_(height), cell_m_(cell_m),
       static_(static_cast<std::size_t>(width) * height, 0),
       count_(static_cast<std::size_t>(width) * height, 0),
-      occ_(static_cast<std::size_t>(width) * height, 0) {
+      occ_(static_cast<std::size_t>(width) * height, 0),
+      lineage_(next_lineage()) {
   assert(width > 0 && height > 0 && cell_m > 0);
+}
+
+Lattice::Lattice(const Lattice& o)
+    : width_(o.width_), height_(o.height_), cell_m_(o.cell_m_), static_(o.static_), count_(o.count_),
+      occ_(o.occ_), revision_(o.revision_), lineage_(next_lineage()), journal_from_(o.revision_) {}
+
+Lattice& Lattice::operator=(const Lattice& o) {
+  if (this == &o) return *this;
+  width_ = o.width_;
+  height_ = o.height_;
+  cell_m_ = o.cell_m_;
+  static_ = o.static_;
+  count_ = o.count_;
+  occ_ = o.occ_;
+  revision_ = o.revision_;
+  lineage_ = next_lineage();
+  journal_.clear();
+  journal_from_ = revision_;
+  return *this;
+}
+
+Lattice::Lattice(Lattice&& o) noexcept
+    : width_(o.width_), height_(o.height_), cell_m_(o.cell_m_), static_(std::move(o.static_)),
+      count_(std::move(o.count_)), occ_(std::move(o.occ_)), revision_(o.revision_), lineage_(o.lineage_),
+      journal_(std::move(o.journal_)), journal_from_(o.journal_from_) {
+  o.lineage_ = next_lineage();
+  o.journal_.clear();
+  o.journal_from_ = o.revision_;
+}
+
+Lattice& Lattice::operator=(Lattice&& o) noexcept {
+  if (this == &o) return *this;
+  width_ = o.width_;
+  height_ = o.height_;
+  cell_m_ = o.cell_m_;
+  static_ = std::move(o.static_);
+  count_ = std::move(o.count_);
+  occ_ = std::move(o.occ_);
+  revision_ = o.revision_;
+  lineage_ = o.lineage_;
+  journal_ = std::move(o.journal_);
+  journal_from_ = o.journal_from_;
+  o.lineage_ = next_lineage();
+  o.journal_.clear();
+  o.journal_from_ = o.revision_;
+  return *this;
+}
+
+void Lattice::record_flip(int i) {
+  ++revision_;
+  const std::size_t cap = std::max<std::size_t>(256, static_cast<std::size_t>(size()) / 8);
+  if (journal_.size() >= cap) {  // keep the newer half: amortised O(1) per flip
+    const std::size_t drop = journal_.size() / 2;
+    journal_.erase(journal_.begin(), journal_.begin() + static_cast<std::ptrdiff_t>(drop));
+    journal_from_ += drop;
+  }
+  journal_.push_back(i);
+}
+
+bool Lattice::changes_since(std::uint64_t r, std::span<const int>& flips) const {
+  if (r < journal_from_ || r > revision_) return false;
+  const std::size_t skip = static_cast<std::size_t>(r - journal_from_);
+  flips = std::span<const int>(journal_.data() + skip, journal_.size() - skip);
+  return true;
 }
 
 void Lattice::refresh(int i) {
   const std::uint8_t v = (static_[i] != 0 || count_[i] != 0) ? 1 : 0;
   if (v != occ_[i]) {
     occ_[i] = v;
-    ++revision_;
+    record_flip(i);
   }
 }
 

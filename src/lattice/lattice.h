@@ -12,9 +12,15 @@ namespace dmiasim {
 
 class Lattice {
  public:
-  Lattice() = default;
+  Lattice();
   /// width x height cells of side cell_m metres, all free.
   Lattice(int width, int height, double cell_m);
+  /// A copy has the same cells but a new lineage() and no change history.
+  Lattice(const Lattice& other);
+  Lattice& operator=(const Lattice& other);
+  /// A move keeps the lineage and the history; the moved-from lattice gets a new lineage.
+  Lattice(Lattice&& other) noexcept;
+  Lattice& operator=(Lattice&& other) noexcept;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -51,11 +57,21 @@ class Lattice {
   /// The cell containing a world point (may be outside the lattice).
   Cell cell_at(const Vec2& p) const;
 
-  /// Bumped on every change of occupancy; planners use it to notice a changed lattice.
+  /// Bumped on every change of occupancy (one per cell that flips); planners use it to notice a
+  /// changed lattice.
   std::uint64_t revision() const { return revision_; }
+  /// Unique per lattice object and per copy (never reused in a process): together with revision()
+  /// it names one occupancy state, so a planner that saw (lineage, revision) can ask for the
+  /// changes since then instead of diffing the whole lattice.
+  std::uint64_t lineage() const { return lineage_; }
+  /// The cells whose occupancy flipped after revision r, oldest first (a cell flipping twice is
+  /// listed twice). False when that history is no longer kept: r is older than the last
+  /// max(256, size() / 8) flips or newer than revision(); the caller then diffs occupancy().
+  bool changes_since(std::uint64_t r, std::span<const int>& flips) const;
 
  private:
   void refresh(int index);
+  void record_flip(int index);
 
   int width_ = 0, height_ = 0;
   double cell_m_ = 1.0;
@@ -63,6 +79,11 @@ class Lattice {
   std::vector<std::uint16_t> count_;   // moving bodies overlapping the cell
   std::vector<std::uint8_t> occ_;      // static_ || count_ > 0
   std::uint64_t revision_ = 0;
+  std::uint64_t lineage_ = 0;
+  // The flips numbered journal_from_ + 1 .. revision_, oldest first: the history changes_since()
+  // serves. Bounded: past its cap the older half is dropped.
+  std::vector<int> journal_;
+  std::uint64_t journal_from_ = 0;
 };
 
 }  // namespace dmiasim

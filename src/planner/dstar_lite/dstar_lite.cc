@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
+#include <stdexcept>
 
 #include "lattice/lattice.h"
 
@@ -45,6 +47,8 @@ constexpr std::uint8_t kPad = 2;       // the ring of padding around the lattice
 constexpr std::uint8_t kNear = 4;      // 8-adjacent to an occupied cell (clearance term B)
 constexpr std::uint8_t kBlocked = kOcc | kPad;
 constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
+constexpr std::uint8_t kNoMove = 0xFF;  // best_move_ of a state with no finite successor
+constexpr long kRekeyAllAfter = 256;   // stale keys in one call before the whole queue is re-keyed
 
 bool same_model(const CostModel& a, const CostModel& b) {
   return a.connectivity == b.connectivity && a.metric == b.metric && a.weights.distance == b.weights.distance &&
@@ -106,8 +110,10 @@ double DStarLitePlanner::edge_cost(Cell from, int in_dir, int dir) const {
   return cost(in_dir, dir, p + static_cast<std::size_t>(offset_[dir]));
 }
 
-// rhs(s) = min over successors s' of c(s, s') + g(s') (paper eq. for rhs; 0 at the goals).
-double DStarLitePlanner::compute_rhs(std::uint32_t s) const {
+// rhs(s) = min over successors s' of c(s, s') + g(s') (paper eq. for rhs; 0 at the goals), and
+// in dir the move to the minimising successor, the lowest on ties (kNoMove if none is finite).
+double DStarLitePlanner::compute_rhs(std::uint32_t s, std::uint8_t& dir) const {
+  dir = kNoMove;
   if (is_goal(s)) return 0.0;
   if (!has_out_edges(s)) return kInf;
   const std::size_t p = cell_index(s);
@@ -117,14 +123,30 @@ double DStarLitePlanner::compute_rhs(std::uint32_t s) const {
     if (!move_open(p, d)) continue;
     const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
     const double v = cost(in_dir, d, q) + node_[state(q, d)].g;
-    if (v < best) best = v;
+    if (v < best) {
+      best = v;
+      dir = static_cast<std::uint8_t>(d);
+    }
   }
   return best;
 }
 
+// rhs and the best move recomputed; UpdateVertex only if rhs changed (see set_rhs()).
+inline void DStarLitePlanner::refresh_rhs(std::uint32_t s) {
+  std::uint8_t dir;
+  const double rhs = compute_rhs(s, dir);
+  best_move_[s] = dir;
+  set_rhs(s, rhs);
+}
+
 // CalculateKey: [min(g, rhs) + h(s_start, s) + k_m; min(g, rhs)].
 inline DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
-  const double m = std::min(node_[s].g, node_[s].rhs);
+  return key_with(s, std::min(node_[s].g, node_[s].rhs));
+}
+
+// The same from m = min(g, rhs). A queued entry's k2 is always that (every change of g or rhs
+// of a queued state re-keys it), so a key is refreshed without touching node_.
+inline DStarLitePlanner::Key DStarLitePlanner::key_with(std::uint32_t s, double m) const {
   return {m + heuristic(model_, start_, cell_of(cell_index(s))) + km_, m};
 }
 
@@ -135,6 +157,14 @@ void DStarLitePlanner::update_vertex(std::uint32_t s) {
   } else if (heap_pos_[s] >= 0) {
     heap_remove(s);
   }
+}
+
+// A new rhs, and UpdateVertex only if it changed: with g and rhs as they were, the state's queue
+// membership is right already and its key at worst stale, which the search tolerates.
+inline void DStarLitePlanner::set_rhs(std::uint32_t s, double rhs) {
+  if (node_[s].rhs == rhs) return;
+  node_[s].rhs = rhs;
+  update_vertex(s);
 }
 
 // A 4-ary heap: shallower than a binary one, and the 4 children share a cache line or two.
@@ -180,6 +210,7 @@ void DStarLitePlanner::heap_set(std::uint32_t s, Key k) {
   }
   const std::size_t i = static_cast<std::size_t>(pos);
   const Entry old = heap_[i];
+  if (old.key.k1 == k.k1 && old.key.k2 == k.k2) return;
   heap_[i].key = k;
   if (less(heap_[i], old)) {
     sift_up(i);
@@ -200,6 +231,15 @@ void DStarLitePlanner::heap_remove(std::uint32_t s) {
   heap_pos_[last.state] = pos;
   sift_up(i);
   sift_down(static_cast<std::size_t>(heap_pos_[last.state]));
+}
+
+// Every queued key recomputed for the current start and k_m, then Floyd's O(n) heap build.
+void DStarLitePlanner::rekey_all() {
+  for (Entry& e : heap_) e.key = key_with(e.state, e.key.k2);
+  const std::size_t n = heap_.size();
+  for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
+  if (n < 2) return;
+  for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
 }
 
 void DStarLitePlanner::reset() {
@@ -231,6 +271,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   }
 
   occ_copy_ = lat.occupancy();
+  seen_lineage_ = lat.lineage();
+  seen_revision_ = lat.revision();
   grid_.assign(cells, kPad);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
@@ -250,6 +292,7 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   const std::size_t states = cells * static_cast<std::size_t>(slots_);
   assert(states < std::numeric_limits<std::uint32_t>::max());
   node_.assign(states, Node{kInf, kInf});
+  best_move_.assign(states, kNoMove);
   heap_pos_.assign(states, -1);
   heap_.clear();
   km_ = 0.0;
@@ -270,23 +313,38 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
 void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
   const std::vector<std::uint8_t>& occ = lat.occupancy();
   std::vector<std::size_t> changed;
-  const std::size_t cells = occ.size();
-  for (std::size_t i = 0; i < cells;) {
-    // Skip equal 8-byte words: changes are few and local.
-    if (i + 8 <= cells) {
-      std::uint64_t a, b;
-      std::memcpy(&a, occ.data() + i, 8);
-      std::memcpy(&b, occ_copy_.data() + i, 8);
-      if (a == b) {
-        i += 8;
-        continue;
+  std::span<const int> flips;
+  const bool journal = lat.lineage() == seen_lineage_ && lat.changes_since(seen_revision_, flips);
+  if (journal) {
+    // The lattice's own history, no scan. Comparing against the copy (updated as cells are taken)
+    // drops a cell that flipped back and takes a cell listed twice once.
+    for (const int f : flips) {
+      const auto i = static_cast<std::size_t>(f);
+      if (occ[i] == occ_copy_[i]) continue;
+      occ_copy_[i] = occ[i];
+      changed.push_back(i);
+    }
+  } else {
+    const std::size_t cells = occ.size();
+    for (std::size_t i = 0; i < cells;) {
+      // Skip equal 8-byte words: changes are few and local.
+      if (i + 8 <= cells) {
+        std::uint64_t a, b;
+        std::memcpy(&a, occ.data() + i, 8);
+        std::memcpy(&b, occ_copy_.data() + i, 8);
+        if (a == b) {
+          i += 8;
+          continue;
+        }
+      }
+      const std::size_t end = std::min(cells, i + 8);
+      for (; i < end; ++i) {
+        if (occ[i] != occ_copy_[i]) changed.push_back(i);
       }
     }
-    const std::size_t end = std::min(cells, i + 8);
-    for (; i < end; ++i) {
-      if (occ[i] != occ_copy_[i]) changed.push_back(i);
-    }
   }
+  seen_lineage_ = lat.lineage();
+  seen_revision_ = lat.revision();
   if (changed.empty()) return;
   for (std::size_t& i : changed) {
     occ_copy_[i] = occ[i];
@@ -322,26 +380,62 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
     }
     grid_[q] = static_cast<std::uint8_t>((grid_[q] & ~kNear) | (near ? kNear : 0));
   }
+  // The states of the touched block are (most likely) cold: ask for all of them at once, so the
+  // misses overlap instead of queueing behind the loop below.
+  for (const std::size_t q : touched) {
+    const char* n = reinterpret_cast<const char*>(&node_[state(q, 0)]);
+    for (std::size_t b = 0; b < sizeof(Node) * static_cast<std::size_t>(slots_); b += 64) __builtin_prefetch(n + b);
+    __builtin_prefetch(&heap_pos_[state(q, 0)]);
+  }
   for (const std::size_t q : touched) {
     if (slots_ == 1) {
       const std::uint32_t s = state(q, kNoDir);
       if (is_goal(s)) continue;
-      node_[s].rhs = compute_rhs(s);
-      update_vertex(s);
+      refresh_rhs(s);
       continue;
     }
-    const std::size_t first = q * kSlots;
+    recompute_cell(q);
+  }
+}
+
+// compute_rhs() + update_vertex() for every state of padded cell p (its 8 or 4 direction states,
+// and its kNoDir state if it is the start) in one pass: they share the moves and the successors'
+// g, only the turn term differs.
+void DStarLitePlanner::recompute_cell(std::size_t p) {
+  const std::size_t first = p * kSlots;
+  const bool start_here = start_state_ == first + kNoDir;
+  const bool goal = p == goal_p_;  // its direction states are goals: rhs stays 0
+  const bool blocked = (grid_[p] & kOcc) != 0;  // no out edges, but for the start state
+  if (goal && !start_here) return;
+  double best[kSlots];
+  std::uint8_t move[kSlots];
+  std::fill(best, best + kSlots, kInf);
+  std::fill(move, move + kSlots, kNoMove);
+  if (!blocked || start_here) {
+    for (int d = 0; d < 8; d += dir_step_) {
+      if (!move_open(p, d)) continue;
+      const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
+      const double g = node_[state(q, d)].g;
+      const int near = (grid_[q] & kNear) ? 1 : 0;
+      for (int in = 0; in < kSlots; ++in) {
+        const double v = cost_[in][d][near] + g;
+        if (v < best[in]) {  // ascending d: the lowest move wins ties, as in compute_rhs()
+          best[in] = v;
+          move[in] = static_cast<std::uint8_t>(d);
+        }
+      }
+    }
+  }
+  if (!goal) {
     for (int d = 0; d < 8; d += dir_step_) {
       const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(d));
-      if (is_goal(s)) continue;
-      node_[s].rhs = compute_rhs(s);
-      update_vertex(s);
+      best_move_[s] = blocked ? kNoMove : move[d];
+      set_rhs(s, blocked ? kInf : best[d]);
     }
-    const auto s = static_cast<std::uint32_t>(first + kNoDir);
-    if (s == start_state_) {
-      node_[s].rhs = compute_rhs(s);
-      update_vertex(s);
-    }
+  }
+  if (start_here) {
+    best_move_[start_state_] = move[kNoDir];
+    set_rhs(start_state_, best[kNoDir]);
   }
 }
 
@@ -355,23 +449,28 @@ void DStarLitePlanner::move_start(Cell start) {
     const std::uint32_t old = start_state_;
     start_ = start;
     start_state_ = state(padded(start), kNoDir);
-    node_[old].rhs = compute_rhs(old);
-    update_vertex(old);
-    node_[start_state_].rhs = compute_rhs(start_state_);
-    update_vertex(start_state_);
+    refresh_rhs(old);
+    refresh_rhs(start_state_);
     return;
   }
   if (heap_pos_[start_state_] >= 0) heap_remove(start_state_);
   start_ = start;
   start_state_ = state(padded(start), kNoDir);
   node_[start_state_].g = kInf;
-  node_[start_state_].rhs = compute_rhs(start_state_);
+  node_[start_state_].rhs = compute_rhs(start_state_, best_move_[start_state_]);
   update_vertex(start_state_);
 }
 
 // ComputeShortestPath of the optimised D* Lite (Koenig & Likhachev 2002, Fig. 4).
 bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expansions) {
   const Stopwatch clock;
+  // Keys go stale as the robot moves (k_m grows; they stay lower bounds). They are refreshed one
+  // at a time as they surface, unless many surface in one call: on open maps with many tied
+  // costs most of the queue can sit just below the start's key, and re-keying it all at once
+  // (O(n)) is far cheaper than one sift per entry. The expansion order is the same either way:
+  // it is the order of the true keys, which (k1, k2, state) makes total.
+  long stale = 0;
+  bool rekeyed = false;
   while (!heap_.empty()) {
     const std::uint32_t start = start_state_;
     const Entry top = heap_.front();
@@ -391,9 +490,15 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       return false;
     }
     const std::uint32_t u = top.state;
-    const Key k_new = key_of(u);
-    if (top.key.k1 < k_new.k1 || (top.key.k1 == k_new.k1 && top.key.k2 < k_new.k2)) {
-      heap_set(u, k_new);  // its key went stale as k_m grew
+    assert(top.key.k2 == std::min(node_[u].g, node_[u].rhs));
+    const Key k_new = key_with(u, top.key.k2);
+    if (top.key.k1 < k_new.k1) {  // its key went stale as k_m grew
+      if (!rekeyed && ++stale > kRekeyAllAfter && stale * 16 > static_cast<long>(heap_.size())) {
+        rekey_all();
+        rekeyed = true;
+      } else {
+        heap_set(u, k_new);
+      }
       continue;
     }
     ++expansions;
@@ -428,7 +533,10 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
         const double v = cost(in, d, q) + node_[u].g;
         if (v < node_[s].rhs) {
           node_[s].rhs = v;
+          best_move_[s] = static_cast<std::uint8_t>(d);
           update_vertex(s);
+        } else if (v == node_[s].rhs && d < best_move_[s]) {
+          best_move_[s] = static_cast<std::uint8_t>(d);  // a tie: the lower move, as compute_rhs()
         }
       });
     } else {  // underconsistent: raise it to inf, recompute whoever depended on it
@@ -436,19 +544,19 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       node_[u].g = kInf;
       for_each_pred([&](std::uint32_t s, int in, int d) {
         if (is_goal(s) || !has_out_edges(s)) return;
-        if (node_[s].rhs == cost(in, d, q) + g_old) {
-          node_[s].rhs = compute_rhs(s);
-          update_vertex(s);
-        }
+        if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
       });
-      if (!is_goal(u)) node_[u].rhs = compute_rhs(u);
+      if (!is_goal(u)) node_[u].rhs = compute_rhs(u, best_move_[u]);
       update_vertex(u);
     }
   }
   return true;
 }
 
-// From the start, always to the successor minimising c(s, s') + g(s') (lowest direction on ties).
+// From the start, always to the successor minimising c(s, s') + g(s'), the lowest move on ties.
+// That successor is kept for every state as best_move_ (rhs(s) is that minimum, and every change
+// of a successor's g or of an edge updates rhs and the move together), so the walk reads one byte
+// per step instead of 8 successors' g. check_extraction compares it with the full search.
 bool DStarLitePlanner::extract_path(Path& path) const {
   path.clear();
   path.push_back(start_);
@@ -456,23 +564,33 @@ bool DStarLitePlanner::extract_path(Path& path) const {
   const std::size_t max_steps = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   while (cell_index(s) != goal_p_) {
     if (path.size() > max_steps) return false;
-    const std::size_t p = cell_index(s);
-    const int in_dir = dir_of(s);
-    double best = kInf;
-    std::uint32_t next = 0;
-    for (int d = 0; d < 8; d += dir_step_) {
-      if (!move_open(p, d)) continue;
-      const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
-      const std::uint32_t n = state(q, d);
-      const double v = cost(in_dir, d, q) + node_[n].g;
-      if (v < best) {
-        best = v;
-        next = n;
-      }
-    }
-    if (best == kInf) return false;
-    s = next;
+    const int d = best_move_[s];
+    if (d == kNoMove || node_[s].rhs == kInf) return false;
+    s = state(cell_index(s) + static_cast<std::size_t>(offset_[d]), d);
     path.push_back(cell_of(cell_index(s)));
+  }
+  if (check_extraction_) {
+    Path full{start_};
+    std::uint32_t t = start_state_;
+    while (cell_index(t) != goal_p_ && full.size() <= max_steps) {
+      const std::size_t p = cell_index(t);
+      const int in_dir = dir_of(t);
+      double best = kInf;
+      std::uint32_t next = 0;
+      for (int d = 0; d < 8; d += dir_step_) {
+        if (!move_open(p, d)) continue;
+        const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
+        const double v = cost(in_dir, d, q) + node_[state(q, d)].g;
+        if (v < best) {
+          best = v;
+          next = state(q, d);
+        }
+      }
+      if (best == kInf) break;
+      t = next;
+      full.push_back(cell_of(cell_index(t)));
+    }
+    if (full != path) throw std::logic_error("DStarLitePlanner: best_move_ path differs from the full extraction");
   }
   return true;
 }

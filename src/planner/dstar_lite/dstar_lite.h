@@ -15,8 +15,9 @@ class DStarLitePlanner final : public Planner {
   std::string_view name() const override { return "dstar-lite"; }
 
   /// Ignores request.memory and request.danger. The search is kept while the goal, the lattice
-  /// size and the cost model stay the same; changed cells are found by diffing the lattice
-  /// occupancy against the planner's copy from the previous call, and a moved start is handled
+  /// size and the cost model stay the same; changed cells come from the lattice's change history
+  /// when it still reaches back to the previous call (Lattice::changes_since), else from diffing
+  /// its occupancy against the planner's copy, and a moved start is handled
   /// with the k_m key modifier. Honours request.termination (iterations = vertex expansions of
   /// this call): a hit gives Timeout and the next call resumes the interrupted search.
   PlanResult solve(const PlanRequest& request) override;
@@ -28,6 +29,10 @@ class DStarLitePlanner final : public Planner {
   /// on its copy of the lattice from the last solve() (infinity if the move is not allowed).
   /// For tests: it must agree with move_allowed() and step_cost() on that lattice.
   double edge_cost(Cell from, int in_dir, int dir) const;
+
+  /// For tests: every solve() also extracts the path the slow way (argmin over all successors at
+  /// every step) and throws std::logic_error if it differs from the fast one.
+  void set_check_extraction(bool on) { check_extraction_ = on; }
 
   /// Vertex expansions since the last reset (diagnostics).
   long total_expansions() const { return total_expansions_; }
@@ -48,13 +53,17 @@ class DStarLitePlanner final : public Planner {
   bool compute_shortest_path(const Termination& term, long& expansions);
   bool extract_path(Path& path) const;
 
-  double compute_rhs(std::uint32_t s) const;
+  double compute_rhs(std::uint32_t s, std::uint8_t& dir) const;
+  void refresh_rhs(std::uint32_t s);
+  void recompute_cell(std::size_t p);
   double cost(int in_dir, int dir, std::size_t to) const;
   bool is_goal(std::uint32_t s) const;
   bool has_out_edges(std::uint32_t s) const;
   bool move_open(std::size_t from, int dir) const;
   Key key_of(std::uint32_t s) const;
+  Key key_with(std::uint32_t s, double min_g_rhs) const;
   void update_vertex(std::uint32_t s);
+  void set_rhs(std::uint32_t s, double rhs);
   Cell cell_of(std::size_t p) const;
   std::size_t padded(Cell c) const;
   std::size_t cell_index(std::uint32_t s) const;   // the padded cell of state s
@@ -71,6 +80,7 @@ class DStarLitePlanner final : public Planner {
   void heap_remove(std::uint32_t s);
   void sift_up(std::size_t i);
   void sift_down(std::size_t i);
+  void rekey_all();
 
   bool initialised_ = false;
   CostModel model_;
@@ -80,11 +90,13 @@ class DStarLitePlanner final : public Planner {
   std::uint32_t start_state_ = 0;
   double km_ = 0.0;  // k_m: the sum of h(s_last, s_start) over the start's moves
   std::vector<std::uint8_t> occ_copy_;  // lattice occupancy at the last solve, row-major
+  std::uint64_t seen_lineage_ = 0, seen_revision_ = 0;  // the lattice state occ_copy_ holds
   std::vector<std::uint8_t> grid_;      // padded cells: occupied / padding / near-obstacle bits
   struct Node {
     double g, rhs;  // side by side: the search reads both of a state together
   };
   std::vector<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
+  std::vector<std::uint8_t> best_move_;  // per state: the move to its rhs-minimising successor
   std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued
   std::vector<Entry> heap_;
   std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
@@ -94,6 +106,7 @@ class DStarLitePlanner final : public Planner {
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
   int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
   long total_expansions_ = 0;
+  bool check_extraction_ = false;
 };
 
 }  // namespace dmiasim

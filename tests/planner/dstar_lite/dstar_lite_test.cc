@@ -295,6 +295,38 @@ TEST(DStarLite, NewGoalOrSizeOrModelResets) {
   EXPECT_EQ(fresh.solve(request(small, m, start, g3)).iterations, again);
 }
 
+// The planner reads changes from the lattice's history when it reaches back to the last call,
+// else it diffs the whole occupancy. Both must see every change: a copy with the same revision
+// but other cells (a new lineage), and more flips than the history keeps.
+TEST(DStarLite, SeesChangesThroughCopiesAndLongHistories) {
+  CostModel m;
+  m.connectivity = Connectivity::Eight;
+  m.weights = {1.0, 1.0, 1.0};
+  const Cell start{1, 1}, goal{30, 30};
+  Lattice lat(32, 32, 1.0);
+  DStarLitePlanner planner;
+  planner.set_check_extraction(true);
+  expect_matches_exact(planner.solve(request(lat, m, start, goal)), lat, m, start, goal, "initial");
+  // Same revision, different cells: only the lineage tells them apart.
+  Lattice other(32, 32, 1.0);
+  for (int k = 0; k < 10; ++k) other.set_static({5 + k, 5 + k}, true);
+  Lattice same_rev(32, 32, 1.0);
+  for (int k = 0; k < 10; ++k) same_rev.set_static({20, 10 + k}, true);
+  ASSERT_EQ(other.revision(), same_rev.revision());
+  expect_matches_exact(planner.solve(request(other, m, start, goal)), other, m, start, goal, "other");
+  expect_matches_exact(planner.solve(request(same_rev, m, start, goal)), same_rev, m, start, goal, "same revision");
+  // Thousands of flips between two calls (past the history's cap), ending in a new wall.
+  for (int round = 0; round < 40; ++round) {
+    for (int x = 0; x < 28; ++x) same_rev.set_static({x, 16}, round % 2 == 0);
+  }
+  for (int x = 0; x < 28; ++x) same_rev.set_static({x, 16}, true);
+  expect_matches_exact(planner.solve(request(same_rev, m, start, goal)), same_rev, m, start, goal, "long history");
+  // And a few flips, read from the history.
+  same_rev.set_static({28, 16}, true);
+  same_rev.set_static({10, 16}, false);
+  expect_matches_exact(planner.solve(request(same_rev, m, start, goal)), same_rev, m, start, goal, "short history");
+}
+
 // The differential test: many random changes, each followed by an incremental replan that must
 // agree with a from-scratch A* on the same lattice.
 struct MapCase {
@@ -324,6 +356,7 @@ TEST_P(DStarLiteDifferential, AgreesWithAStarAfterEveryChange) {
     Cell start = random_free_cell(rng, lat);
     const Cell goal = random_free_cell(rng, lat);
     DStarLitePlanner planner;
+    planner.set_check_extraction(true);  // the kept best moves must give the full search's path
     PlanResult r = planner.solve(request(lat, m, start, goal));
     expect_matches_exact(r, lat, m, start, goal, mc.kind + " initial");
     for (int change = 0; change < 60; ++change) {
