@@ -49,6 +49,9 @@ constexpr std::uint8_t kBlocked = kOcc | kPad;
 constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
 constexpr std::uint8_t kNoMove = 0xFF;  // best_move_ of a state with no finite successor
 constexpr long kRekeyAllAfter = 256;   // stale keys in one call before the whole queue is re-keyed
+constexpr std::int32_t kNotQueued = -1;        // heap_pos_ of a state not in the queue
+constexpr std::size_t kMinHotLimit = 2048;     // heap_ sizes below which it is never split again
+constexpr double kBoundMarginEdges = 0.5;      // bound_ margin above the start's key, in largest edges
 
 bool same_model(const CostModel& a, const CostModel& b) {
   return a.connectivity == b.connectivity && a.metric == b.metric && a.weights.distance == b.weights.distance &&
@@ -154,8 +157,8 @@ inline DStarLitePlanner::Key DStarLitePlanner::key_with(std::uint32_t s, double 
 void DStarLitePlanner::update_vertex(std::uint32_t s) {
   if (node_[s].g != node_[s].rhs) {
     heap_set(s, key_of(s));
-  } else if (heap_pos_[s] >= 0) {
-    heap_remove(s);
+  } else if (heap_pos_[s] != kNotQueued) {
+    queue_remove(s);
   }
 }
 
@@ -201,9 +204,88 @@ void DStarLitePlanner::sift_down(std::size_t i) {
   heap_pos_[e.state] = static_cast<std::int32_t>(i);
 }
 
+// The queue is split in two. heap_ is the indexed heap the search pops from; cold_ is an unsorted
+// list of entries whose k1 is above bound_. The search needs the minimum only while it is at or
+// below the start's key, so the far frontier left by earlier searches (most of the queue on open
+// maps) waits in cold_ and the heap that is worked on stays small and in cache. Every cold key is
+// above bound_; heap_ may hold keys above it too. So heap_'s top is the minimum of the whole queue
+// when its k1 is at most bound_ or cold_ is empty; otherwise refill() raises bound_ first.
+// heap_pos_[s]: >= 0 an index in heap_, kNotQueued, or <= -2 the index -2 - pos in cold_.
+namespace {
+inline std::int32_t cold_pos(std::size_t i) { return -2 - static_cast<std::int32_t>(i); }
+inline std::size_t cold_index(std::int32_t pos) { return static_cast<std::size_t>(-2 - pos); }
+}  // namespace
+
+void DStarLitePlanner::cold_erase(std::size_t i) {
+  heap_pos_[cold_[i].state] = kNotQueued;
+  const Entry last = cold_.back();
+  cold_.pop_back();
+  if (i == cold_.size()) return;
+  cold_[i] = last;
+  heap_pos_[last.state] = cold_pos(i);
+}
+
+void DStarLitePlanner::queue_remove(std::uint32_t s) {
+  const std::int32_t pos = heap_pos_[s];
+  assert(pos != kNotQueued);
+  if (pos < 0) {
+    cold_erase(cold_index(pos));
+  } else {
+    heap_remove(s);
+  }
+}
+
+// Re-keys cold_, raises bound_ to just above its smallest key (by the margin, so that a few calls pass
+// before the next refill) and moves every cold entry it now covers into heap_. After it heap_'s
+// top is the minimum of the whole queue.
+void DStarLitePlanner::refill() {
+  // Fresh keys first (stale ones are lower bounds, so they only rise and stay above bound_):
+  // what moves is then not stale, and the search does not re-key it one sift at a time.
+  double smallest = kInf;
+  for (Entry& e : cold_) {
+    e.key = key_with(e.state, e.key.k2);
+    smallest = std::min(smallest, e.key.k1);
+  }
+  bound_ = smallest + bound_margin_;
+  const std::size_t before = heap_.size();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < cold_.size(); ++i) {
+    const Entry e = cold_[i];
+    if (e.key.k1 <= bound_) {
+      heap_.push_back(e);
+    } else {
+      cold_[kept] = e;
+      heap_pos_[e.state] = cold_pos(kept);
+      ++kept;
+    }
+  }
+  cold_.resize(kept);
+  const std::size_t n = heap_.size();
+  if (4 * (n - before) < n) {  // a few: sift each up
+    for (std::size_t i = before; i < n; ++i) sift_up(i);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
+  if (n < 2) return;
+  for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
+}
+
 void DStarLitePlanner::heap_set(std::uint32_t s, Key k) {
   const std::int32_t pos = heap_pos_[s];
   if (pos < 0) {
+    if (pos != kNotQueued) {  // cold: stays there if its key still is above bound_
+      const std::size_t i = cold_index(pos);
+      if (k.k1 > bound_) {
+        cold_[i].key = k;
+        return;
+      }
+      cold_erase(i);
+    }
+    if (k.k1 > bound_) {
+      heap_pos_[s] = cold_pos(cold_.size());
+      cold_.push_back({k, s});
+      return;
+    }
     heap_.push_back({k, s});
     sift_up(heap_.size() - 1);
     return;
@@ -223,7 +305,7 @@ void DStarLitePlanner::heap_remove(std::uint32_t s) {
   const std::int32_t pos = heap_pos_[s];
   assert(pos >= 0);
   const std::size_t i = static_cast<std::size_t>(pos);
-  heap_pos_[s] = -1;
+  heap_pos_[s] = kNotQueued;
   const Entry last = heap_.back();
   heap_.pop_back();
   if (i == heap_.size()) return;
@@ -233,11 +315,36 @@ void DStarLitePlanner::heap_remove(std::uint32_t s) {
   sift_down(static_cast<std::size_t>(heap_pos_[last.state]));
 }
 
-// Every queued key recomputed for the current start and k_m, then Floyd's O(n) heap build.
-void DStarLitePlanner::rekey_all() {
-  for (Entry& e : heap_) e.key = key_with(e.state, e.key.k2);
+// Every queued key recomputed for the current start and k_m, the queue split afresh at
+// bound_ = at + margin, and heap_ rebuilt with Floyd's O(n) method.
+void DStarLitePlanner::rekey_all(double at) {
+  if (at == kInf) {  // the start is cut off for now: split just above the smallest key instead
+    for (const std::vector<Entry>* part : {&heap_, &cold_}) {
+      for (const Entry& e : *part) at = std::min(at, key_with(e.state, e.key.k2).k1);
+    }
+  }
+  bound_ = at + bound_margin_;
+  std::vector<Entry> far;
+  far.reserve(cold_.size() + heap_.size() / 2);
+  std::size_t kept = 0;
+  for (std::vector<Entry>* part : {&heap_, &cold_}) {
+    for (Entry& e : *part) {
+      e.key = key_with(e.state, e.key.k2);
+      if (e.key.k1 > bound_) {
+        far.push_back(e);
+      } else if (part == &heap_) {
+        heap_[kept++] = e;
+      } else {
+        heap_.push_back(e);
+      }
+    }
+    if (part == &heap_) heap_.resize(kept);
+  }
+  cold_ = std::move(far);
+  for (std::size_t i = 0; i < cold_.size(); ++i) heap_pos_[cold_[i].state] = cold_pos(i);
   const std::size_t n = heap_.size();
   for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
+  hot_limit_ = std::max(kMinHotLimit, 4 * n);
   if (n < 2) return;
   for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
 }
@@ -245,6 +352,7 @@ void DStarLitePlanner::rekey_all() {
 void DStarLitePlanner::reset() {
   initialised_ = false;
   heap_.clear();
+  cold_.clear();
   km_ = 0.0;
   total_expansions_ = 0;
 }
@@ -293,8 +401,19 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   assert(states < std::numeric_limits<std::uint32_t>::max());
   node_.assign(states, Node{kInf, kInf});
   best_move_.assign(states, kNoMove);
-  heap_pos_.assign(states, -1);
+  heap_pos_.assign(states, kNotQueued);
   heap_.clear();
+  cold_.clear();
+  bound_ = kInf;  // all in heap_ until the first split
+  hot_limit_ = kMinHotLimit;
+  bound_margin_ = 0.0;
+  for (const auto& by_in : cost_) {
+    for (const auto& by_dir : by_in) {
+      for (const double c : by_dir) {
+        if (c != kInf) bound_margin_ = std::max(bound_margin_, kBoundMarginEdges * c);
+      }
+    }
+  }
   km_ = 0.0;
   goal_ = goal;
   goal_p_ = padded(goal);
@@ -453,7 +572,7 @@ void DStarLitePlanner::move_start(Cell start) {
     refresh_rhs(start_state_);
     return;
   }
-  if (heap_pos_[start_state_] >= 0) heap_remove(start_state_);
+  if (heap_pos_[start_state_] != kNotQueued) queue_remove(start_state_);
   start_ = start;
   start_state_ = state(padded(start), kNoDir);
   node_[start_state_].g = kInf;
@@ -471,9 +590,9 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
   // it is the order of the true keys, which (k1, k2, state) makes total.
   long stale = 0;
   bool rekeyed = false;
-  while (!heap_.empty()) {
+  bool first = true;
+  for (;;) {
     const std::uint32_t start = start_state_;
-    const Entry top = heap_.front();
     const Key k_start = key_of(start);
     // The paper's TopKey < CalculateKey(s_start), made safe against rounding: sums of
     // non-integer weights along different routes make exact k1 ties come out a few ulps apart,
@@ -482,9 +601,20 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     // consistent h, a tied state with k2 >= the start's can only lie in the start cell: the
     // extra work is a handful of states.
     const double slack = 1e-9 * std::max(1.0, std::abs(k_start.k1));
-    const bool top_below_start = top.key.k1 <= k_start.k1 + slack;
+    const double stop_at = k_start.k1 + slack;
     // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
-    if (!top_below_start && node_[start].rhs == node_[start].g) break;
+    const bool start_settled = node_[start].rhs == node_[start].g;
+    if (first && heap_.size() > hot_limit_) rekey_all(stop_at);  // heap_ grew: split it again
+    first = false;
+    // The whole queue's minimum is needed if it may be at or below stop_at, or the start is not
+    // settled yet; it is heap_'s top unless that is above bound_ and cold_ holds entries.
+    if (!cold_.empty() && (heap_.empty() || heap_.front().key.k1 > bound_) && (bound_ < stop_at || !start_settled)) {
+      refill();
+    }
+    if (heap_.empty()) break;  // the queue is empty, or all of it is above bound_ >= stop_at
+    const Entry top = heap_.front();
+    const bool top_below_start = top.key.k1 <= stop_at;
+    if (!top_below_start && start_settled) break;
     if (expansions >= term.max_iterations ||
         (expansions > 0 && expansions % kCheckEvery == 0 && clock.elapsed_ms() > term.budget_ms)) {
       return false;
@@ -493,8 +623,8 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     assert(top.key.k2 == std::min(node_[u].g, node_[u].rhs));
     const Key k_new = key_with(u, top.key.k2);
     if (top.key.k1 < k_new.k1) {  // its key went stale as k_m grew
-      if (!rekeyed && ++stale > kRekeyAllAfter && stale * 16 > static_cast<long>(heap_.size())) {
-        rekey_all();
+      if (!rekeyed && ++stale > kRekeyAllAfter && stale * 16 > static_cast<long>(heap_.size() + cold_.size())) {
+        rekey_all(stop_at);
         rekeyed = true;
       } else {
         heap_set(u, k_new);

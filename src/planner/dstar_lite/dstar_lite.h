@@ -34,6 +34,9 @@ class DStarLitePlanner final : public Planner {
   /// every step) and throws std::logic_error if it differs from the fast one.
   void set_check_extraction(bool on) { check_extraction_ = on; }
 
+  /// Queued states held in the far, unsorted part of the queue (diagnostics; see heap_set()).
+  std::size_t far_queue_size() const { return cold_.size(); }
+
   /// Vertex expansions since the last reset (diagnostics).
   long total_expansions() const { return total_expansions_; }
 
@@ -70,7 +73,8 @@ class DStarLitePlanner final : public Planner {
   int dir_of(std::uint32_t s) const;               // its incoming direction (kNoDir when slots_ == 1)
   std::uint32_t state(std::size_t p, int d) const;  // the state of padded cell p entered by d
 
-  // Indexed 4-ary min-heap on (k1, k2, state); the state breaks ties deterministically.
+  // The queue: an indexed 4-ary min-heap on (k1, k2, state), the state breaking ties
+  // deterministically, plus an unsorted far part (see heap_set() in the .cc).
   static bool less(const Entry& a, const Entry& b) {
     if (a.key.k1 != b.key.k1) return a.key.k1 < b.key.k1;
     if (a.key.k2 != b.key.k2) return a.key.k2 < b.key.k2;
@@ -80,7 +84,10 @@ class DStarLitePlanner final : public Planner {
   void heap_remove(std::uint32_t s);
   void sift_up(std::size_t i);
   void sift_down(std::size_t i);
-  void rekey_all();
+  void rekey_all(double at);
+  void queue_remove(std::uint32_t s);
+  void cold_erase(std::size_t i);
+  void refill();
 
   bool initialised_ = false;
   CostModel model_;
@@ -97,8 +104,12 @@ class DStarLitePlanner final : public Planner {
   };
   std::vector<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
   std::vector<std::uint8_t> best_move_;  // per state: the move to its rhs-minimising successor
-  std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued
-  std::vector<Entry> heap_;
+  std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued, <= -2 in cold_
+  std::vector<Entry> heap_;             // the hot part of the queue (see heap_set())
+  std::vector<Entry> cold_;             // the far part: unsorted, every k1 above bound_
+  double bound_ = 0.0;
+  double bound_margin_ = 0.0;
+  std::size_t hot_limit_ = 0;           // heap_ size that triggers a new split
   std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)

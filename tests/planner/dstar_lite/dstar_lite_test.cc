@@ -327,6 +327,51 @@ TEST(DStarLite, SeesChangesThroughCopiesAndLongHistories) {
   expect_matches_exact(planner.solve(request(same_rev, m, start, goal)), same_rev, m, start, goal, "short history");
 }
 
+// A run like the benchmark's, on a lattice big enough that the queue is split (a far part that
+// is refilled as the start's key rises): the robot walks its path, blocks land on the path ahead
+// and are lifted again, and every replan must cost what A* from scratch costs.
+TEST(DStarLite, SplitQueueAgreesWithAStarAlongARun) {
+  for (const double density : {0.0, 0.1}) {
+    Rng rng(77, "test.dstar.split");
+    Lattice lat = density > 0 ? random_lattice(rng, 160, 160, density) : Lattice(160, 160, 1.0);
+    const Cell goal{150, 150};
+    Cell start{4, 4};
+    lat.set_static(start, false);
+    lat.set_static(goal, false);
+    CostModel m;
+    m.connectivity = Connectivity::Eight;
+    m.weights = {1.0, 1.0, 1.0};
+    DStarLitePlanner planner;
+    planner.set_check_extraction(true);
+    PlanResult r = planner.solve(request(lat, m, start, goal));
+    std::size_t most_far = 0;
+    std::vector<std::vector<Cell>> live;
+    for (int step = 0; step < 60 && has_path(r.status) && r.path.size() > 16; ++step) {
+      start = r.path[2];
+      if (live.size() >= 2) {
+        for (Cell c : live.front()) lat.set_static(c, false);
+        live.erase(live.begin());
+      }
+      const Cell centre = r.path[10];
+      std::vector<Cell> placed;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell c{centre.x + dx, centre.y + dy};
+          if (!lat.inside(c) || lat.occupied(c) || c == start || c == goal) continue;
+          lat.set_static(c, true);
+          placed.push_back(c);
+        }
+      }
+      live.push_back(placed);
+      r = planner.solve(request(lat, m, start, goal));
+      expect_matches_exact(r, lat, m, start, goal, "density " + std::to_string(density) + " step " + std::to_string(step));
+      if (::testing::Test::HasFatalFailure()) return;
+      most_far = std::max(most_far, planner.far_queue_size());
+    }
+    EXPECT_GT(most_far, 0u) << "the far part of the queue was never used (density " << density << ")";
+  }
+}
+
 // The differential test: many random changes, each followed by an incremental replan that must
 // agree with a from-scratch A* on the same lattice.
 struct MapCase {
