@@ -36,6 +36,15 @@
 // Changes. A cell x changing occupancy changes: the moves into x; the diagonal moves that cut
 // x's corner; and the clearance term of the moves into x's 8 neighbours. All those edges leave
 // cells within Chebyshev distance 2 of x, so every state of that 5x5 block gets its rhs recomputed.
+// The changed cells come from the lattice's own history of flips (Lattice::changes_since) when it
+// reaches back to the previous call, else from diffing its occupancy against our copy.
+//
+// Speed. Between replans the planner's memory is usually cold (in the benchmark A* runs in
+// between), so the work is arranged to touch little of it: the queue is split into a small heap
+// near the start's key and an unsorted far part (heap_set()); stale keys are refreshed all at once
+// when many surface (compute_shortest_path()); rhs updates that change nothing do not touch the
+// queue (set_rhs()); and the path is read from a per-state best move instead of re-examining every
+// successor (extract_path()). None of this changes which states are expanded, or in what order.
 
 namespace dmiasim {
 namespace {
