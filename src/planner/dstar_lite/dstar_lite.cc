@@ -128,6 +128,13 @@ double DStarLitePlanner::compute_rhs(std::uint32_t s, std::uint8_t& dir) const {
   dir = kNoMove;
   if (is_goal(s)) return 0.0;
   if (!has_out_edges(s)) return kInf;
+  return best_successor(s, dir);
+}
+
+// min over the open moves d of c(s, s + d) + g(s + d), and the lowest minimising d (kNoMove if
+// none is finite).
+double DStarLitePlanner::best_successor(std::uint32_t s, std::uint8_t& dir) const {
+  dir = kNoMove;
   const std::size_t p = cell_index(s);
   const int in_dir = dir_of(s);
   double best = kInf;
@@ -712,21 +719,9 @@ bool DStarLitePlanner::extract_path(Path& path) const {
     Path full{start_};
     std::uint32_t t = start_state_;
     while (cell_index(t) != goal_p_ && full.size() <= max_steps) {
-      const std::size_t p = cell_index(t);
-      const int in_dir = dir_of(t);
-      double best = kInf;
-      std::uint32_t next = 0;
-      for (int d = 0; d < 8; d += dir_step_) {
-        if (!move_open(p, d)) continue;
-        const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
-        const double v = cost(in_dir, d, q) + node_[state(q, d)].g;
-        if (v < best) {
-          best = v;
-          next = state(q, d);
-        }
-      }
-      if (best == kInf) break;
-      t = next;
+      std::uint8_t d;
+      if (best_successor(t, d) == kInf) break;
+      t = state(cell_index(t) + static_cast<std::size_t>(offset_[d]), d);
       full.push_back(cell_of(cell_index(t)));
     }
     if (full != path) throw std::logic_error("DStarLitePlanner: best_move_ path differs from the full extraction");

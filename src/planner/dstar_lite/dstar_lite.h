@@ -57,6 +57,7 @@ class DStarLitePlanner final : public Planner {
   bool extract_path(Path& path) const;
 
   double compute_rhs(std::uint32_t s, std::uint8_t& dir) const;
+  double best_successor(std::uint32_t s, std::uint8_t& dir) const;
   void refresh_rhs(std::uint32_t s);
   void recompute_cell(std::size_t p);
   double cost(int in_dir, int dir, std::size_t to) const;
