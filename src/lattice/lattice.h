@@ -10,6 +10,9 @@
 
 namespace dmiasim {
 
+/// The largest lattice a scenario, map or GPPC patch may ask for (cells).
+inline constexpr long long kMaxLatticeCells = 16'777'216;
+
 class Lattice {
  public:
   Lattice();

@@ -1,12 +1,6 @@
 #include "scenario/gppc.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
 #include "core/error.h"
@@ -15,9 +9,6 @@
 
 namespace dmiasim {
 namespace {
-
-constexpr int kMaxSide = 1 << 15;                    // cells, as the .map reader allows
-constexpr long long kMaxCells = 16'777'216;          // the loader's lattice limit
 
 using text::blank;
 using text::fail;
@@ -35,13 +26,11 @@ class Cursor {
  public:
   explicit Cursor(std::string_view text) : lines_(split_lines(text)) {}
   const Line* next() {
-    while (i_ < lines_.size() && split_fields(lines_[i_].text).empty()) ++i_;
+    while (i_ < lines_.size() && blank(lines_[i_].text)) ++i_;
     return i_ < lines_.size() ? &lines_[i_++] : nullptr;
   }
   /// The line number a message about a missing line should name (one past the last).
-  int eof_line() const {
-    return lines_.empty() ? 1 : lines_.back().number + (lines_.back().text.empty() ? 0 : 1);
-  }
+  int eof_line() const { return text::end_line(lines_); }
 
  private:
   std::vector<Line> lines_;
@@ -92,9 +81,9 @@ GppcScen parse_gppc_scen(const std::string& text, const std::string& file_name) 
       fail(file_name, l.number, t.size() > 1 ? t[1].col : t[0].col, "not a version 2 scenario", header_fix);
     }
   }
-  s.height = header_int(file_name, need("height"), "height", 1, kMaxSide, header_fix);
-  s.width = header_int(file_name, need("width"), "width", 1, kMaxSide, header_fix);
-  if (static_cast<long long>(s.width) * s.height > kMaxCells) {
+  s.height = header_int(file_name, need("height"), "height", 1, text::kMaxGridSide, header_fix);
+  s.width = header_int(file_name, need("width"), "width", 1, text::kMaxGridSide, header_fix);
+  if (static_cast<long long>(s.width) * s.height > kMaxLatticeCells) {
     fail(file_name, 3, 1, std::to_string(s.width) + " x " + std::to_string(s.height) + " cells is too large",
          "allowed: at most 16777216 cells");
   }
@@ -205,10 +194,10 @@ std::vector<GppcPatch> parse_gppc_patches(const std::string& text, const std::st
              "number the patches 0, 1, 2, ... in order");
       }
     }
-    p.height = header_int(file_name, need("height"), "height", 1, kMaxSide, fix);
-    p.width = header_int(file_name, need("width"), "width", 1, kMaxSide, fix);
+    p.height = header_int(file_name, need("height"), "height", 1, text::kMaxGridSide, fix);
+    p.width = header_int(file_name, need("width"), "width", 1, text::kMaxGridSide, fix);
     total_cells += static_cast<long long>(p.width) * p.height;
-    if (total_cells > kMaxCells * 4) {
+    if (total_cells > kMaxLatticeCells * 4) {
       fail(file_name, p.line, 1, "the patches hold more than 67108864 cells in all", "use smaller patches");
     }
     {

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "lattice/lattice.h"
 #include "model/polygon.h"
 #include "scenario/movingai.h"
 #include "scenario/rosmap.h"
@@ -31,7 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Limits (documented in scenarios/README.md, section "Limits").
-constexpr long long kMaxCells = 16'777'216;
+constexpr long long kMaxCells = kMaxLatticeCells;
 constexpr long long kMaxSide = kMaxCells;
 constexpr std::size_t kMaxObstacles = 10'000;
 constexpr std::size_t kMaxPolygonVertices = 1024;

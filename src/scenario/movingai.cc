@@ -1,11 +1,5 @@
 #include "scenario/movingai.h"
 
-#include <cerrno>
-#include <charconv>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
 #include "core/error.h"
@@ -14,7 +8,6 @@
 namespace dmiasim {
 namespace {
 
-constexpr int kMaxSide = 1 << 15;  // cells; far above any MovingAI map
 
 using text::blank;
 using text::fail;
@@ -36,7 +29,7 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
     while (li < lines.size() && blank(lines[li].text)) ++li;
     return li < lines.size() ? &lines[li++] : nullptr;
   };
-  const int eof_line = lines.empty() ? 1 : lines.back().number + (lines.back().text.empty() ? 0 : 1);
+  const int eof_line = text::end_line(lines);
   const char* header_fix = "a MovingAI map starts with 'type octile', 'height H', 'width W', 'map'";
 
   // Header: type, then height and width (either order), then "map".
@@ -59,8 +52,8 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
     if (key == "height" || key == "width") {
       int v = 0;
       if (t.size() != 2) fail(file_name, l->number, t[0].col, "'" + std::string(key) + "' takes one number", header_fix);
-      if (!parse_int(t[1].text, v) || v <= 0 || v > kMaxSide) {
-        fail(file_name, l->number, t[1].col, std::string(key) + " " + quoted(t[1].text) + " is not a whole number in 1.." + std::to_string(kMaxSide),
+      if (!parse_int(t[1].text, v) || v <= 0 || v > text::kMaxGridSide) {
+        fail(file_name, l->number, t[1].col, std::string(key) + " " + quoted(t[1].text) + " is not a whole number in 1.." + std::to_string(text::kMaxGridSide),
              header_fix);
       }
       (key == "height" ? g.height : g.width) = v;

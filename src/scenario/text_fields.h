@@ -26,6 +26,14 @@ std::vector<Token> split_fields(std::string_view line);
 
 inline bool blank(std::string_view line) { return split_fields(line).empty(); }
 
+/// The line number a message about a missing line names: one past the last line.
+inline int end_line(const std::vector<Line>& lines) {
+  return lines.empty() ? 1 : lines.back().number + (lines.back().text.empty() ? 0 : 1);
+}
+
+/// Cells per side the map readers (.map, GPPC patches) accept; far above any benchmark map.
+inline constexpr int kMaxGridSide = 1 << 15;
+
 /// 'text' in quotes for a message; control and non-ASCII bytes are shown as \xNN and text past
 /// 40 characters is cut with "...", so a binary file still gives a one-line, printable message.
 std::string quoted(std::string_view s);

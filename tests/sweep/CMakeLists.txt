@@ -8,7 +8,7 @@ dmiasim_test(sweep_engine_test SOURCES sweep_test.cc DEPS dmiasim::sweep)
 if(TARGET dmiasim)
   # The dmiasim binary itself: SIGINT/SIGTERM sent to a running `dmiasim sweep`, then a resume.
   dmiasim_test(sweep_interrupt_test SOURCES interrupt_test.cc DEPS dmiasim::sweep_core dmiasim::sim)
-  target_compile_definitions(sweep_interrupt_test PRIVATE DMIASIM_BIN="$<TARGET_FILE:dmiasim>")
+  target_compile_definitions(sweep_interrupt_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(sweep_interrupt_test dmiasim)
 
   # Sharding with GNU parallel: the union of --shard K/3 equals the unsharded sweep.
