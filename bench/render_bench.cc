@@ -136,11 +136,7 @@ void BM_Fig7Run(benchmark::State& state) {
       oo.frame_writer = [&renderer](const Snapshot& snap, const std::string& path) { renderer->write_png(snap, path); };
     }
     Simulation sim(model, make_scenario_planner(model));
-    RunWriter writer(oo);
-    sim.set_observer(&writer);
-    sim.run();
-    writer.finish(sim);
-    sim.set_observer(nullptr);
+    run_and_write(sim, oo);
     steps = sim.state().step;
   }
   if (frames) {

@@ -118,14 +118,10 @@ int run_scenario(const RunOptions& o) {
     }
 #endif
     Simulation sim(*model, std::move(planner));
-    RunWriter writer(oo);
-    sim.set_observer(&writer);
     // From here SIGINT/SIGTERM end the run after the current step with outcome "interrupted";
     // the outputs are still finished and moved into place, and the exit code is 128 + signal.
     install_interrupt_handlers();
-    sim.run();
-    const nlohmann::json summary = writer.finish(sim);
-    sim.set_observer(nullptr);
+    const nlohmann::json summary = run_and_write(sim, oo);
 
     const SimState& s = sim.state();
     if (!o.quiet) {

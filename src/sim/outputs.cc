@@ -227,4 +227,15 @@ nlohmann::json RunWriter::finish(const Simulation& sim) {
   return summary;
 }
 
+nlohmann::json run_and_write(Simulation& sim, const OutputOptions& options) {
+  RunWriter writer(options);
+  struct Detach {
+    Simulation& sim;
+    ~Detach() { sim.set_observer(nullptr); }
+  } detach{sim};
+  sim.set_observer(&writer);
+  sim.run();
+  return writer.finish(sim);
+}
+
 }  // namespace dmiasim

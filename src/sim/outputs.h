@@ -83,4 +83,9 @@ class RunWriter final : public SimObserver {
   bool finished_ = false;
 };
 
+/// A whole run with its outputs: attaches a RunWriter for `options` as the simulation's observer,
+/// runs to the end, finishes the writer (summary.json, the folder moved in place) and detaches it.
+/// Returns the summary. Throws OutputError.
+nlohmann::json run_and_write(Simulation& sim, const OutputOptions& options);
+
 }  // namespace dmiasim

@@ -253,11 +253,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       oo.dump_lattice = false;
       oo.version = o.version;
       if (frames_mode != FramesMode::None) oo.frame_writer = o.make_frame_writer(model);
-      RunWriter writer(oo);
-      sim.set_observer(&writer);
-      sim.run();
-      summary = writer.finish(sim);
-      sim.set_observer(nullptr);
+      summary = run_and_write(sim, oo);
     } else {
       sim.run();
       summary = summary_json(sim, o.version);

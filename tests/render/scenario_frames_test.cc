@@ -174,11 +174,7 @@ fs::path run_with_frames(const Model& model, const fs::path& out_dir) {
     renderer->write_png(s, path);
   };
   Simulation sim(model, make_scenario_planner(model));
-  RunWriter writer(oo);
-  sim.set_observer(&writer);
-  sim.run();
-  writer.finish(sim);
-  sim.set_observer(nullptr);
+  run_and_write(sim, oo);
   return out_dir / "frames";
 }
 

@@ -60,11 +60,9 @@ nlohmann::json run_into(const Model& m, const fs::path& dir, bool dump_lattice, 
   oo.dump_lattice = dump_lattice;
   oo.version = "test";
   Simulation sim(m, make_scenario_planner(m));
-  RunWriter w(oo);
-  sim.set_observer(&w);
-  sim.run();
+  const nlohmann::json summary = run_and_write(sim, oo);
   if (events != nullptr) *events = static_cast<long>(sim.events().size());
-  return w.finish(sim);
+  return summary;
 }
 
 TEST(Outputs, WallStats) {
@@ -192,10 +190,7 @@ TEST(Outputs, ExistingFolderIsKeptWithoutForceAndReplacedWithIt) {
   oo.dir = dir.string();
   oo.force = true;
   Simulation sim(m, make_scenario_planner(m));
-  RunWriter w(oo);
-  sim.set_observer(&w);
-  sim.run();
-  w.finish(sim);
+  run_and_write(sim, oo);
   EXPECT_FALSE(fs::exists(dir / "keep.txt"));
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
   fs::remove_all(dir.parent_path());
@@ -217,10 +212,7 @@ TEST(Outputs, FramesGoThroughTheFrameWriter) {
     std::ofstream(path) << snap.step;
   };
   Simulation sim(m, make_scenario_planner(m));
-  RunWriter w(oo);
-  sim.set_observer(&w);
-  sim.run();
-  w.finish(sim);
+  run_and_write(sim, oo);
   const long steps = sim.state().step;
   ASSERT_EQ(names.size(), static_cast<std::size_t>(steps + 1 + 1));  // every step + the one event
   EXPECT_EQ(names[0], "event_0000_step_00000.png");
