@@ -21,6 +21,9 @@ class Lattice;
 enum class PlanStatus {
   Exact,        ///< the optimum of F (exact planners)
   Approximate,  ///< a feasible path, not proven optimal (randomised planners)
+  /// A randomised planner found no collision-free path in its budget: `path` is its best
+  /// (penalised) antibody, shown but never driven; the robot holds its cell and asks again.
+  Infeasible,
   NoPath,       ///< no feasible path exists from start to goal
   Timeout,      ///< the termination condition hit before any feasible path was found
   InvalidStart,
@@ -29,10 +32,17 @@ enum class PlanStatus {
 std::string_view to_string(PlanStatus s);
 inline bool has_path(PlanStatus s) { return s == PlanStatus::Exact || s == PlanStatus::Approximate; }
 
-/// When a planner must stop: a wall-time budget and/or an iteration (generation) cap.
+/// When a planner must stop: a wall-time budget, an iteration (generation) cap, an affinity
+/// evaluation cap, or SIGINT/SIGTERM (core/interrupt.h), which every planner polls in its loop.
 struct Termination {
   double budget_ms = std::numeric_limits<double>::infinity();  ///< wall time, ms
   long max_iterations = std::numeric_limits<long>::max();       ///< expansions or generations
+  /// Clonal planners: affinity evaluations (antibodies scored) per event; compare
+  /// --equal-evaluations sets it. Search planners ignore it.
+  long max_evaluations = std::numeric_limits<long>::max();
+  /// True once a signal asked the program to stop: a planner polls this (cheaply, e.g. every
+  /// few thousand expansions or once per generation) and returns Timeout at once.
+  bool interrupted() const;
 };
 
 /// Definition 3: the danger points (path cells found occupied) and the danger radius R in cells.
@@ -63,7 +73,12 @@ struct PlanResult {
   long iterations = 0;  ///< node expansions (search) or generations (clonal)
   int generations = 0;  ///< clonal planners: generations run (0 for search planners)
   int radius_used = 0;  ///< clonal planners: the danger radius finally used (after widening)
-  bool global_fallback = false;          ///< DMIA: fell back to a global search
+  /// Affinity evaluations: antibodies scored (a full or incremental scoring counts one); the
+  /// axis of compare --equal-evaluations. Search planners leave it 0.
+  long evaluations = 0;
+  /// The path came from an exact search that a clonal planner called as a fallback (only where
+  /// the scenario asks for one: `fallback: exact`). Counted in every table.
+  bool global_fallback = false;
   std::vector<double> best_f_per_generation;  ///< clonal planners: best F after each generation
   double wall_ms = 0.0;                  ///< filled in by the caller
 };
