@@ -1,4 +1,5 @@
-// Makes a planner by the name the scenario and CLI use: astar, dstar-lite, dmia, ais.
+// Makes a planner by the name the scenario and CLI use: dmia, dmia-repair (the hybrid), ais,
+// astar, dstar-lite.
 #pragma once
 
 #include <cstdint>

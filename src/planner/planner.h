@@ -79,6 +79,11 @@ struct PlanResult {
   /// The path came from an exact search that a clonal planner called as a fallback (only where
   /// the scenario asks for one: `fallback: exact`). Counted in every table.
   bool global_fallback = false;
+  /// Searches a clonal planner ran for this event: local A* reconnections of the repair operator
+  /// (cache hits not counted) and global exact searches (the fallback). The stochastic operator
+  /// of `dmia` and `ais` runs none; the BFS reachability check is not counted (it finds no path).
+  long local_searches = 0;
+  long exact_searches = 0;
   std::vector<double> best_f_per_generation;  ///< clonal planners: best F after each generation
   double wall_ms = 0.0;                  ///< filled in by the caller
 };

@@ -128,7 +128,27 @@ struct RobotSpec {
   SourceLoc loc;
 };
 
-/// Parameters shared by the two clonal planners (DMIA-PP and AIS-PP).
+/// The mutation operator of Step 4, by name (`mutation:`).
+enum class MutationOperator {
+  /// The paper's danger mutation with no search in it: cut points a, b around a danger index j,
+  /// a random free via cell, cut -> via -> cut joined by lattice line segments (Definition 4).
+  Stochastic,
+  /// The hybrid's operator: the cut points joined by a least-affinity local A* inside a box.
+  Repair,
+};
+/// What a clonal planner does when no antibody is feasible at the end (`fallback:`).
+enum class ClonalFallback {
+  None,   ///< return the best antibody with status infeasible (the robot holds and asks again)
+  Exact,  ///< the global exact search (counted: PlanResult::global_fallback)
+};
+/// Whether R grows during one event (`widen:`); the paper fixes R.
+enum class RadiusWidening {
+  None,         ///< R fixed (the paper; Fig. 6 runs with R fixed)
+  Feasibility,  ///< double R (up to max_radius) while no antibody is feasible
+  Quality,      ///< Feasibility, and also while a wider area still lowers F (the hybrid)
+};
+
+/// Parameters shared by the clonal planners (DMIA-PP, AIS-PP and the dmia-repair hybrid).
 struct ClonalParams {
   int clones = 50;              ///< N: clones of the memory cell (Step 3)
   int population = 50;          ///< Q: population size of eq. 4 (Step 7)
@@ -140,17 +160,27 @@ struct ClonalParams {
   int max_generations = 300;    ///< generation cap
   double budget_ms = 0.0;       ///< wall-time budget per event; 0 = none
   double infeasible_penalty = 1000.0;  ///< added to F per occupied cell (eq. 3 affinity)
+  MutationOperator mutation = MutationOperator::Stochastic;  ///< Step 4's operator
+  ClonalFallback fallback = ClonalFallback::None;            ///< no feasible antibody: what then
+  RadiusWidening widen = RadiusWidening::None;               ///< R fixed unless asked
 };
 
 struct DmiaParams : ClonalParams {
-  int danger_radius = 4;  ///< R in cells (Definition 3)
-  int max_radius = 64;    ///< widening stops here, then a global search
+  int danger_radius = 4;  ///< R in cells (Definition 3); AIS-PP uses the same R for its via cell
+  int max_radius = 64;    ///< widening (if any) stops here
 };
 
 struct AisParams : ClonalParams {};
 
+/// The names of the enums above as the scenario file spells them.
+inline const char* to_name(MutationOperator m) { return m == MutationOperator::Repair ? "repair" : "stochastic"; }
+inline const char* to_name(ClonalFallback f) { return f == ClonalFallback::Exact ? "exact" : "none"; }
+inline const char* to_name(RadiusWidening w) {
+  return w == RadiusWidening::Quality ? "quality" : w == RadiusWidening::Feasibility ? "feasibility" : "none";
+}
+
 struct PlannerSpec {
-  std::string algorithm = "dmia";  ///< astar | dstar-lite | dmia | ais
+  std::string algorithm = "dmia";  ///< astar | dstar-lite | dmia | dmia-repair | ais
   DmiaParams dmia;
   AisParams ais;
   SourceLoc loc;

@@ -91,7 +91,7 @@ Termination Simulation::termination() const {
   Termination t;
   const PlannerSpec& ps = model_.spec.planner;
   const ClonalParams* clonal = nullptr;
-  if (ps.algorithm == "dmia") clonal = &ps.dmia;
+  if (ps.algorithm == "dmia" || ps.algorithm == "dmia-repair") clonal = &ps.dmia;  // the hybrid reads planner.dmia
   if (ps.algorithm == "ais") clonal = &ps.ais;
   if (clonal != nullptr) {
     if (clonal->budget_ms > 0.0) t.budget_ms = clonal->budget_ms;

@@ -1,24 +1,30 @@
 #include "planner/clonal/ais.h"
 
+#include <algorithm>
+
 namespace dmiasim {
 
-AisPlanner::AisPlanner(const AisParams& params, std::uint64_t seed)
-    : params_(params), seed_(seed), rng_(seed, "planner.ais") {}
+AisPlanner::AisPlanner(const AisParams& params, std::uint64_t seed, int radius, int max_radius)
+    : params_(params),
+      seed_(seed),
+      radius_(std::max(1, radius)),
+      max_radius_(std::max(radius_, max_radius)),
+      rng_(seed, "planner.ais") {}
 
 void AisPlanner::reset() { rng_ = Rng(seed_, "planner.ais"); }
 
 PlanResult AisPlanner::solve(const PlanRequest& request) {
   ClonalMode mode;
-  mode.scope = MutationScope::WholePath;
-  mode.radius = kReach;
-  mode.max_radius = kMaxReach;
-  mode.idle_without_danger = false;
-  mode.infeasible_stall = 0;  // the full g*
-  mode.widen_while_improving = false;        // no danger area to widen: mutations reach everywhere
+  mode.scope = MutationScope::WholePath;  // "In AIS-PP, the area of the mutation operator was the whole path"
+  mode.radius = radius_;
+  mode.max_radius = max_radius_;
+  mode.widen = params_.widen;
+  mode.fallback = params_.fallback;
+  mode.idle_without_danger = false;  // no danger signal: AIS always optimises
+  mode.infeasible_stall = 0;         // the full g*: its mutations land on the danger only now and then
   mode.whole_initial_line_in_danger = false;  // no danger area
-  PlanRequest req = request;
-  req.danger.radius = 0;  // the danger radius is DMIA's; AIS mutates with its own reach
-  return solve_clonal(req, params_, mode, rng_, ws_);
+  // request.danger.radius (the simulation's R) is AIS-PP's R too; its points play no part.
+  return solve_clonal(request, params_, mode, rng_, ws_);
 }
 
 }  // namespace dmiasim

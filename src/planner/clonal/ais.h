@@ -1,5 +1,7 @@
-// AIS-PP, the paper's baseline: conventional clonal selection with the same operators as
-// DMIA-PP, but mutation and crossover anywhere along the whole path (no danger area).
+// AIS-PP, the paper's baseline: conventional clonal selection with DMIA-PP's operators, but
+// mutation and crossover anywhere along the whole path (no danger area). By default the same
+// stochastic mutation as DMIA-PP with the same R for its cut range and via cell, R fixed, no
+// exact fallback.
 #pragma once
 
 #include <cstdint>
@@ -13,22 +15,21 @@ namespace dmiasim {
 
 class AisPlanner final : public Planner {
  public:
-  /// Random numbers from Rng(seed, "planner.ais").
-  AisPlanner(const AisParams& params, std::uint64_t seed);
+  /// Random numbers from Rng(seed, "planner.ais"). `radius` is R when the request gives none
+  /// (the simulation gives planner.dmia.danger_radius: the same R as DMIA-PP); `max_radius`
+  /// bounds widening, if params.widen asks for any.
+  AisPlanner(const AisParams& params, std::uint64_t seed, int radius = DmiaParams{}.danger_radius,
+             int max_radius = DmiaParams{}.max_radius);
   std::string_view name() const override { return "ais"; }
   /// Starts from request.memory like DMIA-PP (the straight line when empty) and always
   /// optimises the whole path, danger or not.
   PlanResult solve(const PlanRequest& request) override;
   void reset() override;
 
-  /// Cells a mutation reaches from its anchor (index range and box half-size), the analogue of
-  /// DMIA's R; widened like R (up to kMaxReach) only when no feasible path was found.
-  static constexpr int kReach = 4;
-  static constexpr int kMaxReach = 64;
-
  private:
   AisParams params_;
   std::uint64_t seed_;
+  int radius_, max_radius_;
   Rng rng_;
   ClonalWorkspace ws_;
 };

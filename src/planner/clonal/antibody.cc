@@ -12,6 +12,7 @@ void ScoreContext::reset(const Lattice& lat, const CostModel& cost, double infea
   lat_ = &lat;
   cost_ = &cost;
   penalty_ = infeasible_penalty;
+  evaluations_ = 0;
   const std::size_t n = static_cast<std::size_t>(lat.size());
   if (near_stamp_.size() != n) {
     near_stamp_.assign(n, 0);
@@ -84,6 +85,7 @@ void ScoreContext::score(Antibody& ab) {
   // The first cell is the robot's: an occupied or outside start is not the path's fault.
   ab.affinity = ab.f + penalty_ * ab.violations;
   ab.hash = path_hash(ab.path);
+  ++evaluations_;
 }
 
 std::uint64_t path_hash(std::span<const Cell> path) {

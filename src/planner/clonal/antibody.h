@@ -44,8 +44,12 @@ class ScoreContext {
   MoveScore move(std::span<const Cell> path, int k);
   /// Sum of move() over k in [lo, hi] (clamped to the path).
   MoveScore moves(std::span<const Cell> path, int lo, int hi);
-  /// Scores the whole antibody (f, violations, affinity, hash).
+  /// Scores the whole antibody (f, violations, affinity, hash); counts one evaluation.
   void score(Antibody& ab);
+  /// An antibody scored incrementally (over its changed moves only) counts one evaluation too.
+  void count_incremental() { ++evaluations_; }
+  /// Affinity evaluations since reset(): the axis of compare --equal-evaluations.
+  long evaluations() const { return evaluations_; }
 
  private:
   const Lattice* lat_ = nullptr;
@@ -54,6 +58,7 @@ class ScoreContext {
   std::vector<std::uint32_t> near_stamp_;
   std::vector<std::uint8_t> near_;
   std::uint32_t epoch_ = 0;
+  long evaluations_ = 0;
 };
 
 /// FNV-1a over the cells of a path.

@@ -10,11 +10,14 @@
 
 namespace dmiasim {
 
-bool ClonalSearch::mutate_clone(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
-                                ScoreContext& sc, Rng& rng) {
-  // A few tries: a draw can pick a segment that reconnects to exactly what was there.
+bool ClonalSearch::mutate_clone(Antibody& ab, MutationOperator op, MutationScope scope, int radius,
+                                const DangerArea& area, ScoreContext& sc, Rng& rng) {
+  // A few tries: a draw can pick a segment that reconnects to exactly what was there (or, for the
+  // stochastic operator, a via cell that is not free or a line that leaves the area).
   for (int attempt = 0; attempt < kMutationTries; ++attempt) {
-    if (ops_.mutate(ab, scope, radius, area, sc, rng)) return true;
+    const bool changed = op == MutationOperator::Stochastic ? ops_.mutate_stochastic(ab, scope, radius, area, sc, rng)
+                                                            : ops_.mutate_repair(ab, scope, radius, area, sc, rng);
+    if (changed) return true;
   }
   return false;
 }
@@ -38,22 +41,26 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
     // T_m. A clone left unmutated (or that reconnects unchanged) is a copy of its parent, which
     // is in the pool already: Step 4 would delete it as "the same one", so it is never built.
     // If the draw mutates none, one clone of the best is mutated, so every generation explores.
+    // Every mutated clone is one affinity evaluation: the evaluation cap is checked before each.
     std::size_t n_active = 0;
     auto spawn = [&](const Antibody& parent) {
       if (n_active == clones_.size()) clones_.emplace_back();
       Antibody& c = clones_[n_active];
       c = parent;
-      if (mutate_clone(c, scope, radius, area, sc, rng)) ++n_active;
+      if (mutate_clone(c, params.mutation, scope, radius, area, sc, rng)) ++n_active;
     };
-    for (std::size_t i = 0; i < parents_.size(); ++i) {
-      for (int k = 0; k < counts_[i]; ++k) {
+    for (std::size_t i = 0; i < parents_.size() && limits.can_evaluate(1); ++i) {
+      for (int k = 0; k < counts_[i] && limits.can_evaluate(1); ++k) {
         if (rng.bernoulli(params.mutation_rate)) spawn(parents_[i]);
       }
     }
-    if (n_active == 0) spawn(parents_[0]);
-    // Crossover of consecutive pairs with probability T_x.
+    if (n_active == 0 && limits.can_evaluate(1)) spawn(parents_[0]);
+    if (n_active == 0 && !limits.can_evaluate(1)) break;  // the evaluation cap: no generation left
+    // Crossover of consecutive pairs with probability T_x (two evaluations: both children).
     for (std::size_t i = 0; i + 1 < n_active; i += 2) {
-      if (rng.bernoulli(params.crossover_rate)) ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng);
+      if (limits.can_evaluate(2) && rng.bernoulli(params.crossover_rate)) {
+        ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng);
+      }
     }
     for (std::size_t i = 0; i < n_active; ++i) clones_[i].hash = path_hash(clones_[i].path);
     ++out.generations;
@@ -212,9 +219,18 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   }
 
   ws.score.reset(lat, m, params.infeasible_penalty);
+  const long searches_before = ws.search.searches_run();
+  auto finish = [&](PlanStatus status, Path path) {
+    result.status = status;
+    result.iterations = result.generations;
+    result.evaluations = ws.score.evaluations();
+    result.local_searches = ws.search.searches_run() - searches_before;
+    result.path = std::move(path);
+    if (!result.path.empty()) result.cost = evaluate(m, lat, result.path);
+  };
   Antibody memory;
   memory.path = initial_memory(request, ws.loops);
-  ws.score.score(memory);
+  ws.score.score(memory);  // Step 1: P^M is the first antibody scored (one evaluation)
   const double memory_f = memory.f;  // the memory cell's F terms, before any repair
 
   // Step 0 / Definition 2: the danger points are the signalled ones plus every cell of the memory
@@ -238,62 +254,69 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
 
   // Step 2: no danger signal, nothing to do.
   if (mode.idle_without_danger && points.empty() && memory.feasible()) {
-    result.status = PlanStatus::Approximate;
-    result.path = memory.path;
-    result.cost = evaluate(m, lat, result.path);
+    finish(PlanStatus::Approximate, memory.path);
     return result;
   }
 
   ClonalLimits limits;
   limits.clock = &clock;
+  limits.score = &ws.score;
+  limits.termination = &request.termination;
   limits.budget_ms = request.termination.budget_ms;
   if (params.budget_ms > 0.0) limits.budget_ms = std::min(limits.budget_ms, params.budget_ms);
   limits.max_generations = request.termination.max_iterations;
+  limits.max_evaluations = request.termination.max_evaluations;
 
+  // R is fixed unless the scenario asks for widening (the paper fixes R; Fig. 6 varies it across
+  // runs, never within one). With feasibility widening a run that finds nothing feasible ends
+  // sooner (mode.infeasible_stall), so R doubles soon; without it the run keeps g*.
+  const bool widen_for_feasibility = mode.widen != RadiusWidening::None;
+  const int infeasible_stall = widen_for_feasibility ? mode.infeasible_stall : 0;
   bool found = false, checked_reachable = false;
-  Antibody best;
+  Antibody best = memory;
   for (;;) {
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, radius);
     ClonalSearch::Outcome run = ws.search.run(memory, params, mode.scope, radius, ws.area, ws.score, rng, limits,
-                                              result.best_f_per_generation, mode.infeasible_stall);
+                                              result.best_f_per_generation, infeasible_stall);
     result.generations += run.generations;
     result.radius_used = radius;
-    if (run.best.feasible()) {
-      best = std::move(run.best);
+    best = std::move(run.best);
+    if (best.feasible()) {
       found = true;
       break;
     }
     if (!checked_reachable) {
+      // Not a fallback: a BFS that answers only whether any feasible path exists (it returns
+      // none), so an unreachable goal is NoPath, as the exact planner says, not "infeasible".
       checked_reachable = true;
       if (!reachable(lat, m, start, goal, ws)) {
-        result.status = PlanStatus::NoPath;
-        result.iterations = result.generations;
+        finish(PlanStatus::NoPath, {});
         return result;
       }
     }
-    if (radius >= mode.max_radius || limits.exhausted()) break;
-    // Nothing feasible inside this area: double R and go on from the best so far.
+    if (!widen_for_feasibility || radius >= mode.max_radius || limits.exhausted()) break;
+    // Feasibility widening (asked for): double R and go on from the best so far.
     radius = std::min(2 * radius, std::max(radius, mode.max_radius));
-    memory = std::move(run.best);
+    memory = best;
     add_violations(memory.path);
   }
 
-  // Quality widening: the detour that is best inside the area of radius R may still be far from
-  // the best path (the optimum can leave the area). Go on from the converged best at 2R, 4R, ...
-  // while a round lowers F by widen_gain, within max_radius and the budget. Skipped when the
-  // repair of a memory cell costs little over its own F: if that was optimal before the change
-  // (new obstacles only raise F*), a wider area cannot gain more than this difference.
-  // The first plan's straight line was never a good path (its F even counts cells inside
-  // obstacles), so there the bound does not apply.
+  // Quality widening (asked for: the hybrid's default): the detour that is best inside the area
+  // of radius R may still be far from the best path (the optimum can leave the area). Go on from
+  // the converged best at 2R, 4R, ... while a round lowers F by widen_gain, within max_radius and
+  // the budget. Skipped when the repair of a memory cell costs little over its own F: if that was
+  // optimal before the change (new obstacles only raise F*), a wider area cannot gain more than
+  // this difference. The first plan's straight line was never a good path (its F even counts
+  // cells inside obstacles), so there the bound does not apply.
   auto worth_widening = [&] { return first_plan || best.f - memory_f > mode.widen_gain * best.f; };
-  while (found && mode.widen_while_improving && radius < mode.max_radius && !limits.exhausted() &&
+  while (found && mode.widen == RadiusWidening::Quality && radius < mode.max_radius && !limits.exhausted() &&
          worth_widening()) {
     const int wider = std::min(2 * radius, mode.max_radius);
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
     ClonalParams round = params;
     if (mode.widen_stall > 0) round.stall_generations = std::min(params.stall_generations, mode.widen_stall);
     ClonalSearch::Outcome run = ws.search.run(best, round, mode.scope, wider, ws.area, ws.score, rng, limits,
-                                              result.best_f_per_generation, mode.infeasible_stall);
+                                              result.best_f_per_generation, infeasible_stall);
     result.generations += run.generations;
     radius = wider;
     result.radius_used = wider;
@@ -303,22 +326,29 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     if (!paid) break;
   }
 
-  result.iterations = result.generations;
+  // SIGINT/SIGTERM: stop at once (no exact search), nothing to drive.
+  if (limits.interrupted) {
+    finish(PlanStatus::Timeout, std::move(best.path));
+    return result;
+  }
   if (found) {
-    result.path = std::move(best.path);
-    result.status = PlanStatus::Approximate;
-  } else {
-    // Last resort: the global exact search (past the budget if need be: never an infeasible path).
+    finish(PlanStatus::Approximate, std::move(best.path));
+    return result;
+  }
+  if (mode.fallback == ClonalFallback::Exact) {
+    // The scenario asked for it: the global exact search (past the budget if need be), counted.
     PlanResult exact = plan_exact(lat, m, start, goal);
+    result.exact_searches = 1;
     if (!has_path(exact.status)) {
-      result.status = exact.status;
+      finish(exact.status, {});
       return result;
     }
-    result.path = std::move(exact.path);
-    result.status = PlanStatus::Approximate;
     result.global_fallback = true;
+    finish(PlanStatus::Approximate, std::move(exact.path));
+    return result;
   }
-  result.cost = evaluate(m, lat, result.path);
+  // No feasible antibody and no fallback: the best antibody, shown but never driven.
+  finish(PlanStatus::Infeasible, std::move(best.path));
   return result;
 }
 

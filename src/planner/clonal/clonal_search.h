@@ -1,6 +1,7 @@
 // The clonal selection loop of DMIA-PP and AIS-PP (paper Steps 3-7) and the solve() they share:
 // the memory cell, the danger area, widening R when nothing feasible was found, and the global
-// fallback. The two planners differ only in MutationScope (and their parameter defaults).
+// fallback (only where asked). The planners differ in MutationScope, the operator and the
+// widening/fallback options (ClonalMode).
 #pragma once
 
 #include <vector>
@@ -16,11 +17,20 @@ namespace dmiasim {
 /// When a run of Step 5 must stop besides g* (shared by all widening rounds of one solve()).
 struct ClonalLimits {
   const Stopwatch* clock = nullptr;
+  const ScoreContext* score = nullptr;     ///< counts the affinity evaluations
+  const Termination* termination = nullptr;  ///< polled for SIGINT/SIGTERM (null: never)
   double budget_ms = 0.0;      ///< +inf: none
   long max_generations = 0;    ///< over the whole solve() (request.termination.max_iterations)
+  long max_evaluations = 0;    ///< over the whole solve() (request.termination.max_evaluations)
   long generations_done = 0;   ///< so far in this solve()
-  bool exhausted() const {
-    return generations_done >= max_generations || clock->elapsed_ms() >= budget_ms;
+  bool interrupted = false;    ///< a signal was seen (sticky)
+  /// Whether `k` more antibodies may be scored (checked before each clone and each crossover).
+  bool can_evaluate(long k) const { return score->evaluations() + k <= max_evaluations; }
+  /// Polled once per generation (Step 5) and between the rounds of a solve().
+  bool exhausted() {
+    if (!interrupted && termination != nullptr && termination->interrupted()) interrupted = true;
+    return interrupted || generations_done >= max_generations || score->evaluations() >= max_evaluations ||
+           clock->elapsed_ms() >= budget_ms;
   }
 };
 
@@ -39,10 +49,13 @@ class ClonalSearch {
               const DangerArea& area, ScoreContext& sc, Rng& rng, ClonalLimits& limits,
               std::vector<double>& best_per_generation, int infeasible_stall = 0);
 
-  /// Step 4 on one clone: one mutation (Operators::mutate), retried up to kMutationTries times
-  /// when the draw happens to reconnect the segment unchanged. False if it stayed unchanged.
-  bool mutate_clone(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
-                    Rng& rng);
+  /// Step 4 on one clone: one mutation by `op`, retried up to kMutationTries times when the draw
+  /// happens to leave the antibody unchanged (or is rejected). False if it stayed unchanged.
+  bool mutate_clone(Antibody& ab, MutationOperator op, MutationScope scope, int radius, const DangerArea& area,
+                    ScoreContext& sc, Rng& rng);
+
+  /// Local A* searches the repair operator has run (cumulative; 0 with the stochastic one).
+  long searches_run() const { return ops_.searches_run(); }
 
   static constexpr int kMutationTries = 3;
 
@@ -53,26 +66,26 @@ class ClonalSearch {
   std::vector<double> fitness_;
 };
 
-/// How the shared solve() runs for one planner.
+/// How the shared solve() runs for one planner. The mutation operator is ClonalParams::mutation.
 struct ClonalMode {
   MutationScope scope = MutationScope::DangerArea;
-  int radius = 4;       ///< R (DMIA: the danger radius; AIS: the reach of a mutation)
-  int max_radius = 64;  ///< widening stops here, then the exact search
+  int radius = 4;       ///< R when the request gives none (DMIA: danger radius; AIS: the same R)
+  int max_radius = 64;  ///< widening (if any) stops here
+  /// Whether and when R grows within one event (the paper fixes R: None).
+  RadiusWidening widen = RadiusWidening::None;
+  /// No feasible antibody at the end: the best antibody as Infeasible, or the exact search.
+  ClonalFallback fallback = ClonalFallback::None;
   /// DMIA (Step 2): with no danger point and a feasible memory cell, s = 0 and the memory cell is
   /// returned as it is. AIS has no danger signal and always optimises.
   bool idle_without_danger = true;
-  /// DMIA: generations without progress after which a run with no feasible antibody gives up,
-  /// so R is widened soon (every mutation is aimed at the danger, so more rarely helps). 0 = g*
-  /// (AIS: a mutation anywhere hits the danger only now and then, so it gets the full g*).
+  /// With feasibility widening only: generations without progress after which a run with no
+  /// feasible antibody gives up, so R is widened soon. 0 = g*.
   int infeasible_stall = 3;
-  /// DMIA: once a feasible best has converged at R, run again at 2R (up to max_radius) from it
-  /// while the wider round still lowers F; the area stays centred on the danger points.
-  bool widen_while_improving = true;
-  /// Generations without progress that end a wider round (the first round keeps g*).
+  /// Quality widening: generations without progress that end a wider round (the first keeps g*).
   int widen_stall = 2;
-  /// Widening goes on only while it can pay: the best still costs more than the memory cell's own
-  /// F (its terms, ignoring the danger) by this fraction of F, and the last wider round lowered F
-  /// by at least this fraction.
+  /// Quality widening goes on only while it can pay: the best still costs more than the memory
+  /// cell's own F (its terms, ignoring the danger) by this fraction of F, and the last wider round
+  /// lowered F by at least this fraction.
   double widen_gain = 0.01;
   /// DMIA, first plan (no memory cell): every cell of the straight line P_0^M is a danger point
   /// (Step 1 sets s = 1 for the whole "inappropriate" path), not only its occupied cells.
@@ -100,7 +113,11 @@ Path initial_memory(const PlanRequest& request, std::vector<int>& loop_scratch);
 /// Whether a feasible path from start to goal exists (BFS over move_allowed).
 bool reachable(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, ClonalWorkspace& ws);
 
-/// The solve() of both clonal planners.
+/// The solve() of the clonal planners. Stops on g*, max_generations, the budget, the request's
+/// max_iterations (generations) and max_evaluations (checked before each antibody is scored), or
+/// a signal (polled once per generation; status Timeout). No feasible antibody: NoPath if the BFS
+/// finds start and goal disconnected, else the exact search if mode.fallback asks for it, else
+/// the best antibody with status Infeasible.
 PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, const ClonalMode& mode,
                         Rng& rng, ClonalWorkspace& ws);
 

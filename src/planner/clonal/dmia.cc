@@ -2,18 +2,24 @@
 
 namespace dmiasim {
 
+ClonalMode dmia_mode(const DmiaParams& params) {
+  ClonalMode mode;
+  mode.scope = MutationScope::DangerArea;  // Definition 4
+  mode.radius = params.danger_radius;
+  mode.max_radius = params.max_radius;
+  mode.widen = params.widen;
+  mode.fallback = params.fallback;
+  mode.idle_without_danger = true;  // Step 2: s = 0, nothing to do
+  return mode;
+}
+
 DmiaPlanner::DmiaPlanner(const DmiaParams& params, std::uint64_t seed)
     : params_(params), seed_(seed), rng_(seed, "planner.dmia") {}
 
 void DmiaPlanner::reset() { rng_ = Rng(seed_, "planner.dmia"); }
 
 PlanResult DmiaPlanner::solve(const PlanRequest& request) {
-  ClonalMode mode;
-  mode.scope = MutationScope::DangerArea;  // Definition 4
-  mode.radius = params_.danger_radius;
-  mode.max_radius = params_.max_radius;
-  mode.idle_without_danger = true;
-  return solve_clonal(request, params_, mode, rng_, ws_);
+  return solve_clonal(request, params_, dmia_mode(params_), rng_, ws_);
 }
 
 }  // namespace dmiasim

@@ -1,5 +1,6 @@
-// DMIA-PP, the Danger Model Immune Algorithm path planner (the paper's algorithm): clonal
-// selection from the memory cell where mutation and crossover act only in the danger area.
+// DMIA-PP, the Danger Model Immune Algorithm path planner (the paper's algorithm, `dmia`):
+// clonal selection from the memory cell where mutation and crossover act only in the danger
+// area. By default the stochastic danger mutation (no search in it), R fixed, no exact fallback.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,9 @@
 #include "scenario/spec.h"
 
 namespace dmiasim {
+
+/// The ClonalMode of DMIA-PP for these parameters (operator, widening and fallback as given).
+ClonalMode dmia_mode(const DmiaParams& params);
 
 class DmiaPlanner final : public Planner {
  public:

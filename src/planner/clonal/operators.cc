@@ -72,6 +72,7 @@ bool Operators::search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext
   slot.epoch = cache_epoch_;
   slot.key = key;
   slot.cells.clear();
+  ++searches_run_;
   slot.found = search_uncached(from, in_dir, to, out_dir, sc, slot.cells);
   if (slot.found) out.insert(out.end(), slot.cells.begin() + (skip_first ? 1 : 0), slot.cells.end());
   return slot.found;
@@ -300,8 +301,8 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   return true;
 }
 
-bool Operators::mutate(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
-                       Rng& rng) {
+bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
+                              ScoreContext& sc, Rng& rng) {
   const Lattice& lat = sc.lattice();
   const Path& p = ab.path;
   const int n = static_cast<int>(p.size());
@@ -370,6 +371,110 @@ bool Operators::mutate(Antibody& ab, MutationScope scope, int radius, const Dang
   ab.f += after.f - before.f;
   ab.violations += after.violations - before.violations;
   ab.affinity = ab.f + sc.penalty() * ab.violations;
+  sc.count_incremental();
+  return true;
+}
+
+bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
+                                  ScoreContext& sc, Rng& rng) {
+  const Lattice& lat = sc.lattice();
+  const Connectivity conn = sc.cost().connectivity;
+  const Path& p = ab.path;
+  const int n = static_cast<int>(p.size());
+  if (n < 2) return false;
+  const int r = std::max(1, radius);
+  const bool danger = scope == MutationScope::DangerArea;
+  // The danger index j. Definition 4: "the value of point p_j is 1" (occupied), inside the area.
+  // Once the antibody has no such point it is feasible there, and Steps 4-7 go on improving it
+  // until g*: then j is any of its cells in the area (the paper is silent; this keeps the
+  // mutation confined to the area, as Definition 4 asks). AIS-PP: j anywhere ("the area of the
+  // mutation operator was the whole path").
+  int j = -1;
+  if (danger) {
+    int count = 0;
+    for (int k = 1; k < n; ++k) {
+      if (area.contains(p[k]) && lat.occupied(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
+    }
+    if (count == 0) {
+      for (int k = 0; k < n; ++k) {
+        if (area.contains(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
+      }
+    }
+    if (count == 0) return false;
+  } else {
+    j = rng.uniform_int(0, n - 1);
+  }
+  // Cut points in Definition 4's index range [j-R, j+R], on either side of j.
+  int a = std::max(0, j - rng.uniform_int(1, r));
+  int b = std::min(n - 1, j + rng.uniform_int(1, r));
+  if (danger) {
+    // Only cells inside the danger area may be replaced: stop [a, b] at the first cell outside.
+    for (int i = j - 1; i > a; --i) {
+      if (!area.contains(p[i])) {
+        a = i;
+        break;
+      }
+    }
+    for (int i = j + 1; i < b; ++i) {
+      if (!area.contains(p[i])) {
+        b = i;
+        break;
+      }
+    }
+  }
+  if (b <= a) return false;
+  // A random free via cell in the square |x - x_j| < R, |y - y_j| < R around p_j (Definition 3's
+  // square; DMIA-PP: also inside the danger area). A few draws; none free: no mutation.
+  const Cell cj = p[j];
+  const int reach = r - 1;
+  Cell via{};
+  bool have_via = false;
+  for (int attempt = 0; attempt < kViaDraws && !have_via; ++attempt) {
+    via = {rng.uniform_int(cj.x - reach, cj.x + reach), rng.uniform_int(cj.y - reach, cj.y + reach)};
+    have_via = lat.free(via) && (!danger || area.contains(via));
+  }
+  if (!have_via) return false;
+  // cut -> via -> cut by lattice lines (Bresenham; 4-connected: x then y). They may cross
+  // obstacles: the antibody then carries the eq. 3 penalty and selection removes it.
+  segment_ = straight_line(p[a], via, conn);
+  leg_ = straight_line(via, p[b], conn);
+  segment_.insert(segment_.end(), leg_.begin() + 1, leg_.end());
+  if (danger) {
+    for (std::size_t i = 1; i + 1 < segment_.size(); ++i) {
+      if (!area.contains(segment_[i])) return false;  // a line left the area: not a danger mutation
+    }
+  }
+  const int old_len = b - a + 1;
+  if (static_cast<int>(segment_.size()) == old_len && std::equal(segment_.begin(), segment_.end(), p.begin() + a)) {
+    return false;
+  }
+  spliced_.assign(p.begin(), p.begin() + a);
+  spliced_.insert(spliced_.end(), segment_.begin(), segment_.end());
+  spliced_.insert(spliced_.end(), p.begin() + b + 1, p.end());
+  const std::size_t unlooped = spliced_.size();
+  remove_loops(spliced_, lat.width(), lat.height(), seen_);
+  if (spliced_.size() == unlooped) {
+    const ScoreContext::MoveScore before = sc.moves(p, a + 1, b + 1);
+    const int new_b = a + static_cast<int>(segment_.size()) - 1;
+    const ScoreContext::MoveScore after = sc.moves(spliced_, a + 1, new_b + 1);
+    ab.path.swap(spliced_);
+    ab.f += after.f - before.f;
+    ab.violations += after.violations - before.violations;
+    ab.affinity = ab.f + sc.penalty() * ab.violations;
+    sc.count_incremental();
+    return true;
+  }
+  // A loop with the kept part was cut. DMIA-PP: the new cells all lie in the area, so the cells
+  // outside it are a subsequence of the old ones; the same count means none was cut away.
+  if (danger) {
+    auto outside = [&](const Path& q) {
+      return std::count_if(q.begin(), q.end(), [&](Cell c) { return !area.contains(c); });
+    };
+    if (outside(spliced_) != outside(p)) return false;
+  }
+  if (spliced_ == p) return false;
+  ab.path.swap(spliced_);
+  sc.score(ab);
   return true;
 }
 

@@ -44,14 +44,34 @@ enum class MutationScope {
 /// churn per generation once warm).
 class Operators {
  public:
-  /// One mutation of `ab` in place: pick anchor indices j <= j2 (DangerArea: occupied cells of the
-  /// antibody if it has any, as in Definition 4, else any of its cells inside the area; WholePath:
-  /// one index, j2 = j; j2 - j <= 2R), pick a in [j-R, j-1] and b in [j2+1, j2+R], cut path(a, b) out and reconnect path[a]
-  /// to path[b] by reconnect(). DangerArea: [a, b] is shrunk so every replaced cell lies in the
-  /// area, and every new cell does too. Updates f / violations / affinity incrementally (hash is
-  /// left stale). False if nothing changed.
-  bool mutate(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
-              Rng& rng);
+  /// The paper's danger mutation (Definition 4), no search in it: draw a danger index j
+  /// (DangerArea: an occupied cell of the antibody inside the area, or once it has none any of
+  /// its cells inside the area; WholePath: any index of the path), cut points a in [j-R, j-1]
+  /// and b in [j+1, j+R], a random free via cell v in the square |x - x_j| < R, |y - y_j| < R
+  /// (DangerArea: also inside the area, Definition 3), and replace path(a, b) by the lattice
+  /// lines path[a] -> v -> path[b] (straight_line(), contiguous under the connectivity). The new
+  /// cells may cross obstacles: the antibody keeps its eq. 3 penalty. DangerArea: every replaced
+  /// and every new cell lies in the area, so cells outside it never change. Loops with the kept
+  /// part are removed. Scores the antibody (incrementally when no loop was cut) and counts one
+  /// evaluation; hash is left stale. False if nothing changed (no evaluation counted).
+  bool mutate_stochastic(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
+                         ScoreContext& sc, Rng& rng);
+
+  /// The hybrid's repair mutation (dmia-repair): pick anchor indices j <= j2 (DangerArea: occupied
+  /// cells of the antibody if it has any, as in Definition 4, else any of its cells inside the
+  /// area; WholePath: one index, j2 = j; j2 - j <= 2R), pick a in [j-R, j-1] and b in [j2+1, j2+R],
+  /// cut path(a, b) out and reconnect path[a] to path[b] by reconnect() (a local A*). DangerArea:
+  /// [a, b] is shrunk so every replaced cell lies in the area, and every new cell does too. Updates
+  /// f / violations / affinity incrementally and counts one evaluation (hash is left stale).
+  /// False if nothing changed.
+  bool mutate_repair(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
+                     Rng& rng);
+
+  /// Draws of a free via cell before mutate_stochastic() gives up.
+  static constexpr int kViaDraws = 8;
+
+  /// Local A* searches run so far (cache hits excluded); only mutate_repair() runs any.
+  long searches_run() const { return searches_run_; }
 
   /// The randomised reconnection: a least-affinity route from path[a] to path[b] through the
   /// allowed cells of the box around `anchor` and `anchor2` (+- radius), either direct or through a random via cell
@@ -64,8 +84,9 @@ class Operators {
                  MutationScope scope,
                  const DangerArea& area, ScoreContext& sc, Rng& rng, Path& segment);
 
-  /// Crossover: at a cell both antibodies visit (inside the area for DangerArea) after which they
-  /// differ, swap their tails; loops that form are removed. Rescores both. False if no such cell.
+  /// Crossover: at a cell both antibodies visit (inside the area for DangerArea, with as many
+  /// outside cells before it in both) after which they differ, swap their tails; loops that form
+  /// are removed. Rescores both (two evaluations). False if no such cell (nothing scored).
   bool crossover(Antibody& x, Antibody& y, MutationScope scope, const DangerArea& area, ScoreContext& sc,
                  Rng& rng);
 
@@ -113,6 +134,7 @@ class Operators {
   std::vector<int> pos_;           // crossover: position of a cell in the other parent
   std::vector<int> outside_before_;  // crossover: cells outside the area before each index
   std::uint32_t pos_epoch_ = 0;
+  long searches_run_ = 0;
 };
 
 /// eq. 4: N_i = Q * fitness_i / sum(fitness), rounded by largest remainder so the counts sum to

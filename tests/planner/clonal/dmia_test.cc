@@ -1,3 +1,6 @@
+// DMIA-PP as the paper specifies it (`dmia`, defaults: the stochastic danger mutation, R fixed,
+// no exact fallback). Its quality bounds are pinned from measured margins over seeds; the
+// quality of the hybrid lives in dmia_repair_test.cc.
 #include "planner/clonal/dmia.h"
 
 #include <gtest/gtest.h>
@@ -5,7 +8,9 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/interrupt.h"
 #include "planner/clonal/ais.h"
+#include "planner/clonal/dmia_repair.h"
 #include "planner_problems.h"
 
 namespace dmiasim {
@@ -15,128 +20,222 @@ using testing_maps::Problem;
 
 constexpr int kSeeds = 25;
 
-// Every returned path is valid and scored by evaluate(); the clonal bookkeeping is consistent.
+// The faithful operator never searches and nothing falls back without being asked.
+void expect_no_search(const PlanResult& r, const std::string& what) {
+  EXPECT_EQ(r.local_searches, 0) << what;
+  EXPECT_EQ(r.exact_searches, 0) << what;
+  EXPECT_FALSE(r.global_fallback) << what;
+}
+
+// A result is either a valid feasible path or the best (penalised) antibody marked Infeasible.
 void expect_sound(const PlanResult& r, const Problem& p) {
-  ASSERT_TRUE(has_path(r.status)) << p.name << ": " << to_string(r.status);
-  EXPECT_EQ(r.status, PlanStatus::Approximate);
-  ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
+  ASSERT_TRUE(r.status == PlanStatus::Approximate || r.status == PlanStatus::Infeasible)
+      << p.name << ": " << to_string(r.status);
+  ASSERT_FALSE(r.path.empty()) << p.name;
   EXPECT_EQ(r.path.front(), p.start);
   EXPECT_EQ(r.path.back(), p.goal);
+  const bool feasible = check_path(p.cost, p.lat, r.path) == PathCheck::Ok;
+  EXPECT_EQ(feasible, r.status == PlanStatus::Approximate) << p.name;
   EXPECT_DOUBLE_EQ(r.cost.total, evaluate(p.cost, p.lat, r.path).total);
   EXPECT_EQ(r.iterations, r.generations);
   EXPECT_EQ(static_cast<int>(r.best_f_per_generation.size()), r.generations);
-  // Elitist, and every widening round (feasibility or quality) starts from the best so far.
   for (std::size_t g = 1; g < r.best_f_per_generation.size(); ++g) {
-    EXPECT_LE(r.best_f_per_generation[g], r.best_f_per_generation[g - 1]);
+    EXPECT_LE(r.best_f_per_generation[g], r.best_f_per_generation[g - 1]);  // elitist
   }
-  EXPECT_GE(r.radius_used, p.danger.radius);
-  EXPECT_LE(r.radius_used, DmiaParams{}.max_radius);
-  if (!r.best_f_per_generation.empty() && !r.global_fallback) {
-    EXPECT_DOUBLE_EQ(r.best_f_per_generation.back(), r.cost.total);  // the last entry is the result
-  }
+  EXPECT_EQ(r.radius_used, p.danger.radius);  // R fixed: the paper's rule, the default
+  EXPECT_GE(r.evaluations, 1 + r.generations);  // P^M, then at least one clone per generation
+  expect_no_search(r, p.name);
 }
+
+struct Tally {
+  std::vector<double> ratios;  // F/F* of the feasible answers
+  int infeasible = 0, runs = 0;
+  long evaluations = 0;
+};
+
+template <class PlannerT, class Params>
+Tally replan_tally(const std::vector<Problem>& problems, const Params& params, int seeds) {
+  Tally t;
+  for (const Problem& p : problems) {
+    for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
+      PlannerT planner(params, seed);
+      const PlanResult r = planner.solve(testing_maps::request_for(p));
+      expect_sound(r, p);
+      ++t.runs;
+      t.evaluations += r.evaluations;
+      if (r.status == PlanStatus::Infeasible) {
+        ++t.infeasible;
+        continue;
+      }
+      EXPECT_GE(r.cost.total, p.f_star - 1e-9);
+      t.ratios.push_back(r.cost.total / p.f_star);
+    }
+  }
+  return t;
+}
+
+double mean_of(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
 
 TEST(Dmia, ReplanAroundABlockedMemoryCell) {
   const std::vector<Problem> problems = testing_maps::replan_problems(4);
   ASSERT_GE(problems.size(), 10u);
-  std::vector<double> ratios;
-  int fallbacks = 0;
-  for (const Problem& p : problems) {
-    double problem_sum = 0.0;
-    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-      DmiaParams params;
-      DmiaPlanner planner(params, seed);
-      const PlanResult r = planner.solve(testing_maps::request_for(p));
-      expect_sound(r, p);
-      if (!has_path(r.status)) continue;
-      EXPECT_GE(r.generations, params.stall_generations);
-      fallbacks += r.global_fallback ? 1 : 0;
-      ratios.push_back(r.cost.total / p.f_star);
-      problem_sum += r.cost.total / p.f_star;
-      EXPECT_GE(r.cost.total, p.f_star - 1e-9);
-    }
-    std::printf("  %-24s F* %6.1f  memory F %6.1f  mean F/F* %.4f\n", p.name.c_str(), p.f_star,
-                evaluate(p.cost, p.lat, p.memory).total, problem_sum / kSeeds);
-  }
-  ASSERT_EQ(ratios.size(), problems.size() * kSeeds);  // success rate 100%
-  EXPECT_EQ(fallbacks, 0);
-  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
-  const double med = testing_maps::median(ratios);
-  std::printf("DMIA replan: %zu runs, mean F/F* %.4f, median %.4f, max %.4f, global fallbacks %d\n",
-              ratios.size(), mean, med, *std::max_element(ratios.begin(), ratios.end()), fallbacks);
-  // Measured over these 300 runs: mean 1.024, median 1.0105 (the quality widening reaches detours
-  // outside R = 4 when the repair costs more than 1% over the old memory cell).
-  EXPECT_LE(mean, 1.05);
-  EXPECT_LE(med, 1.03);
+  const Tally t = replan_tally<DmiaPlanner>(problems, DmiaParams{}, kSeeds);
+  std::printf("dmia replan: %d runs, %d infeasible, mean F/F* %.4f, median %.4f, max %.4f, mean evaluations %.0f\n",
+              t.runs, t.infeasible, mean_of(t.ratios), testing_maps::median(t.ratios),
+              *std::max_element(t.ratios.begin(), t.ratios.end()), double(t.evaluations) / t.runs);
+  // Measured over these 300 runs: 110 infeasible (all 50 of rooms4/rooms8 (0,0), whose 3 x 3 block
+  // sits between two rooms, so every detour leaves R = 4; the rest on random maps), mean F/F*
+  // 1.0734 and median 1.0548 over the feasible ones. The bounds leave about 20% of that margin.
+  EXPECT_LE(t.infeasible, 130);
+  EXPECT_LE(mean_of(t.ratios), 1.09);
+  EXPECT_LE(testing_maps::median(t.ratios), 1.07);
 }
 
 TEST(Dmia, FirstPlanFromTheStraightLine) {
   constexpr std::uint64_t kFirstPlanSeeds = 10;
   std::vector<double> ratios;
-  int problems = 0;
+  int infeasible = 0, runs = 0;
   for (std::uint64_t map_seed = 1; map_seed <= 6; ++map_seed) {
     Problem p;
     p.name = "first plan, random15 seed " + std::to_string(map_seed);
     p.start = {1, 1};
     p.goal = {38, 37};
     p.lat = testing_maps::random_map(40, 40, 0.15, map_seed, p.start, p.goal);
+    p.danger.radius = DmiaParams{}.danger_radius;
     const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
     if (!has_path(exact.status)) continue;
-    ++problems;
     for (std::uint64_t seed = 1; seed <= kFirstPlanSeeds; ++seed) {
       DmiaPlanner planner(DmiaParams{}, seed);
       PlanRequest req = testing_maps::request_for(p);
       req.memory = nullptr;  // first plan: the straight line of Fig. 2
       const PlanResult r = planner.solve(req);
-      ASSERT_TRUE(has_path(r.status)) << p.name;
-      ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
-      EXPECT_FALSE(r.global_fallback) << p.name;
+      expect_sound(r, p);
+      ++runs;
+      if (r.status == PlanStatus::Infeasible) {
+        ++infeasible;
+        continue;
+      }
       ratios.push_back(r.cost.total / exact.cost.total);
     }
   }
-  ASSERT_GE(problems, 4);
-  ASSERT_EQ(ratios.size(), static_cast<std::size_t>(problems) * kFirstPlanSeeds);  // success rate 100%
-  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
-  const double within = static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double q) { return q <= 1.05; })) /
-                        double(ratios.size());
-  std::printf("DMIA first plan: %zu runs, mean F/F* %.4f, median %.4f, within 5%%: %.2f\n", ratios.size(), mean,
-              testing_maps::median(ratios), within);
-  // The whole straight line is the danger area and R widens while that pays; measured: mean
-  // 1.013, median 1.0 (before both changes: mean about 1.27).
-  EXPECT_LE(mean, 1.06);
-  EXPECT_GE(within, 0.75);
+  ASSERT_GE(runs, 40);
+  std::printf("dmia first plan: %d runs, %d infeasible, mean F/F* %.4f, median %.4f\n", runs, infeasible,
+              ratios.empty() ? 0.0 : mean_of(ratios), ratios.empty() ? 0.0 : testing_maps::median(ratios));
+  ASSERT_FALSE(ratios.empty());
+  // Measured: 20 of 60 infeasible, mean F/F* 1.341, median 1.301 over the feasible ones (the
+  // hybrid: 0 infeasible, mean 1.016). Bounds with a margin of about a quarter of that.
+  EXPECT_LE(infeasible, 26);
+  EXPECT_LE(mean_of(ratios), 1.42);
 }
 
-TEST(Dmia, BeatsAisOnTheSameGenerationBudget) {
-  // The paper's comparison with effort held equal: AIS-PP gets exactly as many generations as
-  // DMIA-PP used on the same replan (a count, so the test does not depend on the clock).
+TEST(Dmia, TheFaithfulOperatorNeverRunsASearch) {
+  // dmia and ais with their defaults, over replans and first plans; the hybrid's counter moves,
+  // so the counter itself can fail.
   const std::vector<Problem> problems = testing_maps::replan_problems(4);
-  double dmia_sum = 0.0, ais_sum = 0.0;
-  int runs = 0;
+  long hybrid_searches = 0;
   for (const Problem& p : problems) {
-    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      DmiaPlanner dmia(DmiaParams{}, seed);
-      const PlanResult d = dmia.solve(testing_maps::request_for(p));
-      ASSERT_TRUE(has_path(d.status));
-      PlanRequest req = testing_maps::request_for(p);
-      req.termination.max_iterations = std::max(1, d.generations);
-      AisParams ap;
-      ap.stall_generations = 1 << 20;  // the generation count decides, as with --equal-time
-      AisPlanner ais(ap, seed);
-      const PlanResult a = ais.solve(req);
-      ASSERT_TRUE(has_path(a.status));
-      ASSERT_EQ(check_path(p.cost, p.lat, a.path), PathCheck::Ok);
-      dmia_sum += d.cost.total / p.f_star;
-      ais_sum += a.cost.total / p.f_star;
-      ++runs;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      for (const bool first : {false, true}) {
+        PlanRequest req = testing_maps::request_for(p);
+        if (first) req.memory = nullptr;
+        DmiaPlanner dmia(DmiaParams{}, seed);
+        AisPlanner ais(AisParams{}, seed);
+        expect_no_search(dmia.solve(req), "dmia " + p.name);
+        expect_no_search(ais.solve(req), "ais " + p.name);
+        if (seed == 1 && !first) {
+          DmiaRepairPlanner hybrid(DmiaParams{}, seed);
+          hybrid_searches += hybrid.solve(req).local_searches;
+        }
+      }
     }
   }
-  std::printf("same generations: %d runs, mean F/F* DMIA %.4f, AIS %.4f\n", runs, dmia_sum / runs, ais_sum / runs);
-  EXPECT_LT(dmia_sum / runs, ais_sum / runs);
+  EXPECT_GT(hybrid_searches, 0);
+}
+
+// A wall across the straight line y = 16, open only at y < 10: no detour fits in R = 4 (the via
+// cell stays within 3 cells of the wall's danger point), one fits in R = 8.
+struct WallProblem {
+  Lattice lat{40, 30, 1.0};
+  CostModel m;
+  WallProblem() {
+    for (int y = 10; y < 30; ++y) lat.set_static({20, y}, true);
+  }
+  PlanRequest request() const {
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = {2, 16};
+    req.goal = {37, 16};
+    req.danger.radius = 4;
+    return req;
+  }
+};
+
+TEST(Dmia, NothingFeasibleIsInfeasibleNotAnExactPath) {
+  const WallProblem w;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    DmiaPlanner dmia(DmiaParams{}, seed);
+    AisPlanner ais(AisParams{}, seed);
+    for (const PlanResult& r : {dmia.solve(w.request()), ais.solve(w.request())}) {
+      ASSERT_EQ(r.status, PlanStatus::Infeasible) << "seed " << seed;
+      EXPECT_FALSE(has_path(r.status));
+      expect_no_search(r, "wall");
+      // The best antibody: start to goal, through the wall (never driven).
+      ASSERT_FALSE(r.path.empty());
+      EXPECT_EQ(r.path.front(), (Cell{2, 16}));
+      EXPECT_EQ(r.path.back(), (Cell{37, 16}));
+      EXPECT_NE(check_path(w.m, w.lat, r.path), PathCheck::Ok);
+      EXPECT_EQ(r.radius_used, 4);
+      EXPECT_GT(r.generations, 0);
+    }
+  }
+}
+
+TEST(Dmia, TheExactFallbackOnlyWhenAskedAndCounted) {
+  const WallProblem w;
+  const PlanResult exact = plan_exact(w.lat, w.m, {2, 16}, {37, 16});
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    DmiaParams dp;
+    dp.fallback = ClonalFallback::Exact;
+    AisParams ap;
+    ap.fallback = ClonalFallback::Exact;
+    DmiaPlanner dmia(dp, seed);
+    AisPlanner ais(ap, seed);
+    for (const PlanResult& r : {dmia.solve(w.request()), ais.solve(w.request())}) {
+      ASSERT_EQ(r.status, PlanStatus::Approximate);
+      EXPECT_TRUE(r.global_fallback);
+      EXPECT_EQ(r.exact_searches, 1);
+      EXPECT_EQ(r.local_searches, 0);  // the operator itself is still the stochastic one
+      EXPECT_EQ(r.path, exact.path);
+      EXPECT_EQ(check_path(w.m, w.lat, r.path), PathCheck::Ok);
+    }
+  }
+}
+
+TEST(Dmia, FeasibilityWideningIsAnOptionThatWidens) {
+  const WallProblem w;
+  int feasible = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    DmiaParams dp;
+    dp.widen = RadiusWidening::Feasibility;
+    DmiaPlanner dmia(dp, seed);
+    const PlanResult r = dmia.solve(w.request());
+    expect_no_search(r, "wall, widen feasibility");
+    EXPECT_GT(r.radius_used, 4);
+    if (r.status == PlanStatus::Approximate) {
+      ++feasible;
+      EXPECT_EQ(check_path(w.m, w.lat, r.path), PathCheck::Ok);
+    } else {
+      EXPECT_EQ(r.status, PlanStatus::Infeasible);
+      EXPECT_EQ(r.radius_used, dp.max_radius);  // widened all the way before giving up
+    }
+  }
+  std::printf("dmia widen feasibility on the wall: %d of 10 seeds feasible\n", feasible);
+  EXPECT_GT(feasible, 0);
 }
 
 TEST(Dmia, NoPathExactlyWhenTheExactPlannerSaysSo) {
-  // The goal (12, 5) is walled in; the straight line runs into the wall.
+  // The goal (12, 5) is walled in; the straight line runs into the wall. (18, 5) is reachable.
   Lattice lat(20, 11, 1.0);
   for (int x = 10; x <= 14; ++x) {
     lat.set_static({x, 3}, true);
@@ -147,51 +246,28 @@ TEST(Dmia, NoPathExactlyWhenTheExactPlannerSaysSo) {
     lat.set_static({14, y}, true);
   }
   CostModel m;
-  for (const Cell goal : {Cell{12, 5}, Cell{18, 5}}) {
-    const PlanResult exact = plan_exact(lat, m, {1, 5}, goal);
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      DmiaPlanner planner(DmiaParams{}, seed);
-      PlanRequest req;
-      req.lattice = &lat;
-      req.cost = &m;
-      req.start = {1, 5};
-      req.goal = goal;
-      const PlanResult r = planner.solve(req);
-      EXPECT_EQ(has_path(r.status), has_path(exact.status));
-      if (!has_path(exact.status)) {
-        EXPECT_EQ(r.status, PlanStatus::NoPath);
-      } else {
-        EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
-      }
-    }
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    DmiaPlanner planner(DmiaParams{}, seed);
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = {1, 5};
+    req.goal = {12, 5};
+    const PlanResult r = planner.solve(req);
+    EXPECT_EQ(r.status, PlanStatus::NoPath);  // the BFS reachability check, not a fallback
+    expect_no_search(r, "walled-in goal");
+    req.goal = {18, 5};
+    const PlanResult r2 = planner.solve(req);
+    EXPECT_TRUE(r2.status == PlanStatus::Approximate || r2.status == PlanStatus::Infeasible);
+    expect_no_search(r2, "reachable goal");
   }
-  // An occupied goal is the exact planner's InvalidGoal too.
   DmiaPlanner planner(DmiaParams{}, 1);
   PlanRequest req;
   req.lattice = &lat;
   req.cost = &m;
   req.start = {1, 5};
-  req.goal = {10, 5};
+  req.goal = {10, 5};  // occupied: the exact planner's InvalidGoal too
   EXPECT_EQ(planner.solve(req).status, plan_exact(lat, m, req.start, req.goal).status);
-}
-
-TEST(Dmia, WidensTheDangerAreaWhenItMustGoFar) {
-  // A long wall across the straight line: no detour fits in R = 4, so R doubles.
-  Lattice lat(40, 30, 1.0);
-  for (int y = 3; y < 30; ++y) lat.set_static({20, y}, true);
-  CostModel m;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    DmiaPlanner planner(DmiaParams{}, seed);
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = {2, 25};
-    req.goal = {37, 25};
-    const PlanResult r = planner.solve(req);
-    ASSERT_TRUE(has_path(r.status));
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
-    EXPECT_TRUE(r.radius_used > 4 || r.global_fallback);
-  }
 }
 
 TEST(Dmia, NoDangerMeansNothingToDo) {
@@ -209,12 +285,76 @@ TEST(Dmia, NoDangerMeansNothingToDo) {
   EXPECT_EQ(r.status, PlanStatus::Approximate);
   EXPECT_EQ(r.path, memory);  // Step 2: s = 0
   EXPECT_EQ(r.generations, 0);
+  EXPECT_EQ(r.evaluations, 1);  // P^M scored once
+}
+
+TEST(Dmia, HonoursTheEvaluationCap) {
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  for (const Problem& p : problems) {
+    for (const long cap : {1L, 2L, 7L, 60L, 500L}) {
+      PlanRequest req = testing_maps::request_for(p);
+      req.termination.max_evaluations = cap;
+      DmiaParams dp;
+      dp.stall_generations = 1 << 20;  // only the cap stops it
+      DmiaPlanner dmia(dp, 3);
+      AisParams ap;
+      ap.stall_generations = 1 << 20;
+      AisPlanner ais(ap, 3);
+      for (const PlanResult& r : {dmia.solve(req), ais.solve(req)}) {
+        EXPECT_LE(r.evaluations, cap) << p.name;
+        // Checked before every antibody: the cap is used up to the last one or two (a crossover
+        // scores two children, so it is skipped when only one evaluation is left).
+        if (cap >= 60) {
+          EXPECT_GE(r.evaluations, cap - 1) << p.name;
+        }
+        if (cap == 1) {
+          EXPECT_EQ(r.generations, 0);  // only P^M was scored
+        }
+      }
+    }
+  }
+}
+
+TEST(Dmia, CountsEveryAntibodyScored) {
+  // Population 1, always mutate, no crossover: one clone per generation, so the count is P^M plus
+  // the clones that changed (a clone whose three draws all failed is not scored).
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  for (const Problem& p : problems) {
+    DmiaParams dp;
+    dp.population = dp.clones = dp.selected = 1;
+    dp.mutation_rate = 1.0;
+    dp.crossover_rate = 0.0;
+    DmiaPlanner dmia(dp, 4);
+    const PlanResult r = dmia.solve(testing_maps::request_for(p));
+    EXPECT_LE(r.evaluations, 1 + r.generations) << p.name;
+    EXPECT_GE(r.evaluations, 1 + r.generations / 2) << p.name;
+  }
+}
+
+TEST(Dmia, StopsAtOnceOnASignal) {
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  request_interrupt(2);
+  for (const Problem& p : problems) {
+    DmiaParams dp;
+    dp.fallback = ClonalFallback::Exact;  // not even the fallback runs
+    DmiaPlanner dmia(dp, 1);
+    const PlanResult r = dmia.solve(testing_maps::request_for(p));
+    EXPECT_EQ(r.status, PlanStatus::Timeout) << p.name;
+    EXPECT_LE(r.generations, 1) << p.name;  // polled once per generation
+    EXPECT_EQ(r.exact_searches, 0);
+    AisPlanner ais(AisParams{}, 1);
+    EXPECT_EQ(ais.solve(testing_maps::request_for(p)).status, PlanStatus::Timeout);
+    DmiaRepairPlanner hybrid(DmiaParams{}, 1);
+    const PlanResult h = hybrid.solve(testing_maps::request_for(p));
+    EXPECT_EQ(h.status, PlanStatus::Timeout);
+    EXPECT_EQ(h.exact_searches, 0);
+  }
+  clear_interrupt();
 }
 
 TEST(Dmia, SplicesAMemoryCellThatMissesTheStart) {
   std::vector<Problem> problems = testing_maps::replan_problems(4);
   Problem& p = problems.front();
-  // The robot stands one cell off its memory cell, three cells along it.
   Cell start = p.memory[3];
   for (int d = 0; d < 8; ++d) {
     const Cell c{start.x + kDirX[d], start.y + kDirY[d]};
@@ -228,9 +368,7 @@ TEST(Dmia, SplicesAMemoryCellThatMissesTheStart) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     DmiaPlanner planner(DmiaParams{}, seed);
     const PlanResult r = planner.solve(testing_maps::request_for(p));
-    ASSERT_TRUE(has_path(r.status));
-    EXPECT_EQ(r.path.front(), start);
-    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok);
+    expect_sound(r, p);
   }
 }
 
@@ -242,6 +380,7 @@ TEST(Dmia, SameSeedSamePath) {
     const PlanResult rb = b.solve(testing_maps::request_for(p));
     EXPECT_EQ(ra.path, rb.path) << p.name;
     EXPECT_EQ(ra.best_f_per_generation, rb.best_f_per_generation) << p.name;
+    EXPECT_EQ(ra.evaluations, rb.evaluations) << p.name;
     a.reset();
     EXPECT_EQ(a.solve(testing_maps::request_for(p)).path, ra.path) << p.name;
   }
@@ -254,69 +393,9 @@ TEST(Dmia, HonoursTheGenerationCap) {
     PlanRequest req = testing_maps::request_for(p);
     req.termination.max_iterations = 3;
     const PlanResult r = planner.solve(req);
-    ASSERT_TRUE(has_path(r.status));
+    expect_sound(r, p);
     EXPECT_LE(r.generations, 3);
-    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok);
   }
-}
-
-}  // namespace
-}  // namespace dmiasim
-
-namespace dmiasim {
-namespace {
-
-TEST(Dmia, ATinyBudgetStillGivesAFeasiblePath) {
-  const std::vector<testing_maps::Problem> problems = testing_maps::replan_problems(4);
-  for (const testing_maps::Problem& p : problems) {
-    DmiaPlanner planner(DmiaParams{}, 11);
-    PlanRequest req = testing_maps::request_for(p);
-    req.termination.budget_ms = 1e-6;  // over before the first generation ends
-    const PlanResult r = planner.solve(req);
-    ASSERT_TRUE(has_path(r.status)) << p.name;
-    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
-    EXPECT_EQ(r.generations, 1);  // Step 5 checks the budget after each generation
-  }
-}
-
-TEST(Dmia, OctileMetric) {
-  std::vector<testing_maps::Problem> problems = testing_maps::replan_problems(4);
-  for (testing_maps::Problem& p : problems) {
-    p.cost.metric = Metric::Octile;
-    const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
-    ASSERT_TRUE(has_path(exact.status));
-    DmiaPlanner planner(DmiaParams{}, 2);
-    const PlanResult r = planner.solve(testing_maps::request_for(p));
-    ASSERT_TRUE(has_path(r.status)) << p.name;
-    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
-    EXPECT_GE(r.cost.total, exact.cost.total - 1e-9);
-    EXPECT_LE(r.cost.total, 1.25 * exact.cost.total) << p.name;
-  }
-}
-
-TEST(Dmia, FreeTurnsSearchCellsOnly) {
-  // w_turn = 0 (Fig. 3a/3b criteria): the local search drops its turn states; F must still be
-  // the cost model's and close to the optimum over seeds.
-  std::vector<testing_maps::Problem> problems = testing_maps::replan_problems(4);
-  std::vector<double> ratios;
-  for (testing_maps::Problem& p : problems) {
-    p.cost.weights.turn = 0.0;
-    const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
-    ASSERT_TRUE(has_path(exact.status));
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      DmiaPlanner planner(DmiaParams{}, seed);
-      const PlanResult r = planner.solve(testing_maps::request_for(p));
-      ASSERT_TRUE(has_path(r.status)) << p.name;
-      ASSERT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok) << p.name;
-      EXPECT_DOUBLE_EQ(r.cost.total, evaluate(p.cost, p.lat, r.path).total);
-      EXPECT_GE(r.cost.total, exact.cost.total - 1e-9);
-      ratios.push_back(r.cost.total / exact.cost.total);
-    }
-  }
-  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / double(ratios.size());
-  std::printf("DMIA w_turn = 0: %zu runs, mean F/F* %.4f, median %.4f\n", ratios.size(), mean,
-              testing_maps::median(ratios));
-  EXPECT_LE(mean, 1.05);
 }
 
 }  // namespace

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <numeric>
 #include <set>
+#include <string>
 
 #include "lattice/lattice.h"
+#include "scenario/spec.h"
 #include "test_maps.h"
 
 namespace dmiasim {
@@ -52,7 +55,19 @@ TEST(DangerArea, StrictSquareOfDefinition3) {
   EXPECT_FALSE(area.contains({10, 13}));
 }
 
-TEST(DangerMutation, NeverChangesCellsOutsideTheAreaNorDoesCrossover) {
+bool mutate(Operators& ops, MutationOperator op, Antibody& ab, MutationScope scope, int radius,
+            const DangerArea& area, ScoreContext& sc, Rng& rng) {
+  return op == MutationOperator::Stochastic ? ops.mutate_stochastic(ab, scope, radius, area, sc, rng)
+                                            : ops.mutate_repair(ab, scope, radius, area, sc, rng);
+}
+
+class Mutation : public ::testing::TestWithParam<MutationOperator> {};
+INSTANTIATE_TEST_SUITE_P(BothOperators, Mutation,
+                         ::testing::Values(MutationOperator::Stochastic, MutationOperator::Repair),
+                         [](const auto& info) { return std::string(to_name(info.param)); });
+
+TEST_P(Mutation, NeverChangesCellsOutsideTheDangerAreaNorDoesCrossover) {
+  const MutationOperator op = GetParam();
   for (const Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
     const Lattice lat = blocked_room();
     CostModel m;
@@ -75,8 +90,17 @@ TEST(DangerMutation, NeverChangesCellsOutsideTheAreaNorDoesCrossover) {
     for (std::uint64_t seed = 1; seed <= 200; ++seed) {
       Rng rng(seed, "test.mutation");
       Antibody ab = memory;
-      for (int rep = 0; rep < 4; ++rep) {
-        if (!ops.mutate(ab, MutationScope::DangerArea, 4, area, sc, rng)) continue;
+      // Stochastic: more draws, since one rarely clears the whole block.
+      const int reps = op == MutationOperator::Stochastic ? 12 : 4;
+      for (int rep = 0; rep < reps; ++rep) {
+        Antibody before = ab;
+        const long evals = sc.evaluations();
+        if (!mutate(ops, op, ab, MutationScope::DangerArea, 4, area, sc, rng)) {
+          EXPECT_EQ(ab.path, before.path);  // a failed draw leaves the antibody alone, unscored
+          EXPECT_EQ(sc.evaluations(), evals);
+          continue;
+        }
+        EXPECT_EQ(sc.evaluations(), evals + 1);  // one antibody scored
         ++changed;
         ASSERT_TRUE(valid_shape(ab.path, conn));
         EXPECT_EQ(ab.path.front(), memory.path.front());
@@ -88,11 +112,13 @@ TEST(DangerMutation, NeverChangesCellsOutsideTheAreaNorDoesCrossover) {
         sc.score(full);
         ASSERT_NEAR(ab.f, full.f, 1e-6);
         ASSERT_EQ(ab.violations, full.violations);
+        // Keep the better one, as selection would (so the walk makes progress).
+        if (before.affinity < ab.affinity) ab = before;
       }
       if (ab.feasible()) ++feasible;
       // Crossover with another mutant keeps the outside cells too.
       Antibody other = memory;
-      for (int rep = 0; rep < 3; ++rep) ops.mutate(other, MutationScope::DangerArea, 4, area, sc, rng);
+      for (int rep = 0; rep < 3; ++rep) mutate(ops, op, other, MutationScope::DangerArea, 4, area, sc, rng);
       Antibody x = ab;
       if (ops.crossover(x, other, MutationScope::DangerArea, area, sc, rng)) {
         ASSERT_TRUE(valid_shape(x.path, conn));
@@ -101,12 +127,17 @@ TEST(DangerMutation, NeverChangesCellsOutsideTheAreaNorDoesCrossover) {
         ASSERT_EQ(outside(other.path, area), kept) << "seed " << seed;
       }
     }
+    std::printf("%s, %s: %d mutations changed the antibody, %d of 200 walks feasible\n", to_name(op),
+                conn == Connectivity::Eight ? "8-connected" : "4-connected", changed, feasible);
     EXPECT_GT(changed, 400);
-    EXPECT_GT(feasible, 100);  // a 3 x 3 block is passable inside R = 4
+    EXPECT_GT(feasible, 50);  // a 3 x 3 block is passable inside R = 4
   }
 }
 
-TEST(WholePathMutation, TouchesAnywhere) {
+TEST_P(Mutation, WholePathCutPointsRangeOverTheWholePath) {
+  // AIS-PP: "the area of the mutation operator was the whole path". On an open corridor every
+  // third of the path is where some mutation starts.
+  const MutationOperator op = GetParam();
   const Lattice lat(64, 9, 1.0);
   CostModel m;
   ScoreContext sc;
@@ -118,21 +149,52 @@ TEST(WholePathMutation, TouchesAnywhere) {
   none.build(lat, {}, 4);
   Operators ops;
   int thirds[3] = {0, 0, 0};
+  std::size_t first_min = memory.path.size(), last_max = 0;
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     Rng rng(seed, "test.ais");
     Antibody ab = memory;
-    if (!ops.mutate(ab, MutationScope::WholePath, 4, none, sc, rng)) continue;
+    if (!mutate(ops, op, ab, MutationScope::WholePath, 4, none, sc, rng)) continue;
     ASSERT_TRUE(valid_shape(ab.path, Connectivity::Eight));
     std::size_t i = 0;
     while (i < ab.path.size() && ab.path[i] == memory.path[i]) ++i;
     ++thirds[std::min<std::size_t>(2, i * 3 / memory.path.size())];
+    first_min = std::min(first_min, i);
+    // The last changed cell, from the end.
+    std::size_t k = 0;
+    while (k < ab.path.size() && ab.path[ab.path.size() - 1 - k] == memory.path[memory.path.size() - 1 - k]) ++k;
+    last_max = std::max(last_max, memory.path.size() - 1 - k);
   }
   for (const int t : thirds) EXPECT_GT(t, 10);
+  EXPECT_LE(first_min, 4u);                          // near the start
+  EXPECT_GE(last_max, memory.path.size() - 5);       // and near the goal
 
   // The same antibody under DMIA with no danger point has nothing to mutate.
   Rng rng(1, "test.ais");
   Antibody ab = memory;
-  EXPECT_FALSE(ops.mutate(ab, MutationScope::DangerArea, 4, none, sc, rng));
+  EXPECT_FALSE(mutate(ops, op, ab, MutationScope::DangerArea, 4, none, sc, rng));
+}
+
+TEST(StochasticMutation, ViaCellAndLinesOnly) {
+  // With R = 2 the via cell is within one cell of p_j and the cut points within two indices, so
+  // a mutation replaces at most 3 cells by at most a few: the operator is local and searches nothing.
+  const Lattice lat(30, 9, 1.0);
+  CostModel m;
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  Antibody memory;
+  memory.path = straight_line({0, 4}, {29, 4}, Connectivity::Eight);
+  sc.score(memory);
+  DangerArea none;
+  none.build(lat, {}, 2);
+  Operators ops;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Rng rng(seed, "test.local");
+    Antibody ab = memory;
+    if (!ops.mutate_stochastic(ab, MutationScope::WholePath, 2, none, sc, rng)) continue;
+    for (const Cell c : ab.path) EXPECT_LE(std::abs(c.y - 4), 1) << "seed " << seed;
+    EXPECT_LE(ab.path.size(), memory.path.size() + 2);
+  }
+  EXPECT_EQ(ops.searches_run(), 0);
 }
 
 TEST(Crossover, SwapsTailsAndStaysAPath) {

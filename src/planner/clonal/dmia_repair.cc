@@ -1,0 +1,24 @@
+#include "planner/clonal/dmia_repair.h"
+
+#include "planner/clonal/dmia.h"
+
+namespace dmiasim {
+
+DmiaParams DmiaRepairPlanner::hybrid(DmiaParams params) {
+  params.mutation = MutationOperator::Repair;
+  params.widen = RadiusWidening::Quality;
+  params.fallback = ClonalFallback::Exact;
+  return params;
+}
+
+// The stream of the pre-issue-10 `dmia`, so the hybrid reproduces its results draw for draw.
+DmiaRepairPlanner::DmiaRepairPlanner(const DmiaParams& params, std::uint64_t seed)
+    : params_(hybrid(params)), seed_(seed), rng_(seed, "planner.dmia") {}
+
+void DmiaRepairPlanner::reset() { rng_ = Rng(seed_, "planner.dmia"); }
+
+PlanResult DmiaRepairPlanner::solve(const PlanRequest& request) {
+  return solve_clonal(request, params_, dmia_mode(params_), rng_, ws_);
+}
+
+}  // namespace dmiasim
