@@ -1,3 +1,8 @@
-dmiasim_module(scenario SOURCES loader.cc movingai.cc gppc.cc rosmap.cc text_fields.cc
+# The loader is split by section (src/scenario/load/*.cc, private header load/internal.h); those
+# files are the only ones that include yaml-cpp.
+dmiasim_module(scenario SOURCES
+  load/reader.cc load/top.cc load/cost.cc load/map.cc load/ros_yaml.cc load/obstacles.cc load/robot.cc
+  load/planner.cc load/output.cc load/expect.cc load/overrides.cc load/spec_json.cc
+  movingai.cc gppc.cc rosmap.cc text_fields.cc
   DEPS dmiasim::core dmiasim::image dmiasim::cost nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp::yaml-cpp dmiasim::model_geometry)

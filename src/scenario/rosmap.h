@@ -37,7 +37,7 @@ struct RosMapYaml {
   OccupancyRule rule;
 };
 
-/// Reads and checks a ROS map YAML (implemented in loader.cc, the one yaml-cpp user). `shown`
+/// Reads and checks a ROS map YAML (implemented in load/ros_yaml.cc, with the loader's checks). `shown`
 /// names the file in errors ("shown:line:col: key: problem; fix"); the image must exist.
 RosMapYaml read_ros_map_yaml(const std::string& path, const std::string& shown);
 

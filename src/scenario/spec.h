@@ -1,4 +1,4 @@
-// ScenarioSpec: the plain structs a scenario file becomes. Only scenario/loader.cc includes
+// ScenarioSpec: the plain structs a scenario file becomes. Only the loader (scenario/load/) includes
 // yaml-cpp; everything downstream reads these. Units are in the field names; every default here
 // is the documented default (scenarios/README.md). Keys in the YAML file mirror the field names.
 #pragma once

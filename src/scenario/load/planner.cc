@@ -1,0 +1,50 @@
+// The `planner` section: the algorithm and the clonal planners' parameters.
+#include "scenario/load/internal.h"
+
+namespace dmiasim::load {
+
+void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c) {
+  auto i32 = [&](const char* key, int& field, long long lo, long long hi) {
+    if (auto v = f.get(key)) field = read_int32(r_, *v, join_path(p, key), lo, hi);
+  };
+  auto num = [&](const char* key, double& field, const NumRange& range) {
+    if (auto v = f.get(key)) field = read_number(r_, *v, join_path(p, key), range);
+  };
+  i32("clones", c.clones, 1, kMaxPopulation);
+  i32("population", c.population, 1, kMaxPopulation);
+  i32("selected", c.selected, 1, kMaxPopulation);
+  num("clonal_rate", c.clonal_rate, kProbability);
+  num("mutation_rate", c.mutation_rate, kProbability);
+  num("crossover_rate", c.crossover_rate, kProbability);
+  i32("stall_generations", c.stall_generations, 1, kMaxGenerations);
+  i32("max_generations", c.max_generations, 1, kMaxGenerations);
+  num("budget_ms", c.budget_ms, kNonNegative);
+  num("infeasible_penalty", c.infeasible_penalty, kNonNegative);
+}
+
+void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
+  Fields f(r_, n, "planner", {"algorithm", "dmia", "ais"});
+  pl.loc = r_.loc(n);
+  if (auto v = f.get("algorithm")) pl.algorithm = kPlannerNames[read_enum(r_, *v, "planner.algorithm", kPlannerNames, "planner")];
+  if (auto v = f.get("dmia")) {
+    std::vector<std::string> keys = kClonalKeys;
+    keys.insert(keys.end(), {"danger_radius", "max_radius"});
+    Fields d(r_, *v, "planner.dmia", keys);
+    read_clonal(d, "planner.dmia", pl.dmia);
+    if (auto x = d.get("danger_radius")) pl.dmia.danger_radius = read_int32(r_, *x, "planner.dmia.danger_radius", 1, kMaxSide);
+    if (auto x = d.get("max_radius")) pl.dmia.max_radius = read_int32(r_, *x, "planner.dmia.max_radius", 1, kMaxSide);
+    if (pl.dmia.max_radius < pl.dmia.danger_radius) {
+      const YAML::Node at = d.get("max_radius") ? *d.get("max_radius") : *d.get("danger_radius");
+      r_.fail(at, d.get("max_radius") ? "planner.dmia.max_radius" : "planner.dmia.danger_radius",
+              "max_radius " + std::to_string(pl.dmia.max_radius) + " is below danger_radius " +
+                  std::to_string(pl.dmia.danger_radius),
+              "allowed: max_radius >= danger_radius");
+    }
+  }
+  if (auto v = f.get("ais")) {
+    Fields a(r_, *v, "planner.ais", kClonalKeys);
+    read_clonal(a, "planner.ais", pl.ais);
+  }
+}
+
+}  // namespace dmiasim::load

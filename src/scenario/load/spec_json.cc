@@ -1,0 +1,160 @@
+// spec_to_json: the effective scenario in the file's own key names.
+#include "scenario/load/internal.h"
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+namespace dmiasim {
+
+using namespace load;  // the loader's private helpers (scenario/load/internal.h)
+
+namespace {
+
+nlohmann::json vec_json(const Vec2& v) { return nlohmann::json::array({v.x(), v.y()}); }
+nlohmann::json cell_json(Cell c) { return nlohmann::json::array({c.x, c.y}); }
+nlohmann::json cells_json(const std::vector<Cell>& cells) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Cell c : cells) out.push_back(cell_json(c));
+  return out;
+}
+nlohmann::json pose_json(const PoseSpec& p) { return {{"position_m", vec_json(p.position_m)}, {"angle_deg", p.angle_deg}}; }
+
+nlohmann::json clonal_json(const ClonalParams& c) {
+  return {{"clones", c.clones},
+          {"population", c.population},
+          {"selected", c.selected},
+          {"clonal_rate", c.clonal_rate},
+          {"mutation_rate", c.mutation_rate},
+          {"crossover_rate", c.crossover_rate},
+          {"stall_generations", c.stall_generations},
+          {"max_generations", c.max_generations},
+          {"budget_ms", c.budget_ms},
+          {"infeasible_penalty", c.infeasible_penalty}};
+}
+
+}  // namespace
+
+nlohmann::json spec_to_json(const ScenarioSpec& s) {
+  using nlohmann::json;
+  json j;
+  j["name"] = s.name;
+  j["description"] = s.description;
+  j["seed"] = s.seed;
+  j["lattice"] = {{"width", s.width}, {"height", s.height}, {"cell_m", s.cell_m}};
+  j["dt_s"] = s.dt_s;
+  j["max_steps"] = s.max_steps;
+  j["cost"] = {{"connectivity", static_cast<int>(s.cost.connectivity)},
+               {"metric", kMetricNames[static_cast<std::size_t>(s.cost.metric)]},
+               {"w_distance", s.cost.weights.distance},
+               {"w_turn", s.cost.weights.turn},
+               {"w_clearance", s.cost.weights.clearance}};
+  if (s.map.format == "ros") {
+    j["map"] = {{"ros", s.map.file}};
+  } else if (s.map.format == "image") {
+    j["map"] = {{"image", s.map.file},
+                {"occupied_thresh", s.map.occupancy.occupied_thresh},
+                {"free_thresh", s.map.occupancy.free_thresh},
+                {"negate", s.map.occupancy.negate},
+                {"mode", kRosModeNames[static_cast<std::size_t>(s.map.occupancy.mode)]}};
+  } else if (!s.map.file.empty()) {
+    j["map"] = {{"file", s.map.file}};
+  } else if (!s.map.rows.empty()) {
+    j["map"] = {{"rows", s.map.rows}};
+  } else if (std::any_of(s.map.blocked.begin(), s.map.blocked.end(), [](std::uint8_t b) { return b != 0; }) &&
+             s.map.blocked.size() == static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height)) {
+    // A spec built in code with only the blocked array: write it as rows, top row first.
+    std::vector<std::string> rows;
+    for (int y = s.height - 1; y >= 0; --y) {
+      std::string row;
+      for (int x = 0; x < s.width; ++x) {
+        row += s.map.blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(s.width) + static_cast<std::size_t>(x)] ? '#' : '.';
+      }
+      rows.push_back(std::move(row));
+    }
+    j["map"] = {{"rows", rows}};
+  }
+  json obstacles = json::array();
+  for (const ObstacleSpec& o : s.obstacles) {
+    json jo;
+    jo["id"] = o.id;
+    jo["type"] = kMotionNames[static_cast<std::size_t>(o.motion)];
+    jo["present"] = o.present;
+    const bool crawler = o.motion == MotionKind::Crawler;
+    if (crawler) {
+      jo["crawler"] = {{"cells", cells_json(o.crawler.cells)}, {"move_probability", o.crawler.move_probability}};
+    } else {
+      json shape;
+      switch (o.shape.kind) {
+        case ShapeKind::Polygon: {
+          json vs = json::array();
+          for (const Vec2& v : o.shape.vertices_m) vs.push_back(vec_json(v));
+          shape["polygon"] = vs;
+          break;
+        }
+        case ShapeKind::Box: shape["box"] = {2.0 * o.shape.half_width_m, 2.0 * o.shape.half_height_m}; break;
+        case ShapeKind::Circle: shape["circle"] = o.shape.radius_m; break;
+      }
+      jo["shape"] = shape;
+      jo["pose"] = pose_json(o.pose);
+    }
+    if (o.motion == MotionKind::Velocity) {
+      jo["velocity_mps"] = vec_json(o.velocity_mps);
+      jo["angular_velocity_dps"] = o.angular_velocity_dps;
+    }
+    if (o.motion == MotionKind::Waypoints) {
+      json pts = json::array();
+      for (const Vec2& v : o.waypoints.points_m) pts.push_back(vec_json(v));
+      jo["waypoints"] = {{"points_m", pts},
+                         {"speed_mps", o.waypoints.speed_mps},
+                         {"mode", kModeNames[static_cast<std::size_t>(o.waypoints.mode)]}};
+    }
+    if (o.motion == MotionKind::Dynamic) {
+      jo["dynamic"] = {{"velocity_mps", vec_json(o.dynamic.velocity_mps)},
+                       {"angular_velocity_dps", o.dynamic.angular_velocity_dps},
+                       {"restitution", o.dynamic.restitution},
+                       {"friction", o.dynamic.friction},
+                       {"density_kgpm2", o.dynamic.density_kgpm2}};
+    }
+    json sched = json::array();
+    for (const ScheduleSpec& e : o.schedule) {
+      json je = {{"at_step", e.step}, {"action", kActionNames[static_cast<std::size_t>(e.action)]}};
+      if (e.action == ScheduleAction::Jump) {
+        if (crawler) {
+          je["cells"] = cells_json(e.cells);
+        } else {
+          je["pose"] = pose_json(e.pose);
+        }
+      }
+      sched.push_back(je);
+    }
+    jo["schedule"] = sched;
+    obstacles.push_back(jo);
+  }
+  j["obstacles"] = obstacles;
+  j["robot"] = {{"start", cell_json(s.robot.start)},
+                {"goal", cell_json(s.robot.goal)},
+                // A spec built in code may leave these at 0 ("default"): write the default out.
+                {"speed_mps", s.robot.speed_mps > 0.0 ? s.robot.speed_mps : s.cell_m / s.dt_s},
+                {"radius_m", s.robot.radius_m > 0.0 ? s.robot.radius_m : 0.3 * s.cell_m},
+                {"sensor_range_m", s.robot.sensor_range_m}};
+  json dmia = clonal_json(s.planner.dmia);
+  dmia["danger_radius"] = s.planner.dmia.danger_radius;
+  dmia["max_radius"] = s.planner.dmia.max_radius;
+  j["planner"] = {{"algorithm", s.planner.algorithm}, {"dmia", dmia}, {"ais", clonal_json(s.planner.ais)}};
+  j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},
+                 {"frame_width_px", s.output.frame_width_px},
+                 {"pixels_per_cell", s.output.pixels_per_cell},
+                 {"dump_lattice", s.output.dump_lattice}};
+  json ex = json::object();
+  if (s.expect.outcome) ex["outcome"] = *s.expect.outcome;
+  if (s.expect.collisions_max) ex["collisions_max"] = *s.expect.collisions_max;
+  if (s.expect.replans_min) ex["replans_min"] = *s.expect.replans_min;
+  if (s.expect.replans_max) ex["replans_max"] = *s.expect.replans_max;
+  if (s.expect.f_max) ex["f_max"] = *s.expect.f_max;
+  if (s.expect.steps_max) ex["steps_max"] = *s.expect.steps_max;
+  j["expect"] = ex;
+  return j;
+}
+
+}  // namespace dmiasim

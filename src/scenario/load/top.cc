@@ -1,0 +1,149 @@
+// The top level of a scenario (name, seed, dt_s, max_steps, lattice size) and the entry points
+// load_scenario_text / load_scenario_file.
+#include "scenario/load/internal.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace dmiasim {
+
+using namespace load;  // the loader's private helpers (scenario/load/internal.h)
+
+namespace load {
+
+ScenarioSpec Loader::load(const YAML::Node& root) {
+  if (root.IsNull() || !root.IsDefined()) {
+    r_.fail_at({r_.file(), 0, 0}, "", "the scenario is empty", "write at least lattice (or map) and robot");
+  }
+  Fields top(r_, root, "", kTopKeys);
+  ScenarioSpec s;
+  s.name = fs::path(r_.file()).stem().string();
+  if (auto n = top.get("name")) s.name = read_string(r_, *n, "name");
+  if (auto n = top.get("description")) s.description = read_string(r_, *n, "description");
+  if (auto n = top.get("seed")) s.seed = read_u64(r_, *n, "seed");
+  if (auto n = top.get("dt_s")) s.dt_s = read_number(r_, *n, "dt_s", kPositive);
+  if (auto n = top.get("max_steps")) s.max_steps = static_cast<long>(read_int(r_, *n, "max_steps", 1, kMaxSteps));
+  if (auto n = top.get("cost")) read_cost(*n, s.cost);
+
+  std::optional<Fields> lattice;
+  if (auto n = top.get("lattice")) {
+    lattice.emplace(r_, *n, "lattice", std::vector<std::string>{"width", "height", "cell_m"});
+    if (auto c = lattice->get("cell_m")) s.cell_m = read_number(r_, *c, "lattice.cell_m", kPositive);
+  }
+  if (auto n = top.get("map")) read_map(*n, s, lattice && lattice->has("cell_m"));
+  read_size(top, lattice, s);
+  if (s.map.blocked.empty()) s.map.blocked.assign(static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height), 0);
+
+  read_robot(top.need("robot", "{start: [x, y], goal: [x, y]}"), s);
+  if (auto n = top.get("obstacles")) read_obstacles(*n, s);
+  if (auto n = top.get("planner")) read_planner(*n, s.planner);
+  if (auto n = top.get("output")) read_output(*n, s.output);
+  if (auto n = top.get("expect")) read_expect(*n, s.expect);
+  return s;
+}
+
+
+void Loader::check_cells(const YAML::Node& at, const std::string& path, long long w, long long h) {
+  if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide || w * h > kMaxCells) {
+    r_.fail(at, path, std::to_string(w) + " x " + std::to_string(h) + " cells is too large",
+            "allowed: at most 16777216 cells (e.g. 4096 x 4096)");
+  }
+}
+
+// -- lattice size -------------------------------------------------------------------------
+void Loader::read_size(const Fields& top, const std::optional<Fields>& lattice, ScenarioSpec& s) {
+  const bool have_map = !s.map.format.empty();
+  const YAML::Node parent = lattice ? lattice->node() : top.node();
+  for (int k = 0; k < 2; ++k) {
+    const char* key = k == 0 ? "width" : "height";
+    const std::string path = std::string("lattice.") + key;
+    int& field = k == 0 ? s.width : s.height;
+    std::optional<YAML::Node> v = lattice ? lattice->get(key) : std::nullopt;
+    if (!v) {
+      if (!have_map) r_.fail(parent, path, "missing required key", std::string("add lattice: {") + key + ": <cells>} or a map");
+      continue;
+    }
+    const int got = read_int32(r_, *v, path, 1, kMaxSide);
+    if (have_map && got != field) {
+      r_.fail(*v, path, "got " + v->Scalar() + " but the map is " + std::to_string(field) + " cells " +
+                            (k == 0 ? "wide" : "high"),
+              "remove it (it defaults to the map's) or write " + std::to_string(field));
+    }
+    field = got;
+  }
+  if (!have_map) check_cells(lattice->node(), "lattice", s.width, s.height);
+}
+
+Cell Loader::read_free_cell(const YAML::Node& n, const std::string& path, const ScenarioSpec& s) {
+  const Cell c = read_cell(r_, n, path);
+  if (!inside(s, c)) {
+    r_.fail(n, path, "cell " + cell_text(c) + " is outside the " + std::to_string(s.width) + " x " +
+                         std::to_string(s.height) + " lattice",
+            lattice_range(s));
+  }
+  if (map_blocked(s, c)) r_.fail(n, path, "cell " + cell_text(c) + " is blocked in the map", "choose a free ('.') cell");
+  return c;
+}
+
+}  // namespace load
+
+// -------------------------------------------------------------------------------------------------
+
+ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
+                                const Overrides& overrides) {
+  if (yaml.size() > kMaxScenarioBytes) {
+    throw InputError({file_name, 0, 0}, "", "scenario is " + std::to_string(yaml.size()) + " bytes",
+                     "allowed: at most 16 MiB (16777216 bytes)");
+  }
+  std::string text(yaml);
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 BOM
+  check_text(text, file_name);
+  // CRLF -> LF: yaml-cpp copes, but plain LF keeps columns and scalars free of stray '\r'.
+  std::string lf;
+  lf.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') continue;
+    lf += text[i];
+  }
+
+  Reader reader(file_name);
+  YAML::Node root = parse_yaml(lf, file_name, "");
+  if (!overrides.empty()) {
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap()) {
+      throw InputError(reader.loc(root), "", "expected a map of keys at the top level, got " + describe(root),
+                       "start the file with keys such as lattice:, map:, robot:");
+    }
+    for (const auto& [key, value] : overrides) apply_override(root, reader, key, value);
+  }
+  if (root.IsDefined() && !root.IsNull() && !root.IsMap()) {
+    throw InputError(reader.loc(root), "", "expected a map of keys at the top level, got " + describe(root),
+                     "start the file with keys such as lattice:, map:, robot:");
+  }
+  Loader loader(reader, base_dir);
+  ScenarioSpec spec = loader.load(root);
+  spec.source_file = file_name;
+  spec.source_text = std::string(yaml);
+  return spec;
+}
+
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError({path, 0, 0}, "", "cannot open the scenario: file not found", "check the path");
+  if (!fs::is_regular_file(st)) throw InputError({path, 0, 0}, "", "cannot open the scenario: not a regular file", "give a .yaml file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxScenarioBytes) {
+    throw InputError({path, 0, 0}, "", "scenario is " + std::to_string(bytes) + " bytes",
+                     "allowed: at most 16 MiB (16777216 bytes)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, "", "cannot open the scenario: cannot read the file", "check its permissions");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  const std::string base_dir = fs::path(path).parent_path().string();
+  return load_scenario_text(buf.str(), path, base_dir, overrides);
+}
+
+}  // namespace dmiasim
