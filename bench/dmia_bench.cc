@@ -1,10 +1,12 @@
-// DMIA-PP replan after a local change, against AIS-PP on the same problems: a 256 x 256 lattice
+// DMIA-PP (`dmia`, the paper's stochastic danger mutation), the dmia-repair hybrid and AIS-PP
+// replanning after a local change on the same problems: a 256 x 256 lattice
 // with ~15% random static obstacles (8-connected, unit metric, all weights 1), the optimal path as
 // memory cell, then a 3 x 3 obstacle dropped on it at one of kChanges places along it (1/9 .. 8/9
 // of its length; repetition k uses place k mod kChanges). One replan per repetition, so the
 // median aggregate is the median replan (the target: DMIA-PP median <= 5 ms); Google
 // Benchmark reports wall and CPU time.
-// Counters: F/F* of the result, generations, global fallbacks, the radius finally used.
+// Counters: F/F* of the feasible results, infeasible results (no feasible antibody, no fallback),
+// affinity evaluations, generations, global (exact) fallbacks, local searches, the radius used.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "planner/astar/astar.h"
 #include "planner/clonal/ais.h"
 #include "planner/clonal/dmia.h"
+#include "planner/clonal/dmia_repair.h"
 
 namespace dmiasim {
 namespace {
@@ -84,8 +87,8 @@ void replan(benchmark::State& state) {
   req.goal = s.goal;
   req.memory = &s.memory;
   req.danger = s.danger;
-  double ratio_sum = 0.0, gens = 0.0, fallbacks = 0.0, radius = 0.0;
-  long n = 0;
+  double ratio_sum = 0.0, gens = 0.0, fallbacks = 0.0, radius = 0.0, evals = 0.0, searches = 0.0;
+  long n = 0, feasible = 0, infeasible = 0;
   PlannerT planner(ParamsT{}, 1);
   for (auto _ : state) {
     state.PauseTiming();
@@ -96,20 +99,32 @@ void replan(benchmark::State& state) {
     state.ResumeTiming();
     const PlanResult r = planner.solve(req);
     benchmark::DoNotOptimize(r.path.data());
-    if (!has_path(r.status)) state.SkipWithError("no path");
-    ratio_sum += r.cost.total / s.f_star;
+    if (has_path(r.status)) {
+      ratio_sum += r.cost.total / s.f_star;
+      ++feasible;
+    } else if (r.status == PlanStatus::Infeasible) {
+      ++infeasible;
+    } else {
+      state.SkipWithError("neither a path nor an infeasible antibody");
+    }
     gens += r.generations;
+    evals += static_cast<double>(r.evaluations);
+    searches += static_cast<double>(r.local_searches + r.exact_searches);
     fallbacks += r.global_fallback ? 1 : 0;
     radius += r.radius_used;
     ++n;
   }
-  state.counters["F/F*"] = ratio_sum / double(n);
+  state.counters["F/F*"] = feasible > 0 ? ratio_sum / double(feasible) : 0.0;
+  state.counters["infeasible"] = static_cast<double>(infeasible);
+  state.counters["evaluations"] = evals / double(n);
   state.counters["generations"] = gens / double(n);
   state.counters["fallbacks"] = fallbacks;
+  state.counters["searches"] = searches / double(n);
   state.counters["R_used"] = radius / double(n);
 }
 
 void BM_DmiaReplan3x3(benchmark::State& state) { replan<DmiaPlanner, DmiaParams>(state); }
+void BM_DmiaRepairReplan3x3(benchmark::State& state) { replan<DmiaRepairPlanner, DmiaParams>(state); }
 void BM_AisReplan3x3(benchmark::State& state) { replan<AisPlanner, AisParams>(state); }
 void BM_AStarExactReplan(benchmark::State& state) {
   const Scene& s = scene(kChanges / 2);
@@ -121,7 +136,8 @@ void BM_AStarExactReplan(benchmark::State& state) {
 
 // One replan per repetition, so the aggregates give the median replan time and mean F/F*.
 BENCHMARK(BM_DmiaReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
-BENCHMARK(BM_AisReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(24)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DmiaRepairReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
+BENCHMARK(BM_AisReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AStarExactReplan)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -392,9 +392,9 @@ TEST(ScenarioLoaderErrors, NonFiniteAndRanges) {
 
 TEST(ScenarioLoaderErrors, EnumsAndPlanner) {
   EXPECT_EQ(error_of(with("planner: {algorithm: rrt}\n")),
-            "t.yaml:3:22: planner.algorithm: unknown planner 'rrt'; allowed: astar, dstar-lite, dmia, ais");
+            "t.yaml:3:22: planner.algorithm: unknown planner 'rrt'; allowed: astar, dstar-lite, dmia, dmia-repair, ais");
   EXPECT_EQ(error_of(with("planner: {algorithm: dstar}\n")),
-            "t.yaml:3:22: planner.algorithm: unknown planner 'dstar'; did you mean dstar-lite? allowed: astar, dstar-lite, dmia, ais");
+            "t.yaml:3:22: planner.algorithm: unknown planner 'dstar'; did you mean dstar-lite? allowed: astar, dstar-lite, dmia, dmia-repair, ais");
   EXPECT_EQ(error_of(with("output: {frames: all}\n")),
             "t.yaml:3:18: output.frames: unknown frames mode 'all'; allowed: none, events, every");
   EXPECT_EQ(error_of(with("obstacles: [{id: a, type: flying, shape: {circle: 1}}]\n")),
@@ -521,7 +521,7 @@ namespace {
 TEST(ScenarioLoaderErrors, Suggestions) {
   EXPECT_EQ(error_of(with("Seed: 1\n")), "t.yaml:3:1: Seed: unknown key; did you mean seed?");
   EXPECT_EQ(error_of(with("planner: {algorithm: dmai}\n")),
-            "t.yaml:3:22: planner.algorithm: unknown planner 'dmai'; did you mean dmia? allowed: astar, dstar-lite, dmia, ais");
+            "t.yaml:3:22: planner.algorithm: unknown planner 'dmai'; did you mean dmia? allowed: astar, dstar-lite, dmia, dmia-repair, ais");
   EXPECT_EQ(error_of(with("obstacles: [{id: a, shap: {circle: 1}}]\n")),
             "t.yaml:3:21: obstacles[0].shap: unknown key; did you mean shape?");
   // Nothing close: list what is allowed instead of a poor guess.

@@ -66,7 +66,7 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
             "--set: planner.dmia.danger_radus: unknown key; did you mean danger_radius?");
   EXPECT_EQ(error_of({{"plannr.algorithm", "ais"}}), "--set: plannr: unknown key; did you mean planner?");
   EXPECT_EQ(error_of({{"planner.algorithm", "rrt"}}),
-            "--set: planner.algorithm: unknown planner 'rrt'; allowed: astar, dstar-lite, dmia, ais");
+            "--set: planner.algorithm: unknown planner 'rrt'; allowed: astar, dstar-lite, dmia, dmia-repair, ais");
   EXPECT_EQ(error_of({{"robot.goal", "[5, x]"}}),
             "--set: robot.goal[1]: expected an integer, got 'x'; allowed: an integer cell coordinate");
   EXPECT_EQ(error_of({{"robot.goal", "[10, 0]"}}),

@@ -50,7 +50,7 @@ inline constexpr const char* kSetFile = "--set";
 inline const std::vector<std::string> kTopKeys = {"name",  "description", "seed",      "lattice", "dt_s",
                                            "max_steps", "cost", "map", "obstacles", "robot",
                                            "planner", "output", "expect"};
-inline const std::vector<std::string> kPlannerNames = {"astar", "dstar-lite", "dmia", "ais"};
+inline const std::vector<std::string> kPlannerNames = {"astar", "dstar-lite", "dmia", "dmia-repair", "ais"};
 inline const std::vector<std::string> kMotionNames = {"static", "velocity", "waypoints", "dynamic", "crawler"};
 inline const std::vector<std::string> kModeNames = {"loop", "pingpong", "once"};
 inline const std::vector<std::string> kActionNames = {"appear", "disappear", "jump"};
@@ -62,7 +62,11 @@ inline const std::vector<std::string> kOutcomeNames = {"reached", "timeout", "no
 inline const std::vector<std::string> kClonalKeys = {"clones",          "population",        "selected",
                                               "clonal_rate",     "mutation_rate",     "crossover_rate",
                                               "stall_generations", "max_generations", "budget_ms",
-                                              "infeasible_penalty"};
+                                              "infeasible_penalty", "mutation", "fallback", "widen"};
+// planner.<dmia|ais>.mutation / fallback / widen (MutationOperator, ClonalFallback, RadiusWidening).
+inline const std::vector<std::string> kMutationNames = {"stochastic", "repair"};
+inline const std::vector<std::string> kFallbackNames = {"none", "exact"};
+inline const std::vector<std::string> kWidenNames = {"none", "feasibility", "quality"};
 
 // ---------------------------------------------------------------------------------------------
 // Small string helpers (reader.cc).

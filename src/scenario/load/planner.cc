@@ -1,4 +1,5 @@
-// The `planner` section: the algorithm and the clonal planners' parameters.
+// The `planner` section: the algorithm and the clonal planners' parameters (dmia-repair, the
+// hybrid, reads planner.dmia with its own operator, widening and fallback).
 #include "scenario/load/internal.h"
 
 namespace dmiasim::load {
@@ -20,6 +21,16 @@ void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c)
   i32("max_generations", c.max_generations, 1, kMaxGenerations);
   num("budget_ms", c.budget_ms, kNonNegative);
   num("infeasible_penalty", c.infeasible_penalty, kNonNegative);
+  // The named parts (src/planner/clonal/README.md): the operator, the fallback, the widening.
+  if (auto v = f.get("mutation")) {
+    c.mutation = static_cast<MutationOperator>(read_enum(r_, *v, join_path(p, "mutation"), kMutationNames, "mutation operator"));
+  }
+  if (auto v = f.get("fallback")) {
+    c.fallback = static_cast<ClonalFallback>(read_enum(r_, *v, join_path(p, "fallback"), kFallbackNames, "fallback"));
+  }
+  if (auto v = f.get("widen")) {
+    c.widen = static_cast<RadiusWidening>(read_enum(r_, *v, join_path(p, "widen"), kWidenNames, "widening rule"));
+  }
 }
 
 void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {

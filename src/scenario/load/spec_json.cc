@@ -30,7 +30,10 @@ nlohmann::json clonal_json(const ClonalParams& c) {
           {"stall_generations", c.stall_generations},
           {"max_generations", c.max_generations},
           {"budget_ms", c.budget_ms},
-          {"infeasible_penalty", c.infeasible_penalty}};
+          {"infeasible_penalty", c.infeasible_penalty},
+          {"mutation", to_name(c.mutation)},
+          {"fallback", to_name(c.fallback)},
+          {"widen", to_name(c.widen)}};
 }
 
 }  // namespace
@@ -142,6 +145,8 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   dmia["danger_radius"] = s.planner.dmia.danger_radius;
   dmia["max_radius"] = s.planner.dmia.max_radius;
   j["planner"] = {{"algorithm", s.planner.algorithm}, {"dmia", dmia}, {"ais", clonal_json(s.planner.ais)}};
+  // (dmia-repair reads planner.dmia and fixes mutation/widen/fallback itself, planner/clonal/
+  // dmia_repair.h; nothing extra here, so this JSON stays a loadable scenario.)
   j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},
                  {"frame_width_px", s.output.frame_width_px},
                  {"pixels_per_cell", s.output.pixels_per_cell},

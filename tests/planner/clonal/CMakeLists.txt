@@ -1,2 +1,8 @@
 dmiasim_test(clonal_test SOURCES antibody_test.cc operators_test.cc dmia_test.cc dmia_repair_test.cc ais_test.cc ablation_test.cc
   DEPS dmiasim::planner_clonal dmiasim::planner_astar dmiasim::lattice dmiasim::cost dmiasim::core)
+# The rules through the real binary (forked and exec'd; tests/app/subprocess.h).
+if(TARGET dmiasim)
+  dmiasim_test(clonal_run_test SOURCES clonal_run_test.cc DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(clonal_run_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
+  add_dependencies(clonal_run_test dmiasim)
+endif()

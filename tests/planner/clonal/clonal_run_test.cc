@@ -1,0 +1,168 @@
+// The clonal planners' rules as a user meets them, through the real dmiasim binary: an event with
+// no feasible antibody is "infeasible" (the robot holds its cell and asks again at the next step,
+// trigger "blocked"), never an exact path unless the scenario asks for `fallback: exact`; the
+// hybrid runs under its own name; the new planner keys are validated and in summary.json.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "../../app/subprocess.h"
+
+namespace dmiasim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_subprocess::Result;
+
+// A 24 x 16 room; a wall at x = 12 from y = 5 up crosses the straight line y = 10. With R = 2 the
+// first plan's danger area is the band y = 9..11 along the line, so no detour fits (the gap is
+// at y < 5): DMIA-PP finds nothing feasible at every event.
+constexpr const char* kWallScenario = R"(name: clonal-wall
+seed: 1
+dt_s: 0.1
+max_steps: 6
+cost: {connectivity: 8, metric: unit, w_distance: 1, w_turn: 1, w_clearance: 1}
+map:
+  rows:
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "............#..........."
+    - "........................"
+    - "........................"
+    - "........................"
+    - "........................"
+    - "........................"
+robot: {start: [2, 10], goal: [21, 10]}
+planner:
+  algorithm: dmia
+  dmia: {danger_radius: 2}
+output: {frames: none}
+)";
+
+class ClonalRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("dmiasim_clonal_run_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "wall.yaml") << kWallScenario;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"run", (dir_ / "wall.yaml").string(), "--out", (dir_ / out).string(), "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return testing_subprocess::run(args, dir_);
+  }
+  std::vector<nlohmann::json> events(const std::string& out) {
+    std::vector<nlohmann::json> v;
+    std::ifstream in(dir_ / out / "events.jsonl");
+    for (std::string line; std::getline(in, line);) v.push_back(nlohmann::json::parse(line));
+    return v;
+  }
+  nlohmann::json summary(const std::string& out) {
+    std::ifstream in(dir_ / out / "summary.json");
+    return nlohmann::json::parse(in);
+  }
+  fs::path dir_;
+};
+
+TEST_F(ClonalRun, InfeasibleEventsHoldTheRobotAndAskAgain) {
+  const Result r = run("dmia", {});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<nlohmann::json> ev = events("dmia");
+  ASSERT_GE(ev.size(), 6u);  // the first plan and one "blocked" replan per step
+  EXPECT_EQ(ev[0]["trigger"], "initial");
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    EXPECT_EQ(ev[i]["planner"], "dmia");
+    EXPECT_EQ(ev[i]["status"], "infeasible") << "event " << i;
+    EXPECT_EQ(ev[i]["global_fallback"], false) << "event " << i;
+    EXPECT_EQ(ev[i]["radius_used"], 2) << "event " << i;  // R fixed
+    EXPECT_TRUE(ev[i]["path"].empty()) << "event " << i;   // nothing to drive
+    if (i > 0) {
+      EXPECT_EQ(ev[i]["trigger"], "blocked") << "event " << i;
+      EXPECT_EQ(ev[i]["start"], ev[0]["start"]) << "event " << i;  // the robot held its cell
+    }
+  }
+  const nlohmann::json s = summary("dmia");
+  // The run ends at max_steps without moving (the simulation names that outcome; today no_path,
+  // as for any run whose last plan had no path).
+  EXPECT_NE(s["outcome"], "reached");
+  EXPECT_EQ(s["steps"], 6);
+  EXPECT_EQ(s["executed"]["distance"], 0.0);
+  // The effective scenario names the operator, the fallback and the widening.
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["mutation"], "stochastic");
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["fallback"], "none");
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["widen"], "none");
+}
+
+TEST_F(ClonalRun, TheExactFallbackOnlyWhenTheScenarioAsks) {
+  const Result r = run("fallback", {"--set", "planner.dmia.fallback=exact"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<nlohmann::json> ev = events("fallback");
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0]["status"], "approximate");
+  EXPECT_EQ(ev[0]["global_fallback"], true);  // counted
+  EXPECT_FALSE(ev[0]["path"].empty());
+  EXPECT_EQ(summary("fallback")["scenario"]["planner"]["dmia"]["fallback"], "exact");
+}
+
+TEST_F(ClonalRun, TheHybridRunsUnderItsOwnName) {
+  const Result r = run("hybrid", {"--planner", "dmia-repair", "--max-steps", "60"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<nlohmann::json> ev = events("hybrid");
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0]["planner"], "dmia-repair");
+  EXPECT_EQ(ev[0]["status"], "approximate");
+  // Widening (feasibility, then quality) or its counted exact fallback got it round the wall.
+  EXPECT_TRUE(ev[0]["radius_used"].get<int>() > 2 || ev[0]["global_fallback"].get<bool>());
+  const nlohmann::json s = summary("hybrid");
+  EXPECT_EQ(s["planner"], "dmia-repair");
+  EXPECT_EQ(s["outcome"], "reached");
+}
+
+TEST_F(ClonalRun, BadPlannerKeysAreErrorsThatNameTheKey) {
+  {
+    const Result r = run("bad1", {"--set", "planner.dmia.mutation=stochastc"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("planner.dmia.mutation"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("did you mean stochastic"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad1"));  // nothing written
+  }
+  {
+    const Result r = run("bad2", {"--set", "planner.ais.fallback=astar"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("planner.ais.fallback"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("allowed: none, exact"), std::string::npos) << r.err;
+  }
+  {
+    // In the file: the error names file:line:col.
+    std::string text = kWallScenario;
+    text.replace(text.find("dmia: {danger_radius: 2}"), 24, "dmia: {danger_radius: 2, widen: wider}");
+    std::ofstream(dir_ / "wall.yaml") << text;
+    const Result r = run("bad3", {});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("wall.yaml:27:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("planner.dmia.widen"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("allowed: none, feasibility, quality"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace dmiasim
