@@ -5,11 +5,16 @@
 // of its length; repetition k uses place k mod kChanges). One replan per repetition, so the
 // median aggregate is the median replan (the target: DMIA-PP median <= 5 ms); Google
 // Benchmark reports wall and CPU time.
-// Counters: F/F* of the feasible results, infeasible results (no feasible antibody, no fallback),
-// affinity evaluations, generations, global (exact) fallbacks, local searches, the radius used.
+// Counters: F/F* of the feasible results (0 in a repetition whose replan was infeasible),
+// infeasible results (no feasible antibody, no fallback), affinity evaluations, generations,
+// global (exact) fallbacks, local searches, the radius used. A table at exit gives F/F* over the
+// feasible replans only.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "core/rng.h"
@@ -76,6 +81,37 @@ const Scene& scene(int place) {
   return scenes[static_cast<std::size_t>(place % kChanges)];
 }
 
+// Per benchmark, over all its repetitions (one replan each): Google Benchmark aggregates counters
+// per repetition, so an infeasible replan (no F/F*) would enter its F/F* mean as 0. This table,
+// printed at exit, gives F/F* over the feasible replans only, beside the infeasible count.
+struct Totals {
+  std::vector<double> ratios, evaluations;
+  int runs = 0, infeasible = 0, fallbacks = 0;
+  long searches = 0;
+};
+struct TotalsTable {
+  std::map<std::string, Totals> rows;
+  static double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+  ~TotalsTable() {
+    std::printf("\nplanner        replans  infeasible  F/F* mean  F/F* median  evaluations median  fallbacks  searches\n");
+    for (const auto& [name, t] : rows) {
+      double mean = 0.0;
+      for (const double r : t.ratios) mean += r / double(std::max<std::size_t>(1, t.ratios.size()));
+      std::printf("%-14s %7d  %10d  %9.4f  %11.4f  %18.1f  %9d  %8ld\n", name.c_str(), t.runs, t.infeasible, mean,
+                  median(t.ratios), median(t.evaluations), t.fallbacks, t.searches);
+    }
+  }
+};
+TotalsTable& totals() {
+  static TotalsTable table;
+  return table;
+}
+
 template <class PlannerT, class ParamsT>
 void replan(benchmark::State& state) {
   static std::uint64_t seed = 0;  // a new seed and the next place per repetition
@@ -99,6 +135,13 @@ void replan(benchmark::State& state) {
     state.ResumeTiming();
     const PlanResult r = planner.solve(req);
     benchmark::DoNotOptimize(r.path.data());
+    Totals& t = totals().rows[std::string(planner.name())];
+    ++t.runs;
+    t.evaluations.push_back(static_cast<double>(r.evaluations));
+    t.fallbacks += r.global_fallback ? 1 : 0;
+    t.searches += r.local_searches + r.exact_searches;
+    if (r.status == PlanStatus::Infeasible) ++t.infeasible;
+    if (has_path(r.status)) t.ratios.push_back(r.cost.total / s.f_star);
     if (has_path(r.status)) {
       ratio_sum += r.cost.total / s.f_star;
       ++feasible;
