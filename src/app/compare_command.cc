@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/compare.h"
 #include "sim/outputs.h"
@@ -18,9 +19,14 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
   CompareOptions co;
   try {
     co.scenario = o.scenario;
-    co.planners = parse_planner_list(o.planners);
+    if (o.planners.empty()) {
+      co.planners = planner_names();
+    } else {
+      co.planners = parse_planner_list(o.planners);
+    }
     co.seeds = parse_seeds(o.seeds);
     co.equal_time = o.equal_time;
+    co.equal_evaluations = o.equal_evaluations;
     for (const std::string& kv : o.sets) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos || eq == 0) {
@@ -69,11 +75,14 @@ void add_compare_command(CLI::App& app, std::function<int()>& action) {
   CLI::App* cmd = app.add_subcommand(
       "compare", "Run several planners over several seeds on one scenario and tabulate them (paper Table 1)");
   cmd->add_option("scenario", opts->scenario, "Scenario file (YAML)")->required();
-  cmd->add_option("--planners", opts->planners, "Comma-separated planners (default dmia,ais,astar,dstar-lite)");
+  cmd->add_option("--planners", opts->planners, "Comma-separated planners (default: every built planner)");
   cmd->add_option("--seeds", opts->seeds, "Seeds: 1-20, 1,3,5 or 7 (default 1-20)");
   cmd->add_flag("--equal-time", opts->equal_time,
                 "Give ais, at each event, the wall time dmia used at the same event of the same seed; "
                 "ais's stall rule is switched off so it uses the whole budget (paper, Table 1)");
+  cmd->add_flag("--equal-evaluations", opts->equal_evaluations,
+                "Give ais, at each event, the affinity evaluations dmia used at the same event of the same seed "
+                "(termination.max_evaluations; stall rule and generation cap off): the primary fairness axis");
   cmd->add_option("--out", opts->out_dir, "Output folder (default out/compare-<scenario name>)");
   cmd->add_flag("--force", opts->force, "Replace the output folder if it exists");
   cmd->add_option("--set", opts->sets, "Override any scenario key for every run: KEY.PATH=VALUE (repeatable)");

@@ -15,9 +15,10 @@ namespace dmiasim {
 
 struct CompareCommandOptions {
   std::string scenario;
-  std::string planners = "dmia,ais,astar,dstar-lite";
+  std::string planners;  ///< empty: every planner in planner_names()
   std::string seeds = "1-20";
   bool equal_time = false;
+  bool equal_evaluations = false;
   std::string out_dir;  ///< empty: out/compare-<scenario name>
   bool force = false;
   bool quiet = false;   ///< no progress on stderr

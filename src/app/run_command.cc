@@ -135,13 +135,7 @@ int run_scenario(const RunOptions& o) {
       return interrupt_exit_code();
     }
     if (o.check) {
-      RunResult r;
-      r.outcome = std::string(to_string(s.outcome));
-      r.collisions = static_cast<long>(s.collisions.size());
-      r.replans = s.replans;
-      r.f = s.executed.total;
-      r.steps = s.step;
-      const ExpectReport rep = check_expectations(spec.expect, r);
+      const ExpectReport rep = check_expectations(spec.expect, run_result_from_summary(summary));
       for (const std::string& f : rep.failures) std::printf("%s\n", f.c_str());
       if (!rep.ok()) {
         std::printf("check: %zu of %d expectations failed\n", rep.failures.size(), rep.checked);

@@ -172,9 +172,13 @@ struct ExpectSpec {
   std::optional<long> replans_max;
   std::optional<double> f_max;
   std::optional<long> steps_max;
+  std::optional<long> fallbacks_max;       ///< events whose path came from an exact fallback
+  std::optional<long> infeasible_max;      ///< events answered with status infeasible
+  std::optional<long> danger_replans_min;  ///< danger-triggered replans (summary danger_signals)
   SourceLoc loc;
   bool any() const {
-    return outcome || collisions_max || replans_min || replans_max || f_max || steps_max;
+    return outcome || collisions_max || replans_min || replans_max || f_max || steps_max || fallbacks_max ||
+           infeasible_max || danger_replans_min;
   }
 };
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "scenario/spec.h"
 
 namespace dmiasim {
@@ -15,7 +17,13 @@ struct RunResult {
   long replans = 0;
   double f = 0.0;  ///< executed F
   long steps = 0;
+  long fallbacks = 0;        ///< events answered by an exact fallback search
+  long infeasible = 0;       ///< events with status infeasible
+  long danger_replans = 0;   ///< danger-triggered replans
 };
+
+/// The numbers above from a summary.json (what `run --check` and `sweep --check` both read).
+RunResult run_result_from_summary(const nlohmann::json& summary);
 
 struct ExpectReport {
   int checked = 0;  ///< expectations present in the spec

@@ -89,6 +89,7 @@ nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) 
   j["iterations"] = r.iterations;
   j["generations"] = r.generations;
   j["radius_used"] = r.radius_used;
+  j["evaluations"] = r.evaluations;
   j["global_fallback"] = r.global_fallback;
   j["best_f_per_generation"] = r.best_f_per_generation;
   j["path"] = cells_json(has_path(r.status) ? r.path : Path{});
@@ -124,6 +125,23 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   const WallStats w = wall_stats(s.plan_wall_ms);
   j["planner_wall_ms"] = {{"total_ms", w.total_ms}, {"median_ms", w.median_ms}, {"p95_ms", w.p95_ms}, {"max_ms", w.max_ms}};
   j["events"] = sim.events().size();
+  // Issue 10: every fallback, infeasible event and affinity evaluation is counted. The counts
+  // come from the event log, so they agree with events.jsonl line by line.
+  long fallbacks = 0, infeasible = 0, evaluations = 0;
+  std::vector<long> per_event;
+  for (const PlanEvent& ev : sim.events()) {
+    fallbacks += ev.result.global_fallback ? 1 : 0;
+    infeasible += ev.result.status == PlanStatus::Infeasible ? 1 : 0;
+    evaluations += ev.result.evaluations;
+    per_event.push_back(ev.result.evaluations);
+  }
+  std::sort(per_event.begin(), per_event.end());
+  const std::size_t n = per_event.size();
+  const double median = n == 0 ? 0.0 : n % 2 == 1 ? static_cast<double>(per_event[n / 2])
+                                                  : 0.5 * static_cast<double>(per_event[n / 2 - 1] + per_event[n / 2]);
+  j["fallbacks"] = fallbacks;
+  j["infeasible_events"] = infeasible;
+  j["evaluations"] = {{"total", evaluations}, {"median_per_event", median}};
   return j;
 }
 

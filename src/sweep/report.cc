@@ -8,6 +8,8 @@
 #include <optional>
 #include <set>
 
+#include "core/number_text.h"
+#include "sweep/planner_notes.h"
 #include "sweep/results.h"
 
 namespace dmiasim {
@@ -76,12 +78,6 @@ std::string csv_field(const std::string& s) {
 std::string num(double v, int precision) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
-
-std::string shortest(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 
@@ -160,7 +156,8 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ReportRow& row = rows[i];
-    std::vector<double> f, dist, turns, clear, success, replans, collisions, median;
+    std::vector<double> f, dist, turns, clear, success, replans, collisions, median, danger, fallbacks, infeasible,
+        evaluations;
     for (const json* r : members[i]) {
       const json s = r->value("summary", json::object());
       ++row.runs;
@@ -176,6 +173,10 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
       replans.push_back(number_at(s, {"replans"}));
       collisions.push_back(number_at(s, {"collisions", "count"}));
       median.push_back(number_at(s, {"planner_wall_ms", "median_ms"}));
+      danger.push_back(number_at(s, {"danger_signals"}));
+      fallbacks.push_back(number_at(s, {"fallbacks"}));
+      infeasible.push_back(number_at(s, {"infeasible_events"}));
+      evaluations.push_back(number_at(s, {"evaluations", "total"}));
     }
     row.f = mean_ci95(f);
     row.distance = mean_ci95(dist);
@@ -185,6 +186,11 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
     row.replans = mean_ci95(replans);
     row.collisions = mean_ci95(collisions);
     row.median_ms = mean_ci95(median);
+    row.danger_replans = mean_ci95(danger);
+    row.fallbacks = mean_ci95(fallbacks);
+    row.infeasible = mean_ci95(infeasible);
+    row.evaluations = mean_ci95(evaluations);
+    if (!members[i].empty()) row.planner = string_at(members[i].front()->value("summary", json::object()), "planner");
   }
   return rows;
 }
@@ -196,7 +202,8 @@ std::string report_csv(const std::vector<json>& records) {
   auto field = [&out](const std::string& text) { out.append(",").append(text); };
   for (const std::string& k : keys) field(csv_field(k));
   out += ",seed,planner,outcome,reached,F,distance,turns,clearance,cells,steps,replans,danger_signals,"
-         "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms\n";
+         "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms,fallbacks,infeasible_events,evaluations,"
+         "evaluations_median_per_event\n";
   for (const json& r : sorted_records(records)) {
     const json s = r.value("summary", json::object());
     const json params = r.value("params", json::object());
@@ -210,8 +217,9 @@ std::string report_csv(const std::vector<json>& records) {
                       {"executed", "turns"}, {"executed", "clearance"}, {"executed", "cells"}, {"steps"},
                       {"replans"}, {"danger_signals"}, {"collisions", "count"}, {"events"},
                       {"planner_wall_ms", "median_ms"}, {"planner_wall_ms", "p95_ms"},
-                      {"planner_wall_ms", "total_ms"}}) {
-      field(shortest(number_at(s, path)));
+                      {"planner_wall_ms", "total_ms"}, {"fallbacks"}, {"infeasible_events"},
+                      {"evaluations", "total"}, {"evaluations", "median_per_event"}}) {
+      field(shortest_number(number_at(s, path)));
     }
     out += "\n";
   }
@@ -224,24 +232,36 @@ std::string report_markdown(const std::vector<ReportRow>& rows, const std::vecto
   std::string out =
       "Means with 95% confidence intervals (Student t, n - 1 degrees of freedom). F, distance, turns and "
       "clearance are over the runs that reached the goal; the rest over all runs. Plan ms: each run's "
-      "median planning-event wall time.\n\n";
+      "median planning-event wall time. Danger: danger replans; fallbacks: events answered by an exact fallback "
+      "search; infeasible: events answered with the best infeasible antibody; evaluations: affinity evaluations "
+      "(all per run).\n\n";
   std::string head = "|", rule = "|";
   for (const std::string& k : keys) {
     column(head, md_escape(k));
     rule.append("---|");
   }
-  head.append(" runs | success | F | distance | turns | clearance | replans | collisions | plan ms |\n");
-  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  head.append(" runs | success | F | distance | turns | clearance | replans | danger | collisions | plan ms |"
+              " fallbacks | infeasible | evaluations |\n");
+  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   out.append(head).append(rule);
   for (const ReportRow& r : rows) {
     std::string line = "|";
     for (const std::string& k : keys) column(line, md_escape(param_text(r.params, k)));
     column(line, std::to_string(r.runs));
-    for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.collisions}) {
+    for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.danger_replans,
+                            &r.collisions}) {
       column(line, cell(*m, 2));
     }
     column(line, cell(r.median_ms, 3));
+    for (const MeanCi* m : {&r.fallbacks, &r.infeasible}) column(line, cell(*m, 2));
+    column(line, cell(r.evaluations, 0));
     out.append(line).append("\n");
+  }
+  std::set<std::string> noted;
+  for (const ReportRow& r : rows) {
+    if (noted.insert(r.planner).second && !planner_note(r.planner).empty()) {
+      out.append("\nNote: ").append(planner_note(r.planner)).append(".\n");
+    }
   }
   return out;
 }

@@ -26,10 +26,15 @@ MergedResults merge_results(const std::vector<std::string>& dirs);
 /// that reached the goal (a run that did not has a partial path); the rest over all runs.
 struct ReportRow {
   nlohmann::json params;  ///< {key: value}
+  std::string planner;    ///< summary.planner of the group's first run (for the hybrid note)
   std::size_t runs = 0, reached = 0;
   MeanCi f, distance, turns, clearance;  ///< reached runs
   MeanCi success;     ///< 1 reached, 0 not, over all runs
   MeanCi replans, collisions;
+  MeanCi danger_replans;  ///< danger-triggered replans per run
+  MeanCi fallbacks;       ///< events per run answered by an exact fallback search
+  MeanCi infeasible;      ///< events per run answered with status infeasible
+  MeanCi evaluations;     ///< affinity evaluations per run
   MeanCi median_ms;   ///< of each run's median planning-event wall time
 };
 

@@ -104,13 +104,7 @@ std::string result_line(const SweepRun& run, const json& summary) {
 }
 
 std::vector<std::string> check_summary(const ExpectSpec& expect, const json& summary) {
-  RunResult r;
-  r.outcome = summary.value("outcome", "");
-  r.collisions = summary.value("collisions", json::object()).value("count", 0L);
-  r.replans = summary.value("replans", 0L);
-  r.f = summary.value("executed", json::object()).value("F", 0.0);
-  r.steps = summary.value("steps", 0L);
-  return check_expectations(expect, r).failures;
+  return check_expectations(expect, run_result_from_summary(summary)).failures;
 }
 
 int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {

@@ -3,6 +3,7 @@ dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep_core dmias
 dmiasim_test(sweep_stats_test SOURCES stats_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_results_test SOURCES results_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_report_test SOURCES report_test.cc DEPS dmiasim::sweep_core)
+dmiasim_test(sweep_report_counts_test SOURCES report_counts_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_engine_test SOURCES sweep_test.cc DEPS dmiasim::sweep)
 
 if(TARGET dmiasim)
