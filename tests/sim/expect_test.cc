@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 namespace dmiasim {
 namespace {
 
@@ -53,6 +55,49 @@ TEST(Expect, FailureMessagesNameKeyBoundAndValue) {
   EXPECT_EQ(rep.failures[3], "expect.replans_max: expected <= 3, got 5");
   EXPECT_EQ(rep.failures[4], "expect.f_max: expected <= 40, got 41.5");
   EXPECT_EQ(rep.failures[5], "expect.steps_max: expected <= 100, got 120");
+}
+
+TEST(Expect, CountersOfIssue10PassAndFail) {
+  ExpectSpec e;
+  e.fallbacks_max = 0;
+  e.infeasible_max = 2;
+  e.danger_replans_min = 3;
+  RunResult r = result();
+  r.danger_replans = 3;
+  r.infeasible = 2;
+  ExpectReport rep = check_expectations(e, r);
+  EXPECT_EQ(rep.checked, 3);
+  EXPECT_TRUE(rep.ok());
+  r.fallbacks = 1;
+  r.infeasible = 3;
+  r.danger_replans = 2;
+  rep = check_expectations(e, r);
+  ASSERT_EQ(rep.failures.size(), 3u);
+  EXPECT_EQ(rep.failures[0], "expect.fallbacks_max: expected <= 0, got 1");
+  EXPECT_EQ(rep.failures[1], "expect.infeasible_max: expected <= 2, got 3");
+  EXPECT_EQ(rep.failures[2], "expect.danger_replans_min: expected >= 3, got 2");
+}
+
+TEST(Expect, RunResultFromSummaryReadsEveryCounter) {
+  const nlohmann::json s = {{"outcome", "reached"},
+                            {"collisions", {{"count", 2}}},
+                            {"replans", 7},
+                            {"danger_signals", 5},
+                            {"executed", {{"F", 44.5}}},
+                            {"steps", 90},
+                            {"fallbacks", 3},
+                            {"infeasible_events", 4}};
+  const RunResult r = run_result_from_summary(s);
+  EXPECT_EQ(r.outcome, "reached");
+  EXPECT_EQ(r.collisions, 2);
+  EXPECT_EQ(r.replans, 7);
+  EXPECT_EQ(r.danger_replans, 5);
+  EXPECT_DOUBLE_EQ(r.f, 44.5);
+  EXPECT_EQ(r.steps, 90);
+  EXPECT_EQ(r.fallbacks, 3);
+  EXPECT_EQ(r.infeasible, 4);
+  // An older summary without the counters reads as zero.
+  EXPECT_EQ(run_result_from_summary(nlohmann::json{{"outcome", "reached"}}).fallbacks, 0);
 }
 
 }  // namespace
