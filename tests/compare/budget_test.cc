@@ -36,8 +36,9 @@ TEST(EvaluationBudget, GivesTheIthBudgetToTheIthCallThenTheFallback) {
   EXPECT_EQ(p.name(), "ais");
   PlanRequest req;
   req.termination.max_evaluations = 42;
-  for (int i = 0; i < 5; ++i) {
-    EXPECT_EQ(p.next_budget(), i < 3 ? std::vector<long>{500, 0, 1250}[i] : 777);
+  const std::vector<long> want = {500, 0, 1250, 777, 777};
+  for (long w : want) {
+    EXPECT_EQ(p.next_budget(), w);
     p.solve(req);
   }
   EXPECT_EQ(caps, (std::vector<long>{500, 0, 1250, 777, 777}));
@@ -54,7 +55,7 @@ CompareEvent event(long evaluations, bool fallback, bool infeasible, double f, s
   e.infeasible = infeasible;
   e.status = infeasible ? "infeasible" : "approximate";
   e.has_path = !infeasible;
-  e.cost = {f - 2.0, 1.0, 1.0, f};
+  e.cost = {f - 2.0, 1, 1, f};
   e.f = f;
   e.f_star = f_star;
   return e;
@@ -65,7 +66,7 @@ CompareRun run(std::uint64_t seed, double executed_f, std::vector<CompareEvent> 
   r.planner = "dmia";
   r.seed = seed;
   r.outcome = "reached";
-  r.executed = {executed_f - 2.0, 1.0, 1.0, executed_f};
+  r.executed = {executed_f - 2.0, 1, 1, executed_f};
   r.danger_signals = danger;
   r.replans = static_cast<long>(events.size()) - 1;
   r.events = std::move(events);

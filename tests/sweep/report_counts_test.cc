@@ -81,7 +81,7 @@ TEST(ReportCounts, CsvCarriesTheCountersPerRun) {
 
 TEST(ReportCounts, EveryCsvNumberIsItsShortestRoundTripText) {
   std::vector<json> recs;
-  for (int s = 1; s <= 4; ++s) recs.push_back(record("r" + std::to_string(s), "ais", s, s, 0, 123 * s, s, 59.0 + 0.1 * s));
+  for (int s = 1; s <= 4; ++s) recs.push_back(record(std::string("r").append(std::to_string(s)), "ais", s, s, 0, 123 * s, s, 59.0 + 0.1 * s));
   const std::vector<std::string> lines = lines_of(report_csv(recs));
   for (std::size_t k = 1; k < lines.size(); ++k) {
     for (const std::string& f : fields_of(lines[k])) {
