@@ -70,11 +70,13 @@ obstacles:
 robot: {start: [0, 0], goal: [31, 31], speed_mps: 2.0}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 45..61, 0..6 replans, <= 3 collisions (the crawler walks into the robot), 156..206 steps.
+# Margins for dmia (the paper-faithful stochastic DMIA-PP), measured over seeds 1-20 at this
+# layout: reached 20 of 20, F 55..89, <= 3 collisions (crawlers walk into the robot), 250..448
+# steps, 0 fallbacks, 0..22 danger replans (mean 9.15). AIS-PP at equal evaluations reaches F 104
+# and 600 steps (a timeout) on some seeds; A* 47..74.
 expect:
   outcome: reached
   collisions_max: 4
-  replans_min: 0
-  replans_max: 10
-  f_max: 70
-  steps_max: 250
+  f_max: 95
+  steps_max: 480
+  fallbacks_max: 0

@@ -99,7 +99,8 @@ TEST_F(EqualEvaluations, RowsCountFallbacksInfeasibleEventsAndEvaluationsFromThe
     EXPECT_EQ(row["global_fallbacks"].get<long>(), fallbacks) << p;
     EXPECT_EQ(row["infeasible_events"].get<long>(), infeasible) << p;
     EXPECT_EQ(row["evaluations"].get<long>(), evaluations) << p;
-    EXPECT_TRUE(row["f_ci95_half_width"].is_number()) << p;
+    // The interval needs two runs that reached the goal.
+    EXPECT_EQ(row["f_ci95_half_width"].is_number(), row["reached"].get<int>() >= 2) << p;
     for (const char* phase : {"first", "replans", "executed"}) EXPECT_TRUE(row["phases"].contains(phase)) << p;
   }
   EXPECT_EQ(j["rows"]["astar"]["evaluations"], 0);  // a search planner scores no antibodies
