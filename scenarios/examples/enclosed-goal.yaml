@@ -1,11 +1,12 @@
-# The goal is walled in: every plan is no_path, the robot waits and replans each step
-# (trigger "blocked") and the run ends at max_steps with outcome no_path, never hanging.
+# The goal is walled in by the static map: no obstacle can ever open the ring, so the run ends
+# before the first step with outcome no_path and says why (summary.json's outcome_reason: the
+# goal's region has 9 cells, the start's 76); the planner is not asked and max_steps never matters.
 name: enclosed-goal
 description: >
-  A goal cell inside a closed ring of walls; no path exists, so the run must end cleanly.
+  A goal cell inside a closed ring of walls; no path can ever exist, so the run ends at step 0.
 seed: 1
 dt_s: 0.1
-max_steps: 40
+max_steps: 10000000
 cost: {connectivity: 8, metric: unit}
 map:
   rows:
@@ -23,6 +24,5 @@ output: {frames: none}
 expect:
   outcome: no_path
   collisions_max: 0
-  replans_min: 40
-  replans_max: 40
-  steps_max: 40
+  replans_max: 0
+  steps_max: 0

@@ -125,9 +125,16 @@ int run_scenario(const RunOptions& o) {
 
     const SimState& s = sim.state();
     if (!o.quiet) {
-      std::printf("%s: %s after %ld steps (%.2f s), %ld replans, %zu collisions, F = %g; output in %s\n",
+      std::printf("%s: %s after %ld steps (%.2f s), %ld replans, %ld collisions, F = %g; output in %s\n",
                   spec.name.c_str(), std::string(to_string(s.outcome)).c_str(), s.step, s.time_s, s.replans,
-                  s.collisions.size(), s.executed.total, out_dir.c_str());
+                  s.collisions_total, s.executed.total, out_dir.c_str());
+    }
+    // Why a run ended early (no_path before the first step, a physics error): always said.
+    if (!s.outcome_reason.empty()) std::fprintf(stderr, "dmiasim run: %s: %s\n", std::string(to_string(s.outcome)).c_str(), s.outcome_reason.c_str());
+    if (s.outcome == Outcome::Error) {
+      // The outputs so far are in place; the run could not go on.
+      std::fflush(stdout);
+      return kExitInternal;
     }
     if (s.outcome == Outcome::Interrupted) {
       if (o.check) std::printf("check: not run, the run was interrupted\n");
@@ -137,7 +144,7 @@ int run_scenario(const RunOptions& o) {
     if (o.check) {
       RunResult r;
       r.outcome = std::string(to_string(s.outcome));
-      r.collisions = static_cast<long>(s.collisions.size());
+      r.collisions = s.collisions_total;
       r.replans = s.replans;
       r.f = s.executed.total;
       r.steps = s.step;

@@ -95,6 +95,7 @@ struct PhysicsWorld::Impl {
   Vec2 robot_m = Vec2::Zero();
   Rng rng;
   std::vector<Obstacle> obs;
+  std::string fault;  // the first non-finite body state, see PhysicsWorld::fault()
 
   explicit Impl(const Model& m) : model(m), rng(m.spec.seed, "obstacles") {}
 
@@ -415,6 +416,7 @@ struct PhysicsWorld::Impl {
     }
     robot->SetTransform(to_b2(robot_target_m), 0.0f);
     robot_m = robot_target_m;
+    check_finite(k);
 
     for (std::size_t i = 0; i < obs.size(); ++i) {
       Obstacle& o = obs[i];
@@ -437,7 +439,7 @@ struct PhysicsWorld::Impl {
     out.circle_centres_m.clear();
     out.circle_radii_m.clear();
     const Obstacle& o = obs[i];
-    if (!o.state.present) return;
+    if (!o.state.present || !finite(o)) return;
     if (o.spec->motion == MotionKind::Crawler) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
@@ -460,11 +462,35 @@ struct PhysicsWorld::Impl {
     }
   }
 
-  std::vector<int> robot_overlaps() const {
+  // A body whose state left float range or became NaN is never drawn or rasterised.
+  bool finite(const Obstacle& o) const {
+    if (!std::isfinite(o.state.position_m.x()) || !std::isfinite(o.state.position_m.y()) ||
+        !std::isfinite(o.state.angle_rad))
+      return false;
+    if (o.body != nullptr) {
+      const b2Vec2 v = o.body->GetLinearVelocity();
+      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(o.body->GetAngularVelocity())) return false;
+    }
+    return true;
+  }
+
+  void check_finite(long k) {
+    if (!fault.empty()) return;
+    for (const Obstacle& o : obs) {
+      if (finite(o)) continue;
+      fault = "obstacle '" + o.spec->id + "': its state became non-finite in step " + std::to_string(k) +
+              " (position [" + std::to_string(o.state.position_m.x()) + ", " + std::to_string(o.state.position_m.y()) +
+              "] m, angle " + std::to_string(o.state.angle_rad) +
+              " rad); the physics cannot go on (values such as friction, density or speed past what Box2D's floats hold)";
+      return;
+    }
+  }
+
+  std::vector<int> overlaps_at(const Vec2& disc_m) const {
     const double r_m = model.spec.robot.radius_m;
     b2AABB box;
-    box.lowerBound = to_b2(robot_m - Vec2(r_m, r_m));
-    box.upperBound = to_b2(robot_m + Vec2(r_m, r_m));
+    box.lowerBound = to_b2(disc_m - Vec2(r_m, r_m));
+    box.upperBound = to_b2(disc_m + Vec2(r_m, r_m));
     struct Collect : b2QueryCallback {
       std::vector<b2Fixture*> found;
       bool ReportFixture(b2Fixture* f) override {
@@ -477,7 +503,7 @@ struct PhysicsWorld::Impl {
     b2CircleShape disc;
     disc.m_radius = static_cast<float>(r_m);
     b2Transform robot_xf;
-    robot_xf.Set(to_b2(robot_m), 0.0f);
+    robot_xf.Set(to_b2(disc_m), 0.0f);
     std::vector<int> hits;
     for (b2Fixture* f : collect.found) {
       const std::uintptr_t tag = f->GetUserData().pointer;
@@ -559,6 +585,10 @@ void PhysicsWorld::cells(int i, std::vector<int>& out) const {
 
 Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
 
-std::vector<int> PhysicsWorld::robot_overlaps() const { return impl_->robot_overlaps(); }
+std::vector<int> PhysicsWorld::robot_overlaps() const { return impl_->overlaps_at(impl_->robot_m); }
+
+std::vector<int> PhysicsWorld::overlaps_at(const Vec2& centre_m) const { return impl_->overlaps_at(centre_m); }
+
+const std::string& PhysicsWorld::fault() const { return impl_->fault; }
 
 }  // namespace dmiasim

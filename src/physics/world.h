@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/cell.h"
@@ -53,6 +54,14 @@ class PhysicsWorld {
   /// Indices of the obstacles whose bodies overlap the robot's disc now; -1 stands for the
   /// static map (walls and map cells).
   std::vector<int> robot_overlaps() const;
+  /// The same test for the robot's disc centred at `centre_m` (e.g. where it stood before the
+  /// step): which obstacles would overlap it there now.
+  std::vector<int> overlaps_at(const Vec2& centre_m) const;
+
+  /// Empty while every body's state is finite; once a step leaves a body with a non-finite
+  /// position, angle or velocity (e.g. two dynamic bodies with friction 1e20 colliding), a
+  /// message naming the body and the step. That body then has no outline and no cells.
+  const std::string& fault() const;
 
  private:
   struct Impl;

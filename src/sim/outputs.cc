@@ -109,21 +109,38 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   j["seed"] = m.spec.seed;
   j["planner"] = std::string(sim.planner().name());
   j["outcome"] = std::string(to_string(s.outcome));
+  // Why the run ended early (no_path at step 0, error); null otherwise.
+  j["outcome_reason"] = s.outcome_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.outcome_reason);
   j["steps"] = s.step;
   j["sim_time_s"] = s.time_s;
   nlohmann::json list = nlohmann::json::array();
-  for (const Collision& c : s.collisions) list.push_back({{"step", c.step}, {"obstacle", c.id}});
-  j["collisions"] = {{"count", s.collisions.size()}, {"list", list}};
+  for (const Collision& c : s.collisions) {
+    list.push_back({{"step", c.step}, {"obstacle", c.id}, {"kind", std::string(to_string(c.kind))}});
+  }
+  // count = robot + obstacle (the total, as before the split); list holds the first
+  // kMaxListedCollisions, list_complete says whether that is all of them.
+  j["collisions"] = {{"count", s.collisions_total},
+                     {"robot", s.collisions_robot},
+                     {"obstacle", s.collisions_obstacle},
+                     {"list", list},
+                     {"list_complete", static_cast<long>(s.collisions.size()) == s.collisions_total}};
+  const double dt_s = m.spec.dt_s;
+  auto seconds = [dt_s](long steps) { return std::round(static_cast<double>(steps) * dt_s * 1e9) / 1e9; };
+  j["waits"] = {{"steps", s.wait_steps},
+                {"time_s", seconds(s.wait_steps)},
+                {"occupied_steps", s.wait_steps_occupied},
+                {"no_path_steps", s.wait_steps_no_path},
+                {"infeasible_steps", s.wait_steps_infeasible}};
   j["danger_signals"] = s.danger_signals;
   j["replans"] = s.replans;
   j["executed"] = {{"distance", s.executed.distance},
                    {"turns", s.executed.turns},
                    {"clearance", s.executed.clearance},
                    {"F", s.executed.total},
-                   {"cells", s.entered.size()}};
+                   {"cells", s.cells_entered}};
   const WallStats w = wall_stats(s.plan_wall_ms);
   j["planner_wall_ms"] = {{"total_ms", w.total_ms}, {"median_ms", w.median_ms}, {"p95_ms", w.p95_ms}, {"max_ms", w.max_ms}};
-  j["events"] = sim.events().size();
+  j["events"] = s.events;
   return j;
 }
 
@@ -139,7 +156,7 @@ RunWriter::RunWriter(OutputOptions options) : opt_(std::move(options)) {
     if (ec) throw OutputError("cannot create a folder in " + tmp_dir_ + ": " + ec.message());
     events_ = open_or_throw(tmp_dir_ + "/events.jsonl");
     trajectory_ = open_or_throw(tmp_dir_ + "/trajectory.csv");
-    write_line(trajectory_, "step,time_s,x_m,y_m,cell_x,cell_y", "trajectory.csv");
+    write_line(trajectory_, "step,time_s,x_m,y_m,cell_x,cell_y,wait", "trajectory.csv");
   } catch (...) {
     // The destructor does not run for a half-made object: close and remove here.
     close_files();
@@ -183,9 +200,9 @@ void RunWriter::on_event(const Simulation& sim, const PlanEvent& ev) {
 
 void RunWriter::on_step(const Simulation& sim) {
   const SimState& s = sim.state();
-  char line[160];
-  std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%d,%d", s.step, s.time_s, s.robot_m.x(), s.robot_m.y(),
-                s.robot_cell.x, s.robot_cell.y);
+  char line[200];
+  std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%d,%d,%s", s.step, s.time_s, s.robot_m.x(), s.robot_m.y(),
+                s.robot_cell.x, s.robot_cell.y, std::string(to_string(s.waiting)).c_str());
   write_line(trajectory_, line, "trajectory.csv");
   if (opt_.frames == FramesMode::Every) write_frame(sim.snapshot(), step_stem(s.step));
 }
@@ -234,6 +251,7 @@ nlohmann::json run_and_write(Simulation& sim, const OutputOptions& options) {
     ~Detach() { sim.set_observer(nullptr); }
   } detach{sim};
   sim.set_observer(&writer);
+  sim.keep_events(false);  // streamed to events.jsonl as they happen; memory stays bounded
   sim.run();
   return writer.finish(sim);
 }

@@ -18,6 +18,7 @@ std::string_view to_string(Outcome o) {
     case Outcome::Timeout: return "timeout";
     case Outcome::NoPath: return "no_path";
     case Outcome::Interrupted: return "interrupted";
+    case Outcome::Error: return "error";
   }
   return "?";
 }
@@ -30,6 +31,18 @@ std::string_view to_string(Trigger t) {
   }
   return "?";
 }
+
+std::string_view to_string(WaitReason w) {
+  switch (w) {
+    case WaitReason::None: return "none";
+    case WaitReason::Occupied: return "occupied";
+    case WaitReason::NoPath: return "no_path";
+    case WaitReason::Infeasible: return "infeasible";
+  }
+  return "?";
+}
+
+std::string_view to_string(CollisionKind k) { return k == CollisionKind::Robot ? "robot" : "obstacle"; }
 
 std::unique_ptr<Planner> make_scenario_planner(const Model& model) {
   return make_planner(model.spec.planner.algorithm, model.spec.planner, model.spec.seed);
@@ -46,8 +59,9 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
   state_.robot_cell = model_.spec.robot.start;
+  state_.heading = state_.robot_cell;
   state_.robot_m = state_.lattice.centre(state_.robot_cell);
-  state_.entered.push_back(state_.robot_cell);
+  state_.last_entered = state_.robot_cell;
   state_.trail_m.push_back(state_.robot_m);
 }
 
@@ -100,32 +114,69 @@ Termination Simulation::termination() const {
   return t;
 }
 
+Cell Simulation::replan_start() const {
+  const SimState& s = state_;
+  const Lattice& lat = known();
+  const bool at_centre = (s.robot_m - lat.centre(s.robot_cell)).squaredNorm() < 1e-18;
+  // Between two centres: on into the cell ahead when it is free, never back (issue 13).
+  if (!at_centre && s.heading != s.robot_cell && lat.free(s.heading)) return s.heading;
+  return s.robot_cell;
+}
+
+Path Simulation::remaining_from(Cell start) const {
+  // The remaining memory cell: from its first cell, with the robot's cell in front when the robot
+  // is approaching another cell's centre; then cut at `start`.
+  const SimState& s = state_;
+  Path rest;
+  if (s.memory.empty()) return Path{start};
+  if (s.approaching && s.memory[s.path_index] != s.robot_cell) rest.push_back(s.robot_cell);
+  rest.insert(rest.end(), s.memory.begin() + static_cast<std::ptrdiff_t>(s.path_index), s.memory.end());
+  const auto at = std::find(rest.begin(), rest.end(), start);
+  if (at == rest.end()) return Path{start};
+  rest.erase(rest.begin(), at);
+  return rest;
+}
+
+DangerInfo Simulation::detect_danger(const Path& remaining) const {
+  // Definition 2: a cell of the remaining memory cell occupied -> s = 1, a danger point.
+  DangerInfo d;
+  const Lattice& lat = known();
+  for (std::size_t i = 1; i < remaining.size(); ++i) {
+    if (lat.occupied(remaining[i])) {
+      d.points.push_back(remaining[i]);
+      d.path_indices.push_back(static_cast<int>(i));  // index in the remaining memory
+    }
+  }
+  return d;
+}
+
+bool Simulation::blocked_unchanged(Cell start) const {
+  const SimState& s = state_;
+  if (s.last_status != PlanStatus::NoPath || start != nopath_start_) return false;
+  const Lattice& lat = known();
+  return lat.revision() == nopath_revision_ || lat.occupancy() == nopath_occupancy_;
+}
+
 void Simulation::plan(Trigger trigger, DangerInfo danger) {
   SimState& s = state_;
   const Lattice& lat = known();
   danger.radius = model_.spec.planner.dmia.danger_radius;  // Definition 3: R in cells
 
+  const Cell start = replan_start();
   PlanEvent ev;
-  ev.index = static_cast<int>(events_.size());
+  ev.index = static_cast<int>(s.events);
   ev.step = s.step;
   ev.time_s = s.time_s;
   ev.trigger = trigger;
   ev.planner = std::string(planner_->name());
-  ev.start = s.robot_cell;
-  if (!s.memory.empty()) {
-    ev.old_path.assign(s.memory.begin() + static_cast<std::ptrdiff_t>(s.path_index), s.memory.end());
-  }
+  ev.start = start;
+  if (!s.memory.empty()) ev.old_path = remaining_from(start);
   ev.danger = danger;
-
-  // Where the robot was heading before the plan, to keep going if the new path agrees.
-  const bool at_centre = (s.robot_m - lat.centre(s.robot_cell)).squaredNorm() < 1e-18;
-  const bool had_heading = !s.returning && s.path_index + 1 < s.memory.size();
-  const Cell heading = had_heading ? s.memory[s.path_index + 1] : s.robot_cell;
 
   PlanRequest req;
   req.lattice = &lat;
   req.cost = &model_.spec.cost;
-  req.start = s.robot_cell;
+  req.start = start;
   req.goal = model_.spec.robot.goal;
   req.memory = &ev.old_path;
   req.danger = std::move(danger);
@@ -136,68 +187,140 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   ev.result.wall_ms = watch.elapsed_ms();
   s.plan_wall_ms.push_back(ev.result.wall_ms);
   if (trigger != Trigger::Initial) ++s.replans;
+  ++s.events;
+  s.last_status = ev.result.status;
 
-  if (has_path(ev.result.status) && !ev.result.path.empty() && ev.result.path.front() == s.robot_cell) {
+  const bool at_start_centre = (s.robot_m - lat.centre(start)).squaredNorm() < 1e-18;
+  if (has_path(ev.result.status) && !ev.result.path.empty() && ev.result.path.front() == start) {
     s.memory = ev.result.path;
     s.path_index = 0;
     s.last_plan_ok = true;
-    s.returning = !at_centre && !(had_heading && s.memory.size() > 1 && s.memory[1] == heading);
+    // Mid-cell: on to the centre of the cell ahead, or (it was occupied) back to the last one.
+    s.approaching = !at_start_centre;
+    s.heading = start;
   } else {
-    s.memory.clear();  // no path: the robot waits and replans every step (trigger "blocked")
+    s.memory.clear();  // no path: the robot waits where it is (trigger "blocked" next step)
     s.path_index = 0;
     s.last_plan_ok = false;
-    s.returning = !at_centre;
-  }
-  events_.push_back(std::move(ev));
-  if (observer_ != nullptr) observer_->on_event(*this, events_.back());
-}
-
-DangerInfo Simulation::detect_danger() const {
-  // Definition 2: a cell of the remaining memory cell occupied -> s = 1, a danger point.
-  DangerInfo d;
-  const Lattice& lat = known();
-  const SimState& s = state_;
-  for (std::size_t i = s.path_index + 1; i < s.memory.size(); ++i) {
-    if (lat.occupied(s.memory[i])) {
-      d.points.push_back(s.memory[i]);
-      d.path_indices.push_back(static_cast<int>(i - s.path_index));  // index in the remaining memory
+    s.approaching = false;
+    if (ev.result.status == PlanStatus::NoPath) {
+      nopath_start_ = start;
+      nopath_revision_ = lat.revision();
+      nopath_occupancy_ = lat.occupancy();
     }
   }
-  return d;
+  if (keep_events_) events_.push_back(ev);
+  last_event_ = std::move(ev);
+  if (observer_ != nullptr) observer_->on_event(*this, *last_event_);
+}
+
+bool Simulation::goal_reachable_for_good() {
+  // Cells blocked for good: static map cells, fixed obstacles, and static obstacles present now
+  // that no schedule entry removes or moves. Everything else (movers, bouncing bodies, crawlers,
+  // scheduled bodies) may move away, so it never makes a goal unreachable for good.
+  Lattice permanent(model_.width, model_.height, model_.cell_m);
+  for (int i = 0; i < permanent.size(); ++i) {
+    if (model_.static_blocked[static_cast<std::size_t>(i)] != 0) permanent.set_static(permanent.cell(i), true);
+  }
+  for (int i = 0; i < world_->body_count(); ++i) {
+    const ObstacleModel& om = model_.obstacles[static_cast<std::size_t>(i)];
+    const ObstacleSpec& os = model_.spec.obstacles[static_cast<std::size_t>(om.spec_index)];
+    if (om.fixed || os.motion != MotionKind::Static || !world_->body(i).present) continue;
+    const bool stays = std::none_of(os.schedule.begin(), os.schedule.end(), [](const ScheduleSpec& e) {
+      return e.action == ScheduleAction::Disappear || e.action == ScheduleAction::Jump;
+    });
+    if (!stays) continue;
+    for (int c : state_.body_cells[static_cast<std::size_t>(i)]) permanent.set_static(permanent.cell(c), true);
+  }
+  const Cell start = model_.spec.robot.start, goal = model_.spec.robot.goal;
+  const CostModel& cost = model_.spec.cost;
+  // Flood fill by the planners' own move rule (connectivity, no corner cutting).
+  auto region = [&](Cell from, Cell target, bool& found) {
+    std::vector<std::uint8_t> seen(static_cast<std::size_t>(permanent.size()), 0);
+    std::vector<Cell> stack{from};
+    seen[static_cast<std::size_t>(permanent.index(from))] = 1;
+    long count = 0;
+    found = false;
+    while (!stack.empty()) {
+      const Cell c = stack.back();
+      stack.pop_back();
+      ++count;
+      if (c == target) found = true;
+      for (int d = 0; d < 8; ++d) {
+        const Cell n{c.x + kDirX[d], c.y + kDirY[d]};
+        if (!permanent.inside(n) || seen[static_cast<std::size_t>(permanent.index(n))] != 0) continue;
+        if (!move_allowed(cost, permanent, c, n)) continue;
+        seen[static_cast<std::size_t>(permanent.index(n))] = 1;
+        stack.push_back(n);
+      }
+    }
+    return count;
+  };
+  if (permanent.is_static(start) || permanent.is_static(goal)) {
+    const bool at_start = permanent.is_static(start);
+    const Cell c = at_start ? start : goal;
+    state_.outcome_reason = std::string(at_start ? "the start" : "the goal") + " (" + std::to_string(c.x) + ", " +
+                            std::to_string(c.y) + ") lies under a static obstacle that never leaves";
+    return false;
+  }
+  bool found = false;
+  const long from_start = region(start, goal, found);
+  if (found) return true;
+  bool back = false;
+  const long from_goal = region(goal, start, back);
+  state_.outcome_reason = "the goal (" + std::to_string(goal.x) + ", " + std::to_string(goal.y) +
+                          ") can never be reached from the start (" + std::to_string(start.x) + ", " +
+                          std::to_string(start.y) + "): the static map" +
+                          " (map cells, fixed obstacles and static obstacles no schedule removes) separates them;" +
+                          " the start's region has " + std::to_string(from_start) + " cells, the goal's " +
+                          std::to_string(from_goal) + " (" + std::to_string(static_cast<int>(cost.connectivity)) +
+                          "-connected, no corner cutting)";
+  return false;
 }
 
 Vec2 Simulation::advance_robot(std::vector<Cell>& newly_entered) {
   SimState& s = state_;
   Vec2 pos = s.robot_m;
-  if (!s.last_plan_ok || s.memory.empty()) return pos;  // waiting for a path
+  s.waiting = WaitReason::None;
+  if (!s.last_plan_ok || s.memory.empty()) {  // waiting for a path
+    s.waiting = s.last_status == PlanStatus::NoPath || s.last_status == PlanStatus::InvalidStart ||
+                        s.last_status == PlanStatus::InvalidGoal
+                    ? WaitReason::NoPath
+                    : WaitReason::Infeasible;
+    return pos;
+  }
   const Lattice& lat = known();
   double budget_m = model_.spec.robot.speed_mps * model_.spec.dt_s;  // distance this step
+  bool blocked = false;
   while (budget_m > 0.0) {
-    Vec2 target;
-    if (s.returning) {
-      target = lat.centre(s.memory[s.path_index]);
-    } else {
+    std::size_t target_index = s.path_index;
+    if (!s.approaching) {
       if (s.path_index + 1 >= s.memory.size()) break;  // at the goal
-      const Cell next = s.memory[s.path_index + 1];
-      if (lat.occupied(next)) break;  // never step into a cell occupied right now
-      target = lat.centre(next);
+      target_index = s.path_index + 1;
     }
+    const Cell next = s.memory[target_index];
+    // Never step into a cell occupied right now (backing up into the robot's own cell is allowed).
+    if (next != s.robot_cell && lat.occupied(next)) {
+      blocked = true;
+      break;
+    }
+    const Vec2 target = lat.centre(next);
+    s.heading = next;
     const double d_m = (target - pos).norm();
     if (d_m <= budget_m) {
       pos = target;
       budget_m -= d_m;
-      if (s.returning) {
-        s.returning = false;
-      } else {
-        ++s.path_index;
-        newly_entered.push_back(s.memory[s.path_index]);
-      }
+      s.path_index = target_index;
+      s.approaching = false;
+      s.robot_cell = next;
+      s.heading = next;
+      newly_entered.push_back(next);
     } else {
       pos += (target - pos) * (budget_m / d_m);
       budget_m = 0.0;
     }
   }
-  if (!s.memory.empty()) s.robot_cell = s.memory[s.path_index];
+  if (blocked && pos == s.robot_m) s.waiting = WaitReason::Occupied;
   return pos;
 }
 
@@ -207,11 +330,11 @@ void Simulation::score_entries(const std::vector<Cell>& newly_entered) {
   SimState& s = state_;
   const CostModel& m = model_.spec.cost;
   for (Cell c : newly_entered) {
-    if (c == s.entered.back()) continue;
+    if (c == s.last_entered) continue;
     std::array<Cell, 3> w{};
     std::size_t n = 0;
-    if (s.entered.size() >= 2) w[n++] = s.entered[s.entered.size() - 2];
-    w[n++] = s.entered.back();
+    if (s.cells_entered >= 2) w[n++] = s.before_last_entered;
+    w[n++] = s.last_entered;
     w[n++] = c;
     const CostBreakdown with = evaluate(m, s.lattice, std::span<const Cell>(w.data(), n));
     const CostBreakdown without = evaluate(m, s.lattice, std::span<const Cell>(w.data(), n - 1));
@@ -219,30 +342,66 @@ void Simulation::score_entries(const std::vector<Cell>& newly_entered) {
     s.executed.turns += with.turns - without.turns;
     s.executed.clearance += with.clearance - without.clearance;
     s.executed.total += with.total - without.total;
-    s.entered.push_back(c);
+    s.before_last_entered = s.last_entered;
+    s.last_entered = c;
+    ++s.cells_entered;
   }
 }
 
-void Simulation::check_collisions() {
+void Simulation::check_collisions(const Vec2& before_m, bool robot_moved) {
   SimState& s = state_;
   std::set<int> now;
   for (int id : world_->robot_overlaps()) now.insert(id);
+  std::vector<int> had_it_stayed;  // computed only when a new contact needs it
+  bool computed = false;
   for (int id : now) {
     if (s.overlapping.count(id) != 0) continue;  // still the same contact
     Collision c;
     c.step = s.step;
     c.obstacle = id;
     c.id = id < 0 ? "map" : model_.spec.obstacles[static_cast<std::size_t>(model_.obstacles[static_cast<std::size_t>(id)].spec_index)].id;
-    s.collisions.push_back(std::move(c));
+    // Who moved into whom: would the contact be there had the robot stood still this step?
+    c.kind = CollisionKind::Obstacle;
+    if (robot_moved) {
+      if (!computed) {
+        had_it_stayed = world_->overlaps_at(before_m);
+        computed = true;
+      }
+      if (std::find(had_it_stayed.begin(), had_it_stayed.end(), id) == had_it_stayed.end()) c.kind = CollisionKind::Robot;
+    }
+    ++s.collisions_total;
+    ++(c.kind == CollisionKind::Robot ? s.collisions_robot : s.collisions_obstacle);
+    if (s.collisions.size() < kMaxListedCollisions) s.collisions.push_back(std::move(c));
   }
   s.overlapping = std::move(now);
+}
+
+void Simulation::add_trail_point(const Vec2& p_m) {
+  // One point per trail_stride steps; when full, every second point goes and the stride doubles.
+  SimState& s = state_;
+  if (s.step % s.trail_stride != 0) return;
+  if (s.trail_m.size() >= kTrailMaxPoints) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < s.trail_m.size(); i += 2) s.trail_m[kept++] = s.trail_m[i];
+    s.trail_m.resize(kept);
+    s.trail_stride *= 2;
+    if (s.step % s.trail_stride != 0) return;
+  }
+  s.trail_m.push_back(p_m);
 }
 
 void Simulation::start() {
   SimState& s = state_;
   rasterise(true);
   refresh_perceived();
-  check_collisions();
+  check_collisions(s.robot_m, false);
+  if (!goal_reachable_for_good()) {
+    // Said before the first step; no planner is asked (it could only answer no path).
+    s.outcome = Outcome::NoPath;
+    s.last_status = PlanStatus::NoPath;
+    if (observer_ != nullptr) observer_->on_step(*this);
+    return;
+  }
   plan(Trigger::Initial, {});  // Step 0 / Step 1: the first memory cell
   if (s.last_plan_ok && s.memory.size() == 1) s.outcome = Outcome::Reached;
   if (s.outcome == Outcome::Running && model_.spec.max_steps <= 0) {
@@ -254,7 +413,9 @@ void Simulation::start() {
 bool Simulation::step() {
   SimState& s = state_;
   if (done()) return false;
-  std::vector<Cell> newly_entered;
+  std::vector<Cell>& newly_entered = s.entered_this_step;
+  newly_entered.clear();
+  const Vec2 before_m = s.robot_m;
   const Vec2 target_m = advance_robot(newly_entered);
   const long k = s.step + 1;
   world_->step(k, target_m);
@@ -262,21 +423,34 @@ bool Simulation::step() {
   // Rounded to the nanosecond so 58 * 0.1 prints as 5.8, not 5.800000000000001.
   s.time_s = std::round(static_cast<double>(k) * model_.spec.dt_s * 1e9) / 1e9;
   s.robot_m = target_m;
-  s.trail_m.push_back(target_m);
+  add_trail_point(target_m);
+  if (s.waiting != WaitReason::None) {
+    ++s.wait_steps;
+    ++(s.waiting == WaitReason::Occupied ? s.wait_steps_occupied
+                                         : (s.waiting == WaitReason::NoPath ? s.wait_steps_no_path : s.wait_steps_infeasible));
+  }
+  if (!world_->fault().empty()) {
+    // Never rasterise a non-finite body (issue 11, class 1): end the run with what it has.
+    s.outcome = Outcome::Error;
+    s.outcome_reason = world_->fault();
+    if (observer_ != nullptr) observer_->on_step(*this);
+    return false;
+  }
   rasterise(false);
   refresh_perceived();
   score_entries(newly_entered);
-  check_collisions();
+  check_collisions(before_m, target_m != before_m);
 
   const Cell goal = model_.spec.robot.goal;
-  const bool at_goal = s.last_plan_ok && !s.returning && s.memory[s.path_index] == goal &&
-                       s.robot_m == s.lattice.centre(goal);
+  const bool at_goal = s.robot_cell == goal && s.robot_m == s.lattice.centre(goal);
   if (at_goal) {
     s.outcome = Outcome::Reached;
   } else if (!s.last_plan_ok) {
-    plan(Trigger::Blocked, {});
+    // Blocked: ask again, unless the last answer proved there is no path and nothing changed.
+    if (!blocked_unchanged(replan_start())) plan(Trigger::Blocked, {});
   } else {
-    DangerInfo danger = detect_danger();  // Step 0: detect the change
+    const Path remaining = remaining_from(replan_start());
+    DangerInfo danger = detect_danger(remaining);  // Step 0: detect the change
     if (!danger.points.empty()) {
       ++s.danger_signals;  // Step 2: s = 1, c = c + 1
       plan(Trigger::Danger, std::move(danger));
@@ -336,7 +510,7 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
   if (!s.memory.empty()) {
     snap.path.assign(s.memory.begin() + static_cast<std::ptrdiff_t>(s.path_index), s.memory.end());
   }
-  const PlanEvent* last = event != nullptr ? event : (events_.empty() ? nullptr : &events_.back());
+  const PlanEvent* last = event != nullptr ? event : last_event();
   if (event != nullptr) {
     snap.old_path = event->old_path;
     snap.danger = event->danger;

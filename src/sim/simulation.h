@@ -5,16 +5,43 @@
 // memory cell P^M from cell centre to cell centre.
 //
 // Choices the paper leaves open:
-// - The danger check covers the memory cell from the cell after the robot's current one to the
-//   goal: the robot's own cell may be overlapped (PlanRequest allows an occupied start), and
-//   replanning would not move the robot out of it.
+// - The danger check covers the memory cell from the first cell the robot has not reached yet
+//   to the goal: the robot's own cell may be overlapped (PlanRequest allows an occupied start),
+//   and replanning would not move the robot out of it.
+// - Where a replan starts (no reversing): at a cell centre, the robot's cell. Between two centres,
+//   the cell the robot is driving into when that cell is free (the robot goes on to its centre and
+//   follows the new path from there, so it never turns back mid-cell); only when that cell is
+//   occupied (the robot cannot go on) does the replan start from the cell it came from, and the
+//   robot backs up to that centre.
+// - A wait step is a step in which the robot does not move at all: its next cell is occupied
+//   (reason `occupied`), or it has no path to drive: the last plan proved there is none
+//   (`no_path`) or a planner found none in its budget (`infeasible`: Infeasible or Timeout).
+// - Collisions are split by who moved into whom: `robot` (the robot drove into the obstacle: had
+//   it stood still this step there would be no contact; the static map is always this kind) and
+//   `obstacle` (the obstacle ran into the robot: the contact would have happened with the robot
+//   standing still, e.g. while it waits). A contact present at step 0 is `obstacle`.
+// - Unreachable goals: before the initial plan the start and goal are checked for a connection
+//   through cells that can never be blocked for good (everything but the static map, fixed
+//   obstacles and static obstacles present at step 0 that no schedule removes or moves). When
+//   there is none the run ends at step 0 with outcome no_path and SimState::outcome_reason says
+//   why; the planner is not asked. While the robot is blocked, a proven NoPath answer is not asked
+//   again until the known lattice (or the robot's start) changes: the waiting steps make no event.
+//   Infeasible and Timeout answers (randomised planners, budgets) are asked again every step.
+// - A body whose state becomes non-finite (e.g. two dynamic bodies with friction 1e20 colliding)
+//   ends the run with outcome `error` and the reason in outcome_reason; it is never rasterised.
 // - With robot.sensor_range_m > 0 the robot perceives a moving obstacle's cell only when the
 //   cell centre is within range of the robot's centre; the static map is always known. The
 //   perceived lattice drives the danger check, the planner and the "next cell occupied" stop;
 //   the executed cost is scored on the true lattice.
+//
+// Memory: a SimState holds counters, the current memory cell, two lattices and a trail of at
+// most kTrailMaxPoints positions; events are handed to the observer and forgotten unless
+// keep_events(true) (the default, for tests and small embeddings; run_and_write turns it off).
+// Per event the planner wall time is kept (8 bytes), for the summary's median and p95.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -31,11 +58,17 @@
 namespace dmiasim {
 
 /// Interrupted: SIGINT/SIGTERM (core/interrupt.h) arrived; the run stopped after a whole step.
-enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted };
+/// Error: the physics produced a non-finite body state; SimState::outcome_reason names it.
+enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted, Error };
 std::string_view to_string(Outcome o);
 
 enum class Trigger { Initial, Danger, Blocked };
 std::string_view to_string(Trigger t);
+
+/// Why the robot did not move in a step (None: it moved, or the run is over).
+enum class WaitReason { None, Occupied, NoPath, Infeasible };
+/// "none", "occupied", "no_path", "infeasible": trajectory.csv's `wait` column.
+std::string_view to_string(WaitReason w);
 
 /// One planning event (one line of events.jsonl).
 struct PlanEvent {
@@ -46,44 +79,77 @@ struct PlanEvent {
   DangerInfo danger;  ///< empty for initial and blocked events (radius still set)
   std::string planner;
   Cell start;
-  Path old_path;      ///< the remaining memory cell before the event
+  Path old_path;      ///< the remaining memory cell before the event, from `start`
   PlanResult result;  ///< wall_ms filled in
 };
+
+/// Who moved into whom (see the header comment).
+enum class CollisionKind { Robot, Obstacle };
+/// "robot", "obstacle".
+std::string_view to_string(CollisionKind k);
 
 /// The robot starting to overlap an obstacle (-1: the static map).
 struct Collision {
   long step = 0;
   int obstacle = -1;
   std::string id;  ///< the obstacle's id, "map" for -1
+  CollisionKind kind = CollisionKind::Robot;
 };
+
+/// The robot's path so far for drawing, in bounded memory: a position per step until
+/// kTrailMaxPoints, then every second point is dropped and the stride doubles (so a long run keeps
+/// its whole shape at a coarser spacing).
+inline constexpr std::size_t kTrailMaxPoints = 8192;
+/// Collisions listed one by one (summary.json's collisions.list); all are counted.
+inline constexpr std::size_t kMaxListedCollisions = 1000;
 
 /// Everything a step changes.
 struct SimState {
   long step = 0;
   double time_s = 0.0;
   Outcome outcome = Outcome::Running;
+  /// Why the run ended early: no_path at step 0 (start and goal never connect), or error.
+  std::string outcome_reason;
 
   Lattice lattice;    ///< true occupancy: static map + moving bodies
   Lattice perceived;  ///< what the robot knows (== lattice when sensor_range_m is 0)
   std::vector<std::vector<int>> body_cells;  ///< per obstacle: the lattice cells it overlaps now
 
   Path memory;            ///< P^M, the memory cell (empty while no path is known)
-  std::size_t path_index = 0;  ///< memory[path_index] is the robot's current cell
-  bool returning = false;      ///< moving back to memory[path_index]'s centre after a replan
+  /// memory[path_index] is the first cell of the remaining memory cell: the robot's cell, or
+  /// (approaching) the cell it drives to the centre of first.
+  std::size_t path_index = 0;
+  bool approaching = false;    ///< memory[path_index]'s centre is not reached yet
   Vec2 robot_m = Vec2::Zero();
-  Cell robot_cell;
+  Cell robot_cell;             ///< the last cell centre the robot reached
+  /// The cell the robot is driving into when it is between two centres (== robot_cell at a centre).
+  Cell heading;
   bool last_plan_ok = false;
+  PlanStatus last_status = PlanStatus::NoPath;  ///< of the last plan
 
-  std::vector<Cell> entered;  ///< executed cells (start first, consecutive duplicates removed)
+  long cells_entered = 1;     ///< executed cells (the start, then each newly entered cell)
+  std::vector<Cell> entered_this_step;  ///< cells whose centre was reached in the last step
+  Cell last_entered, before_last_entered;  ///< the executed path's last two cells (scoring)
   int last_dir = kNoDir;
-  CostBreakdown executed;     ///< F of `entered`, accumulated per entry
+  CostBreakdown executed;     ///< F of the executed cells, accumulated per entry
+
+  WaitReason waiting = WaitReason::None;  ///< of the last step
+  long wait_steps = 0;         ///< steps in which the robot did not move (all reasons)
+  long wait_steps_occupied = 0;
+  long wait_steps_no_path = 0;
+  long wait_steps_infeasible = 0;
 
   std::set<int> overlapping;  ///< obstacles overlapping the robot after the last step
-  std::vector<Collision> collisions;
+  std::vector<Collision> collisions;  ///< the first kMaxListedCollisions
+  long collisions_total = 0;
+  long collisions_robot = 0;     ///< the robot drove into an obstacle or the map
+  long collisions_obstacle = 0;  ///< an obstacle ran into the robot
   long danger_signals = 0;
   long replans = 0;  ///< planning events after the initial one
+  long events = 0;   ///< planning events (the initial one included)
   std::vector<double> plan_wall_ms;
-  std::vector<Vec2> trail_m;
+  std::vector<Vec2> trail_m;  ///< bounded, see kTrailMaxPoints
+  long trail_stride = 1;      ///< steps between the points of trail_m
 };
 
 /// Sees every planning event and every step as they happen (the output writers).
@@ -119,7 +185,13 @@ class Simulation {
   const Model& model() const { return model_; }
   const SimState& state() const { return state_; }
   const Planner& planner() const { return *planner_; }
+  /// Keep every planning event in events() (default true). Off, only the last one is kept
+  /// (last_event()); the observer sees them all as they happen.
+  void keep_events(bool keep) { keep_events_ = keep; }
+  /// The planning events so far when keep_events(true), else empty.
   const std::vector<PlanEvent>& events() const { return events_; }
+  /// The latest planning event (null before the first).
+  const PlanEvent* last_event() const { return last_event_ ? &*last_event_ : nullptr; }
   const PhysicsWorld& world() const { return *world_; }
   bool done() const { return state_.outcome != Outcome::Running; }
 
@@ -133,10 +205,19 @@ class Simulation {
   void refresh_perceived();
   bool perceivable(int cell_index) const;
   void plan(Trigger trigger, DangerInfo danger);
-  DangerInfo detect_danger() const;
+  /// Where a replan would start now (see the header comment) and the remaining memory cell
+  /// from there.
+  Cell replan_start() const;
+  Path remaining_from(Cell start) const;
+  DangerInfo detect_danger(const Path& remaining) const;
+  /// True when the last plan proved NoPath and neither the known lattice nor the start changed.
+  bool blocked_unchanged(Cell start) const;
+  /// False (outcome_reason set) when start and goal can never be connected.
+  bool goal_reachable_for_good();
   Vec2 advance_robot(std::vector<Cell>& newly_entered);
   void score_entries(const std::vector<Cell>& newly_entered);
-  void check_collisions();
+  void check_collisions(const Vec2& before_m, bool robot_moved);
+  void add_trail_point(const Vec2& p_m);
   Termination termination() const;
 
   const Model& model_;
@@ -144,6 +225,12 @@ class Simulation {
   std::unique_ptr<PhysicsWorld> world_;
   SimState state_;
   std::vector<PlanEvent> events_;
+  std::optional<PlanEvent> last_event_;
+  bool keep_events_ = true;
+  // The known occupancy when the last plan proved NoPath, and its revision and start.
+  std::vector<std::uint8_t> nopath_occupancy_;
+  std::uint64_t nopath_revision_ = 0;
+  Cell nopath_start_;
   SimObserver* observer_ = nullptr;
   std::vector<int> scratch_cells_;
 };

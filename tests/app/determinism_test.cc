@@ -112,7 +112,8 @@ INSTANTIATE_TEST_SUITE_P(
       return id;
     });
 
-// The trajectory of the mixed scene with A* (reached after 50 steps, 2 replans, 1 collision):
+// The trajectory of the mixed scene with A* (reached after 53 steps, 1 replan, no collision; it
+// was 50 steps, 2 replans, 1 collision before replans went on into the cell ahead):
 // Box2D 2.4.1 stepping, rasterisation and planning pinned by hash. A change here means the
 // simulation's numbers changed; builds where it was checked: see the commit that last set it.
 TEST(DeterminismPinned, MixedSceneTrajectoryHash) {
@@ -125,7 +126,7 @@ TEST(DeterminismPinned, MixedSceneTrajectoryHash) {
       dir / "scratch");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string traj = sp::read_all((dir / "out" / "trajectory.csv").string());
-  EXPECT_EQ(sha256_hex(traj), "21b19a4590f40a8acdc0922ef71d91e654396749901675ffb467648316da8218");
+  EXPECT_EQ(sha256_hex(traj), "14a8ed893b6e9f4285e1326a5a4163213d0221aed4eed6f8287b2eb4bc44e86c");
   fs::remove_all(dir);
 }
 

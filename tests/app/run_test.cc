@@ -117,7 +117,7 @@ TEST_F(RunCommand, OverridesAreValidatedLikeTheFile) {
 }
 
 TEST_F(RunCommand, SeedAndMaxStepsOverridesReachTheSummary) {
-  RunOptions o = options(example("enclosed-goal.yaml"));
+  RunOptions o = options(example("static-map.yaml"));
   o.seed = 99;
   o.max_steps = 5;
   EXPECT_EQ(run_scenario(o), kExitOk);
@@ -125,8 +125,24 @@ TEST_F(RunCommand, SeedAndMaxStepsOverridesReachTheSummary) {
   const nlohmann::json s = nlohmann::json::parse(in);
   EXPECT_EQ(s["seed"], 99);
   EXPECT_EQ(s["steps"], 5);
+  EXPECT_EQ(s["outcome"], "timeout");
+}
+
+TEST_F(RunCommand, AWalledInGoalEndsAtStepZeroAndSaysWhy) {
+  RunOptions o = options(example("enclosed-goal.yaml"));
+  o.quiet = false;
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(run_scenario(o), kExitOk);
+  ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("no_path: the goal (8, 4) can never be reached from the start (1, 1)"), std::string::npos) << err;
+  std::ifstream in(dir_ / "out" / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["steps"], 0);
   EXPECT_EQ(s["outcome"], "no_path");
-  EXPECT_EQ(s["replans"], 5);
+  EXPECT_EQ(s["events"], 0);
+  EXPECT_NE(s["outcome_reason"].get<std::string>().find("the start's region has 71 cells, the goal's 9"), std::string::npos);
 }
 
 TEST_F(RunCommand, ExistingOutputIsRefusedUnlessForced) {
@@ -157,16 +173,26 @@ TEST_F(RunCommand, DefaultOutputFolderIsOutSlashName) {
 }
 
 TEST_F(RunCommand, LatticeDumpsOnePgmPerEvent) {
-  RunOptions o = options(example("enclosed-goal.yaml"));
-  o.max_steps = 3;
+  RunOptions o = options(example("movers-replan.yaml"));
   o.dump_lattice = true;
   EXPECT_EQ(run_scenario(o), kExitOk);
+  std::ifstream in(dir_ / "out" / "events.jsonl");
+  std::string line;
+  long events = 0;
+  while (std::getline(in, line)) {
+    const nlohmann::json ev = nlohmann::json::parse(line);
+    EXPECT_TRUE(fs::exists(dir_ / "out" / ev["lattice"].get<std::string>())) << line;
+    ++events;
+  }
+  EXPECT_GE(events, 2);
+  long files = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "out" / "lattice")) files += e.path().extension() == ".pgm";
+  EXPECT_EQ(files, events);
   EXPECT_TRUE(fs::exists(dir_ / "out" / "lattice" / "event_0000_step_00000.pgm"));
-  EXPECT_TRUE(fs::exists(dir_ / "out" / "lattice" / "event_0003_step_00003.pgm"));
 }
 
 TEST_F(RunCommand, FramesNeedTheRenderer) {
-  RunOptions o = options(example("enclosed-goal.yaml"));
+  RunOptions o = options(example("static-map.yaml"));
   o.max_steps = 2;
   o.frames = "events";
 #ifdef DMIASIM_HAVE_RENDER

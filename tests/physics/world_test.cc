@@ -580,5 +580,50 @@ TEST(PhysicsWorld, LargeRandomMapBuildsAndReportsMapOverlaps) {
   EXPECT_GE(checked_free, 10);
 }
 
+// Issue 11, class 1 at run time: friction 1e20 between two colliding dynamic balls turns their
+// state into NaN; the world says so, and the bodies have no outline and no cells afterwards, so
+// nothing non-finite reaches the rasteriser.
+TEST(PhysicsWorld, NonFiniteBodyStateIsReportedAndNeverRasterised) {
+  ScenarioSpec s = empty_spec(20, 10);
+  ObstacleSpec a = ball_at("a", {5.0, 5.0}, {4.0, 0.3}, 0.8);
+  ObstacleSpec b = ball_at("b", {15.0, 5.0}, {-4.0, -0.3}, 0.8);
+  a.dynamic.friction = 1e20;
+  b.dynamic.friction = 1e20;
+  s.obstacles = {a, b};
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  long fault_step = 0;
+  for (long k = 1; k <= 200 && fault_step == 0; ++k) {
+    EXPECT_TRUE(w.fault().empty());
+    w.step(k, park(m));
+    if (!w.fault().empty()) fault_step = k;
+  }
+  ASSERT_GT(fault_step, 0) << "the balls never went non-finite (Box2D changed?)";
+  EXPECT_NE(w.fault().find("obstacle '"), std::string::npos) << w.fault();
+  EXPECT_NE(w.fault().find("non-finite in step " + std::to_string(fault_step)), std::string::npos) << w.fault();
+  for (int i = 0; i < w.body_count(); ++i) {
+    const BodyState& st = w.body(i);
+    if (std::isfinite(st.position_m.x()) && std::isfinite(st.position_m.y()) && std::isfinite(st.angle_rad)) continue;
+    std::vector<int> cells;
+    w.cells(i, cells);
+    EXPECT_TRUE(cells.empty());
+    BodyOutline out;
+    w.outline(i, out);
+    EXPECT_TRUE(out.polygons_m.empty() && out.circle_centres_m.empty());
+  }
+}
+
+TEST(PhysicsWorld, OverlapsAtTestsTheRobotDiscAnywhere) {
+  ScenarioSpec s = empty_spec(10, 10);
+  s.robot.radius_m = 0.3;
+  s.obstacles.push_back(box_at("box", MotionKind::Static, {5.5, 5.5}, 0.5));
+  const Model m = compile(s);
+  PhysicsWorld w(m);
+  EXPECT_TRUE(w.robot_overlaps().empty());
+  EXPECT_EQ(w.overlaps_at({5.5, 5.5}), std::vector<int>{0});
+  EXPECT_EQ(w.overlaps_at({4.75, 5.5}), std::vector<int>{0});  // 0.25 m from the box's side
+  EXPECT_TRUE(w.overlaps_at({4.5, 5.5}).empty());            // 0.5 m away: no overlap
+}
+
 }  // namespace
 }  // namespace dmiasim

@@ -61,7 +61,7 @@ nlohmann::json run_into(const Model& m, const fs::path& dir, bool dump_lattice, 
   oo.version = "test";
   Simulation sim(m, make_scenario_planner(m));
   const nlohmann::json summary = run_and_write(sim, oo);
-  if (events != nullptr) *events = static_cast<long>(sim.events().size());
+  if (events != nullptr) *events = sim.state().events;
   return summary;
 }
 
@@ -130,7 +130,7 @@ TEST(Outputs, RunWritesEveryFileAndMovesTheFolderInPlace) {
   EXPECT_EQ(line_count(dir / "events.jsonl"), static_cast<std::size_t>(events));
   const long steps = summary["steps"].get<long>();
   EXPECT_EQ(line_count(dir / "trajectory.csv"), static_cast<std::size_t>(steps + 2));  // header + steps 0..N
-  EXPECT_EQ(slurp(dir / "trajectory.csv").substr(0, 35), "step,time_s,x_m,y_m,cell_x,cell_y\n0");
+  EXPECT_EQ(slurp(dir / "trajectory.csv").substr(0, 40), "step,time_s,x_m,y_m,cell_x,cell_y,wait\n0");
   std::size_t pgms = 0;
   for (const auto& e : fs::directory_iterator(dir / "lattice")) {
     if (e.path().extension() == ".pgm") ++pgms;
@@ -145,7 +145,7 @@ TEST(Outputs, RunWritesEveryFileAndMovesTheFolderInPlace) {
   EXPECT_EQ(summary["planner"], "astar");
   EXPECT_EQ(summary["scenario_sha256"].get<std::string>().size(), 64u);
   for (const char* key : {"version", "scenario_file", "scenario", "seed", "sim_time_s", "collisions", "danger_signals",
-                          "executed", "planner_wall_ms"}) {
+                          "executed", "planner_wall_ms", "waits", "outcome_reason"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   for (const char* key : {"distance", "turns", "clearance", "F"}) EXPECT_TRUE(summary["executed"].contains(key)) << key;

@@ -58,21 +58,20 @@ class EntryChecker final : public SimObserver {
   void on_event(const Simulation&, const PlanEvent&) override {}
   void on_step(const Simulation& sim) override {
     const SimState& s = sim.state();
-    if (have_prev_ && s.entered.size() > prev_entered_) {
-      for (std::size_t i = prev_entered_; i < s.entered.size(); ++i) {
-        const Cell c = s.entered[i];
-        if (prev_occ_[static_cast<std::size_t>(s.lattice.index(c))] != 0) ++violations;
+    if (have_prev_) {
+      for (Cell c : s.entered_this_step) {
+        if (c != prev_cell_ && prev_occ_[static_cast<std::size_t>(s.lattice.index(c))] != 0) ++violations;
       }
     }
     prev_occ_ = s.lattice.occupancy();
-    prev_entered_ = s.entered.size();
+    prev_cell_ = s.robot_cell;
     have_prev_ = true;
   }
   int violations = 0;
 
  private:
   bool have_prev_ = false;
-  std::size_t prev_entered_ = 0;
+  Cell prev_cell_;
   std::vector<std::uint8_t> prev_occ_;
 };
 
@@ -89,17 +88,20 @@ TEST(Simulation, StaticRunFollowsTheInitialPlanToTheGoal) {
   EXPECT_EQ(s.replans, 0);
   EXPECT_EQ(s.danger_signals, 0);
   EXPECT_TRUE(s.collisions.empty());
-  ASSERT_EQ(s.entered.size(), 62u);
-  EXPECT_EQ(s.entered.front(), (Cell{1, 1}));
-  EXPECT_EQ(s.entered.back(), (Cell{62, 1}));
+  EXPECT_EQ(s.cells_entered, 62);
+  EXPECT_EQ(s.last_entered, (Cell{62, 1}));
+  EXPECT_EQ(s.robot_cell, (Cell{62, 1}));
   // On an unchanging lattice the executed F is the planned F.
   const CostBreakdown planned = sim->events()[0].result.cost;
   EXPECT_DOUBLE_EQ(s.executed.total, planned.total);
   EXPECT_DOUBLE_EQ(s.executed.distance, planned.distance);
   EXPECT_EQ(s.executed.turns, planned.turns);
   EXPECT_EQ(s.executed.clearance, planned.clearance);
-  const CostBreakdown again = evaluate(m.spec.cost, s.lattice, s.entered);
+  Path row;
+  for (int x = 1; x <= 62; ++x) row.push_back(Cell{x, 1});
+  const CostBreakdown again = evaluate(m.spec.cost, s.lattice, row);
   EXPECT_DOUBLE_EQ(s.executed.total, again.total);
+  EXPECT_EQ(s.wait_steps, 0);
   EXPECT_EQ(s.trail_m.size(), 62u);
 }
 
@@ -115,7 +117,7 @@ TEST(Simulation, SlowRobotCarriesDistanceAcrossCellBoundaries) {
   EXPECT_EQ(s.outcome, Outcome::Reached);
   // 9 cells at 0.4 cells per step: 22.5 -> the centre is reached during step 23.
   EXPECT_EQ(s.step, 23);
-  EXPECT_EQ(s.entered.size(), 10u);
+  EXPECT_EQ(s.cells_entered, 10);
 }
 
 TEST(Simulation, MoversClearOfThePathNeverTriggerAReplan) {
@@ -176,12 +178,31 @@ TEST(Simulation, DangerPointsAreOccupiedCellsOfTheRemainingMemoryCell) {
   EXPECT_EQ(s.replans, static_cast<long>(sim->events().size()) - 1);
 }
 
-TEST(Simulation, EnclosedGoalEndsAsNoPathAfterMaxSteps) {
+// A door (a static obstacle a schedule removes at `open_step`) in a wall across the lattice.
+void add_door(ScenarioSpec& spec, int wall_x, int gap_y, long open_step) {
+  for (int y = 0; y < spec.height; ++y) {
+    if (y != gap_y) block(spec, Cell{wall_x, y});
+  }
+  ObstacleSpec door;
+  door.id = "door";
+  door.motion = MotionKind::Static;
+  door.shape.kind = ShapeKind::Box;
+  door.shape.half_width_m = 0.5;
+  door.shape.half_height_m = 0.5;
+  door.pose.position_m = Vec2(wall_x + 0.5, gap_y + 0.5);
+  ScheduleSpec open;
+  open.step = open_step;
+  open.action = ScheduleAction::Disappear;
+  door.schedule.push_back(open);
+  spec.obstacles.push_back(door);
+}
+
+TEST(Simulation, GoalWalledInByTheStaticMapEndsAtStepZeroWithTheReason) {
   MoversSceneDef d;
-  d.movers = 0;
+  d.movers = 2;
   d.width = 16;
   d.height = 8;
-  d.max_steps = 30;
+  d.max_steps = 10'000'000;
   ScenarioSpec spec = movers_scene(d);
   spec.robot.goal = Cell{10, 4};
   for (int x = 9; x <= 11; ++x) {
@@ -193,14 +214,57 @@ TEST(Simulation, EnclosedGoalEndsAsNoPathAfterMaxSteps) {
   auto sim = run(m);
   const SimState& s = sim->state();
   EXPECT_EQ(s.outcome, Outcome::NoPath);
-  EXPECT_EQ(s.step, 30);
-  EXPECT_EQ(s.replans, 30);  // one "blocked" replan per step
-  EXPECT_EQ(s.entered.size(), 1u);
-  for (std::size_t i = 1; i < sim->events().size(); ++i) EXPECT_EQ(sim->events()[i].trigger, Trigger::Blocked);
-  EXPECT_EQ(s.robot_m, s.lattice.centre(spec.robot.start));
+  EXPECT_EQ(s.step, 0);
+  EXPECT_EQ(s.events, 0);  // the planner is not asked
+  EXPECT_TRUE(sim->events().empty());
+  EXPECT_EQ(s.replans, 0);
+  EXPECT_NE(s.outcome_reason.find("the goal (10, 4) can never be reached from the start (1, 1)"), std::string::npos)
+      << s.outcome_reason;
+  // The goal's region is the goal cell alone; the start's is the rest of the free lattice.
+  EXPECT_NE(s.outcome_reason.find("the goal's 1"), std::string::npos) << s.outcome_reason;
+  EXPECT_NE(s.outcome_reason.find("the start's region has " + std::to_string(16 * 8 - 9) + " cells"), std::string::npos)
+      << s.outcome_reason;
 }
 
-TEST(Simulation, GoalThatOpensLaterIsReached) {
+TEST(Simulation, DiagonalGapIsNoPassageWithoutCornerCutting) {
+  // A goal pocket whose only opening is a diagonal between two wall cells: closed for the
+  // planners (no corner cutting), so closed for the early check too.
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 8;
+  d.height = 8;
+  ScenarioSpec spec = movers_scene(d);
+  spec.robot.start = Cell{0, 0};
+  spec.robot.goal = Cell{7, 7};
+  block(spec, Cell{6, 7});
+  block(spec, Cell{7, 6});
+  const Model m = compiled(spec);
+  auto sim = run(m);
+  EXPECT_EQ(sim->state().outcome, Outcome::NoPath);
+  EXPECT_EQ(sim->state().step, 0);
+}
+
+TEST(Simulation, AStaticObstacleThatStaysForeverClosesTheGoalToo) {
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 16;
+  d.height = 8;
+  ScenarioSpec spec = movers_scene(d);
+  spec.robot.goal = Cell{12, 1};
+  add_door(spec, 8, 1, 5);
+  spec.obstacles.back().schedule.clear();
+  ScheduleSpec appear;  // a schedule that neither removes nor moves it
+  appear.step = 3;
+  appear.action = ScheduleAction::Appear;
+  spec.obstacles.back().schedule.push_back(appear);
+  const Model m = compiled(spec);
+  ASSERT_FALSE(m.obstacles.back().fixed);
+  auto sim = run(m);
+  EXPECT_EQ(sim->state().outcome, Outcome::NoPath);
+  EXPECT_EQ(sim->state().step, 0);
+}
+
+TEST(Simulation, GoalThatOpensLaterIsReachedAndTheWaitIsOneEvent) {
   MoversSceneDef d;
   d.movers = 0;
   d.width = 16;
@@ -208,57 +272,185 @@ TEST(Simulation, GoalThatOpensLaterIsReached) {
   d.max_steps = 100;
   ScenarioSpec spec = movers_scene(d);
   spec.robot.goal = Cell{12, 1};
-  // A door across the corridor that disappears at step 10.
-  for (int y = 0; y < spec.height; ++y) {
-    if (y != 1) block(spec, Cell{8, y});
-  }
-  ObstacleSpec door;
-  door.id = "door";
-  door.motion = MotionKind::Static;
-  door.shape.kind = ShapeKind::Box;
-  door.shape.half_width_m = 0.5;
-  door.shape.half_height_m = 0.5;
-  door.pose.position_m = Vec2(8.5, 1.5);
-  ScheduleSpec open;
-  open.step = 10;
-  open.action = ScheduleAction::Disappear;
-  door.schedule.push_back(open);
-  spec.obstacles.push_back(door);
+  add_door(spec, 8, 1, 10);
   const Model m = compiled(spec);
   auto sim = run(m);
   const SimState& s = sim->state();
   EXPECT_EQ(s.outcome, Outcome::Reached);
-  EXPECT_GE(s.replans, 9);
+  ASSERT_EQ(sim->events().size(), 2u);
   EXPECT_EQ(sim->events()[0].result.status, PlanStatus::NoPath);
+  // Steps 1-9: nothing changed, the proven answer stands; step 10 the door goes.
+  EXPECT_EQ(sim->events()[1].trigger, Trigger::Blocked);
+  EXPECT_EQ(sim->events()[1].step, 10);
+  EXPECT_EQ(s.replans, 1);
+  EXPECT_EQ(s.wait_steps, 10);  // steps 1-10: no path to drive
+  EXPECT_EQ(s.wait_steps_no_path, 10);
+  EXPECT_EQ(s.wait_steps_occupied, 0);
+  EXPECT_EQ(s.step, 10 + 11);  // then 11 cells at one per step
 }
 
-TEST(Simulation, CollisionsAreCountedOncePerContact) {
+TEST(Simulation, MovingObstaclesNeverMakeAGoalUnreachableForGood) {
+  // A box parks in the only gap for good (waypoints, once): the early check must not call it
+  // unreachable (a mover may leave), and the robot waits with one event per lattice change.
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 16;
+  d.height = 8;
+  d.max_steps = 200;
+  ScenarioSpec spec = movers_scene(d);
+  spec.robot.goal = Cell{12, 1};
+  for (int y = 0; y < spec.height; ++y) {
+    if (y != 1) block(spec, Cell{8, y});
+  }
+  ObstacleSpec plug = crossing_mover(8.5, 2.0, "plug");
+  plug.waypoints.points_m = {Vec2(8.5, 1.5)};  // parked in the gap from the start
+  plug.waypoints.mode = WaypointMode::Once;
+  plug.pose.position_m = plug.waypoints.points_m.front();
+  spec.obstacles.push_back(plug);
+  const Model m = compiled(spec);
+  auto sim = run(m);
+  const SimState& s = sim->state();
+  EXPECT_EQ(s.outcome, Outcome::NoPath);
+  EXPECT_EQ(s.step, 200);
+  EXPECT_TRUE(s.outcome_reason.empty());
+  // Far fewer events than steps: once the plug sits still, nothing changes.
+  EXPECT_LE(s.events, 40);
+  EXPECT_GE(s.wait_steps_no_path, 150);
+}
+
+// Answers Infeasible (a randomised planner that found no collision-free path) for its first
+// `infeasible_calls` calls, then as A*.
+class InfeasibleFirst final : public Planner {
+ public:
+  InfeasibleFirst(const Model& m, int infeasible_calls)
+      : inner_(make_planner("astar", m.spec.planner, m.spec.seed)), left_(infeasible_calls) {}
+  std::string_view name() const override { return "infeasible-first"; }
+  PlanResult solve(const PlanRequest& r) override {
+    if (left_ > 0) {
+      --left_;
+      PlanResult res;
+      res.status = PlanStatus::Infeasible;
+      return res;
+    }
+    return inner_->solve(r);
+  }
+
+ private:
+  std::unique_ptr<Planner> inner_;
+  int left_;
+};
+
+TEST(Simulation, InfeasibleAnswersAreAskedAgainEveryStep) {
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 12;
+  d.height = 4;
+  const Model m = compiled(movers_scene(d));
+  Simulation sim(m, std::make_unique<InfeasibleFirst>(m, 7));
+  sim.run();
+  const SimState& s = sim.state();
+  EXPECT_EQ(s.outcome, Outcome::Reached);
+  EXPECT_EQ(s.events, 8);  // the initial plan and 6 blocked ones infeasible, the 8th a path
+  EXPECT_EQ(s.replans, 7);
+  EXPECT_EQ(s.wait_steps, 7);
+  EXPECT_EQ(s.wait_steps_infeasible, 7);
+  EXPECT_EQ(s.wait_steps_no_path, 0);
+  EXPECT_EQ(s.step, 7 + 9);
+}
+
+// Always returns the straight row from the start to the goal, claiming it exact, whatever lies on
+// it: so the robot meets an occupied next cell and must hold.
+class StraightRow final : public Planner {
+ public:
+  std::string_view name() const override { return "straight-row"; }
+  PlanResult solve(const PlanRequest& r) override {
+    PlanResult res;
+    res.status = PlanStatus::Exact;
+    for (int x = r.start.x; x <= r.goal.x; ++x) res.path.push_back(Cell{x, r.start.y});
+    return res;
+  }
+};
+
+TEST(Simulation, AnOccupiedNextCellIsAWaitStep) {
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 16;
+  d.height = 8;
+  d.max_steps = 300;
+  ScenarioSpec spec = movers_scene(d);
+  // A box on the row that slowly leaves it: in cell (6, 1) for the first 20 steps or so.
+  ObstacleSpec leaving = crossing_mover(6.5, 0.5, "leaving");
+  leaving.waypoints.points_m = {Vec2(6.5, 1.5), Vec2(6.5, 6.5)};
+  leaving.waypoints.mode = WaypointMode::Once;
+  leaving.pose.position_m = leaving.waypoints.points_m.front();
+  spec.obstacles.push_back(leaving);
+  const Model m = compiled(spec);
+  Simulation sim(m, std::make_unique<StraightRow>());
+  sim.run();
+  const SimState& s = sim.state();
+  EXPECT_EQ(s.outcome, Outcome::Reached);
+  EXPECT_GE(s.wait_steps_occupied, 10);
+  EXPECT_EQ(s.wait_steps, s.wait_steps_occupied);
+  EXPECT_GE(s.danger_signals, 1);
+  // Without waiting the robot would arrive after 13 steps.
+  EXPECT_EQ(s.step, 13 + s.wait_steps);
+}
+
+TEST(Simulation, CollisionsAreCountedOncePerContactAndByWhoMoved) {
   MoversSceneDef d;
   d.movers = 0;
   d.width = 16;
   d.height = 8;
   d.max_steps = 120;
   ScenarioSpec spec = movers_scene(d);
-  // The goal walled in: the robot waits at its start while a box sweeps over it.
-  spec.robot.goal = Cell{12, 4};
-  for (int x = 11; x <= 13; ++x) {
-    for (int y = 3; y <= 5; ++y) {
-      if (Cell{x, y} != spec.robot.goal) block(spec, Cell{x, y});
-    }
-  }
+  // The goal behind a door that opens after the run: the robot waits at its start while a box
+  // sweeps over it, so every contact is the box's doing.
+  spec.robot.goal = Cell{12, 1};
+  add_door(spec, 8, 1, 1000);
   spec.obstacles.push_back(crossing_mover(1.5, 2.0, "sweeper"));
   const Model m = compiled(spec);
   auto sim = run(m);
   const SimState& s = sim->state();
+  EXPECT_EQ(s.step, 120);
   // 120 steps at 2 m/s over a 6 m leg: about 4 passes over the robot.
   EXPECT_GE(s.collisions.size(), 2u);
   EXPECT_LE(s.collisions.size(), 6u);
+  EXPECT_EQ(s.collisions_total, static_cast<long>(s.collisions.size()));
+  EXPECT_EQ(s.collisions_obstacle, s.collisions_total);
+  EXPECT_EQ(s.collisions_robot, 0);
   for (std::size_t i = 0; i < s.collisions.size(); ++i) {
     EXPECT_EQ(s.collisions[i].id, "sweeper");
+    EXPECT_EQ(s.collisions[i].kind, CollisionKind::Obstacle);
     if (i > 0) {
       EXPECT_GT(s.collisions[i].step, s.collisions[i - 1].step + 1);
     }
   }
+}
+
+TEST(Simulation, DrivingPastAnObstacleTooCloseIsTheRobotsCollision) {
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 16;
+  d.height = 8;
+  ScenarioSpec spec = movers_scene(d);
+  spec.robot.radius_m = 0.8;  // wider than its cell: it brushes what stands in the next row
+  ObstacleSpec post;
+  post.id = "post";
+  post.motion = MotionKind::Static;
+  post.shape.kind = ShapeKind::Box;
+  post.shape.half_width_m = 0.4;
+  post.shape.half_height_m = 0.4;
+  post.pose.position_m = Vec2(8.5, 2.5);
+  spec.obstacles.push_back(post);
+  spec.cost.weights.clearance = 0.0;  // the straight row is the optimum: right past the post
+  const Model with_post = compiled(spec);
+  auto sim = run(with_post);
+  const SimState& s = sim->state();
+  EXPECT_EQ(s.outcome, Outcome::Reached);
+  ASSERT_EQ(s.collisions_total, 1);
+  EXPECT_EQ(s.collisions_robot, 1);
+  EXPECT_EQ(s.collisions[0].id, "post");
+  EXPECT_EQ(s.collisions[0].kind, CollisionKind::Robot);
 }
 
 TEST(Simulation, SensorRangeLimitsWhatCountsAsDanger) {
@@ -307,6 +499,105 @@ TEST(Simulation, CrawlerRunsEndCleanlyOverManySeeds) {
   }
   // A single 8-cell crawler in an open 20 x 12 room almost never blocks the robot for good.
   EXPECT_GE(reached, seeds * 9 / 10);
+}
+
+// Watches for reversals after replans: at an event between two centres with the cell ahead free
+// (in the lattice the robot knows), the robot's next move must not point back (> 90 degrees)
+// from the direction it was driving.
+class ReversalChecker final : public SimObserver {
+ public:
+  void on_event(const Simulation& sim, const PlanEvent& ev) override {
+    const SimState& s = sim.state();
+    if (ev.trigger == Trigger::Initial) return;
+    const Vec2 from = s.lattice.centre(s.robot_cell);
+    const Vec2 u = s.robot_m - from;
+    if (u.norm() < 1e-9) return;
+    ++mid_cell_events;
+    const Cell ahead{s.robot_cell.x + (u.x() > 1e-9 ? 1 : (u.x() < -1e-9 ? -1 : 0)),
+                     s.robot_cell.y + (u.y() > 1e-9 ? 1 : (u.y() < -1e-9 ? -1 : 0))};
+    if (s.lattice.occupied(ahead)) return;
+    EXPECT_EQ(ev.start, ahead) << "event " << ev.index << " at step " << ev.step;
+    watching_ = true;
+    at_ = s.robot_m;
+    dir_ = u;
+  }
+  void on_step(const Simulation& sim) override {
+    const Vec2 p = sim.state().robot_m;
+    if (!watching_ || (p - at_).norm() < 1e-12) return;
+    if ((p - at_).dot(dir_) < 0) ++reversals;
+    watching_ = false;
+  }
+  int mid_cell_events = 0;
+  int reversals = 0;
+
+ private:
+  bool watching_ = false;
+  Vec2 at_ = Vec2::Zero(), dir_ = Vec2::Zero();
+};
+
+TEST(Simulation, ReplansBetweenCentresGoOnIntoTheCellAhead) {
+  int mid_cell_events = 0;
+  for (int seed = 1; seed <= 30; ++seed) {
+    MoversSceneDef d;
+    d.movers = 0;
+    d.width = 20;
+    d.height = 12;
+    d.max_steps = 600;
+    d.seed = static_cast<std::uint64_t>(seed);
+    d.robot_speed_mps = 3.0;  // 0.3 cells per step: most replans happen between centres
+    ScenarioSpec spec = movers_scene(d);
+    spec.robot.start = Cell{0, 0};
+    spec.robot.goal = Cell{19, 11};
+    ObstacleSpec o;
+    o.id = "crawler";
+    o.motion = MotionKind::Crawler;
+    o.crawler.cells = {{9, 6}, {9, 5}, {10, 5}, {11, 5}, {12, 5}, {12, 6}, {12, 7}, {11, 7}};
+    o.crawler.move_probability = 0.5;
+    spec.obstacles.push_back(o);
+    spec.obstacles.push_back(crossing_mover(5.5, 1.5, "crossing"));
+    spec.obstacles.back().waypoints.points_m = {Vec2(1.0, 5.5), Vec2(18.0, 5.5)};
+    const Model m = compiled(spec);
+    ReversalChecker checker;
+    EntryChecker entries;
+    struct Both final : SimObserver {
+      SimObserver* a;
+      SimObserver* b;
+      void on_event(const Simulation& s, const PlanEvent& e) override { a->on_event(s, e), b->on_event(s, e); }
+      void on_step(const Simulation& s) override { a->on_step(s), b->on_step(s); }
+    } both;
+    both.a = &checker;
+    both.b = &entries;
+    auto sim = run(m, &both);
+    EXPECT_EQ(checker.reversals, 0) << "seed " << seed;
+    EXPECT_EQ(entries.violations, 0) << "seed " << seed;
+    mid_cell_events += checker.mid_cell_events;
+  }
+  EXPECT_GE(mid_cell_events, 20);  // the property was exercised
+}
+
+TEST(Simulation, LongRunsKeepABoundedTrailAndNoEventHistoryWhenAsked) {
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 16;
+  d.height = 8;
+  d.max_steps = 50'000;
+  ScenarioSpec spec = movers_scene(d);
+  spec.robot.goal = Cell{12, 1};
+  add_door(spec, 8, 1, 100'000);                      // closed for the whole run
+  spec.obstacles.push_back(crossing_mover(4.5, 2.0));  // keeps changing the lattice
+  const Model m = compiled(spec);
+  Simulation sim(m, make_scenario_planner(m));
+  sim.keep_events(false);
+  sim.run();
+  const SimState& s = sim.state();
+  EXPECT_EQ(s.step, 50'000);
+  EXPECT_TRUE(sim.events().empty());
+  ASSERT_NE(sim.last_event(), nullptr);
+  EXPECT_EQ(sim.last_event()->index, s.events - 1);
+  EXPECT_LE(s.trail_m.size(), kTrailMaxPoints);
+  EXPECT_GE(s.trail_m.size(), kTrailMaxPoints / 2);
+  EXPECT_EQ(s.trail_m.front(), s.lattice.centre(spec.robot.start));
+  EXPECT_EQ(s.wait_steps, 50'000);
 }
 
 TEST(Simulation, SnapshotDescribesTheCurrentMoment) {
