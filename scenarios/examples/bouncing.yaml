@@ -49,8 +49,13 @@ obstacles:
 robot: {start: [1, 1], goal: [20, 14], speed_mps: 10.0}
 planner: {algorithm: astar}
 output: {frames: events}
+# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar --seeds 1-20): every planner
+# replans in 20/20 seeds: astar 1 replan, 52 steps, F 29; dmia 3 replans, 65 steps, F 36..37; ais
+# 1..3 replans, 52..65 steps, F 29..36; no collisions.
 expect:
   outcome: reached
-  collisions_max: 4
-  replans_max: 80
-  steps_max: 200
+  replans_min: 1
+  replans_max: 8
+  collisions_max: 1
+  f_max: 50
+  steps_max: 90

@@ -1,46 +1,48 @@
-# The paper's algorithm-comparison set-up in small: a chain of eight squares (O1..O8) crawls
-# randomly among static blocks, a square per step or not at all.
+# The paper's crawling 8-square obstacle O1..O8 in small, where it must cross the robot's way: a
+# channel of three columns runs across a five-row corridor, and the crawler lives in the channel,
+# crawling one square per step (move_probability 1), into the corridor and back out, so the
+# robot's planned path is crossed again and again.
 name: crawler
 description: >
-  A 20 x 20 map with static blocks and one crawler of 8 cells that moves with probability 0.5
-  per step; the robot crosses from the bottom-left to the top-right corner.
+  A 24 x 13 map: a corridor five cells high from left to right, crossed in the middle by a
+  channel three cells wide; the crawler (8 cells, a square per step) wanders in the channel and
+  the corridor while the robot crosses the corridor at 0.4 cells per step.
 seed: 3
 dt_s: 0.1
-max_steps: 300
+max_steps: 400
 cost: {connectivity: 8, metric: unit}
 map:
   rows:
-    - "...................."
-    - "...................."
-    - "...##..........##..."
-    - "...##..........##..."
-    - "...................."
-    - "........###........."
-    - "........###........."
-    - "...................."
-    - "...................."
-    - "...................."
-    - "...................."
-    - "...................."
-    - "....##.............."
-    - "....##.......###...."
-    - ".............###...."
-    - "...................."
-    - "...................."
-    - "...##..........##..."
-    - "...##..........##..."
-    - "...................."
+    - "###########...##########"
+    - "###########...##########"
+    - "###########...##########"
+    - "###########...##########"
+    - "........................"
+    - "........................"
+    - "........................"
+    - "........................"
+    - "........................"
+    - "###########...##########"
+    - "###########...##########"
+    - "###########...##########"
+    - "###########...##########"
 obstacles:
   - id: O1-O8
     type: crawler
     crawler:
-      cells: [[9, 10], [9, 9], [10, 9], [11, 9], [12, 9], [12, 10], [12, 11], [11, 11]]
-      move_probability: 0.5
-robot: {start: [0, 0], goal: [19, 19]}
-planner: {algorithm: astar}
+      cells: [[12, 6], [12, 7], [12, 8], [12, 9], [12, 10], [12, 11], [12, 12], [11, 12]]
+      move_probability: 1.0
+robot: {start: [0, 6], goal: [23, 6], speed_mps: 4.0}
+planner: {algorithm: dmia}
 output: {frames: events}
+# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar,dstar-lite --seeds 1-20):
+# replans in 20/20 seeds for dmia, ais and dstar-lite, 19/20 for astar; dmia 1..51 replans,
+# <= 4 collisions (the crawler runs into the robot), 62..136 steps, F 29..62; every planner
+# reached the goal in every seed (max 148 steps, F 81, 6 collisions over all four).
 expect:
   outcome: reached
-  collisions_max: 2
-  replans_max: 40
-  steps_max: 80
+  replans_min: 1
+  replans_max: 60
+  collisions_max: 6
+  f_max: 75
+  steps_max: 160

@@ -121,14 +121,20 @@ int sign(double v) { return v > 1e-9 ? 1 : (v < -1e-9 ? -1 : 0); }
 /// Reversals after replans in one run folder (written with --dump-lattice). At a planning event
 /// of step k the robot stood at p_k between the centre of its cell A (the last centre it reached,
 /// the trajectory's cell_x/cell_y) and the neighbour B it was driving to. When B was free (in the
-/// event's lattice dump) the robot's next move after the event must go on towards B: a move whose
-/// direction is more than 90 degrees from A -> p_k is a reversal. (When B was occupied the robot
-/// cannot go on, and backing into A is allowed.)
+/// event's lattice dump) the robot's next move after the event (before the next event) must go on
+/// towards B: a move whose direction is more than 90 degrees from A -> p_k, without reaching B's
+/// centre, is a reversal. (When B was occupied the robot cannot go on, and backing into A is
+/// allowed; through B's centre the new path may turn any way.)
 std::vector<std::string> reversals(const fs::path& run_dir, double cell_m) {
   const std::vector<Row> rows = read_trajectory(run_dir / "trajectory.csv");
   std::vector<std::string> found;
-  for (const nlohmann::json& ev : read_events(run_dir / "events.jsonl")) {
+  const std::vector<nlohmann::json> events = read_events(run_dir / "events.jsonl");
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    const nlohmann::json& ev = events[e];
     const long k = ev.at("step").get<long>();
+    // The moves of steps k+1 .. (the next event's step) follow this event's plan; a later event
+    // answers for the moves after it.
+    const long until = e + 1 < events.size() ? events[e + 1].at("step").get<long>() : static_cast<long>(rows.size()) - 1;
     if (k <= 0 || static_cast<std::size_t>(k) >= rows.size()) continue;
     const Row& r = rows[static_cast<std::size_t>(k)];
     const double ax_m = (r.cell_x + 0.5) * cell_m, ay_m = (r.cell_y + 0.5) * cell_m;
@@ -137,10 +143,12 @@ std::vector<std::string> reversals(const fs::path& run_dir, double cell_m) {
     const int bx = r.cell_x + sign(ux), by = r.cell_y + sign(uy);
     const Pgm lat = read_pgm(run_dir / ev.at("lattice").get<std::string>());
     if (lat.occupied(bx, by)) continue;
-    for (std::size_t j = static_cast<std::size_t>(k) + 1; j < rows.size(); ++j) {
+    for (std::size_t j = static_cast<std::size_t>(k) + 1; j < rows.size() && static_cast<long>(j) <= until; ++j) {
       const double dx = rows[j].x_m - r.x_m, dy = rows[j].y_m - r.y_m;
       if (std::hypot(dx, dy) < 1e-9) continue;  // waiting
-      if (dx * ux + dy * uy < 0) {
+      // Through B's centre and on along a new path is a turn at a centre, not a reversal.
+      const bool reached_b = rows[j].cell_x == bx && rows[j].cell_y == by;
+      if (dx * ux + dy * uy < 0 && !reached_b) {
         std::ostringstream os;
         os << run_dir.filename().string() << ": event " << ev.at("event") << " at step " << k << ": from ("
            << r.x_m << ", " << r.y_m << ") between cell (" << r.cell_x << ", " << r.cell_y << ") and free ("
@@ -167,6 +175,7 @@ TEST_F(Robot, NeverTurnsBackAfterAReplanWhenTheCellAheadIsFree) {
       {"scenarios/paper/fig7-crawler.yaml", "astar", 1.0, 20},
       {"scenarios/examples/movers-replan.yaml", "astar", 1.0, 10},
       {"scenarios/examples/bouncing.yaml", "astar", 1.0, 10},
+      {"scenarios/examples/crawler.yaml", "astar", 1.0, 10},
   };
   std::vector<std::string> all;
   long mid_cell_events = 0;
@@ -345,6 +354,31 @@ planner: {algorithm: astar}
   const std::vector<Row> rows = read_trajectory(out / "trajectory.csv");
   ASSERT_EQ(rows.size(), static_cast<std::size_t>(steps) + 1);
   for (const Row& row : rows) EXPECT_TRUE(std::isfinite(row.x_m) && std::isfinite(row.y_m));
+}
+
+// Issue 13: each example scenario about moving obstacles replans in at least 18 of seeds 1-20,
+// with its own planner, as `compare` reports it.
+TEST_F(Robot, EveryMovingObstacleExampleReplansInAtLeast18Of20Seeds) {
+  for (const char* name : {"movers-replan", "crawler", "bouncing"}) {
+    const fs::path file = kSource / "scenarios" / "examples" / (std::string(name) + ".yaml");
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t at = text.find("planner: {algorithm: ");
+    ASSERT_NE(at, std::string::npos) << name;
+    const std::size_t from = at + std::string("planner: {algorithm: ").size();
+    const std::string planner = text.substr(from, text.find('}', from) - from);
+    const fs::path out = dir_ / name;
+    const sp::Result r = run({"compare", file.string(), "--planners", planner, "--seeds", "1-20", "--out", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = read_json(out / "compare.json");
+    int replanned = 0, runs = 0;
+    for (const nlohmann::json& run : j["runs"]) {
+      ++runs;
+      if (run["replans"].get<long>() > 0) ++replanned;
+    }
+    EXPECT_EQ(runs, 20) << name;
+    EXPECT_GE(replanned, 18) << name << " with " << planner;
+  }
 }
 
 }  // namespace

@@ -508,6 +508,7 @@ class ReversalChecker final : public SimObserver {
  public:
   void on_event(const Simulation& sim, const PlanEvent& ev) override {
     const SimState& s = sim.state();
+    watching_ = false;  // a later event answers for the moves after it
     if (ev.trigger == Trigger::Initial) return;
     const Vec2 from = s.lattice.centre(s.robot_cell);
     const Vec2 u = s.robot_m - from;
