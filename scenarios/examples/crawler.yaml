@@ -1,11 +1,12 @@
 # The paper's crawling 8-square obstacle O1..O8 in small, where it must cross the robot's way: a
 # channel of three columns runs across a five-row corridor, and the crawler lives in the channel,
-# crawling one square per step (move_probability 1), into the corridor and back out, so the
-# robot's planned path is crossed again and again.
+# crawling ten squares per second (moves_per_s: the pace stays when dt_s changes; at dt_s 0.1 it is
+# a square every step), into the corridor and back out, so the robot's planned path is crossed
+# again and again.
 name: crawler
 description: >
   A 24 x 13 map: a corridor five cells high from left to right, crossed in the middle by a
-  channel three cells wide; the crawler (8 cells, a square per step) wanders in the channel and
+  channel three cells wide; the crawler (8 cells, 10 squares per second) wanders in the channel and
   the corridor while the robot crosses the corridor at 0.4 cells per step.
 seed: 3
 dt_s: 0.1
@@ -31,7 +32,7 @@ obstacles:
     type: crawler
     crawler:
       cells: [[12, 6], [12, 7], [12, 8], [12, 9], [12, 10], [12, 11], [12, 12], [11, 12]]
-      move_probability: 1.0
+      moves_per_s: 10
 robot: {start: [0, 6], goal: [23, 6], speed_mps: 4.0}
 planner: {algorithm: dmia}
 output: {frames: events}

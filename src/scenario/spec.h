@@ -88,6 +88,9 @@ struct DynamicSpec {
 struct CrawlerSpec {
   std::vector<Cell> cells;        ///< head first; 4-connected chain, no repeats, all free
   double move_probability = 0.5;  ///< chance per step to crawl one square (else stay)
+  /// The pace per second when the scenario gives `moves_per_s` (squares per second, on average);
+  /// move_probability is then moves_per_s * dt_s, so a change of dt_s keeps the speed. 0: not given.
+  double moves_per_s = 0.0;
 };
 
 enum class ScheduleAction { Appear, Disappear, Jump };

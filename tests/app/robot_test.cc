@@ -381,5 +381,26 @@ TEST_F(Robot, EveryMovingObstacleExampleReplansInAtLeast18Of20Seeds) {
   }
 }
 
+TEST_F(Robot, ACrawlerFasterThanASquarePerStepIsRefused) {
+  const std::string scenario = write("fast.yaml", R"(dt_s: 0.1
+lattice: {width: 8, height: 8}
+obstacles:
+  - {id: worm, type: crawler, crawler: {cells: [[3, 3], [3, 4]], moves_per_s: 12}}
+robot: {start: [0, 0], goal: [7, 7]}
+)");
+  const sp::Result r = run({"run", scenario, "--frames", "none", "--out", (dir_ / "out").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("fast.yaml:4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("obstacles[0].crawler.moves_per_s: 12 squares per second is more than one square per step"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("at most 10 per second"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  // With a shorter step the same pace is allowed.
+  const sp::Result ok = run({"run", scenario, "--set", "dt_s=0.05", "--max-steps", "5", "--frames", "none", "-q", "--out",
+                             (dir_ / "out").string()});
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
 }  // namespace
 }  // namespace dmiasim

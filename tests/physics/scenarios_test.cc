@@ -82,5 +82,34 @@ TEST(PhysicsScenarios, EveryScenarioRunsWithIntactBodies) {
   EXPECT_GT(ran, 0);
 }
 
+// Issue 13: a crawler's pace given per second (crawler.moves_per_s) keeps its speed when dt_s
+// changes; the per-step move_probability does not. Squares crawled over 200 s, in one open room.
+double squares_per_s(const std::string& pace, double dt_s) {
+  const std::string text = "dt_s: " + std::to_string(dt_s) +
+                           "\nlattice: {width: 60, height: 60}\nobstacles:\n"
+                           "  - {id: worm, type: crawler, crawler: {cells: [[30, 30], [30, 31], [30, 32]], " +
+                           pace + "}}\nrobot: {start: [0, 0], goal: [59, 59]}\n";
+  const Model m = compile(load_scenario_text(text, "pace.yaml", "."));
+  PhysicsWorld w(m);
+  const long steps = static_cast<long>(std::lround(200.0 / dt_s));
+  long moves = 0;
+  for (long k = 1; k <= steps; ++k) {
+    const Cell head = w.body(0).crawler_cells.front();
+    w.step(k, Vec2(0.5, 0.5));
+    if (w.body(0).crawler_cells.front() != head) ++moves;
+  }
+  return static_cast<double>(moves) / 200.0;
+}
+
+TEST(PhysicsScenarios, CrawlerPacePerSecondDoesNotDependOnDt) {
+  // 2 squares per second: 400 expected moves in 200 s whatever the step (binomial sd < 20).
+  const double coarse = squares_per_s("moves_per_s: 2", 0.1);
+  const double fine = squares_per_s("moves_per_s: 2", 0.025);
+  EXPECT_NEAR(coarse, 2.0, 0.3);
+  EXPECT_NEAR(fine, 2.0, 0.3);
+  // The same per-step probability crawls four times as fast at a step four times shorter.
+  EXPECT_NEAR(squares_per_s("move_probability: 0.2", 0.025) / squares_per_s("move_probability: 0.2", 0.1), 4.0, 0.8);
+}
+
 }  // namespace
 }  // namespace dmiasim

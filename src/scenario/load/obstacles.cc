@@ -159,9 +159,26 @@ std::vector<Cell> Loader::read_chain(const YAML::Node& n, const std::string& p, 
 }
 
 void Loader::read_crawler(const YAML::Node& n, const std::string& p, const ScenarioSpec& s, CrawlerSpec& c) {
-  Fields f(r_, n, p, {"cells", "move_probability"});
+  Fields f(r_, n, p, {"cells", "move_probability", "moves_per_s"});
   c.cells = read_chain(f.need("cells", "[[x, y], ...] (head first)"), p + ".cells", s);
+  if (f.has("move_probability") && f.has("moves_per_s")) {
+    r_.fail(f.key_node("moves_per_s"), f.path("moves_per_s"), "is given next to move_probability",
+            "give one pace: move_probability (per step) or moves_per_s (per second)");
+  }
   if (auto v = f.get("move_probability")) c.move_probability = read_number(r_, *v, p + ".move_probability", kProbability);
+  if (auto v = f.get("moves_per_s")) {
+    // The pace per second: the chance per step follows dt_s, so the speed does not.
+    const double max_per_s = 1.0 / s.dt_s;
+    c.moves_per_s = read_number(r_, *v, p + ".moves_per_s", kNonNegative);
+    if (c.moves_per_s * s.dt_s > 1.0 + 1e-9) {  // a rounding hair over one square per step is one
+      r_.fail(*v, p + ".moves_per_s",
+              fmt_double(c.moves_per_s) + " squares per second is more than one square per step of dt_s " +
+                  fmt_double(s.dt_s) + " s",
+              "a crawler moves at most one square per step: at most " + fmt_double(max_per_s) +
+                  " per second here (or a smaller dt_s)");
+    }
+    c.move_probability = std::min(1.0, c.moves_per_s * s.dt_s);
+  }
 }
 
 /// Step k has time k * dt_s; `at_s` is the first step whose time is >= at_s.

@@ -82,7 +82,12 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
     jo["present"] = o.present;
     const bool crawler = o.motion == MotionKind::Crawler;
     if (crawler) {
-      jo["crawler"] = {{"cells", cells_json(o.crawler.cells)}, {"move_probability", o.crawler.move_probability}};
+      // The pace as the scenario gave it: per second (moves_per_s) or per step (move_probability).
+      if (o.crawler.moves_per_s > 0.0) {
+        jo["crawler"] = {{"cells", cells_json(o.crawler.cells)}, {"moves_per_s", o.crawler.moves_per_s}};
+      } else {
+        jo["crawler"] = {{"cells", cells_json(o.crawler.cells)}, {"move_probability", o.crawler.move_probability}};
+      }
     } else {
       json shape;
       switch (o.shape.kind) {
