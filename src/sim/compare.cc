@@ -145,7 +145,10 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
   run.outcome = std::string(to_string(s.outcome));
   run.steps = s.step;
   run.executed = s.executed;
-  run.collisions = static_cast<long>(s.collisions.size());
+  run.collisions = s.collisions_total;
+  run.collisions_robot = s.collisions_robot;
+  run.collisions_obstacle = s.collisions_obstacle;
+  run.wait_steps = s.wait_steps;
   run.replans = s.replans;
   run.danger_signals = s.danger_signals;
   if (budgets_ms != nullptr) {
@@ -180,6 +183,9 @@ const std::vector<Column>& columns() {
       {"F", [](const CompareRow& r) { return fmt(r.f, 2); }},
       {"success", [](const CompareRow& r) { return fmt(r.success, 2); }},
       {"collisions", [](const CompareRow& r) { return fmt(r.collisions, 2); }},
+      {"by robot", [](const CompareRow& r) { return fmt(r.collisions_robot, 2); }},
+      {"by obstacle", [](const CompareRow& r) { return fmt(r.collisions_obstacle, 2); }},
+      {"wait steps", [](const CompareRow& r) { return fmt(r.wait_steps, 2); }},
       {"replans", [](const CompareRow& r) { return fmt(r.replans, 2); }},
       {"median ms", [](const CompareRow& r) { return fmt(r.median_ms, 3); }},
       {"p95 ms", [](const CompareRow& r) { return fmt(r.p95_ms, 3); }},
@@ -284,12 +290,15 @@ std::optional<double> CompareEvent::ratio() const {
 CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& runs) {
   CompareRow row;
   row.planner = planner;
-  double d = 0.0, t = 0.0, c = 0.0, f = 0.0, coll = 0.0, rep = 0.0;
+  double d = 0.0, t = 0.0, c = 0.0, f = 0.0, coll = 0.0, rep = 0.0, coll_robot = 0.0, coll_obstacle = 0.0, waits = 0.0;
   std::vector<double> walls, ratios;
   for (const CompareRun& r : runs) {
     if (r.planner != planner) continue;
     ++row.runs;
     coll += static_cast<double>(r.collisions);
+    coll_robot += static_cast<double>(r.collisions_robot);
+    coll_obstacle += static_cast<double>(r.collisions_obstacle);
+    waits += static_cast<double>(r.wait_steps);
     rep += static_cast<double>(r.replans);
     if (r.outcome == "reached") {
       ++row.reached;
@@ -309,6 +318,9 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
   const double n = row.runs;
   row.success = row.reached / n;
   row.collisions = coll / n;
+  row.collisions_robot = coll_robot / n;
+  row.collisions_obstacle = coll_obstacle / n;
+  row.wait_steps = waits / n;
   row.replans = rep / n;
   if (row.reached > 0) {
     const double m = row.reached;
@@ -400,6 +412,9 @@ nlohmann::json compare_json(const CompareResult& res) {
     row["clearance"] = opt_json(r.clearance);
     row["f"] = opt_json(r.f);
     row["collisions"] = r.collisions;
+    row["collisions_robot"] = r.collisions_robot;
+    row["collisions_obstacle"] = r.collisions_obstacle;
+    row["wait_steps"] = r.wait_steps;
     row["replans"] = r.replans;
     row["events"] = r.events;
     row["median_ms"] = r.median_ms;
@@ -424,6 +439,9 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["clearance"] = r.executed.clearance;
     x["f"] = r.executed.total;
     x["collisions"] = r.collisions;
+    x["collisions_robot"] = r.collisions_robot;
+    x["collisions_obstacle"] = r.collisions_obstacle;
+    x["wait_steps"] = r.wait_steps;
     x["replans"] = r.replans;
     x["danger_signals"] = r.danger_signals;
     x["events"] = r.events.size();
@@ -453,13 +471,14 @@ nlohmann::json compare_json(const CompareResult& res) {
 std::string compare_csv(const CompareResult& res) {
   std::ostringstream s;
   s << "planner,runs,reached,success,distance,turns,clearance,f,collisions,replans,events,median_ms,p95_ms,"
-       "ratio_events,ratio_mean,ratio_median,global_fallbacks\n";
+       "ratio_events,ratio_mean,ratio_median,global_fallbacks,collisions_robot,collisions_obstacle,wait_steps\n";
   const auto o = [](const std::optional<double>& v) { return v ? fmt(v, 6) : std::string(); };
   for (const CompareRow& r : res.rows) {
     s << r.planner << ',' << r.runs << ',' << r.reached << ',' << fmt(r.success, 6) << ',' << o(r.distance) << ','
       << o(r.turns) << ',' << o(r.clearance) << ',' << o(r.f) << ',' << fmt(r.collisions, 6) << ','
       << fmt(r.replans, 6) << ',' << r.events << ',' << fmt(r.median_ms, 6) << ',' << fmt(r.p95_ms, 6) << ','
-      << r.ratio_events << ',' << o(r.ratio_mean) << ',' << o(r.ratio_median) << ',' << r.global_fallbacks << '\n';
+      << r.ratio_events << ',' << o(r.ratio_mean) << ',' << o(r.ratio_median) << ',' << r.global_fallbacks << ','
+      << fmt(r.collisions_robot, 6) << ',' << fmt(r.collisions_obstacle, 6) << ',' << fmt(r.wait_steps, 6) << '\n';
   }
   return s.str();
 }

@@ -81,7 +81,10 @@ struct CompareRun {
   std::string outcome;
   long steps = 0;
   CostBreakdown executed;  ///< F of the executed trajectory (state().executed)
-  long collisions = 0;
+  long collisions = 0;           ///< the total (robot + obstacle)
+  long collisions_robot = 0;     ///< the robot drove into an obstacle or the map
+  long collisions_obstacle = 0;  ///< an obstacle ran into the robot
+  long wait_steps = 0;           ///< steps in which the robot did not move
   long replans = 0;
   long danger_signals = 0;
   std::vector<CompareEvent> events;
@@ -98,6 +101,8 @@ struct CompareRow {
   std::optional<double> distance, turns, clearance, f;  ///< mean over reached runs
   double success = 0.0;     ///< reached / runs
   double collisions = 0.0;  ///< mean over all runs
+  double collisions_robot = 0.0, collisions_obstacle = 0.0;  ///< the two kinds, mean over all runs
+  double wait_steps = 0.0;  ///< mean over all runs
   double replans = 0.0;     ///< mean over all runs
   int events = 0;
   double median_ms = 0.0, p95_ms = 0.0;  ///< over all events of all runs

@@ -160,7 +160,7 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ReportRow& row = rows[i];
-    std::vector<double> f, dist, turns, clear, success, replans, collisions, median;
+    std::vector<double> f, dist, turns, clear, success, replans, collisions, median, coll_robot, coll_obstacle, waits;
     for (const json* r : members[i]) {
       const json s = r->value("summary", json::object());
       ++row.runs;
@@ -175,6 +175,9 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
       }
       replans.push_back(number_at(s, {"replans"}));
       collisions.push_back(number_at(s, {"collisions", "count"}));
+      coll_robot.push_back(number_at(s, {"collisions", "robot"}));
+      coll_obstacle.push_back(number_at(s, {"collisions", "obstacle"}));
+      waits.push_back(number_at(s, {"waits", "steps"}));
       median.push_back(number_at(s, {"planner_wall_ms", "median_ms"}));
     }
     row.f = mean_ci95(f);
@@ -184,6 +187,9 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
     row.success = mean_ci95(success);
     row.replans = mean_ci95(replans);
     row.collisions = mean_ci95(collisions);
+    row.collisions_robot = mean_ci95(coll_robot);
+    row.collisions_obstacle = mean_ci95(coll_obstacle);
+    row.wait_steps = mean_ci95(waits);
     row.median_ms = mean_ci95(median);
   }
   return rows;
@@ -196,7 +202,7 @@ std::string report_csv(const std::vector<json>& records) {
   auto field = [&out](const std::string& text) { out.append(",").append(text); };
   for (const std::string& k : keys) field(csv_field(k));
   out += ",seed,planner,outcome,reached,F,distance,turns,clearance,cells,steps,replans,danger_signals,"
-         "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms\n";
+         "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms,collisions_robot,collisions_obstacle,wait_steps\n";
   for (const json& r : sorted_records(records)) {
     const json s = r.value("summary", json::object());
     const json params = r.value("params", json::object());
@@ -210,7 +216,8 @@ std::string report_csv(const std::vector<json>& records) {
                       {"executed", "turns"}, {"executed", "clearance"}, {"executed", "cells"}, {"steps"},
                       {"replans"}, {"danger_signals"}, {"collisions", "count"}, {"events"},
                       {"planner_wall_ms", "median_ms"}, {"planner_wall_ms", "p95_ms"},
-                      {"planner_wall_ms", "total_ms"}}) {
+                      {"planner_wall_ms", "total_ms"}, {"collisions", "robot"}, {"collisions", "obstacle"},
+                      {"waits", "steps"}}) {
       field(shortest(number_at(s, path)));
     }
     out += "\n";
@@ -230,14 +237,15 @@ std::string report_markdown(const std::vector<ReportRow>& rows, const std::vecto
     column(head, md_escape(k));
     rule.append("---|");
   }
-  head.append(" runs | success | F | distance | turns | clearance | replans | collisions | plan ms |\n");
-  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  head.append(" runs | success | F | distance | turns | clearance | replans | collisions | by robot | by obstacle | wait steps | plan ms |\n");
+  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   out.append(head).append(rule);
   for (const ReportRow& r : rows) {
     std::string line = "|";
     for (const std::string& k : keys) column(line, md_escape(param_text(r.params, k)));
     column(line, std::to_string(r.runs));
-    for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.collisions}) {
+    for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.collisions,
+                            &r.collisions_robot, &r.collisions_obstacle, &r.wait_steps}) {
       column(line, cell(*m, 2));
     }
     column(line, cell(r.median_ms, 3));

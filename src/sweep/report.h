@@ -30,6 +30,8 @@ struct ReportRow {
   MeanCi f, distance, turns, clearance;  ///< reached runs
   MeanCi success;     ///< 1 reached, 0 not, over all runs
   MeanCi replans, collisions;
+  MeanCi collisions_robot, collisions_obstacle;  ///< the two kinds (summary collisions.robot / .obstacle)
+  MeanCi wait_steps;                             ///< summary waits.steps
   MeanCi median_ms;   ///< of each run's median planning-event wall time
 };
 

@@ -82,10 +82,11 @@ TEST(Report, CsvHasOneLinePerRunSortedLikeTheRows) {
   ASSERT_EQ(lines.size(), 8u);
   EXPECT_EQ(lines[0],
             "run_id,planner.algorithm,planner.dmia.danger_radius,seed,planner,outcome,reached,F,distance,turns,"
-            "clearance,cells,steps,replans,danger_signals,collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms");
-  EXPECT_EQ(lines[1], "r6,ais,8,1,ais,reached,1,80,70,4,6,30,101,5,5,0,6,1,2,3.5");
+            "clearance,cells,steps,replans,danger_signals,collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms,"
+            "collisions_robot,collisions_obstacle,wait_steps");
+  EXPECT_EQ(lines[1], "r6,ais,8,1,ais,reached,1,80,70,4,6,30,101,5,5,0,6,1,2,3.5,0,0,0");
   EXPECT_EQ(lines[2].rfind("r4,", 0), 0u) << lines[2];
-  EXPECT_EQ(lines[6], "r3,dmia,8,3,dmia,timeout,0,99,89,4,6,30,103,9,9,0,10,1,2,3.5");
+  EXPECT_EQ(lines[6], "r3,dmia,8,3,dmia,timeout,0,99,89,4,6,30,103,9,9,0,10,1,2,3.5,0,0,0");
   EXPECT_EQ(lines[7].rfind("r7,", 0), 0u) << lines[7];
 }
 
