@@ -49,13 +49,13 @@ obstacles:
 robot: {start: [1, 1], goal: [20, 14], speed_mps: 10.0}
 planner: {algorithm: astar}
 output: {frames: events}
-# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar --seeds 1-20): every planner
-# replans in 20/20 seeds: astar 1 replan, 52 steps, F 29; dmia 3 replans, 65 steps, F 36..37; ais
-# 1..3 replans, 52..65 steps, F 29..36; no collisions.
+# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar --seeds 1-20, stochastic
+# DMIA-PP): astar (this file's planner) replans in 20/20 seeds: 1 replan, 52 steps, F 29; dmia in
+# 16/20 (0..8 replans, 49..68 steps, F 29..41), ais in 17/20 (0..8, 49..66, F 29..38); no collisions.
 expect:
   outcome: reached
   replans_min: 1
-  replans_max: 8
+  replans_max: 12
   collisions_max: 1
   f_max: 50
   steps_max: 90

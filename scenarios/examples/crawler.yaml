@@ -36,14 +36,14 @@ obstacles:
 robot: {start: [0, 6], goal: [23, 6], speed_mps: 4.0}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar,dstar-lite --seeds 1-20):
-# replans in 20/20 seeds for dmia, ais and dstar-lite, 19/20 for astar; dmia 1..51 replans,
-# <= 4 collisions (the crawler runs into the robot), 62..136 steps, F 29..62; every planner
-# reached the goal in every seed (max 148 steps, F 81, 6 collisions over all four).
+# Measured over seeds 1-20 after the stochastic DMIA-PP landed (dmiasim compare --planners
+# dmia,ais,astar --seeds 1-20): replans in 20/20 seeds for dmia, 19/20 for ais and astar; dmia 1..66
+# replans, <= 3 collisions (the crawler runs into the robot), 60..159 steps, F 27..64; every
+# planner reached the goal in every seed (max 159 steps, F 64, 4 collisions over all three).
 expect:
   outcome: reached
   replans_min: 1
-  replans_max: 60
+  replans_max: 90
   collisions_max: 6
   f_max: 75
-  steps_max: 160
+  steps_max: 190

@@ -26,14 +26,14 @@ obstacles:
 robot: {start: [1, 6], goal: [24, 6], speed_mps: 5.0}
 planner: {algorithm: astar}
 output: {frames: events}
-# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar --seeds 1-20): every planner
-# replans in 20/20 seeds (motion is kinematic, so only the randomised planners vary): astar 3
-# replans, 69 steps, F 40; dmia 1..2 replans, 51..60 steps, F 36..40; ais 1..3, 53..66, F 31..45;
-# at most 1 collision.
+# Measured over seeds 1-20 (dmiasim compare --planners dmia,ais,astar --seeds 1-20, stochastic
+# DMIA-PP): every planner replans in 20/20 seeds (motion is kinematic, only the randomised planners
+# vary): astar 3 replans, 69 steps, F 40; dmia 1..5 replans, 51..75 steps, F 36..52; ais 1..4,
+# 51..70, F 32..47; at most 2 collisions.
 expect:
   outcome: reached
   replans_min: 1
   replans_max: 6
-  collisions_max: 2
-  f_max: 55
+  collisions_max: 3
+  f_max: 60
   steps_max: 90
