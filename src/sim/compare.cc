@@ -171,7 +171,10 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
   run.outcome = std::string(to_string(s.outcome));
   run.steps = s.step;
   run.executed = s.executed;
-  run.collisions = static_cast<long>(s.collisions.size());
+  run.collisions = s.collisions_total;
+  run.collisions_robot = s.collisions_robot;
+  run.collisions_obstacle = s.collisions_obstacle;
+  run.wait_steps = s.wait_steps;
   run.replans = s.replans;
   run.danger_signals = s.danger_signals;
   if (budgets_ms != nullptr) {
@@ -218,6 +221,9 @@ const std::vector<Column>& columns() {
       {"F 95% ±", [](const CompareRow& r) { return ci_cell(r.f_ci, 2); }},
       {"success", [](const CompareRow& r) { return fmt(r.success, 2); }},
       {"collisions", [](const CompareRow& r) { return fmt(r.collisions, 2); }},
+      {"by robot", [](const CompareRow& r) { return fmt(r.collisions_robot, 2); }},
+      {"by obstacle", [](const CompareRow& r) { return fmt(r.collisions_obstacle, 2); }},
+      {"wait steps", [](const CompareRow& r) { return fmt(r.wait_steps, 2); }},
       {"replans", [](const CompareRow& r) { return fmt(r.replans, 2); }},
       {"danger", [](const CompareRow& r) { return fmt(r.danger_replans, 2); }},
       {"median ms", [](const CompareRow& r) { return fmt(r.median_ms, 3); }},
@@ -449,13 +455,16 @@ struct PhaseSums {
 CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& runs) {
   CompareRow row;
   row.planner = planner;
-  double coll = 0.0, rep = 0.0, danger = 0.0;
+  double coll = 0.0, rep = 0.0, danger = 0.0, coll_robot = 0.0, coll_obstacle = 0.0, waits = 0.0;
   std::vector<double> walls, ratios, evaluations;
   PhaseSums first, replan, executed;
   for (const CompareRun& r : runs) {
     if (r.planner != planner) continue;
     ++row.runs;
     coll += static_cast<double>(r.collisions);
+    coll_robot += static_cast<double>(r.collisions_robot);
+    coll_obstacle += static_cast<double>(r.collisions_obstacle);
+    waits += static_cast<double>(r.wait_steps);
     rep += static_cast<double>(r.replans);
     danger += static_cast<double>(r.danger_signals);
     if (r.outcome == "reached") {
@@ -482,6 +491,9 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
   const double n = row.runs;
   row.success = row.reached / n;
   row.collisions = coll / n;
+  row.collisions_robot = coll_robot / n;
+  row.collisions_obstacle = coll_obstacle / n;
+  row.wait_steps = waits / n;
   row.replans = rep / n;
   row.danger_replans = danger / n;
   row.first = first.stats();
@@ -627,6 +639,9 @@ nlohmann::json compare_json(const CompareResult& res) {
     row["f"] = opt_json(r.f);
     row["f_ci95_half_width"] = r.f_ci.has_ci() ? nlohmann::json(r.f_ci.half_width) : nlohmann::json(nullptr);
     row["collisions"] = r.collisions;
+    row["collisions_robot"] = r.collisions_robot;
+    row["collisions_obstacle"] = r.collisions_obstacle;
+    row["wait_steps"] = r.wait_steps;
     row["replans"] = r.replans;
     row["danger_replans"] = r.danger_replans;
     row["events"] = r.events;
@@ -656,6 +671,9 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["clearance"] = r.executed.clearance;
     x["f"] = r.executed.total;
     x["collisions"] = r.collisions;
+    x["collisions_robot"] = r.collisions_robot;
+    x["collisions_obstacle"] = r.collisions_obstacle;
+    x["wait_steps"] = r.wait_steps;
     x["replans"] = r.replans;
     x["danger_signals"] = r.danger_signals;
     x["events"] = r.events.size();
@@ -705,7 +723,7 @@ std::string compare_csv(const CompareResult& res) {
   std::ostringstream s;
   s << "planner,runs,reached,success,distance,turns,clearance,f,f_ci95_half_width,collisions,replans,"
        "danger_replans,events,median_ms,p95_ms,evaluations,evaluations_median,ratio_events,ratio_mean,"
-       "ratio_median,global_fallbacks,infeasible_events,hybrid\n";
+       "ratio_median,global_fallbacks,infeasible_events,hybrid,collisions_robot,collisions_obstacle,wait_steps\n";
   const auto n = [](double v) { return shortest_number(v); };
   for (const CompareRow& r : res.rows) {
     s << r.planner << ',' << r.runs << ',' << r.reached << ',' << n(r.success) << ',' << csv_opt(r.distance) << ','
@@ -713,7 +731,8 @@ std::string compare_csv(const CompareResult& res) {
       << n(r.collisions) << ',' << n(r.replans) << ',' << n(r.danger_replans) << ',' << r.events << ','
       << n(r.median_ms) << ',' << n(r.p95_ms) << ',' << r.evaluations << ',' << n(r.evaluations_median) << ','
       << r.ratio_events << ',' << csv_opt(r.ratio_mean) << ',' << csv_opt(r.ratio_median) << ','
-      << r.global_fallbacks << ',' << r.infeasible_events << ',' << (planner_note(r.planner).empty() ? 0 : 1) << '\n';
+      << r.global_fallbacks << ',' << r.infeasible_events << ',' << (planner_note(r.planner).empty() ? 0 : 1) << ','
+      << n(r.collisions_robot) << ',' << n(r.collisions_obstacle) << ',' << n(r.wait_steps) << '\n';
   }
   return s.str();
 }

@@ -157,7 +157,7 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ReportRow& row = rows[i];
     std::vector<double> f, dist, turns, clear, success, replans, collisions, median, danger, fallbacks, infeasible,
-        evaluations;
+        evaluations, coll_robot, coll_obstacle, waits;
     for (const json* r : members[i]) {
       const json s = r->value("summary", json::object());
       ++row.runs;
@@ -172,6 +172,9 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
       }
       replans.push_back(number_at(s, {"replans"}));
       collisions.push_back(number_at(s, {"collisions", "count"}));
+      coll_robot.push_back(number_at(s, {"collisions", "robot"}));
+      coll_obstacle.push_back(number_at(s, {"collisions", "obstacle"}));
+      waits.push_back(number_at(s, {"waits", "steps"}));
       median.push_back(number_at(s, {"planner_wall_ms", "median_ms"}));
       danger.push_back(number_at(s, {"danger_signals"}));
       fallbacks.push_back(number_at(s, {"fallbacks"}));
@@ -185,6 +188,9 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
     row.success = mean_ci95(success);
     row.replans = mean_ci95(replans);
     row.collisions = mean_ci95(collisions);
+    row.collisions_robot = mean_ci95(coll_robot);
+    row.collisions_obstacle = mean_ci95(coll_obstacle);
+    row.wait_steps = mean_ci95(waits);
     row.median_ms = mean_ci95(median);
     row.danger_replans = mean_ci95(danger);
     row.fallbacks = mean_ci95(fallbacks);
@@ -203,7 +209,7 @@ std::string report_csv(const std::vector<json>& records) {
   for (const std::string& k : keys) field(csv_field(k));
   out += ",seed,planner,outcome,reached,F,distance,turns,clearance,cells,steps,replans,danger_signals,"
          "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms,fallbacks,infeasible_events,evaluations,"
-         "evaluations_median_per_event\n";
+         "evaluations_median_per_event,collisions_robot,collisions_obstacle,wait_steps\n";
   for (const json& r : sorted_records(records)) {
     const json s = r.value("summary", json::object());
     const json params = r.value("params", json::object());
@@ -218,7 +224,8 @@ std::string report_csv(const std::vector<json>& records) {
                       {"replans"}, {"danger_signals"}, {"collisions", "count"}, {"events"},
                       {"planner_wall_ms", "median_ms"}, {"planner_wall_ms", "p95_ms"},
                       {"planner_wall_ms", "total_ms"}, {"fallbacks"}, {"infeasible_events"},
-                      {"evaluations", "total"}, {"evaluations", "median_per_event"}}) {
+                      {"evaluations", "total"}, {"evaluations", "median_per_event"}, {"collisions", "robot"},
+                      {"collisions", "obstacle"}, {"waits", "steps"}}) {
       field(shortest_number(number_at(s, path)));
     }
     out += "\n";
@@ -240,16 +247,16 @@ std::string report_markdown(const std::vector<ReportRow>& rows, const std::vecto
     column(head, md_escape(k));
     rule.append("---|");
   }
-  head.append(" runs | success | F | distance | turns | clearance | replans | danger | collisions | plan ms |"
-              " fallbacks | infeasible | evaluations |\n");
-  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  head.append(" runs | success | F | distance | turns | clearance | replans | danger | collisions | by robot |"
+              " by obstacle | wait steps | plan ms | fallbacks | infeasible | evaluations |\n");
+  rule.append("---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   out.append(head).append(rule);
   for (const ReportRow& r : rows) {
     std::string line = "|";
     for (const std::string& k : keys) column(line, md_escape(param_text(r.params, k)));
     column(line, std::to_string(r.runs));
     for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.danger_replans,
-                            &r.collisions}) {
+                            &r.collisions, &r.collisions_robot, &r.collisions_obstacle, &r.wait_steps}) {
       column(line, cell(*m, 2));
     }
     column(line, cell(r.median_ms, 3));

@@ -35,6 +35,8 @@ struct ReportRow {
   MeanCi fallbacks;       ///< events per run answered by an exact fallback search
   MeanCi infeasible;      ///< events per run answered with status infeasible
   MeanCi evaluations;     ///< affinity evaluations per run
+  MeanCi collisions_robot, collisions_obstacle;  ///< the two kinds (summary collisions.robot / .obstacle)
+  MeanCi wait_steps;                             ///< summary waits.steps
   MeanCi median_ms;   ///< of each run's median planning-event wall time
 };
 
