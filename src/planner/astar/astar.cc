@@ -5,7 +5,11 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <new>
+#include <span>
+#include <type_traits>
 
 #include "lattice/lattice.h"
 
@@ -13,7 +17,8 @@ namespace dmiasim {
 namespace {
 
 using Entry = AStarPlanner::Entry;
-using Node = AStarPlanner::Node;
+using CellOne = AStarPlanner::CellOne;
+using CellEight = AStarPlanner::CellEight;
 
 constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around the lattice
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
@@ -21,6 +26,8 @@ constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The start's own state when turns are weighted, (start, no direction): kept out of the records.
+constexpr std::uint32_t kStartState = std::numeric_limits<std::uint32_t>::max();
 
 // Heap order on f; among equal f the deeper entry (larger g) first, then the lower state, so
 // ties are broken the same way on every run.
@@ -111,13 +118,16 @@ double integral_scale(const CostModel& m, bool turns_on, bool clearance_on) {
   return 0.0;
 }
 
+// The search over one kind of record: CellOne (one state per cell, state = padded cell) or
+// CellEight (state = padded cell * 8 + incoming direction, the start's state kStartState).
+template <class Block>
 struct Search {
+  static constexpr bool kTurns = std::is_same_v<Block, CellEight>;
   const std::uint8_t* grid;
-  Node* nodes;
+  Block* blocks;
   std::uint32_t epoch;
   int pw;  // padded width
-  int slots;
-  bool turns_on, clearance_on, diagonals;
+  bool clearance_on, diagonals;
   int offset[8];
   double move_cost[8];
   double turn_cost, clear_cost;
@@ -125,6 +135,7 @@ struct Search {
   bool round_h;
   const CostModel* model;
   Cell goal;
+  std::size_t start_p;
   Termination term;
   const Stopwatch* clock;
   long expansions = 0;
@@ -139,9 +150,14 @@ struct Search {
     return round_h ? std::round(v) : v;
   }
 
+  static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
+
+  // The interrupt is polled from the first expansion on (a signal that came before the solve
+  // stops it at once), the clock from the 1024th.
   bool out_of_budget() {
     if (expansions >= term.max_iterations ||
-        (expansions > 0 && expansions % kCheckEvery == 0 && clock->elapsed_ms() > term.budget_ms)) {
+        (expansions % kCheckEvery == 0 &&
+         (term.interrupted() || (expansions > 0 && clock->elapsed_ms() > term.budget_ms)))) {
       timed_out = true;
     }
     return timed_out;
@@ -184,17 +200,22 @@ struct Search {
   // Returns the goal's state, or -1 (no path, or stopped: see timed_out).
   template <class Queue>
   std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
-    q.push({h(start_s / slots), 0.0, start_s});
+    q.push({h(start_p), 0.0, start_s});
     const int dir_step = diagonals ? 1 : 2;
     while (!q.empty()) {
       const Entry e = q.pop();
-      if (e.g > nodes[e.state].g) continue;  // stale: a cheaper entry for this state came later
-      const std::size_t p = e.state / slots;
+      const bool at_start = kTurns && e.state == kStartState;
+      const std::size_t p = at_start ? start_p : cell_of(e.state);
+      int in_slot = 0;  // the incoming direction when turns are weighted (kNoDir at the start)
+      if constexpr (kTurns) {
+        in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
+        if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
+      } else {
+        if (e.g > blocks[p].g) continue;
+      }
       if (p == goal_p) return e.state;
       if (out_of_budget()) return -1;
       ++expansions;
-      const int in_slot = static_cast<int>(e.state % slots);
-      const int in_dir = turns_on ? in_slot : kNoDir;
       for (int d = 0; d < 8; d += dir_step) {
         const std::size_t nq = p + offset[d];
         const std::uint8_t code = grid[nq];
@@ -205,21 +226,134 @@ struct Search {
         }
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
-        if (in_dir != kNoDir && in_dir != d) ng += turn_cost;
+        if (kTurns && in_slot != kNoDir && in_slot != d) ng += turn_cost;
         if (clearance_on && (code & kNear)) ng += clear_cost;
-        const std::uint32_t s = static_cast<std::uint32_t>(nq * slots + (turns_on ? d : 0));
         if (hcell && hcell[nq] == kInf) continue;  // the goal cannot be reached from there
-        Node& n = nodes[s];
-        if (n.stamp == epoch && n.g <= ng) continue;
-        n = {ng, epoch, static_cast<std::uint8_t>(d | (in_slot << 4))};
+        Block& n = blocks[nq];
+        std::uint32_t s;
+        if constexpr (kTurns) {
+          if (n.stamp != epoch) {  // first touch of this cell in this solve
+            n.stamp = epoch;
+            std::fill(n.g, n.g + 8, kInf);
+          }
+          if (n.g[d] <= ng) continue;
+          n.g[d] = ng;
+          n.parent[d] = static_cast<std::uint8_t>(in_slot);
+          s = static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d));
+        } else {
+          if (n.stamp == epoch && n.g <= ng) continue;
+          n = {ng, epoch, static_cast<std::uint8_t>(d)};
+          s = static_cast<std::uint32_t>(nq);
+        }
         q.push({ng + h(nq), ng, s});
       }
     }
     return -1;
   }
+
+  // The parent links walked back from the goal's state to the start.
+  void walk_back(std::uint32_t found, Cell start, Path& path) const {
+    auto cell = [this](std::size_t p) { return Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1}; };
+    std::uint32_t st = found;
+    if constexpr (kTurns) {
+      while (st != kStartState) {
+        const std::size_t p = st >> 3;
+        const int d = static_cast<int>(st & 7);
+        path.push_back(cell(p));
+        const int in = blocks[p].parent[d];
+        st = in == kNoDir ? kStartState : static_cast<std::uint32_t>((p - offset[d]) * 8 + static_cast<std::size_t>(in));
+      }
+    } else {
+      while (st != start_p) {
+        path.push_back(cell(st));
+        st = static_cast<std::uint32_t>(st - offset[blocks[st].parent]);
+      }
+    }
+    path.push_back(start);
+    std::reverse(path.begin(), path.end());
+  }
 };
 
 }  // namespace
+
+template <class T>
+void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  if (n <= size) return;
+  data.reset(static_cast<T*>(std::calloc(n, sizeof(T))));  // all stamps 0: never current
+  if (!data) throw std::bad_alloc();
+  size = n;
+}
+
+template <class T>
+void AStarPlanner::ZeroedArray<T>::clear_stamps() {
+  for (std::size_t i = 0; i < size; ++i) data[i].stamp = 0;
+}
+
+void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
+  const int w = lat.width(), h = lat.height();
+  const int pw = w + 2;
+  const auto& occ = lat.occupancy();
+  std::span<const int> flips;
+  if (grid_valid_ && grid_w_ == w && grid_h_ == h && grid_lineage_ == lat.lineage() && (grid_near_ || !need_near) &&
+      lat.changes_since(grid_revision_, flips)) {
+    // The same lattice a few flips later: patch the flipped cells, and the near bits of the 3x3
+    // block around each (a cell's near bit is the OR of the occupancy around it, itself included).
+    for (const int i : flips) {
+      const int x = i % w, y = i / w;
+      std::uint8_t& c = grid_[static_cast<std::size_t>(y + 1) * pw + (x + 1)];
+      c = static_cast<std::uint8_t>((c & ~kBlocked) | (occ[static_cast<std::size_t>(i)] ? kBlocked : 0));
+      if (!grid_near_) continue;
+      for (int ny = std::max(0, y - 1); ny <= std::min(h - 1, y + 1); ++ny) {
+        for (int nx = std::max(0, x - 1); nx <= std::min(w - 1, x + 1); ++nx) {
+          bool near = false;
+          for (int ay = std::max(0, ny - 1); ay <= std::min(h - 1, ny + 1) && !near; ++ay) {
+            for (int ax = std::max(0, nx - 1); ax <= std::min(w - 1, nx + 1); ++ax) {
+              if (occ[static_cast<std::size_t>(ay) * w + ax]) near = true;
+            }
+          }
+          std::uint8_t& n = grid_[static_cast<std::size_t>(ny + 1) * pw + (nx + 1)];
+          n = static_cast<std::uint8_t>((n & ~kNear) | (near ? kNear : 0));
+        }
+      }
+    }
+    grid_revision_ = lat.revision();
+    return;
+  }
+  // Built afresh: the lattice padded with one blocked ring, so neighbour lookups need no bounds
+  // checks.
+  const std::size_t cells = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
+  grid_.assign(cells, kBlocked);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* src = occ.data() + static_cast<std::size_t>(y) * w;
+    std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
+    for (int x = 0; x < w; ++x) dst[x] = src[x] ? kBlocked : 0;
+  }
+  if (need_near) {
+    // 3x3 dilation of the real occupancy (outside is not an obstacle): per row, the OR of the
+    // column of three around each cell, then of three of those. Including the cell itself is
+    // harmless: only free cells are ever entered.
+    row_or_.assign(static_cast<std::size_t>(w) + 2, 0);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        std::uint8_t v = occ[static_cast<std::size_t>(y) * w + x];
+        if (y > 0) v |= occ[static_cast<std::size_t>(y - 1) * w + x];
+        if (y + 1 < h) v |= occ[static_cast<std::size_t>(y + 1) * w + x];
+        row_or_[static_cast<std::size_t>(x) + 1] = v;
+      }
+      std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
+      for (int x = 0; x < w; ++x) {
+        if (row_or_[x] | row_or_[x + 1] | row_or_[x + 2]) dst[x] |= kNear;
+      }
+    }
+  }
+  grid_valid_ = true;
+  grid_near_ = need_near;
+  grid_w_ = w;
+  grid_h_ = h;
+  grid_lineage_ = lat.lineage();
+  grid_revision_ = lat.revision();
+}
 
 PlanResult AStarPlanner::solve(const PlanRequest& request) {
   assert(request.lattice && request.cost);
@@ -244,50 +378,22 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     return result;
   }
 
-  // The lattice padded with one blocked ring, so neighbour lookups need no bounds checks.
-  const int w = lat.width(), h = lat.height();
-  const int pw = w + 2, ph = h + 2;
-  const std::size_t cells = static_cast<std::size_t>(pw) * ph;
-  grid_.assign(cells, kBlocked);
-  const auto& occ = lat.occupancy();
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* src = occ.data() + static_cast<std::size_t>(y) * w;
-    std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
-    for (int x = 0; x < w; ++x) dst[x] = src[x] ? kBlocked : 0;
-  }
   const bool clearance_on = m.weights.clearance != 0.0;
-  if (clearance_on) {
-    // 3x3 dilation of the real occupancy (outside is not an obstacle): a row pass, then columns.
-    // Including the cell itself is harmless: only free cells are ever entered.
-    row_near_.assign(cells, 0);
-    for (int y = 0; y < h; ++y) {
-      const std::uint8_t* src = occ.data() + static_cast<std::size_t>(y) * w;
-      std::uint8_t* dst = row_near_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
-      for (int x = 0; x < w; ++x) {
-        dst[x] = static_cast<std::uint8_t>((src[x] != 0) | (x > 0 && src[x - 1] != 0) |
-                                           (x + 1 < w && src[x + 1] != 0));
-      }
-    }
-    for (int y = 1; y <= h; ++y) {
-      const std::size_t row = static_cast<std::size_t>(y) * pw;
-      for (int x = 1; x <= w; ++x) {
-        const std::size_t i = row + x;
-        if (row_near_[i - pw] | row_near_[i] | row_near_[i + pw]) grid_[i] |= kNear;
-      }
-    }
-  }
+  update_grid(lat, clearance_on);
+  const int pw = lat.width() + 2;
+  const std::size_t cells = grid_.size();
 
   // With no turn weight the incoming direction never matters: search cells, not (cell, dir).
   const bool turns_on = m.weights.turn != 0.0;
-  const int slots = turns_on ? 9 : 1;
-  const std::size_t states = cells * slots;
-  assert(states < std::numeric_limits<std::uint32_t>::max());
-  if (nodes_.size() < states) {
-    nodes_.assign(states, Node{0.0, 0, 0});
-    epoch_ = 0;
+  assert(cells * 8 < kStartState);
+  if (turns_on) {
+    eight_.ensure(cells);
+  } else {
+    one_.ensure(cells);
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
-    for (Node& n : nodes_) n.stamp = 0;
+    one_.clear_stamps();
+    eight_.clear_stamps();
     epoch_ = 1;
   }
 
@@ -297,103 +403,108 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool bucketed = k > 0.0;
   const double scale = bucketed ? k : 1.0;
   auto quant = [&](double v) { return bucketed ? std::round(v * scale) : v; };
-
-  Search s;
-  s.grid = grid_.data();
-  s.nodes = nodes_.data();
-  s.epoch = epoch_;
-  s.pw = pw;
-  s.slots = slots;
-  s.turns_on = turns_on;
-  s.clearance_on = clearance_on;
-  s.diagonals = m.connectivity == Connectivity::Eight;
-  for (int d = 0; d < 8; ++d) {
-    s.offset[d] = kDirY[d] * pw + kDirX[d];
-    s.move_cost[d] = quant(m.weights.distance * move_length(m, d));
-  }
-  s.turn_cost = quant(m.weights.turn);
-  s.clear_cost = quant(m.weights.clearance);
-  s.scale = scale;
-  s.round_h = bucketed;
-  s.model = &m;
-  s.goal = goal;
-  s.term = request.termination;
-  s.clock = &clock;
-
   auto padded = [pw](Cell c) { return static_cast<std::size_t>(c.y + 1) * pw + (c.x + 1); };
   const std::size_t start_p = padded(start), goal_p = padded(goal);
-  const std::uint32_t start_s = static_cast<std::uint32_t>(start_p * slots + (turns_on ? kNoDir : 0));
-  nodes_[start_s] = {0.0, epoch_, 0};
 
-  // Weighted turns make the distance-only heuristic weak (the clearance term is most of F on a
-  // cluttered map): search backwards over cells first for an exact turn-free cost-to-go.
-  const bool two_phase = turns_on;
-  if (two_phase) {
-    hcell_.assign(cells, kInf);
-    s.hcell = hcell_.data();
-  }
-  std::int64_t found = -1;
-  auto search = [&](auto make_queue) {
+  auto run = [&](auto& s) {
+    s.grid = grid_.data();
+    s.epoch = epoch_;
+    s.pw = pw;
+    s.clearance_on = clearance_on;
+    s.diagonals = m.connectivity == Connectivity::Eight;
+    for (int d = 0; d < 8; ++d) {
+      s.offset[d] = kDirY[d] * pw + kDirX[d];
+      s.move_cost[d] = quant(m.weights.distance * move_length(m, d));
+    }
+    s.turn_cost = quant(m.weights.turn);
+    s.clear_cost = quant(m.weights.clearance);
+    s.scale = scale;
+    s.round_h = bucketed;
+    s.model = &m;
+    s.goal = goal;
+    s.start_p = start_p;
+    s.term = request.termination;
+    s.clock = &clock;
+
+    std::uint32_t start_s;
+    if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
+      start_s = kStartState;
+    } else {
+      start_s = static_cast<std::uint32_t>(start_p);
+      s.blocks[start_p] = {0.0, epoch_, 0};
+    }
+
+    // Weighted turns make the distance-only heuristic weak (the clearance term is most of F on
+    // a cluttered map): search backwards over cells first for an exact turn-free cost-to-go.
+    const bool two_phase = turns_on;
     if (two_phase) {
-      auto rq = make_queue(0.0);
-      const std::uint8_t start_code = grid_[start_p];
-      grid_[start_p] = static_cast<std::uint8_t>(start_code & ~kBlocked);
-      const bool done = s.reverse(rq, hcell_.data(), goal_p);
-      grid_[start_p] = start_code;
-      if (!done) return;
-      if (hcell_[start_p] == kInf) return;  // no path
+      hcell_.assign(cells, kInf);
+      s.hcell = hcell_.data();
     }
-    auto q = make_queue(s.h(start_p));
-    found = s.run(q, start_s, goal_p);
-  };
-  if (bucketed) {
-    // Ring: a move's largest f increase, its cost plus the heuristic's largest drop (at most
-    // the cost of the move back).
-    const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(2 * (s.move_cost[0] + s.clear_cost) + s.turn_cost) + 1);
-    if (buckets_.size() < ring) buckets_.resize(ring);  // a larger ring from an earlier solve serves too
-    search([&](double f0) {
-      for (auto& b : buckets_) b.clear();
-      BucketQueue q{buckets_};
-      q.cur_f = f0;
-      return q;
-    });
-  } else {
-    // Band width: the cheapest move; ring: a move's largest f increase, in bands.
-    const double diag = s.diagonals ? s.move_cost[1] : s.move_cost[0];
-    const double cheapest = std::min(s.move_cost[0], diag);
-    const double widest = std::max(s.move_cost[0], diag) + s.turn_cost + s.clear_cost;
-    double band = cheapest > 0.0 ? cheapest : 1.0;
-    double span = (2.0 * widest + kSqrt2 * m.weights.distance) / band + 2.0;
-    if (span > kMaxBuckets) {  // a few very large weights: wider bands, a bigger heap per band
-      band *= span / kMaxBuckets;
-      span = kMaxBuckets;
+    std::int64_t found = -1;
+    auto search = [&](auto make_queue) {
+      if (two_phase) {
+        auto rq = make_queue(0.0);
+        const std::uint8_t start_code = grid_[start_p];
+        grid_[start_p] = static_cast<std::uint8_t>(start_code & ~kBlocked);
+        const bool done = s.reverse(rq, hcell_.data(), goal_p);
+        grid_[start_p] = start_code;
+        if (!done) return;
+        if (hcell_[start_p] == kInf) return;  // no path
+      }
+      auto q = make_queue(s.h(start_p));
+      found = s.run(q, start_s, goal_p);
+    };
+    if (bucketed) {
+      // Ring: a move's largest f increase, its cost plus the heuristic's largest drop (at most
+      // the cost of the move back).
+      const std::size_t ring =
+          std::bit_ceil(static_cast<std::size_t>(2 * (s.move_cost[0] + s.clear_cost) + s.turn_cost) + 1);
+      if (buckets_.size() < ring) buckets_.resize(ring);  // a larger ring from an earlier solve serves too
+      search([&](double f0) {
+        for (auto& b : buckets_) b.clear();
+        BucketQueue q{buckets_};
+        q.cur_f = f0;
+        return q;
+      });
+    } else {
+      // Band width: the cheapest move; ring: a move's largest f increase, in bands.
+      const double diag = s.diagonals ? s.move_cost[1] : s.move_cost[0];
+      const double cheapest = std::min(s.move_cost[0], diag);
+      const double widest = std::max(s.move_cost[0], diag) + s.turn_cost + s.clear_cost;
+      double band = cheapest > 0.0 ? cheapest : 1.0;
+      double span = (2.0 * widest + kSqrt2 * m.weights.distance) / band + 2.0;
+      if (span > kMaxBuckets) {  // a few very large weights: wider bands, a bigger heap per band
+        band *= span / kMaxBuckets;
+        span = kMaxBuckets;
+      }
+      const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
+      if (buckets_.size() < ring) buckets_.resize(ring);
+      search([&](double f0) {
+        BandQueue q{buckets_, 1.0 / band, 0, 0, Later{}};
+        q.start(f0);
+        return q;
+      });
     }
-    const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
-    if (buckets_.size() < ring) buckets_.resize(ring);
-    search([&](double f0) {
-      BandQueue q{buckets_, 1.0 / band, 0, 0, Later{}};
-      q.start(f0);
-      return q;
-    });
-  }
 
-  result.iterations = s.expansions;
-  if (found < 0) {
-    result.status = s.timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
-    return result;
+    result.iterations = s.expansions;
+    if (found < 0) {
+      result.status = s.timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
+      return;
+    }
+    s.walk_back(static_cast<std::uint32_t>(found), start, result.path);
+    result.status = PlanStatus::Exact;
+    result.cost = evaluate(m, lat, result.path);
+  };
+  if (turns_on) {
+    Search<CellEight> s;
+    s.blocks = eight_.data.get();
+    run(s);
+  } else {
+    Search<CellOne> s;
+    s.blocks = one_.data.get();
+    run(s);
   }
-  // Walk the parent links back to the start state.
-  std::size_t st = static_cast<std::size_t>(found);
-  while (st != start_s) {
-    const std::size_t p = st / slots;
-    result.path.push_back({static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1});
-    const int d = nodes_[st].parent & 15, prev_slot = nodes_[st].parent >> 4;
-    st = (p - s.offset[d]) * slots + prev_slot;
-  }
-  result.path.push_back(start);
-  std::reverse(result.path.begin(), result.path.end());
-  result.status = PlanStatus::Exact;
-  result.cost = evaluate(m, lat, result.path);
   return result;
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "planner/planner.h"
@@ -14,28 +16,58 @@ class AStarPlanner final : public Planner {
   std::string_view name() const override { return "astar"; }
   /// Ignores request.memory and request.danger. Honours request.termination (iterations =
   /// node expansions, counting the backward pass over cells that runs first when turns are
-  /// weighted; a budget hit before the goal gives Timeout, checked every 1024 expansions).
+  /// weighted; a budget hit before the goal gives Timeout, checked every 1024 expansions; so is
+  /// an interrupt (Termination::interrupted(), SIGINT/SIGTERM), checked from the first one).
   PlanResult solve(const PlanRequest& request) override;
 
-  /// A queue entry and a search record (public only so that astar.cc's helpers can name them).
+  /// A queue entry and the search records (public only so that astar.cc's helpers can name them).
   struct Entry {
     double f, g;
     std::uint32_t state;
   };
-  struct Node {
+  /// One padded cell's record when turns are free (one state per cell): 16 bytes.
+  struct CellOne {
     double g;             ///< cost so far (in quanta when the bucket queue runs)
     std::uint32_t stamp;  ///< g and parent are valid for this solve when == epoch_
-    std::uint8_t parent;  ///< bits 0-3 the move's direction, bits 4-7 the parent's slot
+    std::uint8_t parent;  ///< the direction of the move into this cell
+  };
+  /// One padded cell's 8 states (cell, incoming direction d) when turns are weighted: 80 bytes,
+  /// against 9 x 16 for one record per state. The start's (cell, no direction) state is kept
+  /// apart: no move enters it.
+  struct CellEight {
+    std::uint32_t stamp;        ///< every g and parent of the cell is valid when == epoch_
+    std::uint8_t parent[8];     ///< per state: the parent's incoming direction (kNoDir: the start)
+    double g[8];                ///< per state: cost so far
   };
 
  private:
-  // Scratch buffers reused across calls (sized to the lattice on demand). States are
-  // padded cell * slots + slot, slot = incoming direction (slots = 9), or 0 when turns are free.
-  std::vector<Node> nodes_;  ///< one record per state: one cache line per lookup
+  /// A zero-filled array from calloc: pages no search touches are never faulted in, so a first
+  /// plan pays (in time and resident memory) only for the cells it reaches.
+  template <class T>
+  struct ZeroedArray {
+    struct Free {
+      void operator()(T* p) const { std::free(p); }
+    };
+    std::unique_ptr<T[], Free> data;
+    std::size_t size = 0;
+    void ensure(std::size_t n);
+    void clear_stamps();
+  };
+
+  /// The padded lattice (blocked / near-obstacle bits) for the lattice state it was built from;
+  /// a later solve on the same lattice patches it from Lattice::changes_since() instead of
+  /// building it again.
+  void update_grid(const Lattice& lat, bool need_near);
+
+  ZeroedArray<CellOne> one_;      ///< records when turns are free
+  ZeroedArray<CellEight> eight_;  ///< records when turns are weighted
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint8_t> grid_;           ///< padded lattice: blocked / near-obstacle bits
-  std::vector<std::uint8_t> row_near_;       ///< scratch for the near-obstacle dilation
-  std::vector<double> hcell_;                ///< per padded cell: turn-free cost to the goal
+  std::vector<std::uint8_t> grid_;   ///< padded lattice: blocked / near-obstacle bits
+  bool grid_valid_ = false, grid_near_ = false;
+  int grid_w_ = 0, grid_h_ = 0;
+  std::uint64_t grid_lineage_ = 0, grid_revision_ = 0;
+  std::vector<std::uint8_t> row_or_;  ///< one row of scratch for the near-obstacle dilation
+  std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
   /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
   std::vector<std::vector<Entry>> buckets_;
 };

@@ -631,8 +631,11 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const Entry top = heap_.front();
     const bool top_below_start = top.key.k1 <= stop_at;
     if (!top_below_start && start_settled) break;
+    // The interrupt (SIGINT/SIGTERM) is polled from the first expansion on, the clock from the
+    // 1024th.
     if (expansions >= term.max_iterations ||
-        (expansions > 0 && expansions % kCheckEvery == 0 && clock.elapsed_ms() > term.budget_ms)) {
+        (expansions % kCheckEvery == 0 &&
+         (term.interrupted() || (expansions > 0 && clock.elapsed_ms() > term.budget_ms)))) {
       return false;
     }
     const std::uint32_t u = top.state;

@@ -19,7 +19,8 @@ class DStarLitePlanner final : public Planner {
   /// when it still reaches back to the previous call (Lattice::changes_since), else from diffing
   /// its occupancy against the planner's copy, and a moved start is handled
   /// with the k_m key modifier. Honours request.termination (iterations = vertex expansions of
-  /// this call): a hit gives Timeout and the next call resumes the interrupted search.
+  /// this call; the budget and Termination::interrupted(), i.e. SIGINT/SIGTERM, are polled every
+  /// 1024 expansions): a hit gives Timeout and the next call resumes the interrupted search.
   PlanResult solve(const PlanRequest& request) override;
 
   /// Forgets the search: the next solve() starts from scratch.

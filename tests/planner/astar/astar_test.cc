@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <functional>
 #include <limits>
 #include <queue>
 #include <vector>
 
+#include "core/interrupt.h"
 #include "core/rng.h"
 #include "lattice/lattice.h"
 
@@ -279,6 +281,81 @@ TEST(AStar, IterationCapGivesTimeout) {
   const PlanResult quick = planner.solve(req);
   EXPECT_EQ(quick.status, PlanStatus::Exact);
   EXPECT_LT(quick.iterations, 1024);
+}
+
+// SIGINT/SIGTERM (here request_interrupt()) stops both passes at their first poll, before any
+// expansion, with Timeout, whatever the weights; once cleared, the same planner finds the optimum.
+TEST(AStar, InterruptGivesTimeoutAtOnce) {
+  struct Clear {
+    ~Clear() { clear_interrupt(); }
+  } clear;
+  const Lattice lat(64, 64, 1.0);
+  for (const CostWeights w : {CostWeights{1, 1, 1}, CostWeights{1, 0, 0}, CostWeights{1, 0, 1}}) {
+    CostModel m;
+    m.metric = Metric::Octile;
+    m.weights = w;
+    AStarPlanner planner;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = {0, 0};
+    req.goal = {63, 40};
+    request_interrupt(SIGTERM);
+    const PlanResult cut = planner.solve(req);
+    EXPECT_EQ(cut.status, PlanStatus::Timeout);
+    EXPECT_EQ(cut.iterations, 0);
+    EXPECT_TRUE(cut.path.empty());
+    clear_interrupt();
+    const PlanResult r = planner.solve(req);
+    EXPECT_EQ(r.status, PlanStatus::Exact);
+    EXPECT_DOUBLE_EQ(r.cost.total, dijkstra_f(lat, m, req.start, req.goal));
+  }
+}
+
+// The planner keeps its padded copy of the lattice between solves and patches it from the
+// lattice's change history: after every change (a few cells, static or dynamic, or more than the
+// history keeps) it must answer exactly as a fresh planner does, clearance bits included.
+TEST(AStar, ReusedPlannerFollowsLatticeChanges) {
+  Rng rng(12, "test.astar.grid_cache");
+  Lattice lat = random_lattice(rng, 40, 40, 0.15);
+  const Cell start{0, 0}, goal{39, 39};
+  lat.set_static(goal, false);
+  for (const CostWeights w : {CostWeights{1, 1, 1}, CostWeights{1, 0, 1}, CostWeights{1, 0, 0}}) {
+    CostModel m;
+    m.metric = Metric::Octile;
+    m.weights = w;
+    AStarPlanner reused;
+    PlanRequest req;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    for (int round = 0; round < 40; ++round) {
+      const int flips = round % 10 == 9 ? 400 : rng.uniform_int(1, 4);  // 400: past the kept history
+      for (int i = 0; i < flips; ++i) {
+        const Cell c{rng.uniform_int(0, 39), rng.uniform_int(0, 39)};
+        if (c == goal) continue;
+        if (rng.uniform() < 0.5) {
+          lat.set_static(c, !lat.is_static(c));
+        } else if (lat.occupied(c)) {
+          lat.clear_dynamic();
+        } else {
+          lat.add_dynamic(lat.index(c));
+        }
+      }
+      // Every few rounds a copy (a new lineage) is planned on instead of the lattice itself.
+      const Lattice copy = lat;
+      req.lattice = round % 7 == 3 ? &copy : &lat;
+      const PlanResult a = reused.solve(req);
+      AStarPlanner fresh;
+      const PlanResult b = fresh.solve(req);
+      ASSERT_EQ(a.status, b.status) << "round " << round;
+      EXPECT_EQ(a.path, b.path) << "round " << round;
+      EXPECT_EQ(a.iterations, b.iterations) << "round " << round;
+      if (b.status == PlanStatus::Exact) {
+        EXPECT_NEAR(a.cost.total, dijkstra_f(*req.lattice, m, start, goal), 1e-9) << "round " << round;
+      }
+    }
+  }
 }
 
 TEST(AStar, DeterministicAcrossRunsAndReuse) {

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "core/interrupt.h"
 #include "core/rng.h"
 #include "lattice/lattice.h"
 #include "planner/astar/astar.h"
@@ -270,6 +272,30 @@ TEST(DStarLite, TimeoutResumesOnNextCall) {
   expect_matches_exact(r, lat, m, start, goal, "resumed");
   DStarLitePlanner fresh;
   EXPECT_EQ(fresh.solve(request(lat, m, start, goal)).iterations, total);
+}
+
+// SIGINT/SIGTERM (here request_interrupt()) stops the search at its first poll, before any
+// expansion, with Timeout; once cleared, the next call finishes the search with the optimum.
+TEST(DStarLite, InterruptGivesTimeoutAtOnceAndResumes) {
+  struct Clear {
+    ~Clear() { clear_interrupt(); }
+  } clear;
+  Rng rng(9, "test.dstar.interrupt");
+  Lattice lat = random_lattice(rng, 64, 64, 0.2);
+  const CostModel m;
+  const Cell start{1, 1}, goal{62, 62};
+  lat.set_static(start, false);
+  lat.set_static(goal, false);
+  DStarLitePlanner planner;
+  const PlanRequest req = request(lat, m, start, goal);
+  request_interrupt(SIGINT);
+  const PlanResult cut = planner.solve(req);
+  EXPECT_EQ(cut.status, PlanStatus::Timeout);
+  EXPECT_EQ(cut.iterations, 0);
+  clear_interrupt();
+  const PlanResult r = planner.solve(req);
+  expect_matches_exact(r, lat, m, start, goal, "after the interrupt");
+  EXPECT_GT(r.iterations, 1024);  // the search was far from done when it was stopped
 }
 
 TEST(DStarLite, NewGoalOrSizeOrModelResets) {
