@@ -61,7 +61,6 @@ constexpr long kRekeyAllAfter = 256;   // stale keys in one call before the whol
 constexpr std::int32_t kNotQueued = -1;        // heap_pos_ of a state not in the queue
 constexpr std::size_t kMinHotLimit = 2048;     // heap_ sizes below which it is never split again
 constexpr double kBoundMarginEdges = 0.5;      // bound_ margin above the start's key, in largest edges
-constexpr std::size_t kSplitDuringSearch = 1 << 16;  // heap_ size from which a call splits it as it grows
 
 bool same_model(const CostModel& a, const CostModel& b) {
   return a.connectivity == b.connectivity && a.metric == b.metric && a.weights.distance == b.weights.distance &&
@@ -263,9 +262,8 @@ void DStarLitePlanner::refill() {
     e.key = key_with(e.state, e.key.k2);
     smallest = std::min(smallest, e.key.k1);
   }
-  bound_ = smallest + refill_margin_;
+  bound_ = smallest + bound_margin_;
   const std::size_t before = heap_.size();
-  const std::size_t cold_before = cold_.size();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < cold_.size(); ++i) {
     const Entry e = cold_[i];
@@ -278,45 +276,12 @@ void DStarLitePlanner::refill() {
     }
   }
   cold_.resize(kept);
-  // Aim at a refill that takes about an eighth of the far part: each refill scans all of it, so
-  // taking too little means a scan every few expansions (a first plan's frontier crosses the
-  // whole range of keys), too much a large heap again. Only the speed depends on it.
-  const std::size_t moved = cold_before - kept;
-  const std::size_t target = std::max(kMinHotLimit, cold_before / 8);
-  if (2 * moved < target) {
-    refill_margin_ *= 2.0;
-  } else if (moved > 4 * target) {
-    refill_margin_ = std::max(bound_margin_, 0.5 * refill_margin_);
-  }
   const std::size_t n = heap_.size();
   if (4 * (n - before) < n) {  // a few: sift each up
     for (std::size_t i = before; i < n; ++i) sift_up(i);
     return;
   }
   for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-  if (n < 2) return;
-  for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
-}
-
-// heap_ grew large during one call (a first plan pushes the whole frontier): the entries whose k1
-// is above min(bound_, top + refill margin) move to cold_, so the heap the search works on stays
-// small; the order of the whole queue is unchanged (every cold key stays above bound_).
-void DStarLitePlanner::split_hot() {
-  bound_ = std::min(bound_, heap_.front().key.k1 + refill_margin_);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < heap_.size(); ++i) {
-    const Entry e = heap_[i];
-    if (e.key.k1 > bound_) {
-      heap_pos_[e.state] = cold_pos(cold_.size());
-      cold_.push_back(e);
-    } else {
-      heap_[kept++] = e;
-    }
-  }
-  heap_.resize(kept);
-  const std::size_t n = heap_.size();
-  for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-  hot_limit_ = std::max(kMinHotLimit, 4 * n);
   if (n < 2) return;
   for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
 }
@@ -465,7 +430,6 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
       }
     }
   }
-  refill_margin_ = bound_margin_;
   km_ = 0.0;
   goal_ = goal;
   goal_p_ = padded(goal);
@@ -664,10 +628,6 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       refill();
     }
     if (heap_.empty()) break;  // the queue is empty, or all of it is above bound_ >= stop_at
-    if (heap_.size() > hot_limit_ && heap_.size() >= kSplitDuringSearch) {
-      split_hot();
-      continue;
-    }
     const Entry top = heap_.front();
     const bool top_below_start = top.key.k1 <= stop_at;
     if (!top_below_start && start_settled) break;

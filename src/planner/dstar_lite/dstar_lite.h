@@ -90,7 +90,6 @@ class DStarLitePlanner final : public Planner {
   void queue_remove(std::uint32_t s);
   void cold_erase(std::size_t i);
   void refill();
-  void split_hot();
 
   bool initialised_ = false;
   CostModel model_;
@@ -112,7 +111,6 @@ class DStarLitePlanner final : public Planner {
   std::vector<Entry> cold_;             // the far part: unsorted, every k1 above bound_
   double bound_ = 0.0;
   double bound_margin_ = 0.0;
-  double refill_margin_ = 0.0;          // refill()'s bound_ above the smallest cold key (adapts)
   std::size_t hot_limit_ = 0;           // heap_ size that triggers a new split
   std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
