@@ -36,10 +36,11 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
   try {
     // The output folder is checked before hours of runs, and again when it is written.
     const std::string name = load_scenario_file(co.scenario, co.sets).name;
-    const std::string dir = o.out_dir.empty() ? default_compare_dir(name) : o.out_dir;
-    std::error_code ec;
-    if (std::filesystem::exists(dir, ec) && !o.force) {
-      err << "dmiasim compare: " << dir << " exists; use --force to replace it\n";
+    std::string dir;
+    try {
+      dir = checked_output_dir(o.out_dir.empty() ? default_compare_dir(name) : o.out_dir, o.force, "compare.json");
+    } catch (const OutputError& e) {
+      err << "dmiasim compare: " << e.what() << "\n";
       return kExitBadInput;
     }
     if (!o.quiet) {
@@ -49,7 +50,7 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
     }
     const CompareResult res = run_compare(co);
     write_compare(res, dir, o.force);
-    out << compare_table(res) << "output in " << dir << "\n";
+    out << compare_table(res) << "output in " << display_name(dir) << "\n";
     out.flush();
     return kExitOk;
   } catch (const InputError& e) {

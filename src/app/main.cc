@@ -65,6 +65,22 @@ int main(int argc, char** argv) {
   add_scen_command(app, action);
 #endif
 
+  // An unknown first word is named (CLI11 would only say that a subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->check_name(word);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::string shown;
+      for (char ch : word) shown += (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ? '?' : ch;
+      std::cerr << "dmiasim: unknown subcommand '" << shown << "'; use one of: " << names << " (dmiasim --help)\n";
+      return dmiasim::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

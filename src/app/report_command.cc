@@ -51,6 +51,9 @@ int run_report_command(const ReportCommandOptions& o, std::ostream& out, std::os
   } catch (const SweepIoError& e) {
     err << "dmiasim report: " << e.what() << "\n";
     return kExitInternal;
+  } catch (const InputError& e) {  // runs of different scenarios under one run id
+    err << "dmiasim report: " << e.what() << "\n";
+    return kExitBadInput;
   }
   for (const std::string& w : merged.warnings) err << "dmiasim report: " << w << "\n";
   if (merged.records.empty()) {
@@ -68,8 +71,11 @@ int run_report_command(const ReportCommandOptions& o, std::ostream& out, std::os
     return kExitInternal;
   }
   out << markdown;
-  out << "\n" << merged.records.size() << " runs in " << rows.size() << " combinations";
-  if (merged.duplicates > 0) out << " (" << merged.duplicates << " duplicate run ids dropped)";
+  out << "\n" << merged.records.size() << (merged.records.size() == 1 ? " run in " : " runs in ") << rows.size()
+      << (rows.size() == 1 ? " combination" : " combinations");
+  if (merged.duplicates > 0) {
+    out << " (" << merged.duplicates << (merged.duplicates == 1 ? " duplicate run id dropped)" : " duplicate run ids dropped)");
+  }
   out << "; wrote " << prefix << ".csv and " << prefix << ".md\n";
   return kExitOk;
 }

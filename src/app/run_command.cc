@@ -96,10 +96,13 @@ int run_scenario(const RunOptions& o) {
     return kExitBadInput;
   }
 
-  const std::string out_dir = o.out_dir.empty() ? default_output_dir(spec) : o.out_dir;
-  std::error_code ec;
-  if (std::filesystem::exists(out_dir, ec) && !o.force) {
-    std::cerr << "dmiasim run: " << out_dir << " exists; use --force to replace it\n";
+  // The folder is checked before the run (a file is never replaced, "res/" means "res"), and
+  // RunWriter checks it again when it moves the finished run into place.
+  std::string out_dir;
+  try {
+    out_dir = checked_output_dir(o.out_dir.empty() ? default_output_dir(spec) : o.out_dir, o.force, "summary.json");
+  } catch (const OutputError& e) {
+    std::cerr << "dmiasim run: " << e.what() << "\n";
     return kExitBadInput;
   }
 
@@ -125,9 +128,11 @@ int run_scenario(const RunOptions& o) {
 
     const SimState& s = sim.state();
     if (!o.quiet) {
-      std::printf("%s: %s after %ld steps (%.2f s), %ld replans, %zu collisions, F = %g; output in %s\n",
-                  spec.name.c_str(), std::string(to_string(s.outcome)).c_str(), s.step, s.time_s, s.replans,
-                  s.collisions.size(), s.executed.total, out_dir.c_str());
+      std::printf("%s: %s after %ld %s (%.2f s), %ld %s, %zu %s, F = %g; output in %s\n",
+                  display_name(spec.name).c_str(), std::string(to_string(s.outcome)).c_str(), s.step,
+                  s.step == 1 ? "step" : "steps", s.time_s, s.replans, s.replans == 1 ? "replan" : "replans",
+                  s.collisions.size(), s.collisions.size() == 1 ? "collision" : "collisions", s.executed.total,
+                  display_name(out_dir).c_str());
     }
     if (s.outcome == Outcome::Interrupted) {
       if (o.check) std::printf("check: not run, the run was interrupted\n");
@@ -148,7 +153,7 @@ int run_scenario(const RunOptions& o) {
         std::fflush(stdout);
         return kExitCheckFailed;
       }
-      std::printf("check: %d expectations passed\n", rep.checked);
+      std::printf("check: %d %s passed\n", rep.checked, rep.checked == 1 ? "expectation" : "expectations");
     }
     std::fflush(stdout);
     return kExitOk;
@@ -166,6 +171,17 @@ int run_scenario(const RunOptions& o) {
   }
 }
 
+CLI::Validator whole_number_validator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
+          return "expected a whole number >= 0 written with digits only, got '" + s + "'";
+        }
+        return "";
+      },
+      "UINT");
+}
+
 void add_run_command(CLI::App& app, std::function<int()>& action) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario and write its outputs");
@@ -173,13 +189,16 @@ void add_run_command(CLI::App& app, std::function<int()>& action) {
   run->add_option("--out", opts->out_dir, "Output folder (default out/<scenario name>)");
   run->add_flag("--force", opts->force, "Replace the output folder if it exists");
   run->add_option("--planner", opts->planner, "Override planner.algorithm (" + joined_planners() + ")");
-  run->add_option("--seed", opts->seed, "Override the scenario seed");
-  run->add_option("--max-steps", opts->max_steps, "Override max_steps");
+  // Integers are checked as typed before CLI11 converts them: "-1" must not wrap to 2^64 - 1.
+  run->add_option("--seed", opts->seed, "Override the scenario seed")->check(whole_number_validator());
+  run->add_option("--max-steps", opts->max_steps, "Override max_steps")->check(whole_number_validator());
   run->add_option("--frames", opts->frames, "PNG frames: none, events or every (default: output.frames)")
       ->check(CLI::IsMember({"none", "events", "every"}));
-  run->add_option("--frame-width", opts->frame_width_px, "Frame width in px (output.frame_width_px)");
+  run->add_option("--frame-width", opts->frame_width_px, "Frame width in px (output.frame_width_px)")
+      ->check(whole_number_validator());
   run->add_option("--pixels-per-cell", opts->pixels_per_cell,
-                  "Frame width as pixels per lattice cell (output.pixels_per_cell; wins over --frame-width)");
+                  "Frame width as pixels per lattice cell (output.pixels_per_cell; wins over --frame-width)")
+      ->check(whole_number_validator());
   run->add_flag("--dump-lattice", opts->dump_lattice, "Write the lattice as PGM at every planning event");
   run->add_flag("--check", opts->check, "Check the scenario's expect: block; exit 1 if one fails");
   run->add_option("--set", opts->sets, "Override any scenario key: KEY.PATH=VALUE (repeatable)");

@@ -10,6 +10,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace dmiasim {
@@ -33,6 +34,10 @@ struct RunOptions {
 /// Runs one scenario; returns the process exit code (kExitOk, kExitCheckFailed, kExitBadInput,
 /// kExitInternal). Messages go to stdout (results) and stderr (errors).
 int run_scenario(const RunOptions& options);
+
+/// A CLI11 check for integer options: digits only (no sign, no spaces), so "-1" is refused
+/// instead of wrapping to 2^64 - 1 in an unsigned option. Used by every subcommand.
+CLI::Validator whole_number_validator();
 
 /// Adds the `run` subcommand to `app`; when it is chosen, `action` is set to run it.
 void add_run_command(CLI::App& app, std::function<int()>& action);

@@ -280,8 +280,9 @@ int run_scen_command(const std::string& scen_path, const std::string& map_overri
     {
       std::error_code ec;
       const auto bytes = fs::file_size(scen_path, ec);
-      // Oversized or unreadable files go to the version-1 reader, which reports them.
-      if (!ec && bytes <= (64u << 20)) {
+      // Oversized, unreadable or not regular files (/dev/zero, a FIFO) go to the version-1
+      // reader, which reports them without reading them.
+      if (!ec && fs::is_regular_file(scen_path, ec) && bytes <= (64u << 20)) {
         std::ifstream in(scen_path, std::ios::binary);
         std::ostringstream ss;
         ss << in.rdbuf();

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "app/run_command.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "sweep/sweep.h"
@@ -76,7 +77,9 @@ void add_sweep_command(CLI::App& app, std::function<int()>& action) {
   cmd->add_option("--set", opts->sets,
                   "KEY.PATH=V1,V2,... (repeatable; commas inside [] or {} do not split, e.g. robot.goal=[5,6],[7,8])");
   cmd->add_option("--seeds", opts->seeds, "Seeds: 1-20, 1,3,5 or mixes (default: the scenario's seed)");
-  cmd->add_option("-j,--jobs", opts->jobs, "Worker threads (default: one per hardware thread)");
+  cmd->add_option("-j,--jobs", opts->jobs, "Worker threads, 1 to 1024 (default: one per hardware thread)")
+      ->check(whole_number_validator())
+      ->check(CLI::Range(1u, 1024u));
   cmd->add_option("--out", opts->out_dir, "Sweep folder: results.jsonl, sweep.json, runs/")->required();
   cmd->add_option("--shard", opts->shard, "K/N: run only the runs whose index % N == K-1 (1-based K)");
   cmd->add_option("--frames", opts->frames, "PNG frames per run under DIR/runs/<run-id>/: none, events or every (default none)")

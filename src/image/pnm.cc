@@ -136,9 +136,17 @@ SampleImage decode_pnm(const std::uint8_t* bytes, std::size_t size, const std::s
   img.channels = channels;
   img.maxval = static_cast<int>(maxval);
   const std::size_t count = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(channels);
-  img.samples.resize(count);
-
+  // Every plain sample takes at least one byte of the file: a header that declares more is refused
+  // before the samples are allocated (a 40-byte file must not allocate 16M samples); the binary
+  // form checks its exact length below, also before allocating.
+  if (plain && count > size - c.pos()) {
+    throw InputError(size_loc, "",
+                     "the header declares " + std::to_string(w) + " x " + std::to_string(h) + " pixels but only " +
+                         std::to_string(size - c.pos()) + " bytes follow it",
+                     "the file is cut short or its width and height are wrong; export it again");
+  }
   if (plain) {
+    img.samples.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
       c.skip_space();
       if (c.at_end()) {
@@ -180,6 +188,8 @@ SampleImage decode_pnm(const std::uint8_t* bytes, std::size_t size, const std::s
                          " pixels with maxval " + std::to_string(maxval) + " has " + std::to_string(need) +
                          " bytes of samples");
   }
+  img.samples.resize(count);  // after the length check: a short file allocates nothing
+
   const std::uint8_t* p = bytes + start;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint16_t v = bps == 1 ? p[i] : static_cast<std::uint16_t>((p[2 * i] << 8) | p[2 * i + 1]);

@@ -1,5 +1,6 @@
 #include "scenario/movingai.h"
 
+#include <cstdint>
 #include <string_view>
 
 #include "core/error.h"
@@ -22,7 +23,9 @@ using text::Token;
 
 }  // namespace
 
-GridMap parse_movingai_map(const std::string& text, const std::string& file_name) {
+GridMap parse_movingai_map(const std::string& text_in, const std::string& file_name) {
+  // A UTF-8 byte-order mark (some editors write one) is accepted and skipped.
+  const std::string_view text = std::string_view(text_in).substr(text_in.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
   const std::vector<Line> lines = split_lines(text);
   std::size_t li = 0;
   auto next_nonblank = [&]() -> const Line* {
@@ -46,12 +49,21 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
     }
     if (key == "type") {
       if (t.size() != 2) fail(file_name, l->number, t[0].col, "'type' takes one word", header_fix);
+      if (have_type) fail(file_name, l->number, t[0].col, "a second 'type' line", "give each header line once");
+      // Only octile grids are square-cell maps; 'type hex' and others would be read wrongly.
+      if (t[1].text != "octile") {
+        fail(file_name, l->number, t[1].col, "unsupported map type " + quoted(t[1].text),
+             "only 'type octile' (square cells) is supported");
+      }
       have_type = true;
       continue;
     }
     if (key == "height" || key == "width") {
       int v = 0;
       if (t.size() != 2) fail(file_name, l->number, t[0].col, "'" + std::string(key) + "' takes one number", header_fix);
+      if (key == "height" ? have_h : have_w) {
+        fail(file_name, l->number, t[0].col, "a second '" + std::string(key) + "' line", "give each header line once");
+      }
       if (!parse_int(t[1].text, v) || v <= 0 || v > text::kMaxGridSide) {
         fail(file_name, l->number, t[1].col, std::string(key) + " " + quoted(t[1].text) + " is not a whole number in 1.." + std::to_string(text::kMaxGridSide),
              header_fix);
@@ -69,6 +81,14 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
          header_fix);
   }
 
+  // The rows need at least width * height bytes: checked before the grid is allocated, so a tiny
+  // file declaring 32768 x 32768 fails here and not after a 1 GiB allocation.
+  if (static_cast<std::uint64_t>(g.width) * static_cast<std::uint64_t>(g.height) > text.size()) {
+    fail(file_name, li > 0 ? lines[li - 1].number : 1, 1,
+         "the header declares " + std::to_string(g.width) + " x " + std::to_string(g.height) + " cells but the file has only " +
+             std::to_string(text.size()) + " bytes",
+         "fix 'height' and 'width' or add the missing rows");
+  }
   // Rows: file row r (top first) becomes lattice row height-1-r.
   g.blocked.assign(static_cast<std::size_t>(g.width) * g.height, 0);
   for (int r = 0; r < g.height; ++r) {

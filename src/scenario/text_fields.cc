@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -68,27 +69,37 @@ bool parse_int(std::string_view s, int& v) {
 }
 
 bool parse_double(std::string_view s, double& v) {
-  // from_chars rejects leading '+', spaces and trailing text, as wanted.
+  // from_chars rejects leading '+', spaces and trailing text, as wanted; it accepts "nan" and
+  // "inf", which no benchmark file means (a nan expected cost would match nothing, or everything).
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && p == s.data() + s.size();
+  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v);
 }
 
 std::string read_text_file(const std::string& path, const char* what, std::uintmax_t max_bytes) {
+  const std::string too_big_fix =
+      "allowed: at most " + std::to_string(max_bytes >> 20) + " MiB (" + std::to_string(max_bytes) + " bytes)";
   std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > max_bytes) {
-    fail(path, 0, 0, std::string(what) + " is " + std::to_string(bytes) + " bytes",
-         "allowed: at most " + std::to_string(max_bytes >> 20) + " MiB (" + std::to_string(max_bytes) +
-             " bytes)");
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) fail(path, 0, 0, std::string("cannot open ") + what + ": file not found", "check the path");
+  // Regular files only: /dev/zero would be read until memory runs out, a FIFO blocks forever.
+  if (!std::filesystem::is_regular_file(st)) {
+    fail(path, 0, 0, std::string(what) + " is not a regular file", "give the path of a file (not a device, FIFO or folder)");
   }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > max_bytes) fail(path, 0, 0, std::string(what) + " is " + std::to_string(bytes) + " bytes", too_big_fix);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
     fail(path, 0, 0, std::string("cannot open ") + what + ": " + std::strerror(err), "check the path");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Read at most max_bytes + 1, in case the file grows while it is read.
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes) fail(path, 0, 0, std::string(what) + " is larger than " + std::to_string(max_bytes) + " bytes", too_big_fix);
+  }
+  return text;
 }
 
 }  // namespace dmiasim::text

@@ -519,25 +519,19 @@ std::string compare_table(const CompareResult& res) {
   return s.str();
 }
 
-std::string default_compare_dir(const std::string& scenario_name) { return "out/compare-" + scenario_name; }
+std::string default_compare_dir(const std::string& scenario_name) { return "out/compare-" + name_slug(scenario_name); }
 
-void write_compare(const CompareResult& res, const std::string& dir, bool force) {
+void write_compare(const CompareResult& res, const std::string& dir_in, bool force) {
+  // The folder rules of sim/outputs.h: a file is never replaced, a folder only with force and
+  // only if it holds an earlier compare.json; nothing beside it is removed.
+  const std::string dir = checked_output_dir(dir_in, force, "compare.json");
   std::error_code ec;
-  if (fs::exists(dir, ec) && !force) throw OutputError(dir + " exists; use --force to replace it");
-  const std::string tmp = dir + ".tmp-" + std::to_string(::getpid());
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp, ec);
-  if (ec) throw OutputError("cannot create " + tmp + ": " + ec.message());
+  const std::string tmp = make_temp_dir(dir);
   try {
     write_file(tmp + "/compare.json", compare_json(res).dump(2) + "\n");
     write_file(tmp + "/compare.csv", compare_csv(res));
     write_file(tmp + "/compare.md", compare_markdown(res));
-    if (fs::exists(dir, ec)) {
-      fs::remove_all(dir, ec);
-      if (ec) throw OutputError("cannot replace " + dir + ": " + ec.message());
-    }
-    fs::rename(tmp, dir, ec);
-    if (ec) throw OutputError("cannot rename " + tmp + " to " + dir + ": " + ec.message());
+    publish_dir(tmp, dir, force, "compare.json");
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <utility>
@@ -48,8 +49,151 @@ std::string padded(long v, int width) {
 
 }  // namespace
 
-std::string default_output_dir(const ScenarioSpec& spec) {
-  return "out/" + (spec.name.empty() ? std::string("scenario") : spec.name);
+std::string default_output_dir(const ScenarioSpec& spec) { return "out/" + name_slug(spec.name); }
+
+std::string name_slug(std::string_view name) {
+  constexpr std::size_t kMaxSlugBytes = 100;  // leaves room for prefixes and the .tmp-<pid> suffix
+  std::string out;
+  for (char ch : name.substr(0, kMaxSlugBytes)) {
+    const auto u = static_cast<unsigned char>(ch);
+    const bool keep = (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') || u == '-' ||
+                      u == '_' || (u == '.' && !out.empty());
+    out += keep ? ch : '_';
+  }
+  return out.empty() ? std::string("scenario") : out;
+}
+
+std::string display_name(std::string_view name) {
+  std::string out;
+  char buf[16];
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto u = static_cast<unsigned char>(name[i]);
+    if (u < 0x20 || u == 0x7f) {
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+      continue;
+    }
+    // C1 controls (U+0080-U+009F, encoded C2 80-9F) and the bidi controls (E2 80 8E/8F/AA-AE,
+    // E2 81 A6-A9): decoded just enough to recognise them.
+    if (u == 0xC2 && i + 1 < name.size() && static_cast<unsigned char>(name[i + 1]) >= 0x80 &&
+        static_cast<unsigned char>(name[i + 1]) <= 0x9F) {
+      std::snprintf(buf, sizeof buf, "\\u{%04X}", static_cast<unsigned char>(name[i + 1]));
+      out += buf;
+      ++i;
+      continue;
+    }
+    if (u == 0xE2 && i + 2 < name.size()) {
+      const auto b1 = static_cast<unsigned char>(name[i + 1]), b2 = static_cast<unsigned char>(name[i + 2]);
+      const unsigned cp = 0x2000u + ((b1 & 0x3Fu) << 6) + (b2 & 0x3Fu);
+      const bool bidi = (b1 == 0x80 || b1 == 0x81) &&
+                        (cp == 0x200E || cp == 0x200F || (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069));
+      if (bidi) {
+        std::snprintf(buf, sizeof buf, "\\u{%04X}", cp);
+        out += buf;
+        i += 2;
+        continue;
+      }
+    }
+    out += name[i];
+  }
+  return out;
+}
+
+namespace {
+
+/// The path without trailing slashes ("res/" -> "res"); "/" stays "/".
+std::string without_trailing_slashes(std::string dir) {
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  return dir;
+}
+
+bool is_dot_name(const fs::path& p) {
+  const std::string f = p.filename().string();
+  return f.empty() || f == "." || f == "..";
+}
+
+/// True for a folder that is empty or holds `marker`: one an earlier run of ours made.
+bool replaceable_folder(const fs::path& dir, const std::string& marker) {
+  std::error_code ec;
+  if (fs::is_empty(dir, ec) && !ec) return true;
+  return !marker.empty() && fs::is_regular_file(dir / marker, ec);
+}
+
+/// A fresh name beside `dir` with the given suffix (".tmp-<pid>"), shortened to fit NAME_MAX.
+std::string sibling_name(const std::string& dir, const std::string& suffix, int attempt) {
+  constexpr std::size_t kNameMax = 255;
+  const fs::path p(dir);
+  std::string base = p.filename().string();
+  std::string tail = suffix;
+  if (attempt > 1) tail.append("-").append(std::to_string(attempt));  // append(): GCC 12 -Wrestrict false positive on "-" + str
+  if (base.size() + tail.size() > kNameMax) base.resize(kNameMax - tail.size());
+  return (p.parent_path() / (base + tail)).string();
+}
+
+}  // namespace
+
+std::string checked_output_dir(const std::string& dir_in, bool force, const std::string& marker) {
+  const std::string dir = without_trailing_slashes(dir_in);
+  if (dir.empty()) throw OutputError("the output folder is empty; give a folder name");
+  if (dir == "/" || is_dot_name(fs::path(dir))) {
+    throw OutputError(dir_in + " names no new folder (it is ., .. or /); give a folder name such as out/run1");
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (fs::exists(st) || fs::is_symlink(st)) {
+    if (!fs::is_directory(fs::status(dir, ec))) {
+      throw OutputError(dir + " exists and is not a folder; it is never replaced (not even with --force): "
+                        "choose another --out");
+    }
+    if (!force) throw OutputError(dir + " exists; use --force to replace it");
+    if (!replaceable_folder(dir, marker)) {
+      throw OutputError(dir + " is a folder that holds no earlier output (no " + marker +
+                        "); --force replaces only those: remove it yourself or choose another --out");
+    }
+  }
+  return dir;
+}
+
+std::string make_temp_dir(const std::string& dir) {
+  const std::string suffix = ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  const fs::path parent = fs::path(dir).parent_path();
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  for (int attempt = 1; attempt <= 1000; ++attempt) {
+    const std::string tmp = sibling_name(dir, suffix, attempt);
+    ec.clear();
+    if (fs::create_directory(tmp, ec)) return tmp;
+    if (ec) throw OutputError("cannot create " + tmp + ": " + ec.message());
+    // it existed (a stale one of a dead process with our pid): leave it, take the next name
+  }
+  throw OutputError("cannot create a temporary folder beside " + dir + ": 1000 names taken");
+}
+
+void publish_dir(const std::string& tmp, const std::string& dir, bool force, const std::string& marker) {
+  std::error_code ec;
+  // With force, the old folder is moved aside first and removed only once the new one is in
+  // place, so a failed rename leaves the old run where it was.
+  std::string old_dir;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (fs::exists(st) || fs::is_symlink(st)) {
+    checked_output_dir(dir, force, marker);  // a file, or a folder not ours: never replaced
+    const std::string suffix = ".old-" + std::to_string(::getpid());
+    for (int attempt = 1; attempt <= 1000 && old_dir.empty(); ++attempt) {
+      const std::string candidate = sibling_name(dir, suffix, attempt);
+      const fs::file_status cst = fs::symlink_status(candidate, ec);
+      if (!fs::exists(cst) && !fs::is_symlink(cst)) old_dir = candidate;
+    }
+    if (old_dir.empty()) throw OutputError("cannot move " + dir + " aside: 1000 names taken");
+    fs::rename(dir, old_dir, ec);
+    if (ec) throw OutputError("cannot move " + dir + " aside to replace it: " + ec.message());
+  }
+  fs::rename(tmp, dir, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    if (!old_dir.empty()) fs::rename(old_dir, dir, ec);
+    throw OutputError("cannot rename " + tmp + " to " + dir + ": " + why);
+  }
+  if (!old_dir.empty()) fs::remove_all(old_dir, ec);
 }
 
 WallStats wall_stats(std::vector<double> wall_ms) {
@@ -128,11 +272,9 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
 }
 
 RunWriter::RunWriter(OutputOptions options) : opt_(std::move(options)) {
-  tmp_dir_ = opt_.dir + ".tmp-" + std::to_string(::getpid());
+  opt_.dir = without_trailing_slashes(opt_.dir);
+  tmp_dir_ = make_temp_dir(opt_.dir);
   std::error_code ec;
-  fs::remove_all(tmp_dir_, ec);
-  fs::create_directories(tmp_dir_, ec);
-  if (ec) throw OutputError("cannot create " + tmp_dir_ + ": " + ec.message());
   try {
     if (opt_.dump_lattice) fs::create_directories(tmp_dir_ + "/lattice", ec);
     if (!ec && opt_.frames != FramesMode::None) fs::create_directories(tmp_dir_ + "/frames", ec);
@@ -205,25 +347,8 @@ nlohmann::json RunWriter::finish(const Simulation& sim) {
   std::FILE* trajectory = std::exchange(trajectory_, nullptr);
   if (std::fclose(trajectory) != 0) throw OutputError(std::string("cannot write trajectory.csv: ") + std::strerror(errno));
 
-  std::error_code ec;
-  // With force, the old folder is moved aside first and removed only once the new one is in
-  // place, so a failed rename leaves the old run where it was.
-  std::string old_dir;
-  if (fs::exists(opt_.dir, ec)) {
-    if (!opt_.force) throw OutputError(opt_.dir + " exists (use --force to replace it)");
-    old_dir = opt_.dir + ".old-" + std::to_string(::getpid());
-    fs::remove_all(old_dir, ec);
-    fs::rename(opt_.dir, old_dir, ec);
-    if (ec) throw OutputError("cannot move " + opt_.dir + " aside to replace it: " + ec.message());
-  }
-  fs::rename(tmp_dir_, opt_.dir, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    if (!old_dir.empty()) fs::rename(old_dir, opt_.dir, ec);
-    throw OutputError("cannot rename " + tmp_dir_ + " to " + opt_.dir + ": " + why);
-  }
+  publish_dir(tmp_dir_, opt_.dir, opt_.force, "summary.json");
   finished_ = true;
-  if (!old_dir.empty()) fs::remove_all(old_dir, ec);
   return summary;
 }
 

@@ -1,12 +1,13 @@
 // What `dmiasim run` writes: summary.json, events.jsonl, trajectory.csv, and optionally lattice
 // PGM dumps and PNG frames. Everything goes into DIR.tmp-<pid> and is renamed to DIR at the end,
-// so a reader never sees half a run.
+// so a reader never sees half a run. Also the folder rules shared by run, compare and sweep.
 #pragma once
 
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -34,8 +35,33 @@ struct OutputOptions {
   FrameWriter frame_writer;   ///< required when frames != None
 };
 
-/// "out/<scenario name>".
+/// "out/<slug of the scenario name>" (see name_slug).
 std::string default_output_dir(const ScenarioSpec& spec);
+
+/// A scenario name as one safe folder name: ASCII letters, digits, '-', '_' and '.' kept, every
+/// other byte (including '/', NUL, controls, non-ASCII) '_', a leading '.' '_', at most 100
+/// bytes; empty gives "scenario". Names that are already safe come out unchanged.
+std::string name_slug(std::string_view name);
+
+/// A name for the terminal: control characters (C0, DEL, C1) and Unicode bidi controls (U+200E,
+/// U+200F, U+202A-U+202E, U+2066-U+2069) written as \xNN / \u{NNNN}, so no name can move the
+/// cursor, recolour or reorder what is printed after it.
+std::string display_name(std::string_view name);
+
+/// Checks an output folder named by the user, before any work: refuses "", ".", "..", "/" and a
+/// path that exists but is not a folder (a file is never replaced, even with force); with force an
+/// existing folder is replaced only if it is empty or holds `marker` (the file every output of that
+/// command has, e.g. summary.json), so a mistyped --out cannot delete a source tree. Returns the
+/// path without trailing slashes. Throws OutputError with the reason.
+std::string checked_output_dir(const std::string& dir, bool force, const std::string& marker);
+
+/// A new, empty temporary folder beside `dir` (DIR.tmp-<pid>, shortened to fit a 255-byte file
+/// name, with -2, -3... if one exists: nothing is ever removed to make room). Throws OutputError.
+std::string make_temp_dir(const std::string& dir);
+
+/// Moves the finished folder `tmp` to `dir`; an existing folder at `dir` is replaced only with
+/// force (and checked_output_dir's rules), and is kept if the move fails. Throws OutputError.
+void publish_dir(const std::string& tmp, const std::string& dir, bool force, const std::string& marker);
 
 /// Numbers of the planner's wall time over all events, ms.
 struct WallStats {

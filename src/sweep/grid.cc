@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <set>
+#include <utility>
 
 #include "core/error.h"
 #include "sim/sha256.h"
@@ -129,6 +130,66 @@ std::vector<SweepRun> expand(const std::vector<SweepAxis>& axes, const std::vect
     }
   }
   return runs;
+}
+
+bool key_applies(const std::string& key, const std::string& algorithm) {
+  auto in = [&](const std::string& section) {
+    return key == section || key.rfind(section + ".", 0) == 0 || key.rfind(section + "[", 0) == 0;
+  };
+  // Who reads what (src/planner/factory.cc): dmia and the dmia-repair hybrid read planner.dmia;
+  // ais reads planner.ais and, for its reach R, planner.dmia.danger_radius and max_radius; the
+  // exact planners read neither block.
+  const bool dmia_family = algorithm == "dmia" || algorithm.rfind("dmia-", 0) == 0;
+  if (in("planner.dmia.danger_radius") || in("planner.dmia.max_radius")) return dmia_family || algorithm == "ais";
+  if (in("planner.dmia")) return dmia_family;
+  if (in("planner.ais")) return algorithm == "ais";
+  return true;
+}
+
+SweepGrid::SweepGrid(std::vector<SweepAxis> axes, std::vector<std::uint64_t> seeds, std::string base_algorithm)
+    : axes_(std::move(axes)), seeds_(std::move(seeds)), base_algorithm_(std::move(base_algorithm)) {
+  for (const SweepAxis& a : axes_) {
+    if (a.values.empty() || combinations_ > kMaxSweepRuns / a.values.size()) {
+      throw set_error(a.key, "the --set lists make more than " + std::to_string(kMaxSweepRuns) + " combinations",
+                      "split the sweep into several (e.g. one per value of the first --set)");
+    }
+    combinations_ *= a.values.size();
+  }
+  if (!seeds_.empty() && combinations_ > kMaxSweepRuns / seeds_.size()) {
+    throw set_error("", "the sweep has more than " + std::to_string(kMaxSweepRuns) + " runs (combinations x seeds)",
+                    "split the sweep into several, or use fewer seeds");
+  }
+}
+
+Params SweepGrid::combination(std::size_t c) const {
+  Params p(axes_.size());
+  for (std::size_t k = axes_.size(); k-- > 0;) {  // the last axis varies fastest
+    const SweepAxis& a = axes_[k];
+    p[k] = {a.key, a.values[c % a.values.size()]};
+    c /= a.values.size();
+  }
+  return p;
+}
+
+SweepRun SweepGrid::run(std::size_t index) const {
+  SweepRun r;
+  r.index = index;
+  r.combination = index / seeds_.size();
+  r.seed = seeds_[index % seeds_.size()];
+  const Params all = combination(r.combination);
+  std::string algorithm = base_algorithm_;
+  for (const auto& [k, v] : all) {
+    if (k == "planner.algorithm") algorithm = v;
+  }
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (key_applies(all[k].first, algorithm)) {
+      r.params.push_back(all[k]);
+    } else if (all[k].second != axes_[k].values.front()) {
+      r.duplicate = true;
+    }
+  }
+  r.id = run_id(r.params, r.seed);
+  return r;
 }
 
 Shard parse_shard(const std::string& text) {

@@ -48,6 +48,40 @@ struct SweepRun {
   Params params;
   std::uint64_t seed = 0;
   std::string id;
+  /// SweepGrid only: the run equals another one, because a key that does not apply to the run's
+  /// planner (planner.dmia.clones for ais, ...) is at another value than its axis's first.
+  bool duplicate = false;
+};
+
+/// Whether `key` can change a run of `algorithm`: planner.dmia.* only for dmia and dmia-* hybrids
+/// (danger_radius and max_radius also for ais, whose reach they set), planner.ais.* only for ais;
+/// every other key for every planner.
+bool key_applies(const std::string& key, const std::string& algorithm);
+
+/// The largest sweep (combinations x seeds) run_sweep accepts.
+inline constexpr std::size_t kMaxSweepRuns = 100'000'000;
+
+/// The runs of a sweep made one at a time, so a sweep of a million combinations is never held in
+/// memory. Keys that do not apply to a run's planner are dropped from its params (and its id):
+/// the combinations that differ only in them are the same run, and all but the one at the axes'
+/// first values are marked duplicate.
+class SweepGrid {
+ public:
+  /// `base_algorithm`: the scenario's planner.algorithm, used when no axis sets it. Throws
+  /// InputError (key `--set`) when there are more than kMaxSweepRuns runs.
+  SweepGrid(std::vector<SweepAxis> axes, std::vector<std::uint64_t> seeds, std::string base_algorithm);
+  std::size_t size() const { return combinations_ * seeds_.size(); }
+  std::size_t combinations() const { return combinations_; }
+  /// Combination `c` (the first axis varying slowest), all keys.
+  Params combination(std::size_t c) const;
+  /// Run `index` in canonical order (as expand(), with the planner rule above).
+  SweepRun run(std::size_t index) const;
+
+ private:
+  std::vector<SweepAxis> axes_;
+  std::vector<std::uint64_t> seeds_;
+  std::string base_algorithm_;
+  std::size_t combinations_ = 1;
 };
 
 /// The cross product of the combinations and the seeds, in canonical order.

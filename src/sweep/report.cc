@@ -7,7 +7,9 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 
+#include "core/error.h"
 #include "sweep/results.h"
 
 namespace dmiasim {
@@ -114,6 +116,14 @@ std::vector<json> sorted_records(const std::vector<json>& records) {
 MergedResults merge_results(const std::vector<std::string>& dirs) {
   MergedResults m;
   std::set<std::string> seen;
+  // run id -> (file, scenario_sha256) of the record kept: the same id from another scenario is
+  // not a duplicate but a different run, and mixing them would make the table wrong.
+  std::map<std::string, std::pair<std::string, std::string>> scenario_of;
+  auto scenario_sha = [](const json& r) -> std::string {
+    if (!r.contains("summary") || !r["summary"].is_object()) return "";
+    const json& s = r["summary"];
+    return s.contains("scenario_sha256") && s["scenario_sha256"].is_string() ? s["scenario_sha256"].get<std::string>() : "";
+  };
   for (const std::string& d : dirs) {
     std::error_code ec;
     const std::string path = fs::is_directory(d, ec) ? (fs::path(d) / "results.jsonl").string() : d;
@@ -124,11 +134,19 @@ MergedResults merge_results(const std::vector<std::string>& dirs) {
       m.warnings.push_back(path + ":" + std::to_string(line) + ": not a result line; ignored");
     }
     for (const json& r : s.records) {
-      if (seen.insert(r["run_id"].get<std::string>()).second) {
+      const std::string id = r["run_id"].get<std::string>();
+      if (seen.insert(id).second) {
+        scenario_of[id] = {path, scenario_sha(r)};
         m.records.push_back(r);
-      } else {
-        ++m.duplicates;
+        continue;
       }
+      const auto& [first_path, first_sha] = scenario_of[id];
+      if (scenario_sha(r) != first_sha) {
+        throw InputError({path, 0, 0}, "",
+                         "run " + id + " is also in " + first_path + " but of a different scenario (scenario_sha256 differs)",
+                         "report merges sweeps of one scenario: give only the folders of the same scenario");
+      }
+      ++m.duplicates;
     }
   }
   return m;

@@ -11,6 +11,31 @@
 
 namespace dmiasim {
 
+bool json_too_deep(std::string_view text, int max_depth) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return true;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return false;
+}
+
 ResultsScan scan_results(std::string_view text) {
   ResultsScan s;
   std::size_t pos = 0, line_no = 0;
@@ -25,6 +50,12 @@ ResultsScan scan_results(std::string_view text) {
     pos = nl + 1;
     s.good_bytes = pos;
     if (line.empty()) continue;
+    // nlohmann's parser recurses once per nesting level: a line nested 60,000 deep would overflow
+    // the stack, so a line deeper than any result line is refused before it is parsed.
+    if (json_too_deep(line, kMaxJsonDepth)) {
+      s.bad_lines.push_back(line_no);
+      continue;
+    }
     nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (!j.is_object() || !j.contains("run_id") || !j["run_id"].is_string()) {
       s.bad_lines.push_back(line_no);

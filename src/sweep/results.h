@@ -28,6 +28,13 @@ struct ResultsScan {
   std::vector<std::size_t> bad_lines;  ///< 1-based numbers of complete lines that are not results
 };
 
+/// Result lines nest a few levels (the effective scenario is the deepest part); a line deeper
+/// than this is not a result and is not handed to the (recursive) JSON parser.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// True when `text` nests arrays/objects deeper than `max_depth` (brackets inside strings do not count).
+bool json_too_deep(std::string_view text, int max_depth);
+
 /// Splits results text into records. Duplicate run ids keep the first record.
 ResultsScan scan_results(std::string_view text);
 

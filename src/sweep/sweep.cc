@@ -15,6 +15,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "core/error.h"
@@ -70,22 +71,40 @@ std::string file_text(const std::string& path) {
   return buf.str();
 }
 
-/// DIR/sweep.json names the scenario (and its SHA-256) a folder's results belong to, so a
-/// resume with another scenario is refused instead of mixing results.
-int check_manifest(const std::string& dir, const std::string& scenario, std::ostream& err) {
+/// DIR/sweep.json names the scenario and the SHA-256 of every input file (the scenario, and the
+/// maps and images it and the --set values name), so a resume after any of them changed is refused
+/// instead of mixing results of different inputs. A sweep.json written before inputs_sha256
+/// existed is checked by its scenario_sha256 alone.
+int check_manifest(const std::string& dir, const std::string& scenario, const std::set<std::string>& input_files,
+                   std::ostream& err) {
   const std::string path = (fs::path(dir) / "sweep.json").string();
   const std::string sha = sha256_hex(file_text(scenario));
+  json inputs = json::object();
+  inputs[scenario] = sha;
+  for (const std::string& f : input_files) inputs[f] = sha256_hex(file_text(f));
+  const std::string inputs_sha = sha256_hex(inputs.dump());
   std::error_code ec;
   if (fs::exists(path, ec)) {
-    const json m = json::parse(file_text(path), nullptr, false);
+    const std::string text = file_text(path);
+    const json m = json_too_deep(text, kMaxJsonDepth) ? json() : json::parse(text, nullptr, false);
     if (m.is_object() && m.value("scenario_sha256", "") != sha) {
       err << "dmiasim sweep: " << dir << " holds results of another scenario (" << m.value("scenario", "?")
           << ", different contents); give this sweep its own --out\n";
       return kExitBadInput;
     }
+    if (m.is_object() && m.contains("inputs_sha256") && m.value("inputs_sha256", "") != inputs_sha) {
+      std::string changed;
+      const json old = m.value("inputs", json::object());
+      for (auto it = inputs.begin(); it != inputs.end(); ++it) {
+        if (!old.is_object() || old.value(it.key(), "") != it.value()) changed += (changed.empty() ? "" : ", ") + it.key();
+      }
+      err << "dmiasim sweep: " << dir << " holds results made from other input files (changed since: "
+          << (changed.empty() ? "the set of files" : changed) << "); give this sweep its own --out\n";
+      return kExitBadInput;
+    }
     if (m.is_object()) return kExitOk;
   }
-  const json m = {{"scenario", scenario}, {"scenario_sha256", sha}};
+  const json m = {{"scenario", scenario}, {"scenario_sha256", sha}, {"inputs", inputs}, {"inputs_sha256", inputs_sha}};
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << m.dump(2) << "\n";
   out.close();
@@ -118,7 +137,6 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
   Shard shard;
-  std::vector<ExpectSpec> expects;  // per combination (an expect: block does not depend on the seed)
   const std::optional<FramesMode> frames = parse_frames(o.frames);
   try {
     for (const std::string& s : o.sets) axes.push_back(parse_axis(s));
@@ -145,29 +163,52 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     err << "dmiasim sweep: --out DIR is required\n";
     return kExitBadInput;
   }
-  const std::vector<Params> combos = combinations(axes);
-  for (const Params& p : combos) {
+  // Validation is per axis value, not per combination: each value is loaded once with every
+  // other axis at its first value (sum, not product, of the list lengths), so a million
+  // combinations start at once; a combination whose values are bad only together is reported
+  // when it runs (an error line, exit 2). SIGINT/SIGTERM stop this loop too.
+  std::vector<Params> probes;
+  {
+    Params first;
+    for (const SweepAxis& a : axes) first.emplace_back(a.key, a.values.front());
+    probes.push_back(first);
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      for (std::size_t v = 1; v < axes[k].values.size(); ++v) {
+        Params p = first;
+        p[k].second = axes[k].values[v];
+        probes.push_back(std::move(p));
+      }
+    }
+  }
+  std::string base_algorithm;
+  std::set<std::string> input_files;  // every file a probed scenario reads (resume hashes them)
+  for (const Params& p : probes) {
+    if (interrupt_requested()) return interrupt_exit_code();
     try {
       // The first seed stands for all: a seed is a plain integer and cannot make a spec invalid.
       const Model model = compile(load_scenario_file(o.scenario, overrides_of(p, seeds.empty() ? 0 : seeds.front())));
       if (seeds.empty()) seeds.push_back(model.spec.seed);
+      if (base_algorithm.empty()) base_algorithm = model.spec.planner.algorithm;
+      if (!model.spec.map.file_resolved.empty()) input_files.insert(model.spec.map.file_resolved);
+      if (!model.spec.map.image_resolved.empty()) input_files.insert(model.spec.map.image_resolved);
       if (!make_scenario_planner(model)) {
         err << "dmiasim sweep: " << o.scenario << ": planner.algorithm: planner '" << model.spec.planner.algorithm
             << "' is not built into this dmiasim (combination " << describe(p) << ")\n";
         return kExitBadInput;
       }
-      expects.push_back(model.spec.expect);
     } catch (const InputError& e) {
-      err << "dmiasim sweep: " << e.what() << (combos.size() > 1 ? " (combination " + describe(p) + ")" : "") << "\n";
+      err << "dmiasim sweep: " << e.what() << (probes.size() > 1 ? " (combination " + describe(p) + ")" : "") << "\n";
       return kExitBadInput;
     }
   }
-
-  std::vector<SweepRun> runs = expand(axes, seeds);
-  const std::size_t sweep_total = runs.size();
-  std::erase_if(runs, [&](const SweepRun& r) { return !shard.contains(r.index); });
-  const std::size_t shard_total = runs.size();
-
+  std::optional<SweepGrid> grid_holder;
+  try {
+    grid_holder.emplace(axes, seeds, base_algorithm);
+  } catch (const InputError& e) {
+    err << "dmiasim sweep: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const SweepGrid& grid = *grid_holder;
   // ---- The folder, the manifest, what is already done, the lock. ----
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
@@ -175,7 +216,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     err << "dmiasim sweep: cannot create " << o.out_dir << ": " << ec.message() << "\n";
     return kExitInternal;
   }
-  if (const int rc = check_manifest(o.out_dir, o.scenario, err); rc != kExitOk) return rc;
+  if (const int rc = check_manifest(o.out_dir, o.scenario, input_files, err); rc != kExitOk) return rc;
   const std::string results_path = (fs::path(o.out_dir) / "results.jsonl").string();
   std::unique_ptr<ResultsAppender> appender;
   try {
@@ -192,7 +233,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     err << "dmiasim sweep: " << results_path << ":" << line << ": not a result line; ignored\n";
   }
 
-  std::atomic<std::size_t> check_failures{0};
+  std::atomic<std::size_t> check_failures{0}, bad_combinations{0};
   std::mutex err_mutex;  // workers' messages and the progress share stderr
   const bool bar = o.progress == ProgressStyle::Bar;
   auto message = [&](const std::string& text) {
@@ -200,9 +241,9 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     err << (bar ? "\r\033[K" : "") << text << "\n";
     err.flush();
   };
-  auto check_run = [&](const SweepRun& r, const json& summary) {
+  auto check_run = [&](const SweepRun& r, const json& summary, const ExpectSpec& expect) {
     if (!o.check) return;
-    const std::vector<std::string> failures = check_summary(expects[r.combination], summary);
+    const std::vector<std::string> failures = check_summary(expect, summary);
     if (failures.empty()) return;
     ++check_failures;
     for (const std::string& f : failures) message("check: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) + "): " + f);
@@ -210,21 +251,43 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   std::map<std::string, const json*> done_by_id;
   for (const json& rec : done_scan.records) done_by_id.emplace(rec["run_id"].get<std::string>(), &rec);
-  std::vector<const SweepRun*> todo;
-  std::size_t skipped = 0;
-  for (const SweepRun& r : runs) {
+  // The runs to do, as indexes into the grid (8 bytes a run; the runs themselves are made when
+  // they start). Duplicates (keys that do not apply to the run's planner) are not run at all.
+  std::vector<std::size_t> todo;
+  std::size_t skipped = 0, duplicates = 0, sweep_total = 0, shard_total = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if ((i & 1023) == 0 && interrupt_requested()) return interrupt_exit_code();
+    const SweepRun r = grid.run(i);
+    if (r.duplicate) {
+      ++duplicates;
+      continue;
+    }
+    ++sweep_total;
+    if (!shard.contains(r.index)) continue;
+    ++shard_total;
     const auto it = done_by_id.find(r.id);
     if (it == done_by_id.end()) {
-      todo.push_back(&r);
+      todo.push_back(i);
       continue;
     }
     ++skipped;
     // A resumed run is checked from its stored summary.
-    if (o.check && it->second->contains("summary")) check_run(r, (*it->second)["summary"]);
+    if (o.check && it->second->contains("summary")) {
+      try {
+        const ScenarioSpec spec = load_scenario_file(o.scenario, overrides_of(r.params, r.seed));
+        check_run(r, (*it->second)["summary"], spec.expect);
+      } catch (const InputError& e) {
+        message("dmiasim sweep: " + std::string(e.what()) + " (combination " + describe(r.params) + ")");
+        ++bad_combinations;
+      }
+    }
   }
   const unsigned jobs = static_cast<unsigned>(std::min<std::size_t>(o.jobs, std::max<std::size_t>(todo.size(), 1)));
   if (o.progress != ProgressStyle::None) {
-    message("sweep: " + std::to_string(sweep_total) + " runs" +
+    message("sweep: " + std::to_string(sweep_total) + (sweep_total == 1 ? " run" : " runs") +
+            (duplicates > 0 ? " (" + std::to_string(duplicates) + (duplicates == 1 ? " duplicate" : " duplicates") +
+                                  " not run: their planner ignores a swept key)"
+                            : "") +
             (shard.n > 1 ? ", shard " + std::to_string(shard.k) + "/" + std::to_string(shard.n) + " has " + std::to_string(shard_total) : "") +
             ", " + std::to_string(skipped) + " already in " + results_path + ", " + std::to_string(todo.size()) +
             " to run on " + std::to_string(jobs) + (jobs == 1 ? " thread" : " threads"));
@@ -241,7 +304,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   // Returns false for a run cut short by SIGINT/SIGTERM.
   auto execute = [&](const SweepRun& r) -> bool {
-    const Model model = compile(load_scenario_file(o.scenario, overrides_of(r.params, r.seed)));
+    const Model model = compile(load_scenario_file(o.scenario, overrides_of(r.params, r.seed)));  // InputError: a bad combination
     std::unique_ptr<Planner> planner = make_scenario_planner(model);
     Simulation sim(model, std::move(planner));
     json summary;
@@ -262,7 +325,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     if (summary.value("outcome", "") == "interrupted") return false;
     appender->append(result_line(r, summary));
     ++written;
-    check_run(r, summary);
+    check_run(r, summary, model.spec.expect);
     return true;
   };
   auto worker = [&] {
@@ -271,10 +334,13 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       if (io_failed || interrupt_requested()) break;
       const std::size_t i = next++;
       if (i >= todo.size()) break;
-      const SweepRun& r = *todo[i];
+      const SweepRun r = grid.run(todo[i]);
       bool cut_short = false;
       try {
         cut_short = !execute(r);
+      } catch (const InputError& e) {
+        ++bad_combinations;
+        message("dmiasim sweep: " + std::string(e.what()) + " (combination " + describe(r.params) + ")");
       } catch (const SweepIoError& e) {
         io_failed = true;
         ++errors;
@@ -323,7 +389,21 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   std::vector<std::thread> threads;
   active = todo.empty() ? 0u : jobs;
-  for (unsigned t = 0; t < jobs && !todo.empty(); ++t) threads.emplace_back(worker);
+  for (unsigned t = 0; t < jobs && !todo.empty(); ++t) {
+    try {
+      threads.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      // The system refused another thread (ulimit -u, memory): go on with those that exist.
+      active -= jobs - t;
+      message("dmiasim sweep: could create only " + std::to_string(t) + " of " + std::to_string(jobs) +
+              " worker threads (" + e.what() + ")" + (t > 0 ? "; going on with " + std::to_string(t) : ""));
+      break;
+    }
+  }
+  if (threads.empty() && !todo.empty()) {
+    err << "dmiasim sweep: no worker thread could be created; nothing ran\n";
+    return kExitInternal;
+  }
   {
     // Lines style: one line per tenth of the runs (and at least every progress_every_s seconds
     // while something changed), so a log file stays short whatever the sweep's size.
@@ -367,12 +447,15 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     err.flush();
   }
   if (o.progress != ProgressStyle::None) {
-    out << "sweep: " << written << " runs written, " << skipped << " skipped (already done), " << errors << " errors, "
-        << check_failures << " failed --check; results in " << results_path << "\n";
+    out << "sweep: " << written << (written == 1 ? " run" : " runs") << " written, " << skipped << " skipped (already done), "
+        << errors << (errors == 1 ? " error, " : " errors, ") << check_failures << " failed --check";
+    if (bad_combinations > 0) out << ", " << bad_combinations << " bad combinations";
+    out << "; results in " << results_path << "\n";
     out.flush();
   }
   if (interrupted) return interrupt_exit_code();
   if (io_failed || errors > 0) return kExitInternal;
+  if (bad_combinations > 0) return kExitBadInput;
   if (check_failures > 0) return kExitCheckFailed;
   return kExitOk;
 }

@@ -11,7 +11,8 @@ if(TARGET dmiasim_render)
 endif()
 # End-to-end tests of the real binary (forked and exec'd; tests/app/subprocess.h).
 if(TARGET dmiasim)
-  foreach(_t interrupt_test output_errors_test cli_corpus_test determinism_test paths_test)
+  foreach(_t interrupt_test output_errors_test cli_corpus_test determinism_test paths_test hardening_test
+          planning_interrupt_test)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.cc)
       dmiasim_test(app_${_t} SOURCES ${_t}.cc DEPS nlohmann_json::nlohmann_json dmiasim::sim_checks)
       target_compile_definitions(app_${_t} PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")

@@ -111,6 +111,10 @@ TEST(GppcScen, BadLinesNameLineAndColumn) {
   EXPECT_EQ(scen_error(h + "Q 0 0 0 4 2 1\n"),
             "d.scen:7:9: the goal lies outside the map's 4x3 cells; a query is: Q bucket start_x start_y goal_x goal_y "
             "cost");
+  for (const std::string cost : {"nan", "inf", "-inf", "infinity", "NAN"}) {  // never a match, so an error
+    EXPECT_EQ(scen_error(h + "Q 0 0 0 3 2 " + cost + "\n"),
+              "d.scen:7:13: cost '" + cost + "' is not a number >= 0 or -1; a query is: Q bucket start_x start_y goal_x goal_y cost");
+  }
   EXPECT_EQ(scen_error(h + "Q 0 0 0 3 2 -2\n"),
             "d.scen:7:13: cost '-2' is not a number >= 0 or -1; a query is: Q bucket start_x start_y goal_x goal_y cost");
   EXPECT_EQ(scen_error("version 2\nheight 3\nwidth 4\ncost 2 manhattan\n"),

@@ -214,7 +214,7 @@ TEST_F(SweepEngine, AnIncompleteLastLineIsDroppedAndRunAgain) {
   o_.progress = ProgressStyle::Lines;
   ASSERT_EQ(run(), kExitOk) << err_.str();
   EXPECT_NE(err_.str().find("dropped an incomplete last line"), std::string::npos) << err_.str();
-  EXPECT_NE(out_.str().find("1 runs written, 5 skipped"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("1 run written, 5 skipped"), std::string::npos) << out_.str();
   const std::string after = read_file(results());
   EXPECT_EQ(after.back(), '\n');
   EXPECT_EQ(lines_of(after).size(), 6u);

@@ -11,9 +11,9 @@ void Loader::read_cost(const YAML::Node& n, CostModel& c) {
     c.connectivity = k == 4 ? Connectivity::Four : Connectivity::Eight;
   }
   if (auto v = f.get("metric")) c.metric = read_enum(r_, *v, "cost.metric", kMetricNames, "metric") == 0 ? Metric::Unit : Metric::Octile;
-  if (auto v = f.get("w_distance")) c.weights.distance = read_number(r_, *v, "cost.w_distance", kNonNegative);
-  if (auto v = f.get("w_turn")) c.weights.turn = read_number(r_, *v, "cost.w_turn", kNonNegative);
-  if (auto v = f.get("w_clearance")) c.weights.clearance = read_number(r_, *v, "cost.w_clearance", kNonNegative);
+  if (auto v = f.get("w_distance")) c.weights.distance = read_number(r_, *v, "cost.w_distance", kFRange);
+  if (auto v = f.get("w_turn")) c.weights.turn = read_number(r_, *v, "cost.w_turn", kFRange);
+  if (auto v = f.get("w_clearance")) c.weights.clearance = read_number(r_, *v, "cost.w_clearance", kFRange);
 }
 
 }  // namespace dmiasim::load

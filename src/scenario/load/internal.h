@@ -235,6 +235,36 @@ inline const NumRange kPositive{0.0, std::numeric_limits<double>::infinity(), tr
 inline const NumRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
 inline const NumRange kProbability{0.0, 1.0, false, false};
 
+// Physical ranges (scenarios/README.md "Limits"). Box2D stores floats (max ~3.4e38, and areas
+// under FLT_EPSILON trip its mass assert), the cost sums doubles: every value that reaches them is
+// bounded here, so no product of them (position + velocity * time, density * area, F over a path)
+// can leave float range or underflow to 0.
+inline constexpr double kMaxLengthM = 1e7;       ///< |position|, size, lattice extent, sensor range
+inline constexpr double kMinCellM = 1e-3;        ///< lattice.cell_m, ROS resolution
+inline constexpr double kMinSizeM = 1e-3;        ///< box side, circle radius (area >> FLT_EPSILON)
+inline constexpr double kMinRadiusM = 1e-4;      ///< robot.radius_m (default 0.3 * cell_m)
+inline constexpr double kMinDtS = 1e-6, kMaxDtS = 1e3;
+inline constexpr double kMinSpeedMps = 1e-6, kMaxSpeedMps = 1e6;  ///< also each velocity component
+inline constexpr double kMaxAngleDeg = 1e6;      ///< |angle_deg|, |angular_velocity_dps|, |yaw| (rad)
+inline constexpr double kMinDensity = 1e-6, kMaxDensity = 1e6;  ///< kg/m^2
+inline constexpr double kMaxFriction = 10.0;     ///< 1e20 between two dynamic bodies gives NaN poses
+inline constexpr double kMaxBudgetMs = 1e9;      ///< a planner's wall-time budget (about 11.6 days)
+inline constexpr double kMaxF = 1e30;            ///< upper bound of F over any run (see top.cc)
+
+inline const NumRange kCellRange{kMinCellM, kMaxLengthM, false, false};
+inline const NumRange kPositionRange{-kMaxLengthM, kMaxLengthM, false, false};
+inline const NumRange kSizeRange{kMinSizeM, kMaxLengthM, false, false};
+inline const NumRange kRadiusRange{kMinRadiusM, kMaxLengthM, false, false};
+inline const NumRange kRangeM{0.0, kMaxLengthM, false, false};
+inline const NumRange kDtRange{kMinDtS, kMaxDtS, false, false};
+inline const NumRange kSpeedRange{kMinSpeedMps, kMaxSpeedMps, false, false};
+inline const NumRange kVelocityRange{-kMaxSpeedMps, kMaxSpeedMps, false, false};
+inline const NumRange kAngleRange{-kMaxAngleDeg, kMaxAngleDeg, false, false};
+inline const NumRange kDensityRange{kMinDensity, kMaxDensity, false, false};
+inline const NumRange kFrictionRange{0.0, kMaxFriction, false, false};
+inline const NumRange kBudgetRange{0.0, kMaxBudgetMs, false, false};
+inline const NumRange kFRange{0.0, kMaxF, false, false};
+
 double read_number(const Reader& r, const YAML::Node& n, const std::string& path, const NumRange& range);
 long long read_int(const Reader& r, const YAML::Node& n, const std::string& path, long long lo, long long hi,
                    const std::string& allowed_text = "");
@@ -286,6 +316,8 @@ class Loader {
   // top.cc: lattice size
   void check_cells(const YAML::Node& at, const std::string& path, long long w, long long h);
   void read_size(const Fields& top, const std::optional<Fields>& lattice, ScenarioSpec& s);
+  /// Derived values: lattice extent, the default robot speed, the bound of F (top.cc).
+  void check_derived(const Fields& top, const std::optional<Fields>& lattice, const ScenarioSpec& s);
   bool inside(const ScenarioSpec& s, Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < s.width && c.y < s.height; }
   bool map_blocked(const ScenarioSpec& s, Cell c) const {
     return s.map.blocked[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(s.width) + static_cast<std::size_t>(c.x)] != 0;

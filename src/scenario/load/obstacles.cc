@@ -65,8 +65,8 @@ ObstacleSpec Loader::read_obstacle(const YAML::Node& n, const std::string& p, co
     }
   }
   if (o.motion == MotionKind::Velocity) {
-    if (auto v = f.get("velocity_mps")) o.velocity_mps = read_vec2(r_, *v, p + ".velocity_mps");
-    if (auto v = f.get("angular_velocity_dps")) o.angular_velocity_dps = read_number(r_, *v, p + ".angular_velocity_dps", kAnyNumber);
+    if (auto v = f.get("velocity_mps")) o.velocity_mps = read_vec2(r_, *v, p + ".velocity_mps", kVelocityRange);
+    if (auto v = f.get("angular_velocity_dps")) o.angular_velocity_dps = read_number(r_, *v, p + ".angular_velocity_dps", kAngleRange);
   }
   if (o.motion == MotionKind::Waypoints) {
     read_waypoints(f.need("waypoints", "{points_m: [[x, y], ...], speed_mps: 1}"), p + ".waypoints", o.waypoints);
@@ -91,18 +91,18 @@ void Loader::read_shape(const YAML::Node& n, const std::string& p, ShapeSpec& sh
     const std::string pp = p + ".polygon";
     sh.kind = ShapeKind::Polygon;
     need_list(r_, *v, pp, "vertices", 3, kMaxPolygonVertices);
-    for (std::size_t i = 0; i < v->size(); ++i) sh.vertices_m.push_back(read_vec2(r_, (*v)[i], index_path(pp, i)));
+    for (std::size_t i = 0; i < v->size(); ++i) sh.vertices_m.push_back(read_vec2(r_, (*v)[i], index_path(pp, i), kPositionRange));
     if (auto why = polygon_problem(sh.vertices_m, 0.01, static_cast<int>(kMaxPolygonVertices))) {
       r_.fail(*v, pp, *why, "allowed: a simple polygon (edges meet only at shared corners, no zero area) of 3 to 1024 vertices");
     }
   } else if (auto b = f.get("box")) {
     sh.kind = ShapeKind::Box;
-    const Vec2 size = read_vec2(r_, *b, p + ".box", kPositive);
+    const Vec2 size = read_vec2(r_, *b, p + ".box", kSizeRange);
     sh.half_width_m = size.x() / 2.0;
     sh.half_height_m = size.y() / 2.0;
   } else if (auto c = f.get("circle")) {
     sh.kind = ShapeKind::Circle;
-    sh.radius_m = read_number(r_, *c, p + ".circle", kPositive);
+    sh.radius_m = read_number(r_, *c, p + ".circle", kSizeRange);
   }
 }
 
@@ -110,11 +110,11 @@ PoseSpec Loader::read_pose(const YAML::Node& n, const std::string& p, bool need_
   Fields f(r_, n, p, {"position_m", "angle_deg"});
   PoseSpec pose;
   if (need_position) {
-    pose.position_m = read_vec2(r_, f.need("position_m", "[x, y]"), p + ".position_m");
+    pose.position_m = read_vec2(r_, f.need("position_m", "[x, y]"), p + ".position_m", kPositionRange);
   } else if (auto v = f.get("position_m")) {
-    pose.position_m = read_vec2(r_, *v, p + ".position_m");
+    pose.position_m = read_vec2(r_, *v, p + ".position_m", kPositionRange);
   }
-  if (auto v = f.get("angle_deg")) pose.angle_deg = read_number(r_, *v, p + ".angle_deg", kAnyNumber);
+  if (auto v = f.get("angle_deg")) pose.angle_deg = read_number(r_, *v, p + ".angle_deg", kAngleRange);
   return pose;
 }
 
@@ -122,18 +122,18 @@ void Loader::read_waypoints(const YAML::Node& n, const std::string& p, Waypoints
   Fields f(r_, n, p, {"points_m", "speed_mps", "mode"});
   const YAML::Node pts = f.need("points_m", "[[x, y], ...]");
   need_list(r_, pts, p + ".points_m", "points", 1, kMaxListEntries);
-  for (std::size_t i = 0; i < pts.size(); ++i) w.points_m.push_back(read_vec2(r_, pts[i], index_path(p + ".points_m", i)));
-  if (auto v = f.get("speed_mps")) w.speed_mps = read_number(r_, *v, p + ".speed_mps", kPositive);
+  for (std::size_t i = 0; i < pts.size(); ++i) w.points_m.push_back(read_vec2(r_, pts[i], index_path(p + ".points_m", i), kPositionRange));
+  if (auto v = f.get("speed_mps")) w.speed_mps = read_number(r_, *v, p + ".speed_mps", kSpeedRange);
   if (auto v = f.get("mode")) w.mode = static_cast<WaypointMode>(read_enum(r_, *v, p + ".mode", kModeNames, "mode"));
 }
 
 void Loader::read_dynamic(const YAML::Node& n, const std::string& p, DynamicSpec& d) {
   Fields f(r_, n, p, {"velocity_mps", "angular_velocity_dps", "restitution", "friction", "density_kgpm2"});
-  if (auto v = f.get("velocity_mps")) d.velocity_mps = read_vec2(r_, *v, p + ".velocity_mps");
-  if (auto v = f.get("angular_velocity_dps")) d.angular_velocity_dps = read_number(r_, *v, p + ".angular_velocity_dps", kAnyNumber);
+  if (auto v = f.get("velocity_mps")) d.velocity_mps = read_vec2(r_, *v, p + ".velocity_mps", kVelocityRange);
+  if (auto v = f.get("angular_velocity_dps")) d.angular_velocity_dps = read_number(r_, *v, p + ".angular_velocity_dps", kAngleRange);
   if (auto v = f.get("restitution")) d.restitution = read_number(r_, *v, p + ".restitution", kProbability);
-  if (auto v = f.get("friction")) d.friction = read_number(r_, *v, p + ".friction", kNonNegative);
-  if (auto v = f.get("density_kgpm2")) d.density_kgpm2 = read_number(r_, *v, p + ".density_kgpm2", kPositive);
+  if (auto v = f.get("friction")) d.friction = read_number(r_, *v, p + ".friction", kFrictionRange);
+  if (auto v = f.get("density_kgpm2")) d.density_kgpm2 = read_number(r_, *v, p + ".density_kgpm2", kDensityRange);
 }
 
 /// A crawler body: head first, each cell sharing a side with the previous, no repeats, all free.

@@ -18,8 +18,8 @@ void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c)
   num("crossover_rate", c.crossover_rate, kProbability);
   i32("stall_generations", c.stall_generations, 1, kMaxGenerations);
   i32("max_generations", c.max_generations, 1, kMaxGenerations);
-  num("budget_ms", c.budget_ms, kNonNegative);
-  num("infeasible_penalty", c.infeasible_penalty, kNonNegative);
+  num("budget_ms", c.budget_ms, kBudgetRange);
+  num("infeasible_penalty", c.infeasible_penalty, kFRange);
 }
 
 void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace dmiasim::load {
 
@@ -302,13 +303,28 @@ class StructureCheck : public YAML::EventHandler {
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
     if (!alias_) alias_ = mark;
   }
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string&) override {
+    note_tag(mark, tag);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note_tag(mark, tag);
+  }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note_tag(mark, tag);
+  }
   void OnMapEnd() override {}
 
+  // yaml-cpp gives "?" for an untagged node and "!" for a quoted scalar; anything else is an
+  // explicit tag (`!!str 100`, `!!float 1`, `!custom`). Every explicit tag is refused: the loader
+  // reads plain and quoted scalars by their key's type, and a tag it ignored would silently mean
+  // something else than it says.
+  void note_tag(const YAML::Mark& mark, const std::string& tag) {
+    if (!tag_ && !tag.empty() && tag != "?" && tag != "!") tag_ = std::make_pair(mark, tag);
+  }
+
   std::optional<YAML::Mark> alias_;
+  std::optional<std::pair<YAML::Mark, std::string>> tag_;
   YAML::Mark last_doc_;
 };
 
@@ -354,6 +370,12 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file, const st
       if (check.alias_) {
         throw InputError(where(*check.alias_), key_path, "YAML aliases (*name) are not supported",
                          "write the value out in full");
+      }
+      if (check.tag_) {
+        std::string shown = check.tag_->second;
+        if (shown.rfind("tag:yaml.org,2002:", 0) == 0) shown = "!!" + shown.substr(18);
+        throw InputError(where(check.tag_->first), key_path, "YAML tags are not supported (got " + printable(shown) + ")",
+                         "remove the tag: write numbers and booleans plain, text in quotes");
       }
       if (++docs == 2) {
         throw InputError(where(check.last_doc_), key_path, "more than one YAML document",

@@ -11,9 +11,14 @@ void Loader::read_robot(const YAML::Node& n, ScenarioSpec& s) {
   rb.goal = read_free_cell(f.need("goal", "[x, y]"), "robot.goal", s);
   rb.speed_mps = s.cell_m / s.dt_s;  // one cell per step
   rb.radius_m = 0.3 * s.cell_m;
-  if (auto v = f.get("speed_mps")) rb.speed_mps = read_number(r_, *v, "robot.speed_mps", kPositive);
-  if (auto v = f.get("radius_m")) rb.radius_m = read_number(r_, *v, "robot.radius_m", kPositive);
-  if (auto v = f.get("sensor_range_m")) rb.sensor_range_m = read_number(r_, *v, "robot.sensor_range_m", kNonNegative);
+  if (auto v = f.get("speed_mps")) rb.speed_mps = read_number(r_, *v, "robot.speed_mps", kSpeedRange);
+  if (!f.has("speed_mps") && !kSpeedRange.contains(rb.speed_mps)) {
+    r_.fail(n, "robot.speed_mps",
+            "the default speed (one cell per step, cell_m / dt_s) is " + fmt_double(rb.speed_mps) + " m/s",
+            "allowed: " + kSpeedRange.text() + " m/s; give robot.speed_mps, or change dt_s or lattice.cell_m");
+  }
+  if (auto v = f.get("radius_m")) rb.radius_m = read_number(r_, *v, "robot.radius_m", kRadiusRange);
+  if (auto v = f.get("sensor_range_m")) rb.sensor_range_m = read_number(r_, *v, "robot.sensor_range_m", kRangeM);
 }
 
 }  // namespace dmiasim::load

@@ -45,13 +45,13 @@ RosMapYaml read_ros_map_yaml(const std::string& path, const std::string& shown) 
   const YAML::Node image = f.need("image", "<the PGM or PNG file, relative to this YAML>");
   y.image = read_string(r, image, "image");
   if (y.image.empty()) r.fail(image, "image", "empty path", "write the PGM or PNG file's path");
-  y.resolution_m = read_number(r, f.need("resolution", "<metres per pixel, e.g. 0.05>"), "resolution", kPositive);
+  y.resolution_m = read_number(r, f.need("resolution", "<metres per pixel, e.g. 0.05>"), "resolution", kCellRange);
   const YAML::Node origin = f.need("origin", "[x_m, y_m, yaw_rad]");
   if (!origin.IsSequence() || origin.size() != 3) {
     r.fail(origin, "origin", "expected [x, y, yaw], got " + (origin.IsSequence() ? "a list of " + std::to_string(origin.size()) : describe(origin)),
            "write three numbers: the lower-left pixel's pose in metres and radians, e.g. [-10, -10, 0]");
   }
-  for (std::size_t i = 0; i < 3; ++i) y.origin[i] = read_number(r, origin[i], index_path("origin", i), kAnyNumber);
+  for (std::size_t i = 0; i < 3; ++i) y.origin[i] = read_number(r, origin[i], index_path("origin", i), i < 2 ? kPositionRange : kAngleRange);
   const YAML::Node occ = f.need("occupied_thresh", "<a probability, e.g. 0.65>");
   y.rule.occupied_thresh = read_number(r, occ, "occupied_thresh", kProbability);
   const YAML::Node fre = f.need("free_thresh", "<a probability, e.g. 0.196>");

@@ -22,14 +22,14 @@ ScenarioSpec Loader::load(const YAML::Node& root) {
   if (auto n = top.get("name")) s.name = read_string(r_, *n, "name");
   if (auto n = top.get("description")) s.description = read_string(r_, *n, "description");
   if (auto n = top.get("seed")) s.seed = read_u64(r_, *n, "seed");
-  if (auto n = top.get("dt_s")) s.dt_s = read_number(r_, *n, "dt_s", kPositive);
+  if (auto n = top.get("dt_s")) s.dt_s = read_number(r_, *n, "dt_s", kDtRange);
   if (auto n = top.get("max_steps")) s.max_steps = static_cast<long>(read_int(r_, *n, "max_steps", 1, kMaxSteps));
   if (auto n = top.get("cost")) read_cost(*n, s.cost);
 
   std::optional<Fields> lattice;
   if (auto n = top.get("lattice")) {
     lattice.emplace(r_, *n, "lattice", std::vector<std::string>{"width", "height", "cell_m"});
-    if (auto c = lattice->get("cell_m")) s.cell_m = read_number(r_, *c, "lattice.cell_m", kPositive);
+    if (auto c = lattice->get("cell_m")) s.cell_m = read_number(r_, *c, "lattice.cell_m", kCellRange);
   }
   if (auto n = top.get("map")) read_map(*n, s, lattice && lattice->has("cell_m"));
   read_size(top, lattice, s);
@@ -40,7 +40,43 @@ ScenarioSpec Loader::load(const YAML::Node& root) {
   if (auto n = top.get("planner")) read_planner(*n, s.planner);
   if (auto n = top.get("output")) read_output(*n, s.output);
   if (auto n = top.get("expect")) read_expect(*n, s.expect);
+  check_derived(top, lattice, s);
   return s;
+}
+
+void Loader::check_derived(const Fields& top, const std::optional<Fields>& lattice, const ScenarioSpec& s) {
+  // The lattice in metres: every position and the rasteriser's cell arithmetic stay in float range.
+  const double extent_m = static_cast<double>(std::max(s.width, s.height)) * s.cell_m;
+  if (extent_m > kMaxLengthM) {
+    YAML::Node at = top.node();
+    std::string path = "lattice.cell_m";
+    if (lattice && lattice->has("cell_m")) {
+      at = *lattice->get("cell_m");
+    } else if (top.has("map")) {
+      at = *top.get("map");
+      path = "map";  // cell_m came from a ROS map's resolution
+    } else if (lattice) {
+      at = lattice->node();
+    }
+    r_.fail(at, path,
+            "the lattice is " + std::to_string(s.width) + " x " + std::to_string(s.height) + " cells of " +
+                fmt_double(s.cell_m) + " m, " + fmt_double(extent_m) + " m across",
+            "allowed: at most " + fmt_double(kMaxLengthM) + " m across (max(width, height) * cell_m); use a smaller cell_m");
+  }
+  // F over any run: at most max(cells, max_steps) moves, each costing at most w_distance times the
+  // lattice diagonal (a jump) plus one turn and one clearance charge. This bound stays well inside
+  // double range, so no F, sum of F or mean of F is ever inf.
+  const double cells = static_cast<double>(s.width) * static_cast<double>(s.height);
+  const double moves = std::max(cells, static_cast<double>(s.max_steps));
+  const double diagonal = std::hypot(static_cast<double>(s.width), static_cast<double>(s.height));
+  const CostWeights& w = s.cost.weights;
+  const double f_bound = moves * (w.distance * diagonal + w.turn + w.clearance);
+  if (!(f_bound <= kMaxF)) {
+    r_.fail(top.has("cost") ? *top.get("cost") : top.node(), "cost",
+            "F of a run can reach " + fmt_double(f_bound) + " (" + fmt_double(moves) +
+                " moves x (w_distance * " + fmt_double(diagonal) + " + w_turn + w_clearance))",
+            "allowed: at most " + fmt_double(kMaxF) + "; lower the weights");
+  }
 }
 
 

@@ -1,0 +1,3 @@
+lattice: {width: 8, height: 8}
+robot: {start: [0, 0], goal: [7, 7]}
+dt_s: !!float 0.1

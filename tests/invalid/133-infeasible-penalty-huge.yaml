@@ -1,0 +1,3 @@
+lattice: {width: 8, height: 8}
+robot: {start: [0, 0], goal: [7, 7]}
+planner: {algorithm: ais, ais: {infeasible_penalty: 1e300}}

@@ -1,0 +1,6 @@
+image: free8.pgm
+resolution: 1
+origin: [1e39, 0, 0]
+occupied_thresh: 0.65
+free_thresh: 0.196
+negate: 0
