@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -176,6 +178,11 @@ CLI::Validator whole_number_validator() {
       [](std::string& s) -> std::string {
         if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
           return "expected a whole number >= 0 written with digits only, got '" + s + "'";
+        }
+        std::uint64_t v = 0;  // and no silent wrap past 2^64 - 1 either
+        const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+          return "'" + s + "' is too large (at most 18446744073709551615)";
         }
         return "";
       },

@@ -1,6 +1,9 @@
 #include "scenario/movingai.h"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 #include <string_view>
 
 #include "core/error.h"
@@ -81,16 +84,11 @@ GridMap parse_movingai_map(const std::string& text_in, const std::string& file_n
          header_fix);
   }
 
-  // The rows need at least width * height bytes: checked before the grid is allocated, so a tiny
-  // file declaring 32768 x 32768 fails here and not after a 1 GiB allocation.
-  if (static_cast<std::uint64_t>(g.width) * static_cast<std::uint64_t>(g.height) > text.size()) {
-    fail(file_name, li > 0 ? lines[li - 1].number : 1, 1,
-         "the header declares " + std::to_string(g.width) + " x " + std::to_string(g.height) + " cells but the file has only " +
-             std::to_string(text.size()) + " bytes",
-         "fix 'height' and 'width' or add the missing rows");
-  }
-  // Rows: file row r (top first) becomes lattice row height-1-r.
-  g.blocked.assign(static_cast<std::size_t>(g.width) * g.height, 0);
+  // Rows: file row r (top first) becomes lattice row height-1-r. The grid grows row by row as
+  // rows are read, so a tiny file declaring 32768 x 32768 fails at its first missing row and
+  // never allocates the 1 GiB its header claims.
+  std::vector<std::uint8_t> file_rows;  // row-major, top row first
+  file_rows.reserve(std::min<std::size_t>(static_cast<std::size_t>(g.width) * g.height, text.size()));
   for (int r = 0; r < g.height; ++r) {
     if (li >= lines.size() || (li + 1 == lines.size() && lines[li].text.empty())) {
       fail(file_name, eof_line, 0,
@@ -105,7 +103,6 @@ GridMap parse_movingai_map(const std::string& text_in, const std::string& file_n
                std::to_string(g.width),
            is_short ? "the row is short: fix the row or 'width'" : "the row is long: fix the row or 'width'");
     }
-    const std::size_t y = static_cast<std::size_t>(g.height - 1 - r);
     for (int x = 0; x < g.width; ++x) {
       const char c = l.text[x];
       std::uint8_t b;
@@ -117,8 +114,14 @@ GridMap parse_movingai_map(const std::string& text_in, const std::string& file_n
                "bad map character " + (c >= 32 && c < 127 ? quoted(std::string_view(&c, 1)) : "code " + std::to_string(int(c))),
                "passable cells are . G S, blocked cells are @ O T W");
       }
-      g.blocked[y * g.width + x] = b;
+      file_rows.push_back(b);
     }
+  }
+  g.blocked.resize(file_rows.size());
+  const std::size_t w = static_cast<std::size_t>(g.width);
+  for (std::size_t r = 0; r < static_cast<std::size_t>(g.height); ++r) {
+    std::copy_n(file_rows.begin() + static_cast<std::ptrdiff_t>(r * w), w,
+                g.blocked.begin() + static_cast<std::ptrdiff_t>((static_cast<std::size_t>(g.height) - 1 - r) * w));
   }
   while (li < lines.size()) {
     if (!blank(lines[li].text)) {

@@ -80,7 +80,7 @@ int check_manifest(const std::string& dir, const std::string& scenario, const st
   const std::string path = (fs::path(dir) / "sweep.json").string();
   const std::string sha = sha256_hex(file_text(scenario));
   json inputs = json::object();
-  inputs[scenario] = sha;
+  inputs["scenario"] = sha;  // by role, not by path: a resume from another folder is the same sweep
   for (const std::string& f : input_files) inputs[f] = sha256_hex(file_text(f));
   const std::string inputs_sha = sha256_hex(inputs.dump());
   std::error_code ec;
@@ -180,10 +180,18 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       }
     }
   }
+  std::size_t planned = std::max<std::size_t>(seeds.size(), 1);  // runs, for a message before the grid exists
+  for (const SweepAxis& a : axes) planned = a.values.size() > kMaxSweepRuns / planned ? kMaxSweepRuns : planned * a.values.size();
+  // A signal before any run started: nothing is written; said as the end of a sweep says it.
+  auto stopped_early = [&](std::size_t left) {
+    err << "dmiasim sweep: interrupted by " << (interrupt_signal() == SIGTERM ? "SIGTERM" : "SIGINT") << "; 0 runs written, "
+        << left << " left (0 stopped mid-run, not written); run the same command again to resume\n";
+    return interrupt_exit_code();
+  };
   std::string base_algorithm;
   std::set<std::string> input_files;  // every file a probed scenario reads (resume hashes them)
   for (const Params& p : probes) {
-    if (interrupt_requested()) return interrupt_exit_code();
+    if (interrupt_requested()) return stopped_early(planned);
     try {
       // The first seed stands for all: a seed is a plain integer and cannot make a spec invalid.
       const Model model = compile(load_scenario_file(o.scenario, overrides_of(p, seeds.empty() ? 0 : seeds.front())));
@@ -256,7 +264,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<std::size_t> todo;
   std::size_t skipped = 0, duplicates = 0, sweep_total = 0, shard_total = 0;
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    if ((i & 1023) == 0 && interrupt_requested()) return interrupt_exit_code();
+    if ((i & 1023) == 0 && i > 0 && interrupt_requested()) return stopped_early(grid.size() - skipped - duplicates);
     const SweepRun r = grid.run(i);
     if (r.duplicate) {
       ++duplicates;
