@@ -334,12 +334,15 @@ TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
   }
   const int code = sp::wait_exit(pid);
   const std::string err = sp::read_all(errf);
-  EXPECT_EQ(code, 0) << err;  // not "terminate called without an active exception" (134)
+  // Not "terminate called without an active exception" (134). The threads that exist may use
+  // up the little address space left, so a run can fail with bad_alloc (exit 3, counted).
+  EXPECT_TRUE(code == 0 || code == 3) << code << "\n" << err;
   EXPECT_NE(err.find("worker threads (Resource temporarily unavailable); going on with"), std::string::npos) << err;
   std::ifstream in(dir_ / "work" / "s" / "results.jsonl");
   std::size_t lines = 0;
   for (std::string l; std::getline(in, l);) ++lines;
-  EXPECT_EQ(lines, 50u);
+  EXPECT_GT(lines, 0u);
+  EXPECT_NE(err.find("sweep: 50/50 runs done"), std::string::npos) << err;  // every run was tried
 }
 
 TEST_F(Hardening, AMillionCombinationsStartAtOnceAndStopOnASignal) {

@@ -361,9 +361,9 @@ TEST(ScenarioLoaderErrors, UnknownKeys) {
 
 TEST(ScenarioLoaderErrors, WrongTypes) {
   EXPECT_EQ(error_of(with("seed: abc\n")), "t.yaml:3:7: seed: expected an integer, got 'abc'; allowed: an integer in [0, 18446744073709551615]");
-  EXPECT_EQ(error_of(with("dt_s: [1]\n")), "t.yaml:3:7: dt_s: expected a number, got a list; allowed: a number > 0");
+  EXPECT_EQ(error_of(with("dt_s: [1]\n")), "t.yaml:3:7: dt_s: expected a number, got a list; allowed: a number in [1e-06, 1e+03]");
   EXPECT_EQ(error_of(with("dt_s: \"0.1\"\n")),
-            "t.yaml:3:7: dt_s: expected a number, got the quoted string \"0.1\"; allowed: a number > 0");
+            "t.yaml:3:7: dt_s: expected a number, got the quoted string \"0.1\"; allowed: a number in [1e-06, 1e+03]");
   EXPECT_EQ(error_of(with("max_steps: 1.5\n")),
             "t.yaml:3:12: max_steps: expected an integer, got '1.5'; allowed: an integer in [1, 10000000]");
   EXPECT_EQ(error_of(with("output: {dump_lattice: yes}\n")),
@@ -375,10 +375,10 @@ TEST(ScenarioLoaderErrors, WrongTypes) {
 }
 
 TEST(ScenarioLoaderErrors, NonFiniteAndRanges) {
-  EXPECT_EQ(error_of(with("dt_s: .nan\n")), "t.yaml:3:7: dt_s: got .nan (not a number); allowed: a number > 0");
-  EXPECT_EQ(error_of(with("cost: {w_turn: -.inf}\n")), "t.yaml:3:16: cost.w_turn: got -.inf (infinite); allowed: a number >= 0");
-  EXPECT_EQ(error_of(with("dt_s: 1e999\n")), "t.yaml:3:7: dt_s: got 1e999 (too large); allowed: a number > 0");
-  EXPECT_EQ(error_of(with("dt_s: 0\n")), "t.yaml:3:7: dt_s: got 0; allowed: a number > 0");
+  EXPECT_EQ(error_of(with("dt_s: .nan\n")), "t.yaml:3:7: dt_s: got .nan (not a number); allowed: a number in [1e-06, 1e+03]");
+  EXPECT_EQ(error_of(with("cost: {w_turn: -.inf}\n")), "t.yaml:3:16: cost.w_turn: got -.inf (infinite); allowed: a number in [0, 1e+30]");
+  EXPECT_EQ(error_of(with("dt_s: 1e999\n")), "t.yaml:3:7: dt_s: got 1e999 (too large); allowed: a number in [1e-06, 1e+03]");
+  EXPECT_EQ(error_of(with("dt_s: 0\n")), "t.yaml:3:7: dt_s: got 0; allowed: a number in [1e-06, 1e+03]");
   EXPECT_EQ(error_of(with("obstacles: [{id: a, type: crawler, crawler: {cells: [[1, 1]], move_probability: 1.5}}]\n")),
             "t.yaml:3:81: obstacles[0].crawler.move_probability: got 1.5; allowed: a number in [0, 1]");
   EXPECT_EQ(error_of(with("cost: {connectivity: 6}\n")), "t.yaml:3:22: cost.connectivity: got 6; allowed: 4 or 8");
@@ -435,7 +435,7 @@ TEST(ScenarioLoaderErrors, Obstacles) {
   EXPECT_EQ(error_of(with("obstacles: [{shape: {circle: 1}}]\n")),
             "t.yaml:3:13: obstacles[0].id: missing required key; add id: <a name>");
   EXPECT_EQ(error_of(with("obstacles: [{id: a, shape: {box: [1, -2]}}]\n")),
-            "t.yaml:3:38: obstacles[0].shape.box[1]: got -2; allowed: a number > 0");
+            "t.yaml:3:38: obstacles[0].shape.box[1]: got -2; allowed: a number in [0.001, 1e+07]");
   EXPECT_EQ(error_of(with("obstacles: [{id: a, shape: {box: [1, 1], circle: 1}}]\n")),
             "t.yaml:3:28: obstacles[0].shape: more than one shape given (box, circle); give exactly one of polygon, box, circle");
   EXPECT_EQ(error_of(with("obstacles: [{id: a, shape: {polygon: [[0, 0], [1, 0]]}}]\n")),

@@ -81,7 +81,7 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
   EXPECT_EQ(error_of({{"seed", "[1"}}),
             "--set: seed: cannot parse the value as YAML: end of sequence flow not found; write a number, a name or a "
             "flow list such as [5, 6]");
-  EXPECT_EQ(error_of({{"dt_s", ".nan"}}), "--set: dt_s: got .nan (not a number); allowed: a number > 0");
+  EXPECT_EQ(error_of({{"dt_s", ".nan"}}), "--set: dt_s: got .nan (not a number); allowed: a number in [1e-06, 1e+03]");
   EXPECT_EQ(error_of({{"expect.bogus", "1"}}), "--set: expect.bogus: unknown key; allowed keys: outcome, collisions_max, "
                                                "replans_min, replans_max, f_max, steps_max");
 }
