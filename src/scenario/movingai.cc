@@ -1,5 +1,9 @@
 #include "scenario/movingai.h"
 
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
 #include <string_view>
 
 #include "core/error.h"
@@ -22,7 +26,9 @@ using text::Token;
 
 }  // namespace
 
-GridMap parse_movingai_map(const std::string& text, const std::string& file_name) {
+GridMap parse_movingai_map(const std::string& text_in, const std::string& file_name) {
+  // A UTF-8 byte-order mark (some editors write one) is accepted and skipped.
+  const std::string_view text = std::string_view(text_in).substr(text_in.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
   const std::vector<Line> lines = split_lines(text);
   std::size_t li = 0;
   auto next_nonblank = [&]() -> const Line* {
@@ -46,12 +52,21 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
     }
     if (key == "type") {
       if (t.size() != 2) fail(file_name, l->number, t[0].col, "'type' takes one word", header_fix);
+      if (have_type) fail(file_name, l->number, t[0].col, "a second 'type' line", "give each header line once");
+      // Only octile grids are square-cell maps; 'type hex' and others would be read wrongly.
+      if (t[1].text != "octile") {
+        fail(file_name, l->number, t[1].col, "unsupported map type " + quoted(t[1].text),
+             "only 'type octile' (square cells) is supported");
+      }
       have_type = true;
       continue;
     }
     if (key == "height" || key == "width") {
       int v = 0;
       if (t.size() != 2) fail(file_name, l->number, t[0].col, "'" + std::string(key) + "' takes one number", header_fix);
+      if (key == "height" ? have_h : have_w) {
+        fail(file_name, l->number, t[0].col, "a second '" + std::string(key) + "' line", "give each header line once");
+      }
       if (!parse_int(t[1].text, v) || v <= 0 || v > text::kMaxGridSide) {
         fail(file_name, l->number, t[1].col, std::string(key) + " " + quoted(t[1].text) + " is not a whole number in 1.." + std::to_string(text::kMaxGridSide),
              header_fix);
@@ -69,8 +84,11 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
          header_fix);
   }
 
-  // Rows: file row r (top first) becomes lattice row height-1-r.
-  g.blocked.assign(static_cast<std::size_t>(g.width) * g.height, 0);
+  // Rows: file row r (top first) becomes lattice row height-1-r. The grid grows row by row as
+  // rows are read, so a tiny file declaring 32768 x 32768 fails at its first missing row and
+  // never allocates the 1 GiB its header claims.
+  std::vector<std::uint8_t> file_rows;  // row-major, top row first
+  file_rows.reserve(std::min<std::size_t>(static_cast<std::size_t>(g.width) * g.height, text.size()));
   for (int r = 0; r < g.height; ++r) {
     if (li >= lines.size() || (li + 1 == lines.size() && lines[li].text.empty())) {
       fail(file_name, eof_line, 0,
@@ -85,7 +103,6 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
                std::to_string(g.width),
            is_short ? "the row is short: fix the row or 'width'" : "the row is long: fix the row or 'width'");
     }
-    const std::size_t y = static_cast<std::size_t>(g.height - 1 - r);
     for (int x = 0; x < g.width; ++x) {
       const char c = l.text[x];
       std::uint8_t b;
@@ -97,8 +114,14 @@ GridMap parse_movingai_map(const std::string& text, const std::string& file_name
                "bad map character " + (c >= 32 && c < 127 ? quoted(std::string_view(&c, 1)) : "code " + std::to_string(int(c))),
                "passable cells are . G S, blocked cells are @ O T W");
       }
-      g.blocked[y * g.width + x] = b;
+      file_rows.push_back(b);
     }
+  }
+  g.blocked.resize(file_rows.size());
+  const std::size_t w = static_cast<std::size_t>(g.width);
+  for (std::size_t r = 0; r < static_cast<std::size_t>(g.height); ++r) {
+    std::copy_n(file_rows.begin() + static_cast<std::ptrdiff_t>(r * w), w,
+                g.blocked.begin() + static_cast<std::ptrdiff_t>((static_cast<std::size_t>(g.height) - 1 - r) * w));
   }
   while (li < lines.size()) {
     if (!blank(lines[li].text)) {

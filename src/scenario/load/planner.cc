@@ -19,8 +19,8 @@ void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c)
   num("crossover_rate", c.crossover_rate, kProbability);
   i32("stall_generations", c.stall_generations, 1, kMaxGenerations);
   i32("max_generations", c.max_generations, 1, kMaxGenerations);
-  num("budget_ms", c.budget_ms, kNonNegative);
-  num("infeasible_penalty", c.infeasible_penalty, kNonNegative);
+  num("budget_ms", c.budget_ms, kBudgetRange);
+  num("infeasible_penalty", c.infeasible_penalty, kFRange);
   // The named parts (src/planner/clonal/README.md): the operator, the fallback, the widening.
   if (auto v = f.get("mutation")) {
     c.mutation = static_cast<MutationOperator>(read_enum(r_, *v, join_path(p, "mutation"), kMutationNames, "mutation operator"));
