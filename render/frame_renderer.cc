@@ -1,7 +1,15 @@
 #include "render/frame_renderer.h"
 
+#include <algorithm>
+
+#include <condition_variable>
+#include <deque>
 #include <exception>
+#include <mutex>
 #include <new>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "render/image/png.h"
 #include "render/offscreen.h"
@@ -15,6 +23,7 @@ void render_frame(const Model& model, const Snapshot& snap, FrameSize size, Rend
   backend.begin(size);
   backend.draw(scene);
   backend.read(out);
+  draw_texts(scene, out);
 }
 
 namespace {
@@ -22,7 +31,9 @@ namespace {
 class OffscreenFrameRenderer final : public FrameRenderer {
  public:
   OffscreenFrameRenderer(const Model& model, FrameSize size, const BackendOptions& options)
-      : model_(model), size_(size), backend_(make_osmesa_backend(options)) {}
+      : model_(model), size_(size), backend_(make_osmesa_backend(options)) {
+    backend_->begin(size_);  // a frame the context cannot hold fails here, before the run
+  }
 
   void write_png(const Snapshot& snap, const std::string& path) override {
     try {
@@ -42,7 +53,118 @@ class OffscreenFrameRenderer final : public FrameRenderer {
   Image image_;  // reused between frames
 };
 
+class ThreadedFramePipeline final : public FramePipeline {
+ public:
+  ThreadedFramePipeline(const Model& model, FrameSize size, int depth)
+      : model_(model), size_(size), depth_(static_cast<std::size_t>(std::max(1, depth))) {
+    BackendOptions options;
+    options.antialias = kDefaultAntiAlias;
+    backend_ = make_osmesa_backend(options);
+    backend_->begin(size_);  // a frame the context cannot hold fails here, before the run
+    writer_ = std::thread([this] { write_loop(); });
+  }
+
+  ~ThreadedFramePipeline() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_writer_.notify_all();
+    writer_.join();
+  }
+
+  void submit(const Snapshot& snap, const std::string& path) override {
+    Image img;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      throw_if_failed();
+      if (!free_.empty()) {
+        img = std::move(free_.back());
+        free_.pop_back();
+      }
+    }
+    try {
+      render_frame(model_, snap, size_, *backend_, img);
+    } catch (const RenderError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw RenderError("frame " + path + ": " + e.what());
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_submitter_.wait(lock, [this] { return queue_.size() < depth_ || !error_.empty(); });
+    throw_if_failed();
+    queue_.push_back({std::move(img), path});
+    wake_writer_.notify_one();
+  }
+
+  void finish() override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_submitter_.wait(lock, [this] { return (queue_.empty() && !busy_) || !error_.empty(); });
+    throw_if_failed();
+  }
+
+ private:
+  struct Job {
+    Image image;
+    std::string path;
+  };
+
+  void throw_if_failed() const {
+    if (!error_.empty()) throw RenderError(error_);
+  }
+
+  void write_loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_writer_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping, and everything queued is written
+      Job job = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      std::string failure;
+      try {
+        write_png_file(job.image, job.path, PngColour::Rgb);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+      lock.lock();
+      busy_ = false;
+      if (!failure.empty() && error_.empty()) {
+        error_ = failure;
+        queue_.clear();  // nothing after a failed frame: the run ends with this error
+      }
+      if (free_.size() < depth_ + 1) free_.push_back(std::move(job.image));
+      wake_submitter_.notify_all();
+    }
+  }
+
+  Model model_;
+  FrameSize size_;
+  std::size_t depth_;
+  std::unique_ptr<RenderBackend> backend_;  // used on the submitting thread only
+  std::mutex mutex_;
+  std::condition_variable wake_writer_, wake_submitter_;
+  std::deque<Job> queue_;
+  std::vector<Image> free_;  // images handed back by the writer, reused (no per-frame allocation)
+  bool busy_ = false;        // the writer holds a job outside the lock
+  bool stop_ = false;
+  std::string error_;        // the first failed write
+  std::thread writer_;       // last: started once everything above exists
+};
+
 }  // namespace
+
+std::unique_ptr<FramePipeline> make_frame_pipeline(const Model& model, FrameSize size, int queue_depth) {
+  if (size.width_px <= 0 || size.height_px <= 0) throw RenderError("frame size must be positive");
+  try {
+    return std::make_unique<ThreadedFramePipeline>(model, size, queue_depth);
+  } catch (const RenderError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RenderError(std::string("cannot start the frame renderer: ") + e.what());
+  }
+}
 
 std::unique_ptr<FrameRenderer> make_frame_renderer(const Model& model, FrameSize size,
                                                    const BackendOptions& options) {

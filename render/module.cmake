@@ -7,7 +7,12 @@
 dmiasim_module(render_scene
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scene/font.cc ${CMAKE_CURRENT_LIST_DIR}/scene/layout.cc
           ${CMAKE_CURRENT_LIST_DIR}/scene/scene.cc ${CMAKE_CURRENT_LIST_DIR}/scene/tessellate.cc
-  DEPS dmiasim::lattice dmiasim::core)
+  DEPS dmiasim::lattice dmiasim::image dmiasim::core)
+# FreeType: render/scene/font.cc is its only includer; without it the bitmap font draws the text.
+if(Freetype_FOUND)
+  target_link_libraries(dmiasim_render_scene PRIVATE Freetype::Freetype)
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/scene/font.cc PROPERTIES COMPILE_DEFINITIONS DMIASIM_HAVE_FREETYPE=1)
+endif()
 dmiasim_module(render_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/image/png.cc ${CMAKE_CURRENT_LIST_DIR}/image/compare.cc
   DEPS dmiasim::image dmiasim::core)

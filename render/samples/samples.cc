@@ -72,6 +72,9 @@ void fill_status(Snapshot& s, long step, int c, int g, const char* planner, doub
   s.generations = g;
   s.planner = planner;
   s.replan_ms = ms;
+  s.has_path = true;
+  s.danger_signals = c - 1;
+  s.event_step = step;
 }
 
 }  // namespace

@@ -8,17 +8,16 @@
 
 namespace dmiasim {
 
-int text_pixel_px(int width_px) { return std::max(1, width_px / kOneLineFontPx); }
+int text_size_px(int width_px) { return std::max(7, (width_px + 31) / 62); }
 
-int text_lines(int width_px) { return width_px >= kOneLineFontPx ? 1 : 2; }
+int text_margin_px(int width_px) { return std::max(2, text_size_px(width_px) / 3); }
 
 int text_strip_px(int width_px) {
-  return (font::kLineHeight * text_lines(width_px) + 4) * text_pixel_px(width_px);
+  return kStripLines * font::line_px(text_size_px(width_px)) + 2 * text_margin_px(width_px);
 }
 
 namespace {
 constexpr int kMinSidePx = 16;
-constexpr int kMaxSidePx = 16384;
 }  // namespace
 
 FrameSize frame_size(const Model& model, const OutputSpec& out) {
@@ -26,11 +25,20 @@ FrameSize frame_size(const Model& model, const OutputSpec& out) {
   const int h_cells = std::max(1, model.height > 0 ? model.height : model.spec.height);
   const long wanted = out.pixels_per_cell > 0 ? static_cast<long>(out.pixels_per_cell) * w_cells
                                               : static_cast<long>(out.frame_width_px);
+  // Both sides within kMaxFrameSidePx, the lattice's aspect ratio kept: a tall lattice (10 x 1000
+  // cells at 800 px wide would be 80,000 rows) gets a narrower frame, never a refused one.
+  int width = static_cast<int>(std::clamp<long>(wanted, kMinSidePx, kMaxFrameSidePx));
+  const auto map_rows = [&](int w) {
+    return static_cast<long>(std::max(1.0, std::round(static_cast<double>(w) * h_cells / w_cells)));
+  };
+  while (width > kMinSidePx && map_rows(width) + text_strip_px(width) > kMaxFrameSidePx) {
+    const double fit = static_cast<double>(kMaxFrameSidePx - text_strip_px(width)) * w_cells / h_cells;
+    width = std::max(kMinSidePx, std::min(width - 1, static_cast<int>(std::floor(fit))));
+  }
   FrameSize size;
-  size.width_px = static_cast<int>(std::clamp<long>(wanted, kMinSidePx, kMaxSidePx));
-  const double map_h = std::round(static_cast<double>(size.width_px) * h_cells / w_cells);
-  size.height_px = static_cast<int>(std::clamp(map_h, 1.0, static_cast<double>(kMaxSidePx))) +
-                   text_strip_px(size.width_px);
+  size.width_px = width;
+  size.height_px = static_cast<int>(std::min<long>(map_rows(width), kMaxFrameSidePx - text_strip_px(width))) +
+                   text_strip_px(width);
   return size;
 }
 

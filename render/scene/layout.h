@@ -8,17 +8,16 @@
 
 namespace dmiasim {
 
-/// Font pixels a status line and the scale bar need side by side (about 72 characters + the bar).
-inline constexpr int kOneLineFontPx = 540;
-/// Size of one font pixel for a frame this wide: whole pixels, as large as one line still fits
-/// (1 px below 1080 px, 2 px below 1620 px, ...), so text stays sharp.
-int text_pixel_px(int width_px);
-/// Lines of status text: 1, or 2 in frames narrower than kOneLineFontPx (the line splits before
-/// "F=").
-int text_lines(int width_px);
-/// Height of the text strip under the lattice: text_lines() lines of 9 font pixels plus a margin of
-/// 2 font pixels above and below.
+/// Nominal text size of a frame this wide: width / 62 px (13 px at 800, 26 px at 1600), at least
+/// 7 px; the text follows the frame size.
+int text_size_px(int width_px);
+/// Lines of text in the strip: the status line, the F line, and the legend's two lines.
+inline constexpr int kStripLines = 4;
+/// Height of the text strip under the lattice: kStripLines lines of font::line_px(text size) and
+/// a margin of a third of the text size above and below.
 int text_strip_px(int width_px);
+/// The margin around the strip's text.
+int text_margin_px(int width_px);
 
 struct FrameLayout {
   int width_px = 0;

@@ -40,25 +40,140 @@ std::string format_number(double v) {
   return buf;
 }
 
-StatusParts status_parts(const Snapshot& snap) {
-  char buf[256];
-  StatusParts p;
-  std::snprintf(buf, sizeof buf, "step %ld  t=%.2fs  c=%d  g=%d", snap.step, snap.time_s,
-                snap.change_counter, snap.generations);
-  p.head = buf;
-  std::snprintf(buf, sizeof buf, "F=%s (d=%s t=%d b=%d)  R=%d", format_number(snap.cost.total).c_str(),
-                format_number(snap.cost.distance).c_str(), snap.cost.turns, snap.cost.clearance,
-                snap.danger.radius);
-  p.tail = buf;
-  if (!snap.planner.empty()) p.tail += "  " + snap.planner;
-  std::snprintf(buf, sizeof buf, "  %.1f ms", snap.replan_ms);
-  p.tail += buf;
-  return p;
+double fade_factor(long event_age_steps) {
+  if (event_age_steps <= 0) return 1.0;
+  return std::max(kFadeFloor, 1.0 - (1.0 - kFadeFloor) * static_cast<double>(event_age_steps) / kFadeSteps);
 }
 
-std::string status_line(const Snapshot& snap) {
-  const StatusParts p = status_parts(snap);
-  return p.head + "  " + p.tail;
+std::string radius_label(const Snapshot& snap) {
+  if (snap.planner.rfind("dmia", 0) == 0) {
+    // Definition 3's R (the danger area drawn); the planner may have widened it to find a path.
+    const int r = snap.danger.radius > 0 ? snap.danger.radius : snap.radius_used;
+    std::string s = "R = " + std::to_string(r);
+    if (snap.radius_used > r) s += " (widened to " + std::to_string(snap.radius_used) + ")";
+    return s;
+  }
+  if (snap.planner == "ais" && snap.radius_used > 0) return "reach = " + std::to_string(snap.radius_used);
+  return "";
+}
+
+std::vector<std::string> status_items(const Snapshot& snap) {
+  char buf[96];
+  std::vector<std::string> items;
+  items.push_back("step " + std::to_string(snap.step));
+  std::snprintf(buf, sizeof buf, "time %.2f s", snap.time_s);
+  items.emplace_back(buf);
+  items.push_back("danger signals " + std::to_string(snap.danger_signals));
+  items.push_back("generations " + std::to_string(snap.generations));
+  if (!snap.planner.empty()) items.push_back("planner " + snap.planner);
+  if (std::string r = radius_label(snap); !r.empty()) items.push_back(std::move(r));
+  if (snap.show_wall_time) {
+    std::snprintf(buf, sizeof buf, "replan %.1f ms", snap.replan_ms);
+    items.emplace_back(buf);
+  }
+  return items;
+}
+
+std::vector<std::string> cost_items(const Snapshot& snap) {
+  std::vector<std::string> items;
+  if (snap.has_path) {
+    const CostWeights& w = snap.weights;
+    items.push_back("F = w_d*distance + w_t*turns + w_c*clearance");
+    items.push_back("= " + format_number(w.distance) + "*" + format_number(snap.cost.distance) + " + " +
+                    format_number(w.turn) + "*" + std::to_string(snap.cost.turns) + " + " +
+                    format_number(w.clearance) + "*" + std::to_string(snap.cost.clearance) + " = " +
+                    format_number(snap.cost.total));
+  } else if (snap.event_step >= 0) {
+    items.emplace_back("no path (the latest plan found none)");
+  }
+  if (snap.waiting) {
+    items.push_back("robot waiting (" + std::to_string(snap.wait_steps) + (snap.wait_steps == 1 ? " step)" : " steps)"));
+  }
+  return items;
+}
+
+namespace {
+std::string joined(const std::vector<std::string>& items, const char* sep) {
+  std::string out;
+  for (const std::string& i : items) out += (out.empty() ? "" : sep) + i;
+  return out;
+}
+}  // namespace
+
+std::string status_line(const Snapshot& snap) { return joined(status_items(snap), "   "); }
+
+std::string cost_line(const Snapshot& snap) {
+  std::vector<std::string> items = cost_items(snap);
+  // The formula and its numbers read as one sentence.
+  if (snap.has_path && items.size() >= 2) {
+    items[0] += " " + items[1];
+    items.erase(items.begin() + 1);
+  }
+  return joined(items, "   ");
+}
+
+std::vector<std::vector<Vec2>> outline_loops(const std::vector<std::vector<Vec2>>& pieces) {
+  struct Edge {
+    Vec2 a, b;
+    bool inner = false;
+  };
+  std::vector<Edge> edges;
+  for (const auto& piece : pieces) {
+    if (piece.size() < 3) continue;
+    double area2 = 0.0;  // counter-clockwise pieces, so that a shared edge runs both ways
+    for (std::size_t i = 0; i < piece.size(); ++i) {
+      const Vec2& p = piece[i];
+      const Vec2& q = piece[(i + 1) % piece.size()];
+      area2 += p.x() * q.y() - q.x() * p.y();
+    }
+    for (std::size_t i = 0; i < piece.size(); ++i) {
+      Vec2 a = piece[i], b = piece[(i + 1) % piece.size()];
+      if (area2 < 0) std::swap(a, b);
+      edges.push_back({a, b});
+    }
+  }
+  double scale = 0.0;
+  for (const Edge& e : edges) scale = std::max({scale, std::abs(e.a.x()), std::abs(e.a.y())});
+  const double eps = 1e-6 * std::max(1.0, scale);  // Box2D keeps floats: shared corners agree to ~1e-7
+  const auto same = [eps](const Vec2& p, const Vec2& q) { return (p - q).cwiseAbs().maxCoeff() <= eps; };
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    for (std::size_t j = i + 1; j < edges.size(); ++j) {
+      if (!edges[j].inner && !edges[i].inner && same(edges[i].a, edges[j].b) && same(edges[i].b, edges[j].a)) {
+        edges[i].inner = edges[j].inner = true;
+      }
+    }
+  }
+  std::vector<std::vector<Vec2>> loops;
+  std::vector<bool> used(edges.size(), false);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (used[i] || edges[i].inner) continue;
+    std::vector<Vec2> loop{edges[i].a};
+    used[i] = true;
+    Vec2 end = edges[i].b;
+    while (!same(end, loop.front())) {
+      std::size_t next = edges.size();
+      for (std::size_t j = 0; j < edges.size(); ++j) {
+        if (!used[j] && !edges[j].inner && same(edges[j].a, end)) {
+          next = j;
+          break;
+        }
+      }
+      if (next == edges.size()) break;  // an open chain (pieces meeting at a T): drawn open
+      loop.push_back(end);
+      used[next] = true;
+      end = edges[next].b;
+    }
+    if (!same(end, loop.front())) loop.push_back(end);
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+void draw_texts(const Scene& scene, image::Raster& img) {
+  for (const Shape& s : scene.shapes) {
+    if (s.kind != DrawKind::Text || s.points.empty()) continue;
+    font::draw_text(img, s.points[0].x, s.points[0].y, s.text, static_cast<int>(s.text_px), s.colour);
+  }
 }
 
 namespace {
@@ -214,6 +329,39 @@ std::vector<Px> circle_points(Px c, float r, int n) {
 
 }  // namespace
 
+namespace {
+
+/// A legend entry: a small picture of what a colour means, and its name.
+enum class Swatch { Square, Line, Dashed, Dot, Ring, Outline };
+struct LegendEntry {
+  Swatch swatch;
+  Rgba colour;
+  std::string label;
+};
+
+std::vector<LegendEntry> legend_entries(const Snapshot& snap, const Palette& pal) {
+  std::vector<LegendEntry> e = {
+      {Swatch::Dot, pal.robot, "robot"},
+      {Swatch::Ring, pal.waiting, "waiting"},
+      {Swatch::Line, pal.path, "path (memory cell)"},
+      {Swatch::Dashed, pal.old_path, "old path"},
+      {Swatch::Line, pal.trail, "trail"},
+      {Swatch::Square, with_alpha(pal.danger_area, 110), "danger area"},
+      {Swatch::Dot, pal.danger_point, "danger point"},
+      {Swatch::Square, pal.moving_cell, "moving obstacle"},
+      {Swatch::Square, pal.static_cell, "static map"},
+      {Swatch::Square, pal.start, "start"},
+      {Swatch::Square, pal.goal, "goal"},
+  };
+  if (snap.sensor_range_m > 0.0) {
+    e.push_back({Swatch::Ring, pal.sensor, "sensor range"});
+    e.push_back({Swatch::Square, with_alpha(pal.unseen_cell, 140), "unseen obstacle"});
+  }
+  return e;
+}
+
+}  // namespace
+
 Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, const Palette& pal) {
   Lattice fallback;
   const Lattice* lat = snap.lattice;
@@ -224,9 +372,12 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
     }
     lat = &fallback;
   }
+  const Lattice* seen = snap.perceived != nullptr && snap.perceived->size() == lat->size() ? snap.perceived : nullptr;
   const FrameLayout l = make_layout(size, lat->width(), lat->height(), lat->cell_m());
   const float cell_px = static_cast<float>(std::min(l.cell_w_px, l.cell_h_px));
   const float px_per_m = static_cast<float>(l.cell_w_px / l.cell_m);
+  const double fade = fade_factor(snap.event_age_steps);
+  const auto faded = [fade](Rgba c) { return with_alpha(c, static_cast<std::uint8_t>(std::lround(c.a * fade))); };
 
   Scene scene;
   scene.width_px = l.width_px;
@@ -234,16 +385,22 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
   scene.background = pal.background;  // the backend's clear colour: Layer::Background
   Builder b(l, scene);
 
-  // Static map cells, then the cells moving bodies occupy now.
+  // Static map cells, then the cells moving bodies occupy now: those the robot sees, and (with a
+  // sensor range) those it cannot see in grey.
   {
     const auto n = static_cast<std::size_t>(lat->size());
-    std::vector<std::uint8_t> stat(n), moving(n);
+    std::vector<std::uint8_t> stat(n), moving(n), unseen(n);
     for (int i = 0; i < lat->size(); ++i) {
-      stat[static_cast<std::size_t>(i)] = lat->is_static(i) ? 1 : 0;
-      moving[static_cast<std::size_t>(i)] = (lat->occupied(i) && !lat->is_static(i)) ? 1 : 0;
+      const auto k = static_cast<std::size_t>(i);
+      stat[k] = lat->is_static(i) ? 1 : 0;
+      const bool dyn = lat->occupied(i) && !lat->is_static(i);
+      const bool visible = seen == nullptr || seen->occupied(i);
+      moving[k] = dyn && visible ? 1 : 0;
+      unseen[k] = dyn && !visible ? 1 : 0;
     }
     b.cell_runs(stat, pal.static_cell, Layer::StaticCells);
     b.cell_runs(moving, pal.moving_cell, Layer::MovingCells);
+    b.cell_runs(unseen, pal.unseen_cell, Layer::MovingCells);
   }
 
   // Grid lines on cell borders, only where a cell is at least 6 px: one pixel wide, on the
@@ -260,7 +417,8 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
   }
 
   // Definition 3: the danger area of point (x0, y0) is every cell with x0-R < x < x0+R and
-  // y0-R < y < y0+R; drawn as the union of those squares.
+  // y0-R < y < y0+R; drawn as the union of those squares. The latest event's, fading on the
+  // step frames after it.
   const int radius = snap.danger.radius;
   if (radius > 0 && !snap.danger.points.empty()) {
     std::vector<std::uint8_t> area(static_cast<std::size_t>(lat->size()), 0);
@@ -271,7 +429,7 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
         }
       }
     }
-    b.cell_runs(area, pal.danger_area, Layer::DangerArea);
+    b.cell_runs(area, faded(pal.danger_area), Layer::DangerArea);
   }
 
   // Start (green) and goal (red) cells.
@@ -288,29 +446,34 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
 
   // The old memory cell: faded and dashed through cell centres.
   b.dashed(b.centres(snap.old_path), std::max(1.5f, 0.18f * cell_px), std::max(4.0f, 0.5f * cell_px),
-           std::max(3.0f, 0.3f * cell_px), pal.old_path, Layer::OldPath);
+           std::max(3.0f, 0.3f * cell_px), faded(pal.old_path), Layer::OldPath);
 
-  // True outlines of the bodies that are not burnt into the static map.
+  // True outlines of the bodies: the union's boundary (a concave body without the inner edges of
+  // its convex pieces). Fixed bodies are burnt into the static map: their outline over their cells.
   const float edge_px = std::max(1.5f, 0.08f * cell_px);
   for (const BodySnapshot& body : snap.bodies) {
-    if (body.fixed || !body.present) continue;
-    const Rgba c = body_colour(pal, body.motion);
-    const Rgba fill = with_alpha(c, pal.body_fill_alpha);
-    for (const auto& piece : body.outline.polygons_m) {
+    if (!body.present) continue;
+    const Layer layer = body.fixed ? Layer::StaticCells : Layer::Bodies;
+    const Rgba c = body.fixed ? pal.static_outline : (body.seen ? body_colour(pal, body.motion) : pal.body_unseen);
+    const Rgba fill = with_alpha(c, body.seen ? pal.body_fill_alpha : static_cast<std::uint8_t>(pal.body_fill_alpha / 2));
+    const auto to_px = [&](const std::vector<Vec2>& pts_m) {
       std::vector<Px> pts;
-      pts.reserve(piece.size());
-      for (const Vec2& p : piece) pts.push_back(l.to_px(p));
-      b.polygon(pts, fill, Layer::Bodies);
-      b.polyline(std::move(pts), edge_px, true, c, Layer::Bodies);
+      pts.reserve(pts_m.size());
+      for (const Vec2& p : pts_m) pts.push_back(l.to_px(p));
+      return pts;
+    };
+    if (!body.fixed) {
+      for (const auto& piece : body.outline.polygons_m) b.polygon(to_px(piece), fill, layer);
     }
+    for (const auto& loop : outline_loops(body.outline.polygons_m)) b.polyline(to_px(loop), edge_px, true, c, layer);
     const auto& centres = body.outline.circle_centres_m;
     const auto& radii = body.outline.circle_radii_m;
     for (std::size_t i = 0; i < centres.size() && i < radii.size(); ++i) {
       const Px cp = l.to_px(centres[i]);
       const float r = static_cast<float>(radii[i]) * px_per_m;
-      b.disc(cp, r, fill, Layer::Bodies);
+      if (!body.fixed) b.disc(cp, r, fill, layer);
       const int n = std::clamp(static_cast<int>(std::ceil(r)), 16, 96);
-      b.polyline(circle_points(cp, r, n), edge_px, true, c, Layer::Bodies);
+      b.polyline(circle_points(cp, r, n), edge_px, true, c, layer);
     }
   }
 
@@ -321,54 +484,144 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
     b.polyline(b.centres(snap.path), std::max(2.0f, 0.3f * cell_px), false, pal.path, Layer::NewPath);
   }
 
-  // Danger points (the path cells found occupied).
+  // Danger points (the path cells found occupied), fading with the area.
   for (Cell p : snap.danger.points) {
-    if (lat->inside(p)) b.disc(b.centre_px(p), std::max(2.5f, 0.3f * cell_px), pal.danger_point, Layer::DangerPoints);
+    if (lat->inside(p)) b.disc(b.centre_px(p), std::max(2.5f, 0.3f * cell_px), faded(pal.danger_point), Layer::DangerPoints);
   }
 
-  // The robot: a disc of its radius with a darker rim.
+  // The sensor range: what the robot can see of moving obstacles.
+  const Px rp = l.to_px(snap.robot_m);
+  if (snap.sensor_range_m > 0.0) {
+    const float r = static_cast<float>(snap.sensor_range_m) * px_per_m;
+    b.polyline(circle_points(rp, r, std::clamp(static_cast<int>(std::ceil(r / 2)), 24, 256)),
+               std::max(1.5f, 0.06f * cell_px), true, pal.sensor, Layer::Sensor);
+  }
+
+  // The robot: a disc of its radius with a darker rim; an amber ring while it waits.
   {
-    const Px rp = l.to_px(snap.robot_m);
     const float r = std::max(2.0f, static_cast<float>(snap.robot_radius_m) * px_per_m);
+    if (snap.waiting) b.disc(rp, r + std::max(2.0f, 0.35f * r), pal.waiting, Layer::Robot);
     b.disc(rp, r, pal.robot_edge, Layer::Robot);
     b.disc(rp, std::max(1.0f, r - std::max(1.0f, 0.2f * r)), pal.robot, Layer::Robot);
   }
 
-  // The strip: the status line on the left (two lines in narrow frames), the scale bar on the
-  // right of the first line.
+  // The strip: the status line (the scale bar at its right), the cost line, the legend. Items
+  // flow left to right and wrap onto the next line; when they need more than kStripLines lines
+  // the text gets smaller, pixel by pixel.
   {
-    const float s = static_cast<float>(text_pixel_px(l.width_px));
-    const int lines = text_lines(l.width_px);
     const float top = static_cast<float>(l.map_height_px);
     b.rect(0.0f, top, static_cast<float>(l.width_px), static_cast<float>(l.height_px), pal.strip, Layer::Strip);
-    const float margin = 2.0f * s;
-    const float text_top = top + 2.0f * s;
-    const float line_px = static_cast<float>(font::kLineHeight) * s;
+    const float margin = static_cast<float>(text_margin_px(l.width_px));
+    const float right = static_cast<float>(l.width_px) - margin;
+    const int lines_room = std::max(1, static_cast<int>((static_cast<float>(l.strip_px) - 2.0f * margin)));
+
+    struct Item {
+      std::string text;
+      const LegendEntry* legend = nullptr;
+      bool new_block = false;  // starts a new line
+      bool alert = false;
+    };
+    const std::vector<LegendEntry> legend = legend_entries(snap, pal);
+    std::vector<Item> items;
+    bool first = true;
+    for (std::string& t : status_items(snap)) {
+      items.push_back({std::move(t), nullptr, first, false});
+      first = false;
+    }
+    first = true;
+    for (std::string& t : cost_items(snap)) {
+      const bool alert = t.rfind("no path", 0) == 0 || t.rfind("robot waiting", 0) == 0;
+      items.push_back({std::move(t), nullptr, first, alert});
+      first = false;
+    }
+    first = true;
+    for (const LegendEntry& e : legend) {
+      items.push_back({e.label, &e, first, false});
+      first = false;
+    }
 
     const double bar_m = nice_length_m(0.15 * l.lattice_w * l.cell_m);
     const float bar_px = static_cast<float>(bar_m) * px_per_m;
-    const std::string label = format_number(bar_m) + " m";
-    const float label_px = static_cast<float>(font::text_width(label)) * s;
-    const float bar_right = static_cast<float>(l.width_px) - margin - label_px - 2.0f * s;
-    const float bar_left = bar_right - bar_px;
-    const float bar_mid = text_top + 3.5f * s;
-    b.rect(bar_left, bar_mid - 0.5f * s, bar_right, bar_mid + 0.5f * s, pal.text, Layer::Overlay);
-    b.rect(bar_left, bar_mid - 2.5f * s, bar_left + s, bar_mid + 2.5f * s, pal.text, Layer::Overlay);
-    b.rect(bar_right - s, bar_mid - 2.5f * s, bar_right, bar_mid + 2.5f * s, pal.text, Layer::Overlay);
-    b.text({bar_right + 2.0f * s, text_top}, label, s, pal.text, Layer::Overlay);
+    const std::string bar_label = format_number(bar_m) + " m";
 
-    // Whole font pixels when the text fits; otherwise shrunk (to at most a quarter) as a last resort.
-    const StatusParts parts = status_parts(snap);
-    std::vector<std::string> rows;
-    if (lines == 1) rows = {parts.head + "  " + parts.tail}; else rows = {parts.head, parts.tail};
-    float tp = s;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const float room_px = (i == 0 ? bar_left - margin : static_cast<float>(l.width_px)) - 2.0f * margin;
-      tp = std::min(tp, room_px / static_cast<float>(font::text_width(rows[i])));
+    // Positions of the items at text size `sz`: returns the lines used.
+    struct Placed {
+      float x = 0;
+      int line = 0;
+    };
+    std::vector<Placed> placed(items.size());
+    const auto flow = [&](int sz, float bar_room) {
+      const float gap = static_cast<float>(sz);  // between items
+      const float sw = 1.4f * static_cast<float>(sz);  // a legend swatch
+      float x = margin;
+      int line = 0;
+      bool any = false;
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const float w = static_cast<float>(font::measure_px(items[i].text, sz)) +
+                        (items[i].legend != nullptr ? sw + 0.4f * static_cast<float>(sz) : 0.0f);
+        const float limit = line == 0 ? right - bar_room : right;
+        if (any && (items[i].new_block || x + w > limit)) {
+          ++line;
+          x = margin;
+        }
+        placed[i] = {x, line};
+        x += w + gap;
+        any = true;
+      }
+      return line + 1;
+    };
+    int sz = text_size_px(l.width_px);
+    const auto bar_room_at = [&](int z) {
+      return bar_px + static_cast<float>(font::measure_px(bar_label, z)) + 3.0f * static_cast<float>(z);
+    };
+    while (sz > 5 && (flow(sz, bar_room_at(sz)) > kStripLines ||
+                      kStripLines * font::line_px(sz) > lines_room)) {
+      --sz;
     }
-    tp = std::max(0.25f, tp);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      b.text({margin, text_top + static_cast<float>(i) * line_px}, rows[i], tp, pal.text, Layer::Overlay);
+    flow(sz, bar_room_at(sz));
+    const float line_h = static_cast<float>(font::line_px(sz));
+    const float fz = static_cast<float>(sz);
+    const float text_top = top + margin;
+
+    // The scale bar at the right end of the first line.
+    {
+      const float label_w = static_cast<float>(font::measure_px(bar_label, sz));
+      const float bar_right = right - label_w - 0.5f * fz;
+      const float bar_left = bar_right - bar_px;
+      const float mid = text_top + 0.5f * line_h;
+      const float t = std::max(1.0f, std::round(fz / 12.0f));
+      b.rect(bar_left, std::round(mid - 0.5f * t), bar_right, std::round(mid - 0.5f * t) + t, pal.text, Layer::Overlay);
+      b.rect(bar_left, std::round(mid - 0.3f * fz), bar_left + t, std::round(mid + 0.3f * fz), pal.text, Layer::Overlay);
+      b.rect(bar_right - t, std::round(mid - 0.3f * fz), bar_right, std::round(mid + 0.3f * fz), pal.text, Layer::Overlay);
+      b.text({bar_right + 0.5f * fz, text_top}, bar_label, fz, pal.text, Layer::Overlay);
+    }
+
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      float x = placed[i].x;
+      const float y = text_top + static_cast<float>(placed[i].line) * line_h;
+      if (y + line_h > static_cast<float>(l.height_px) + 0.5f) break;  // the smallest text still overflows
+      if (const LegendEntry* e = items[i].legend) {
+        const float sw = 1.4f * fz, cy = y + 0.55f * line_h, h = 0.7f * fz;
+        switch (e->swatch) {
+          case Swatch::Square:
+            b.rect(std::round(x), std::round(cy - 0.5f * h), std::round(x + sw), std::round(cy + 0.5f * h), e->colour, Layer::Overlay);
+            break;
+          case Swatch::Line:
+            b.polyline({{x, cy}, {x + sw, cy}}, std::max(1.5f, 0.2f * fz), false, e->colour, Layer::Overlay);
+            break;
+          case Swatch::Dashed:
+            b.dashed({{x, cy}, {x + sw, cy}}, std::max(1.5f, 0.15f * fz), 0.4f * sw, 0.2f * sw, e->colour, Layer::Overlay);
+            break;
+          case Swatch::Dot: b.disc({x + 0.5f * sw, cy}, 0.35f * fz, e->colour, Layer::Overlay); break;
+          case Swatch::Ring:
+          case Swatch::Outline:
+            b.polyline(circle_points({x + 0.5f * sw, cy}, 0.35f * fz, 24), std::max(1.5f, 0.12f * fz), true, e->colour,
+                       Layer::Overlay);
+            break;
+        }
+        x += sw + 0.4f * fz;
+      }
+      b.text({x, y}, items[i].text, fz, items[i].alert ? pal.alert : pal.text, Layer::Overlay);
     }
   }
 

@@ -8,6 +8,7 @@
 
 #include "model/model.h"
 #include "render/scene/layout.h"
+#include "image/raster.h"
 #include "render/scene/types.h"
 #include "sim/snapshot.h"
 
@@ -17,8 +18,8 @@ namespace dmiasim {
 enum class Layer : int {
   Background = 0,  ///< the clear colour (no shapes)
   Grid,            ///< lattice lines, under the cells (backends may cache background + grid)
-  StaticCells,
-  MovingCells,     ///< lattice cells occupied by moving bodies
+  StaticCells,     ///< static map cells, then the true outlines of fixed bodies over them
+  MovingCells,     ///< lattice cells occupied by moving bodies (seen, then unseen)
   DangerArea,
   Endpoints,     ///< start and goal cells
   Trail,
@@ -26,7 +27,8 @@ enum class Layer : int {
   Bodies,        ///< true outlines of non-fixed bodies
   NewPath,
   DangerPoints,
-  Robot,
+  Sensor,        ///< the sensor range around the robot (robot.sensor_range_m > 0)
+  Robot,         ///< the robot (with an amber ring while it waits)
   Strip,         ///< the text strip's background
   Overlay,       ///< text and scale bar
 };
@@ -35,7 +37,8 @@ enum class DrawKind {
   Polygon,   ///< filled convex polygon (points, any orientation)
   Polyline,  ///< stroked line through points, `width_px` wide, round joins
   Circle,    ///< filled disc at points[0] of radius_px
-  Text,      ///< text at points[0] (top-left), glyph pixels of size text_px
+  Text,      ///< text with its line's top-left at points[0], text_px the nominal size (font.h);
+             ///< drawn onto the read-back frame by draw_texts(), not by the GL backend
   Grid,      ///< lattice lines: grid_cols x grid_rows cells from points[0] (top-left) to points[1]
 };
 
@@ -52,7 +55,7 @@ struct Shape {
   bool closed = false;     ///< Polyline: joins the last point to the first
   float radius_px = 0.0f;  ///< Circle
   std::string text;        ///< Text
-  float text_px = 1.0f;    ///< Text: size of one font pixel
+  float text_px = 13.0f;   ///< Text: nominal size in pixels (whole)
   int grid_cols = 0;       ///< Grid: cells across
   int grid_rows = 0;       ///< Grid: cells down
 };
@@ -73,6 +76,11 @@ struct Palette {
   Rgba grid{222, 222, 218, 255};
   Rgba static_cell{58, 60, 68, 255};
   Rgba moving_cell{255, 150, 40, 96};       ///< translucent: the cells under a moving body
+  Rgba unseen_cell{120, 120, 130, 70};      ///< cells of obstacles outside the sensor range
+  Rgba static_outline{175, 185, 210, 255};  ///< a fixed body's true outline over its cells
+  Rgba body_unseen{135, 135, 145, 255};     ///< outline of a body the robot cannot see
+  Rgba sensor{0, 150, 150, 150};            ///< the sensor range circle
+  Rgba waiting{240, 160, 0, 255};           ///< ring around a waiting robot
   Rgba body_static{110, 110, 110, 255};     ///< a scheduled (non-fixed) static body
   Rgba body_moving{230, 100, 0, 255};       ///< Velocity and Waypoints
   Rgba body_dynamic{150, 50, 200, 255};
@@ -89,7 +97,15 @@ struct Palette {
   Rgba goal{215, 35, 35, 255};
   Rgba strip{236, 236, 232, 255};
   Rgba text{28, 28, 28, 255};
+  Rgba alert{190, 20, 20, 255};             ///< "no path"
 };
+
+/// Steps over which the latest event's danger area, danger points and old path fade on step
+/// frames, to kFadeFloor of their alpha, where they stay until the next event.
+inline constexpr int kFadeSteps = 30;
+inline constexpr double kFadeFloor = 0.3;
+/// The alpha factor `event_age_steps` after an event.
+double fade_factor(long event_age_steps);
 
 /// The colour of a body outline by motion kind.
 Rgba body_colour(const Palette& pal, MotionKind kind);
@@ -99,14 +115,28 @@ Rgba body_colour(const Palette& pal, MotionKind kind);
 Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size,
                   const Palette& pal = Palette{});
 
-/// The status line, e.g. "step 16  t=1.60s  c=3  g=26  F=59 (d=46 t=7 b=6)  R=4  dmia  3.2 ms".
+/// The status line, spelled out: "step 16   time 1.60 s   danger signals 2   generations 26
+/// planner dmia   R = 4" (R only for planners that have one; "replan 3.2 ms" only with
+/// output.frame_wall_time). Items joined by three spaces.
 std::string status_line(const Snapshot& snap);
+std::vector<std::string> status_items(const Snapshot& snap);
 
-/// The status line in two halves, "step .. g=26" and "F=59 ... 3.2 ms", for narrow frames.
-struct StatusParts {
-  std::string head, tail;
-};
-StatusParts status_parts(const Snapshot& snap);
+/// The cost line: "F = w_d*distance + w_t*turns + w_c*clearance = 1*46 + 1*7 + 1*6 = 59", or
+/// "no path (the latest plan found none)"; then "robot waiting (5 steps)" while it waits.
+std::string cost_line(const Snapshot& snap);
+std::vector<std::string> cost_items(const Snapshot& snap);
+
+/// "R = 4" for dmia and dmia-repair (the danger radius used), "reach = 4" for ais (its mutation
+/// reach around the via cell, the analogue of R), "" for the planners without one (astar,
+/// dstar-lite).
+std::string radius_label(const Snapshot& snap);
+
+/// The boundary of a union of convex pieces (a concave body's decomposition, a crawler's
+/// squares): every piece edge that another piece does not share, chained into closed loops.
+std::vector<std::vector<Vec2>> outline_loops(const std::vector<std::vector<Vec2>>& pieces);
+
+/// Draws every Text shape of `scene` onto `img` (after the backend's read()).
+void draw_texts(const Scene& scene, image::Raster& img);
 
 /// A number as the status line prints it: an integer when it is one, else one decimal.
 std::string format_number(double v);

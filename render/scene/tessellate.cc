@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "render/scene/font.h"
 
 namespace dmiasim {
 
@@ -165,45 +164,6 @@ void polyline(std::vector<Vertex>& out, const Shape& s, bool feather) {
   for (std::size_t i : sharp) disc(out, p[i], half_w, s.colour, feather);
 }
 
-void text(std::vector<Vertex>& out, const Shape& s) {
-  const float px = s.text_px;
-  const float x0 = s.points[0].x, y0 = s.points[0].y;
-  // One quad per maximal run of a glyph row, grown downwards while the rows below repeat it.
-  for (std::size_t k = 0; k < s.text.size(); ++k) {
-    const char ch = s.text[k];
-    const float gx = x0 + static_cast<float>(k * font::kAdvance) * px;
-    std::uint8_t done[font::kGlyphH] = {};  // bits already covered, per row
-    for (int row = 0; row < font::kGlyphH; ++row) {
-      const std::uint8_t bits = font::glyph_row(ch, row);
-      int col = 0;
-      while (col < font::kGlyphW) {
-        const auto bit = static_cast<std::uint8_t>(1u << (font::kGlyphW - 1 - col));
-        if (!(bits & bit) || (done[row] & bit)) {
-          ++col;
-          continue;
-        }
-        std::uint8_t run = 0;
-        const int c0 = col;
-        while (col < font::kGlyphW && (bits & (1u << (font::kGlyphW - 1 - col)))) {
-          run = static_cast<std::uint8_t>(run | (1u << (font::kGlyphW - 1 - col)));
-          ++col;
-        }
-        // The run as a whole row segment: grow while the next row has exactly these bits set
-        // with its neighbours clear (so the next row's own runs stay maximal).
-        const auto left = static_cast<std::uint8_t>((run << 1) & 0x1F), right = static_cast<std::uint8_t>(run >> 1);
-        const auto edge = static_cast<std::uint8_t>((left | right) & ~run);
-        int r1 = row + 1;
-        while (r1 < font::kGlyphH && (font::glyph_row(ch, r1) & (run | edge)) == run) {
-          done[r1] = static_cast<std::uint8_t>(done[r1] | run);
-          ++r1;
-        }
-        quad(out, gx + static_cast<float>(c0) * px, y0 + static_cast<float>(row) * px,
-             gx + static_cast<float>(col) * px, y0 + static_cast<float>(r1) * px, s.colour);
-      }
-    }
-  }
-}
-
 /// The grid as one 1 px quad per line (backends that cannot draw DrawKind::Grid in one go).
 void grid(std::vector<Vertex>& out, const Shape& s) {
   if (s.points.size() < 2 || s.grid_cols <= 0 || s.grid_rows <= 0) return;
@@ -230,9 +190,7 @@ void tessellate(const Shape& s, std::vector<Vertex>& out, TessellateOptions opt)
     case DrawKind::Circle:
       if (!s.points.empty()) disc(out, s.points[0], s.radius_px, s.colour, opt.feather);
       break;
-    case DrawKind::Text:
-      if (!s.points.empty()) text(out, s);
-      break;
+    case DrawKind::Text: break;  // composited onto the read-back frame (draw_texts, font.h)
     case DrawKind::Grid: grid(out, s); break;
   }
 }

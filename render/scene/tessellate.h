@@ -1,5 +1,6 @@
 // Scene -> triangles, the only geometry the backend draws: polygons as fans, lines as mitred
-// strips, circles as fans, text as one quad per rectangle of glyph pixels.
+// strips, circles as fans. Text makes no triangles: it is antialiased coverage from the font,
+// blended onto the frame after readback (draw_texts in scene.h).
 //
 // With `feather`, lines and circles get a 1 px fringe whose alpha falls to 0 (analytic
 // antialiasing: smooth edges from a single-sample framebuffer). Cell rectangles and text sit on

@@ -1,6 +1,7 @@
 #include "app/compare_command.h"
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <exception>
 #include <filesystem>
@@ -43,8 +44,14 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
       return kExitBadInput;
     }
     if (!o.quiet) {
-      co.progress = [&err](std::size_t done, std::size_t total) {
-        err << "\rdmiasim compare: run " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+      // On a terminal one line redrawn in place; in a log or a pipe one line per finished run.
+      const bool tty = &err == &std::cerr && ::isatty(STDERR_FILENO) != 0;
+      co.progress = [&err, tty](std::size_t done, std::size_t total) {
+        if (tty) {
+          err << "\rdmiasim compare: run " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+        } else {
+          err << "dmiasim compare: run " << done << "/" << total << "\n" << std::flush;
+        }
       };
     }
     const CompareResult res = run_compare(co);

@@ -2,6 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -39,6 +42,37 @@ std::string joined_planners() {
   for (const auto& n : planner_names()) s += (s.empty() ? "" : ", ") + n;
   return s;
 }
+
+/// `run` with frames on a terminal: one line on stderr, redrawn in place at most 10 times a
+/// second, ended with a newline. Not on a terminal (a log, a pipe) it prints nothing.
+class FrameProgress {
+ public:
+  FrameProgress(bool on, long max_steps) : on_(on && ::isatty(STDERR_FILENO) != 0), max_steps_(max_steps) {}
+  ~FrameProgress() { end(); }
+  /// Ends the redrawn line, so that what follows starts on a line of its own.
+  void end() {
+    if (drawn_) std::fputc('\n', stderr);
+    drawn_ = false;
+  }
+  void frame(long step) {
+    ++frames_;
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (drawn_ && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    drawn_ = true;
+    std::fprintf(stderr, "\rdmiasim run: step %ld of at most %ld, %ld frame%s\033[K", step, max_steps_, frames_,
+                 frames_ == 1 ? "" : "s");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool on_;
+  long max_steps_;
+  long frames_ = 0;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
 
 }  // namespace
 
@@ -110,11 +144,17 @@ int run_scenario(const RunOptions& o) {
     oo.frames = frames;
     oo.dump_lattice = o.dump_lattice || spec.output.dump_lattice;
     oo.version = DMIASIM_VERSION;
+    FrameProgress progress(frames != FramesMode::None && !o.quiet, spec.max_steps);
 #ifdef DMIASIM_HAVE_RENDER
-    std::unique_ptr<FrameRenderer> renderer;  // none at all when frames are none
+    // None at all when frames are none. PNGs are encoded and written on a second thread.
+    std::unique_ptr<FramePipeline> renderer;
     if (frames != FramesMode::None) {
-      renderer = make_frame_renderer(*model, frame_size(*model, spec.output));
-      oo.frame_writer = [&renderer](const Snapshot& snap, const std::string& path) { renderer->write_png(snap, path); };
+      renderer = make_frame_pipeline(*model, frame_size(*model, spec.output));
+      oo.frame_writer = [&renderer, &progress](const Snapshot& snap, const std::string& path) {
+        renderer->submit(snap, path);
+        progress.frame(snap.step);
+      };
+      oo.frame_sync = [&renderer] { renderer->finish(); };
     }
 #endif
     Simulation sim(*model, std::move(planner));
@@ -122,6 +162,7 @@ int run_scenario(const RunOptions& o) {
     // the outputs are still finished and moved into place, and the exit code is 128 + signal.
     install_interrupt_handlers();
     const nlohmann::json summary = run_and_write(sim, oo);
+    progress.end();
 
     const SimState& s = sim.state();
     if (!o.quiet) {

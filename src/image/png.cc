@@ -1,5 +1,6 @@
 #include "image/png.h"
 
+#include <libdeflate.h>
 #include <png.h>
 
 #include <algorithm>
@@ -15,7 +16,7 @@
 namespace dmiasim::image {
 namespace {
 
-// Plain data shared with libpng's callbacks; nothing here has a destructor, so a longjmp out of
+// Plain data shared with libpng's callbacks (the map encoder and readers); nothing here has a destructor, so a longjmp out of
 // libpng can never skip one.
 struct ErrorState {
   char message[256] = "";
@@ -64,48 +65,47 @@ void on_flush(png_structp png) {
   }
 }
 
-// The only frame with setjmp: C types only, and no variable changes between setjmp and longjmp.
-bool encode_rows(Sink* sink, ErrorState* err, png_bytep* rows, int w, int h, int in_channels,
-                 bool rgb_out) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, on_error, on_warning);
-  if (png == nullptr) {
-    std::snprintf(err->message, sizeof err->message, "libpng could not start a writer");
-    return false;
+// ---- the frame writer: the PNG container written here, its deflate stream by libdeflate -----
+// libpng cannot use libdeflate, and zlib's level 1 was two thirds of a frame's cost (render/README.md):
+// so frames get our own IHDR / IDAT / IEND with libdeflate's zlib stream and CRC-32. One IDAT
+// chunk per frame (a frame's compressed size is far below the 2^31 chunk limit).
+
+constexpr int kDeflateLevel = 1;  // measured in bench/render_bench.cc (BM_EncodePng)
+
+struct CompressorDeleter {
+  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+};
+
+/// Per-thread scratch: the compressor and the buffers, kept between frames (no page faults from
+/// fresh 2 MB allocations per frame).
+struct FrameScratch {
+  std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor;
+  std::vector<std::uint8_t> filtered;  // rows, each a filter byte + pixels
+  std::vector<std::uint8_t> png;       // the whole file
+};
+
+FrameScratch& scratch() {
+  thread_local FrameScratch s;
+  if (!s.compressor) {
+    s.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
+    if (!s.compressor) throw ImageError("PNG encoding: libdeflate could not allocate a compressor");
   }
-  png_infop info = png_create_info_struct(png);
-  if (info == nullptr) {
-    png_destroy_write_struct(&png, nullptr);
-    std::snprintf(err->message, sizeof err->message, "libpng could not start a writer");
-    return false;
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return false;
-  }
-  png_set_write_fn(png, sink, on_write, on_flush);
-  png_set_compression_level(png, 1);                           // PITFALLS: level 1 ...
-  png_set_compression_buffer_size(png, 1u << 17);              // one IDAT per 128 KiB, not per 8 KiB: ~4% per frame
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);    // ... with the UP filter only
-  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
-               rgb_out ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-  png_write_info(png, info);
-  if (rgb_out && in_channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER);  // drops alpha bytes
-  png_write_image(png, rows);
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return true;
+  return s;
 }
 
-std::vector<png_bytep> row_pointers(const Raster& img) {
-  const std::size_t stride = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.channels);
-  std::vector<png_bytep> rows(static_cast<std::size_t>(img.height));
-  auto* base = const_cast<std::uint8_t*>(img.data.data());  // libpng reads rows, never writes them
-  for (int y = 0; y < img.height; ++y) {
-    const int src = img.bottom_up ? img.height - 1 - y : y;
-    rows[static_cast<std::size_t>(y)] = base + static_cast<std::size_t>(src) * stride;
-  }
-  return rows;
+void put_u32(std::uint8_t* p, std::uint32_t v) {
+  p[0] = static_cast<std::uint8_t>(v >> 24);
+  p[1] = static_cast<std::uint8_t>(v >> 16);
+  p[2] = static_cast<std::uint8_t>(v >> 8);
+  p[3] = static_cast<std::uint8_t>(v);
+}
+
+/// Appends a chunk whose data is already at out[at + 8, at + 8 + len): length, type, CRC.
+void close_chunk(std::vector<std::uint8_t>& out, std::size_t at, const char type[4], std::size_t len) {
+  put_u32(out.data() + at, static_cast<std::uint32_t>(len));
+  std::memcpy(out.data() + at + 4, type, 4);
+  const auto crc = static_cast<std::uint32_t>(libdeflate_crc32(0, out.data() + at + 4, len + 4));
+  put_u32(out.data() + at + 8 + len, crc);
 }
 
 void check_image(const Raster& img, PngColour colour, const std::string& what) {
@@ -119,57 +119,100 @@ void check_image(const Raster& img, PngColour colour, const std::string& what) {
   }
 }
 
-void encode_to(Sink& sink, const Raster& img, PngColour colour, const std::string& what) {
-  check_image(img, colour, what);
-  std::vector<png_bytep> rows = row_pointers(img);
-  ErrorState err;
-  if (!encode_rows(&sink, &err, rows.data(), img.width, img.height, img.channels,
-                   colour == PngColour::Rgb)) {
-    std::string msg = what + ": " + err.message;
-    if (sink.write_errno != 0) msg += std::string(" (") + std::strerror(sink.write_errno) + ")";
-    throw ImageError(msg);
+/// Filter UP on every row (PITFALLS: the filter choice costs more than the level), alpha dropped
+/// for RGB output, rows top first whatever the storage order.
+void filter_rows(const Raster& img, int out_channels, std::vector<std::uint8_t>& f) {
+  const auto w = static_cast<std::size_t>(img.width);
+  const auto h = static_cast<std::size_t>(img.height);
+  const auto in_c = static_cast<std::size_t>(img.channels);
+  const auto oc = static_cast<std::size_t>(out_channels);
+  const std::size_t row_out = 1 + w * oc;
+  f.resize(row_out * h);
+  const std::uint8_t* prev = nullptr;
+  for (std::size_t y = 0; y < h; ++y) {
+    const std::size_t src_row = img.bottom_up ? h - 1 - y : y;
+    const std::uint8_t* src = img.data.data() + src_row * w * in_c;
+    std::uint8_t* dst = f.data() + y * row_out;
+    dst[0] = 2;  // UP
+    std::uint8_t* px = dst + 1;
+    if (in_c == oc) {
+      if (prev == nullptr) {
+        std::memcpy(px, src, w * oc);
+      } else {
+        for (std::size_t i = 0; i < w * oc; ++i) px[i] = static_cast<std::uint8_t>(src[i] - prev[i]);
+      }
+    } else {  // RGBA in, RGB out
+      if (prev == nullptr) {
+        for (std::size_t x = 0; x < w; ++x) {
+          px[3 * x] = src[4 * x];
+          px[3 * x + 1] = src[4 * x + 1];
+          px[3 * x + 2] = src[4 * x + 2];
+        }
+      } else {
+        for (std::size_t x = 0; x < w; ++x) {
+          px[3 * x] = static_cast<std::uint8_t>(src[4 * x] - prev[4 * x]);
+          px[3 * x + 1] = static_cast<std::uint8_t>(src[4 * x + 1] - prev[4 * x + 1]);
+          px[3 * x + 2] = static_cast<std::uint8_t>(src[4 * x + 2] - prev[4 * x + 2]);
+        }
+      }
+    }
+    prev = src;  // UP filters against the unfiltered pixels of the row above (the source's)
   }
 }
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
+/// The whole PNG file of `img` in s.png.
+void encode_frame(const Raster& img, PngColour colour, const std::string& what, FrameScratch& s) {
+  check_image(img, colour, what);
+  const int oc = colour == PngColour::Rgb ? 3 : 4;
+  filter_rows(img, oc, s.filtered);
+  const std::size_t bound = libdeflate_zlib_compress_bound(s.compressor.get(), s.filtered.size());
+  static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  const std::size_t ihdr_at = 8, idat_at = ihdr_at + 12 + 13;
+  s.png.resize(idat_at + 12 + bound + 12);
+  std::uint8_t* p = s.png.data();
+  std::memcpy(p, kSignature, 8);
+  std::uint8_t* ihdr = p + ihdr_at + 8;
+  put_u32(ihdr, static_cast<std::uint32_t>(img.width));
+  put_u32(ihdr + 4, static_cast<std::uint32_t>(img.height));
+  ihdr[8] = 8;                   // bit depth
+  ihdr[9] = oc == 3 ? 2 : 6;     // colour type: RGB or RGBA
+  ihdr[10] = ihdr[11] = ihdr[12] = 0;  // deflate, adaptive filtering, no interlace
+  close_chunk(s.png, ihdr_at, "IHDR", 13);
+  const std::size_t zlen = libdeflate_zlib_compress(s.compressor.get(), s.filtered.data(), s.filtered.size(),
+                                                    s.png.data() + idat_at + 8, bound);
+  if (zlen == 0) throw ImageError(what + ": libdeflate could not compress the frame");
+  close_chunk(s.png, idat_at, "IDAT", zlen);
+  const std::size_t iend_at = idat_at + 12 + zlen;
+  close_chunk(s.png, iend_at, "IEND", 0);
+  s.png.resize(iend_at + 12);
+}
 
 }  // namespace
 
 std::vector<std::uint8_t> encode_png(const Raster& img, PngColour colour) {
-  std::vector<std::uint8_t> out;
-  out.reserve(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) / 4 + 1024);
-  Sink sink;
-  sink.bytes = &out;
-  encode_to(sink, img, colour, "PNG encoding");
-  return out;
+  FrameScratch& s = scratch();
+  encode_frame(img, colour, "PNG encoding", s);
+  return s.png;
 }
 
 void write_png_file(const Raster& img, const std::string& path, PngColour colour) {
   const std::string tmp = path + ".tmp";
   const std::string what = "cannot write frame " + path;
+  FrameScratch& s = scratch();
+  encode_frame(img, colour, what, s);  // before the file exists: a bad image leaves nothing
   std::FILE* raw = std::fopen(tmp.c_str(), "wb");
   if (raw == nullptr) {
     throw ImageError(what + ": cannot create " + tmp + ": " + std::strerror(errno));
   }
-  std::unique_ptr<std::FILE, FileCloser> file(raw);
-  std::setvbuf(raw, nullptr, _IOFBF, 1 << 20);  // fewer, larger writes
-  try {
-    Sink sink;
-    sink.file = raw;
-    encode_to(sink, img, colour, what);
-    if (std::fflush(raw) != 0) throw ImageError(what + ": " + std::strerror(errno));
-  } catch (...) {
-    file.reset();
-    std::remove(tmp.c_str());
-    throw;
-  }
+  std::setvbuf(raw, nullptr, _IONBF, 0);  // one write of the whole file
+  errno = 0;
+  int err = 0;
+  if (std::fwrite(s.png.data(), 1, s.png.size(), raw) != s.png.size()) err = errno != 0 ? errno : EIO;
   // Disk-full errors can surface only when the stream is closed.
-  if (std::fclose(file.release()) != 0) {
-    const int e = errno;
+  if (std::fclose(raw) != 0 && err == 0) err = errno != 0 ? errno : EIO;
+  if (err != 0) {
     std::remove(tmp.c_str());
-    throw ImageError(what + ": closing " + tmp + ": " + std::strerror(e));
+    throw ImageError(what + ": writing " + tmp + ": " + std::strerror(err));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;

@@ -1,5 +1,7 @@
-// PNG files (libpng; this module is its only includer). The writer is tuned for frames: zlib
-// level 1 and the UP filter only, which measured 3-4x faster than the defaults for flat frames.
+// PNG files (libpng and libdeflate; this module is the only includer of both). Frames are written
+// by our own PNG container (IHDR, one IDAT, IEND) around a libdeflate zlib stream at level 1 with
+// the UP filter on every row: libpng cannot use libdeflate, and its zlib was most of a frame's cost.
+// Maps are encoded and every PNG is read with libpng.
 // The map reader keeps 16-bit samples and reports where in the file a damaged PNG stops.
 #pragma once
 

@@ -1239,11 +1239,12 @@ class Loader {
   }
 
   void read_output(const YAML::Node& n, OutputSpec& o) {
-    Fields f(r_, n, "output", {"frames", "frame_width_px", "pixels_per_cell", "dump_lattice"});
+    Fields f(r_, n, "output", {"frames", "frame_width_px", "pixels_per_cell", "dump_lattice", "frame_wall_time"});
     if (auto v = f.get("frames")) o.frames = static_cast<FramesMode>(read_enum(r_, *v, "output.frames", kFramesNames, "frames mode"));
     if (auto v = f.get("frame_width_px")) o.frame_width_px = read_int32(r_, *v, "output.frame_width_px", 16, 16384);
     if (auto v = f.get("pixels_per_cell")) o.pixels_per_cell = read_int32(r_, *v, "output.pixels_per_cell", 0, 256);
     if (auto v = f.get("dump_lattice")) o.dump_lattice = read_bool(r_, *v, "output.dump_lattice");
+    if (auto v = f.get("frame_wall_time")) o.frame_wall_time = read_bool(r_, *v, "output.frame_wall_time");
   }
 
   void read_expect(const YAML::Node& n, ExpectSpec& e) {
@@ -1538,7 +1539,8 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},
                  {"frame_width_px", s.output.frame_width_px},
                  {"pixels_per_cell", s.output.pixels_per_cell},
-                 {"dump_lattice", s.output.dump_lattice}};
+                 {"dump_lattice", s.output.dump_lattice},
+                 {"frame_wall_time", s.output.frame_wall_time}};
   json ex = json::object();
   if (s.expect.outcome) ex["outcome"] = *s.expect.outcome;
   if (s.expect.collisions_max) ex["collisions_max"] = *s.expect.collisions_max;

@@ -163,6 +163,7 @@ struct OutputSpec {
   int frame_width_px = 800;  ///< frame width; height follows the lattice's aspect ratio
   int pixels_per_cell = 0;   ///< if > 0, overrides frame_width_px
   bool dump_lattice = false;
+  bool frame_wall_time = false;  ///< print the planner's wall time in frames (then runs differ)
 };
 
 struct ExpectSpec {

@@ -157,6 +157,12 @@ void RunWriter::close_files() {
 RunWriter::~RunWriter() {
   close_files();
   if (!finished_) {
+    if (opt_.frame_sync) {
+      try {
+        opt_.frame_sync();  // no frame may still be written into the folder removed below
+      } catch (...) {
+      }
+    }
     std::error_code ec;
     fs::remove_all(tmp_dir_, ec);
   }
@@ -191,6 +197,7 @@ void RunWriter::on_step(const Simulation& sim) {
 }
 
 nlohmann::json RunWriter::finish(const Simulation& sim) {
+  if (opt_.frame_sync) opt_.frame_sync();  // every frame on disk (or its error) before the summary
   nlohmann::json summary = summary_json(sim, opt_.version);
   const std::string path = tmp_dir_ + "/summary.json";
   std::FILE* f = open_or_throw(path);

@@ -32,6 +32,10 @@ struct OutputOptions {
   bool dump_lattice = false;
   std::string version;        ///< program version for summary.json
   FrameWriter frame_writer;   ///< required when frames != None
+  /// Optional: waits until every frame given to frame_writer is on disk (a writer that encodes on
+  /// another thread) and throws its failure. Called before summary.json is written, and before
+  /// the temporary folder is removed after a failure (then its exception is dropped).
+  std::function<void()> frame_sync;
 };
 
 /// "out/<scenario name>".

@@ -312,11 +312,14 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
   const SimState& s = state_;
   Snapshot snap;
   snap.lattice = &s.lattice;
+  snap.sensor_range_m = model_.spec.robot.sensor_range_m;
+  if (snap.sensor_range_m > 0.0) snap.perceived = &s.perceived;
   snap.step = s.step;
   snap.time_s = s.time_s;
   snap.is_event = event != nullptr;
   snap.event_index = event != nullptr ? event->index : -1;
   snap.change_counter = static_cast<int>(s.danger_signals) + 1;
+  snap.danger_signals = s.danger_signals;
   snap.bodies.resize(static_cast<std::size_t>(world_->body_count()));
   for (int i = 0; i < world_->body_count(); ++i) {
     BodySnapshot& b = snap.bodies[static_cast<std::size_t>(i)];
@@ -327,24 +330,42 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
     b.fixed = om.fixed;
     b.present = world_->body(i).present;
     if (b.present) world_->outline(i, b.outline);
+    // Fixed bodies are part of the static map, which the robot always knows.
+    if (snap.sensor_range_m > 0.0 && !b.fixed && static_cast<std::size_t>(i) < s.body_cells.size()) {
+      const auto& cells = s.body_cells[static_cast<std::size_t>(i)];
+      b.seen = std::any_of(cells.begin(), cells.end(), [this](int c) { return perceivable(c); });
+    }
   }
   snap.robot_m = s.robot_m;
   snap.robot_radius_m = model_.spec.robot.radius_m;
   snap.trail_m = s.trail_m;
+  // Held still during the last step: the trail's last positions repeat (the next cell was
+  // occupied, or there is no path). The robot's own wait counters replace this once SimState has them.
+  if (s.outcome != Outcome::Reached) {
+    std::size_t i = s.trail_m.size();
+    while (i >= 2 && s.trail_m[i - 1] == s.trail_m[i - 2]) --i;
+    snap.wait_steps = static_cast<long>(s.trail_m.size() - std::min(i, s.trail_m.size()));
+    snap.waiting = snap.wait_steps > 0 || !s.last_plan_ok;
+  }
   snap.start = model_.spec.robot.start;
   snap.goal = model_.spec.robot.goal;
   if (!s.memory.empty()) {
     snap.path.assign(s.memory.begin() + static_cast<std::ptrdiff_t>(s.path_index), s.memory.end());
   }
+  // The latest event (this one on an event frame) stays in step frames until the next one.
   const PlanEvent* last = event != nullptr ? event : (events_.empty() ? nullptr : &events_.back());
-  if (event != nullptr) {
-    snap.old_path = event->old_path;
-    snap.danger = event->danger;
-  }
+  snap.weights = model_.spec.cost.weights;
+  snap.show_wall_time = model_.spec.output.frame_wall_time;
   if (last != nullptr) {
+    snap.old_path = last->old_path;
+    snap.danger = last->danger;
+    snap.event_step = last->step;
+    snap.event_age_steps = s.step - last->step;
+    snap.has_path = has_path(last->result.status);
     snap.cost = last->result.cost;
     snap.planner = last->planner;
     snap.generations = last->result.generations;
+    snap.radius_used = last->result.radius_used;
     snap.replan_ms = last->result.wall_ms;
   }
   return snap;

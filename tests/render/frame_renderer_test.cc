@@ -1,5 +1,6 @@
 // The renderer as the simulation uses it: frame_size, make_frame_renderer, write_png.
 #include "render/frame_renderer.h"
+#include "render/scene/layout.h"
 
 #include <gtest/gtest.h>
 
@@ -39,7 +40,7 @@ TEST_F(RenderFrameRendererTest, SameSnapshotTwiceGivesByteIdenticalPng) {
   out.pixels_per_cell = 20;
   const FrameSize size = frame_size(f.model, out);
   EXPECT_EQ(size.width_px, 320);
-  EXPECT_EQ(size.height_px, 262);
+  EXPECT_EQ(size.height_px, 240 + text_strip_px(320));
   auto renderer = make_frame_renderer(f.model, size);
   renderer->write_png(f.snap, (dir_ / "a.png").string());
   renderer->write_png(f.snap, (dir_ / "b.png").string());
@@ -51,7 +52,7 @@ TEST_F(RenderFrameRendererTest, SameSnapshotTwiceGivesByteIdenticalPng) {
   EXPECT_EQ(a, slurp(dir_ / "c.png"));
   const Image img = read_png_file((dir_ / "a.png").string());
   EXPECT_EQ(img.width, 320);
-  EXPECT_EQ(img.height, 262);
+  EXPECT_EQ(img.height, 280);
   EXPECT_EQ(img.channels, 3);
   EXPECT_EQ(img.at(7 * 20 + 10, 240 - 2 * 20 - 10), Palette{}.static_cell);  // wall cell (7,2)
   EXPECT_FALSE(fs::exists(dir_ / "a.png.tmp"));
@@ -59,7 +60,7 @@ TEST_F(RenderFrameRendererTest, SameSnapshotTwiceGivesByteIdenticalPng) {
 
 TEST_F(RenderFrameRendererTest, DifferentSnapshotsGiveDifferentFrames) {
   samples::SampleFrame f = samples::handmade();
-  auto renderer = make_frame_renderer(f.model, {320, 262});
+  auto renderer = make_frame_renderer(f.model, {320, 280});
   renderer->write_png(f.snap, (dir_ / "a.png").string());
   f.snap.step = 17;
   renderer->write_png(f.snap, (dir_ / "b.png").string());
@@ -81,6 +82,49 @@ TEST_F(RenderFrameRendererTest, MissingFolderIsARenderErrorAndNoFile) {
   // The renderer still works afterwards.
   renderer->write_png(f.snap, (dir_ / "ok.png").string());
   EXPECT_TRUE(fs::exists(dir_ / "ok.png"));
+}
+
+// The pipeline (PNG encoding on a writer thread) writes the same bytes as the direct renderer,
+// every frame in place under its own name once finish() returns.
+TEST_F(RenderFrameRendererTest, PipelineWritesTheSameFilesInOrder) {
+  samples::SampleFrame f = samples::handmade();
+  const FrameSize size{320, 280};
+  auto direct = make_frame_renderer(f.model, size);
+  auto pipe = make_frame_pipeline(f.model, size, /*queue_depth=*/2);
+  for (int k = 0; k < 6; ++k) {
+    f.snap.step = k;
+    const std::string name = "step_" + std::to_string(k) + ".png";
+    direct->write_png(f.snap, (dir_ / ("direct_" + name)).string());
+    pipe->submit(f.snap, (dir_ / name).string());
+  }
+  pipe->finish();
+  for (int k = 0; k < 6; ++k) {
+    const std::string name = "step_" + std::to_string(k) + ".png";
+    EXPECT_EQ(slurp(dir_ / name), slurp(dir_ / ("direct_" + name))) << name;
+  }
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().extension(), ".png") << e.path();
+}
+
+// A failed write (the folder is missing) stops the pipeline: the next submit or finish throws
+// the RenderError naming the file, and no file or temporary file is left behind.
+TEST_F(RenderFrameRendererTest, PipelineFailureIsThrownAndLeavesNothing) {
+  const samples::SampleFrame f = samples::tiny();
+  auto pipe = make_frame_pipeline(f.model, {100, 100 * 3 / 4 + text_strip_px(100)});
+  const fs::path bad = dir_ / "missing" / "step_00001.png";
+  pipe->submit(f.snap, bad.string());
+  bool thrown = false;
+  try {
+    for (int k = 0; k < 50; ++k) pipe->submit(f.snap, (dir_ / ("late_" + std::to_string(k) + ".png")).string());
+    pipe->finish();
+  } catch (const RenderError& e) {
+    thrown = true;
+    EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(thrown);
+  EXPECT_THROW(pipe->finish(), RenderError);  // stays failed
+  EXPECT_FALSE(fs::exists(dir_ / "missing"));
+  // In order: nothing submitted after the failed frame was written.
+  for (const auto& e : fs::directory_iterator(dir_)) ADD_FAILURE() << "left behind: " << e.path();
 }
 
 TEST_F(RenderFrameRendererTest, BadSizeIsARenderError) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "render/frame_renderer.h"
 #include "render/image/png.h"
 #include "render/scene/layout.h"
 
@@ -54,11 +55,11 @@ class RunFrames : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   /// Runs `env ENV dmiasim run ARGS -q` with `exec`, so a signal in dmiasim is seen as one.
-  Child run(const std::vector<std::string>& args, const std::string& env = "") const {
+  Child run(const std::vector<std::string>& args, const std::string& env = "", bool quiet = true) const {
     std::string cmd = "exec env ";  // built by appends: GCC 12's -Wrestrict false positive on "..." + str
     cmd.append(env).append(" ").append(quote(DMIASIM_BIN)).append(" run");
     for (const std::string& a : args) cmd.append(" ").append(quote(a));
-    cmd.append(" -q 2>").append(quote((dir_ / "stderr.txt").string())).append(" >/dev/null");
+    cmd.append(quiet ? " -q" : "").append(" 2>").append(quote((dir_ / "stderr.txt").string())).append(" >/dev/null");
     const int status = std::system(cmd.c_str());
     Child c;
     c.exited = WIFEXITED(status);
@@ -126,15 +127,20 @@ TEST_F(RunFrames, BadFrameSizeIsBadInputAndWritesNothing) {
   EXPECT_TRUE(folders().empty());
 }
 
-// 16384 px wide on a square lattice needs 16384 + strip rows: more than llvmpipe's renderbuffer
-// limit. The renderer refuses it with a message; the run exits 3 and leaves no output folder.
-TEST_F(RunFrames, FrameBeyondTheGlLimitIsAClearErrorNotACrash) {
-  const Child c = run({kFig7, "--out", (dir_ / "big").string(), "--frames", "events", "--frame-width", "16384"});
+// Issue 11, class 7: a valid 10 x 1000 lattice with the default frames (800 px wide) would need
+// 80,000 rows, past the GL limit; the frame is made narrower instead (aspect ratio kept) and the
+// run succeeds. 16384 px wide on a square lattice likewise fits within 16384 rows.
+TEST_F(RunFrames, TallLatticeGetsFramesWithinTheGlLimit) {
+  const fs::path file = dir_ / "tall.yaml";
+  std::ofstream(file) << "name: tall\nlattice: {width: 10, height: 1000, cell_m: 1.0}\n"
+                         "robot: {start: [1, 1], goal: [8, 990], speed_mps: 1.0}\n"
+                         "max_steps: 2\noutput: {frames: events}\n";
+  const Child c = run({file.string(), "--out", (dir_ / "t").string()});
   ASSERT_TRUE(c.exited) << "killed by signal " << c.signal << ": " << c.err;
-  EXPECT_EQ(c.code, 3) << c.err;
-  EXPECT_NE(c.err.find("renderer"), std::string::npos) << c.err;
-  EXPECT_NE(c.err.find("exceeds the GL limit"), std::string::npos) << c.err;
-  EXPECT_TRUE(folders().empty());
+  ASSERT_EQ(c.code, 0) << c.err;
+  const Image img = read_png_file((dir_ / "t" / "frames" / "event_0000_step_00000.png").string());
+  EXPECT_LE(img.height, kMaxFrameSidePx);
+  EXPECT_EQ(img.height - text_strip_px(img.width), 100 * img.width);  // 10 : 1000 kept
 }
 
 TEST_F(RunFrames, FailingOsmesaIsAClearErrorNotACrash) {
@@ -176,10 +182,10 @@ TEST_F(RunFrames, FramesNoneNeverStartsTheRenderer) {
   EXPECT_EQ(d.code, 3) << d.err;
 }
 
-// Two processes, same scenario and seed: the same frame files, and every pixel of the lattice
-// area the same. (The text strip shows the planner's wall time, which may differ; the
-// simulation-API test in scenario_frames_test.cc compares whole files with it fixed.)
-TEST_F(RunFrames, TwoRunsGiveTheSamePictures) {
+// Two processes, same scenario and seed: byte-identical frame files (deterministic by default;
+// the planner's wall time is printed only with output.frame_wall_time, which is then the one
+// difference).
+TEST_F(RunFrames, TwoRunsGiveByteIdenticalFrames) {
   for (const char* name : {"a", "b"}) {
     const Child c = run({kFig7, "--out", (dir_ / name).string(), "--frames", "every", "--max-steps", "30",
                          "--frame-width", "256"});
@@ -193,18 +199,75 @@ TEST_F(RunFrames, TwoRunsGiveTheSamePictures) {
   std::sort(names_b.begin(), names_b.end());
   ASSERT_EQ(names, names_b);
   ASSERT_GE(names.size(), 32u);  // step_00000..step_00030 and the event frames
-  const FrameLayout l = make_layout({256, 256 + text_strip_px(256)}, 32, 32, 1.0);
   for (const std::string& n : names) {
-    const Image a = read_png_file((dir_ / "a" / "frames" / n).string());
-    const Image b = read_png_file((dir_ / "b" / "frames" / n).string());
-    ASSERT_EQ(a.width, b.width);
-    ASSERT_EQ(a.height, b.height);
-    const std::size_t map_bytes = static_cast<std::size_t>(l.map_height_px) * static_cast<std::size_t>(a.width) *
-                                  static_cast<std::size_t>(a.channels);
-    ASSERT_EQ(a.channels, 3);
-    EXPECT_TRUE(std::equal(a.data.begin(), a.data.begin() + static_cast<long>(map_bytes), b.data.begin()))
-        << n << ": the lattice area differs";
+    ASSERT_EQ(n.find(".tmp"), std::string::npos) << n;  // every frame renamed into place
+    const std::string a = slurp(dir_ / "a" / "frames" / n);
+    ASSERT_GT(a.size(), 100u) << n;
+    EXPECT_TRUE(a == slurp(dir_ / "b" / "frames" / n)) << n << " differs between the two runs";
   }
+  EXPECT_NE(slurp(dir_ / "a" / "frames" / "step_00000.png"), slurp(dir_ / "a" / "frames" / "step_00030.png"));
+
+  // With output.frame_wall_time the strip prints the replanning time: the lattice area is the same.
+  const Child w = run({kFig7, "--out", (dir_ / "w").string(), "--frames", "events", "--max-steps", "30",
+                       "--frame-width", "256", "--set", "output.frame_wall_time=true"});
+  ASSERT_EQ(w.code, 0) << w.err;
+  const std::string first = "event_0000_step_00000.png";
+  const Image plain = read_png_file((dir_ / "a" / "frames" / first).string());
+  const Image timed = read_png_file((dir_ / "w" / "frames" / first).string());
+  ASSERT_EQ(plain.width, timed.width);
+  const std::size_t map_bytes = 256u * 256u * 3u;  // 32 x 32 cells: the top 256 rows
+  EXPECT_TRUE(std::equal(plain.data.begin(), plain.data.begin() + static_cast<long>(map_bytes), timed.data.begin()));
+  EXPECT_FALSE(plain.data == timed.data);  // "replan ... ms" in the strip
+}
+
+// Step frames carry the latest event's danger area until the next event: every step frame after
+// a danger signal shows red danger-area pixels, so a video shows each signal.
+TEST_F(RunFrames, StepFramesShowTheLatestDangerSignal) {
+  // Seed 6: danger signals at steps 84 and 91.
+  const Child c = run({kFig7, "--out", (dir_ / "d").string(), "--frames", "every", "--max-steps", "90",
+                       "--seed", "6", "--frame-width", "256"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  std::vector<std::string> events;
+  for (const auto& e : fs::directory_iterator(dir_ / "d" / "frames")) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("event_", 0) == 0 && n != "event_0000_step_00000.png") events.push_back(n);
+  }
+  std::sort(events.begin(), events.end());
+  ASSERT_FALSE(events.empty()) << "fig7 seed 6 raises a danger signal within 90 steps";
+  const long step = std::stol(events[0].substr(events[0].find("_step_") + 6, 5));
+  const auto reddish = [](const Image& img) {
+    long n = 0;
+    for (int y = 0; y < 256; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const Rgba p = img.at(x, y);
+        n += p.r > p.g + 25 && p.r > p.b + 25 && p.g > 150 ? 1 : 0;  // translucent red over paper
+      }
+    return n;
+  };
+  char name[32];
+  std::snprintf(name, sizeof name, "step_%05ld.png", std::min(step + 5, 90L));
+  const Image later = read_png_file((dir_ / "d" / "frames" / name).string());
+  EXPECT_GT(reddish(later), 20) << name << ": no danger area after the signal at step " << step;
+}
+
+// Without the font file the frames still come, with the bitmap font, and stderr says so once.
+TEST_F(RunFrames, MissingFontFallsBackToTheBitmapFontAndSaysSoOnce) {
+  const Child c = run({kFig7, "--out", (dir_ / "f").string(), "--frames", "every", "--max-steps", "5",
+                       "--frame-width", "256"}, "DMIASIM_FONT=" + (dir_ / "no-font.ttf").string());
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.err.find("using the built-in bitmap font"), std::string::npos) << c.err;
+  EXPECT_EQ(c.err.find("bitmap font"), c.err.rfind("bitmap font")) << "said more than once: " << c.err;
+  EXPECT_TRUE(fs::exists(dir_ / "f" / "frames" / "step_00005.png"));
+}
+
+// `run` prints progress only on a terminal: with stderr a file there is no carriage return, and
+// with frames none nothing at all.
+TEST_F(RunFrames, NoProgressWhenStderrIsNotATerminal) {
+  const Child c = run({kFig7, "--out", (dir_ / "p").string(), "--frames", "every", "--max-steps", "20",
+                       "--frame-width", "64"}, "", /*quiet=*/false);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(c.err.find('\r'), std::string::npos) << c.err;
+  EXPECT_EQ(c.err.find("dmiasim run: step"), std::string::npos) << c.err;
 }
 
 }  // namespace

@@ -1,9 +1,8 @@
 // Frames of real runs through the simulation API: one golden image per paper scenario, and the
 // same run twice giving byte-identical PNG files.
 //
-// The status line prints the planner's wall time ("3.2 ms"), the one number of a frame that
-// differs between runs (as planner_wall_ms in summary.json). These tests render the snapshot
-// with replan_ms = 0 so that everything else can be compared exactly.
+// Frames are deterministic by default: the planner's wall time (the one number that differs
+// between runs, as planner_wall_ms in summary.json) is printed only with output.frame_wall_time.
 //
 // Regenerate the goldens after an intended change of the pictures:
 //   DMIASIM_UPDATE_GOLDEN=1 ctest --test-dir build/<dir> -R RenderScenarioGolden
@@ -82,7 +81,6 @@ class FrameGrabber final : public SimObserver {
 
  private:
   void grab(const Simulation& sim, Snapshot s, std::optional<Trigger> t) {
-    s.replan_ms = 0.0;  // wall time: the one field that differs between runs
     render_frame(sim.model(), s, size_, backend_, image);
     scene = build_scene(sim.model(), s, size_);
     snap = s;
@@ -127,7 +125,7 @@ TEST_P(RenderScenarioGolden, FrameMatchesGolden) {
   EXPECT_GT(sc.count(Layer::StaticCells), 0);
   EXPECT_EQ(sc.count(Layer::Endpoints), 2);
   EXPECT_EQ(sc.count(Layer::NewPath), 1);
-  EXPECT_EQ(sc.count(Layer::Robot), 2);
+  EXPECT_GE(sc.count(Layer::Robot), 2);  // 3 with the ring of a waiting robot
   EXPECT_GT(sc.count(Layer::Overlay), 0);  // status line and scale bar
   EXPECT_EQ(sc.count(Layer::Grid), 1);     // 20 px cells
   if (event) {
@@ -168,11 +166,7 @@ fs::path run_with_frames(const Model& model, const fs::path& out_dir) {
   OutputOptions oo;
   oo.dir = out_dir.string();
   oo.frames = FramesMode::Every;
-  oo.frame_writer = [&renderer](const Snapshot& snap, const std::string& path) {
-    Snapshot s = snap;
-    s.replan_ms = 0.0;  // wall time: the one field that differs between runs
-    renderer->write_png(s, path);
-  };
+  oo.frame_writer = [&renderer](const Snapshot& snap, const std::string& path) { renderer->write_png(snap, path); };
   Simulation sim(model, make_scenario_planner(model));
   run_and_write(sim, oo);
   return out_dir / "frames";

@@ -14,11 +14,10 @@
 namespace dmiasim {
 namespace {
 
-using ::testing::ElementsAre;
 
-// 400 px wide: text pixels of 1, two lines in a 22 px strip, the 4 x 3 lattice in 400 x 300
-// (100 px cells).
-constexpr FrameSize kTinySize{400, 322};
+// 400 px wide: 7 px text, a 40 px strip (4 lines of 9 px, 2 px margins), the 4 x 3 lattice in
+// 400 x 300 (100 px cells).
+constexpr FrameSize kTinySize{400, 340};
 
 std::vector<const Shape*> on(const Scene& s, Layer layer) {
   std::vector<const Shape*> out;
@@ -53,9 +52,11 @@ TEST(RenderLayout, FrameSizeKeepsTheAspectRatioAndAddsTheStrip) {
   FrameSize s = frame_size(m, out);
   EXPECT_EQ(s.width_px, 800);
   EXPECT_EQ(s.height_px, 400 + text_strip_px(800));
-  EXPECT_EQ(text_strip_px(800), 13);  // one line of 1 px font pixels
-  EXPECT_EQ(text_strip_px(1600), 26);  // 2 px font pixels
-  EXPECT_EQ(text_strip_px(400), 22);   // two lines
+  EXPECT_EQ(text_size_px(800), 13);   // the text follows the frame width
+  EXPECT_EQ(text_strip_px(800), 76);  // 4 lines of 17 px and 4 px margins
+  EXPECT_EQ(text_size_px(1600), 26);
+  EXPECT_EQ(text_strip_px(1600), 148);
+  EXPECT_EQ(text_strip_px(400), 40);  // 7 px text at least
 
   out.pixels_per_cell = 10;  // overrides the width
   s = frame_size(m, out);
@@ -67,13 +68,34 @@ TEST(RenderLayout, FrameSizeKeepsTheAspectRatioAndAddsTheStrip) {
   out.pixels_per_cell = 0;
   out.frame_width_px = 100;
   s = frame_size(m, out);
-  EXPECT_EQ(s.height_px, 67 + 22);
+  EXPECT_EQ(s.height_px, 67 + 40);
+}
+
+// Class 7 of issue 11: a valid 10 x 1000 lattice at the default 800 px would be 80,000 rows; the
+// frame gets narrower (aspect ratio kept) so that both sides fit the GL limit.
+TEST(RenderLayout, TallLatticesGetANarrowerFrameWithinTheGlLimit) {
+  Model m;
+  m.width = 10;
+  m.height = 1000;
+  OutputSpec out;  // 800 px
+  const FrameSize s = frame_size(m, out);
+  EXPECT_LE(s.height_px, kMaxFrameSidePx);
+  EXPECT_LE(s.width_px, kMaxFrameSidePx);
+  EXPECT_EQ(s.height_px - text_strip_px(s.width_px), 100 * s.width_px);  // 1 : 100 kept exactly
+  EXPECT_GE(s.width_px, 160);  // as wide as still fits
+  // A square lattice at the widest allowed width: narrowed by the strip's rows.
+  m.width = m.height = 32;
+  out.frame_width_px = 16384;
+  const FrameSize sq = frame_size(m, out);
+  EXPECT_LE(sq.height_px, kMaxFrameSidePx);
+  EXPECT_GT(sq.height_px, 16000);
+  EXPECT_EQ(sq.height_px - text_strip_px(sq.width_px), sq.width_px);
 }
 
 TEST(RenderLayout, WorldYUpBecomesImageYDown) {
   const FrameLayout l = make_layout(kTinySize, 4, 3, 1.0);
   EXPECT_EQ(l.map_height_px, 300);
-  EXPECT_EQ(l.strip_px, 22);
+  EXPECT_EQ(l.strip_px, 40);
   EXPECT_DOUBLE_EQ(l.cell_w_px, 100.0);
   EXPECT_DOUBLE_EQ(l.cell_h_px, 100.0);
   const Px origin = l.to_px({0.0, 0.0});
@@ -92,22 +114,138 @@ TEST(RenderLayout, NiceLengths) {
   EXPECT_DOUBLE_EQ(nice_length_m(0.03), 0.02);
 }
 
-TEST(RenderScene, StatusLineMatchesTheDocumentedFormat) {
+TEST(RenderScene, StatusAndCostLinesAreSpelledOut) {
   Snapshot s;
   s.step = 16;
   s.time_s = 1.6;
-  s.change_counter = 3;
+  s.danger_signals = 2;
   s.generations = 26;
   s.cost = {46.0, 7, 6, 59.0};
+  s.has_path = true;
+  s.event_step = 16;
   s.danger.radius = 4;
   s.planner = "dmia";
   s.replan_ms = 3.2;
-  EXPECT_EQ(status_line(s), "step 16  t=1.60s  c=3  g=26  F=59 (d=46 t=7 b=6)  R=4  dmia  3.2 ms");
-  s.cost.distance = 46.97;  // octile distances are not integers
-  s.cost.total = 59.97;
-  EXPECT_EQ(status_line(s), "step 16  t=1.60s  c=3  g=26  F=60.0 (d=47.0 t=7 b=6)  R=4  dmia  3.2 ms");
+  EXPECT_EQ(status_line(s), "step 16   time 1.60 s   danger signals 2   generations 26   planner dmia   R = 4");
+  EXPECT_EQ(cost_line(s), "F = w_d*distance + w_t*turns + w_c*clearance = 1*46 + 1*7 + 1*6 = 59");
+  // The weighted terms add up to F.
+  s.weights = {2.0, 0.5, 3.0};
+  s.cost = {46.97, 7, 6, 2.0 * 46.97 + 0.5 * 7 + 3.0 * 6};  // octile distances are not integers
+  EXPECT_EQ(cost_line(s), "F = w_d*distance + w_t*turns + w_c*clearance = 2*47.0 + 0.5*7 + 3*6 = 115.4");
+  // Wall time only when asked (output.frame_wall_time): it differs between runs.
+  s.show_wall_time = true;
+  EXPECT_EQ(status_line(s), "step 16   time 1.60 s   danger signals 2   generations 26   planner dmia   R = 4   replan 3.2 ms");
+  // R only for planners that have one; ais has a mutation reach instead.
+  s.planner = "astar";
+  EXPECT_EQ(radius_label(s), "");
+  s.planner = "dstar-lite";
+  EXPECT_EQ(radius_label(s), "");
+  s.planner = "dmia-repair";
+  EXPECT_EQ(radius_label(s), "R = 4");
+  s.radius_used = 6;  // widened by the planner to find a path
+  EXPECT_EQ(radius_label(s), "R = 4 (widened to 6)");
+  s.planner = "ais";
+  EXPECT_EQ(radius_label(s), "reach = 6");
+  // No path is said as such, never "F = 0"; a waiting robot is told.
+  s.has_path = false;
+  s.cost = {};
+  s.waiting = true;
+  s.wait_steps = 5;
+  EXPECT_EQ(cost_line(s), "no path (the latest plan found none)   robot waiting (5 steps)");
+  EXPECT_EQ(cost_line(s).find("F ="), std::string::npos);
   EXPECT_EQ(format_number(-0.0), "0");
   EXPECT_EQ(format_number(2.25), "2.2");
+}
+
+TEST(RenderScene, ConcaveOutlinesDropTheInnerEdgesOfTheirPieces) {
+  // An L of three unit squares (one counter-clockwise, two clockwise): one loop of 8 corners.
+  const std::vector<std::vector<Vec2>> pieces = {
+      {{0, 0}, {1, 0}, {1, 1}, {0, 1}},
+      {{1, 0}, {1, 1}, {2, 1}, {2, 0}},
+      {{0, 1}, {0, 2}, {1, 2}, {1, 1}},
+  };
+  const auto loops = outline_loops(pieces);
+  ASSERT_EQ(loops.size(), 1u);
+  ASSERT_EQ(loops[0].size(), 8u);
+  // The inner edges (1,0)-(1,1) and (0,1)-(1,1) are not edges of the loop.
+  const auto has_edge = [&](Vec2 p, Vec2 q) {
+    for (std::size_t i = 0; i < loops[0].size(); ++i) {
+      const Vec2 a = loops[0][i], b = loops[0][(i + 1) % loops[0].size()];
+      if (((a - p).norm() < 1e-9 && (b - q).norm() < 1e-9) || ((a - q).norm() < 1e-9 && (b - p).norm() < 1e-9)) return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(has_edge({1, 0}, {1, 1}));
+  EXPECT_FALSE(has_edge({0, 1}, {1, 1}));
+  EXPECT_TRUE(has_edge({2, 0}, {2, 1}));
+  EXPECT_TRUE(has_edge({1, 1}, {2, 1}));
+  // Two pieces that do not touch stay two loops.
+  EXPECT_EQ(outline_loops({pieces[1], {{5, 5}, {6, 5}, {6, 6}}}).size(), 2u);
+}
+
+TEST(RenderScene, StepFramesCarryTheLatestEventFading) {
+  samples::SampleFrame f = samples::handmade();
+  f.snap.danger.points = {{5, 5}};
+  f.snap.danger.radius = 2;
+  const FrameSize size{320, 240 + text_strip_px(320)};
+  const Palette pal;
+  f.snap.event_age_steps = 0;  // the event's own frame
+  const Scene now = build_scene(f.model, f.snap, size);
+  EXPECT_EQ(on(now, Layer::DangerArea)[0]->colour, pal.danger_area);
+  f.snap.event_age_steps = 10;
+  const Scene later = build_scene(f.model, f.snap, size);
+  ASSERT_GT(later.count(Layer::DangerArea), 0);
+  ASSERT_GT(later.count(Layer::DangerPoints), 0);
+  ASSERT_GT(later.count(Layer::OldPath), 0);
+  EXPECT_LT(on(later, Layer::DangerArea)[0]->colour.a, pal.danger_area.a);
+  EXPECT_LT(on(later, Layer::DangerPoints)[0]->colour.a, pal.danger_point.a);
+  EXPECT_LT(on(later, Layer::OldPath)[0]->colour.a, pal.old_path.a);
+  f.snap.event_age_steps = 1000;  // never gone until the next event
+  const Scene much_later = build_scene(f.model, f.snap, size);
+  EXPECT_EQ(on(much_later, Layer::DangerArea)[0]->colour.a,
+            static_cast<std::uint8_t>(std::lround(pal.danger_area.a * kFadeFloor)));
+  EXPECT_DOUBLE_EQ(fade_factor(0), 1.0);
+  EXPECT_GT(fade_factor(5), fade_factor(10));
+}
+
+TEST(RenderScene, SensorRangeAndUnseenObstacles) {
+  samples::SampleFrame f = samples::tiny();  // a moving body on cell (2,2)
+  Lattice perceived(4, 3, 1.0);               // the robot sees nothing of it
+  perceived.set_static({0, 0}, true);
+  f.snap.perceived = &perceived;
+  f.snap.sensor_range_m = 1.5;
+  const Palette pal;
+  const Scene s = build_scene(f.model, f.snap, kTinySize);
+  const auto cells = on(s, Layer::MovingCells);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0]->colour, pal.unseen_cell);
+  const auto sensor = on(s, Layer::Sensor);
+  ASSERT_EQ(sensor.size(), 1u);
+  EXPECT_TRUE(sensor[0]->closed);
+  float max_x = -1e9f;
+  for (Px p : sensor[0]->points) max_x = std::max(max_x, p.x);
+  EXPECT_NEAR(max_x, 150.0f + 150.0f, 1.0f);  // the robot at x = 150 px, 1.5 m at 100 px per metre
+  bool legend = false;
+  for (const Shape& o : s.shapes) legend = legend || (o.kind == DrawKind::Text && o.text == "unseen obstacle");
+  EXPECT_TRUE(legend);
+  // Seen: the usual orange.
+  perceived.add_dynamic(perceived.index({2, 2}));
+  EXPECT_EQ(on(build_scene(f.model, f.snap, kTinySize), Layer::MovingCells)[0]->colour, pal.moving_cell);
+}
+
+TEST(RenderScene, WaitingRobotHasARing) {
+  samples::SampleFrame f = samples::tiny();
+  EXPECT_EQ(on(build_scene(f.model, f.snap, kTinySize), Layer::Robot).size(), 2u);
+  f.snap.waiting = true;
+  f.snap.wait_steps = 3;
+  const Scene s = build_scene(f.model, f.snap, kTinySize);
+  const auto robot = on(s, Layer::Robot);
+  ASSERT_EQ(robot.size(), 3u);
+  EXPECT_EQ(robot[0]->colour, Palette{}.waiting);
+  EXPECT_GT(robot[0]->radius_px, robot[1]->radius_px);
+  bool told = false;
+  for (const Shape& o : s.shapes) told = told || (o.kind == DrawKind::Text && o.text == "robot waiting (3 steps)");
+  EXPECT_TRUE(told);
 }
 
 TEST(RenderScene, CellsBecomeRectanglesInPixelSpace) {
@@ -115,7 +253,7 @@ TEST(RenderScene, CellsBecomeRectanglesInPixelSpace) {
   const Palette pal;
   const Scene s = build_scene(f.model, f.snap, kTinySize);
   EXPECT_EQ(s.width_px, 400);
-  EXPECT_EQ(s.height_px, 322);
+  EXPECT_EQ(s.height_px, 340);
   EXPECT_EQ(s.background, pal.background);
 
   const auto stat = on(s, Layer::StaticCells);
@@ -168,8 +306,8 @@ TEST(RenderScene, GridLinesOnlyWhenCellsAreAtLeastSixPixels) {
   EXPECT_FLOAT_EQ(grid[0]->points[1].x, 400.0f);
   EXPECT_FLOAT_EQ(grid[0]->points[1].y, 300.0f);
   // 24 px wide: 6 px cells, still drawn; 20 px: 5 px cells, none.
-  EXPECT_EQ(build_scene(f.model, f.snap, {24, 18 + 22}).count(Layer::Grid), 1);
-  EXPECT_EQ(build_scene(f.model, f.snap, {20, 15 + 22}).count(Layer::Grid), 0);
+  EXPECT_EQ(build_scene(f.model, f.snap, {24, 18 + 40}).count(Layer::Grid), 1);
+  EXPECT_EQ(build_scene(f.model, f.snap, {20, 15 + 40}).count(Layer::Grid), 0);
 }
 
 TEST(RenderScene, GridEdgesAreWholePixelsSharedWithCells) {
@@ -181,7 +319,7 @@ TEST(RenderScene, GridEdgesAreWholePixelsSharedWithCells) {
   samples::SampleFrame f = samples::cluttered(64, 64, 0, 1);
   f.snap = Snapshot{};
   f.snap.lattice = f.lattice.get();
-  const Scene s = build_scene(f.model, f.snap, {800, 813});
+  const Scene s = build_scene(f.model, f.snap, {800, 800 + text_strip_px(800)});
   const Shape* wall = on(s, Layer::StaticCells)[1];  // row 0 is one run; row 1 starts with (0,1)
   float max_x = 0;
   for (Px p : wall->points) max_x = std::max(max_x, p.x);
@@ -260,18 +398,27 @@ TEST(RenderScene, OldPathIsDashedAlongTheSameLine) {
 TEST(RenderScene, BodiesByMotionKindAndOnlyWhenShown) {
   const samples::SampleFrame f = samples::handmade();
   const Palette pal;
-  const Scene s = build_scene(f.model, f.snap, {320, 262});
+  const Scene s = build_scene(f.model, f.snap, {320, 280});
   const auto bodies = on(s, Layer::Bodies);
-  // mover: fill + stroke; ball: disc + ring; snake: 4 squares x (fill + stroke); the fixed and
-  // the absent body are not drawn.
-  ASSERT_EQ(bodies.size(), 2u + 2u + 8u);
+  // mover: fill + stroke; ball: disc + ring; snake: 4 square fills and one outline around them
+  // all (no inner edges); the absent body is not drawn.
+  ASSERT_EQ(bodies.size(), 2u + 2u + 5u);
   EXPECT_EQ(bodies[0]->colour.a, pal.body_fill_alpha);
   EXPECT_EQ(bodies[1]->colour, pal.body_moving);
   EXPECT_EQ(bodies[2]->kind, DrawKind::Circle);
   EXPECT_FLOAT_EQ(bodies[2]->radius_px, 0.55f * 40.0f);  // 40 px per metre
   EXPECT_EQ(bodies[3]->colour, pal.body_dynamic);
   EXPECT_TRUE(bodies[3]->closed);
-  EXPECT_EQ(bodies[5]->colour, pal.body_crawler);
+  EXPECT_EQ(bodies[8]->colour, pal.body_crawler);
+  EXPECT_EQ(bodies[8]->kind, DrawKind::Polyline);
+  EXPECT_TRUE(bodies[8]->closed);
+  EXPECT_EQ(bodies[8]->points.size(), 10u);  // the L of 4 squares: 10 corners on its boundary
+  // The fixed body: its true outline over its static cells, no fill.
+  const auto stat = on(s, Layer::StaticCells);
+  ASSERT_FALSE(stat.empty());
+  EXPECT_EQ(stat.back()->kind, DrawKind::Polyline);
+  EXPECT_EQ(stat.back()->colour, pal.static_outline);
+  EXPECT_TRUE(stat.back()->closed);
   // The four motion colours differ from each other.
   const Rgba kinds[] = {pal.body_static, pal.body_moving, pal.body_dynamic, pal.body_crawler};
   for (int i = 0; i < 4; ++i)
@@ -301,19 +448,28 @@ TEST(RenderScene, RobotTrailAndStrip) {
 
   const auto strip = on(s, Layer::Strip);
   ASSERT_EQ(strip.size(), 1u);
-  expect_rect(*strip[0], 0, 300, 400, 322);
+  expect_rect(*strip[0], 0, 300, 400, 340);
   const auto overlay = on(s, Layer::Overlay);
   std::vector<std::string> texts;
   for (const Shape* o : overlay) {
     if (o->kind == DrawKind::Text) texts.push_back(o->text);
     for (Px p : o->points) EXPECT_GE(p.y, 300.0f);  // inside the strip
   }
-  EXPECT_THAT(texts, ElementsAre("0.5 m", status_parts(f.snap).head, status_parts(f.snap).tail));
+  // The scale bar's label, the status items, the cost items, the legend.
+  ASSERT_FALSE(texts.empty());
+  EXPECT_EQ(texts[0], "0.5 m");
+  for (const std::string& item : status_items(f.snap)) EXPECT_THAT(texts, ::testing::Contains(item));
+  for (const std::string& item : cost_items(f.snap)) EXPECT_THAT(texts, ::testing::Contains(item));
+  for (const char* entry : {"robot", "waiting", "path (memory cell)", "old path", "trail", "danger area",
+                            "danger point", "moving obstacle", "static map", "start", "goal"}) {
+    EXPECT_THAT(texts, ::testing::Contains(std::string(entry)));
+  }
+  EXPECT_THAT(texts, ::testing::Not(::testing::Contains(std::string("sensor range"))));  // no range here
 }
 
 TEST(RenderScene, ScaleBarLengthIsInMetres) {
   const samples::SampleFrame f = samples::handmade();  // 8 m wide, 40 px per metre
-  const Scene s = build_scene(f.model, f.snap, {320, 262});
+  const Scene s = build_scene(f.model, f.snap, {320, 280});
   const auto overlay = on(s, Layer::Overlay);
   ASSERT_GE(overlay.size(), 3u);
   const Shape& bar = *overlay[0];  // the bar, then its two end ticks
@@ -328,38 +484,40 @@ TEST(RenderScene, ScaleBarLengthIsInMetres) {
   EXPECT_TRUE(has_label);
 }
 
-TEST(RenderScene, StatusTextFitsTheFrame) {
-  const samples::SampleFrame f = samples::handmade();
-  const auto rows = [](const Scene& s) {
-    std::vector<const Shape*> out;
-    for (const Shape& o : s.shapes)
-      if (o.kind == DrawKind::Text && !o.text.ends_with(" m")) out.push_back(&o);  // not the bar label
-    return out;
-  };
-  // Wide: one line with whole font pixels.
-  const Scene wide = build_scene(f.model, f.snap, {1200, 900 + text_strip_px(1200)});
-  ASSERT_EQ(rows(wide).size(), 1u);
-  EXPECT_FLOAT_EQ(rows(wide)[0]->text_px, 2.0f);
-  EXPECT_EQ(rows(wide)[0]->text, status_line(f.snap));
-  // Narrow: two lines, still whole pixels.
-  const Scene narrow = build_scene(f.model, f.snap, {240, 180 + text_strip_px(240)});
-  ASSERT_EQ(rows(narrow).size(), 2u);
-  EXPECT_FLOAT_EQ(rows(narrow)[0]->text_px, 1.0f);
-  EXPECT_FLOAT_EQ(rows(narrow)[1]->points[0].y - rows(narrow)[0]->points[0].y, 9.0f);
-  // Tiny: shrunk so that nothing runs off the frame.
-  const Scene tiny = build_scene(f.model, f.snap, {120, 90 + text_strip_px(120)});
-  for (const Shape* r : rows(tiny)) {
-    EXPECT_LT(r->text_px, 1.0f);
-    EXPECT_LE(r->points[0].x + r->text_px * static_cast<float>(font::text_width(r->text)), 120.0f);
+TEST(RenderScene, StripTextFitsTheFrameAndFollowsItsSize) {
+  samples::SampleFrame f = samples::handmade();
+  f.snap.waiting = true;
+  f.snap.wait_steps = 12;
+  // From 240 px up every item fits (smaller text where needed); a 120 px frame cannot hold the
+  // formula at the smallest size (5 px): its text is clipped, not a failure.
+  EXPECT_NO_THROW(build_scene(f.model, f.snap, {120, 90 + text_strip_px(120)}));
+  for (const int width : {1600, 1200, 800, 640, 320, 240}) {
+    const FrameSize size{width, width * 3 / 4 + text_strip_px(width)};
+    const Scene s = build_scene(f.model, f.snap, size);
+    int texts = 0;
+    for (const Shape& o : s.shapes) {
+      if (o.kind != DrawKind::Text) continue;
+      ++texts;
+      const int sz = static_cast<int>(o.text_px);
+      EXPECT_LE(sz, text_size_px(width));
+      if (width >= 640) {
+        EXPECT_EQ(sz, text_size_px(width)) << width << ": " << o.text;  // no shrinking needed
+      }
+      EXPECT_LE(o.points[0].x + static_cast<float>(font::measure_px(o.text, sz)), static_cast<float>(width) + 0.5f)
+          << width << ": " << o.text;
+      EXPECT_LE(o.points[0].y + static_cast<float>(font::line_px(sz)), static_cast<float>(size.height_px) + 0.5f)
+          << width << ": " << o.text;
+    }
+    EXPECT_GT(texts, 10) << width;
   }
 }
 
 TEST(RenderScene, LayersAreSortedAndBuildingIsPure) {
   const samples::SampleFrame f = samples::handmade();
-  const Scene a = build_scene(f.model, f.snap, {320, 262});
+  const Scene a = build_scene(f.model, f.snap, {320, 280});
   EXPECT_TRUE(std::is_sorted(a.shapes.begin(), a.shapes.end(),
                              [](const Shape& x, const Shape& y) { return x.layer < y.layer; }));
-  const Scene b = build_scene(f.model, f.snap, {320, 262});
+  const Scene b = build_scene(f.model, f.snap, {320, 280});
   ASSERT_EQ(a.shapes.size(), b.shapes.size());
   for (std::size_t i = 0; i < a.shapes.size(); ++i) {
     EXPECT_EQ(a.shapes[i].layer, b.shapes[i].layer);

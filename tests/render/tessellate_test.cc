@@ -113,24 +113,14 @@ TEST(RenderTessellate, CircleAreaIsCloseToPiRSquared) {
   EXPECT_EQ(circle_segments(1000.0f), 128);
 }
 
-TEST(RenderTessellate, TextCoversExactlyTheGlyphPixelsOnce) {
+// Text is antialiased coverage blended after readback (draw_texts), never triangles.
+TEST(RenderTessellate, TextMakesNoTriangles) {
   Shape s = shape(DrawKind::Text, {{5, 7}});
   s.text = "Hi!";
-  s.text_px = 3;
+  s.text_px = 13;
   std::vector<Vertex> v;
   tessellate(s, v);
-  int ink = 0;
-  for (char c : s.text)
-    for (int row = 0; row < font::kGlyphH; ++row)
-      for (int col = 0; col < font::kGlyphW; ++col) ink += font::glyph_pixel(c, col, row) ? 1 : 0;
-  EXPECT_NEAR(area(v), ink * 9.0, 1e-3);  // no glyph pixel drawn twice, none missed
-  EXPECT_LT(v.size() / 6, static_cast<std::size_t>(ink));  // rectangles merge pixels
-  for (const Vertex& x : v) {
-    EXPECT_GE(x.x, 5.0f);
-    EXPECT_LE(x.x, 5.0f + 3.0f * static_cast<float>(font::text_width(s.text)));
-    EXPECT_GE(x.y, 7.0f);
-    EXPECT_LE(x.y, 7.0f + 3.0f * font::kGlyphH);
-  }
+  EXPECT_TRUE(v.empty());
 }
 
 TEST(RenderTessellate, GridFallsBackToOneQuadPerLine) {
