@@ -1,6 +1,8 @@
 // Frames per second of the renderer on one core (LP_NUM_THREADS=0): a 64 x 64 lattice with 20
-// obstacles at 800 and 1600 px wide. Frame = build scene + draw + readback + PNG encode.
-// Targets: >= 150 fps at 800, >= 40 fps at 1600. Run: build/<dir>/bench/render_bench
+// obstacles at 800 and 1600 px wide. Frame = build scene + draw + readback + text + PNG encode.
+// Targets (issue 13): >= 200 fps at 800 on one core (BM_Frame/800/3); `--frames every` on fig7 at
+// 800 px >= 250 frames per wall second end to end on 2 cores (BM_Fig7Run/2, the pipeline of
+// `dmiasim run`: PNGs encoded on a writer thread). Run: build/<dir>/bench/render_bench
 // Rates ("fps") are per CPU second of this process, i.e. on one core, so that a busy shared
 // machine does not hide the cost; the second argument is the AntiAlias (0 none, 1 4x MSAA,
 // 2 2x supersampling, 3 feathered edges: the default).
@@ -112,11 +114,14 @@ void BM_EncodePng(benchmark::State& state) {
 BENCHMARK(BM_EncodePng)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond);
 
 // A whole run as `dmiasim run` does it: scenarios/paper/fig7-crawler.yaml for 500 steps (the robot
-// slowed to 0.6 m/s so that it is still on its way at step 500), with frames none (arg 0) or
-// every (arg 1): outputs through RunWriter, 800 px frames written as PNG files. The ratio of the
-// two times is the cost of --frames every (issue 4: at most 3x).
+// slowed to 0.6 m/s so that it is still on its way at step 500), with frames none (arg 0), every
+// frame drawn and written on the simulation thread (arg 1), or every frame through the
+// FramePipeline as `dmiasim run` does (arg 2: encoding and writing on a second thread): outputs
+// through RunWriter, 800 px frames written as PNG files. Wall time (UseRealTime), CPU time of the
+// whole process; "fps" is frames per wall second.
 void BM_Fig7Run(benchmark::State& state) {
   const bool frames = state.range(0) != 0;
+  const bool pipelined = state.range(0) == 2;
   const Model model = compile(load_scenario_file(
       std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig7-crawler.yaml",
       {{"max_steps", "500"}, {"robot.speed_mps", "0.6"}}));
@@ -128,10 +133,15 @@ void BM_Fig7Run(benchmark::State& state) {
     std::filesystem::remove_all(dir);
     state.ResumeTiming();
     std::unique_ptr<FrameRenderer> renderer;  // none when frames are off, as in the app
+    std::unique_ptr<FramePipeline> pipeline;
     OutputOptions oo;
     oo.dir = dir.string();
     oo.frames = frames ? FramesMode::Every : FramesMode::None;
-    if (frames) {
+    if (pipelined) {
+      pipeline = make_frame_pipeline(model, frame_size(model, model.spec.output));
+      oo.frame_writer = [&pipeline](const Snapshot& snap, const std::string& path) { pipeline->submit(snap, path); };
+      oo.frame_sync = [&pipeline] { pipeline->finish(); };
+    } else if (frames) {
       renderer = make_frame_renderer(model, frame_size(model, model.spec.output));
       oo.frame_writer = [&renderer](const Snapshot& snap, const std::string& path) { renderer->write_png(snap, path); };
     }
@@ -145,9 +155,11 @@ void BM_Fig7Run(benchmark::State& state) {
   std::filesystem::remove_all(dir);
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["frames"] = static_cast<double>(frame_files);
-  state.SetLabel(frames ? "--frames every" : "--frames none");
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frame_files) * static_cast<double>(state.iterations()),
+                                             benchmark::Counter::kIsRate);
+  state.SetLabel(!frames ? "--frames none" : (pipelined ? "--frames every, pipeline" : "--frames every, one thread"));
 }
-BENCHMARK(BM_Fig7Run)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fig7Run)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace dmiasim
