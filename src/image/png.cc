@@ -81,7 +81,8 @@ struct CompressorDeleter {
 struct FrameScratch {
   std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor;
   std::vector<std::uint8_t> filtered;  // rows, each a filter byte + pixels
-  std::vector<std::uint8_t> png;       // the whole file
+  std::vector<std::uint8_t> png;       // the whole file in [0, png_size); never shrunk, so the
+  std::size_t png_size = 0;            // next frame does not clear megabytes it will overwrite
 };
 
 FrameScratch& scratch() {
@@ -119,8 +120,10 @@ void check_image(const Raster& img, PngColour colour, const std::string& what) {
   }
 }
 
-/// Filter UP on every row (PITFALLS: the filter choice costs more than the level), alpha dropped
-/// for RGB output, rows top first whatever the storage order.
+/// Filter type None on every row: libdeflate's level 1 compresses the raw rows of a frame faster
+/// than UP-filtered ones (measured on frames at 640 and 800 px: 2.2-3.5 ms against 4.2-6.8 ms, and
+/// against zlib level 1 with UP at 2.9-4.4 ms), for files about 30 % larger than with UP. Alpha
+/// dropped for RGB output, rows top first whatever the storage order.
 void filter_rows(const Raster& img, int out_channels, std::vector<std::uint8_t>& f) {
   const auto w = static_cast<std::size_t>(img.width);
   const auto h = static_cast<std::size_t>(img.height);
@@ -128,35 +131,21 @@ void filter_rows(const Raster& img, int out_channels, std::vector<std::uint8_t>&
   const auto oc = static_cast<std::size_t>(out_channels);
   const std::size_t row_out = 1 + w * oc;
   f.resize(row_out * h);
-  const std::uint8_t* prev = nullptr;
   for (std::size_t y = 0; y < h; ++y) {
     const std::size_t src_row = img.bottom_up ? h - 1 - y : y;
     const std::uint8_t* src = img.data.data() + src_row * w * in_c;
     std::uint8_t* dst = f.data() + y * row_out;
-    dst[0] = 2;  // UP
+    dst[0] = 0;  // filter None
     std::uint8_t* px = dst + 1;
     if (in_c == oc) {
-      if (prev == nullptr) {
-        std::memcpy(px, src, w * oc);
-      } else {
-        for (std::size_t i = 0; i < w * oc; ++i) px[i] = static_cast<std::uint8_t>(src[i] - prev[i]);
-      }
+      std::memcpy(px, src, w * oc);
     } else {  // RGBA in, RGB out
-      if (prev == nullptr) {
-        for (std::size_t x = 0; x < w; ++x) {
-          px[3 * x] = src[4 * x];
-          px[3 * x + 1] = src[4 * x + 1];
-          px[3 * x + 2] = src[4 * x + 2];
-        }
-      } else {
-        for (std::size_t x = 0; x < w; ++x) {
-          px[3 * x] = static_cast<std::uint8_t>(src[4 * x] - prev[4 * x]);
-          px[3 * x + 1] = static_cast<std::uint8_t>(src[4 * x + 1] - prev[4 * x + 1]);
-          px[3 * x + 2] = static_cast<std::uint8_t>(src[4 * x + 2] - prev[4 * x + 2]);
-        }
+      for (std::size_t x = 0; x < w; ++x) {
+        px[3 * x] = src[4 * x];
+        px[3 * x + 1] = src[4 * x + 1];
+        px[3 * x + 2] = src[4 * x + 2];
       }
     }
-    prev = src;  // UP filters against the unfiltered pixels of the row above (the source's)
   }
 }
 
@@ -168,7 +157,7 @@ void encode_frame(const Raster& img, PngColour colour, const std::string& what, 
   const std::size_t bound = libdeflate_zlib_compress_bound(s.compressor.get(), s.filtered.size());
   static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   const std::size_t ihdr_at = 8, idat_at = ihdr_at + 12 + 13;
-  s.png.resize(idat_at + 12 + bound + 12);
+  if (s.png.size() < idat_at + 12 + bound + 12) s.png.resize(idat_at + 12 + bound + 12);
   std::uint8_t* p = s.png.data();
   std::memcpy(p, kSignature, 8);
   std::uint8_t* ihdr = p + ihdr_at + 8;
@@ -184,7 +173,7 @@ void encode_frame(const Raster& img, PngColour colour, const std::string& what, 
   close_chunk(s.png, idat_at, "IDAT", zlen);
   const std::size_t iend_at = idat_at + 12 + zlen;
   close_chunk(s.png, iend_at, "IEND", 0);
-  s.png.resize(iend_at + 12);
+  s.png_size = iend_at + 12;
 }
 
 }  // namespace
@@ -192,7 +181,7 @@ void encode_frame(const Raster& img, PngColour colour, const std::string& what, 
 std::vector<std::uint8_t> encode_png(const Raster& img, PngColour colour) {
   FrameScratch& s = scratch();
   encode_frame(img, colour, "PNG encoding", s);
-  return s.png;
+  return std::vector<std::uint8_t>(s.png.begin(), s.png.begin() + static_cast<std::ptrdiff_t>(s.png_size));
 }
 
 void write_png_file(const Raster& img, const std::string& path, PngColour colour) {
@@ -207,7 +196,7 @@ void write_png_file(const Raster& img, const std::string& path, PngColour colour
   std::setvbuf(raw, nullptr, _IONBF, 0);  // one write of the whole file
   errno = 0;
   int err = 0;
-  if (std::fwrite(s.png.data(), 1, s.png.size(), raw) != s.png.size()) err = errno != 0 ? errno : EIO;
+  if (std::fwrite(s.png.data(), 1, s.png_size, raw) != s.png_size) err = errno != 0 ? errno : EIO;
   // Disk-full errors can surface only when the stream is closed.
   if (std::fclose(raw) != 0 && err == 0) err = errno != 0 ? errno : EIO;
   if (err != 0) {

@@ -1,6 +1,6 @@
 // PNG files (libpng and libdeflate; this module is the only includer of both). Frames are written
-// by our own PNG container (IHDR, one IDAT, IEND) around a libdeflate zlib stream at level 1 with
-// the UP filter on every row: libpng cannot use libdeflate, and its zlib was most of a frame's cost.
+// by our own PNG container (IHDR, one IDAT, IEND) around a libdeflate zlib stream at level 1 of
+// unfiltered rows: libpng cannot use libdeflate, and its zlib was most of a frame's cost.
 // Maps are encoded and every PNG is read with libpng.
 // The map reader keeps 16-bit samples and reports where in the file a damaged PNG stops.
 #pragma once
