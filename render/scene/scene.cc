@@ -46,14 +46,13 @@ double fade_factor(long event_age_steps) {
 }
 
 std::string radius_label(const Snapshot& snap) {
-  if (snap.planner.rfind("dmia", 0) == 0) {
+  if (snap.planner.rfind("dmia", 0) == 0 || snap.planner == "ais") {
     // Definition 3's R (the danger area drawn); the planner may have widened it to find a path.
     const int r = snap.danger.radius > 0 ? snap.danger.radius : snap.radius_used;
     std::string s = "R = " + std::to_string(r);
     if (snap.radius_used > r) s += " (widened to " + std::to_string(snap.radius_used) + ")";
     return s;
   }
-  if (snap.planner == "ais" && snap.radius_used > 0) return "reach = " + std::to_string(snap.radius_used);
   return "";
 }
 
@@ -83,6 +82,8 @@ std::vector<std::string> cost_items(const Snapshot& snap) {
                     format_number(w.turn) + "*" + std::to_string(snap.cost.turns) + " + " +
                     format_number(w.clearance) + "*" + std::to_string(snap.cost.clearance) + " = " +
                     format_number(snap.cost.total));
+  } else if (snap.plan_status == "infeasible") {
+    items.emplace_back("no feasible path (the latest plan's best is infeasible)");
   } else if (snap.event_step >= 0) {
     items.emplace_back("no path (the latest plan found none)");
   }
@@ -530,7 +531,7 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
     }
     first = true;
     for (std::string& t : cost_items(snap)) {
-      const bool alert = t.rfind("no path", 0) == 0 || t.rfind("robot waiting", 0) == 0;
+      const bool alert = t.rfind("no ", 0) == 0 || t.rfind("robot waiting", 0) == 0;
       items.push_back({std::move(t), nullptr, first, alert});
       first = false;
     }

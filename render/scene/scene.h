@@ -122,13 +122,14 @@ std::string status_line(const Snapshot& snap);
 std::vector<std::string> status_items(const Snapshot& snap);
 
 /// The cost line: "F = w_d*distance + w_t*turns + w_c*clearance = 1*46 + 1*7 + 1*6 = 59", or
-/// "no path (the latest plan found none)"; then "robot waiting (5 steps)" while it waits.
+/// "no path (the latest plan found none)", or "no feasible path (...)" for an infeasible best
+/// antibody; then "robot waiting (5 steps)" while it waits.
 std::string cost_line(const Snapshot& snap);
 std::vector<std::string> cost_items(const Snapshot& snap);
 
-/// "R = 4" for dmia and dmia-repair (the danger radius used), "reach = 4" for ais (its mutation
-/// reach around the via cell, the analogue of R), "" for the planners without one (astar,
-/// dstar-lite).
+/// "R = 4" for dmia, dmia-repair and ais (Definition 3's R: DMIA-PP's danger area, and AIS-PP's
+/// cut range and via-cell reach, the same R), "R = 4 (widened to 8)" when the planner widened it;
+/// "" for the planners without one (astar, dstar-lite).
 std::string radius_label(const Snapshot& snap);
 
 /// The boundary of a union of convex pieces (a concave body's decomposition, a crawler's

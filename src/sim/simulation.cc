@@ -362,6 +362,7 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
     snap.event_step = last->step;
     snap.event_age_steps = s.step - last->step;
     snap.has_path = has_path(last->result.status);
+    snap.plan_status = std::string(to_string(last->result.status));
     snap.cost = last->result.cost;
     snap.planner = last->planner;
     snap.generations = last->result.generations;

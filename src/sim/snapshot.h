@@ -49,6 +49,7 @@ struct Snapshot {
   long event_step = -1;     ///< step of the latest event (-1: none yet)
   long event_age_steps = 0; ///< steps since it (0 on its own frame): step frames fade it out
   bool has_path = false;    ///< the latest plan found a path; false draws "no path", not F = 0
+  std::string plan_status;  ///< the latest plan's status ("exact", "infeasible", "no_path", ...)
   CostBreakdown cost;   ///< of `path`
   CostWeights weights;  ///< F = w_d*distance + w_t*turns + w_c*clearance
   std::string planner;

@@ -144,8 +144,8 @@ TEST(RenderScene, StatusAndCostLinesAreSpelledOut) {
   EXPECT_EQ(radius_label(s), "R = 4");
   s.radius_used = 6;  // widened by the planner to find a path
   EXPECT_EQ(radius_label(s), "R = 4 (widened to 6)");
-  s.planner = "ais";
-  EXPECT_EQ(radius_label(s), "reach = 6");
+  s.planner = "ais";  // the same R for its cut range and via cell
+  EXPECT_EQ(radius_label(s), "R = 4 (widened to 6)");
   // No path is said as such, never "F = 0"; a waiting robot is told.
   s.has_path = false;
   s.cost = {};
@@ -153,6 +153,8 @@ TEST(RenderScene, StatusAndCostLinesAreSpelledOut) {
   s.wait_steps = 5;
   EXPECT_EQ(cost_line(s), "no path (the latest plan found none)   robot waiting (5 steps)");
   EXPECT_EQ(cost_line(s).find("F ="), std::string::npos);
+  s.plan_status = "infeasible";  // dmia's best antibody, not a path the robot may drive
+  EXPECT_EQ(cost_line(s), "no feasible path (the latest plan's best is infeasible)   robot waiting (5 steps)");
   EXPECT_EQ(format_number(-0.0), "0");
   EXPECT_EQ(format_number(2.25), "2.2");
 }
