@@ -135,6 +135,7 @@ struct SimState {
 
   WaitReason waiting = WaitReason::None;  ///< of the last step
   long wait_steps = 0;         ///< steps in which the robot did not move (all reasons)
+  long wait_streak = 0;        ///< consecutive wait steps up to the last one (0: it moved)
   long wait_steps_occupied = 0;
   long wait_steps_no_path = 0;
   long wait_steps_infeasible = 0;

@@ -12,11 +12,12 @@ endif()
 # End-to-end tests of the real binary (forked and exec'd; tests/app/subprocess.h).
 if(TARGET dmiasim)
   foreach(_t interrupt_test output_errors_test cli_corpus_test determinism_test paths_test robot_test hardening_test
-          planning_interrupt_test)
+          planning_interrupt_test progress_test)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.cc)
       dmiasim_test(app_${_t} SOURCES ${_t}.cc DEPS nlohmann_json::nlohmann_json dmiasim::sim_checks)
       target_compile_definitions(app_${_t} PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
       add_dependencies(app_${_t} dmiasim)
     endif()
   endforeach()
+  target_compile_definitions(app_progress_test PRIVATE DMIASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -155,7 +155,8 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},
                  {"frame_width_px", s.output.frame_width_px},
                  {"pixels_per_cell", s.output.pixels_per_cell},
-                 {"dump_lattice", s.output.dump_lattice}};
+                 {"dump_lattice", s.output.dump_lattice},
+                 {"frame_wall_time", s.output.frame_wall_time}};
   json ex = json::object();
   if (s.expect.outcome) ex["outcome"] = *s.expect.outcome;
   if (s.expect.collisions_max) ex["collisions_max"] = *s.expect.collisions_max;
