@@ -64,7 +64,8 @@ int run_scenario(const RunOptions& o) {
 
   std::unique_ptr<Model> model;
   try {
-    model = std::make_unique<Model>(compile(load_scenario_file(o.scenario, overrides)));
+    // --planner may name a registered planner (a plugin), which the loader does not know.
+    model = std::make_unique<Model>(compile(load_scenario_file_with_planners(o.scenario, overrides)));
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;

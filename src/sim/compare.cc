@@ -117,7 +117,8 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
     ov.emplace_back("planner.ais.stall_generations", kNoStall);
     ov.emplace_back("planner.ais.max_generations", kNoStall);
   }
-  ScenarioSpec spec = load_scenario_file(o.scenario, ov);
+  // A registered planner's name is set after loading (the loader knows the built-in names only).
+  ScenarioSpec spec = load_scenario_file_with_planners(o.scenario, ov);
   spec.output.frames = FramesMode::None;
   spec.output.dump_lattice = false;
   const Model model = compile(std::move(spec));
@@ -243,10 +244,11 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 std::vector<std::string> parse_planner_list(const std::string& text) {
   std::vector<std::string> out;
   std::string known;
-  for (const auto& n : planner_names()) known += (known.empty() ? "" : ", ") + n;
+  const std::vector<std::string> names = planner_names();  // a copy: planners may be registered meanwhile
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
   for (const std::string& name : split(text, ',')) {
     if (name.empty()) throw InputError({}, "--planners", "'" + text + "' has an empty entry", "use a comma-separated list of: " + known);
-    if (std::find(planner_names().begin(), planner_names().end(), name) == planner_names().end()) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
       throw InputError({}, "--planners", "unknown planner '" + name + "'", "use one of: " + known);
     }
     if (std::find(out.begin(), out.end(), name) != out.end()) {

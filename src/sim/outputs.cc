@@ -124,6 +124,7 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   const WallStats w = wall_stats(s.plan_wall_ms);
   j["planner_wall_ms"] = {{"total_ms", w.total_ms}, {"median_ms", w.median_ms}, {"p95_ms", w.p95_ms}, {"max_ms", w.max_ms}};
   j["events"] = sim.events().size();
+  if (s.outcome == Outcome::PlannerError) j["error"] = s.error;  // only then: other summaries unchanged
   return j;
 }
 

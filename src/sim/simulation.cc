@@ -18,6 +18,7 @@ std::string_view to_string(Outcome o) {
     case Outcome::Timeout: return "timeout";
     case Outcome::NoPath: return "no_path";
     case Outcome::Interrupted: return "interrupted";
+    case Outcome::PlannerError: return "planner_error";
   }
   return "?";
 }
@@ -293,19 +294,29 @@ bool Simulation::step() {
 }
 
 void Simulation::run() {
-  start();
-  // The signal handler only sets a flag; the step in progress always completes.
-  while (!done()) {
-    if (interrupt_requested()) {
-      interrupt();
-      break;
+  try {
+    start();
+    // The signal handler only sets a flag; the step in progress always completes.
+    while (!done()) {
+      if (interrupt_requested()) {
+        interrupt();
+        break;
+      }
+      step();
     }
-    step();
+  } catch (const PlannerError& e) {
+    fail(e.what());  // the observer has seen every whole step and event so far
   }
 }
 
 void Simulation::interrupt() {
   if (!done()) state_.outcome = Outcome::Interrupted;
+}
+
+void Simulation::fail(std::string message) {
+  if (done()) return;
+  state_.outcome = Outcome::PlannerError;
+  state_.error = std::move(message);
 }
 
 Snapshot Simulation::snapshot(const PlanEvent* event) const {

@@ -31,7 +31,9 @@
 namespace dmiasim {
 
 /// Interrupted: SIGINT/SIGTERM (core/interrupt.h) arrived; the run stopped after a whole step.
-enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted };
+/// PlannerError: the planner threw PlannerError (planner/factory.h), e.g. a Python planner raised;
+/// the run ended there and SimState::error holds the text.
+enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted, PlannerError };
 std::string_view to_string(Outcome o);
 
 enum class Trigger { Initial, Danger, Blocked };
@@ -84,6 +86,7 @@ struct SimState {
   long replans = 0;  ///< planning events after the initial one
   std::vector<double> plan_wall_ms;
   std::vector<Vec2> trail_m;
+  std::string error;  ///< outcome planner_error: what the planner threw
 };
 
 /// Sees every planning event and every step as they happen (the output writers).
@@ -112,9 +115,13 @@ class Simulation {
   bool step();
   /// start() then step() until the run ends or max_steps. Between steps it polls
   /// interrupt_requested() and, once a signal arrived, ends with Outcome::Interrupted.
+  /// A PlannerError thrown by the planner ends the run with Outcome::PlannerError (see fail()).
   void run();
   /// Ends a running simulation with Outcome::Interrupted (no-op once it is over).
   void interrupt();
+  /// Ends a running simulation with Outcome::PlannerError and `message` in state().error (no-op
+  /// once it is over). The step during which the planner failed is counted; its event is not.
+  void fail(std::string message);
 
   const Model& model() const { return model_; }
   const SimState& state() const { return state_; }

@@ -1,5 +1,5 @@
-# `cmake --install` into a temporary prefix, then a small consumer project (consumer/) built with
-# find_package(dmiasim) against it and run. Needs the whole build (every installed target).
+# `cmake --install` into a temporary prefix, then a small consumer project (consumer/) and the C++
+# planner plugin example (examples/cpp-planner) built with find_package(dmiasim) against it and run. Needs the whole build (every installed target).
 # The consumer is built with the same compiler and sanitizer flags as the libraries it links:
 # DMIASIM_FUZZ (the asan preset) adds them per directory, not in CMAKE_CXX_FLAGS.
 set(_consumer_cxx_flags "${CMAKE_CXX_FLAGS}")
@@ -14,6 +14,9 @@ add_test(NAME install/consumer_project
     -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/prefix
     -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONSUMER_BUILD=${CMAKE_CURRENT_BINARY_DIR}/consumer-build
+    -DPLUGIN_SRC=${PROJECT_SOURCE_DIR}/examples/cpp-planner
+    -DPLUGIN_BUILD=${CMAKE_CURRENT_BINARY_DIR}/cpp-planner-build
+    -DPLUGIN_SCENARIO=${PROJECT_SOURCE_DIR}/scenarios/paper/fig7-crawler.yaml
     -DGENERATOR=${CMAKE_GENERATOR}
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/examples/static-map.yaml
     -DVERSION=${PROJECT_VERSION}

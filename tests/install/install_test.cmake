@@ -1,8 +1,8 @@
 # cmake -P: install the build tree into a fresh prefix, check what landed there, then configure,
 # build and run tests/install/consumer against the installed package only.
-# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD GENERATOR SCENARIO VERSION WITH_RENDER CXX_COMPILER CXX_FLAGS
+# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD PLUGIN_SRC PLUGIN_BUILD PLUGIN_SCENARIO GENERATOR SCENARIO VERSION WITH_RENDER CXX_COMPILER CXX_FLAGS
 #    LINKER_FLAGS
-file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
+file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}" "${PLUGIN_BUILD}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -24,7 +24,7 @@ file(GLOB libs "${PREFIX}/lib*/libdmiasim_*.a")
 if(NOT cfg)
   message(FATAL_ERROR "no dmiasimConfig.cmake under ${PREFIX}/lib*/cmake/dmiasim")
 endif()
-foreach(lib core scenario model lattice cost planner planners physics sim sweep_core sweep)
+foreach(lib core scenario model lattice cost planner planners physics sim sweep_core sweep app)
   if(NOT "${libs}" MATCHES "libdmiasim_${lib}\\.a")
     message(FATAL_ERROR "library libdmiasim_${lib}.a not installed (have: ${libs})")
   endif()
@@ -48,4 +48,37 @@ message(STATUS "consumer: ${run_out}")
 if(NOT run_out MATCHES "^outcome reached ")
   message(FATAL_ERROR "unexpected consumer output: ${run_out}")
 endif()
-file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}")
+
+# The plugin example: a planner registered under its own name, run by dmiasim's run and compare
+# subcommands (dmiasim::app) next to the built-in planners.
+run(${CMAKE_COMMAND} -S "${PLUGIN_SRC}" -B "${PLUGIN_BUILD}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release
+    "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+    "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
+    "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
+run(${CMAKE_COMMAND} --build "${PLUGIN_BUILD}")
+set(plugin "${PLUGIN_BUILD}/dmiasim-bfs")
+run("${plugin}" run "${PLUGIN_SCENARIO}" --planner bfs --frames none --out "${PLUGIN_BUILD}/run" -q)
+file(READ "${PLUGIN_BUILD}/run/summary.json" summary)
+string(JSON planner GET "${summary}" planner)
+string(JSON outcome GET "${summary}" outcome)
+if(NOT planner STREQUAL "bfs" OR NOT outcome STREQUAL "reached")
+  message(FATAL_ERROR "plugin run: planner '${planner}', outcome '${outcome}' (expected bfs, reached)")
+endif()
+run("${plugin}" compare "${PLUGIN_SCENARIO}" --planners dmia,astar,bfs --seeds 1-2 --out "${PLUGIN_BUILD}/compare" -q)
+message(STATUS "plugin compare:\n${run_out}")
+if(NOT run_out MATCHES "\nbfs +[0-9]" OR NOT run_out MATCHES "\nastar +[0-9]" OR NOT run_out MATCHES "\ndmia +[0-9]")
+  message(FATAL_ERROR "plugin compare: no rows for dmia, astar and bfs:\n${run_out}")
+endif()
+file(READ "${PLUGIN_BUILD}/compare/compare.json" cj)
+string(JSON bfs_runs GET "${cj}" rows bfs runs)
+string(JSON bfs_ratio GET "${cj}" rows bfs ratio_events)
+if(NOT bfs_runs EQUAL 2 OR bfs_ratio LESS 2)
+  message(FATAL_ERROR "plugin compare.json: bfs runs ${bfs_runs}, ratio events ${bfs_ratio}")
+endif()
+# An unknown name is still refused, exit 2, with the registered name in the list.
+execute_process(COMMAND "${plugin}" compare "${PLUGIN_SCENARIO}" --planners bfs,nope --seeds 1 -q
+  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "unknown planner 'nope'.*bfs")
+  message(FATAL_ERROR "plugin compare with an unknown planner: exit ${rc}, ${err}")
+endif()
+file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}" "${PLUGIN_BUILD}")

@@ -1,0 +1,33 @@
+# The Python module's pytest files (one CTest test per file), the worked example under
+# examples/python and, labelled bench, the binding's overhead benchmark (bench/python_planner_overhead.py).
+# Without the module (no pybind11, or the sanitizer build) one test reports the reason as skipped.
+if(TARGET dmiasim_python)
+  set(_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "DMIASIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET dmiasim)
+    list(APPEND _py_env "DMIASIM_BINARY=$<TARGET_FILE:dmiasim>")
+  endif()
+  file(GLOB _py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+  foreach(t ${_py_tests})
+    get_filename_component(n ${t} NAME_WE)
+    # pytest exits 5 when it collects nothing: CTest counts that as a failure, as it should.
+    add_test(NAME python/${n} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(python/${n} PROPERTIES ENVIRONMENT "${_py_env}" TIMEOUT 300)
+  endforeach()
+  add_test(NAME python/example_ga_planner
+    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/ga_planner.py
+      ${PROJECT_SOURCE_DIR}/scenarios/paper/fig7-crawler.yaml --seeds 1-2
+      --frame ${CMAKE_CURRENT_BINARY_DIR}/ga-frame.png --out ${CMAKE_CURRENT_BINARY_DIR}/ga-compare)
+  set_tests_properties(python/example_ga_planner PROPERTIES ENVIRONMENT "${_py_env}" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "\nga +[0-9.]+ +[0-9.]+.*frame: ")
+  add_test(NAME bench/python_planner_overhead
+    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_planner_overhead.py
+      ${PROJECT_SOURCE_DIR}/scenarios/paper/fig7-crawler.yaml)
+  set_tests_properties(bench/python_planner_overhead PROPERTIES ENVIRONMENT "${_py_env}" LABELS bench
+    TIMEOUT 600)
+else()
+  add_test(NAME python/module_tests
+    COMMAND ${CMAKE_COMMAND} -E echo "python tests skipped: ${DMIASIM_PYTHON_WHY}")
+  set_tests_properties(python/module_tests PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+endif()
