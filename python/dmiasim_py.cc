@@ -341,7 +341,6 @@ class RegisteredForCall {
 struct PySimulation {
   std::shared_ptr<const Model> model;
   std::unique_ptr<Simulation> sim;
-  std::unique_ptr<RegisteredForCall> own_registration;  // a Python planner object given directly
   bool started = false;
 
   const Lattice& known() const {
@@ -396,11 +395,13 @@ std::unique_ptr<PySimulation> make_simulation(const py::object& scenario, const 
   auto ps = std::make_unique<PySimulation>();
   ps->model = as_model(scenario);
   std::string name = ps->model->spec.planner.algorithm;
+  // A Python object is registered only while its planner is made (make_planner wraps it in the
+  // checking adapter every registered planner gets), so one object can serve many simulations.
+  RegisteredForCall registered;
   if (py::isinstance<py::str>(planner)) {
     name = planner.cast<std::string>();
   } else if (!planner.is_none()) {
-    ps->own_registration = std::make_unique<RegisteredForCall>();
-    name = ps->own_registration->add(planner);
+    name = registered.add(planner);
   }
   if (name != ps->model->spec.planner.algorithm) {
     // As --planner does: the spec names the planner, so the simulation's termination (the clonal
@@ -761,9 +762,13 @@ PYBIND11_MODULE(_dmiasim, m) {
             if (!seed) s = ss.seed;
           }
           std::unique_ptr<Planner> p;
-          {
+          forget_planner_exception();
+          try {
             py::gil_scoped_release release;  // a registered Python planner's factory takes it back
             p = make_planner(name, spec, s);
+          } catch (const PlannerError&) {  // its reset(seed) raised
+            raise_planner_exception();
+            throw;
           }
           if (!p) throw py::value_error("unknown planner '" + name + "'");
           return p;
@@ -1034,6 +1039,7 @@ PYBIND11_MODULE(_dmiasim, m) {
             raise_planner_exception();
             throw;
           }
+          res.options.progress = nullptr;  // it refers to this call's arguments
           return res;
         },
         py::arg("scenario"), py::arg("planners") = py::make_tuple("dmia", "ais", "astar", "dstar-lite"),

@@ -176,10 +176,9 @@ def main(argv=None):
         result.write(args.out, force=True)
 
     if args.frame:
-        seed = dmiasim.parse_seeds(args.seeds)[0] if hasattr(dmiasim, "parse_seeds") else 1
+        seed = dmiasim.parse_seeds(args.seeds)[0]
         spec = dmiasim.load_scenario_file(args.scenario, {"seed": seed})
-        ga.reset(seed)
-        sim = dmiasim.Simulation(dmiasim.compile(spec), planner=ga)
+        sim = dmiasim.Simulation(dmiasim.compile(spec), planner=ga)  # calls ga.reset(seed)
         summary = sim.run()
         if dmiasim.HAVE_RENDER:
             dmiasim.write_png(sim, args.frame)

@@ -21,6 +21,7 @@ add_test(NAME install/consumer_project
     -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/examples/static-map.yaml
     -DVERSION=${PROJECT_VERSION}
     -DWITH_RENDER=${DMIASIM_WITH_RENDER}
+    -DWITH_PYTHON=${DMIASIM_PYTHON} "-DPYTHON=${Python_EXECUTABLE}" "-DPYTHON_DIR=${DMIASIM_PYTHON_INSTALL_DIR}"
     "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
     "-DCXX_FLAGS=${_consumer_cxx_flags}" "-DLINKER_FLAGS=${_consumer_link_flags}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

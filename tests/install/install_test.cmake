@@ -1,6 +1,7 @@
 # cmake -P: install the build tree into a fresh prefix, check what landed there, then configure,
 # build and run tests/install/consumer against the installed package only.
-# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD PLUGIN_SRC PLUGIN_BUILD PLUGIN_SCENARIO GENERATOR SCENARIO VERSION WITH_RENDER CXX_COMPILER CXX_FLAGS
+# -D BUILD_DIR PREFIX CONSUMER_SRC CONSUMER_BUILD PLUGIN_SRC PLUGIN_BUILD PLUGIN_SCENARIO GENERATOR
+#    WITH_PYTHON PYTHON PYTHON_DIR SCENARIO VERSION WITH_RENDER CXX_COMPILER CXX_FLAGS
 #    LINKER_FLAGS
 file(REMOVE_RECURSE "${PREFIX}" "${CONSUMER_BUILD}" "${PLUGIN_BUILD}")
 function(run)
@@ -29,6 +30,19 @@ foreach(lib core scenario model lattice cost planner planners physics sim sweep_
     message(FATAL_ERROR "library libdmiasim_${lib}.a not installed (have: ${libs})")
   endif()
 endforeach()
+
+# The Python package lands in the interpreter's site-packages under the prefix and imports from there.
+if(WITH_PYTHON)
+  file(GLOB pymod "${PREFIX}/${PYTHON_DIR}/dmiasim/_dmiasim*.so")
+  if(NOT pymod OR NOT EXISTS "${PREFIX}/${PYTHON_DIR}/dmiasim/__init__.py")
+    message(FATAL_ERROR "the Python package is not installed in ${PREFIX}/${PYTHON_DIR}/dmiasim")
+  endif()
+  run(${CMAKE_COMMAND} -E env "PYTHONPATH=${PREFIX}/${PYTHON_DIR}" PYTHONDONTWRITEBYTECODE=1
+      "${PYTHON}" "${CMAKE_CURRENT_LIST_DIR}/check_python.py" "${SCENARIO}")
+  if(NOT run_out MATCHES "^${PREFIX}/${PYTHON_DIR}/dmiasim/__init__.py reached")
+    message(FATAL_ERROR "installed Python module: ${run_out}")
+  endif()
+endif()
 
 run("${PREFIX}/bin/dmiasim" --version)
 if(NOT run_out STREQUAL "dmiasim ${VERSION}\n")

@@ -1,5 +1,5 @@
-# The Python module's pytest files (one CTest test per file), the worked example under
-# examples/python and, labelled bench, the binding's overhead benchmark (bench/python_planner_overhead.py).
+# The Python module's pytest files (one CTest test per file; test_example_ga.py runs the worked
+# example examples/python/ga_planner.py) and, labelled bench, the binding's overhead benchmark (bench/python_planner_overhead.py).
 # Without the module (no pybind11, or the sanitizer build) one test reports the reason as skipped.
 if(TARGET dmiasim_python)
   set(_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "DMIASIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
@@ -15,12 +15,6 @@ if(TARGET dmiasim_python)
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(python/${n} PROPERTIES ENVIRONMENT "${_py_env}" TIMEOUT 300)
   endforeach()
-  add_test(NAME python/example_ga_planner
-    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/ga_planner.py
-      ${PROJECT_SOURCE_DIR}/scenarios/paper/fig7-crawler.yaml --seeds 1-2
-      --frame ${CMAKE_CURRENT_BINARY_DIR}/ga-frame.png --out ${CMAKE_CURRENT_BINARY_DIR}/ga-compare)
-  set_tests_properties(python/example_ga_planner PROPERTIES ENVIRONMENT "${_py_env}" TIMEOUT 300
-    PASS_REGULAR_EXPRESSION "\nga +[0-9.]+ +[0-9.]+.*frame: ")
   add_test(NAME bench/python_planner_overhead
     COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_planner_overhead.py
       ${PROJECT_SOURCE_DIR}/scenarios/paper/fig7-crawler.yaml)

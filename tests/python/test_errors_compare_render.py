@@ -103,3 +103,27 @@ def test_frames_as_arrays_and_png(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(IndexError):
         r.render(sim, event=99)
+
+
+def test_compare_releases_the_gil_while_cxx_runs():
+    # Another Python thread runs while compare's C++ runs: its counter advances between two
+    # progress calls. Were the GIL held during a run, this thread could not run until it returned.
+    import threading
+    counter = [0]
+    seen = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            counter[0] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        dmiasim.compare(str(FIG7), planners=["dmia"], seeds=[1, 2, 3],
+                        progress=lambda done, total: seen.append(counter[0]))
+    finally:
+        stop.set()
+        t.join()
+    assert len(seen) == 3
+    assert seen[-1] - seen[0] > 1000

@@ -1,0 +1,192 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/error.h"
+#include "lattice/lattice.h"
+#include "model/model.h"
+#include "planner/astar/astar.h"
+#include "planner/factory.h"
+#include "scenario/loader.h"
+#include "sim/compare.h"
+#include "sim/outputs.h"
+#include "sim/simulation.h"
+
+namespace dmiasim {
+namespace {
+
+const char* kRoom = R"(
+name: registry-room
+seed: 1
+max_steps: 60
+lattice: {width: 12, height: 8}
+robot: {start: [0, 0], goal: [11, 7]}
+planner: {algorithm: astar}
+output: {frames: none}
+)";
+
+/// Answers with A* but claims a made-up cost, or with a path through everything, or throws at call n.
+class TestPlanner final : public Planner {
+ public:
+  enum class Mode { LyingCost, StraightThrough, ThrowsAt };
+  TestPlanner(Mode mode, int throw_at = 0) : mode_(mode), throw_at_(throw_at) {}
+  std::string_view name() const override { return "inner-name"; }
+  PlanResult solve(const PlanRequest& r) override {
+    ++calls_;
+    if (mode_ == Mode::ThrowsAt && calls_ == throw_at_) throw PlannerError("boom at call " + std::to_string(calls_));
+    PlanResult res = plan_exact(*r.lattice, *r.cost, r.start, r.goal);
+    if (mode_ == Mode::StraightThrough) {
+      res.path.clear();
+      for (int i = 0; r.start.x + i <= r.goal.x; ++i) res.path.push_back({r.start.x + i, r.start.y});
+      res.status = PlanStatus::Exact;
+    }
+    res.cost.total = 0.0;  // a claim the checking adapter must not believe
+    return res;
+  }
+
+ private:
+  Mode mode_;
+  int throw_at_;
+  int calls_ = 0;
+};
+
+struct Registration {
+  std::string name;
+  Registration(std::string n, TestPlanner::Mode mode, int throw_at = 0) : name(std::move(n)) {
+    register_planner(name, [mode, throw_at](const PlannerSpec&, std::uint64_t) {
+      return std::make_unique<TestPlanner>(mode, throw_at);
+    });
+  }
+  ~Registration() { unregister_planner(name); }
+};
+
+bool listed(const std::string& name) {
+  const auto names = planner_names();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+TEST(PlannerRegistry, RegisteredNamesJoinTheBuiltInOnesAndLeave) {
+  EXPECT_FALSE(listed("lying"));
+  {
+    Registration reg("lying", TestPlanner::Mode::LyingCost);
+    EXPECT_TRUE(listed("lying"));
+    EXPECT_TRUE(is_registered_planner("lying"));
+    EXPECT_FALSE(is_registered_planner("astar"));
+    const auto names = planner_names();
+    EXPECT_EQ(names.back(), "lying");
+    EXPECT_EQ(names.front(), "dmia");
+    auto p = make_planner("lying", PlannerSpec{}, 1);
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(p->name(), "lying");  // the registered name, whatever the class calls itself
+  }
+  EXPECT_FALSE(listed("lying"));
+  EXPECT_EQ(make_planner("lying", PlannerSpec{}, 1), nullptr);
+  EXPECT_FALSE(unregister_planner("lying"));
+  EXPECT_FALSE(unregister_planner("astar"));
+}
+
+TEST(PlannerRegistry, RefusesBuiltInAndUnsafeNames) {
+  const auto f = [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> { return std::make_unique<AStarPlanner>(); };
+  for (const char* bad : {"astar", "dmia", "ais", "dstar-lite", "", "a,b", "a b", "x/y"}) {
+    EXPECT_THROW(register_planner(bad, f), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(register_planner("empty-factory", PlannerFactory{}), std::invalid_argument);
+}
+
+TEST(PlannerRegistry, AnswersAreRescoredAndInvalidPathsAreInfeasible) {
+  const Model m = compile(load_scenario_text(kRoom, "room.yaml", "."));
+  Lattice lat(m.width, m.height, m.cell_m);
+  lat.set_static({5, 0}, true);
+  PlanRequest r;
+  r.lattice = &lat;
+  r.cost = &m.spec.cost;
+  r.start = {0, 0};
+  r.goal = {11, 0};
+  const PlanResult exact = plan_exact(lat, m.spec.cost, r.start, r.goal);
+  {
+    Registration reg("lying", TestPlanner::Mode::LyingCost);
+    const PlanResult a = make_planner("lying", m.spec.planner, 1)->solve(r);
+    EXPECT_EQ(a.status, PlanStatus::Exact);
+    EXPECT_DOUBLE_EQ(a.cost.total, exact.cost.total);  // recomputed, not the claimed 0
+  }
+  {
+    Registration reg("through", TestPlanner::Mode::StraightThrough);
+    const PlanResult b = make_planner("through", m.spec.planner, 1)->solve(r);
+    EXPECT_EQ(b.status, PlanStatus::Infeasible);  // (5, 0) is occupied: shown, never driven
+    EXPECT_GT(b.cost.total, 0.0);
+  }
+}
+
+TEST(PlannerRegistry, LoaderHelpersSetARegisteredNameAfterLoading) {
+  const Overrides ov = {{"planner.algorithm", "lying"}, {"seed", "4"}};
+  EXPECT_THROW(load_scenario_text_with_planners(kRoom, "room.yaml", ".", ov), InputError);  // not registered
+  Registration reg("lying", TestPlanner::Mode::LyingCost);
+  const ScenarioSpec s = load_scenario_text_with_planners(kRoom, "room.yaml", ".", ov);
+  EXPECT_EQ(s.planner.algorithm, "lying");
+  EXPECT_EQ(s.seed, 4u);
+  // A later built-in override wins, as overrides do.
+  const ScenarioSpec t = load_scenario_text_with_planners(kRoom, "room.yaml", ".", {{"planner.algorithm", "lying"}, {"planner.algorithm", "ais"}});
+  EXPECT_EQ(t.planner.algorithm, "ais");
+}
+
+TEST(PlannerRegistry, RegisteredPlannerRunsInTheLoopUnderItsName) {
+  Registration reg("lying", TestPlanner::Mode::LyingCost);
+  const Model m = compile(load_scenario_text_with_planners(kRoom, "room.yaml", ".", {{"planner.algorithm", "lying"}}));
+  Simulation sim(m, make_scenario_planner(m));
+  sim.run();
+  EXPECT_EQ(sim.state().outcome, Outcome::Reached);
+  ASSERT_FALSE(sim.events().empty());
+  EXPECT_EQ(sim.events()[0].planner, "lying");
+  EXPECT_GT(sim.events()[0].result.cost.total, 0.0);
+  EXPECT_EQ(summary_json(sim, "t")["planner"], "lying");
+  EXPECT_FALSE(summary_json(sim, "t").contains("error"));
+}
+
+TEST(PlannerRegistry, PlannerErrorEndsTheRunAndKeepsWhatCameBefore) {
+  // movers-replan replans often: the planner throws at its third call.
+  Registration reg("throws", TestPlanner::Mode::ThrowsAt, 3);
+  const std::string file = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml";
+  const Model m = compile(load_scenario_file_with_planners(file, {{"planner.algorithm", "throws"}}));
+  Simulation sim(m, make_scenario_planner(m));
+  sim.run();
+  EXPECT_EQ(sim.state().outcome, Outcome::PlannerError);
+  EXPECT_EQ(to_string(sim.state().outcome), "planner_error");
+  EXPECT_EQ(sim.state().error, "boom at call 3");
+  EXPECT_EQ(sim.events().size(), 2u);
+  EXPECT_TRUE(sim.done());
+  EXPECT_FALSE(sim.step());
+  const auto j = summary_json(sim, "t");
+  EXPECT_EQ(j["outcome"], "planner_error");
+  EXPECT_EQ(j["error"], "boom at call 3");
+}
+
+TEST(PlannerRegistry, CompareRunsRegisteredPlannersBesideBuiltInOnes) {
+  Registration lying("lying", TestPlanner::Mode::LyingCost);
+  Registration throws("throws", TestPlanner::Mode::ThrowsAt, 2);
+  CompareOptions o;
+  o.scenario = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml";
+  o.planners = parse_planner_list("astar,lying,throws");
+  o.seeds = {1, 2};
+  const CompareResult res = run_compare(o);
+  ASSERT_EQ(res.rows.size(), 3u);
+  const CompareRow& a = res.rows[0];
+  const CompareRow& l = res.rows[1];
+  const CompareRow& t = res.rows[2];
+  EXPECT_EQ(l.planner, "lying");
+  EXPECT_EQ(l.events, a.events);  // the same obstacle motion, the same (exact) answers
+  EXPECT_DOUBLE_EQ(*l.f, *a.f);
+  EXPECT_DOUBLE_EQ(*l.ratio_mean, 1.0);
+  EXPECT_EQ(t.reached, 0);  // every run ended at its planner's error
+  for (const CompareRun& r : res.runs) {
+    if (r.planner == "throws") {
+      EXPECT_EQ(r.outcome, "planner_error");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dmiasim
