@@ -12,7 +12,14 @@ whole runs per event (process time, so less disturbed by other load on a shared 
     PYTHONPATH=build/release/python python3 bench/python_planner_overhead.py scenarios/paper/fig7-crawler.yaml
     ctest --test-dir build/release -L bench -V      # the same, as a CTest test (label bench)
 
-A benchmark, not a test: it asserts nothing about time.
+A benchmark, not a test: it asserts nothing about time. On a shared machine wall times are
+noisy; instruction counts are not. `--only astar` / `--only py-astar` runs one planner over the
+seeds without timing, for callgrind, where the inclusive cost of the planner call per event
+compares the two (AStarPlanner::solve for astar, the checking adapter's solve for py-astar):
+
+    valgrind --tool=callgrind --callgrind-out-file=cg.c python3 bench/python_planner_overhead.py \
+        scenarios/paper/fig7-crawler.yaml --seeds 1-6 --only astar
+    callgrind_annotate --inclusive=yes cg.c | grep -E 'AStarPlanner::solve|CheckedPlanner::solve'
 """
 import argparse
 import statistics
@@ -53,9 +60,14 @@ def main(argv=None):
     ap.add_argument("scenario")
     ap.add_argument("--seeds", default="1-20")
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--only", choices=["astar", "py-astar"], help="run one planner, no timing (callgrind)")
     a = ap.parse_args(argv)
     seeds = dmiasim.parse_seeds(a.seeds)
     py = PyAStar()
+    if a.only:
+        _, n, _ = run(a.scenario, "astar" if a.only == "astar" else py, seeds, 1)
+        print(f"{a.only}: {n} planning events")
+        return 0
     run(a.scenario, "astar", seeds[:2], 1)  # warm up both paths
     run(a.scenario, py, seeds[:2], 1)
     c_w, c_n, c_cpu = run(a.scenario, "astar", seeds, a.repeats)
