@@ -130,6 +130,10 @@ int run_scenario(const RunOptions& o) {
                   spec.name.c_str(), std::string(to_string(s.outcome)).c_str(), s.step, s.time_s, s.replans,
                   s.collisions.size(), s.executed.total, out_dir.c_str());
     }
+    if (s.outcome == Outcome::PlannerError) {  // a registered planner threw; the outputs are kept
+      std::cerr << "dmiasim run: " << s.error << " (outputs so far in " << out_dir << ")\n";
+      return kExitInternal;
+    }
     if (s.outcome == Outcome::Interrupted) {
       if (o.check) std::printf("check: not run, the run was interrupted\n");
       std::fflush(stdout);

@@ -1,3 +1,9 @@
 # The planner registry (src/planner/factory.*): planners added at run time, how the loop, the loader
 # helpers and the compare engine see them, and PlannerError ending a run.
-dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::sim dmiasim::planners)
+if(TARGET dmiasim_app)
+  # With dmiasim::app: `run --planner NAME` of a registered planner through run_scenario().
+  dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::sim dmiasim::planners dmiasim::app)
+  target_compile_definitions(planner_registry_test PRIVATE DMIASIM_TEST_RUN_COMMAND=1)
+else()
+  dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::sim dmiasim::planners)
+endif()

@@ -1,12 +1,19 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "core/error.h"
+#ifdef DMIASIM_TEST_RUN_COMMAND
+#include "app/run_command.h"
+#endif
 #include "lattice/lattice.h"
 #include "model/model.h"
 #include "planner/astar/astar.h"
@@ -187,6 +194,38 @@ TEST(PlannerRegistry, CompareRunsRegisteredPlannersBesideBuiltInOnes) {
     }
   }
 }
+
+#ifdef DMIASIM_TEST_RUN_COMMAND
+TEST(PlannerRegistry, RunCommandTakesARegisteredNameAndExitsThreeOnItsError) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("dmiasim_registry_run_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  Registration ok("lying", TestPlanner::Mode::LyingCost);
+  Registration bad("throws", TestPlanner::Mode::ThrowsAt, 3);
+  RunOptions o;
+  o.scenario = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml";
+  o.frames = "none";
+  o.quiet = true;
+  o.planner = "lying";
+  o.out_dir = (dir / "ok").string();
+  EXPECT_EQ(run_scenario(o), kExitOk);
+  o.planner = "throws";
+  o.out_dir = (dir / "bad").string();
+  EXPECT_EQ(run_scenario(o), kExitInternal);
+  std::ifstream f(dir / "bad" / "summary.json");
+  std::stringstream text;
+  text << f.rdbuf();
+  const auto j = nlohmann::json::parse(text.str());
+  EXPECT_EQ(j["outcome"], "planner_error");
+  EXPECT_EQ(j["planner"], "throws");
+  EXPECT_EQ(j["error"], "boom at call 3");
+  o.planner = "nope";
+  o.out_dir = (dir / "nope").string();
+  EXPECT_EQ(run_scenario(o), kExitBadInput);
+  EXPECT_FALSE(fs::exists(dir / "nope"));
+  fs::remove_all(dir);
+}
+#endif
 
 }  // namespace
 }  // namespace dmiasim
