@@ -1,5 +1,6 @@
-// Makes a planner by the name the scenario and CLI use: astar, dstar-lite, dmia, ais, and any
-// planner registered at run time (a C++ plugin, a Python planner through the dmiasim module).
+// Makes a planner by the name the scenario and CLI use: dmia, dmia-repair (the hybrid), ais,
+// astar, dstar-lite, and any planner registered at run time (a C++ plugin, a Python planner
+// through the dmiasim module).
 #pragma once
 
 #include <cstdint>

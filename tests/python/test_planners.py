@@ -18,7 +18,7 @@ def test_every_builtin_planner_answers_a_request():
     optimum = dmiasim.plan_exact(req)
     assert optimum.status == "exact"
     spec = dmiasim.load_scenario_file(str(FIG7))
-    for name in ["dmia", "ais", "astar", "dstar-lite"]:
+    for name in ["dmia", "dmia-repair", "ais", "astar", "dstar-lite"]:
         assert name in dmiasim.planner_names()
         p = dmiasim.make_planner(name, spec, seed=3)
         assert p.name == name

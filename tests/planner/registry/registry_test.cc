@@ -98,7 +98,7 @@ TEST(PlannerRegistry, RegisteredNamesJoinTheBuiltInOnesAndLeave) {
 
 TEST(PlannerRegistry, RefusesBuiltInAndUnsafeNames) {
   const auto f = [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> { return std::make_unique<AStarPlanner>(); };
-  for (const char* bad : {"astar", "dmia", "ais", "dstar-lite", "", "a,b", "a b", "x/y"}) {
+  for (const char* bad : {"astar", "dmia", "dmia-repair", "ais", "dstar-lite", "", "a,b", "a b", "x/y"}) {
     EXPECT_THROW(register_planner(bad, f), std::invalid_argument) << bad;
   }
   EXPECT_THROW(register_planner("empty-factory", PlannerFactory{}), std::invalid_argument);
