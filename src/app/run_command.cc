@@ -100,7 +100,8 @@ int run_scenario(const RunOptions& o) {
 
   std::unique_ptr<Model> model;
   try {
-    model = std::make_unique<Model>(compile(load_scenario_file(o.scenario, overrides)));
+    // --planner may name a registered planner (a plugin), which the loader does not know.
+    model = std::make_unique<Model>(compile(load_scenario_file_with_planners(o.scenario, overrides)));
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
@@ -182,6 +183,10 @@ int run_scenario(const RunOptions& o) {
     if (s.outcome == Outcome::Error) {
       // The outputs so far are in place; the run could not go on.
       std::fflush(stdout);
+      return kExitInternal;
+    }
+    if (s.outcome == Outcome::PlannerError) {  // a registered planner threw; the outputs are kept
+      std::cerr << "dmiasim run: " << s.error << " (outputs so far in " << out_dir << ")\n";
       return kExitInternal;
     }
     if (s.outcome == Outcome::Interrupted) {

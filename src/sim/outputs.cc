@@ -296,6 +296,7 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   j["fallbacks"] = s.fallbacks;
   j["infeasible_events"] = s.infeasible_events;
   j["evaluations"] = {{"total", s.evaluations}, {"median_per_event", median}};
+  if (s.outcome == Outcome::PlannerError) j["error"] = s.error;  // only then: other summaries unchanged
   return j;
 }
 
