@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <utility>
@@ -216,7 +217,13 @@ nlohmann::json RunWriter::finish(const Simulation& sim) {
     fs::rename(opt_.dir, old_dir, ec);
     if (ec) throw OutputError("cannot move " + opt_.dir + " aside to replace it: " + ec.message());
   }
-  fs::rename(tmp_dir_, opt_.dir, ec);
+  // Test seam (tests/app/output_errors_test.cc): with DMIASIM_TEST_FAIL_FINAL_RENAME set, this
+  // rename fails as a refusing file system's would, so the put-back of the old run is tested.
+  if (std::getenv("DMIASIM_TEST_FAIL_FINAL_RENAME") != nullptr) {
+    ec = std::make_error_code(std::errc::permission_denied);
+  } else {
+    fs::rename(tmp_dir_, opt_.dir, ec);
+  }
   if (ec) {
     const std::string why = ec.message();
     if (!old_dir.empty()) fs::rename(old_dir, opt_.dir, ec);

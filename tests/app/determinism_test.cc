@@ -1,10 +1,12 @@
 // Determinism of `dmiasim run` (the real binary): the same scenario run twice gives byte-identical
 // trajectory.csv, summary.json but for planner_wall_ms, and events.jsonl but for each line's
-// wall_ms, for every planner and with dynamic Box2D bodies, a crawler and a mover in one scene.
+// wall_ms (those members cut out of the text by key; the rest compared as written), for every
+// planner and with dynamic Box2D bodies, a crawler and a mover in one scene.
 // One trajectory's SHA-256 is pinned (Box2D's determinism test habit).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -41,19 +43,47 @@ obstacles:
 robot: {start: [1, 1], goal: [18, 14], speed_mps: 10.0}
 )";
 
-std::string strip_wall(const std::string& summary_text) {
-  nlohmann::json j = nlohmann::json::parse(summary_text);
-  j.erase("planner_wall_ms");
-  return j.dump(2);
+// summary.json as written (dump(2), keys sorted) with the one wall-time member removed by key: the
+// lines from `  "planner_wall_ms": {` to its closing `  },`. Everything else is compared byte for
+// byte. Fails the test when the key is missing (nothing would be removed).
+std::string without_wall_member(const std::string& summary_text) {
+  const std::string open = "\n  \"planner_wall_ms\": {\n";
+  const std::size_t at = summary_text.find(open);
+  EXPECT_NE(at, std::string::npos) << "summary.json has no planner_wall_ms";
+  if (at == std::string::npos) return summary_text;
+  EXPECT_EQ(summary_text.find(open, at + 1), std::string::npos) << "planner_wall_ms twice";
+  const std::size_t close = summary_text.find("\n  }", at + open.size());
+  EXPECT_NE(close, std::string::npos);
+  if (close == std::string::npos) return summary_text;
+  std::size_t end = close + 4;  // past "\n  }"
+  if (end < summary_text.size() && summary_text[end] == ',') ++end;
+  const std::string member = summary_text.substr(at, end - at);
+  // The member holds exactly the four documented wall-time numbers.
+  for (const char* key : {"\"max_ms\": ", "\"median_ms\": ", "\"p95_ms\": ", "\"total_ms\": "}) {
+    EXPECT_NE(member.find(key), std::string::npos) << member;
+  }
+  EXPECT_EQ(std::count(member.begin(), member.end(), '\n'), 6) << member;
+  return summary_text.substr(0, at) + summary_text.substr(end);
 }
 
-std::string strip_wall_lines(const std::string& jsonl) {
+// events.jsonl as written with each line's `"wall_ms":NUMBER` member (the only wall-time field of
+// an event) removed by key; the rest of every line compared byte for byte.
+std::string without_wall_ms(const std::string& jsonl) {
   std::istringstream in(jsonl);
   std::string line, out;
   while (std::getline(in, line)) {
-    nlohmann::json j = nlohmann::json::parse(line);
-    j.erase("wall_ms");
-    out += j.dump() + "\n";
+    const std::string key = "\"wall_ms\":";
+    const std::size_t at = line.find(key);
+    EXPECT_NE(at, std::string::npos) << line;
+    if (at != std::string::npos) {
+      EXPECT_EQ(line.find(key, at + 1), std::string::npos) << line;
+      std::size_t end = at + key.size();
+      while (end < line.size() && line[end] != ',' && line[end] != '}') ++end;
+      EXPECT_TRUE(nlohmann::json::parse(line.substr(at + key.size(), end - at - key.size())).is_number()) << line;
+      if (end < line.size() && line[end] == ',') ++end;
+      line.erase(at, end - at);
+    }
+    out += line + "\n";
   }
   return out;
 }
@@ -91,13 +121,19 @@ class Determinism : public ::testing::TestWithParam<std::tuple<std::string, std:
 
 TEST_P(Determinism, TwoRunsGiveTheSameFiles) {
   const fs::path a = run("a"), b = run("b");
-  EXPECT_EQ(sp::read_all((a / "trajectory.csv").string()), sp::read_all((b / "trajectory.csv").string()));
-  EXPECT_EQ(strip_wall(sp::read_all((a / "summary.json").string())),
-            strip_wall(sp::read_all((b / "summary.json").string())));
-  EXPECT_EQ(strip_wall_lines(sp::read_all((a / "events.jsonl").string())),
-            strip_wall_lines(sp::read_all((b / "events.jsonl").string())));
-  // The summary must not differ anywhere else: its other bytes are the same text.
-  EXPECT_FALSE(sp::read_all((a / "events.jsonl").string()).empty());
+  const std::string traj_a = sp::read_all((a / "trajectory.csv").string());
+  EXPECT_GT(std::count(traj_a.begin(), traj_a.end(), '\n'), 2);
+  EXPECT_EQ(traj_a, sp::read_all((b / "trajectory.csv").string()));
+  // summary.json byte for byte, apart from planner_wall_ms.
+  const std::string sum_a = without_wall_member(sp::read_all((a / "summary.json").string()));
+  const std::string sum_b = without_wall_member(sp::read_all((b / "summary.json").string()));
+  EXPECT_EQ(sum_a, sum_b);
+  EXPECT_TRUE(nlohmann::json::accept(sum_a)) << sum_a;  // the rest is still one whole JSON object
+  EXPECT_NE(sum_a.find("\"executed\""), std::string::npos);
+  // events.jsonl byte for byte, apart from each line's wall_ms.
+  const std::string ev_a = without_wall_ms(sp::read_all((a / "events.jsonl").string()));
+  EXPECT_FALSE(ev_a.empty());
+  EXPECT_EQ(ev_a, without_wall_ms(sp::read_all((b / "events.jsonl").string())));
 }
 
 INSTANTIATE_TEST_SUITE_P(

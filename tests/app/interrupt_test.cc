@@ -33,6 +33,26 @@ obstacles:
 planner: {algorithm: astar}
 )";
 
+// Waits for the child at most `limit_s` seconds; a child still running then is killed and -2 is
+// returned. A safety net against a program that ignores the signal, not a timing assertion: a
+// signalled run ends after the step it is in.
+int wait_exit_within(pid_t pid, double limit_s) {
+  int code = -1;
+  const bool exited = sp::wait_until(
+      [&] {
+        int status = 0;
+        const pid_t r = ::waitpid(pid, &status, WNOHANG);
+        if (r != pid) return false;
+        code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 1000 + WTERMSIG(status) : -1;
+        return true;
+      },
+      limit_s);
+  if (exited) return code;
+  ::kill(pid, SIGKILL);
+  sp::wait_exit(pid);
+  return -2;
+}
+
 class Interrupt : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -61,8 +81,9 @@ class Interrupt : public ::testing::Test {
         },
         120.0);
     ::kill(pid, started ? sig : SIGKILL);
-    const int code = sp::wait_exit(pid);
+    const int code = wait_exit_within(pid, 20.0);
     EXPECT_TRUE(started) << "the run never got going; stderr: " << sp::read_all(o.stderr_file);
+    EXPECT_NE(code, -2) << "the run was still going 20 s after the signal: the signal was ignored";
     return code;
   }
 

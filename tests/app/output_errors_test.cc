@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -144,12 +145,56 @@ TEST_F(OutputErrors, FailedFrameWriteIsAnIoErrorAndLeavesNothing) {
   expect_no_output();
 }
 
-TEST_F(OutputErrors, ExistingOutputSurvivesAFailedForcedRun) {
+// A forced run whose output fails early (the first event line does not fit): the old run stays.
+TEST_F(OutputErrors, ExistingOutputSurvivesAForcedRunThatFailsEarly) {
   fs::create_directories(dir_ / "out");
   std::ofstream(dir_ / "out" / "keep.txt") << "an earlier run\n";
   const sp::Result r = run_limited({"--frames", "none", "--force"}, 64);
   EXPECT_EQ(r.code, kExitIo) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "keep.txt"));
+  expect_no_output({"out"});
+}
+
+// Sets an environment variable for the children started in one test.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+// A forced run that gets all the way to the last step, moving its folder into place, and fails
+// there (the seam DMIASIM_TEST_FAIL_FINAL_RENAME in RunWriter::finish): the old run was moved
+// aside and is put back, whole, under its name; neither the new run nor the moved copy is left.
+TEST_F(OutputErrors, ExistingOutputSurvivesAFailedForcedRun) {
+  fs::create_directories(dir_ / "out" / "sub");
+  std::ofstream(dir_ / "out" / "keep.txt") << "an earlier run\n";
+  std::ofstream(dir_ / "out" / "sub" / "also.txt") << "nested\n";
+  sp::Result r;
+  {
+    const ScopedEnv fail("DMIASIM_TEST_FAIL_FINAL_RENAME", "1");
+    r = run_limited({"--frames", "none", "--force"}, -1);
+  }
+  EXPECT_EQ(r.code, kExitIo) << r.err;
+  EXPECT_NE(r.err.find("dmiasim run: cannot rename "), std::string::npos) << r.err;
+  EXPECT_EQ(sp::read_all((dir_ / "out" / "keep.txt").string()), "an earlier run\n");
+  EXPECT_EQ(sp::read_all((dir_ / "out" / "sub" / "also.txt").string()), "nested\n");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "summary.json"));
+  expect_no_output({"out"});  // no out.tmp-PID, no out.old-PID
+}
+
+// The same without the seam: the new run replaces the old one, and the moved-aside copy is gone.
+TEST_F(OutputErrors, ForcedRunReplacesTheOldRunAndLeavesNoCopy) {
+  fs::create_directories(dir_ / "out");
+  std::ofstream(dir_ / "out" / "keep.txt") << "an earlier run\n";
+  const sp::Result r = run_limited({"--frames", "none", "--force"}, -1);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "keep.txt"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "summary.json"));
   expect_no_output({"out"});
 }
 

@@ -92,6 +92,16 @@ TEST(MovingAiMap, BadFilesNameLineAndColumn) {
             "t.map:6:1: more map rows than 'height' 1; remove the extra rows or fix 'height'");
 }
 
+// The side limit (text::kMaxGridSide, 32768) is inclusive: one row of 32768 cells loads, 32769 is
+// refused at the header.
+TEST(MovingAiMap, SideLimitIsInclusive) {
+  const GridMap g = parse_movingai_map("type octile\nheight 1\nwidth 32768\nmap\n" + std::string(32768, '.') + "\n", "t.map");
+  EXPECT_EQ(g.width, 32768);
+  EXPECT_EQ(map_error("type octile\nheight 1\nwidth 32769\nmap\n" + std::string(32769, '.') + "\n"),
+            "t.map:3:7: width '32769' is not a whole number in 1..32768; a MovingAI map starts with "
+            "'type octile', 'height H', 'width W', 'map'");
+}
+
 TEST(MovingAiMap, MissingFileIsInputError) {
   EXPECT_THROW(load_movingai_map("/nonexistent-dmiasim/x.map"), InputError);
 }

@@ -1,5 +1,6 @@
-// The comparison engine (sim/compare.h): row keys, exactness of astar, identical obstacle motion
-// across planners, determinism, the equal-time budgets, seed and planner list parsing, outputs.
+// The comparison engine (sim/compare.h): row keys, exactness of astar (against an independent
+// Dijkstra), identical obstacle motion across planners, determinism, the equal-time budgets, seed
+// and planner list parsing, outputs.
 #include "sim/compare.h"
 
 #include <gtest/gtest.h>
@@ -11,7 +12,10 @@
 
 #include "core/error.h"
 #include "planner/factory.h"
+#include "model/model.h"
+#include "reference_optimum.h"
 #include "sim/outputs.h"
+#include "sim/simulation.h"
 
 namespace dmiasim {
 namespace {
@@ -144,6 +148,22 @@ TEST(CompareAggregate, MedianEventRatioAndFallbackCount) {
   EXPECT_EQ(row.events_without_path, 1);
 }
 
+// Records each event's lattice (the planner's view: no sensor range here), start and result.
+class EventRecorder final : public SimObserver {
+ public:
+  void on_event(const Simulation& sim, const PlanEvent& ev) override {
+    lattices.push_back(sim.state().lattice);
+    starts.push_back(ev.start);
+    results.push_back(ev.result);
+  }
+  void on_step(const Simulation&) override {}
+  std::vector<Lattice> lattices;
+  std::vector<Cell> starts;
+  std::vector<PlanResult> results;
+};
+
+// F* from an independent search (tests/compare/reference_optimum.h, not plan_exact): astar's own
+// F at every event of every seed, and the F* and F the comparison recorded for it, equal it.
 TEST_F(CompareTest, AstarIsExactlyOptimalAtEveryEvent) {
   const CompareRow& row = result_->rows[2];
   ASSERT_EQ(row.planner, "astar");
@@ -151,13 +171,32 @@ TEST_F(CompareTest, AstarIsExactlyOptimalAtEveryEvent) {
   EXPECT_EQ(*row.ratio_mean, 1.0);
   EXPECT_EQ(*row.ratio_median, 1.0);
   EXPECT_EQ(row.ratio_events, row.events);
+  int checked = 0;
   for (const CompareRun& r : result_->runs) {
     if (r.planner != "astar") continue;
-    for (const CompareEvent& e : r.events) {
-      ASSERT_TRUE(e.ratio());
-      EXPECT_EQ(*e.ratio(), 1.0);
+    // The same closed loop again (obstacle motion depends on the seed only), watched event by event.
+    const Model model = compile(load_scenario_file(file_, {{"seed", std::to_string(r.seed)}, {"planner.algorithm", "astar"}}));
+    Simulation sim(model, make_scenario_planner(model));
+    EventRecorder rec;
+    sim.set_observer(&rec);
+    sim.run();
+    ASSERT_EQ(rec.results.size(), r.events.size()) << "seed " << r.seed;
+    for (std::size_t i = 0; i < r.events.size(); ++i) {
+      const std::optional<double> f_star =
+          testing_reference::optimum(rec.lattices[i], model.spec.cost, rec.starts[i], model.spec.robot.goal);
+      ASSERT_TRUE(f_star) << "seed " << r.seed << " event " << i;
+      ASSERT_TRUE(has_path(rec.results[i].status));
+      EXPECT_NEAR(rec.results[i].cost.total, *f_star, 1e-9) << "seed " << r.seed << " event " << i;
+      ASSERT_TRUE(r.events[i].f_star);
+      EXPECT_NEAR(*r.events[i].f_star, *f_star, 1e-9) << "seed " << r.seed << " event " << i;
+      EXPECT_NEAR(r.events[i].f, *f_star, 1e-9) << "seed " << r.seed << " event " << i;
+      ASSERT_TRUE(r.events[i].ratio());
+      EXPECT_EQ(*r.events[i].ratio(), 1.0);
+      ++checked;
     }
   }
+  EXPECT_EQ(checked, row.events);
+  EXPECT_GT(checked, 3);  // three initial plans and the replans the crawler forces
 }
 
 TEST_F(CompareTest, NoPlannerBeatsTheExactOptimum) {
@@ -170,18 +209,46 @@ TEST_F(CompareTest, NoPlannerBeatsTheExactOptimum) {
   }
 }
 
+// Every row's figures recomputed from its runs, and the runs' figures held against what this
+// world allows: the goal is 13 cells east of the start, so a reached run drove at least 13.
 TEST_F(CompareTest, RatesAndMeansAreInRange) {
+  ASSERT_EQ(result_->rows.size(), 4u);
   for (const CompareRow& row : result_->rows) {
-    EXPECT_GE(row.success, 0.0) << row.planner;
-    EXPECT_LE(row.success, 1.0) << row.planner;
-    EXPECT_GE(row.collisions, 0.0);
-    EXPECT_GE(row.replans, 0.0);
+    int runs = 0, reached = 0, events = 0;
+    double collisions = 0, replans = 0, distance = 0, turns = 0, clearance = 0, f = 0;
+    for (const CompareRun& r : result_->runs) {
+      if (r.planner != row.planner) continue;
+      ++runs;
+      collisions += static_cast<double>(r.collisions);
+      replans += static_cast<double>(r.replans);
+      events += static_cast<int>(r.events.size());
+      EXPECT_EQ(r.replans, static_cast<long>(r.events.size()) - 1) << row.planner;
+      EXPECT_LE(r.danger_signals, r.replans) << row.planner;
+      if (r.outcome != "reached") continue;
+      ++reached;
+      EXPECT_GE(r.executed.distance, 13.0 - 1e-9) << row.planner << " seed " << r.seed;
+      EXPECT_GE(r.executed.total, r.executed.distance) << row.planner << " seed " << r.seed;
+      distance += r.executed.distance;
+      turns += r.executed.turns;
+      clearance += r.executed.clearance;
+      f += r.executed.total;
+    }
+    ASSERT_EQ(runs, 3) << row.planner;
+    EXPECT_EQ(row.runs, runs);
+    EXPECT_EQ(row.reached, reached) << row.planner;
+    EXPECT_DOUBLE_EQ(row.success, reached / 3.0) << row.planner;
+    EXPECT_DOUBLE_EQ(row.collisions, collisions / 3.0) << row.planner;
+    EXPECT_DOUBLE_EQ(row.replans, replans / 3.0) << row.planner;
+    EXPECT_EQ(row.events, events) << row.planner;
+    if (reached > 0) {
+      ASSERT_TRUE(row.distance && row.turns && row.clearance && row.f) << row.planner;
+      EXPECT_NEAR(*row.distance, distance / reached, 1e-9) << row.planner;
+      EXPECT_NEAR(*row.turns, turns / reached, 1e-9) << row.planner;
+      EXPECT_NEAR(*row.clearance, clearance / reached, 1e-9) << row.planner;
+      EXPECT_NEAR(*row.f, f / reached, 1e-9) << row.planner;
+    }
     EXPECT_LE(row.median_ms, row.p95_ms);
-    EXPECT_EQ(row.events, [&] {
-      int n = 0;
-      for (const CompareRun& r : result_->runs) n += r.planner == row.planner ? static_cast<int>(r.events.size()) : 0;
-      return n;
-    }());
+    EXPECT_LE(row.ratio_events, row.events);
   }
   long replans = 0;
   for (const CompareRun& r : result_->runs) replans += r.replans;

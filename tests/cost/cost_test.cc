@@ -97,6 +97,29 @@ TEST(Cost, ClearanceCountsEnteredCellsOnly) {
   EXPECT_EQ(near_obstacle(dyn, {1, 1}), 1);
 }
 
+// Each of the 8 neighbours alone makes a cell "near an obstacle" (eq. 3), written out here rather
+// than looped over kDirX/kDirY so that a direction the code skips cannot be skipped here too.
+TEST(Cost, NearObstacleSeesEachOfTheEightNeighboursAlone) {
+  const Cell centre{2, 2};
+  const Cell neighbours[8] = {{3, 2}, {3, 3}, {2, 3}, {1, 3}, {1, 2}, {1, 1}, {2, 1}, {3, 1}};
+  const CostModel m = model(Metric::Unit, Connectivity::Eight, {1.0, 1.0, 5.0});
+  for (const Cell n : neighbours) {
+    Lattice lat(5, 5, 1.0);
+    lat.set_static(n, true);
+    EXPECT_EQ(near_obstacle(lat, centre), 1) << "obstacle at (" << n.x << "," << n.y << ")";
+    // The same through evaluate() and step_cost(): entering the centre from (0,2)'s side costs
+    // the clearance weight.
+    const Cell from = n.x == 1 && n.y == 2 ? Cell{3, 2} : Cell{1, 2};
+    if (lat.free(from)) {
+      EXPECT_EQ(evaluate(m, lat, Path{from, centre}).clearance, 1) << "obstacle at (" << n.x << "," << n.y << ")";
+      EXPECT_DOUBLE_EQ(step_cost(m, lat, kNoDir, direction_of(from, centre), centre), 1.0 + 5.0);
+    }
+    // A cell two away from the obstacle in that direction is not near it.
+    const Cell far{centre.x - 2 * (n.x - centre.x), centre.y - 2 * (n.y - centre.y)};
+    EXPECT_EQ(near_obstacle(lat, far), 0) << "(" << far.x << "," << far.y << ")";
+  }
+}
+
 TEST(Cost, StepCostMatchesEvaluate) {
   const Lattice lat = small();
   for (Metric metric : {Metric::Unit, Metric::Octile}) {

@@ -3,6 +3,8 @@
 // and the folder then holds every run exactly once, the lines from before the signal unchanged.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <csignal>
 #include <filesystem>
 #include <set>
@@ -26,6 +28,26 @@ std::size_t line_count(const std::string& text) {
   std::size_t n = 0;
   for (char c : text) n += c == '\n' ? 1 : 0;
   return n;
+}
+
+// Waits for the child at most `limit_s` seconds; a child still running then is killed and -2 is
+// returned. A safety net against a program that ignores the signal, not a timing assertion: a
+// signalled run ends after the step it is in.
+int wait_exit_within(pid_t pid, double limit_s) {
+  int code = -1;
+  const bool exited = sp::wait_until(
+      [&] {
+        int status = 0;
+        const pid_t r = ::waitpid(pid, &status, WNOHANG);
+        if (r != pid) return false;
+        code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 1000 + WTERMSIG(status) : -1;
+        return true;
+      },
+      limit_s);
+  if (exited) return code;
+  ::kill(pid, SIGKILL);
+  sp::wait_exit(pid);
+  return -2;
 }
 
 class SweepInterrupt : public ::testing::TestWithParam<int> {
@@ -55,14 +77,23 @@ TEST_P(SweepInterrupt, StopsFlushesExitsWithTheSignalAndResumes) {
   const pid_t pid = sp::spawn(args, child);
   ASSERT_GT(pid, 0);
   // Wait (bounded) until the sweep has written two results, then signal it.
-  sp::wait_until([&] { return line_count(sp::read_all(results.string())) >= 2; }, 120.0);
-  ASSERT_EQ(::kill(pid, sig), 0);
-  const int rc = sp::wait_exit(pid);
+  const bool started = sp::wait_until([&] { return line_count(sp::read_all(results.string())) >= 2; }, 120.0);
+  ASSERT_EQ(::kill(pid, started ? sig : SIGKILL), 0);
+  const int rc = wait_exit_within(pid, 60.0);
   const std::string log_text = log();
-  if (rc == 0) GTEST_SKIP() << "the sweep finished before the signal arrived";
+  ASSERT_TRUE(started) << "the sweep never wrote two results: " << log_text;
+  // 58 runs were still to do when the signal was sent: a sweep that exits 0 ignored it.
+  ASSERT_NE(rc, 0) << "the sweep ran to the end after the signal: " << log_text;
   ASSERT_EQ(rc, 128 + sig) << log_text;
   EXPECT_NE(log_text.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"), std::string::npos)
       << log_text;
+  // No run starts after the signal: only the ones running then (at most --jobs 2) are cut short.
+  const std::size_t at = log_text.find(" stopped mid-run");
+  ASSERT_NE(at, std::string::npos) << log_text;
+  const std::size_t open = log_text.rfind('(', at);
+  ASSERT_NE(open, std::string::npos) << log_text;
+  const int cut_short = std::stoi(log_text.substr(open + 1, at - open - 1));
+  EXPECT_LE(cut_short, 2) << "runs were started after the signal: " << log_text;
 
   const std::string before = sp::read_all(results.string());
   ASSERT_FALSE(before.empty());

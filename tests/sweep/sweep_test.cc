@@ -321,9 +321,10 @@ TEST_F(SweepEngine, AnInterruptBeforeTheStartRunsNothingAndExits130) {
 }
 
 TEST_F(SweepEngine, AnInterruptMidSweepLosesNothingAndRepeatsNothing) {
-  o_.seeds = "1-8";
+  o_.seeds = "1-12";
   o_.jobs = 2;
-  // Interrupt (as the SIGTERM handler would) once two results are on disk.
+  // Interrupt (as the SIGTERM handler would) once two results are on disk; 22 runs are left then,
+  // so a sweep that ends with exit 0 did not stop for it.
   std::thread signaller([&] {
     for (int i = 0; i < 60000 && lines_of(read_file(results())).size() < 2; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -333,10 +334,15 @@ TEST_F(SweepEngine, AnInterruptMidSweepLosesNothingAndRepeatsNothing) {
   const int rc = run();
   signaller.join();
   const std::size_t written = lines_of(read_file(results())).size();
-  if (rc == kExitOk) GTEST_SKIP() << "the sweep ended before the interrupt";
+  ASSERT_NE(rc, kExitOk) << "the sweep ran to the end after the interrupt: " << err_.str();
   EXPECT_EQ(rc, 143) << err_.str();
   EXPECT_GE(written, 2u);
-  EXPECT_LT(written, 16u);
+  EXPECT_LT(written, 24u);
+  // No run starts after the interrupt: only those running then (at most --jobs 2) are cut short.
+  const std::string e = err_.str();
+  const std::size_t at = e.find(" stopped mid-run");
+  ASSERT_NE(at, std::string::npos) << e;
+  EXPECT_LE(std::stoi(e.substr(e.rfind('(', at) + 1)), 2) << "runs were started after the interrupt: " << e;
   const std::string before = read_file(results());
   clear_interrupt();
   ASSERT_EQ(run(), kExitOk) << err_.str();
