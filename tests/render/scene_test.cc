@@ -205,6 +205,10 @@ TEST(RenderScene, DangerAreaFollowsDefinition3) {
   const auto points = on(s, Layer::DangerPoints);
   ASSERT_EQ(points.size(), 1u);
   EXPECT_EQ(points[0]->kind, DrawKind::Circle);
+  // In their own colour, which stands out on the path and in the area they lie on.
+  EXPECT_EQ(points[0]->colour, Palette{}.danger_point);
+  EXPECT_NE(Palette{}.danger_point, Palette{}.path);
+  EXPECT_NE(Palette{}.danger_point, Palette{}.danger_area);
   EXPECT_FLOAT_EQ(points[0]->points[0].x, 110.0f);
   EXPECT_FLOAT_EQ(points[0]->points[0].y, 130.0f);
 
