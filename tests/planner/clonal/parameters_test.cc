@@ -29,10 +29,10 @@ PlanResult solve(const Problem& p, const ParamsT& params, std::uint64_t seed) {
   return planner.solve(testing_maps::request_for(p));
 }
 
-// Some run of the problems x 3 seeds differs between `a` and `b`. On small repairs DMIA-PP often
-// converges within a few generations whatever the parameter (measured: crossover 14 and
-// selection 12 of the 36 DMIA-PP runs differ, 33 and more of 36 for AIS-PP), so the claim is only
-// that the parameter acts at all; a step that is never applied leaves all 36 identical.
+// Some run of the problems x 3 seeds differs between `a` and `b`. The claim is only that the
+// parameter acts at all (measured with the stochastic danger mutation: crossover 36 and selection
+// 35 of the 36 DMIA-PP runs differ, 36 of 36 for AIS-PP; with the earlier exact repair 14 and 12
+// of 36 for DMIA-PP); a step that is never applied leaves all 36 identical.
 template <typename PlannerT, typename ParamsT>
 void expect_parameter_matters(const ParamsT& a, const ParamsT& b, const std::string& what) {
   const std::vector<Problem> problems = testing_maps::replan_problems(4);
@@ -41,7 +41,9 @@ void expect_parameter_matters(const ParamsT& a, const ParamsT& b, const std::str
   for (const Problem& p : problems) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const PlanResult ra = solve<PlannerT>(p, a, seed), rb = solve<PlannerT>(p, b, seed);
-      ASSERT_TRUE(has_path(ra.status) && has_path(rb.status)) << p.name;
+      // A run may end Infeasible (the stochastic danger mutation finds no way round in its
+      // budget): its best antibody and the best F per generation are compared all the same.
+      ASSERT_GT(ra.generations, 0) << p.name;
       differing += same_run(ra, rb) ? 0 : 1;
       ++total;
     }
