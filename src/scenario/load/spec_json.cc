@@ -158,6 +158,9 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   if (s.expect.replans_max) ex["replans_max"] = *s.expect.replans_max;
   if (s.expect.f_max) ex["f_max"] = *s.expect.f_max;
   if (s.expect.steps_max) ex["steps_max"] = *s.expect.steps_max;
+  if (s.expect.fallbacks_max) ex["fallbacks_max"] = *s.expect.fallbacks_max;
+  if (s.expect.infeasible_max) ex["infeasible_max"] = *s.expect.infeasible_max;
+  if (s.expect.danger_replans_min) ex["danger_replans_min"] = *s.expect.danger_replans_min;
   j["expect"] = ex;
   return j;
 }
