@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <utility>
@@ -187,7 +188,13 @@ void publish_dir(const std::string& tmp, const std::string& dir, bool force, con
     fs::rename(dir, old_dir, ec);
     if (ec) throw OutputError("cannot move " + dir + " aside to replace it: " + ec.message());
   }
-  fs::rename(tmp, dir, ec);
+  // Test seam (tests/app/output_errors_test.cc): with DMIASIM_TEST_FAIL_FINAL_RENAME set, this
+  // rename fails as a refusing file system's would, so the put-back of the old run is tested.
+  if (std::getenv("DMIASIM_TEST_FAIL_FINAL_RENAME") != nullptr) {
+    ec = std::make_error_code(std::errc::permission_denied);
+  } else {
+    fs::rename(tmp, dir, ec);
+  }
   if (ec) {
     const std::string why = ec.message();
     if (!old_dir.empty()) fs::rename(old_dir, dir, ec);
