@@ -893,10 +893,12 @@ PYBIND11_MODULE(_dmiasim, m) {
         d["speed_mps"] = r.speed_mps;
         d["start"] = r.start;
         d["goal"] = r.goal;
-        d["entered"] = s.entered;
+        d["cells_entered"] = s.cells_entered;  // the executed cells are streamed, not kept
+        d["waiting"] = std::string(to_string(s.waiting));
+        d["wait_steps"] = s.wait_steps;
         d["executed"] = s.executed;
         return d;
-      }, "The robot: position_m, cell, radius_m, speed_mps, start, goal, entered cells, executed F")
+      }, "The robot: position_m, cell, radius_m, speed_mps, start, goal, cells_entered (count), waiting, wait_steps, executed F")
       .def_property_readonly("bodies", [](const PySimulation& ps) {
         const Snapshot snap = ps.sim->snapshot();
         const SimState& s = ps.sim->state();

@@ -27,12 +27,21 @@ obstacles:
     type: static
     shape: {polygon: [[20, 22], [26, 19], [25, 25]]}
 robot: {start: [2, 2], goal: [27, 27]}
-planner: {algorithm: dmia}
+# The paper gives no R for this figure. With R = 4 fixed, the danger area of the first plan (a band
+# of R - 1 cells either side of the straight line P_0^M) cannot get around the obstacles: measured
+# 0 of 20 seeds reach the goal (every event infeasible). `widen: feasibility` doubles R only while
+# no antibody is feasible (AIS-PP gets the same rule); docs/reproductions.md.
+planner:
+  algorithm: dmia
+  dmia: {widen: feasibility}
+  ais: {widen: feasibility}   # the same rule for the baseline
 output: {frames: events}
-# Margins for the randomised planner: over seeds 1-20 DMIA-PP finds F = 46 (the optimum) every time,
-# 41..46 steps; f_max leaves 2 for a worse local optimum.
+# Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
+# 2026-12-17: F 51..79, 43..54 steps, 0..1 replans.
 expect:
   outcome: reached
   collisions_max: 0
-  replans_max: 0
-  f_max: 48
+  replans_max: 2
+  f_max: 83
+  steps_max: 59
+  fallbacks_max: 0

@@ -41,13 +41,23 @@ obstacles:
     type: static
     shape: {polygon: [[20, 9], [26, 10], [23, 14]]}
 robot: {start: [1, 1], goal: [28, 28]}
-planner: {algorithm: dmia}
+# The paper gives no R for this figure. With R = 4 fixed, the danger area of the first plan (a band
+# of R - 1 cells either side of the straight line P_0^M) cannot get around the obstacles: measured
+# 0 of 20 seeds reach the goal (every event infeasible). `widen: feasibility` doubles R only while
+# no antibody is feasible (AIS-PP gets the same rule); docs/reproductions.md.
+planner:
+  algorithm: dmia
+  dmia: {widen: feasibility}
+  ais: {widen: feasibility}   # the same rule for the baseline
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 47..51, 3 replans, no collision, 45 steps.
+# Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
+# 2026-12-17: F 50..70, 45..52 steps, 3 danger replans every seed, no collision.
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 3
   replans_max: 5
-  f_max: 54
-  steps_max: 55
+  danger_replans_min: 3
+  f_max: 74
+  steps_max: 57
+  fallbacks_max: 0

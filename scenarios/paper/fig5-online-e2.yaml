@@ -42,13 +42,23 @@ obstacles:
     type: static  # a long block with a lip on the left: the robot climbs the corridor x = 1
     shape: {polygon: [[0, 0], [26, 0], [26, 7], [2, 7], [2, 1], [1, 1], [1, 9], [0, 9]]}
 robot: {start: [1, 1], goal: [27, 2]}
-planner: {algorithm: dmia}
+# The paper gives no R for this figure. With R = 4 fixed, the danger area of the first plan (a band
+# of R - 1 cells either side of the straight line P_0^M) cannot get around the obstacles: measured
+# 0 of 20 seeds reach the goal (every event infeasible). `widen: feasibility` doubles R only while
+# no antibody is feasible (AIS-PP gets the same rule); docs/reproductions.md.
+planner:
+  algorithm: dmia
+  dmia: {widen: feasibility}
+  ais: {widen: feasibility}   # the same rule for the baseline
 output: {frames: events}
-# Margins for the randomised planner, from seeds 1-20: F 61, 3 replans, no collision, 56..58 steps.
+# Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
+# 2026-12-17: F 66..79, 52..73 steps, 3 danger replans every seed and up to 22 blocked ones (infeasible events), no collision.
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 3
-  replans_max: 5
-  f_max: 66
-  steps_max: 70
+  replans_max: 30
+  danger_replans_min: 3
+  f_max: 83
+  steps_max: 80
+  fallbacks_max: 0

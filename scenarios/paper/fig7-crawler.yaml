@@ -70,13 +70,12 @@ obstacles:
 robot: {start: [0, 0], goal: [31, 31], speed_mps: 2.0}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for dmia (the paper-faithful stochastic DMIA-PP), measured over seeds 1-20 at this
-# layout: reached 20 of 20, F 55..89, <= 3 collisions (crawlers walk into the robot), 250..448
-# steps, 0 fallbacks, 0..22 danger replans (mean 9.15). AIS-PP at equal evaluations reaches F 104
-# and 600 steps (a timeout) on some seeds; A* 47..74.
+# Margins for dmia (the paper-faithful stochastic DMIA-PP), measured over seeds 1-20 on 2026-12-17
+# after the no-reversing rule: reached 20 of 20, F 55..103, <= 2 collisions (crawlers walk into the
+# robot), 250..351 steps, 0 fallbacks, 0..24 danger replans (mean 7.9).
 expect:
   outcome: reached
-  collisions_max: 4
-  f_max: 95
-  steps_max: 480
+  collisions_max: 3
+  f_max: 108
+  steps_max: 380
   fallbacks_max: 0

@@ -115,10 +115,10 @@ class Interrupt : public ::testing::Test {
     std::vector<std::string> rows;
     while (std::getline(tr, line)) rows.push_back(line);
     ASSERT_GE(rows.size(), 2u);
-    EXPECT_EQ(rows.front(), "step,time_s,x_m,y_m,cell_x,cell_y");
+    EXPECT_EQ(rows.front(), "step,time_s,x_m,y_m,cell_x,cell_y,wait");
     EXPECT_EQ(static_cast<long>(rows.size()), steps + 2);
     EXPECT_EQ(rows.back().substr(0, rows.back().find(',')), std::to_string(steps));
-    EXPECT_EQ(std::count(rows.back().begin(), rows.back().end(), ','), 5);
+    EXPECT_EQ(std::count(rows.back().begin(), rows.back().end(), ','), 6);
   }
 
   fs::path dir_;

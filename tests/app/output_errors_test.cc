@@ -149,6 +149,7 @@ TEST_F(OutputErrors, FailedFrameWriteIsAnIoErrorAndLeavesNothing) {
 TEST_F(OutputErrors, ExistingOutputSurvivesAForcedRunThatFailsEarly) {
   fs::create_directories(dir_ / "out");
   std::ofstream(dir_ / "out" / "keep.txt") << "an earlier run\n";
+  std::ofstream(dir_ / "out" / "summary.json") << "{}\n";  // the marker of an earlier output
   const sp::Result r = run_limited({"--frames", "none", "--force"}, 64);
   EXPECT_EQ(r.code, kExitIo) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "keep.txt"));
@@ -173,6 +174,7 @@ class ScopedEnv {
 TEST_F(OutputErrors, ExistingOutputSurvivesAFailedForcedRun) {
   fs::create_directories(dir_ / "out" / "sub");
   std::ofstream(dir_ / "out" / "keep.txt") << "an earlier run\n";
+  std::ofstream(dir_ / "out" / "summary.json") << "{}\n";  // the marker of an earlier output
   std::ofstream(dir_ / "out" / "sub" / "also.txt") << "nested\n";
   sp::Result r;
   {
@@ -183,7 +185,7 @@ TEST_F(OutputErrors, ExistingOutputSurvivesAFailedForcedRun) {
   EXPECT_NE(r.err.find("dmiasim run: cannot rename "), std::string::npos) << r.err;
   EXPECT_EQ(sp::read_all((dir_ / "out" / "keep.txt").string()), "an earlier run\n");
   EXPECT_EQ(sp::read_all((dir_ / "out" / "sub" / "also.txt").string()), "nested\n");
-  EXPECT_FALSE(fs::exists(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(sp::read_all((dir_ / "out" / "summary.json").string()), "{}\n");  // the old one, not the new
   expect_no_output({"out"});  // no out.tmp-PID, no out.old-PID
 }
 
@@ -191,6 +193,7 @@ TEST_F(OutputErrors, ExistingOutputSurvivesAFailedForcedRun) {
 TEST_F(OutputErrors, ForcedRunReplacesTheOldRunAndLeavesNoCopy) {
   fs::create_directories(dir_ / "out");
   std::ofstream(dir_ / "out" / "keep.txt") << "an earlier run\n";
+  std::ofstream(dir_ / "out" / "summary.json") << "{}\n";  // the marker of an earlier output
   const sp::Result r = run_limited({"--frames", "none", "--force"}, -1);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "keep.txt"));

@@ -326,8 +326,11 @@ TEST_F(Robot, AGoalInAPocketOfTheDepotMapEndsBeforeTheFirstStep) {
   EXPECT_EQ(read_trajectory(out / "trajectory.csv").size(), 1u);
 }
 
-TEST_F(Robot, ABodyThatGoesNonFiniteEndsTheRunWithTheOutputsSoFar) {
-  // Issue 11, class 1: friction 1e20 between two colliding balls makes their state NaN.
+TEST_F(Robot, AFrictionThatWouldMakeBodiesNonFiniteIsRefusedAtLoad) {
+  // Issue 11, class 1: friction 1e20 between two colliding balls made their state NaN during the
+  // run. The loader now refuses it (friction is limited to [0, 10]); the run-time guard for a body
+  // that still goes non-finite is tested on the physics world itself (tests/physics/world_test.cc,
+  // which builds the spec directly), since no loadable scenario reaches it any more.
   const std::string scenario = write("nan.yaml", R"(name: nan-balls
 dt_s: 0.1
 max_steps: 400
@@ -335,25 +338,15 @@ lattice: {width: 20, height: 10}
 obstacles:
   - {id: a, type: dynamic, shape: {circle: 0.8}, pose: {position_m: [5.0, 5.0]},
      dynamic: {velocity_mps: [4.0, 0.3], friction: 1e20}}
-  - {id: b, type: dynamic, shape: {circle: 0.8}, pose: {position_m: [15.0, 5.0]},
-     dynamic: {velocity_mps: [-4.0, -0.3], friction: 1e20}}
 robot: {start: [0, 0], goal: [19, 0], speed_mps: 0.5}
 planner: {algorithm: astar}
 )");
   const fs::path out = dir_ / "out";
   const sp::Result r = run({"run", scenario, "--frames", "none", "-q", "--out", out.string()});
-  EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("dmiasim run: error: obstacle '"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("became non-finite in step"), std::string::npos) << r.err;
-  const nlohmann::json s = read_json(out / "summary.json");
-  EXPECT_EQ(s["outcome"], "error");
-  EXPECT_NE(s["outcome_reason"].get<std::string>().find("non-finite"), std::string::npos);
-  const long steps = s["steps"].get<long>();
-  EXPECT_GT(steps, 0);
-  EXPECT_LT(steps, 400);
-  const std::vector<Row> rows = read_trajectory(out / "trajectory.csv");
-  ASSERT_EQ(rows.size(), static_cast<std::size_t>(steps) + 1);
-  for (const Row& row : rows) EXPECT_TRUE(std::isfinite(row.x_m) && std::isfinite(row.y_m));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("nan.yaml:7:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("obstacles[0].dynamic.friction"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // Issue 13: each example scenario about moving obstacles replans in at least 18 of seeds 1-20,

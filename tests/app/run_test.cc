@@ -148,6 +148,7 @@ TEST_F(RunCommand, AWalledInGoalEndsAtStepZeroAndSaysWhy) {
 TEST_F(RunCommand, ExistingOutputIsRefusedUnlessForced) {
   fs::create_directories(dir_ / "out");
   write_file(dir_ / "out" / "mine.txt", "keep me");
+  write_file(dir_ / "out" / "summary.json", "{}");  // an earlier run: --force replaces only those
   RunOptions o = options(example("static-map.yaml"));
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(run_scenario(o), kExitBadInput);

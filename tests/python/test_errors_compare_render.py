@@ -32,7 +32,9 @@ def test_an_exception_ends_the_run_and_keeps_the_outputs(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"] == "planner_error" and summary["error"] == sim.error
     events = (out / "events.jsonl").read_text().splitlines()
-    assert len(events) == 2 == len(sim.events)  # the two events before the failing one
+    # the two events before the failing one (streamed to events.jsonl; a run that writes outputs
+    # keeps only the last event in memory)
+    assert len(events) == 2
     rows = (out / "trajectory.csv").read_text().splitlines()
     assert len(rows) >= 2 and rows[0].startswith("step,")
     assert not sim.step()  # over

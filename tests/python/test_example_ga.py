@@ -18,10 +18,11 @@ def test_ga_example_prints_its_table_beside_dmia_ais_astar_and_writes_a_frame(tm
     assert r.returncode == 0, r.stderr
     rows = {m.group(1): m.group(0) for m in re.finditer(r"^(dmia|ais|astar|ga) +[0-9.]+ .*$", r.stdout, re.M)}
     assert set(rows) == {"dmia", "ais", "astar", "ga"}
-    # A* is exact: F/F* = 1; the GA's own figures are whatever they are (F/F* >= 1).
+    # A* is exact: F/F* = 1; the GA's own figures are whatever they are (F/F* >= 1). The row ends
+    # F/F* mean, F/F* median, fallbacks, infeasible.
     astar_cols = rows["astar"].split()
-    assert astar_cols[-3:-1] == ["1.0000", "1.0000"]
-    ga_ratio = float(rows["ga"].split()[-3])
+    assert astar_cols[-4:-2] == ["1.0000", "1.0000"]
+    ga_ratio = float(rows["ga"].split()[-4])
     assert ga_ratio >= 1.0
     assert (out / "compare.json").exists()
     if dmiasim.HAVE_RENDER:

@@ -83,7 +83,8 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
             "flow list such as [5, 6]");
   EXPECT_EQ(error_of({{"dt_s", ".nan"}}), "--set: dt_s: got .nan (not a number); allowed: a number in [1e-06, 1e+03]");
   EXPECT_EQ(error_of({{"expect.bogus", "1"}}), "--set: expect.bogus: unknown key; allowed keys: outcome, collisions_max, "
-                                               "replans_min, replans_max, f_max, steps_max");
+                                               "replans_min, replans_max, f_max, steps_max, fallbacks_max, "
+                                               "infeasible_max, danger_replans_min");
 }
 
 TEST(ScenarioOverrides, FileErrorsStillPointAtTheFile) {

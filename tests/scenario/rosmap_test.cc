@@ -237,7 +237,7 @@ TEST_F(RosMapFiles, RosYamlErrorsNameTheYamlsLineAndColumn) {
   EXPECT_EQ(err(std::string(kRosYaml) + "occupied_tresh: 1\n"),
             yaml + ":7:1: occupied_tresh: unknown key; did you mean occupied_thresh?");
   EXPECT_EQ(err("image: office.pgm\nresolution: 0\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n"),
-            yaml + ":2:13: resolution: got 0; allowed: a number > 0");
+            yaml + ":2:13: resolution: got 0; allowed: a number in [0.001, 1e+07]");
   EXPECT_EQ(err("image: office.pgm\nresolution: 0.05\norigin: [0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n"),
             yaml + ":3:9: origin: expected [x, y, yaw], got a list of 2; write three numbers: the lower-left pixel's "
                    "pose in metres and radians, e.g. [-10, -10, 0]");

@@ -182,6 +182,7 @@ TEST(Outputs, ExistingFolderIsKeptWithoutForceAndReplacedWithIt) {
   const fs::path dir = scratch("exists");
   fs::create_directories(dir);
   std::ofstream(dir / "keep.txt") << "old";
+  std::ofstream(dir / "summary.json") << "{}";  // an earlier output: the only kind --force replaces
   EXPECT_THROW(run_into(m, dir, false), OutputError);
   EXPECT_TRUE(fs::exists(dir / "keep.txt"));
   EXPECT_FALSE(fs::exists(dir.string() + ".tmp-" + std::to_string(::getpid())));

@@ -102,7 +102,7 @@ TEST(ReportCounts, MarkdownShowsTheCountersWithIntervals) {
   EXPECT_DOUBLE_EQ(rows[0].evaluations.mean, 200.0);
   EXPECT_DOUBLE_EQ(rows[0].danger_replans.mean, 4.0);
   const std::string md = report_markdown(rows, param_keys(recs));
-  EXPECT_NE(md.find("| danger | collisions | plan ms | fallbacks | infeasible | evaluations |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| danger | collisions | by robot | by obstacle | wait steps | plan ms | fallbacks | infeasible | evaluations |"), std::string::npos) << md;
   // fallbacks 2 and 4: mean 3, s = 1.414214, t(0.975, 1) = 12.706205 -> 12.71.
   EXPECT_NE(md.find("| 3.00 ± 12.71 | 0.00 ± 0.00 | 200 ± 1271 |"), std::string::npos) << md;
   EXPECT_EQ(md.find("hybrid"), std::string::npos) << md;

@@ -1,4 +1,5 @@
 // The `obstacles` section: shapes, poses, the five motion types and schedules.
+#include "core/number_text.h"
 #include "scenario/load/internal.h"
 
 #include <algorithm>
@@ -174,7 +175,7 @@ void Loader::read_crawler(const YAML::Node& n, const std::string& p, const Scena
       r_.fail(*v, p + ".moves_per_s",
               fmt_double(c.moves_per_s) + " squares per second is more than one square per step of dt_s " +
                   fmt_double(s.dt_s) + " s",
-              "a crawler moves at most one square per step: at most " + fmt_double(max_per_s) +
+              "a crawler moves at most one square per step: at most " + shortest_number(max_per_s) +
                   " per second here (or a smaller dt_s)");
     }
     c.move_probability = std::min(1.0, c.moves_per_s * s.dt_s);

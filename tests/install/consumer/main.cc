@@ -21,11 +21,12 @@ int main(int argc, char** argv) {
     dmiasim::Simulation sim(model, dmiasim::make_scenario_planner(model));
     sim.run();
     const auto& s = sim.state();
-    const dmiasim::CostBreakdown f = dmiasim::evaluate(model.spec.cost, s.lattice, s.entered);
+    // F of the last plan (the executed cells are streamed, not kept; their F is s.executed).
+    const dmiasim::CostBreakdown f = dmiasim::evaluate(model.spec.cost, s.lattice, s.memory);
     const dmiasim::MeanCi ci = dmiasim::mean_ci95({f.total, s.executed.total});
     const auto runs = dmiasim::expand({dmiasim::parse_axis("planner.algorithm=dmia,ais")}, {1, 2, 3});
     std::printf("outcome %s steps %ld cells %zu F %.3f (sim %.3f, mean %.3f), a sweep of %zu runs\n",
-                std::string(dmiasim::to_string(s.outcome)).c_str(), s.step, s.entered.size(), f.total,
+                std::string(dmiasim::to_string(s.outcome)).c_str(), s.step, static_cast<std::size_t>(s.cells_entered), f.total,
                 s.executed.total, ci.mean, runs.size());
     return s.outcome == dmiasim::Outcome::Reached ? 0 : 1;
   } catch (const dmiasim::InputError& e) {
