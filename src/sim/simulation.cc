@@ -247,6 +247,12 @@ bool Simulation::goal_reachable_for_good() {
     long count = 0;
     found = false;
     while (!stack.empty()) {
+      // A signal during the fill of a huge lattice: stop at once and let the run end as
+      // interrupted (the first plan polls the same flag), rather than finish the fill first.
+      if ((count & 0xFFFF) == 0xFFFF && interrupt_requested()) {
+        found = true;
+        return count;
+      }
       const Cell c = stack.back();
       stack.pop_back();
       ++count;
