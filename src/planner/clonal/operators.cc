@@ -301,6 +301,27 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   return true;
 }
 
+namespace {
+
+// Definition 4 inside the danger area: only cells in the area may be replaced, so the cut [a, b]
+// around index j stops at the first cell outside it on either side.
+void clip_to_area(const Path& p, int j, const DangerArea& area, int& a, int& b) {
+  for (int i = j - 1; i > a; --i) {
+    if (!area.contains(p[static_cast<std::size_t>(i)])) {
+      a = i;
+      break;
+    }
+  }
+  for (int i = j + 1; i < b; ++i) {
+    if (!area.contains(p[static_cast<std::size_t>(i)])) {
+      b = i;
+      break;
+    }
+  }
+}
+
+}  // namespace
+
 bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
                               ScoreContext& sc, Rng& rng) {
   const Lattice& lat = sc.lattice();
@@ -339,21 +360,7 @@ bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, con
   // Definition 4's index range [j-R, j+R] (joined with [j2-R, j2+R]).
   int a = std::max(0, j - rng.uniform_int(1, r));
   int b = std::min(n - 1, j2 + rng.uniform_int(1, r));
-  if (scope == MutationScope::DangerArea) {
-    // Only cells inside the danger area may be replaced: stop [a, b] at the first cell outside.
-    for (int i = j - 1; i > a; --i) {
-      if (!area.contains(p[i])) {
-        a = i;
-        break;
-      }
-    }
-    for (int i = j + 1; i < b; ++i) {
-      if (!area.contains(p[i])) {
-        b = i;
-        break;
-      }
-    }
-  }
+  if (scope == MutationScope::DangerArea) clip_to_area(p, j, area, a, b);
   if (b <= a) return false;
   if (!reconnect(p, a, b, p[j], p[std::min(j2, b)], r, scope, area, sc, rng, segment_)) return false;
   const int old_len = b - a + 1;
@@ -407,21 +414,7 @@ bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius,
   // Cut points in Definition 4's index range [j-R, j+R], on either side of j.
   int a = std::max(0, j - rng.uniform_int(1, r));
   int b = std::min(n - 1, j + rng.uniform_int(1, r));
-  if (danger) {
-    // Only cells inside the danger area may be replaced: stop [a, b] at the first cell outside.
-    for (int i = j - 1; i > a; --i) {
-      if (!area.contains(p[i])) {
-        a = i;
-        break;
-      }
-    }
-    for (int i = j + 1; i < b; ++i) {
-      if (!area.contains(p[i])) {
-        b = i;
-        break;
-      }
-    }
-  }
+  if (danger) clip_to_area(p, j, area, a, b);
   if (b <= a) return false;
   // A random free via cell in the square |x - x_j| < R, |y - y_j| < R around p_j (Definition 3's
   // square; DMIA-PP: also inside the danger area). A few draws; none free: no mutation.
