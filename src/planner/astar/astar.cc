@@ -24,6 +24,7 @@ constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around th
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
+constexpr double kBandsPerMove = 64.0;  // f-bands per cheapest move: small heaps per band
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The start's own state when turns are weighted, (start, no direction): kept out of the records.
@@ -39,8 +40,8 @@ struct Later {
   }
 };
 
-// Any weights: a ring of f-bands of width `band` (the cheapest move), only the band being
-// drained kept as a binary heap. The heap stays small (one band, not the whole open list); f
+// Any weights, turns free: a ring of f-bands of width `band` (1/kBandsPerMove of the cheapest
+// move), only the band being drained kept as a binary heap. The heap stays small (one band, not the whole open list); f
 // never drops below the current band (consistent heuristic), so the order is exact.
 struct BandQueue {
   std::vector<std::vector<Entry>>& ring;  // a power-of-two size, so a mask picks the slot
@@ -75,6 +76,88 @@ struct BandQueue {
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
     for (auto& v : ring) v.clear();
+  }
+};
+
+// The turn-weighted forward search's queue when the weights are not integral. f there is the
+// exact turn-free cost-to-go plus g and a few turns, so the open list piles up on a handful of
+// f levels (on nav2's warehouse map about 150 000 entries each, equal up to rounding), and a heap
+// per band pays log n cache misses per pop to order entries that are all equal. Here f is cut
+// into quanta of 2^-kQuantumBits of a band; a band holds its few levels (one per quantum in
+// use, found by a linear scan), each a stack (last in, first out: the newest entry of a level
+// is the deepest, which reaches the goal soonest on the last level). Pops follow the quanta in
+// order, so F is optimal to within one quantum (2^-26 of the cheapest move, 1.5e-8 for unit
+// moves): below the gap between any two distinct path costs of the paper's weights, and of the
+// order of the rounding of the sums themselves.
+constexpr int kQuantumBits = 20;
+struct LevelQueue {
+  using Level = AStarPlanner::Level;
+  std::vector<std::vector<Level>>& ring;        // a power-of-two size, so a mask picks the slot
+  std::vector<std::vector<Entry>>& spare;       // emptied stacks, capacity kept
+  double per_quantum;                           // quanta per unit of f
+  std::int64_t cur_q = 0;                       // the quantum being drained
+  std::size_t count = 0;
+  std::vector<Level>& band(std::int64_t q) {
+    return ring[static_cast<std::size_t>(q >> kQuantumBits) & (ring.size() - 1)];
+  }
+  bool empty() const { return count == 0; }
+  void start(double f0) {
+    cur_q = static_cast<std::int64_t>(f0 * per_quantum);
+    for (auto& b : ring) {
+      for (Level& l : b) {
+        l.items.clear();
+        spare.push_back(std::move(l.items));
+      }
+      b.clear();
+    }
+  }
+  void push(const Entry& e) {
+    // max(): rounding may put a successor a hair below the level being drained.
+    const std::int64_t q = std::max(cur_q, static_cast<std::int64_t>(e.f * per_quantum));
+    assert((q >> kQuantumBits) - (cur_q >> kQuantumBits) < static_cast<std::int64_t>(ring.size()));
+    std::vector<Level>& b = band(q);
+    for (Level& l : b) {
+      if (l.quantum == q) {
+        l.items.push_back(e);
+        ++count;
+        return;
+      }
+    }
+    std::vector<Entry> items;
+    if (!spare.empty()) {
+      items = std::move(spare.back());
+      spare.pop_back();
+    }
+    items.push_back(e);
+    b.push_back({q, std::move(items)});
+    ++count;
+  }
+  Entry pop() {
+    for (;;) {
+      std::vector<Level>& b = band(cur_q);
+      std::size_t best = b.size();
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        // Only this band's quanta (the ring may hold a later lap's band in the same slot: it
+        // cannot, the ring spans a move's largest f increase, but the test is cheap).
+        if ((b[i].quantum >> kQuantumBits) != (cur_q >> kQuantumBits)) continue;
+        if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
+      }
+      if (best == b.size()) {
+        cur_q = ((cur_q >> kQuantumBits) + 1) << kQuantumBits;  // the next band's first quantum
+        continue;
+      }
+      Level& l = b[best];
+      cur_q = l.quantum;
+      const Entry e = l.items.back();
+      l.items.pop_back();
+      if (l.items.empty()) {
+        spare.push_back(std::move(l.items));
+        if (best + 1 != b.size()) b[best] = std::move(b.back());
+        b.pop_back();
+      }
+      --count;
+      return e;
+    }
   }
 };
 
@@ -118,6 +201,31 @@ double integral_scale(const CostModel& m, bool turns_on, bool clearance_on) {
   return 0.0;
 }
 
+// The fewest direction changes of any path from a state at offset (dx, dy) from the goal cell
+// (goal minus cell) whose incoming direction is d, on an empty unbounded lattice: 0 if the goal
+// lies on the ray ahead, 1 if some point of that ray (the cell itself included) sees the goal
+// along one move direction, else 2 (two straight runs reach any offset, the first of them a
+// turn unless it is the ray). Exact on the unbounded empty lattice, so it satisfies
+// T(s) <= turns(s -> s') + T(s') on every edge of every real lattice (a subgraph): the Bellman
+// inequality that makes the turn term of the heuristic consistent.
+inline int min_turns(int dx, int dy, int d, bool diagonals) {
+  // Rotate by -90 degrees d / 2 times: d becomes 0 (+x) or 1 (+x+y).
+  for (int r = d >> 1; r > 0; --r) {
+    const int t = dx;
+    dx = dy;
+    dy = -t;
+  }
+  if ((d & 1) == 0) {
+    if (dy == 0) return dx > 0 ? 0 : 1;  // ahead, or behind (one reversal)
+    // From (k, 0), k >= 0: straight up/down needs dx >= 0; diagonally needs dx + |dy| >= 0.
+    return (diagonals ? dx + (dy > 0 ? dy : -dy) : dx) >= 0 ? 1 : 2;
+  }
+  if (dx == dy) return dx > 0 ? 0 : 1;  // ahead, or behind
+  // From (k, k), k >= 0: along x needs dy >= 0, along y dx >= 0, the other diagonal
+  // dx + dy >= 0 and even (implied by one of the first two when it is >= 0).
+  return (dx >= 0 || dy >= 0) ? 1 : 2;
+}
+
 // The search over one kind of record: CellOne (one state per cell, state = padded cell) or
 // CellEight (state = padded cell * 8 + incoming direction, the start's state kStartState).
 template <class Block>
@@ -142,6 +250,10 @@ struct Search {
   bool timed_out = false;
 
   const double* hcell = nullptr;  // exact cell-level cost to the goal (turns ignored), or null
+  // Whether the heuristic adds the fewest turns (min_turns()) to hcell. Off with integral weights:
+  // Dial's buckets already make those searches cheap, and their tie order (hence the paths the
+  // simulations and their pinned outputs follow) stays what it was.
+  bool turn_term = false;
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
@@ -216,6 +328,12 @@ struct Search {
       if (p == goal_p) return e.state;
       if (out_of_budget()) return -1;
       ++expansions;
+      // The goal's offset from this cell, for the turn term of the heuristic.
+      int gdx = 0, gdy = 0;
+      if (kTurns && turn_term) {
+        gdx = goal.x + 1 - static_cast<int>(p % pw);
+        gdy = goal.y + 1 - static_cast<int>(p / pw);
+      }
       for (int d = 0; d < 8; d += dir_step) {
         const std::size_t nq = p + offset[d];
         const std::uint8_t code = grid[nq];
@@ -245,7 +363,11 @@ struct Search {
           n = {ng, epoch, static_cast<std::uint8_t>(d)};
           s = static_cast<std::uint32_t>(nq);
         }
-        q.push({ng + h(nq), ng, s});
+        double f = ng + h(nq);
+        if constexpr (kTurns) {
+          if (turn_term) f += turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+        }
+        q.push({f, ng, s});
       }
     }
     return -1;
@@ -440,9 +562,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     if (two_phase) {
       hcell_.assign(cells, kInf);
       s.hcell = hcell_.data();
+      s.turn_term = !bucketed;
     }
     std::int64_t found = -1;
-    auto search = [&](auto make_queue) {
+    auto search = [&](auto make_queue, auto make_forward_queue) {
       if (two_phase) {
         auto rq = make_queue(0.0);
         const std::uint8_t start_code = grid_[start_p];
@@ -452,7 +575,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         if (!done) return;
         if (hcell_[start_p] == kInf) return;  // no path
       }
-      auto q = make_queue(s.h(start_p));
+      auto q = make_forward_queue(s.h(start_p));
       found = s.run(q, start_s, goal_p);
     };
     if (bucketed) {
@@ -461,30 +584,43 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       const std::size_t ring =
           std::bit_ceil(static_cast<std::size_t>(2 * (s.move_cost[0] + s.clear_cost) + s.turn_cost) + 1);
       if (buckets_.size() < ring) buckets_.resize(ring);  // a larger ring from an earlier solve serves too
-      search([&](double f0) {
+      auto make = [&](double f0) {
         for (auto& b : buckets_) b.clear();
         BucketQueue q{buckets_};
         q.cur_f = f0;
         return q;
-      });
+      };
+      search(make, make);
     } else {
-      // Band width: the cheapest move; ring: a move's largest f increase, in bands.
+      // Band width: a fraction of the cheapest move; ring: a move's largest f increase (as
+      // above), in bands.
       const double diag = s.diagonals ? s.move_cost[1] : s.move_cost[0];
       const double cheapest = std::min(s.move_cost[0], diag);
       const double widest = std::max(s.move_cost[0], diag) + s.turn_cost + s.clear_cost;
-      double band = cheapest > 0.0 ? cheapest : 1.0;
-      double span = (2.0 * widest + kSqrt2 * m.weights.distance) / band + 2.0;
+      double band = (cheapest > 0.0 ? cheapest : 1.0) / kBandsPerMove;
+      double span = (2.0 * widest + kSqrt2 * m.weights.distance + 2.0 * s.turn_cost) / band + 2.0;
       if (span > kMaxBuckets) {  // a few very large weights: wider bands, a bigger heap per band
         band *= span / kMaxBuckets;
         span = kMaxBuckets;
       }
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
       if (buckets_.size() < ring) buckets_.resize(ring);
-      search([&](double f0) {
+      auto make = [&](double f0) {
         BandQueue q{buckets_, 1.0 / band, 0, 0, Later{}};
         q.start(f0);
         return q;
-      });
+      };
+      if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
+        if (level_ring_.size() < ring) level_ring_.resize(ring);
+        auto make_levels = [&](double f0) {
+          LevelQueue q{level_ring_, spare_stacks_, std::ldexp(1.0 / band, kQuantumBits)};
+          q.start(f0);
+          return q;
+        };
+        search(make_levels, make_levels);
+      } else {
+        search(make, make);
+      }
     }
 
     result.iterations = s.expansions;

@@ -40,6 +40,11 @@ class AStarPlanner final : public Planner {
     double g[8];                ///< per state: cost so far
   };
 
+  /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack.
+  struct Level {
+    std::int64_t quantum;
+    std::vector<Entry> items;
+  };
  private:
   /// A zero-filled array from calloc: pages no search touches are never faulted in, so a first
   /// plan pays (in time and resident memory) only for the cells it reaches.
@@ -70,6 +75,10 @@ class AStarPlanner final : public Planner {
   std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
   /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
   std::vector<std::vector<Entry>> buckets_;
+  /// The turn-weighted forward search's queue (non-integral weights): per band of f, its levels
+  /// of (quantised) equal f, each a stack; spare stacks keep their capacity between levels.
+  std::vector<std::vector<Level>> level_ring_;
+  std::vector<std::vector<Entry>> spare_stacks_;
 };
 
 /// Convenience: the optimum of F from start to goal on `lat` (status Exact or NoPath).
