@@ -92,10 +92,13 @@ struct BandQueue {
 constexpr int kQuantumBits = 20;
 struct LevelQueue {
   using Level = AStarPlanner::Level;
-  std::vector<std::vector<Level>>& ring;        // a power-of-two size, so a mask picks the slot
-  std::vector<std::vector<Entry>>& spare;       // emptied stacks, capacity kept
-  double per_quantum;                           // quanta per unit of f
-  std::int64_t cur_q = 0;                       // the quantum being drained
+  using Chunk = AStarPlanner::Chunk;
+  static constexpr std::uint32_t kChunkItems = AStarPlanner::kChunkItems;
+  std::vector<std::vector<Level>>& ring;          // a power-of-two size, so a mask picks the slot
+  std::vector<std::unique_ptr<Chunk>>& chunks;
+  std::vector<std::int32_t>& free_chunks;
+  double per_quantum;                             // quanta per unit of f
+  std::int64_t cur_q = 0;                         // the quantum being drained
   std::size_t count = 0;
   std::vector<Level>& band(std::int64_t q) {
     return ring[static_cast<std::size_t>(q >> kQuantumBits) & (ring.size() - 1)];
@@ -103,60 +106,71 @@ struct LevelQueue {
   bool empty() const { return count == 0; }
   void start(double f0) {
     cur_q = static_cast<std::int64_t>(f0 * per_quantum);
-    for (auto& b : ring) {
-      for (Level& l : b) {
-        l.items.clear();
-        spare.push_back(std::move(l.items));
-      }
-      b.clear();
+    for (auto& b : ring) b.clear();
+    free_chunks.clear();
+    for (std::size_t c = chunks.size(); c-- > 0;) free_chunks.push_back(static_cast<std::int32_t>(c));
+  }
+  std::int32_t new_chunk(std::int32_t below) {
+    if (free_chunks.empty()) {
+      chunks.push_back(std::make_unique_for_overwrite<Chunk>());  // no zeroing: items are written before read
+      free_chunks.push_back(static_cast<std::int32_t>(chunks.size() - 1));
     }
+    const std::int32_t c = free_chunks.back();
+    free_chunks.pop_back();
+    chunks[static_cast<std::size_t>(c)]->below = below;
+    return c;
   }
   void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the level being drained.
     const std::int64_t q = std::max(cur_q, static_cast<std::int64_t>(e.f * per_quantum));
     assert((q >> kQuantumBits) - (cur_q >> kQuantumBits) < static_cast<std::int64_t>(ring.size()));
     std::vector<Level>& b = band(q);
-    for (Level& l : b) {
-      if (l.quantum == q) {
-        l.items.push_back(e);
-        ++count;
-        return;
+    Level* l = nullptr;
+    for (Level& x : b) {
+      if (x.quantum == q) {
+        l = &x;
+        break;
       }
     }
-    std::vector<Entry> items;
-    if (!spare.empty()) {
-      items = std::move(spare.back());
-      spare.pop_back();
+    if (!l) {
+      b.push_back({q, new_chunk(-1), 0});
+      l = &b.back();
+    } else if (l->fill == kChunkItems) {
+      l->top = new_chunk(l->top);
+      l->fill = 0;
     }
-    items.push_back(e);
-    b.push_back({q, std::move(items)});
+    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.g, e.state};
     ++count;
   }
   Entry pop() {
     for (;;) {
       std::vector<Level>& b = band(cur_q);
+      const std::int64_t this_band = cur_q >> kQuantumBits;
       std::size_t best = b.size();
       for (std::size_t i = 0; i < b.size(); ++i) {
-        // Only this band's quanta (the ring may hold a later lap's band in the same slot: it
-        // cannot, the ring spans a move's largest f increase, but the test is cheap).
-        if ((b[i].quantum >> kQuantumBits) != (cur_q >> kQuantumBits)) continue;
+        // The ring spans a move's largest f increase, so a slot holds one band's levels only.
+        assert((b[i].quantum >> kQuantumBits) == this_band);
         if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
       }
       if (best == b.size()) {
-        cur_q = ((cur_q >> kQuantumBits) + 1) << kQuantumBits;  // the next band's first quantum
+        cur_q = (this_band + 1) << kQuantumBits;  // the next band's first quantum
         continue;
       }
       Level& l = b[best];
       cur_q = l.quantum;
-      const Entry e = l.items.back();
-      l.items.pop_back();
-      if (l.items.empty()) {
-        spare.push_back(std::move(l.items));
-        if (best + 1 != b.size()) b[best] = std::move(b.back());
-        b.pop_back();
+      Chunk& c = *chunks[static_cast<std::size_t>(l.top)];
+      const AStarPlanner::LevelItem it = c.items[--l.fill];
+      if (l.fill == 0) {
+        free_chunks.push_back(l.top);
+        l.top = c.below;
+        l.fill = kChunkItems;
+        if (l.top < 0) {  // the level is empty
+          if (best + 1 != b.size()) b[best] = b.back();
+          b.pop_back();
+        }
       }
       --count;
-      return e;
+      return {0.0, it.g, it.state};  // f unused by the searches once popped
     }
   }
 };
@@ -613,7 +627,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
         if (level_ring_.size() < ring) level_ring_.resize(ring);
         auto make_levels = [&](double f0) {
-          LevelQueue q{level_ring_, spare_stacks_, std::ldexp(1.0 / band, kQuantumBits)};
+          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
           q.start(f0);
           return q;
         };

@@ -40,11 +40,23 @@ class AStarPlanner final : public Planner {
     double g[8];                ///< per state: cost so far
   };
 
-  /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack.
+  /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
+  /// (g, state) kept in fixed chunks (no reallocation, no copying as it grows).
+  struct LevelItem {
+    double g;
+    std::uint32_t state;
+  };
+  static constexpr std::uint32_t kChunkItems = 1024;
+  struct Chunk {
+    LevelItem items[kChunkItems];
+    std::int32_t below;  ///< the chunk under this one in its level's stack, or -1
+  };
   struct Level {
     std::int64_t quantum;
-    std::vector<Entry> items;
+    std::int32_t top;     ///< the chunk on top of the stack
+    std::uint32_t fill;   ///< items in the top chunk (1..kChunkItems)
   };
+
  private:
   /// A zero-filled array from calloc: pages no search touches are never faulted in, so a first
   /// plan pays (in time and resident memory) only for the cells it reaches.
@@ -75,10 +87,11 @@ class AStarPlanner final : public Planner {
   std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
   /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
   std::vector<std::vector<Entry>> buckets_;
-  /// The turn-weighted forward search's queue (non-integral weights): per band of f, its levels
-  /// of (quantised) equal f, each a stack; spare stacks keep their capacity between levels.
+  /// The turn-weighted searches' queue (non-integral weights): per band of f, its levels of
+  /// (quantised) equal f; their chunks, and the free ones among them, kept between solves.
   std::vector<std::vector<Level>> level_ring_;
-  std::vector<std::vector<Entry>> spare_stacks_;
+  std::vector<std::unique_ptr<Chunk>> chunks_;
+  std::vector<std::int32_t> free_chunks_;
 };
 
 /// Convenience: the optimum of F from start to goal on `lat` (status Exact or NoPath).
