@@ -1,6 +1,9 @@
 #include "planner/dstar_lite/dstar_lite.h"
 
 #include <algorithm>
+#include <bit>
+#include <new>
+#include <type_traits>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -39,6 +42,31 @@
 // The changed cells come from the lattice's own history of flips (Lattice::changes_since) when it
 // reaches back to the previous call, else from diffing its occupancy against our copy.
 //
+// The heuristic. The keys need h(a, b) <= the cost of the cheapest path from cell a (the start) to
+// cell b, and the triangle inequality h(a, c) <= h(a, b) + h(b, c) (so that old keys stay lower
+// bounds after the start moves and k_m grows by h(old start, new start)). The distance-only
+// octile h of cost/cost.h has both, but ignores the clearance term, most of F on a cluttered map.
+// So the keys use H(a, b) = max(octile(a, b), pi(b) - pi(a)), pi being the turn-free cost from
+// the first start s0 on the static map (a Dijkstra over cells when the search begins):
+//  - pi is a feasible potential of the static map's cell graph: pi(b) <= pi(a) + c(a -> b) for
+//    every move that map allows out of a reached cell a. The live lattice only adds occupied
+//    cells to it (moving bodies), which removes moves and adds clearance charges, so every
+//    move it allows costs at least as much, turns only add: pi(b) - pi(a) <= the cheapest
+//    path's cost from a to b, on the live graph too. Where pi(a) is infinite (a was never
+//    reached: statically occupied, or cut off) the term is dropped (-inf); where only pi(b) is,
+//    b cannot be reached from a at all and H = inf is exact.
+//  - pi(c) - pi(a) = (pi(b) - pi(a)) + (pi(c) - pi(b)), and max() of two functions with the
+//    triangle inequality has it too; so does the rule for the infinite cases (checked case by
+//    case: an infinite left side needs pi(a) finite and pi(c) infinite, and then one of the
+//    two terms on the right is infinite as well).
+//  - Consistency for the backward search, H(s, x) <= c(x -> y) + H(s, y), is the same
+//    inequality.
+// The one change that breaks it is a cell static at the start of the search becoming free (a
+// GPPC patch, a test toggling static cells): the keys then fall back to the octile h for the
+// rest of the search, all of them recomputed at once (the heuristic is only an order: g and
+// rhs do not depend on it, so LPA*'s invariants hold with the new keys). So does a start that
+// pi does not reach while the previous one was reached (h(old, new) would be infinite).
+//
 // Speed. Between replans the planner's memory is usually cold (in the benchmark A* runs in
 // between), so the work is arranged to touch little of it: the queue is split into a small heap
 // near the start's key and an unsorted far part (heap_set()); stale keys are refreshed all at once
@@ -54,6 +82,7 @@ constexpr int kSlots = 9;              // incoming directions 0..7 and kNoDir
 constexpr std::uint8_t kOcc = 1;       // occupied on the lattice
 constexpr std::uint8_t kPad = 2;       // the ring of padding around the lattice
 constexpr std::uint8_t kNear = 4;      // 8-adjacent to an occupied cell (clearance term B)
+constexpr std::uint8_t kStatic0 = 8;   // static on the lattice when the search began (the potential's map)
 constexpr std::uint8_t kBlocked = kOcc | kPad;
 constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
 constexpr std::uint8_t kNoMove = 0xFF;  // best_move_ of a state with no finite successor
@@ -68,6 +97,27 @@ bool same_model(const CostModel& a, const CostModel& b) {
 }
 
 }  // namespace
+
+template <class T>
+void DStarLitePlanner::ZeroedArray<T>::reset(std::size_t n) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  std::free(data_);
+  data_ = nullptr;
+  size_ = 0;
+  data_ = static_cast<T*>(std::calloc(n > 0 ? n : 1, sizeof(T)));
+  if (!data_) throw std::bad_alloc();
+  size_ = n;
+}
+
+namespace {
+constexpr std::uint64_t kInfBits = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
+}  // namespace
+
+inline DStarLitePlanner::Cost::operator double() const { return std::bit_cast<double>(raw ^ kInfBits); }
+inline DStarLitePlanner::Cost& DStarLitePlanner::Cost::operator=(double v) {
+  raw = std::bit_cast<std::uint64_t>(v) ^ kInfBits;
+  return *this;
+}
 
 inline Cell DStarLitePlanner::cell_of(std::size_t p) const {
   return {static_cast<int>(p % static_cast<std::size_t>(pw_)) - 1,
@@ -158,6 +208,72 @@ inline void DStarLitePlanner::refresh_rhs(std::uint32_t s) {
   set_rhs(s, rhs);
 }
 
+// H(a, b) of "The heuristic" above.
+inline double DStarLitePlanner::h_to(Cell a, std::size_t b) const {
+  const double octile = heuristic(model_, a, cell_of(b));
+  if (!use_potential_) return octile;
+  const double pa = potential_[padded(a)];
+  if (pa == kInf) return octile;
+  return std::max(octile, potential_[b] - pa);  // inf when b is out of pi's reach
+}
+
+// pi: the turn-free cost from `from` over the static cells of `lat` (Dijkstra over cells, the
+// moves and clearance rule of step_cost(), occupancy = static cells only).
+void DStarLitePlanner::build_potential(const Lattice& lat, Cell from) {
+  const std::vector<std::uint8_t>& st = lat.static_cells();
+  const std::size_t cells = grid_.size();
+  constexpr std::uint8_t kS = 1, kP = 2, kN = 4;  // static, padding, next to a static cell
+  std::vector<std::uint8_t> sg(cells, kP);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      sg[padded(Cell{x, y})] = st[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + x] ? kS : 0;
+    }
+  }
+  if (model_.weights.clearance != 0.0) {
+    for (std::size_t p = 0; p < cells; ++p) {
+      if (sg[p] != 0) continue;
+      for (int d = 0; d < 8; ++d) {
+        if (sg[p + static_cast<std::size_t>(offset_[d])] & kS) {
+          sg[p] |= kN;
+          break;
+        }
+      }
+    }
+  }
+  potential_.assign(cells, kInf);
+  using Item = std::pair<double, std::uint32_t>;
+  std::vector<Item> heap;
+  auto later = [](const Item& a, const Item& b) { return a.first > b.first; };
+  const std::size_t s0 = padded(from);
+  potential_[s0] = 0.0;
+  heap.push_back({0.0, static_cast<std::uint32_t>(s0)});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const Item it = heap.back();
+    heap.pop_back();
+    const std::size_t p = it.second;
+    if (it.first > potential_[p]) continue;
+    for (int d = 0; d < 8; d += dir_step_) {
+      const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
+      if (sg[q] & (kS | kP)) continue;
+      if ((d & 1) && ((sg[p + static_cast<std::size_t>(kDirX[d])] |
+                       sg[p + static_cast<std::size_t>(kDirY[d] * pw_)]) & (kS | kP))) {
+        continue;
+      }
+      const double v = it.first + cost_[kNoDir][d][(sg[q] & kN) ? 1 : 0];
+      if (v < potential_[q]) {
+        potential_[q] = v;
+        heap.push_back({v, static_cast<std::uint32_t>(q)});
+        std::push_heap(heap.begin(), heap.end(), later);
+      }
+    }
+  }
+  for (std::size_t p = 0; p < cells; ++p) {
+    if (sg[p] & kS) grid_[p] |= kStatic0;
+  }
+  use_potential_ = true;
+}
+
 // CalculateKey: [min(g, rhs) + h(s_start, s) + k_m; min(g, rhs)].
 inline DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
   return key_with(s, std::min(node_[s].g, node_[s].rhs));
@@ -166,7 +282,7 @@ inline DStarLitePlanner::Key DStarLitePlanner::key_of(std::uint32_t s) const {
 // The same from m = min(g, rhs). A queued entry's k2 is always that (every change of g or rhs
 // of a queued state re-keys it), so a key is refreshed without touching node_.
 inline DStarLitePlanner::Key DStarLitePlanner::key_with(std::uint32_t s, double m) const {
-  return {m + heuristic(model_, start_, cell_of(cell_index(s))) + km_, m};
+  return {m + h_to(start_, cell_index(s)) + km_, m};
 }
 
 // UpdateVertex, queue part: queued with its key iff inconsistent.
@@ -404,20 +520,27 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     }
   }
   // The near bit only selects the clearance term: without it, both cost_ columns are equal.
-  for (int y = 0; y < height_ && m.weights.clearance != 0.0; ++y) {
-    for (int x = 0; x < width_; ++x) {
-      if (near_obstacle(lat, Cell{x, y})) grid_[padded(Cell{x, y})] |= kNear;
+  // near_obstacle() on the padded grid (the padding is not an obstacle).
+  if (m.weights.clearance != 0.0) {
+    for (std::size_t p = 0; p < cells; ++p) {
+      if (grid_[p] & kPad) continue;
+      for (int d = 0; d < 8; ++d) {
+        if (grid_[p + static_cast<std::size_t>(offset_[d])] & kOcc) {
+          grid_[p] |= kNear;
+          break;
+        }
+      }
     }
   }
-  mark_.assign(cells, 0);
+  mark_.reset(cells);
   mark_epoch_ = 0;
 
   slots_ = m.weights.turn == 0.0 ? 1 : kSlots;
   const std::size_t states = cells * static_cast<std::size_t>(slots_);
   assert(states < std::numeric_limits<std::uint32_t>::max());
-  node_.assign(states, Node{kInf, kInf});
-  best_move_.assign(states, kNoMove);
-  heap_pos_.assign(states, kNotQueued);
+  node_.reset(states);       // g = rhs = inf
+  best_move_.reset(states);  // kNoMove
+  heap_pos_.reset(states);   // kNotQueued
   heap_.clear();
   cold_.clear();
   bound_ = kInf;  // all in heap_ until the first split
@@ -431,6 +554,9 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     }
   }
   km_ = 0.0;
+  use_potential_ = false;
+  if (potential_wanted_) build_potential(lat, start);
+  rekey_pending_ = false;
   goal_ = goal;
   goal_p_ = padded(goal);
   start_ = start;
@@ -483,6 +609,12 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
   if (changed.empty()) return;
   for (std::size_t& i : changed) {
     occ_copy_[i] = occ[i];
+    if (!occ[i] && use_potential_ && (grid_[padded(Cell{static_cast<int>(i % static_cast<std::size_t>(width_)),
+                                                        static_cast<int>(i / static_cast<std::size_t>(width_))})] &
+                                      kStatic0)) {
+      use_potential_ = false;  // a cell of the potential's map is free: see "The heuristic"
+      rekey_pending_ = true;
+    }
     const Cell c{static_cast<int>(i % static_cast<std::size_t>(width_)),
                  static_cast<int>(i / static_cast<std::size_t>(width_))};
     const std::size_t p = padded(c);
@@ -490,7 +622,7 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
     i = p;  // from here on, changed holds padded indices
   }
   if (++mark_epoch_ == 0) {
-    std::fill(mark_.begin(), mark_.end(), 0);
+    for (std::size_t i = 0; i < mark_.size(); ++i) mark_[i] = 0;
     mark_epoch_ = 1;
   }
   std::vector<std::size_t> touched;
@@ -577,7 +709,12 @@ void DStarLitePlanner::recompute_cell(std::size_t p) {
 // The robot moved: k_m += h(s_last, s_start) (paper, the main loop), swap the start state.
 void DStarLitePlanner::move_start(Cell start) {
   if (start == start_) return;
-  km_ += heuristic(model_, start_, start);
+  const double step = h_to(start_, padded(start));
+  if (step == kInf) {  // the new start is out of pi's reach: see "The heuristic"
+    use_potential_ = false;
+    rekey_pending_ = true;
+  }
+  km_ += use_potential_ ? step : heuristic(model_, start_, start);
   if (slots_ == 1) {
     // One state per cell: the old and new start states are ordinary vertices, so they stay in
     // the graph; only their out edges change if their cell is occupied (the start may leave it).
@@ -592,7 +729,9 @@ void DStarLitePlanner::move_start(Cell start) {
   start_ = start;
   start_state_ = state(padded(start), kNoDir);
   node_[start_state_].g = kInf;
-  node_[start_state_].rhs = compute_rhs(start_state_, best_move_[start_state_]);
+  std::uint8_t dir;
+  node_[start_state_].rhs = compute_rhs(start_state_, dir);
+  best_move_[start_state_] = dir;
   update_vertex(start_state_);
 }
 
@@ -620,7 +759,10 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const double stop_at = k_start.k1 + slack;
     // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
     const bool start_settled = node_[start].rhs == node_[start].g;
-    if (first && heap_.size() > hot_limit_) rekey_all(stop_at);  // heap_ grew: split it again
+    if (first && (rekey_pending_ || heap_.size() > hot_limit_)) {  // a new h, or heap_ grew: split it again
+      rekey_all(stop_at);
+      rekey_pending_ = false;
+    }
     first = false;
     // The whole queue's minimum is needed if it may be at or below stop_at, or the start is not
     // settled yet; it is heap_'s top unless that is above bound_ and cold_ holds entries.
@@ -695,7 +837,11 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
         if (is_goal(s) || !has_out_edges(s)) return;
         if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
       });
-      if (!is_goal(u)) node_[u].rhs = compute_rhs(u, best_move_[u]);
+      if (!is_goal(u)) {
+        std::uint8_t dir;
+        node_[u].rhs = compute_rhs(u, dir);
+        best_move_[u] = dir;
+      }
       update_vertex(u);
     }
   }

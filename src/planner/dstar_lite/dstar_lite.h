@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "planner/planner.h"
@@ -38,6 +39,15 @@ class DStarLitePlanner final : public Planner {
   /// Queued states held in the far, unsorted part of the queue (diagnostics; see heap_set()).
   std::size_t far_queue_size() const { return cold_.size(); }
 
+  /// Whether the keys use the static-map potential (see the .cc): false once a cell that was
+  /// static when the search began has become free, until the search is started afresh.
+  bool uses_potential() const { return use_potential_; }
+
+  /// For tests and benchmarks: false keys every later search on the octile h alone (as a
+  /// search that lost its potential does), to compare repairs with a fresh search that uses the
+  /// same h. Takes effect at the next search from scratch. On by default.
+  void set_potential(bool on) { potential_wanted_ = on; }
+
   /// Vertex expansions since the last reset (diagnostics).
   long total_expansions() const { return total_expansions_; }
 
@@ -65,6 +75,9 @@ class DStarLitePlanner final : public Planner {
   bool is_goal(std::uint32_t s) const;
   bool has_out_edges(std::uint32_t s) const;
   bool move_open(std::size_t from, int dir) const;
+  /// The heuristic h(a, b) from the start a to padded cell b (see the .cc, "The heuristic").
+  double h_to(Cell a, std::size_t b) const;
+  void build_potential(const Lattice& lat, Cell from);
   Key key_of(std::uint32_t s) const;
   Key key_with(std::uint32_t s, double min_g_rhs) const;
   void update_vertex(std::uint32_t s);
@@ -101,24 +114,73 @@ class DStarLitePlanner final : public Planner {
   std::vector<std::uint8_t> occ_copy_;  // lattice occupancy at the last solve, row-major
   std::uint64_t seen_lineage_ = 0, seen_revision_ = 0;  // the lattice state occ_copy_ holds
   std::vector<std::uint8_t> grid_;      // padded cells: occupied / padding / near-obstacle bits
-  struct Node {
-    double g, rhs;  // side by side: the search reads both of a state together
+  /// The per-state arrays come from calloc: a first plan pays (in time and in resident memory)
+  /// only for the pages its search touches. So each record is stored so that all-zero bytes
+  /// mean its initial value (g = rhs = inf, not queued, no move).
+  template <class T>
+  class ZeroedArray {
+   public:
+    ZeroedArray() = default;
+    ZeroedArray(const ZeroedArray&) = delete;
+    ZeroedArray& operator=(const ZeroedArray&) = delete;
+    ~ZeroedArray() { std::free(data_); }
+    /// n records, every one initial (all bytes zero).
+    void reset(std::size_t n);
+    T& operator[](std::size_t i) { return data_[i]; }
+    const T& operator[](std::size_t i) const { return data_[i]; }
+    std::size_t size() const { return size_; }
+
+   private:
+    T* data_ = nullptr;
+    std::size_t size_ = 0;
   };
-  std::vector<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
-  std::vector<std::uint8_t> best_move_;  // per state: the move to its rhs-minimising successor
-  std::vector<std::int32_t> heap_pos_;  // index in heap_, -1 when not queued, <= -2 in cold_
+  /// A cost stored as its bits XOR those of +inf: zero bytes read as inf.
+  struct Cost {
+    std::uint64_t raw;
+    operator double() const;
+    Cost& operator=(double v);
+    friend bool operator<(Cost a, Cost b) { return double(a) < double(b); }
+  };
+  /// A queue position stored plus one: zero bytes read as kNotQueued (-1).
+  struct QueuePos {
+    std::int32_t raw;
+    operator std::int32_t() const { return raw - 1; }
+    QueuePos& operator=(std::int32_t v) {
+      raw = v + 1;
+      return *this;
+    }
+  };
+  /// A move stored XOR 0xFF: zero bytes read as no move (0xFF).
+  struct Move {
+    std::uint8_t raw;
+    operator std::uint8_t() const { return static_cast<std::uint8_t>(raw ^ 0xFF); }
+    Move& operator=(std::uint8_t v) {
+      raw = static_cast<std::uint8_t>(v ^ 0xFF);
+      return *this;
+    }
+  };
+  struct Node {
+    Cost g, rhs;  // side by side: the search reads both of a state together
+  };
+  ZeroedArray<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
+  ZeroedArray<Move> best_move_;         // per state: the move to its rhs-minimising successor
+  ZeroedArray<QueuePos> heap_pos_;      // index in heap_, -1 when not queued, <= -2 in cold_
   std::vector<Entry> heap_;             // the hot part of the queue (see heap_set())
   std::vector<Entry> cold_;             // the far part: unsorted, every k1 above bound_
   double bound_ = 0.0;
   double bound_margin_ = 0.0;
   std::size_t hot_limit_ = 0;           // heap_ size that triggers a new split
-  std::vector<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
+  ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)
   int offset_[8] = {};                  // padded index step per direction
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
   int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
   long total_expansions_ = 0;
+  std::vector<double> potential_;  // per padded cell: turn-free cost from the first start on the static map
+  bool use_potential_ = false;
+  bool potential_wanted_ = true;
+  bool rekey_pending_ = false;     // the heuristic changed: every key is recomputed first
   bool check_extraction_ = false;
 };
 

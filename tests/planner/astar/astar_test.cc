@@ -109,6 +109,42 @@ TEST(AStar, MatchesBruteForceDijkstraOnRandomLattices) {
   EXPECT_GT(no_path, 20);
 }
 
+// Larger lattices with non-integral weights and weighted turns: the two-phase search with the
+// turn term in its heuristic and the level queue (many f levels, several laps of its ring).
+TEST(AStar, TurnWeightedOctileMatchesBruteForceOnLargerLattices) {
+  Rng rng(4048, "test.astar.turns.large");
+  AStarPlanner planner;
+  int with_path = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = rng.uniform_int(20, 48), h = rng.uniform_int(20, 48);
+    const Lattice lat = random_lattice(rng, w, h, 0.35 * rng.uniform());
+    CostModel m;
+    m.connectivity = trial % 4 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = trial % 3 == 0 ? Metric::Unit : Metric::Octile;
+    m.weights = {0.3 + 1.7 * rng.uniform(), 0.05 + 2.0 * rng.uniform(), trial % 5 == 0 ? 0.0 : 0.1 + 2.0 * rng.uniform()};
+    if (trial % 2 == 0) m.weights = {1.0, 1.0, 1.0};
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal)) continue;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    const PlanResult r = planner.solve(req);
+    const double want = dijkstra_f(lat, m, start, goal);
+    if (want == kInf) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+  }
+  EXPECT_GT(with_path, 25);
+}
+
 TEST(AStar, IntegralWeightsMatchBruteForce) {
   // Weights that are whole multiples of a quantum (1, 1/2, 1/4) on moves of length 1 take the
   // bucket-queue path; it must give the same optimum as the heap.
