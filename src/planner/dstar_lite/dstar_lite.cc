@@ -241,18 +241,55 @@ void DStarLitePlanner::build_potential(const Lattice& lat, Cell from) {
     }
   }
   potential_.assign(cells, kInf);
+  // Dial's buckets of the width of the cheapest move: a cell is never improved after it left its
+  // bucket (every move adds at least the width), so within a bucket any order serves and each
+  // is a stack. Improved cells are pushed again and stale entries skipped, so the distances are
+  // exact whatever the rounding (a label-correcting search).
+  double cheapest = kInf, dearest = 0.0;
+  for (int d = 0; d < 8; d += dir_step_) {
+    cheapest = std::min(cheapest, cost_[kNoDir][d][0]);
+    dearest = std::max(dearest, cost_[kNoDir][d][1]);
+  }
   using Item = std::pair<double, std::uint32_t>;
-  std::vector<Item> heap;
+  const bool dial = cheapest > 0.0 && dearest / cheapest < 1024.0;
+  const double width = dial ? cheapest : 1.0;
+  std::vector<std::vector<Item>> ring(dial ? std::bit_ceil(static_cast<std::size_t>(dearest / width) + 2) : 1);
+  const std::size_t mask = ring.size() - 1;
+  std::int64_t cur = 0;
+  std::size_t count = 0;
   auto later = [](const Item& a, const Item& b) { return a.first > b.first; };
+  auto push = [&](double v, std::size_t q) {
+    if (dial) {
+      const std::int64_t b = std::max(cur, static_cast<std::int64_t>(v / width));
+      ring[static_cast<std::size_t>(b) & mask].push_back({v, static_cast<std::uint32_t>(q)});
+    } else {  // a zero-cost move (w_distance = 0): one binary heap
+      ring[0].push_back({v, static_cast<std::uint32_t>(q)});
+      std::push_heap(ring[0].begin(), ring[0].end(), later);
+    }
+    ++count;
+  };
+  auto pop = [&]() {
+    Item it;
+    if (dial) {
+      while (ring[static_cast<std::size_t>(cur) & mask].empty()) ++cur;
+      std::vector<Item>& b = ring[static_cast<std::size_t>(cur) & mask];
+      it = b.back();
+      b.pop_back();
+    } else {
+      std::pop_heap(ring[0].begin(), ring[0].end(), later);
+      it = ring[0].back();
+      ring[0].pop_back();
+    }
+    --count;
+    return it;
+  };
   const std::size_t s0 = padded(from);
   potential_[s0] = 0.0;
-  heap.push_back({0.0, static_cast<std::uint32_t>(s0)});
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), later);
-    const Item it = heap.back();
-    heap.pop_back();
+  push(0.0, s0);
+  while (count > 0) {
+    const Item it = pop();
     const std::size_t p = it.second;
-    if (it.first > potential_[p]) continue;
+    if (it.first > potential_[p]) continue;  // stale
     for (int d = 0; d < 8; d += dir_step_) {
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
       if (sg[q] & (kS | kP)) continue;
@@ -263,8 +300,7 @@ void DStarLitePlanner::build_potential(const Lattice& lat, Cell from) {
       const double v = it.first + cost_[kNoDir][d][(sg[q] & kN) ? 1 : 0];
       if (v < potential_[q]) {
         potential_[q] = v;
-        heap.push_back({v, static_cast<std::uint32_t>(q)});
-        std::push_heap(heap.begin(), heap.end(), later);
+        push(v, q);
       }
     }
   }
