@@ -855,13 +855,28 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
       node_[u].g = node_[u].rhs;
       heap_remove(u);
+      // h(start, cell) once per predecessor cell (the 8 or 9 states of one cell share it).
+      std::size_t h_cell = std::numeric_limits<std::size_t>::max();
+      double h_val = 0.0;
       for_each_pred([&](std::uint32_t s, int in, int d) {
         if (is_goal(s) || !has_out_edges(s)) return;
         const double v = cost(in, d, q) + node_[u].g;
         if (v < node_[s].rhs) {
           node_[s].rhs = v;
           best_move_[s] = static_cast<std::uint8_t>(d);
-          update_vertex(s);
+          // update_vertex(s), with the key from the cell's h.
+          const double g = node_[s].g;
+          if (g != v) {
+            const std::size_t c = cell_index(s);
+            if (c != h_cell) {
+              h_cell = c;
+              h_val = h_to(start_, c);
+            }
+            const double m = std::min(g, v);
+            heap_set(s, {m + h_val + km_, m});
+          } else if (heap_pos_[s] != kNotQueued) {
+            queue_remove(s);
+          }
         } else if (v == node_[s].rhs && d < best_move_[s]) {
           best_move_[s] = static_cast<std::uint8_t>(d);  // a tie: the lower move, as compute_rhs()
         }
