@@ -624,7 +624,13 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         q.start(f0);
         return q;
       };
-      if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
+      // The level queue's quanta must fit an int64: f is at most twice the cost of a path through
+      // every state by its dearest move (g plus an admissible h), far inside on real lattices.
+      const double f_cap = 2.0 * static_cast<double>(cells) * 9.0 * (widest + s.turn_cost);
+      const bool quanta_fit = f_cap * std::ldexp(1.0 / band, kQuantumBits) < std::ldexp(1.0, 62);
+      bool levels = false;
+      if constexpr (std::remove_reference_t<decltype(s)>::kTurns) levels = quanta_fit;
+      if (levels) {
         if (level_ring_.size() < ring) level_ring_.resize(ring);
         auto make_levels = [&](double f0) {
           LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
