@@ -414,7 +414,8 @@ void DStarLitePlanner::refill() {
     e.key = key_with(e.state, e.key.k2);
     smallest = std::min(smallest, e.key.k1);
   }
-  bound_ = smallest + bound_margin_;
+  if (first_margin_ > 0.0) first_margin_ *= 2.0;  // the first search: see initialise()
+  bound_ = smallest + std::max(bound_margin_, first_margin_);
   const std::size_t before = heap_.size();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < cold_.size(); ++i) {
@@ -601,6 +602,16 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     const std::uint32_t s = state(goal_p_, d);
     node_[s].rhs = 0.0;
     update_vertex(s);
+  }
+  // The first search, keyed on the potential, expands about the states with k1 below the start's
+  // key, which the potential bounds from below to within the turns of the path. Most states it
+  // queues lie above that (a turn or more off the best routes) and are never expanded: they wait
+  // in cold_ (unsorted, no sifting) from the start. refill() widens the split by doubling margins
+  // while this search lasts, so a start key far above the bound costs a few refills, not many.
+  first_margin_ = 0.0;
+  if (use_potential_) {
+    first_margin_ = bound_margin_;
+    bound_ = h_to(start_, goal_p_) + km_ + first_margin_;
   }
   initialised_ = true;
 }
@@ -960,6 +971,7 @@ PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
 
   long expansions = 0;
   const bool done = compute_shortest_path(request.termination, expansions);
+  if (done) first_margin_ = 0.0;  // the first search is over: refills use the usual margin
   result.iterations = expansions;
   total_expansions_ += expansions;
   if (!done) {

@@ -169,6 +169,7 @@ class DStarLitePlanner final : public Planner {
   std::vector<Entry> cold_;             // the far part: unsorted, every k1 above bound_
   double bound_ = 0.0;
   double bound_margin_ = 0.0;
+  double first_margin_ = 0.0;           // > 0 while the first search runs: refill()'s doubling margin
   std::size_t hot_limit_ = 0;           // heap_ size that triggers a new split
   ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
