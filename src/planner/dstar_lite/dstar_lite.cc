@@ -219,7 +219,8 @@ inline double DStarLitePlanner::h_to(Cell a, std::size_t b) const {
 
 // pi: the turn-free cost from `from` over the static cells of `lat` (Dijkstra over cells, the
 // moves and clearance rule of step_cost(), occupancy = static cells only).
-void DStarLitePlanner::build_potential(const Lattice& lat, Cell from) {
+bool DStarLitePlanner::build_potential(const Lattice& lat, Cell from, const Termination& term) {
+  const Stopwatch clock;
   const std::vector<std::uint8_t>& st = lat.static_cells();
   const std::size_t cells = grid_.size();
   constexpr std::uint8_t kS = 1, kP = 2, kN = 4;  // static, padding, next to a static cell
@@ -286,7 +287,12 @@ void DStarLitePlanner::build_potential(const Lattice& lat, Cell from) {
   const std::size_t s0 = padded(from);
   potential_[s0] = 0.0;
   push(0.0, s0);
+  long pops = 0;
   while (count > 0) {
+    if (++pops % kCheckEvery == 0 && (term.interrupted() || clock.elapsed_ms() > term.budget_ms)) {
+      potential_.clear();
+      return false;  // the search goes on with the octile h
+    }
     const Item it = pop();
     const std::size_t p = it.second;
     if (it.first > potential_[p]) continue;  // stale
@@ -308,6 +314,7 @@ void DStarLitePlanner::build_potential(const Lattice& lat, Cell from) {
     if (sg[p] & kS) grid_[p] |= kStatic0;
   }
   use_potential_ = true;
+  return true;
 }
 
 // CalculateKey: [min(g, rhs) + h(s_start, s) + k_m; min(g, rhs)].
@@ -527,7 +534,8 @@ void DStarLitePlanner::reset() {
 }
 
 // Initialize() of the paper, plus our own padded copy of the lattice.
-void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
+void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal,
+                                  const Termination& term) {
   model_ = m;
   width_ = lat.width();
   height_ = lat.height();
@@ -592,7 +600,7 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   }
   km_ = 0.0;
   use_potential_ = false;
-  if (potential_wanted_) build_potential(lat, start);
+  if (potential_wanted_) build_potential(lat, start, term);
   rekey_pending_ = false;
   goal_ = goal;
   goal_p_ = padded(goal);
@@ -963,7 +971,7 @@ PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
 
   if (!initialised_ || goal != goal_ || lat.width() != width_ || lat.height() != height_ ||
       !same_model(m, model_)) {
-    initialise(lat, m, start, goal);
+    initialise(lat, m, start, goal, request.termination);
   } else {
     sync_occupancy(lat);
     move_start(start);

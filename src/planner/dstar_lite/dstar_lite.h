@@ -15,7 +15,9 @@ class DStarLitePlanner final : public Planner {
  public:
   std::string_view name() const override { return "dstar-lite"; }
 
-  /// Ignores request.memory and request.danger. The search is kept while the goal, the lattice
+  /// Ignores request.memory and request.danger. A search from scratch first builds its potential
+  /// (a Dijkstra over the cells, not counted in iterations; it polls the interrupt and the wall
+  /// budget every 1024 cells and, stopped, leaves the search on the octile h). The search is kept while the goal, the lattice
   /// size and the cost model stay the same; changed cells come from the lattice's change history
   /// when it still reaches back to the previous call (Lattice::changes_since), else from diffing
   /// its occupancy against the planner's copy, and a moved start is handled
@@ -60,7 +62,7 @@ class DStarLitePlanner final : public Planner {
     std::uint32_t state;
   };
 
-  void initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal);
+  void initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal, const Termination& term);
   void sync_occupancy(const Lattice& lat);
   void move_start(Cell start);
   /// Returns false if the termination condition stopped it before the start was consistent.
@@ -77,7 +79,8 @@ class DStarLitePlanner final : public Planner {
   bool move_open(std::size_t from, int dir) const;
   /// The heuristic h(a, b) from the start a to padded cell b (see the .cc, "The heuristic").
   double h_to(Cell a, std::size_t b) const;
-  void build_potential(const Lattice& lat, Cell from);
+  /// False (and no potential) when an interrupt or the wall budget stopped it.
+  bool build_potential(const Lattice& lat, Cell from, const Termination& term);
   Key key_of(std::uint32_t s) const;
   Key key_with(std::uint32_t s, double min_g_rhs) const;
   void update_vertex(std::uint32_t s);
