@@ -242,6 +242,8 @@ nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) 
   j["radius_used"] = r.radius_used;
   j["evaluations"] = r.evaluations;
   j["global_fallback"] = r.global_fallback;
+  j["local_searches"] = r.local_searches;
+  j["exact_searches"] = r.exact_searches;
   j["best_f_per_generation"] = r.best_f_per_generation;
   j["path"] = cells_json(has_path(r.status) ? r.path : Path{});
   j["cost"] = cost_json(r.cost);
@@ -302,6 +304,7 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
                                                   : 0.5 * static_cast<double>(per_event[n / 2 - 1] + per_event[n / 2]);
   j["fallbacks"] = s.fallbacks;
   j["infeasible_events"] = s.infeasible_events;
+  j["searches"] = {{"local", s.local_searches}, {"exact", s.exact_searches}};
   j["evaluations"] = {{"total", s.evaluations}, {"median_per_event", median}};
   if (s.outcome == Outcome::PlannerError) j["error"] = s.error;  // only then: other summaries unchanged
   return j;

@@ -190,6 +190,8 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   s.fallbacks += ev.result.global_fallback ? 1 : 0;
   s.infeasible_events += ev.result.status == PlanStatus::Infeasible ? 1 : 0;
   s.evaluations += ev.result.evaluations;
+  s.local_searches += ev.result.local_searches;
+  s.exact_searches += ev.result.exact_searches;
   s.plan_evaluations.push_back(ev.result.evaluations);
   if (trigger != Trigger::Initial) ++s.replans;
   ++s.events;

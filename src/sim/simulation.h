@@ -156,6 +156,8 @@ struct SimState {
   long fallbacks = 0;          ///< events whose path came from a clonal planner's exact fallback
   long infeasible_events = 0;  ///< events answered with PlanStatus::Infeasible
   long evaluations = 0;        ///< affinity evaluations over all events
+  long local_searches = 0;     ///< PlanResult::local_searches over all events
+  long exact_searches = 0;     ///< PlanResult::exact_searches over all events (fallbacks, seeds)
   std::vector<long> plan_evaluations;  ///< per event (8 bytes each, like plan_wall_ms)
   std::vector<Vec2> trail_m;  ///< bounded, see kTrailMaxPoints
   long trail_stride = 1;      ///< steps between the points of trail_m

@@ -228,6 +228,15 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     result.path = std::move(path);
     if (!result.path.empty()) result.cost = evaluate(m, lat, result.path);
   };
+  const bool first_plan = request.memory == nullptr || request.memory->empty();
+  if (first_plan && mode.exact_first_plan) {
+    // The hybrid seeds its memory cell with the exact optimum: a path nothing can improve, so no
+    // generation runs. Counted as an exact search (not a fallback: nothing failed).
+    PlanResult exact = plan_exact(lat, m, start, goal);
+    result.exact_searches = 1;
+    finish(exact.status, has_path(exact.status) ? std::move(exact.path) : Path{});
+    return result;
+  }
   Antibody memory;
   memory.path = initial_memory(request, ws.loops);
   ws.score.score(memory);  // Step 1: P^M is the first antibody scored (one evaluation)
@@ -245,7 +254,6 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     }
   };
   add_violations(memory.path);
-  const bool first_plan = request.memory == nullptr || request.memory->empty();
   if (first_plan && mode.whole_initial_line_in_danger) {
     points.insert(points.end(), memory.path.begin() + 1, memory.path.end());
   }
@@ -274,8 +282,15 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   const int infeasible_stall = widen_for_feasibility ? mode.infeasible_stall : 0;
   bool found = false, checked_reachable = false;
   Antibody best = memory;
+  // The hybrid's seed: the best detour through the whole area, found by one direct local search.
+  auto seed = [&](Antibody& from, int r) {
+    if (!mode.seed_area_splice || mode.scope != MutationScope::DangerArea || !limits.can_evaluate(1)) return;
+    Antibody s = from;
+    if (ws.search.splice_area(s, r, ws.area, ws.score, rng) && s.affinity < from.affinity - 1e-9) from = std::move(s);
+  };
   for (;;) {
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, radius);
+    seed(memory, radius);
     ClonalSearch::Outcome run = ws.search.run(memory, params, mode.scope, radius, ws.area, ws.score, rng, limits,
                                               result.best_f_per_generation, infeasible_stall);
     result.generations += run.generations;
@@ -308,22 +323,33 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   // optimal before the change (new obstacles only raise F*), a wider area cannot gain more than
   // this difference. The first plan's straight line was never a good path (its F even counts
   // cells inside obstacles), so there the bound does not apply.
-  auto worth_widening = [&] { return first_plan || best.f - memory_f > mode.widen_gain * best.f; };
+  auto worth_widening = [&] {
+    return first_plan || mode.widen_to_max || best.f - memory_f > mode.widen_gain * best.f;
+  };
   while (found && mode.widen == RadiusWidening::Quality && radius < mode.max_radius && !limits.exhausted() &&
          worth_widening()) {
     const int wider = std::min(2 * radius, mode.max_radius);
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
+    Antibody start_round = best;
+    seed(start_round, wider);
+    if (mode.widen_by_splice_only) {
+      // The hybrid: a wider area is tried by its one direct splice, not by a clonal run.
+      radius = wider;
+      result.radius_used = wider;
+      if (start_round.feasible() && start_round.affinity < best.affinity - 1e-9) best = std::move(start_round);
+      continue;
+    }
     ClonalParams round = params;
     if (mode.widen_stall > 0) round.stall_generations = std::min(params.stall_generations, mode.widen_stall);
-    ClonalSearch::Outcome run = ws.search.run(best, round, mode.scope, wider, ws.area, ws.score, rng, limits,
+    ClonalSearch::Outcome run = ws.search.run(start_round, round, mode.scope, wider, ws.area, ws.score, rng, limits,
                                               result.best_f_per_generation, infeasible_stall);
     result.generations += run.generations;
     radius = wider;
     result.radius_used = wider;
-    if (!(run.best.feasible() && run.best.affinity < best.affinity - 1e-9)) break;
-    const bool paid = run.best.affinity < best.affinity - mode.widen_gain * best.affinity;
-    best = std::move(run.best);
-    if (!paid) break;
+    const bool improved = run.best.feasible() && run.best.affinity < best.affinity - 1e-9;
+    const bool paid = improved && run.best.affinity < best.affinity - mode.widen_gain * best.affinity;
+    if (improved) best = std::move(run.best);
+    if (!paid && !mode.widen_to_max) break;
   }
 
   // SIGINT/SIGTERM: stop at once (no exact search), nothing to drive.

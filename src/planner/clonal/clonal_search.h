@@ -54,6 +54,11 @@ class ClonalSearch {
   bool mutate_clone(Antibody& ab, MutationOperator op, MutationScope scope, int radius, const DangerArea& area,
                     ScoreContext& sc, Rng& rng);
 
+  /// Operators::splice_area() on `ab` (the hybrid's seed; one evaluation, one search).
+  bool splice_area(Antibody& ab, int radius, const DangerArea& area, ScoreContext& sc, Rng& rng) {
+    return ops_.splice_area(ab, radius, area, sc, rng);
+  }
+
   /// Local A* searches the repair operator has run (cumulative; 0 with the stochastic one).
   long searches_run() const { return ops_.searches_run(); }
 
@@ -90,6 +95,19 @@ struct ClonalMode {
   /// DMIA, first plan (no memory cell): every cell of the straight line P_0^M is a danger point
   /// (Step 1 sets s = 1 for the whole "inappropriate" path), not only its occupied cells.
   bool whole_initial_line_in_danger = true;
+  /// The hybrid's first plan (no memory cell): one global exact search instead of the clonal loop
+  /// from the straight line (counted in PlanResult::exact_searches; not a fallback). The paper's
+  /// planners start from the straight line (false).
+  bool exact_first_plan = false;
+  /// The hybrid's replans: before each run of Steps 3-7 (and each quality round), the memory
+  /// cell is replaced by Operators::splice_area() of it when that is better (lower affinity).
+  bool seed_area_splice = false;
+  /// Quality widening goes on to max_radius even after a round that did not pay (the hybrid);
+  /// otherwise it stops at the first such round.
+  bool widen_to_max = false;
+  /// Quality widening tries each wider area by its splice_area() seed alone (one local search),
+  /// with no clonal run (the hybrid: the clonal loop works in the danger area of the base R).
+  bool widen_by_splice_only = false;
 };
 
 /// Everything a clonal planner keeps between calls.

@@ -18,7 +18,13 @@ DmiaRepairPlanner::DmiaRepairPlanner(const DmiaParams& params, std::uint64_t see
 void DmiaRepairPlanner::reset() { rng_ = Rng(seed_, "planner.dmia"); }
 
 PlanResult DmiaRepairPlanner::solve(const PlanRequest& request) {
-  return solve_clonal(request, params_, dmia_mode(params_), rng_, ws_);
+  ClonalMode mode = dmia_mode(params_);
+  mode.exact_first_plan = true;
+  mode.seed_area_splice = true;
+  mode.widen_to_max = true;
+  mode.widen_gain = 0.0;
+  mode.widen_by_splice_only = true;
+  return solve_clonal(request, params_, mode, rng_, ws_);
 }
 
 }  // namespace dmiasim

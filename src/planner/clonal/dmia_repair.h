@@ -1,9 +1,14 @@
 // `dmia-repair`: a HYBRID of DMIA-PP's clonal selection with exact search, not the paper's
-// algorithm. Steps 3-7 and the danger area are DMIA-PP's, but the mutation joins the cut points
-// by a least-affinity local A* (the repair operator), R widens for feasibility and for quality,
-// and an event with no feasible antibody is answered by the global exact search (counted in
-// PlanResult::global_fallback). This was `dmia` before issue 10; it keeps that behaviour
-// exactly (same random stream, "planner.dmia").
+// algorithm. Steps 3-7 and the danger area are DMIA-PP's, but:
+// - the first plan is one global exact search (counted in PlanResult::exact_searches);
+// - the mutation joins the cut points by a least-affinity local A* (the repair operator);
+// - each run starts from the best detour through the whole danger area (splice_area());
+// - after the clonal loop at R, the areas of 2R, 4R, ... up to max_radius are each tried by one
+//   such splice (quality widening to the end; the memory cell can be stale after the world moved,
+//   so no early stop);
+// - an event with no feasible antibody is answered by the global exact search (a counted
+//   PlanResult::global_fallback).
+// It draws from the stream of the pre-issue-10 `dmia` ("planner.dmia").
 #pragma once
 
 #include <cstdint>

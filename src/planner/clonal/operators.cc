@@ -220,7 +220,7 @@ bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, Sco
 
 bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor, Cell anchor2, int radius,
                           MutationScope scope, const DangerArea& area, ScoreContext& sc, Rng& rng,
-                          Path& segment) {
+                          Path& segment, bool allow_via) {
   const Lattice& lat = sc.lattice();
   const int n = static_cast<int>(path.size());
   assert(0 <= a && a < b && b < n);
@@ -276,7 +276,7 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   const int out_dir = b + 1 < n ? direction_of(cb, path[b + 1]) : -1;
   segment.clear();
   bool found = false;
-  if (rng.bernoulli(0.5)) {
+  if (allow_via && rng.bernoulli(0.5)) {
     // Through a random free via cell of the box: a different route than the direct optimum.
     for (int attempt = 0; attempt < 4 && !found; ++attempt) {
       const Cell v{rng.uniform_int(x0, x1), rng.uniform_int(y0, y1)};
@@ -378,6 +378,43 @@ bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, con
   ab.f += after.f - before.f;
   ab.violations += after.violations - before.violations;
   ab.affinity = ab.f + sc.penalty() * ab.violations;
+  sc.count_incremental();
+  return true;
+}
+
+bool Operators::splice_area(Antibody& ab, int radius, const DangerArea& area, ScoreContext& sc, Rng& rng) {
+  const Path& p = ab.path;
+  const int n = static_cast<int>(p.size());
+  if (n < 2) return false;
+  int first = -1, last = -1;
+  for (int k = 1; k < n; ++k) {
+    if (area.contains(p[k])) {
+      if (first < 0) first = k;
+      last = k;
+    }
+  }
+  if (first < 0) return false;
+  const int a = first - 1, b = std::min(n - 1, last + 1);
+  if (b <= a) return false;
+  begin_run();  // a new solve: what an earlier lattice answered must not be reused
+  if (!reconnect(p, a, b, p[first], p[last], std::max(1, radius), MutationScope::DangerArea, area, sc, rng,
+                 segment_, false)) {
+    return false;
+  }
+  if (static_cast<int>(segment_.size()) == b - a + 1 && std::equal(segment_.begin(), segment_.end(), p.begin() + a)) {
+    return false;
+  }
+  const ScoreContext::MoveScore before = sc.moves(p, a + 1, b + 1);
+  spliced_.assign(p.begin(), p.begin() + a);
+  spliced_.insert(spliced_.end(), segment_.begin(), segment_.end());
+  spliced_.insert(spliced_.end(), p.begin() + b + 1, p.end());
+  const int new_b = a + static_cast<int>(segment_.size()) - 1;
+  const ScoreContext::MoveScore after = sc.moves(spliced_, a + 1, new_b + 1);
+  ab.path.swap(spliced_);
+  ab.f += after.f - before.f;
+  ab.violations += after.violations - before.violations;
+  ab.affinity = ab.f + sc.penalty() * ab.violations;
+  ab.hash = path_hash(ab.path);
   sc.count_incremental();
   return true;
 }

@@ -67,6 +67,15 @@ class Operators {
   bool mutate_repair(Antibody& ab, MutationScope scope, int radius, const DangerArea& area, ScoreContext& sc,
                      Rng& rng);
 
+  /// The hybrid's deterministic seed (dmia-repair only; not a paper operator): cut the antibody
+  /// from just before its first cell inside the area to just after its last one and reconnect
+  /// the two kept ends by the direct least-affinity local A* (reconnect() without a via cell)
+  /// through the area cells of the box around them (+- radius). The best detour that keeps
+  /// everything outside [first, last] as it is; cells between them that lie outside the area
+  /// are dropped. Scores incrementally, counts one evaluation and one search; refreshes the hash.
+  /// False if the antibody has no cell in the area or the route found is the same.
+  bool splice_area(Antibody& ab, int radius, const DangerArea& area, ScoreContext& sc, Rng& rng);
+
   /// Draws of a free via cell before mutate_stochastic() gives up.
   static constexpr int kViaDraws = 8;
 
@@ -80,9 +89,10 @@ class Operators {
   /// loops between the two legs are removed. Occupied cells and corner cuts may be used, at the
   /// eq. 3 penalty each, only when nothing free connects. Writes path[a..b]'s replacement
   /// (both ends included) to `segment`.
+  /// (`allow_via` false: always direct, no draw.)
   bool reconnect(std::span<const Cell> path, int a, int b, Cell anchor, Cell anchor2, int radius,
                  MutationScope scope,
-                 const DangerArea& area, ScoreContext& sc, Rng& rng, Path& segment);
+                 const DangerArea& area, ScoreContext& sc, Rng& rng, Path& segment, bool allow_via = true);
 
   /// Crossover: at a cell both antibodies visit (inside the area for DangerArea, with as many
   /// outside cells before it in both) after which they differ, swap their tails; loops that form

@@ -129,10 +129,13 @@ TEST_F(ClonalRun, TheHybridRunsUnderItsOwnName) {
   const std::vector<nlohmann::json> ev = events("hybrid");
   ASSERT_FALSE(ev.empty());
   EXPECT_EQ(ev[0]["planner"], "dmia-repair");
-  EXPECT_EQ(ev[0]["status"], "approximate");
-  // Widening (feasibility, then quality) or its counted exact fallback got it round the wall.
-  EXPECT_TRUE(ev[0]["radius_used"].get<int>() > 2 || ev[0]["global_fallback"].get<bool>());
+  // The hybrid's first plan is one exact search, counted as such (not as a fallback).
+  EXPECT_EQ(ev[0]["status"], "exact");
+  EXPECT_EQ(ev[0]["exact_searches"], 1);
+  EXPECT_EQ(ev[0]["global_fallback"], false);
+  EXPECT_EQ(ev[0]["evaluations"], 0);
   const nlohmann::json s = summary("hybrid");
+  EXPECT_GE(s["searches"]["exact"].get<long>(), 1);
   EXPECT_EQ(s["planner"], "dmia-repair");
   EXPECT_EQ(s["outcome"], "reached");
 }

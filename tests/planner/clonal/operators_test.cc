@@ -197,6 +197,53 @@ TEST(StochasticMutation, ViaCellAndLinesOnly) {
   EXPECT_EQ(ops.searches_run(), 0);
 }
 
+TEST(SpliceArea, TheHybridsSeedIsTheBestDetourInsideTheArea) {
+  // The 3 x 3 block on the straight line, R = 4: splice_area() reroutes the line through the area
+  // once, by one search, no draw; the cells outside the area stay; no repair mutation does better.
+  const Lattice lat = blocked_room();
+  CostModel m;
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  Antibody memory;
+  memory.path = straight_line({0, 5}, {23, 5}, Connectivity::Eight);
+  sc.score(memory);
+  std::vector<Cell> points;
+  for (const Cell c : memory.path) {
+    if (lat.occupied(c)) points.push_back(c);
+  }
+  DangerArea area;
+  area.build(lat, points, 4);
+  Operators ops;
+  Rng rng(1, "test.splice");
+  Antibody spliced = memory;
+  const long evals = sc.evaluations();
+  ASSERT_TRUE(ops.splice_area(spliced, 4, area, sc, rng));
+  EXPECT_EQ(sc.evaluations(), evals + 1);
+  EXPECT_EQ(ops.searches_run(), 1);
+  EXPECT_TRUE(spliced.feasible());
+  EXPECT_TRUE(valid_shape(spliced.path, Connectivity::Eight));
+  EXPECT_EQ(outside(spliced.path, area), outside(memory.path, area));
+  EXPECT_EQ(spliced.hash, path_hash(spliced.path));
+  Antibody rescored = spliced;
+  sc.score(rescored);
+  EXPECT_DOUBLE_EQ(rescored.affinity, spliced.affinity);  // the incremental score is the full one
+  double best_repair = 1e300;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    Rng r(seed, "test.repair");
+    Antibody ab = memory;
+    for (int rep = 0; rep < 6; ++rep) ops.mutate_repair(ab, MutationScope::DangerArea, 4, area, sc, r);
+    if (ab.feasible()) best_repair = std::min(best_repair, ab.affinity);
+  }
+  EXPECT_LE(spliced.affinity, best_repair + 1e-9);
+  // Nothing of the antibody in the area: nothing to do, nothing counted.
+  DangerArea far;
+  const std::vector<Cell> corner = {{23, 0}};
+  far.build(lat, corner, 1);
+  Antibody same = memory;
+  EXPECT_FALSE(ops.splice_area(same, 1, far, sc, rng));
+  EXPECT_EQ(same.path, memory.path);
+}
+
 TEST(Crossover, SwapsTailsAndStaysAPath) {
   const Lattice lat(12, 12, 1.0);
   CostModel m;
