@@ -4,7 +4,8 @@
 // memory cell, then a 3 x 3 obstacle dropped on it at one of kChanges places along it (1/9 .. 8/9
 // of its length; repetition k uses place k mod kChanges). One replan per repetition, so the
 // median aggregate is the median replan (the issue's target: DMIA-PP median <= 5 ms); Google
-// Benchmark reports wall and CPU time.
+// Benchmark reports wall and CPU time. The *_512 pair compares the hybrid with D* Lite on the same
+// kind of change at 512 x 512.
 // Counters: F/F* of the feasible results (0 in a repetition whose replan was infeasible),
 // infeasible results (no feasible antibody, no fallback), affinity evaluations, generations,
 // global (exact) fallbacks, local searches, the radius used. A table at exit gives F/F* over the
@@ -23,14 +24,17 @@
 #include "planner/clonal/ais.h"
 #include "planner/clonal/dmia.h"
 #include "planner/clonal/dmia_repair.h"
+#include "planner/dstar_lite/dstar_lite.h"
 
 namespace dmiasim {
 namespace {
 
 struct Scene {
-  Lattice lat;
+  Lattice lat;     // after the change
+  Lattice before;  // before it (D* Lite's previous search ran on it)
   CostModel cost;
   Cell start{4, 4}, goal{251, 251};
+  Cell block;      // the centre of the 3 x 3 block dropped on the optimal path
   Path memory;
   DangerInfo danger;
   double f_star = 0.0;
@@ -40,13 +44,14 @@ constexpr int kChanges = 8;
 
 // The same scenes for every benchmark; map_seed picks the random obstacles, `place` (0..kChanges-1)
 // where along the optimal path the 3 x 3 block lands.
-Scene make_scene(std::uint64_t map_seed, int place) {
+Scene make_scene(std::uint64_t map_seed, int place, int side = 256) {
   for (;; ++map_seed) {
     Scene s;
-    s.lat = Lattice(256, 256, 1.0);
+    s.lat = Lattice(side, side, 1.0);
+    s.goal = {side - 5, side - 5};
     Rng rng(map_seed, "bench.map");
-    for (int y = 0; y < 256; ++y) {
-      for (int x = 0; x < 256; ++x) {
+    for (int y = 0; y < side; ++y) {
+      for (int x = 0; x < side; ++x) {
         const Cell c{x, y};
         if (c != s.start && c != s.goal && rng.bernoulli(0.15)) s.lat.set_static(c, true);
       }
@@ -54,7 +59,9 @@ Scene make_scene(std::uint64_t map_seed, int place) {
     const PlanResult before = plan_exact(s.lat, s.cost, s.start, s.goal);
     if (!has_path(before.status)) continue;
     s.memory = before.path;
+    s.before = s.lat;
     const Cell mid = s.memory[s.memory.size() * static_cast<std::size_t>(place + 1) / (kChanges + 1)];
+    s.block = mid;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) s.lat.set_static({mid.x + dx, mid.y + dy}, true);
     }
@@ -72,12 +79,12 @@ Scene make_scene(std::uint64_t map_seed, int place) {
   }
 }
 
-const Scene& scene(int place) {
-  static const std::vector<Scene> scenes = [] {
-    std::vector<Scene> v;
-    for (int k = 0; k < kChanges; ++k) v.push_back(make_scene(1, k));
-    return v;
-  }();
+const Scene& scene(int place, int side = 256) {
+  static std::map<int, std::vector<Scene>> by_side;
+  std::vector<Scene>& scenes = by_side[side];
+  if (scenes.empty()) {
+    for (int k = 0; k < kChanges; ++k) scenes.push_back(make_scene(1, k, side));
+  }
   return scenes[static_cast<std::size_t>(place % kChanges)];
 }
 
@@ -113,9 +120,9 @@ TotalsTable& totals() {
 }
 
 template <class PlannerT, class ParamsT>
-void replan(benchmark::State& state) {
+void replan(benchmark::State& state, int side = 256) {
   static std::uint64_t seed = 0;  // a new seed and the next place per repetition
-  const Scene& s = scene(static_cast<int>(seed % kChanges));
+  const Scene& s = scene(static_cast<int>(seed % kChanges), side);
   PlanRequest req;
   req.lattice = &s.lat;
   req.cost = &s.cost;
@@ -135,7 +142,7 @@ void replan(benchmark::State& state) {
     state.ResumeTiming();
     const PlanResult r = planner.solve(req);
     benchmark::DoNotOptimize(r.path.data());
-    Totals& t = totals().rows[std::string(planner.name())];
+    Totals& t = totals().rows[std::string(planner.name()) + (side == 256 ? "" : " " + std::to_string(side))];
     ++t.runs;
     t.evaluations.push_back(static_cast<double>(r.evaluations));
     t.fallbacks += r.global_fallback ? 1 : 0;
@@ -177,11 +184,47 @@ void BM_AStarExactReplan(benchmark::State& state) {
   }
 }
 
+// The same local changes at 512 x 512: the hybrid's replan against D* Lite's repair of its own
+// earlier search (issue 10: dmia-repair's median replan <= 2x D* Lite's). D* Lite plans on the
+// lattice before the change (untimed), the 3 x 3 block is set on that same lattice (so D* Lite
+// reads it from the change history, as in a simulation), and the replan after it is timed.
+void BM_DmiaRepairReplan3x3_512(benchmark::State& state) { replan<DmiaRepairPlanner, DmiaParams>(state, 512); }
+void BM_DStarLiteReplan3x3_512(benchmark::State& state) {
+  static int next = 0;
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const Scene& s = scene(next++ % kChanges, 512);
+    Lattice lat = s.before;
+    DStarLitePlanner planner;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &s.cost;
+    req.start = s.start;
+    req.goal = s.goal;
+    benchmark::DoNotOptimize(planner.solve(req).path.data());
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) lat.set_static({s.block.x + dx, s.block.y + dy}, true);
+    }
+    state.ResumeTiming();
+    const PlanResult r = planner.solve(req);
+    benchmark::DoNotOptimize(r.path.data());
+    state.PauseTiming();
+    if (!has_path(r.status)) state.SkipWithError("D* Lite found no path");
+    Totals& t = totals().rows["dstar-lite 512"];
+    ++t.runs;
+    t.ratios.push_back(r.cost.total / s.f_star);
+    state.ResumeTiming();
+  }
+}
+
 // One replan per repetition, so the aggregates give the median replan time and mean F/F*.
 BENCHMARK(BM_DmiaReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
 BENCHMARK(BM_DmiaRepairReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AisReplan3x3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(48)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AStarExactReplan)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DmiaRepairReplan3x3_512)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(24)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DStarLiteReplan3x3_512)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(24)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace dmiasim
