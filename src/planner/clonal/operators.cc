@@ -363,15 +363,25 @@ bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, con
   if (scope == MutationScope::DangerArea) clip_to_area(p, j, area, a, b);
   if (b <= a) return false;
   if (!reconnect(p, a, b, p[j], p[std::min(j2, b)], r, scope, area, sc, rng, segment_)) return false;
-  const int old_len = b - a + 1;
-  if (static_cast<int>(segment_.size()) == old_len &&
-      std::equal(segment_.begin(), segment_.end(), p.begin() + a)) {
-    return false;
-  }
-  const ScoreContext::MoveScore before = sc.moves(p, a + 1, b + 1);
+  if (segment_unchanged(p, a, b)) return false;
+  build_spliced(p, a, b);
+  take_spliced(ab, a, b, sc);
+  return true;
+}
+
+bool Operators::segment_unchanged(const Path& p, int a, int b) const {
+  return static_cast<int>(segment_.size()) == b - a + 1 && std::equal(segment_.begin(), segment_.end(), p.begin() + a);
+}
+
+void Operators::build_spliced(const Path& p, int a, int b) {
   spliced_.assign(p.begin(), p.begin() + a);
   spliced_.insert(spliced_.end(), segment_.begin(), segment_.end());
   spliced_.insert(spliced_.end(), p.begin() + b + 1, p.end());
+}
+
+void Operators::take_spliced(Antibody& ab, int a, int b, ScoreContext& sc) {
+  // Only the moves into path[a+1 .. b+1] changed (the move after the segment included).
+  const ScoreContext::MoveScore before = sc.moves(ab.path, a + 1, b + 1);
   const int new_b = a + static_cast<int>(segment_.size()) - 1;
   const ScoreContext::MoveScore after = sc.moves(spliced_, a + 1, new_b + 1);
   ab.path.swap(spliced_);
@@ -379,7 +389,6 @@ bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, con
   ab.violations += after.violations - before.violations;
   ab.affinity = ab.f + sc.penalty() * ab.violations;
   sc.count_incremental();
-  return true;
 }
 
 bool Operators::splice_area(Antibody& ab, int radius, const DangerArea& area, ScoreContext& sc, Rng& rng) {
@@ -401,21 +410,10 @@ bool Operators::splice_area(Antibody& ab, int radius, const DangerArea& area, Sc
                  segment_, false)) {
     return false;
   }
-  if (static_cast<int>(segment_.size()) == b - a + 1 && std::equal(segment_.begin(), segment_.end(), p.begin() + a)) {
-    return false;
-  }
-  const ScoreContext::MoveScore before = sc.moves(p, a + 1, b + 1);
-  spliced_.assign(p.begin(), p.begin() + a);
-  spliced_.insert(spliced_.end(), segment_.begin(), segment_.end());
-  spliced_.insert(spliced_.end(), p.begin() + b + 1, p.end());
-  const int new_b = a + static_cast<int>(segment_.size()) - 1;
-  const ScoreContext::MoveScore after = sc.moves(spliced_, a + 1, new_b + 1);
-  ab.path.swap(spliced_);
-  ab.f += after.f - before.f;
-  ab.violations += after.violations - before.violations;
-  ab.affinity = ab.f + sc.penalty() * ab.violations;
+  if (segment_unchanged(p, a, b)) return false;
+  build_spliced(p, a, b);
+  take_spliced(ab, a, b, sc);
   ab.hash = path_hash(ab.path);
-  sc.count_incremental();
   return true;
 }
 
@@ -474,24 +472,12 @@ bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius,
       if (!area.contains(segment_[i])) return false;  // a line left the area: not a danger mutation
     }
   }
-  const int old_len = b - a + 1;
-  if (static_cast<int>(segment_.size()) == old_len && std::equal(segment_.begin(), segment_.end(), p.begin() + a)) {
-    return false;
-  }
-  spliced_.assign(p.begin(), p.begin() + a);
-  spliced_.insert(spliced_.end(), segment_.begin(), segment_.end());
-  spliced_.insert(spliced_.end(), p.begin() + b + 1, p.end());
+  if (segment_unchanged(p, a, b)) return false;
+  build_spliced(p, a, b);
   const std::size_t unlooped = spliced_.size();
   remove_loops(spliced_, lat.width(), lat.height(), seen_);
   if (spliced_.size() == unlooped) {
-    const ScoreContext::MoveScore before = sc.moves(p, a + 1, b + 1);
-    const int new_b = a + static_cast<int>(segment_.size()) - 1;
-    const ScoreContext::MoveScore after = sc.moves(spliced_, a + 1, new_b + 1);
-    ab.path.swap(spliced_);
-    ab.f += after.f - before.f;
-    ab.violations += after.violations - before.violations;
-    ab.affinity = ab.f + sc.penalty() * ab.violations;
-    sc.count_incremental();
+    take_spliced(ab, a, b, sc);
     return true;
   }
   // A loop with the kept part was cut. DMIA-PP: the new cells all lie in the area, so the cells

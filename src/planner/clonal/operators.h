@@ -112,6 +112,13 @@ class Operators {
   // (without `from` if `skip_first`). out_dir: the fixed move after `to` (-1: none).
   bool search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out, bool skip_first);
   bool search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out);
+  // Whether segment_ is path[a..b] as it is (the mutation would change nothing).
+  bool segment_unchanged(const Path& p, int a, int b) const;
+  // spliced_ = path[0, a) + segment_ + path(b, end).
+  void build_spliced(const Path& p, int a, int b);
+  // `ab` (whose path is the p that build_spliced() read) takes spliced_; f, violations and
+  // affinity are updated from the moves that changed; counts one incremental evaluation.
+  void take_spliced(Antibody& ab, int a, int b, ScoreContext& sc);
   // Whether padded cell `to` is reachable from `from` over free enterable cells (a flood fill).
   bool free_route(int from, int to, bool eight, int pw);
 
