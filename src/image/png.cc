@@ -11,7 +11,12 @@
 #include <memory>
 #include <string>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "core/error.h"
+#include "image/frame_deflate.h"
 
 namespace dmiasim::image {
 namespace {
@@ -65,21 +70,15 @@ void on_flush(png_structp png) {
   }
 }
 
-// ---- the frame writer: the PNG container written here, its deflate stream by libdeflate -----
-// libpng cannot use libdeflate, and zlib's level 1 was two thirds of a frame's cost (render/README.md):
-// so frames get our own IHDR / IDAT / IEND with libdeflate's zlib stream and CRC-32. One IDAT
-// chunk per frame (a frame's compressed size is far below the 2^31 chunk limit).
+// ---- the frame writer: the PNG container written here, its zlib stream by frame_deflate ------
+// libpng cannot use another compressor, and its zlib was two thirds of a frame's cost; libdeflate's
+// level 1 was still half of it (render/README.md). So frames get our own IHDR / IDAT / IEND around
+// the zlib stream of frame_deflate.h, with libdeflate's CRC-32. One IDAT chunk per frame (a
+// frame's compressed size is far below the 2^31 chunk limit).
 
-constexpr int kDeflateLevel = 1;  // measured in bench/render_bench.cc (BM_EncodePng)
-
-struct CompressorDeleter {
-  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
-};
-
-/// Per-thread scratch: the compressor and the buffers, kept between frames (no page faults from
-/// fresh 2 MB allocations per frame).
+/// Per-thread scratch: the buffers, kept between frames (no page faults from fresh 2 MB
+/// allocations per frame).
 struct FrameScratch {
-  std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor;
   std::vector<std::uint8_t> filtered;  // rows, each a filter byte + pixels
   std::vector<std::uint8_t> png;       // the whole file in [0, png_size); never shrunk, so the
   std::size_t png_size = 0;            // next frame does not clear megabytes it will overwrite
@@ -87,10 +86,6 @@ struct FrameScratch {
 
 FrameScratch& scratch() {
   thread_local FrameScratch s;
-  if (!s.compressor) {
-    s.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
-    if (!s.compressor) throw ImageError("PNG encoding: libdeflate could not allocate a compressor");
-  }
   return s;
 }
 
@@ -120,10 +115,46 @@ void check_image(const Raster& img, PngColour colour, const std::string& what) {
   }
 }
 
-/// Filter type None on every row: libdeflate's level 1 compresses the raw rows of a frame faster
-/// than UP-filtered ones (measured on frames at 640 and 800 px: 2.2-3.5 ms against 4.2-6.8 ms, and
-/// against zlib level 1 with UP at 2.9-4.4 ms), for files about 30 % larger than with UP. Alpha
-/// dropped for RGB output, rows top first whatever the storage order.
+/// RGBA -> RGB for one row of `w` pixels. With SSSE3 (every x86-64 CPU since 2006, checked at
+/// run time) 16 bytes of 4 pixels become 12 in one shuffle: at 800 px the scalar loop was a third
+/// of the encoding time.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("ssse3"))) void drop_alpha_ssse3(const std::uint8_t* src, std::uint8_t* dst, std::size_t w) {
+  const __m128i order = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  std::size_t x = 0;
+  // Each store writes 16 bytes of which 12 are kept; the next store overwrites the other 4, and
+  // the last 5 pixels of the row are left to the scalar loop so nothing is written past it.
+  for (; x + 5 < w; x += 4) {
+    const __m128i px = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 4 * x));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 3 * x), _mm_shuffle_epi8(px, order));
+  }
+  for (; x < w; ++x) {
+    dst[3 * x] = src[4 * x];
+    dst[3 * x + 1] = src[4 * x + 1];
+    dst[3 * x + 2] = src[4 * x + 2];
+  }
+}
+#endif
+
+void drop_alpha(const std::uint8_t* src, std::uint8_t* dst, std::size_t w) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  static const bool ssse3 = __builtin_cpu_supports("ssse3");
+  if (ssse3) {
+    drop_alpha_ssse3(src, dst, w);
+    return;
+  }
+#endif
+  for (std::size_t x = 0; x < w; ++x) {
+    dst[3 * x] = src[4 * x];
+    dst[3 * x + 1] = src[4 * x + 1];
+    dst[3 * x + 2] = src[4 * x + 2];
+  }
+}
+
+/// Filter type None on every row: with the run and row matches of frame_deflate.h, unfiltered
+/// rows of a frame are what repeats (a pixel its left neighbour, a row the row above); filters
+/// would turn those repeats into differences. Alpha dropped for RGB output, rows top first
+/// whatever the storage order.
 void filter_rows(const Raster& img, int out_channels, std::vector<std::uint8_t>& f) {
   const auto w = static_cast<std::size_t>(img.width);
   const auto h = static_cast<std::size_t>(img.height);
@@ -136,15 +167,10 @@ void filter_rows(const Raster& img, int out_channels, std::vector<std::uint8_t>&
     const std::uint8_t* src = img.data.data() + src_row * w * in_c;
     std::uint8_t* dst = f.data() + y * row_out;
     dst[0] = 0;  // filter None
-    std::uint8_t* px = dst + 1;
     if (in_c == oc) {
-      std::memcpy(px, src, w * oc);
+      std::memcpy(dst + 1, src, w * oc);
     } else {  // RGBA in, RGB out
-      for (std::size_t x = 0; x < w; ++x) {
-        px[3 * x] = src[4 * x];
-        px[3 * x + 1] = src[4 * x + 1];
-        px[3 * x + 2] = src[4 * x + 2];
-      }
+      drop_alpha(src, dst + 1, w);
     }
   }
 }
@@ -154,10 +180,9 @@ void encode_frame(const Raster& img, PngColour colour, const std::string& what, 
   check_image(img, colour, what);
   const int oc = colour == PngColour::Rgb ? 3 : 4;
   filter_rows(img, oc, s.filtered);
-  const std::size_t bound = libdeflate_zlib_compress_bound(s.compressor.get(), s.filtered.size());
   static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   const std::size_t ihdr_at = 8, idat_at = ihdr_at + 12 + 13;
-  if (s.png.size() < idat_at + 12 + bound + 12) s.png.resize(idat_at + 12 + bound + 12);
+  if (s.png.size() < idat_at + 8) s.png.resize(idat_at + 8);
   std::uint8_t* p = s.png.data();
   std::memcpy(p, kSignature, 8);
   std::uint8_t* ihdr = p + ihdr_at + 8;
@@ -167,11 +192,12 @@ void encode_frame(const Raster& img, PngColour colour, const std::string& what, 
   ihdr[9] = oc == 3 ? 2 : 6;     // colour type: RGB or RGBA
   ihdr[10] = ihdr[11] = ihdr[12] = 0;  // deflate, adaptive filtering, no interlace
   close_chunk(s.png, ihdr_at, "IHDR", 13);
-  const std::size_t zlen = libdeflate_zlib_compress(s.compressor.get(), s.filtered.data(), s.filtered.size(),
-                                                    s.png.data() + idat_at + 8, bound);
-  if (zlen == 0) throw ImageError(what + ": libdeflate could not compress the frame");
-  close_chunk(s.png, idat_at, "IDAT", zlen);
+  const std::size_t row_bytes = 1 + static_cast<std::size_t>(img.width) * static_cast<std::size_t>(oc);
+  const std::size_t zlen = deflate_frame_rows(s.filtered.data(), s.filtered.size(), row_bytes,
+                                              static_cast<std::size_t>(oc), s.png, idat_at + 8);
   const std::size_t iend_at = idat_at + 12 + zlen;
+  if (s.png.size() < iend_at + 12) s.png.resize(iend_at + 12);
+  close_chunk(s.png, idat_at, "IDAT", zlen);
   close_chunk(s.png, iend_at, "IEND", 0);
   s.png_size = iend_at + 12;
 }

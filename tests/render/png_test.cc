@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <string>
 
 #include "render/image/compare.h"
@@ -153,6 +156,140 @@ TEST_F(RenderPngTest, BadImagesAndBadFilesThrow) {
   std::ofstream(dir_ / "junk.png") << "not a png";
   EXPECT_THROW(read_png_file((dir_ / "junk.png").string()), RenderError);
   EXPECT_THROW(decode_png({1, 2, 3}), RenderError);
+}
+
+// ---- the frame compressor (src/image/frame_deflate): images that take each of its paths ----
+
+Image blank(int w, int h, int channels, bool bottom_up) {
+  Image img;
+  img.width = w;
+  img.height = h;
+  img.channels = channels;
+  img.bottom_up = bottom_up;
+  img.data.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(channels), 0);
+  return img;
+}
+
+void set_px(Image& img, int x, int y, Rgba c) {  // y counted from the top
+  const int row = img.bottom_up ? img.height - 1 - y : y;
+  std::uint8_t* p = &img.data[(static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) +
+                               static_cast<std::size_t>(x)) * static_cast<std::size_t>(img.channels)];
+  p[0] = c.r;
+  p[1] = c.g;
+  p[2] = c.b;
+  if (img.channels == 4) p[3] = c.a;
+}
+
+/// A frame-like picture: a background, a grid every `cell` px, filled squares and a noisy patch
+/// (the antialiased parts), so matches one pixel back, one row back and literals all occur.
+Image frame_like(int w, int h, int channels, bool bottom_up, int cell, bool noisy = true) {
+  Image img = blank(w, h, channels, bottom_up);
+  std::mt19937 rng(7);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      Rgba c{250, 250, 247, 255};
+      if (x % cell == 0 || y % cell == 0) c = {222, 222, 218, 255};
+      if ((x / cell + 2 * (y / cell)) % 7 == 3) c = {58, 60, 68, 255};
+      if (noisy && x > w / 3 && x < w / 2 && y > h / 3 && y < h / 2) {
+        c = {static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng() % 4), 9, static_cast<std::uint8_t>(rng())};
+      }
+      set_px(img, x, y, c);
+    }
+  return img;
+}
+
+Image noise(int w, int h, int channels, unsigned seed) {
+  Image img = blank(w, h, channels, false);
+  std::mt19937 rng(seed);
+  for (auto& b : img.data) b = static_cast<std::uint8_t>(rng());
+  return img;
+}
+
+std::uint32_t be32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
+}
+
+/// Adler-32 (RFC 1950), written out here so the test does not trust the encoder's.
+std::uint32_t adler32(const std::vector<std::uint8_t>& bytes) {
+  std::uint32_t a = 1, b = 0;
+  for (std::uint8_t v : bytes) {
+    a = (a + v) % 65521;
+    b = (b + a) % 65521;
+  }
+  return (b << 16) | a;
+}
+
+/// Decodes `png` with libpng and checks the pixels, the zlib header and the Adler-32 of the raw
+/// rows (libpng's inflate may not check it).
+void expect_round_trip(const Image& src, PngColour colour) {
+  const std::vector<std::uint8_t> png = encode_png(src, colour);
+  const Image back = decode_png(png);
+  const int oc = colour == PngColour::Rgb ? 3 : 4;
+  ASSERT_EQ(back.width, src.width);
+  ASSERT_EQ(back.height, src.height);
+  ASSERT_EQ(back.channels, oc);
+  std::vector<std::uint8_t> raw;  // the rows as the PNG stores them: filter byte 0 + pixels
+  for (int y = 0; y < src.height; ++y) {
+    raw.push_back(0);
+    for (int x = 0; x < src.width; ++x) {
+      const Rgba a = src.at(x, y), b = back.at(x, y);
+      ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b) << "pixel " << x << "," << y;
+      if (oc == 4) {
+        ASSERT_EQ(a.a, b.a) << "pixel " << x << "," << y;
+      }
+      raw.insert(raw.end(), {a.r, a.g, a.b});
+      if (oc == 4) raw.push_back(a.a);
+    }
+  }
+  const std::size_t idat = 8 + 25;  // signature, IHDR
+  ASSERT_EQ(std::memcmp(png.data() + idat + 4, "IDAT", 4), 0);
+  const std::uint32_t zlen = be32(png.data() + idat);
+  ASSERT_GE(zlen, 6u);
+  EXPECT_EQ(png[idat + 8], 0x78);
+  EXPECT_EQ(((png[idat + 8] << 8) | png[idat + 9]) % 31, 0);
+  EXPECT_EQ(be32(png.data() + idat + 8 + zlen - 4), adler32(raw));
+}
+
+TEST(RenderPngCompressor, FrameLikeImagesRoundTripExactly) {
+  for (bool bottom_up : {false, true}) {
+    SCOPED_TRACE(bottom_up ? "bottom-up" : "top-down");
+    expect_round_trip(frame_like(203, 117, 4, bottom_up, 12), PngColour::Rgb);
+    expect_round_trip(frame_like(203, 117, 4, bottom_up, 12), PngColour::Rgba);
+    expect_round_trip(frame_like(64, 40, 3, bottom_up, 5), PngColour::Rgb);
+  }
+}
+
+TEST(RenderPngCompressor, TinyFlatNoisyAndVeryWideImagesRoundTrip) {
+  expect_round_trip(blank(1, 1, 3, false), PngColour::Rgb);
+  expect_round_trip(blank(2, 1, 4, true), PngColour::Rgba);
+  expect_round_trip(blank(1, 300, 3, false), PngColour::Rgb);  // rows one pixel wide
+  expect_round_trip(blank(300, 200, 4, true), PngColour::Rgb);  // runs of 258 and rows repeating
+  expect_round_trip(noise(97, 61, 3, 1), PngColour::Rgb);      // incompressible: stored blocks
+  expect_round_trip(noise(300, 300, 4, 2), PngColour::Rgba);   // several stored blocks (> 64 KiB)
+  // 11000 px: a row is more than deflate's 32 KiB window, so only left matches apply.
+  expect_round_trip(frame_like(11000, 3, 4, true, 9), PngColour::Rgb);
+}
+
+TEST(RenderPngCompressor, SkewedByteCountsStillGetCodesOfAtMost15Bits) {
+  // Byte k occurs fib(k) times: an unlimited Huffman tree would be more than 15 levels deep.
+  std::vector<std::uint8_t> bytes;
+  std::uint64_t f0 = 1, f1 = 1;
+  for (int k = 0; k < 27; ++k) {
+    bytes.insert(bytes.end(), f0, static_cast<std::uint8_t>(k * 10 + 1));
+    f0 = std::exchange(f1, f0 + f1);
+  }
+  std::shuffle(bytes.begin(), bytes.end(), std::mt19937(3));
+  Image img = blank(static_cast<int>(bytes.size() / 3), 1, 3, false);
+  std::copy(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(img.data.size()), img.data.begin());
+  expect_round_trip(img, PngColour::Rgb);
+}
+
+TEST(RenderPngCompressor, FlatFramesCompressToAFractionOfAPercent) {
+  // An 800 x 876 frame of background and grid is 2.1 MB of rows; runs and repeated rows make
+  // it a few kilobytes (a matcher that found nothing would give 2.1 MB of stored blocks).
+  const Image flat = frame_like(800, 876, 4, true, 25, /*noisy=*/false);
+  EXPECT_LT(encode_png(flat).size(), 2'102'400u / 100);
+  expect_round_trip(flat, PngColour::Rgb);
 }
 
 TEST(RenderCompare, CountsPixelsBeyondTheTolerance) {
