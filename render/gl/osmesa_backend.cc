@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cerrno>
 #include <cstdlib>
@@ -41,7 +42,7 @@ namespace {
 // Every OSMesa and GL entry point the backend calls, looked up in libOSMesa (which exports the gl*
 // symbols itself; PITFALLS: never libGL next to it).
 #define DMIASIM_OSMESA_ENTRY_POINTS(X) X(OSMesaCreateContextAttribs) X(OSMesaCreateContextExt) X(OSMesaDestroyContext) X(OSMesaGetCurrentContext) X(OSMesaMakeCurrent)
-#define DMIASIM_GL_ENTRY_POINTS(X) X(glAttachShader) X(glBindBuffer) X(glBindFramebuffer) X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate) X(glBlitFramebuffer) X(glBufferData) X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) X(glDrawArrays) X(glEnable) X(glEnableVertexAttribArray) X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers) X(glGenRenderbuffers) X(glGenVertexArrays) X(glGetError) X(glGetIntegerv) X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetShaderiv) X(glGetString) X(glGetUniformLocation) X(glLinkProgram) X(glPixelStorei) X(glReadPixels) X(glRenderbufferStorage) X(glRenderbufferStorageMultisample) X(glShaderSource) X(glUniform2f) X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
+#define DMIASIM_GL_ENTRY_POINTS(X) X(glAttachShader) X(glBindBuffer) X(glBindFramebuffer) X(glBindRenderbuffer) X(glBindVertexArray) X(glBlendFuncSeparate) X(glBlitFramebuffer) X(glBufferData) X(glCheckFramebufferStatus) X(glClear) X(glClearColor) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteBuffers) X(glDeleteFramebuffers) X(glDeleteProgram) X(glDeleteRenderbuffers) X(glDeleteShader) X(glDeleteVertexArrays) X(glDisable) X(glDrawArrays) X(glEnable) X(glEnableVertexAttribArray) X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers) X(glGenRenderbuffers) X(glGenVertexArrays) X(glGetError) X(glGetIntegerv) X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetShaderiv) X(glGetString) X(glGetUniformLocation) X(glLinkProgram) X(glPixelStorei) X(glReadPixels) X(glRenderbufferStorage) X(glRenderbufferStorageMultisample) X(glScissor) X(glShaderSource) X(glUniform2f) X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
 
 struct Api {
 #define X(f) decltype(&::f) f = nullptr;
@@ -354,24 +355,41 @@ class OsmesaBackend final : public RenderBackend {
     const Target& target = multisampled() ? draw_target_ : resolve_;
     api().glViewport(0, 0, target.width, target.height);
 
-    // The background and the grid (the leading Grid shapes) rarely change between frames: drawn
-    // once into a cached target and copied in by a blit, since llvmpipe pays per 4x4 block touched
-    // and 1 px grid lines touch thousands. Single-sample targets only (a blit cannot fill samples).
-    std::size_t first = 0;
-    while (first < scene.shapes.size() && scene.shapes[first].kind == DrawKind::Grid) ++first;
+    // What does not change between the frames of a run is drawn once into a cached target and
+    // copied into each frame (a blit of equal sizes, which llvmpipe does as a copy): the
+    // background, the grid and the static map (the leading Grid and StaticCells shapes), and the
+    // text strip's opaque background. llvmpipe pays per pixel shaded (~40-65 instructions with
+    // blending, measured with callgrind) and per 4x4 block a triangle touches; the static map and
+    // the strip were a third of a fig7 frame's drawing. The result is the same pixels: the shapes
+    // between the static map and the strip are clipped (scissor) to the lattice rows, where the
+    // strip never draws, and in the strip rows the opaque strip covered whatever they drew.
+    // Single-sample targets only (a blit cannot fill samples).
+    const std::size_t first = static_prefix(scene);
+    const std::size_t strip = opaque_strip(scene, first);
     if (!multisampled() && first > 0) {
-      if (!cache_matches(scene, first)) {
+      if (!cache_matches(scene, first, strip)) {
         if (cache_.width != target.width || cache_.height != target.height) cache_.create(target.width, target.height, 0);
         api().glBindFramebuffer(GL_FRAMEBUFFER, cache_.fbo.get());
         clear_and_draw(scene, 0, first);
-        remember_cache(scene, first);
+        if (strip < scene.shapes.size()) draw_shapes(scene, strip, strip + 1);
+        remember_cache(scene, first, strip);
       }
       api().glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_.fbo.get());
       api().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo.get());
       api().glBlitFramebuffer(0, 0, cache_.width, cache_.height, 0, 0, target.width, target.height,
                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
       api().glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
-      draw_shapes(scene, first, scene.shapes.size());
+      if (strip < scene.shapes.size()) {
+        // GL rows count from the bottom: the lattice rows [0, top) of the image are the top rows.
+        const int top = static_cast<int>(scene.shapes[strip].points[0].y);
+        api().glEnable(GL_SCISSOR_TEST);
+        api().glScissor(0, target.height - top, target.width, top);
+        draw_shapes(scene, first, strip);
+        api().glDisable(GL_SCISSOR_TEST);
+        draw_shapes(scene, strip + 1, scene.shapes.size());
+      } else {
+        draw_shapes(scene, first, scene.shapes.size());
+      }
     } else {
       api().glBindFramebuffer(GL_FRAMEBUFFER, target.fbo.get());
       clear_and_draw(scene, 0, scene.shapes.size());
@@ -425,30 +443,69 @@ class OsmesaBackend final : public RenderBackend {
     api().glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
   }
 
-  /// What the cached target holds: the background colour and the leading grid shapes.
-  struct CacheKey {
-    Rgba background;
-    std::vector<float> numbers;  // per grid: colour, corners, cells
-    bool valid = false;
-  };
-  static std::vector<float> grid_numbers(const Scene& scene, std::size_t count) {
-    std::vector<float> n;
-    for (std::size_t i = 0; i < count; ++i) {
-      const Shape& g = scene.shapes[i];
-      const Rgba c = g.colour;
-      n.insert(n.end(), {float(c.r), float(c.g), float(c.b), float(c.a), float(g.grid_cols), float(g.grid_rows)});
-      for (Px p : g.points) n.insert(n.end(), {p.x, p.y});
+  /// The leading shapes that describe the static picture: the grid and the static map.
+  static std::size_t static_prefix(const Scene& scene) {
+    std::size_t n = 0;
+    while (n < scene.shapes.size() &&
+           (scene.shapes[n].kind == DrawKind::Grid || scene.shapes[n].layer == Layer::StaticCells) &&
+           scene.shapes[n].kind != DrawKind::Text) {
+      ++n;
     }
     return n;
   }
-  bool cache_matches(const Scene& scene, std::size_t count) const {
-    return cache_key_.valid && cache_key_.background == scene.background &&
-           cache_.width == resolve_.width && cache_.height == resolve_.height &&
-           cache_key_.numbers == grid_numbers(scene, count);
+
+  /// The index of the text strip's background when it can be cached: the first Strip shape, an
+  /// opaque axis-aligned rectangle over the whole width from a whole-pixel row to the bottom;
+  /// else scene.shapes.size().
+  static std::size_t opaque_strip(const Scene& scene, std::size_t from) {
+    std::size_t i = from;
+    while (i < scene.shapes.size() && scene.shapes[i].layer < Layer::Strip) ++i;
+    if (i == scene.shapes.size()) return i;
+    const Shape& s = scene.shapes[i];
+    if (s.layer != Layer::Strip || s.kind != DrawKind::Polygon || s.colour.a != 255 || s.points.size() != 4) {
+      return scene.shapes.size();
+    }
+    const float top = s.points[0].y, w = static_cast<float>(scene.width_px), h = static_cast<float>(scene.height_px);
+    const bool whole_row = top == std::floor(top) && top > 0.0f && top < h;
+    const Px want[4] = {{0.0f, top}, {w, top}, {w, h}, {0.0f, h}};  // Builder::rect's corner order
+    for (int k = 0; k < 4; ++k) {
+      if (s.points[static_cast<std::size_t>(k)].x != want[k].x || s.points[static_cast<std::size_t>(k)].y != want[k].y) {
+        return scene.shapes.size();
+      }
+    }
+    return whole_row ? i : scene.shapes.size();
   }
-  void remember_cache(const Scene& scene, std::size_t count) {
+
+  /// What the cached target holds: the background colour, the static prefix and the strip.
+  struct CacheKey {
+    Rgba background;
+    std::vector<float> numbers;  // per shape: kind, layer, colour, sizes, points
+    bool valid = false;
+  };
+  static void add_numbers(const Shape& g, std::vector<float>& n) {
+    const Rgba c = g.colour;
+    n.insert(n.end(), {float(static_cast<int>(g.kind)), float(static_cast<int>(g.layer)), float(c.r), float(c.g),
+                       float(c.b), float(c.a), float(g.grid_cols), float(g.grid_rows), g.width_px,
+                       g.closed ? 1.0f : 0.0f, g.radius_px, float(g.points.size())});
+    for (Px p : g.points) n.insert(n.end(), {p.x, p.y});
+  }
+  static void cache_numbers(const Scene& scene, std::size_t count, std::size_t strip, std::vector<float>& n) {
+    n.clear();
+    for (std::size_t i = 0; i < count; ++i) add_numbers(scene.shapes[i], n);
+    n.push_back(-1.0f);  // then the strip, or nothing
+    if (strip < scene.shapes.size()) add_numbers(scene.shapes[strip], n);
+  }
+  bool cache_matches(const Scene& scene, std::size_t count, std::size_t strip) {
+    if (!cache_key_.valid || !(cache_key_.background == scene.background) || cache_.width != resolve_.width ||
+        cache_.height != resolve_.height) {
+      return false;
+    }
+    cache_numbers(scene, count, strip, numbers_);
+    return cache_key_.numbers == numbers_;
+  }
+  void remember_cache(const Scene& scene, std::size_t count, std::size_t strip) {
     cache_key_.background = scene.background;
-    cache_key_.numbers = grid_numbers(scene, count);
+    cache_numbers(scene, count, strip, cache_key_.numbers);
     cache_key_.valid = true;
   }
 
@@ -465,6 +522,7 @@ class OsmesaBackend final : public RenderBackend {
   GLint size_uniform_ = -1;
   Target cache_;        // background + grid, copied into each frame
   CacheKey cache_key_;
+  std::vector<float> numbers_;  // this frame's cache key, compared with cache_key_ (kept: no allocation)
   VertexArray vao_;
   Buffer vbo_;
   Target resolve_;      // single-sample, what read() reads

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 
+#include "render/image/compare.h"
 #include "render/offscreen.h"
 #include "render/samples/samples.h"
 
@@ -85,6 +87,64 @@ INSTANTIATE_TEST_SUITE_P(AllAntialiasing, RenderBackendTest,
                            }
                            return std::string("unknown");
                          });
+
+// The backend draws the static picture (grid, static map, the strip's background) once into a
+// cached target and copies it into each frame, clipping the moving layers to the lattice rows.
+// That must give the pixels of drawing every shape in order: also where a moving shape reaches
+// into the strip, and after the static picture changed.
+TEST_P(RenderBackendTest, CachedStaticPictureGivesThePixelsOfDrawingEverything) {
+  BackendOptions opt;
+  opt.antialias = GetParam();
+  const samples::SampleFrame f = samples::handmade();
+  const FrameSize size{320, 262};
+  Scene cached = build_scene(f.model, f.snap, size);
+  ASSERT_GT(cached.count(Layer::StaticCells), 0);
+  ASSERT_EQ(cached.count(Layer::Strip), 1);
+  const auto strip = std::find_if(cached.shapes.begin(), cached.shapes.end(),
+                                  [](const Shape& sh) { return sh.layer == Layer::Strip; });
+  const float top = strip->points[0].y;
+  Shape across;  // a moving body over the strip's top edge
+  across.kind = DrawKind::Circle;
+  across.layer = Layer::Bodies;
+  across.colour = {230, 100, 0, 200};
+  across.points = {{160.0f, top - 3.0f}};
+  across.radius_px = 12.0f;
+  cached.shapes.insert(strip, across);
+  // The same shapes behind a transparent first shape that is not static: nothing is cached.
+  const auto uncached = [](Scene sc) {
+    Shape none;
+    none.kind = DrawKind::Polygon;
+    none.layer = Layer::Background;
+    none.colour = {0, 0, 0, 0};
+    none.points = {{0.0f, 0.0f}, {1.0f, 0.0f}, {1.0f, 1.0f}};
+    sc.shapes.insert(sc.shapes.begin(), none);
+    return sc;
+  };
+  const auto draw = [&](RenderBackend& b, const Scene& sc) {
+    Image img;
+    b.begin(size);
+    b.draw(sc);
+    b.read(img);
+    return img;
+  };
+  const auto backend = make_osmesa_backend(opt);
+  const Image want = draw(*make_osmesa_backend(opt), uncached(cached));
+  EXPECT_EQ(draw(*backend, cached).data, want.data) << "the frame that fills the cache";
+  EXPECT_EQ(draw(*backend, cached).data, want.data) << "a frame from the cache";
+  EXPECT_GT(compare_images(want, draw(*backend, uncached(build_scene(f.model, f.snap, size))), 0).differing, 0)
+      << "the shape across the strip's edge is drawn";
+
+  Scene changed = cached;  // a static map cell in another colour: the cache is redrawn
+  for (Shape& sh : changed.shapes) {
+    if (sh.layer == Layer::StaticCells && sh.kind == DrawKind::Polygon) {
+      sh.colour = {200, 0, 200, 255};
+      break;
+    }
+  }
+  const Image want_changed = draw(*make_osmesa_backend(opt), uncached(changed));
+  EXPECT_NE(want_changed.data, want.data);
+  EXPECT_EQ(draw(*backend, changed).data, want_changed.data);
+}
 
 TEST(RenderBackend, AntialiasingSoftensEdges) {
   const samples::SampleFrame f = samples::tiny();
