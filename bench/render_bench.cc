@@ -1,16 +1,24 @@
 // Frames per second of the renderer on one core (LP_NUM_THREADS=0): a 64 x 64 lattice with 20
 // obstacles at 800 and 1600 px wide. Frame = build scene + draw + readback + text + PNG encode.
-// Targets (issue 13): >= 200 fps at 800 on one core (BM_Frame/800/3); `--frames every` on fig7 at
-// 800 px >= 250 frames per wall second end to end on 2 cores (BM_Fig7Run/2, the pipeline of
-// `dmiasim run`: PNGs encoded on a writer thread). Run: build/<dir>/bench/render_bench
+// Targets (issue 13): >= 200 fps at 800 on one core (BM_Frame/800/3: feathered edges, what
+// `dmiasim run --frames every` draws); `--frames every` on fig7 at 800 px >= 250 frames per wall
+// second end to end on 2 cores (BM_DmiasimRunFig7: the binary itself; BM_Fig7Run/2 is the same
+// pipeline in-process, 500 steps). Run: build/<dir>/bench/render_bench
 // Rates ("fps") are per CPU second of this process, i.e. on one core, so that a busy shared
 // machine does not hide the cost; the second argument is the AntiAlias (0 none, 1 4x MSAA,
 // 2 2x supersampling, 3 feathered edges: the default).
 #include <benchmark/benchmark.h>
 
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "model/model.h"
 #include "render/image/png.h"
@@ -160,6 +168,71 @@ void BM_Fig7Run(benchmark::State& state) {
   state.SetLabel(!frames ? "--frames none" : (pipelined ? "--frames every, pipeline" : "--frames every, one thread"));
 }
 BENCHMARK(BM_Fig7Run)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+// The end-to-end figure of issue 13, as a user gets it: the dmiasim binary (a child process) runs
+// `dmiasim run scenarios/paper/fig7-crawler.yaml --frames every -q` at its default 800 px, process
+// start, OSMesa loading and shader compilation included. "fps" is frames written per wall second of
+// the whole run (the target: >= 250 on this 2-core machine), "fps_cpu" frames per CPU second of
+// the child (user + system, both of its threads). The binary is build/<dir>/src/app/dmiasim next
+// to this benchmark, or the file DMIASIM_BIN names. Run alone:
+//   build/release/bench/render_bench --benchmark_filter=BM_DmiasimRunFig7 --benchmark_repetitions=5
+std::string dmiasim_binary() {
+  if (const char* b = std::getenv("DMIASIM_BIN"); b != nullptr && *b != '\0') return b;
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (self.parent_path().parent_path() / "src" / "app" / "dmiasim").string();
+}
+
+double child_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void BM_DmiasimRunFig7(benchmark::State& state) {
+  const std::string bin = dmiasim_binary();
+  if (!std::filesystem::exists(bin)) {
+    state.SkipWithError(("no dmiasim binary at " + bin + " (set DMIASIM_BIN)").c_str());
+    return;
+  }
+  const std::string scenario = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig7-crawler.yaml";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dmiasim_render_bench_binary";
+  std::vector<std::string> args = {bin, "run", scenario, "--frames", "every", "--out", dir.string(), "--force", "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::size_t frames = 0;
+  double cpu_s = 0.0;
+  for (auto _ : state) {
+    const double cpu0 = child_cpu_s();
+    pid_t pid = 0;
+    if (posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+      state.SkipWithError("cannot start dmiasim");
+      return;
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0) {
+    }
+    cpu_s += child_cpu_s() - cpu0;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      state.SkipWithError("dmiasim run failed");
+      return;
+    }
+    state.PauseTiming();
+    frames = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "frames")) frames += e.is_regular_file();
+    state.ResumeTiming();
+  }
+  std::filesystem::remove_all(dir);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["frames"] = static_cast<double>(frames);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames) * n, benchmark::Counter::kIsRate);
+  state.counters["fps_cpu"] = cpu_s > 0.0 ? static_cast<double>(frames) * n / cpu_s : 0.0;
+  state.counters["cpu_ms"] = 1e3 * cpu_s / n;
+  state.SetLabel("dmiasim run fig7-crawler --frames every (800 px), wall clock");
+}
+BENCHMARK(BM_DmiasimRunFig7)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace
 }  // namespace dmiasim

@@ -235,11 +235,10 @@ std::size_t deflate_frame_rows(const std::uint8_t* data, std::size_t size, std::
   // last place the next 4 bytes were seen (a table filled only where a literal or a match
   // starts: text glyphs and diagonal lines repeat at other distances); else a literal.
   Scratch& s = scratch();
-  if (s.tokens.size() < size + 1) s.tokens.resize(size + 1);
+  std::vector<std::uint32_t>& tokens = s.tokens;
+  tokens.clear();  // capacity kept: a frame needs far fewer tokens than bytes, so grown as needed
   s.last.assign(std::size_t{1} << kHashBits, 0);  // cleared per frame: the output depends on this frame only
-  std::uint32_t* tokens = s.tokens.data();
   std::uint32_t* last = s.last.data();
-  std::size_t n_tokens = 0;
   std::array<std::uint32_t, kLitLenSymbols> ll_freq{};
   std::array<std::uint32_t, kDistSymbols> d_freq{};
   const bool up_ok = row_bytes >= 1 && row_bytes <= kMaxDistance;
@@ -273,7 +272,7 @@ std::size_t deflate_frame_rows(const std::uint8_t* data, std::size_t size, std::
       }
     }
     if (len >= 3) {
-      tokens[n_tokens++] = kMatchBit | static_cast<std::uint32_t>(dist << 9) | static_cast<std::uint32_t>(len);
+      tokens.push_back(kMatchBit | static_cast<std::uint32_t>(dist << 9) | static_cast<std::uint32_t>(len));
       const std::size_t li = kLengths.index[len];
       ++ll_freq[257 + li];
       const int ds = kDistanceSymbol(dist);
@@ -281,7 +280,7 @@ std::size_t deflate_frame_rows(const std::uint8_t* data, std::size_t size, std::
       extra_bits += kLenExtra[li] + kDistExtra[static_cast<std::size_t>(ds)];
       i += len;
     } else {
-      tokens[n_tokens++] = data[i];
+      tokens.push_back(data[i]);
       ++ll_freq[data[i]];
       ++i;
     }
@@ -388,8 +387,7 @@ std::size_t deflate_frame_rows(const std::uint8_t* data, std::size_t size, std::
       if (t.symbol >= 16) w.put(t.extra, kClExtraBits[t.symbol - 16u]);
     }
     // Pass 2: the tokens.
-    for (std::size_t t = 0; t < n_tokens; ++t) {
-      const std::uint32_t tok = tokens[t];
+    for (const std::uint32_t tok : tokens) {
       if ((tok & kMatchBit) == 0) {
         w.put(ll_code[tok], ll_len[tok]);
         continue;
