@@ -101,6 +101,20 @@ void polyline(std::vector<Vertex>& out, const Shape& s, bool feather) {
   }
   bool closed = s.closed;
   if (closed && p.size() > 2 && std::hypot(p.front().x - p.back().x, p.front().y - p.back().y) <= 1e-4f) p.pop_back();
+  // A point where the line goes straight on adds triangles but no shape (a path through cell
+  // centres is mostly straight runs): llvmpipe pays per triangle and per 4x4 block each touches.
+  {
+    std::size_t kept = 1;
+    for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+      const Px a = p[kept - 1], b = p[i], c = p[i + 1];
+      const float ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+      const float cross = ux * vy - uy * vx, dot = ux * vx + uy * vy;
+      if (dot > 0.0f && std::abs(cross) <= 1e-6f * std::hypot(ux, uy) * std::hypot(vx, vy)) continue;
+      p[kept++] = b;
+    }
+    if (p.size() > 1) p[kept++] = p.back();
+    p.resize(kept);
+  }
   if (p.size() < 2) return;
   if (p.size() < 3) closed = false;
   const std::size_t n = p.size();

@@ -55,6 +55,32 @@ TEST(RenderTessellate, LinesAreMitredStrips) {
   EXPECT_NEAR(area(v), 10 * 2.0, 1e-4);
 }
 
+TEST(RenderTessellate, StraightRunsAreOneSegment) {
+  // A path through cell centres: points where it goes straight on make no triangles of their own.
+  for (bool feather : {false, true}) {
+    for (bool closed : {false, true}) {
+      Shape with = shape(DrawKind::Polyline, {{0, 0}, {10, 10}, {20, 20}, {30, 30}, {30, 40}, {30, 50}, {0, 50}});
+      Shape without = shape(DrawKind::Polyline, {{0, 0}, {30, 30}, {30, 50}, {0, 50}});
+      with.width_px = without.width_px = 4;
+      with.closed = without.closed = closed;
+      std::vector<Vertex> a, b;
+      tessellate(with, a, TessellateOptions{feather});
+      tessellate(without, b, TessellateOptions{feather});
+      ASSERT_EQ(a.size(), b.size()) << "feather " << feather << " closed " << closed;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(a[i].x, b[i].x, 1e-4);
+        EXPECT_NEAR(a[i].y, b[i].y, 1e-4);
+        EXPECT_EQ(a[i].colour, b[i].colour);
+      }
+    }
+  }
+  // Going back on itself is a turn, not a straight run.
+  std::vector<Vertex> back, once;
+  tessellate(shape(DrawKind::Polyline, {{0, 0}, {10, 0}, {5, 0}}), back);
+  tessellate(shape(DrawKind::Polyline, {{0, 0}, {10, 0}}), once);
+  EXPECT_GT(back.size(), once.size());
+}
+
 TEST(RenderTessellate, SharpTurnsGetARoundJoin) {
   Shape s = shape(DrawKind::Polyline, {{0, 0}, {100, 0}, {0, 5}});  // almost back on itself
   s.width_px = 10;
