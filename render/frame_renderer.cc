@@ -83,8 +83,17 @@ class ThreadedFramePipeline final : public FramePipeline {
         free_.pop_back();
       }
     }
+    Scene texts;  // drawn onto the pixels by the writer thread, before encoding
     try {
-      render_frame(model_, snap, size_, *backend_, img);
+      Scene scene = build_scene(model_, snap, size_);
+      backend_->begin(size_);
+      backend_->draw(scene);
+      backend_->read(img);
+      texts.width_px = scene.width_px;
+      texts.height_px = scene.height_px;
+      for (Shape& sh : scene.shapes) {
+        if (sh.kind == DrawKind::Text) texts.shapes.push_back(std::move(sh));
+      }
     } catch (const RenderError&) {
       throw;
     } catch (const std::exception& e) {
@@ -93,7 +102,7 @@ class ThreadedFramePipeline final : public FramePipeline {
     std::unique_lock<std::mutex> lock(mutex_);
     wake_submitter_.wait(lock, [this] { return queue_.size() < depth_ || !error_.empty(); });
     throw_if_failed();
-    queue_.push_back({std::move(img), path});
+    queue_.push_back({std::move(img), std::move(texts), path});
     wake_writer_.notify_one();
   }
 
@@ -106,6 +115,7 @@ class ThreadedFramePipeline final : public FramePipeline {
  private:
   struct Job {
     Image image;
+    Scene texts;  // the frame's Text shapes (draw_texts)
     std::string path;
   };
 
@@ -124,6 +134,7 @@ class ThreadedFramePipeline final : public FramePipeline {
       lock.unlock();
       std::string failure;
       try {
+        draw_texts(job.texts, job.image);
         write_png_file(job.image, job.path, PngColour::Rgb);
       } catch (const std::exception& e) {
         failure = e.what();

@@ -40,9 +40,9 @@ class FrameRenderer {
 /// the frame exceeds what the context can hold (so before a run, never after it).
 std::unique_ptr<FrameRenderer> make_frame_renderer(const Model& model, FrameSize size);
 
-/// Frames drawn on the calling thread (the GL context lives there) and PNG-encoded and written
-/// on one writer thread, through a bounded queue: the simulation and the drawing of frame k+1 go
-/// on while frame k is encoded. Files are written in submission order, each under `path.tmp` and
+/// Frames drawn on the calling thread (the GL context lives there), and their text composited,
+/// PNG-encoded and written on one writer thread, through a bounded queue: the simulation and the
+/// drawing of frame k+1 go on while frame k is finished. Files are written in submission order, each under `path.tmp` and
 /// renamed when complete. After a failed write nothing more is written, and the next submit() or
 /// finish() throws that RenderError.
 class FramePipeline {
