@@ -364,15 +364,18 @@ class OsmesaBackend final : public RenderBackend {
     // between the static map and the strip are clipped (scissor) to the lattice rows, where the
     // strip never draws, and in the strip rows the opaque strip covered whatever they drew.
     // Single-sample targets only (a blit cannot fill samples).
+    // The legend swatches and the scale bar (Overlay, after the strip) go into the cache too when
+    // they lie inside the strip rows: nothing else draws there, so they are the same pixels.
     const std::size_t first = static_prefix(scene);
     const std::size_t strip = opaque_strip(scene, first);
+    const std::size_t cached_end = strip < scene.shapes.size() ? (overlay_in_strip(scene, strip) ? scene.shapes.size() : strip + 1) : strip;
     if (!multisampled() && first > 0) {
-      if (!cache_matches(scene, first, strip)) {
+      if (!cache_matches(scene, first, strip, cached_end)) {
         if (cache_.width != target.width || cache_.height != target.height) cache_.create(target.width, target.height, 0);
         api().glBindFramebuffer(GL_FRAMEBUFFER, cache_.fbo.get());
         clear_and_draw(scene, 0, first);
-        if (strip < scene.shapes.size()) draw_shapes(scene, strip, strip + 1);
-        remember_cache(scene, first, strip);
+        if (strip < scene.shapes.size()) draw_shapes(scene, strip, cached_end);
+        remember_cache(scene, first, strip, cached_end);
       }
       api().glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_.fbo.get());
       api().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.fbo.get());
@@ -386,7 +389,7 @@ class OsmesaBackend final : public RenderBackend {
         api().glScissor(0, target.height - top, target.width, top);
         draw_shapes(scene, first, strip);
         api().glDisable(GL_SCISSOR_TEST);
-        draw_shapes(scene, strip + 1, scene.shapes.size());
+        draw_shapes(scene, cached_end, scene.shapes.size());
       } else {
         draw_shapes(scene, first, scene.shapes.size());
       }
@@ -489,23 +492,43 @@ class OsmesaBackend final : public RenderBackend {
                        g.closed ? 1.0f : 0.0f, g.radius_px, float(g.points.size())});
     for (Px p : g.points) n.insert(n.end(), {p.x, p.y});
   }
-  static void cache_numbers(const Scene& scene, std::size_t count, std::size_t strip, std::vector<float>& n) {
+  /// True when every shape after the strip is text (drawn after readback, not here) or lies inside
+  /// the strip rows, its line width, radius and fringe included.
+  static bool overlay_in_strip(const Scene& scene, std::size_t strip) {
+    const float top = scene.shapes[strip].points[0].y;
+    for (std::size_t i = strip + 1; i < scene.shapes.size(); ++i) {
+      const Shape& sh = scene.shapes[i];
+      if (sh.kind == DrawKind::Text) continue;
+      if (sh.kind == DrawKind::Grid || sh.points.empty()) return false;
+      float reach = 1.0f;  // the feather fringe
+      if (sh.kind == DrawKind::Polyline) reach += (kMiterLimit + 1.0f) * 0.5f * sh.width_px;
+      if (sh.kind == DrawKind::Circle) reach += sh.radius_px;
+      for (Px p : sh.points) {
+        if (!(p.y - reach >= top)) return false;
+      }
+    }
+    return true;
+  }
+  static void cache_numbers(const Scene& scene, std::size_t count, std::size_t strip, std::size_t end,
+                            std::vector<float>& n) {
     n.clear();
     for (std::size_t i = 0; i < count; ++i) add_numbers(scene.shapes[i], n);
-    n.push_back(-1.0f);  // then the strip, or nothing
-    if (strip < scene.shapes.size()) add_numbers(scene.shapes[strip], n);
+    n.push_back(-1.0f);  // then the strip and the overlay drawn with it, or nothing
+    for (std::size_t i = strip; i < end && i < scene.shapes.size(); ++i) {
+      if (scene.shapes[i].kind != DrawKind::Text) add_numbers(scene.shapes[i], n);
+    }
   }
-  bool cache_matches(const Scene& scene, std::size_t count, std::size_t strip) {
+  bool cache_matches(const Scene& scene, std::size_t count, std::size_t strip, std::size_t end) {
     if (!cache_key_.valid || !(cache_key_.background == scene.background) || cache_.width != resolve_.width ||
         cache_.height != resolve_.height) {
       return false;
     }
-    cache_numbers(scene, count, strip, numbers_);
+    cache_numbers(scene, count, strip, end, numbers_);
     return cache_key_.numbers == numbers_;
   }
-  void remember_cache(const Scene& scene, std::size_t count, std::size_t strip) {
+  void remember_cache(const Scene& scene, std::size_t count, std::size_t strip, std::size_t end) {
     cache_key_.background = scene.background;
-    cache_numbers(scene, count, strip, cache_key_.numbers);
+    cache_numbers(scene, count, strip, end, cache_key_.numbers);
     cache_key_.valid = true;
   }
 
