@@ -144,6 +144,16 @@ TEST_P(RenderBackendTest, CachedStaticPictureGivesThePixelsOfDrawingEverything) 
   const Image want_changed = draw(*make_osmesa_backend(opt), uncached(changed));
   EXPECT_NE(want_changed.data, want.data);
   EXPECT_EQ(draw(*backend, changed).data, want_changed.data);
+
+  Scene reaching = cached;  // an overlay shape over the strip's edge is drawn after the moving layers
+  Shape mark = across;
+  mark.layer = Layer::Overlay;
+  mark.colour = {0, 0, 255, 255};
+  mark.points = {{60.0f, top + 2.0f}};
+  reaching.shapes.push_back(mark);
+  const Image want_reaching = draw(*make_osmesa_backend(opt), uncached(reaching));
+  EXPECT_NE(want_reaching.data, want.data);
+  EXPECT_EQ(draw(*backend, reaching).data, want_reaching.data);
 }
 
 TEST(RenderBackend, AntialiasingSoftensEdges) {
