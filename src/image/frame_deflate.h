@@ -1,10 +1,11 @@
 // A deflate (RFC 1951) compressor made for rendered frames, inside a zlib stream (RFC 1950).
 // A frame is mostly flat colour: a pixel repeats the one to its left, or a row repeats the row
-// above. So the only matches sought are at those two distances (one pixel back, one PNG row back:
-// no hash table, no search), each extended 8 bytes at a time up to deflate's 258; everything else
-// is a literal. One block with Huffman codes built for the frame (or stored blocks when those are
-// smaller, e.g. noise). About 4x faster than libdeflate's level 1 on 800 px frames and of a
-// similar size (render/README.md, bench/render_bench.cc BM_EncodePng); any inflater reads it.
+// above. So matches are sought first at those two distances (one pixel back, one PNG row back),
+// each extended 8 bytes at a time up to deflate's 258, and where neither is long, at the last
+// place the next 4 bytes were seen (text glyphs, diagonal lines); everything else is a literal.
+// One block with Huffman codes built for the frame (or stored blocks when those are smaller, e.g.
+// noise). On the 800 x 876 benchmark frame 1.0 ms and 55 KB against libdeflate level 1's 3.8 ms
+// and 90 KB (render/README.md, bench/render_bench.cc BM_EncodePng); any inflater reads it.
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,7 @@
 // PNG files (libpng and libdeflate; this module is the only includer of both). Frames are written
-// by our own PNG container (IHDR, one IDAT, IEND) around a libdeflate zlib stream at level 1 of
-// unfiltered rows: libpng cannot use libdeflate, and its zlib was most of a frame's cost.
+// by our own PNG container (IHDR, one IDAT, IEND) around the zlib stream of frame_deflate.h (our
+// compressor for frames; libdeflate gives the checksums) of unfiltered rows: libpng's zlib and
+// libdeflate's level 1 were most of a frame's cost.
 // Maps are encoded and every PNG is read with libpng.
 // The map reader keeps 16-bit samples and reports where in the file a damaged PNG stops.
 #pragma once
