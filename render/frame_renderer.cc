@@ -76,11 +76,16 @@ class ThreadedFramePipeline final : public FramePipeline {
   void submit(const Snapshot& snap, const std::string& path) override {
     Image img;
     {
+      // At most depth + 2 images exist (queued, being written, being drawn): a new 2.8 MB image
+      // per frame while the writer is behind cost a zero fill and ~700 page faults each.
       std::unique_lock<std::mutex> lock(mutex_);
+      wake_submitter_.wait(lock, [this] { return !free_.empty() || images_ < depth_ + 2 || !error_.empty(); });
       throw_if_failed();
       if (!free_.empty()) {
         img = std::move(free_.back());
         free_.pop_back();
+      } else {
+        ++images_;
       }
     }
     Scene texts;  // drawn onto the pixels by the writer thread, before encoding
@@ -95,8 +100,10 @@ class ThreadedFramePipeline final : public FramePipeline {
         if (sh.kind == DrawKind::Text) texts.shapes.push_back(std::move(sh));
       }
     } catch (const RenderError&) {
+      give_back(std::move(img));
       throw;
     } catch (const std::exception& e) {
+      give_back(std::move(img));
       throw RenderError("frame " + path + ": " + e.what());
     }
     std::unique_lock<std::mutex> lock(mutex_);
@@ -118,6 +125,11 @@ class ThreadedFramePipeline final : public FramePipeline {
     Scene texts;  // the frame's Text shapes (draw_texts)
     std::string path;
   };
+
+  void give_back(Image&& img) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(img));
+  }
 
   void throw_if_failed() const {
     if (!error_.empty()) throw RenderError(error_);
@@ -145,7 +157,7 @@ class ThreadedFramePipeline final : public FramePipeline {
         error_ = failure;
         queue_.clear();  // nothing after a failed frame: the run ends with this error
       }
-      if (free_.size() < depth_ + 1) free_.push_back(std::move(job.image));
+      free_.push_back(std::move(job.image));  // at most images_ of them
       wake_submitter_.notify_all();
     }
   }
@@ -158,6 +170,7 @@ class ThreadedFramePipeline final : public FramePipeline {
   std::condition_variable wake_writer_, wake_submitter_;
   std::deque<Job> queue_;
   std::vector<Image> free_;  // images handed back by the writer, reused (no per-frame allocation)
+  std::size_t images_ = 0;   // images made so far (at most depth_ + 2)
   bool busy_ = false;        // the writer holds a job outside the lock
   bool stop_ = false;
   std::string error_;        // the first failed write
