@@ -357,18 +357,18 @@ class OsmesaBackend final : public RenderBackend {
 
     // What does not change between the frames of a run is drawn once into a cached target and
     // copied into each frame (a blit of equal sizes, which llvmpipe does as a copy): the
-    // background, the grid and the static map (the leading Grid and StaticCells shapes), and the
-    // text strip's opaque background. llvmpipe pays per pixel shaded (~40-65 instructions with
+    // background, the grid and the static map (the leading Grid and StaticCells shapes), the
+    // text strip's opaque background, and the legend swatches and scale bar (Overlay) when they
+    // lie inside the strip rows. llvmpipe pays per pixel shaded (~40-65 instructions with
     // blending, measured with callgrind) and per 4x4 block a triangle touches; the static map and
     // the strip were a third of a fig7 frame's drawing. The result is the same pixels: the shapes
     // between the static map and the strip are clipped (scissor) to the lattice rows, where the
     // strip never draws, and in the strip rows the opaque strip covered whatever they drew.
     // Single-sample targets only (a blit cannot fill samples).
-    // The legend swatches and the scale bar (Overlay, after the strip) go into the cache too when
-    // they lie inside the strip rows: nothing else draws there, so they are the same pixels.
     const std::size_t first = static_prefix(scene);
     const std::size_t strip = opaque_strip(scene, first);
-    const std::size_t cached_end = strip < scene.shapes.size() ? (overlay_in_strip(scene, strip) ? scene.shapes.size() : strip + 1) : strip;
+    const std::size_t cached_end =
+        strip < scene.shapes.size() ? (overlay_in_strip(scene, strip) ? scene.shapes.size() : strip + 1) : strip;
     if (!multisampled() && first > 0) {
       if (!cache_matches(scene, first, strip, cached_end)) {
         if (cache_.width != target.width || cache_.height != target.height) cache_.create(target.width, target.height, 0);
