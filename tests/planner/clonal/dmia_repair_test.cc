@@ -82,16 +82,14 @@ TEST(DmiaRepair, TheFirstPlanIsOneCountedExactSearch) {
   // found by one global search that is counted (exact_searches) but is not a fallback.
   int problems = 0;
   for (std::uint64_t map_seed = 1; map_seed <= 6; ++map_seed) {
-    const Cell start{1, 1}, goal{38, 37};
-    const Lattice lat = testing_maps::random_map(40, 40, 0.15, map_seed, start, goal);
-    const CostModel cost;
-    const PlanResult exact = plan_exact(lat, cost, start, goal);
+    Problem p;
+    p.start = {1, 1};
+    p.goal = {38, 37};
+    p.lat = testing_maps::random_map(40, 40, 0.15, map_seed, p.start, p.goal);
+    const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
     DmiaRepairPlanner planner(DmiaParams{}, map_seed);
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &cost;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = testing_maps::request_for(p);
+    req.memory = nullptr;  // a first plan
     const PlanResult r = planner.solve(req);
     EXPECT_EQ(r.status, exact.status);
     EXPECT_EQ(r.exact_searches, 1);
