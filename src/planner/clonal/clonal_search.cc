@@ -324,7 +324,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   // this difference. The first plan's straight line was never a good path (its F even counts
   // cells inside obstacles), so there the bound does not apply.
   auto worth_widening = [&] {
-    return first_plan || mode.widen_to_max || best.f - memory_f > mode.widen_gain * best.f;
+    return first_plan || mode.widen_by_splices || best.f - memory_f > mode.widen_gain * best.f;
   };
   while (found && mode.widen == RadiusWidening::Quality && radius < mode.max_radius && !limits.exhausted() &&
          worth_widening()) {
@@ -332,7 +332,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
     Antibody start_round = best;
     seed(start_round, wider);
-    if (mode.widen_by_splice_only) {
+    if (mode.widen_by_splices) {
       // The hybrid: a wider area is tried by its one direct splice, not by a clonal run.
       radius = wider;
       result.radius_used = wider;
@@ -346,10 +346,10 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     result.generations += run.generations;
     radius = wider;
     result.radius_used = wider;
-    const bool improved = run.best.feasible() && run.best.affinity < best.affinity - 1e-9;
-    const bool paid = improved && run.best.affinity < best.affinity - mode.widen_gain * best.affinity;
-    if (improved) best = std::move(run.best);
-    if (!paid && !mode.widen_to_max) break;
+    if (!(run.best.feasible() && run.best.affinity < best.affinity - 1e-9)) break;
+    const bool paid = run.best.affinity < best.affinity - mode.widen_gain * best.affinity;
+    best = std::move(run.best);
+    if (!paid) break;
   }
 
   // SIGINT/SIGTERM: stop at once (no exact search), nothing to drive.

@@ -102,12 +102,11 @@ struct ClonalMode {
   /// The hybrid's replans: before each run of Steps 3-7 (and each quality round), the memory
   /// cell is replaced by Operators::splice_area() of it when that is better (lower affinity).
   bool seed_area_splice = false;
-  /// Quality widening goes on to max_radius even after a round that did not pay (the hybrid);
-  /// otherwise it stops at the first such round.
-  bool widen_to_max = false;
-  /// Quality widening tries each wider area by its splice_area() seed alone (one local search),
-  /// with no clonal run (the hybrid: the clonal loop works in the danger area of the base R).
-  bool widen_by_splice_only = false;
+  /// The hybrid's quality widening: each wider area (2R, 4R, ... up to max_radius, all of them)
+  /// is tried by its splice_area() seed alone (one local search, no clonal run; the clonal loop
+  /// works in the area of the base R). No early stop: a replan's memory cell may be stale, so
+  /// its own F bounds nothing. Otherwise a clonal run per wider area, stopping when one does not pay.
+  bool widen_by_splices = false;
 };
 
 /// Everything a clonal planner keeps between calls.

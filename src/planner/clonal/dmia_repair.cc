@@ -21,9 +21,7 @@ PlanResult DmiaRepairPlanner::solve(const PlanRequest& request) {
   ClonalMode mode = dmia_mode(params_);
   mode.exact_first_plan = true;
   mode.seed_area_splice = true;
-  mode.widen_to_max = true;
-  mode.widen_gain = 0.0;
-  mode.widen_by_splice_only = true;
+  mode.widen_by_splices = true;
   return solve_clonal(request, params_, mode, rng_, ws_);
 }
 
