@@ -87,9 +87,6 @@ constexpr std::uint8_t kBlocked = kOcc | kPad;
 constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
 constexpr std::uint8_t kNoMove = 0xFF;  // best_move_ of a state with no finite successor
 constexpr long kRekeyAllAfter = 256;   // stale keys in one call before the whole queue is re-keyed
-constexpr std::int32_t kNotQueued = -1;        // heap_pos_ of a state not in the queue
-constexpr std::size_t kMinHotLimit = 2048;     // heap_ sizes below which it is never split again
-constexpr double kBoundMarginEdges = 0.5;      // bound_ margin above the start's key, in largest edges
 
 bool same_model(const CostModel& a, const CostModel& b) {
   return a.connectivity == b.connectivity && a.metric == b.metric && a.weights.distance == b.weights.distance &&
@@ -331,9 +328,9 @@ inline DStarLitePlanner::Key DStarLitePlanner::key_with(std::uint32_t s, double 
 // UpdateVertex, queue part: queued with its key iff inconsistent.
 void DStarLitePlanner::update_vertex(std::uint32_t s) {
   if (node_[s].g != node_[s].rhs) {
-    heap_set(s, key_of(s));
-  } else if (heap_pos_[s] != kNotQueued) {
-    queue_remove(s);
+    queue_.set(s, key_of(s));
+  } else {
+    queue_.remove(s);
   }
 }
 
@@ -345,190 +342,14 @@ inline void DStarLitePlanner::set_rhs(std::uint32_t s, double rhs) {
   update_vertex(s);
 }
 
-// A 4-ary heap: shallower than a binary one, and the 4 children share a cache line or two.
-void DStarLitePlanner::sift_up(std::size_t i) {
-  const Entry e = heap_[i];
-  while (i > 0) {
-    const std::size_t parent = (i - 1) / 4;
-    if (!less(e, heap_[parent])) break;
-    heap_[i] = heap_[parent];
-    heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-    i = parent;
-  }
-  heap_[i] = e;
-  heap_pos_[e.state] = static_cast<std::int32_t>(i);
-}
-
-void DStarLitePlanner::sift_down(std::size_t i) {
-  const Entry e = heap_[i];
-  const std::size_t n = heap_.size();
-  for (;;) {
-    const std::size_t first = 4 * i + 1;
-    if (first >= n) break;
-    std::size_t best = first;
-    const std::size_t last = std::min(n, first + 4);
-    for (std::size_t c = first + 1; c < last; ++c) {
-      if (less(heap_[c], heap_[best])) best = c;
-    }
-    if (!less(heap_[best], e)) break;
-    heap_[i] = heap_[best];
-    heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-    i = best;
-  }
-  heap_[i] = e;
-  heap_pos_[e.state] = static_cast<std::int32_t>(i);
-}
-
-// The queue is split in two. heap_ is the indexed heap the search pops from; cold_ is an unsorted
-// list of entries whose k1 is above bound_. The search needs the minimum only while it is at or
-// below the start's key, so the far frontier left by earlier searches (most of the queue on open
-// maps) waits in cold_ and the heap that is worked on stays small and in cache. Every cold key is
-// above bound_; heap_ may hold keys above it too. So heap_'s top is the minimum of the whole queue
-// when its k1 is at most bound_ or cold_ is empty; otherwise refill() raises bound_ first.
-// heap_pos_[s]: >= 0 an index in heap_, kNotQueued, or <= -2 the index -2 - pos in cold_.
-namespace {
-inline std::int32_t cold_pos(std::size_t i) { return -2 - static_cast<std::int32_t>(i); }
-inline std::size_t cold_index(std::int32_t pos) { return static_cast<std::size_t>(-2 - pos); }
-}  // namespace
-
-void DStarLitePlanner::cold_erase(std::size_t i) {
-  heap_pos_[cold_[i].state] = kNotQueued;
-  const Entry last = cold_.back();
-  cold_.pop_back();
-  if (i == cold_.size()) return;
-  cold_[i] = last;
-  heap_pos_[last.state] = cold_pos(i);
-}
-
-void DStarLitePlanner::queue_remove(std::uint32_t s) {
-  const std::int32_t pos = heap_pos_[s];
-  assert(pos != kNotQueued);
-  if (pos < 0) {
-    cold_erase(cold_index(pos));
-  } else {
-    heap_remove(s);
-  }
-}
-
-// Re-keys cold_, raises bound_ to just above its smallest key (by the margin, so that a few calls pass
-// before the next refill) and moves every cold entry it now covers into heap_. After it heap_'s
-// top is the minimum of the whole queue.
-void DStarLitePlanner::refill() {
-  // Fresh keys first (stale ones are lower bounds, so they only rise and stay above bound_):
-  // what moves is then not stale, and the search does not re-key it one sift at a time.
-  double smallest = kInf;
-  for (Entry& e : cold_) {
-    e.key = key_with(e.state, e.key.k2);
-    smallest = std::min(smallest, e.key.k1);
-  }
-  if (first_margin_ > 0.0) first_margin_ *= 2.0;  // the first search: see initialise()
-  bound_ = smallest + std::max(bound_margin_, first_margin_);
-  const std::size_t before = heap_.size();
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < cold_.size(); ++i) {
-    const Entry e = cold_[i];
-    if (e.key.k1 <= bound_) {
-      heap_.push_back(e);
-    } else {
-      cold_[kept] = e;
-      heap_pos_[e.state] = cold_pos(kept);
-      ++kept;
-    }
-  }
-  cold_.resize(kept);
-  const std::size_t n = heap_.size();
-  if (4 * (n - before) < n) {  // a few: sift each up
-    for (std::size_t i = before; i < n; ++i) sift_up(i);
-    return;
-  }
-  for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-  if (n < 2) return;
-  for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
-}
-
-void DStarLitePlanner::heap_set(std::uint32_t s, Key k) {
-  const std::int32_t pos = heap_pos_[s];
-  if (pos < 0) {
-    if (pos != kNotQueued) {  // cold: stays there if its key still is above bound_
-      const std::size_t i = cold_index(pos);
-      if (k.k1 > bound_) {
-        cold_[i].key = k;
-        return;
-      }
-      cold_erase(i);
-    }
-    if (k.k1 > bound_) {
-      heap_pos_[s] = cold_pos(cold_.size());
-      cold_.push_back({k, s});
-      return;
-    }
-    heap_.push_back({k, s});
-    sift_up(heap_.size() - 1);
-    return;
-  }
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const Entry old = heap_[i];
-  if (old.key.k1 == k.k1 && old.key.k2 == k.k2) return;
-  heap_[i].key = k;
-  if (less(heap_[i], old)) {
-    sift_up(i);
-  } else {
-    sift_down(i);
-  }
-}
-
-void DStarLitePlanner::heap_remove(std::uint32_t s) {
-  const std::int32_t pos = heap_pos_[s];
-  assert(pos >= 0);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  heap_pos_[s] = kNotQueued;
-  const Entry last = heap_.back();
-  heap_.pop_back();
-  if (i == heap_.size()) return;
-  heap_[i] = last;
-  heap_pos_[last.state] = pos;
-  sift_up(i);
-  sift_down(static_cast<std::size_t>(heap_pos_[last.state]));
-}
-
-// Every queued key recomputed for the current start and k_m, the queue split afresh at
-// bound_ = at + margin, and heap_ rebuilt with Floyd's O(n) method.
-void DStarLitePlanner::rekey_all(double at) {
-  if (at == kInf) {  // the start is cut off for now: split just above the smallest key instead
-    for (const std::vector<Entry>* part : {&heap_, &cold_}) {
-      for (const Entry& e : *part) at = std::min(at, key_with(e.state, e.key.k2).k1);
-    }
-  }
-  bound_ = at + bound_margin_;
-  std::vector<Entry> far;
-  far.reserve(cold_.size() + heap_.size() / 2);
-  std::size_t kept = 0;
-  for (std::vector<Entry>* part : {&heap_, &cold_}) {
-    for (Entry& e : *part) {
-      e.key = key_with(e.state, e.key.k2);
-      if (e.key.k1 > bound_) {
-        far.push_back(e);
-      } else if (part == &heap_) {
-        heap_[kept++] = e;
-      } else {
-        heap_.push_back(e);
-      }
-    }
-    if (part == &heap_) heap_.resize(kept);
-  }
-  cold_ = std::move(far);
-  for (std::size_t i = 0; i < cold_.size(); ++i) heap_pos_[cold_[i].state] = cold_pos(i);
-  const std::size_t n = heap_.size();
-  for (std::size_t i = 0; i < n; ++i) heap_pos_[heap_[i].state] = static_cast<std::int32_t>(i);
-  hot_limit_ = std::max(kMinHotLimit, 4 * n);
-  if (n < 2) return;
-  for (std::size_t i = (n - 2) / 4 + 1; i-- > 0;) sift_down(i);
+// Every queued key recomputed for the current start and k_m (the queue rebuilt in O(n)).
+void DStarLitePlanner::rekey_all() {
+  queue_.rekey([this](std::uint32_t s, double m) { return key_with(s, m); });
 }
 
 void DStarLitePlanner::reset() {
   initialised_ = false;
-  heap_.clear();
-  cold_.clear();
+  queue_.clear();
   km_ = 0.0;
   total_expansions_ = 0;
 }
@@ -585,19 +406,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   assert(states < std::numeric_limits<std::uint32_t>::max());
   node_.reset(states);       // g = rhs = inf
   best_move_.reset(states);  // kNoMove
-  heap_pos_.reset(states);   // kNotQueued
-  heap_.clear();
-  cold_.clear();
-  bound_ = kInf;  // all in heap_ until the first split
-  hot_limit_ = kMinHotLimit;
-  bound_margin_ = 0.0;
-  for (const auto& by_in : cost_) {
-    for (const auto& by_dir : by_in) {
-      for (const double c : by_dir) {
-        if (c != kInf) bound_margin_ = std::max(bound_margin_, kBoundMarginEdges * c);
-      }
-    }
-  }
+  tag_.reset(states);        // not queued
+  queue_.attach(&tag_[0]);
   km_ = 0.0;
   use_potential_ = false;
   if (potential_wanted_) build_potential(lat, start, term);
@@ -610,16 +420,6 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     const std::uint32_t s = state(goal_p_, d);
     node_[s].rhs = 0.0;
     update_vertex(s);
-  }
-  // The first search, keyed on the potential, expands about the states with k1 below the start's
-  // key, which the potential bounds from below to within the turns of the path. Most states it
-  // queues lie above that (a turn or more off the best routes) and are never expanded: they wait
-  // in cold_ (unsorted, no sifting) from the start. refill() widens the split by doubling margins
-  // while this search lasts, so a start key far above the bound costs a few refills, not many.
-  first_margin_ = 0.0;
-  if (use_potential_) {
-    first_margin_ = bound_margin_;
-    bound_ = h_to(start_, goal_p_) + km_ + first_margin_;
   }
   initialised_ = true;
 }
@@ -707,7 +507,7 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
   for (const std::size_t q : touched) {
     const char* n = reinterpret_cast<const char*>(&node_[state(q, 0)]);
     for (std::size_t b = 0; b < sizeof(Node) * static_cast<std::size_t>(slots_); b += 64) __builtin_prefetch(n + b);
-    __builtin_prefetch(&heap_pos_[state(q, 0)]);
+    __builtin_prefetch(&tag_[state(q, 0)]);
   }
   for (const std::size_t q : touched) {
     if (slots_ == 1) {
@@ -780,7 +580,7 @@ void DStarLitePlanner::move_start(Cell start) {
     refresh_rhs(start_state_);
     return;
   }
-  if (heap_pos_[start_state_] != kNotQueued) queue_remove(start_state_);
+  queue_.remove(start_state_);
   start_ = start;
   start_state_ = state(padded(start), kNoDir);
   node_[start_state_].g = kInf;
@@ -814,19 +614,15 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const double stop_at = k_start.k1 + slack;
     // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
     const bool start_settled = node_[start].rhs == node_[start].g;
-    if (first && (rekey_pending_ || heap_.size() > hot_limit_)) {  // a new h, or heap_ grew: split it again
-      rekey_all(stop_at);
+    if (first && rekey_pending_) {  // a new h: every key recomputed
+      rekey_all();
       rekey_pending_ = false;
     }
     first = false;
-    // The whole queue's minimum is needed if it may be at or below stop_at, or the start is not
-    // settled yet; it is heap_'s top unless that is above bound_ and cold_ holds entries.
-    if (!cold_.empty() && (heap_.empty() || heap_.front().key.k1 > bound_) && (bound_ < stop_at || !start_settled)) {
-      refill();
-    }
-    if (heap_.empty()) break;  // the queue is empty, or all of it is above bound_ >= stop_at
-    const Entry top = heap_.front();
-    const bool top_below_start = top.key.k1 <= stop_at;
+    const Queue::Entry* top_entry = queue_.top();
+    if (!top_entry) break;  // the queue is empty
+    const Queue::Entry top = *top_entry;
+    const bool top_below_start = top.k1 <= stop_at;
     if (!top_below_start && start_settled) break;
     // The interrupt (SIGINT/SIGTERM) is polled from the first expansion on, the clock from the
     // 1024th.
@@ -836,14 +632,15 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       return false;
     }
     const std::uint32_t u = top.state;
-    assert(top.key.k2 == std::min(node_[u].g, node_[u].rhs));
-    const Key k_new = key_with(u, top.key.k2);
-    if (top.key.k1 < k_new.k1) {  // its key went stale as k_m grew
-      if (!rekeyed && ++stale > kRekeyAllAfter && stale * 16 > static_cast<long>(heap_.size() + cold_.size())) {
-        rekey_all(stop_at);
+    assert(top.k2 == std::min(node_[u].g, node_[u].rhs));
+    const Key k_new = key_with(u, top.k2);
+    if (top.k1 < k_new.k1) {  // its key went stale as k_m grew
+      if (!rekeyed && ++stale > kRekeyAllAfter && stale * 16 > static_cast<long>(queue_.size())) {
+        rekey_all();
         rekeyed = true;
       } else {
-        heap_set(u, k_new);
+        queue_.pop();
+        queue_.set(u, k_new);
       }
       continue;
     }
@@ -873,7 +670,7 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     };
     if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
       node_[u].g = node_[u].rhs;
-      heap_remove(u);
+      queue_.pop();
       // h(start, cell) once per predecessor cell (the 8 or 9 states of one cell share it).
       std::size_t h_cell = std::numeric_limits<std::size_t>::max();
       double h_val = 0.0;
@@ -892,9 +689,9 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
               h_val = h_to(start_, c);
             }
             const double m = std::min(g, v);
-            heap_set(s, {m + h_val + km_, m});
-          } else if (heap_pos_[s] != kNotQueued) {
-            queue_remove(s);
+            queue_.set(s, {m + h_val + km_, m});
+          } else {
+            queue_.remove(s);
           }
         } else if (v == node_[s].rhs && d < best_move_[s]) {
           best_move_[s] = static_cast<std::uint8_t>(d);  // a tie: the lower move, as compute_rhs()
@@ -903,6 +700,7 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     } else {  // underconsistent: raise it to inf, recompute whoever depended on it
       const double g_old = node_[u].g;
       node_[u].g = kInf;
+      queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
       for_each_pred([&](std::uint32_t s, int in, int d) {
         if (is_goal(s) || !has_out_edges(s)) return;
         if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
@@ -979,7 +777,6 @@ PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
 
   long expansions = 0;
   const bool done = compute_shortest_path(request.termination, expansions);
-  if (done) first_margin_ = 0.0;  // the first search is over: refills use the usual margin
   result.iterations = expansions;
   total_expansions_ += expansions;
   if (!done) {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "planner/dstar_lite/key_queue.h"
 #include "planner/planner.h"
 
 namespace dmiasim {
@@ -38,8 +39,9 @@ class DStarLitePlanner final : public Planner {
   /// every step) and throws std::logic_error if it differs from the fast one.
   void set_check_extraction(bool on) { check_extraction_ = on; }
 
-  /// Queued states held in the far, unsorted part of the queue (diagnostics; see heap_set()).
-  std::size_t far_queue_size() const { return cold_.size(); }
+  /// Queue entries held in its low part, keys that came below its last minimum (diagnostics;
+  /// see key_queue.h): the repairs of a replan mostly go there.
+  std::size_t low_queue_size() const { return queue_.low_size(); }
 
   /// Whether the keys use the static-map potential (see the .cc): false once a cell that was
   /// static when the search began has become free, until the search is started afresh.
@@ -54,13 +56,8 @@ class DStarLitePlanner final : public Planner {
   long total_expansions() const { return total_expansions_; }
 
  private:
-  struct Key {
-    double k1, k2;
-  };
-  struct Entry {
-    Key key;
-    std::uint32_t state;
-  };
+  using Queue = KeyQueue<std::uint32_t>;
+  using Key = Queue::Key;
 
   void initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal, const Termination& term);
   void sync_occupancy(const Lattice& lat);
@@ -91,21 +88,7 @@ class DStarLitePlanner final : public Planner {
   int dir_of(std::uint32_t s) const;               // its incoming direction (kNoDir when slots_ == 1)
   std::uint32_t state(std::size_t p, int d) const;  // the state of padded cell p entered by d
 
-  // The queue: an indexed 4-ary min-heap on (k1, k2, state), the state breaking ties
-  // deterministically, plus an unsorted far part (see heap_set() in the .cc).
-  static bool less(const Entry& a, const Entry& b) {
-    if (a.key.k1 != b.key.k1) return a.key.k1 < b.key.k1;
-    if (a.key.k2 != b.key.k2) return a.key.k2 < b.key.k2;
-    return a.state < b.state;
-  }
-  void heap_set(std::uint32_t s, Key k);
-  void heap_remove(std::uint32_t s);
-  void sift_up(std::size_t i);
-  void sift_down(std::size_t i);
-  void rekey_all(double at);
-  void queue_remove(std::uint32_t s);
-  void cold_erase(std::size_t i);
-  void refill();
+  void rekey_all();
 
   bool initialised_ = false;
   CostModel model_;
@@ -144,15 +127,6 @@ class DStarLitePlanner final : public Planner {
     Cost& operator=(double v);
     friend bool operator<(Cost a, Cost b) { return double(a) < double(b); }
   };
-  /// A queue position stored plus one: zero bytes read as kNotQueued (-1).
-  struct QueuePos {
-    std::int32_t raw;
-    operator std::int32_t() const { return raw - 1; }
-    QueuePos& operator=(std::int32_t v) {
-      raw = v + 1;
-      return *this;
-    }
-  };
   /// A move stored XOR 0xFF: zero bytes read as no move (0xFF).
   struct Move {
     std::uint8_t raw;
@@ -167,13 +141,8 @@ class DStarLitePlanner final : public Planner {
   };
   ZeroedArray<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
   ZeroedArray<Move> best_move_;         // per state: the move to its rhs-minimising successor
-  ZeroedArray<QueuePos> heap_pos_;      // index in heap_, -1 when not queued, <= -2 in cold_
-  std::vector<Entry> heap_;             // the hot part of the queue (see heap_set())
-  std::vector<Entry> cold_;             // the far part: unsorted, every k1 above bound_
-  double bound_ = 0.0;
-  double bound_margin_ = 0.0;
-  double first_margin_ = 0.0;           // > 0 while the first search runs: refill()'s doubling margin
-  std::size_t hot_limit_ = 0;           // heap_ size that triggers a new split
+  ZeroedArray<std::uint32_t> tag_;      // per state: its queue tag (odd while queued; key_queue.h)
+  Queue queue_;                         // the open list U
   ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)

@@ -487,7 +487,7 @@ TEST(DStarLite, SplitQueueAgreesWithAStarAlongARun) {
     DStarLitePlanner planner;
     planner.set_check_extraction(true);
     PlanResult r = planner.solve(request(lat, m, start, goal));
-    std::size_t most_far = 0;
+    std::size_t most_low = 0;
     std::vector<std::vector<Cell>> live;
     for (int step = 0; step < 60 && has_path(r.status) && r.path.size() > 16; ++step) {
       start = r.path[2];
@@ -509,9 +509,9 @@ TEST(DStarLite, SplitQueueAgreesWithAStarAlongARun) {
       r = planner.solve(request(lat, m, start, goal));
       expect_matches_exact(r, lat, m, start, goal, "density " + std::to_string(density) + " step " + std::to_string(step));
       if (::testing::Test::HasFatalFailure()) return;
-      most_far = std::max(most_far, planner.far_queue_size());
+      most_low = std::max(most_low, planner.low_queue_size());
     }
-    EXPECT_GT(most_far, 0u) << "the far part of the queue was never used (density " << density << ")";
+    EXPECT_GT(most_low, 0u) << "the low part of the queue was never used (density " << density << ")";
   }
 }
 

@@ -1,0 +1,367 @@
+// D* Lite's open list: an exact priority queue on (k1, k2, state) that is cheap when the keys it
+// hands out rise, as they do within one ComputeShortestPath (the keys of expanded vertices do not
+// decrease, Koenig & Likhachev 2002), and correct whatever the keys do.
+//
+// The main part is a radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) on the 128-bit number
+// bits(k1) : bits(k2); for non-negative doubles the order of the bit patterns is the order of the
+// values, so it orders exactly as (k1, k2) do, with no quantum. Bucket b > 0 holds the entries
+// whose highest bit differing from `last` (the last minimum it produced) is bit b - 1; bucket 0
+// those equal to `last`, kept sorted by state so that equal keys leave lowest state first. When
+// bucket 0 runs dry, the lowest non-empty bucket is scanned for its minimum, which becomes `last`,
+// and its entries fall into lower buckets: each entry moves only downwards, a few times in all,
+// through memory read in order (no sift through a large heap, no positions to write back).
+//
+// A key below `last` (rounding puts a few there during a search; a repair after the map changed
+// or the robot moved puts many) goes to a small binary heap instead, the low part; the queue's
+// minimum is the lesser of the two parts' minima, so the order stays exact. When the low part
+// grows to a good share of the queue, both parts are merged into a fresh radix heap.
+//
+// Entries are not moved when a key changes: set() appends a new entry and the old one becomes
+// stale. Each state has a tag, held by the caller (one unsigned integer per state, zero at first):
+// odd while the state is queued, and every entry carries the tag it was pushed with, so an entry
+// is live iff its tag equals its state's. Tags only grow; before one would wrap around, the
+// state's stale entries are dropped and its tag restarts (see bump()), so no old entry can come
+// back to life.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cassert>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <type_traits>
+#include <vector>
+
+namespace dmiasim {
+
+template <class Tag = std::uint32_t>
+class KeyQueue {
+  static_assert(std::is_unsigned_v<Tag>);
+
+ public:
+  struct Key {
+    double k1, k2;
+  };
+  struct Entry {
+    double k1, k2;
+    std::uint32_t state;
+    Tag tag;
+  };
+
+  /// Starts empty on the caller's tag array (one per state, every one zero or even: not queued).
+  void attach(Tag* tags) {
+    tags_ = tags;
+    clear();
+  }
+
+  /// Drops every entry (the tags are the caller's to reset).
+  void clear() {
+    zero_.clear();
+    for (std::size_t b = 1; b < kBuckets; ++b) {
+      while (head_[b] != kNone) free_chunk(b);
+    }
+    low_.clear();
+    mask_lo_ = mask_hi_ = 0;
+    radix_count_ = 0;
+    last_ = 0;
+  }
+
+  bool queued(std::uint32_t s) const { return (tags_[s] & 1) != 0; }
+
+  /// Queues s with key (k1, k2), or gives it that key if it is queued. Keys must be >= 0 (not NaN).
+  void set(std::uint32_t s, Key k) {
+    assert(k.k1 >= 0.0 && k.k2 >= 0.0);
+    const Tag t = bump(s, (tags_[s] & 1) ? 2 : 1);
+    insert({k.k1 + 0.0, k.k2 + 0.0, s, t});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
+  }
+
+  /// s is no longer queued (nothing if it was not).
+  void remove(std::uint32_t s) {
+    if (tags_[s] & 1) bump(s, 1);
+  }
+
+  /// The least live entry by (k1, k2, state), nullptr when none is queued. Valid until the next
+  /// call that changes the queue.
+  const Entry* top() {
+    for (;;) {
+      if (zero_.empty() && radix_count_ > 0) redistribute();
+      const Entry* a = zero_.empty() ? nullptr : &zero_.back();
+      const Entry* b = low_.empty() ? nullptr : &low_.front();
+      if (!a && !b) return nullptr;
+      top_low_ = b && (!a || less(*b, *a));
+      const Entry* e = top_low_ ? b : a;
+      if (tags_[e->state] == e->tag) return e;
+      drop_top();  // stale
+    }
+  }
+
+  /// Removes the entry top() returned; its state is no longer queued.
+  void pop() {
+    const std::uint32_t s = top_low_ ? low_.front().state : zero_.back().state;
+    drop_top();
+    bump(s, 1);
+  }
+
+  /// Every live entry's key replaced by key_of(state, k2) (a Key), stale entries dropped, and the
+  /// radix heap rebuilt from the least key.
+  template <class F>
+  void rekey(F&& key_of) {
+    rebuild([&](Entry& e) {
+      if (tags_[e.state] != e.tag) return false;
+      const Key k = key_of(e.state, e.k2);
+      e.k1 = k.k1 + 0.0;
+      e.k2 = k.k2 + 0.0;
+      return true;
+    });
+  }
+
+  /// Entries held, stale ones included.
+  std::size_t size() const { return radix_count_ + low_.size(); }
+  /// Entries held in the low part (keys that were below `last` when they came).
+  std::size_t low_size() const { return low_.size(); }
+
+ private:
+  __extension__ typedef unsigned __int128 U128;
+  static constexpr std::size_t kRebuildLowMin = 4096;  // low part sizes never merged
+  static constexpr std::size_t kBuckets = 129;
+  // Buckets 1..128 are stacks of fixed chunks from one pool: a bucket that is emptied gives its
+  // chunks back as it is read, and the next pushes reuse them while they are in cache (no vector
+  // growth copying entries, no fresh pages).
+  static constexpr std::uint32_t kChunk = 512;  // entries per chunk
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  std::uint32_t new_chunk() {
+    if (free_.empty()) {
+      chunks_.push_back(std::make_unique<Entry[]>(kChunk));
+      next_.push_back(kNone);
+      return static_cast<std::uint32_t>(chunks_.size() - 1);
+    }
+    const std::uint32_t c = free_.back();
+    free_.pop_back();
+    return c;
+  }
+  // Bucket b's head chunk back to the pool.
+  void free_chunk(std::size_t b) {
+    const std::uint32_t c = head_[b];
+    head_[b] = next_[c];
+    fill_[b] = kChunk;  // every chunk below the head is full (or, with none, the next push takes one)
+    free_.push_back(c);
+  }
+  void push_bucket(std::size_t b, const Entry& e) {
+    if (fill_[b] == kChunk) {
+      const std::uint32_t c = new_chunk();
+      next_[c] = head_[b];
+      head_[b] = c;
+      fill_[b] = 0;
+    }
+    chunks_[head_[b]][fill_[b]++] = e;
+  }
+  // f(entry) for every entry of bucket b (head chunk first).
+  template <class F>
+  void for_each_in(std::size_t b, F&& f) const {
+    std::uint32_t n = fill_[b];
+    for (std::uint32_t c = head_[b]; c != kNone; c = next_[c], n = kChunk) {
+      const Entry* e = chunks_[c].get();
+      for (std::uint32_t i = 0; i < n; ++i) f(e[i]);
+    }
+  }
+
+  static constexpr std::array<std::uint32_t, kBuckets> filled(std::uint32_t v) {
+    std::array<std::uint32_t, kBuckets> a{};
+    a.fill(v);
+    return a;
+  }
+  static U128 key128(const Entry& e) {
+    return (static_cast<U128>(std::bit_cast<std::uint64_t>(e.k1)) << 64) | std::bit_cast<std::uint64_t>(e.k2);
+  }
+  static bool less(const Entry& a, const Entry& b) {
+    if (a.k1 != b.k1) return a.k1 < b.k1;
+    if (a.k2 != b.k2) return a.k2 < b.k2;
+    return a.state < b.state;
+  }
+  // For the low part's std:: heap functions: a max-heap on "later".
+  static bool later(const Entry& a, const Entry& b) { return less(b, a); }
+
+  /// 0 if x == last_, else 1 + the index of the highest bit where they differ (x >= last_).
+  std::size_t bucket_of(U128 x) const {
+    const U128 d = x ^ last_;
+    const auto hi = static_cast<std::uint64_t>(d >> 64), lo = static_cast<std::uint64_t>(d);
+    if (hi) return 128 - static_cast<std::size_t>(std::countl_zero(hi));
+    if (lo) return 64 - static_cast<std::size_t>(std::countl_zero(lo));
+    return 0;
+  }
+
+  void mark(std::size_t b) {
+    if (b < 64) {
+      mask_lo_ |= std::uint64_t{1} << b;
+    } else {
+      mask_hi_ |= std::uint64_t{1} << (b - 64);
+    }
+  }
+
+  // Bucket 0 is sorted by state, lowest last (it is popped from the back). Equal keys are rare
+  // beyond a handful (mirror-image turns into one cell), so insertion is a short shift.
+  void insert_zero(const Entry& e) {
+    std::vector<Entry>& z = zero_;
+    z.push_back(e);
+    std::size_t i = z.size() - 1;
+    while (i > 0 && z[i - 1].state < e.state) {
+      z[i] = z[i - 1];
+      --i;
+    }
+    z[i] = e;
+  }
+
+  void insert(const Entry& e) {
+    const U128 x = key128(e);
+    if (x < last_) {
+      low_.push_back(e);
+      std::push_heap(low_.begin(), low_.end(), later);
+      if (low_.size() > kRebuildLowMin && low_.size() > radix_count_ / 2) {
+        rebuild([](Entry&) { return true; });  // the low part has become the queue: one radix heap again
+      }
+      return;
+    }
+    ++radix_count_;
+    const std::size_t b = bucket_of(x);
+    if (b == 0) {
+      insert_zero(e);
+      return;
+    }
+    push_bucket(b, e);
+    mark(b);
+  }
+
+  // Bucket 0 is empty and the radix part is not: the lowest non-empty bucket gives the new last_.
+  void redistribute() {
+    const std::size_t b = mask_lo_ ? static_cast<std::size_t>(std::countr_zero(mask_lo_))
+                                   : 64 + static_cast<std::size_t>(std::countr_zero(mask_hi_));
+    assert(b > 0 && b < kBuckets && head_[b] != kNone);
+    U128 least = std::numeric_limits<U128>::max();
+    for_each_in(b, [&](const Entry& e) { least = std::min(least, key128(e)); });
+    last_ = least;
+    if (b < 64) {
+      mask_lo_ &= ~(std::uint64_t{1} << b);
+    } else {
+      mask_hi_ &= ~(std::uint64_t{1} << (b - 64));
+    }
+    // Chunk by chunk, each given back once read: the entries go to buckets below b (they agree
+    // with last_ above bit b - 1), which may take the chunks freed before.
+    std::uint32_t n = fill_[b];
+    while (head_[b] != kNone) {
+      const std::uint32_t c = head_[b];
+      head_[b] = next_[c];
+      const Entry* e = chunks_[c].get();
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::size_t to = bucket_of(key128(e[i]));
+        if (to == 0) {
+          zero_.push_back(e[i]);
+        } else {
+          push_bucket(to, e[i]);
+          mark(to);
+        }
+      }
+      free_.push_back(c);  // only now: a push above may take a chunk from the pool
+      n = kChunk;
+    }
+    fill_[b] = kChunk;
+    std::sort(zero_.begin(), zero_.end(), [](const Entry& x, const Entry& y) { return x.state > y.state; });
+  }
+
+  void drop_top() {
+    if (top_low_) {
+      std::pop_heap(low_.begin(), low_.end(), later);
+      low_.pop_back();
+    } else {
+      zero_.pop_back();
+      --radix_count_;
+    }
+  }
+
+  // Every entry that keep(e) keeps (it may change e's key) into one radix heap from the least.
+  template <class Keep>
+  void rebuild(Keep&& keep) {
+    std::vector<Entry> all;
+    all.reserve(size());
+    all.insert(all.end(), low_.begin(), low_.end());
+    all.insert(all.end(), zero_.begin(), zero_.end());
+    for (std::size_t b = 1; b < kBuckets; ++b) for_each_in(b, [&](const Entry& e) { all.push_back(e); });
+    std::size_t kept = 0;
+    U128 least = std::numeric_limits<U128>::max();
+    for (Entry& e : all) {
+      if (!keep(e)) continue;
+      least = std::min(least, key128(e));
+      all[kept++] = e;
+    }
+    all.resize(kept);
+    clear();
+    last_ = kept > 0 ? least : 0;
+    for (const Entry& e : all) insert(e);
+  }
+
+  // tags_[s] += by and returns it. Before the tag would wrap around, s's stale entries are
+  // dropped and its tag restarts from 0 (or 1 for its live entry, rewritten to match): an old
+  // entry of s can then never match a later tag.
+  Tag bump(std::uint32_t s, Tag by) {
+    if (tags_[s] > std::numeric_limits<Tag>::max() - by) restart_tag(s);
+    tags_[s] = static_cast<Tag>(tags_[s] + by);
+    return tags_[s];
+  }
+
+  void restart_tag(std::uint32_t s) {
+    const Tag live = tags_[s];
+    const bool queued = (live & 1) != 0;
+    auto keep = [&](Entry& e) {
+      if (e.state != s) return true;
+      if (e.tag != live) return false;  // stale
+      e.tag = 1;
+      return true;
+    };
+    auto fix = [&](std::vector<Entry>& v) {
+      std::size_t kept = 0;
+      for (Entry& e : v) {
+        if (keep(e)) v[kept++] = e;
+      }
+      const std::size_t dropped = v.size() - kept;
+      v.resize(kept);
+      return dropped;
+    };
+    radix_count_ -= fix(zero_);  // stays sorted
+    for (std::size_t b = 1; b < kBuckets; ++b) {
+      if (head_[b] == kNone) continue;
+      std::vector<Entry> v;
+      for_each_in(b, [&](const Entry& e) { v.push_back(e); });
+      while (head_[b] != kNone) free_chunk(b);
+      radix_count_ -= fix(v);
+      for (const Entry& e : v) push_bucket(b, e);
+      if (v.empty()) {
+        if (b < 64) {
+          mask_lo_ &= ~(std::uint64_t{1} << b);
+        } else {
+          mask_hi_ &= ~(std::uint64_t{1} << (b - 64));
+        }
+      }
+    }
+    fix(low_);
+    std::make_heap(low_.begin(), low_.end(), later);
+    tags_[s] = queued ? 1 : 0;
+  }
+
+  Tag* tags_ = nullptr;
+  std::vector<Entry> zero_;  // bucket 0: keys equal to last_, sorted by state, lowest last
+  std::array<std::uint32_t, kBuckets> head_ = filled(kNone);   // bucket b's newest chunk (kNone: empty)
+  std::array<std::uint32_t, kBuckets> fill_ = filled(kChunk);  // entries in that chunk
+  std::vector<std::unique_ptr<Entry[]>> chunks_;
+  std::vector<std::uint32_t> next_;  // per chunk: the next (older, full) chunk of its bucket
+  std::vector<std::uint32_t> free_;  // chunks in no bucket
+  std::vector<Entry> low_;  // a binary heap (std::push_heap order "later"): keys that came below last_
+  std::uint64_t mask_lo_ = 0, mask_hi_ = 0;  // non-empty buckets 1..128 (bit b of the pair)
+  std::size_t radix_count_ = 0;              // entries in bucket_
+  U128 last_ = 0;
+  bool top_low_ = false;  // where top()'s entry is
+};
+
+}  // namespace dmiasim

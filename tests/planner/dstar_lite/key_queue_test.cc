@@ -1,0 +1,222 @@
+#include "planner/dstar_lite/key_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/rng.h"
+
+namespace dmiasim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The reference: the queued states' keys in a std::set ordered as D* Lite orders them, (k1, k2,
+// state), and each state's current key.
+struct Reference {
+  std::set<std::tuple<double, double, std::uint32_t>> order;
+  std::map<std::uint32_t, std::pair<double, double>> key;
+
+  void set(std::uint32_t s, double k1, double k2) {
+    remove(s);
+    order.insert({k1, k2, s});
+    key[s] = {k1, k2};
+  }
+  void remove(std::uint32_t s) {
+    const auto it = key.find(s);
+    if (it == key.end()) return;
+    order.erase({it->second.first, it->second.second, s});
+    key.erase(it);
+  }
+};
+
+// Keys from a few values (exact ties in k1, in k2 and in both), from a continuum, and inf.
+double draw(Rng& rng, double base) {
+  switch (rng.uniform_int(0, 5)) {
+    case 0: return base + rng.uniform_int(0, 3);
+    case 1: return base + 0.1 * rng.uniform_int(0, 30);
+    case 2: return base;
+    case 3: return rng.uniform() < 0.05 ? kInf : base + 5.0 * rng.uniform();
+    case 4: return base + std::ldexp(1.0, -40) * rng.uniform_int(0, 4);  // a few ulps apart
+    default: return 0.0;
+  }
+}
+
+// Random operations against the reference: sets (new states and new keys for queued ones, keys
+// above and below the current minimum), removals, pops and whole re-keyings. The queue's top
+// must be the reference's least key after every operation, and queued() must agree.
+template <class Tag>
+void run_random(std::uint64_t seed, int states, int ops, bool rising) {
+  Rng rng(seed, "test.key_queue");
+  std::vector<Tag> tags(static_cast<std::size_t>(states), 0);
+  KeyQueue<Tag> q;
+  q.attach(tags.data());
+  Reference ref;
+  double floor = 0.0;  // the last popped k1 (the keys of a search rise above it)
+  long pops = 0, below = 0;
+  for (int i = 0; i < ops; ++i) {
+    const std::string where = "seed " + std::to_string(seed) + " op " + std::to_string(i);
+    const int op = rng.uniform_int(0, 9);
+    const auto s = static_cast<std::uint32_t>(rng.uniform_int(0, states - 1));
+    if (op <= 4) {
+      double base = floor;
+      if (!rising || rng.uniform() < 0.1) base = std::max(0.0, floor - 3.0 * rng.uniform());
+      const double k1 = draw(rng, base), k2 = draw(rng, 0.5 * base);
+      if (k1 < floor) ++below;
+      q.set(s, {k1, k2});
+      ref.set(s, k1, k2);
+    } else if (op == 5) {
+      q.remove(s);
+      ref.remove(s);
+    } else if (op == 6 && rng.uniform() < 0.05) {
+      // Re-key everything: k1 raised by a per-state amount, as k_m and a new start do.
+      auto fn = [](std::uint32_t st, double k2) {
+        return typename KeyQueue<Tag>::Key{k2 + 0.25 * static_cast<double>(st % 7), k2};
+      };
+      q.rekey(fn);
+      Reference next;
+      for (const auto& [st, k] : ref.key) next.set(st, k.second + 0.25 * static_cast<double>(st % 7), k.second);
+      ref = next;
+    } else {
+      const auto* top = q.top();
+      ASSERT_EQ(top == nullptr, ref.order.empty()) << where;
+      if (top) {
+        const auto& [k1, k2, st] = *ref.order.begin();
+        ASSERT_EQ(top->k1, k1) << where;
+        ASSERT_EQ(top->k2, k2) << where;
+        ASSERT_EQ(top->state, st) << where;
+        floor = k1;
+        q.pop();
+        ref.remove(st);
+        ++pops;
+      }
+    }
+    ASSERT_EQ(q.queued(s), ref.key.count(s) == 1) << where;
+  }
+  // Drain: the whole order.
+  while (const auto* top = q.top()) {
+    ASSERT_FALSE(ref.order.empty());
+    const auto& [k1, k2, st] = *ref.order.begin();
+    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), std::make_tuple(k1, k2, st));
+    q.pop();
+    ref.remove(st);
+  }
+  EXPECT_TRUE(ref.order.empty());
+  EXPECT_GT(pops, ops / 20);
+  EXPECT_GT(below, 0) << "no key came below the last minimum";
+}
+
+TEST(KeyQueue, AgreesWithAnOrderedSetOnRisingKeys) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_random<std::uint32_t>(seed, 200, 20000, true);
+}
+
+TEST(KeyQueue, AgreesWithAnOrderedSetOnAnyKeys) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_random<std::uint32_t>(seed, 50, 20000, false);
+}
+
+// 8-bit tags wrap after about a hundred sets of one state: the restart of a tag (stale entries
+// of the state dropped first) is exercised thousands of times, and no stale entry may revive.
+TEST(KeyQueue, TagsThatWrapAroundKeepTheOrder) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) run_random<std::uint8_t>(seed, 8, 30000, seed % 2 == 0);
+}
+
+// One state re-keyed past the wrap of its 8-bit tag while its first, stale entry is still held:
+// without the restart of the tag that entry would match again and come out first.
+TEST(KeyQueue, AStaleEntryDoesNotReviveWhenItsTagWraps) {
+  std::vector<std::uint8_t> tags(2, 0);
+  KeyQueue<std::uint8_t> q;
+  q.attach(tags.data());
+  q.set(0, {1000.0, 0.0});
+  q.set(1, {3000.0, 0.0});
+  for (int i = 0; i < 300; ++i) q.set(0, {5000.0 + i, 0.0});
+  const auto* top = q.top();
+  ASSERT_NE(top, nullptr);
+  EXPECT_EQ(top->state, 1u);
+  EXPECT_EQ(top->k1, 3000.0);
+  q.pop();
+  top = q.top();
+  ASSERT_NE(top, nullptr);
+  EXPECT_EQ(top->state, 0u);
+  EXPECT_EQ(top->k1, 5299.0);
+  q.pop();
+  EXPECT_EQ(q.top(), nullptr);
+}
+
+// A Dijkstra-like use, as ComputeShortestPath makes of it: pop the least, push keys at or above
+// it (many exact ties in k1 with different k2, and equal keys on different states), a few just
+// below it (rounding). The queue must give the keys in the reference's order; most stay in the
+// radix part.
+TEST(KeyQueue, SearchPatternWithTiesAndRoundingBelow) {
+  Rng rng(5, "test.key_queue.search");
+  constexpr int kStates = 5000;
+  std::vector<std::uint32_t> tags(kStates, 0);
+  KeyQueue<> q;
+  q.attach(tags.data());
+  Reference ref;
+  q.set(0, {10.0, 0.0});
+  ref.set(0, 10.0, 0.0);
+  long popped = 0;
+  double last_k1 = 0.0;
+  while (const auto* top = q.top()) {
+    const auto want = *ref.order.begin();
+    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), want) << "pop " << popped;
+    const double base1 = top->k1, base2 = top->k2;
+    last_k1 = base1;
+    q.pop();
+    ref.remove(std::get<2>(want));
+    if (++popped > 40000) break;
+    for (int j = 0; j < 2; ++j) {
+      const auto s = static_cast<std::uint32_t>(rng.uniform_int(0, kStates - 1));
+      double k1 = base1 + (rng.uniform() < 0.4 ? 0.0 : static_cast<double>(rng.uniform_int(1, 2)));
+      if (rng.uniform() < 0.02) k1 = std::nextafter(base1, 0.0);  // an ulp below the minimum
+      const double k2 = base2 + (rng.uniform() < 0.2 ? 0.0 : 1.0 + 0.5 * rng.uniform_int(0, 2));
+      q.set(s, {k1, k2});
+      ref.set(s, k1, k2);
+    }
+  }
+  EXPECT_GT(popped, 1000);
+  EXPECT_GT(last_k1, 10.0);
+}
+
+// A repair's pattern: the radix part's minimum has risen far, then thousands of keys come below
+// it. The low part takes them and, grown to a good share of the queue, is merged into a fresh
+// radix heap; the order stays exact throughout.
+TEST(KeyQueue, ManyKeysBelowAreMergedBack) {
+  constexpr std::uint32_t kStates = 20000;
+  std::vector<std::uint32_t> tags(kStates, 0);
+  KeyQueue<> q;
+  q.attach(tags.data());
+  Reference ref;
+  for (std::uint32_t s = 0; s < 2000; ++s) {
+    q.set(s, {100.0 + s, 1.0});
+    ref.set(s, 100.0 + s, 1.0);
+  }
+  ASSERT_EQ(q.top()->k1, 100.0);  // last is now 100
+  std::size_t most_low = 0;
+  for (std::uint32_t s = 2000; s < kStates; ++s) {
+    const double k1 = 50.0 - 0.001 * (s % 1000);
+    q.set(s, {k1, 2.0});
+    ref.set(s, k1, 2.0);
+    most_low = std::max(most_low, q.low_size());
+  }
+  EXPECT_GT(most_low, 1000u);
+  EXPECT_LT(q.low_size(), most_low) << "the low part was never merged back";
+  EXPECT_EQ(q.size(), ref.order.size());
+  while (const auto* top = q.top()) {
+    ASSERT_FALSE(ref.order.empty());
+    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), *ref.order.begin());
+    q.pop();
+    ref.order.erase(ref.order.begin());
+  }
+  EXPECT_TRUE(ref.order.empty());
+}
+
+}  // namespace
+}  // namespace dmiasim
