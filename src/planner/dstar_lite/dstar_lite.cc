@@ -329,9 +329,7 @@ inline DStarLitePlanner::Key DStarLitePlanner::key_with(std::uint32_t s, double 
 void DStarLitePlanner::update_vertex(std::uint32_t s) {
   if (node_[s].g != node_[s].rhs) {
     queue_.set(s, key_of(s));
-  } else {
-    queue_.remove(s);
-  }
+  }  // else consistent: its entries are stale (LiveEntry)
 }
 
 // A new rhs, and UpdateVertex only if it changed: with g and rhs as they were, the state's queue
@@ -406,8 +404,7 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   assert(states < std::numeric_limits<std::uint32_t>::max());
   node_.reset(states);       // g = rhs = inf
   best_move_.reset(states);  // kNoMove
-  tag_.reset(states);        // not queued
-  queue_.attach(&tag_[0]);
+  queue_.attach(LiveEntry{&node_[0]});
   km_ = 0.0;
   use_potential_ = false;
   if (potential_wanted_) build_potential(lat, start, term);
@@ -507,7 +504,6 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
   for (const std::size_t q : touched) {
     const char* n = reinterpret_cast<const char*>(&node_[state(q, 0)]);
     for (std::size_t b = 0; b < sizeof(Node) * static_cast<std::size_t>(slots_); b += 64) __builtin_prefetch(n + b);
-    __builtin_prefetch(&tag_[state(q, 0)]);
   }
   for (const std::size_t q : touched) {
     if (slots_ == 1) {
@@ -580,7 +576,10 @@ void DStarLitePlanner::move_start(Cell start) {
     refresh_rhs(start_state_);
     return;
   }
-  queue_.remove(start_state_);
+  // The old start state leaves the graph (no state enters it): consistent at inf, so its entries
+  // are stale.
+  node_[start_state_].g = kInf;
+  node_[start_state_].rhs = kInf;
   start_ = start;
   start_state_ = state(padded(start), kNoDir);
   node_[start_state_].g = kInf;
@@ -690,9 +689,7 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
             }
             const double m = std::min(g, v);
             queue_.set(s, {m + h_val + km_, m});
-          } else {
-            queue_.remove(s);
-          }
+          }  // else consistent now: its entries are stale
         } else if (v == node_[s].rhs && d < best_move_[s]) {
           best_move_[s] = static_cast<std::uint8_t>(d);  // a tie: the lower move, as compute_rhs()
         }

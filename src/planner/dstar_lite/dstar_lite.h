@@ -56,8 +56,7 @@ class DStarLitePlanner final : public Planner {
   long total_expansions() const { return total_expansions_; }
 
  private:
-  using Queue = KeyQueue<std::uint32_t>;
-  using Key = Queue::Key;
+  using Key = QueueKey;
 
   void initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal, const Termination& term);
   void sync_occupancy(const Lattice& lat);
@@ -141,7 +140,18 @@ class DStarLitePlanner final : public Planner {
   };
   ZeroedArray<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
   ZeroedArray<Move> best_move_;         // per state: the move to its rhs-minimising successor
-  ZeroedArray<std::uint32_t> tag_;      // per state: its queue tag (odd while queued; key_queue.h)
+  /// A queue entry is live iff its state is inconsistent and the entry's k2 is its min(g, rhs):
+  /// every change of that minimum queues a new entry, so each inconsistent state has a live one;
+  /// an older live one (same k2, from before k_m grew) has a k1 no higher than the current key.
+  struct LiveEntry {
+    const Node* node = nullptr;
+    template <class E>
+    bool operator()(const E& e) const {
+      const double g = node[e.state].g, rhs = node[e.state].rhs;
+      return g != rhs && e.k2 == (g < rhs ? g : rhs);
+    }
+  };
+  using Queue = KeyQueue<LiveEntry>;
   Queue queue_;                         // the open list U
   ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;

@@ -16,12 +16,10 @@
 // minimum is the lesser of the two parts' minima, so the order stays exact. When the low part
 // grows to a good share of the queue, both parts are merged into a fresh radix heap.
 //
-// Entries are not moved when a key changes: set() appends a new entry and the old one becomes
-// stale. Each state has a tag, held by the caller (one unsigned integer per state, zero at first):
-// odd while the state is queued, and every entry carries the tag it was pushed with, so an entry
-// is live iff its tag equals its state's. Tags only grow; before one would wrap around, the
-// state's stale entries are dropped and its tag restarts (see bump()), so no old entry can come
-// back to life.
+// Entries are not moved when a key changes: set() appends a new entry and the old one is left to
+// be recognised as stale by the caller's predicate Live (an entry is live iff live(entry)), and
+// dropped when it comes to the top. D* Lite needs no storage for it: a state is queued iff it is
+// inconsistent, and an entry is live iff its k2 is the state's min(g, rhs) (see dstar_lite.cc).
 #pragma once
 
 #include <algorithm>
@@ -37,27 +35,27 @@
 
 namespace dmiasim {
 
-template <class Tag = std::uint32_t>
-class KeyQueue {
-  static_assert(std::is_unsigned_v<Tag>);
+/// D* Lite's key [k1; k2].
+struct QueueKey {
+  double k1, k2;
+};
 
+template <class Live>
+class KeyQueue {
  public:
-  struct Key {
-    double k1, k2;
-  };
+  using Key = QueueKey;
   struct Entry {
     double k1, k2;
     std::uint32_t state;
-    Tag tag;
   };
 
-  /// Starts empty on the caller's tag array (one per state, every one zero or even: not queued).
-  void attach(Tag* tags) {
-    tags_ = tags;
+  /// Starts empty; live(entry) tells the live entries from the stale ones from now on.
+  void attach(Live live) {
+    live_ = live;
     clear();
   }
 
-  /// Drops every entry (the tags are the caller's to reset).
+  /// Drops every entry.
   void clear() {
     zero_.clear();
     for (std::size_t b = 1; b < kBuckets; ++b) {
@@ -69,18 +67,11 @@ class KeyQueue {
     last_ = 0;
   }
 
-  bool queued(std::uint32_t s) const { return (tags_[s] & 1) != 0; }
-
-  /// Queues s with key (k1, k2), or gives it that key if it is queued. Keys must be >= 0 (not NaN).
+  /// Queues an entry for s with key (k1, k2); the caller's predicate decides which of a state's
+  /// entries are live. Keys must be >= 0 (not NaN).
   void set(std::uint32_t s, Key k) {
     assert(k.k1 >= 0.0 && k.k2 >= 0.0);
-    const Tag t = bump(s, (tags_[s] & 1) ? 2 : 1);
-    insert({k.k1 + 0.0, k.k2 + 0.0, s, t});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
-  }
-
-  /// s is no longer queued (nothing if it was not).
-  void remove(std::uint32_t s) {
-    if (tags_[s] & 1) bump(s, 1);
+    insert({k.k1 + 0.0, k.k2 + 0.0, s});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
   }
 
   /// The least live entry by (k1, k2, state), nullptr when none is queued. Valid until the next
@@ -93,24 +84,20 @@ class KeyQueue {
       if (!a && !b) return nullptr;
       top_low_ = b && (!a || less(*b, *a));
       const Entry* e = top_low_ ? b : a;
-      if (tags_[e->state] == e->tag) return e;
+      if (live_(*e)) return e;
       drop_top();  // stale
     }
   }
 
-  /// Removes the entry top() returned; its state is no longer queued.
-  void pop() {
-    const std::uint32_t s = top_low_ ? low_.front().state : zero_.back().state;
-    drop_top();
-    bump(s, 1);
-  }
+  /// Removes the entry top() returned.
+  void pop() { drop_top(); }
 
   /// Every live entry's key replaced by key_of(state, k2) (a Key), stale entries dropped, and the
   /// radix heap rebuilt from the least key.
   template <class F>
   void rekey(F&& key_of) {
     rebuild([&](Entry& e) {
-      if (tags_[e.state] != e.tag) return false;
+      if (!live_(e)) return false;
       const Key k = key_of(e.state, e.k2);
       e.k1 = k.k1 + 0.0;
       e.k2 = k.k2 + 0.0;
@@ -302,55 +289,7 @@ class KeyQueue {
     for (const Entry& e : all) insert(e);
   }
 
-  // tags_[s] += by and returns it. Before the tag would wrap around, s's stale entries are
-  // dropped and its tag restarts from 0 (or 1 for its live entry, rewritten to match): an old
-  // entry of s can then never match a later tag.
-  Tag bump(std::uint32_t s, Tag by) {
-    if (tags_[s] > std::numeric_limits<Tag>::max() - by) restart_tag(s);
-    tags_[s] = static_cast<Tag>(tags_[s] + by);
-    return tags_[s];
-  }
-
-  void restart_tag(std::uint32_t s) {
-    const Tag live = tags_[s];
-    const bool queued = (live & 1) != 0;
-    auto keep = [&](Entry& e) {
-      if (e.state != s) return true;
-      if (e.tag != live) return false;  // stale
-      e.tag = 1;
-      return true;
-    };
-    auto fix = [&](std::vector<Entry>& v) {
-      std::size_t kept = 0;
-      for (Entry& e : v) {
-        if (keep(e)) v[kept++] = e;
-      }
-      const std::size_t dropped = v.size() - kept;
-      v.resize(kept);
-      return dropped;
-    };
-    radix_count_ -= fix(zero_);  // stays sorted
-    for (std::size_t b = 1; b < kBuckets; ++b) {
-      if (head_[b] == kNone) continue;
-      std::vector<Entry> v;
-      for_each_in(b, [&](const Entry& e) { v.push_back(e); });
-      while (head_[b] != kNone) free_chunk(b);
-      radix_count_ -= fix(v);
-      for (const Entry& e : v) push_bucket(b, e);
-      if (v.empty()) {
-        if (b < 64) {
-          mask_lo_ &= ~(std::uint64_t{1} << b);
-        } else {
-          mask_hi_ &= ~(std::uint64_t{1} << (b - 64));
-        }
-      }
-    }
-    fix(low_);
-    std::make_heap(low_.begin(), low_.end(), later);
-    tags_[s] = queued ? 1 : 0;
-  }
-
-  Tag* tags_ = nullptr;
+  Live live_{};
   std::vector<Entry> zero_;  // bucket 0: keys equal to last_, sorted by state, lowest last
   std::array<std::uint32_t, kBuckets> head_ = filled(kNone);   // bucket b's newest chunk (kNone: empty)
   std::array<std::uint32_t, kBuckets> fill_ = filled(kChunk);  // entries in that chunk

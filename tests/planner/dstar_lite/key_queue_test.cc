@@ -37,6 +37,17 @@ struct Reference {
   }
 };
 
+// The queue's predicate: an entry is live iff it carries its state's current key.
+struct RefLive {
+  const Reference* ref = nullptr;
+  template <class E>
+  bool operator()(const E& e) const {
+    const auto it = ref->key.find(e.state);
+    return it != ref->key.end() && it->second.first == e.k1 && it->second.second == e.k2;
+  }
+};
+using Queue = KeyQueue<RefLive>;
+
 // Keys from a few values (exact ties in k1, in k2 and in both), from a continuum, and inf.
 double draw(Rng& rng, double base) {
   switch (rng.uniform_int(0, 5)) {
@@ -50,15 +61,13 @@ double draw(Rng& rng, double base) {
 }
 
 // Random operations against the reference: sets (new states and new keys for queued ones, keys
-// above and below the current minimum), removals, pops and whole re-keyings. The queue's top
-// must be the reference's least key after every operation, and queued() must agree.
-template <class Tag>
+// above and below the current minimum), removals (the entry goes stale), pops and whole
+// re-keyings. The queue's top must be the reference's least key whenever it is asked.
 void run_random(std::uint64_t seed, int states, int ops, bool rising) {
   Rng rng(seed, "test.key_queue");
-  std::vector<Tag> tags(static_cast<std::size_t>(states), 0);
-  KeyQueue<Tag> q;
-  q.attach(tags.data());
   Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
   double floor = 0.0;  // the last popped k1 (the keys of a search rise above it)
   long pops = 0, below = 0;
   for (int i = 0; i < ops; ++i) {
@@ -73,17 +82,16 @@ void run_random(std::uint64_t seed, int states, int ops, bool rising) {
       q.set(s, {k1, k2});
       ref.set(s, k1, k2);
     } else if (op == 5) {
-      q.remove(s);
       ref.remove(s);
     } else if (op == 6 && rng.uniform() < 0.05) {
       // Re-key everything: k1 raised by a per-state amount, as k_m and a new start do.
       auto fn = [](std::uint32_t st, double k2) {
-        return typename KeyQueue<Tag>::Key{k2 + 0.25 * static_cast<double>(st % 7), k2};
+        return QueueKey{k2 + 0.25 * static_cast<double>(st % 7), k2};
       };
       q.rekey(fn);
       Reference next;
       for (const auto& [st, k] : ref.key) next.set(st, k.second + 0.25 * static_cast<double>(st % 7), k.second);
-      ref = next;
+      ref = next;  // the same object: the queue's predicate follows
     } else {
       const auto* top = q.top();
       ASSERT_EQ(top == nullptr, ref.order.empty()) << where;
@@ -98,7 +106,6 @@ void run_random(std::uint64_t seed, int states, int ops, bool rising) {
         ++pops;
       }
     }
-    ASSERT_EQ(q.queued(s), ref.key.count(s) == 1) << where;
   }
   // Drain: the whole order.
   while (const auto* top = q.top()) {
@@ -114,39 +121,11 @@ void run_random(std::uint64_t seed, int states, int ops, bool rising) {
 }
 
 TEST(KeyQueue, AgreesWithAnOrderedSetOnRisingKeys) {
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_random<std::uint32_t>(seed, 200, 20000, true);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_random(seed, 200, 20000, true);
 }
 
 TEST(KeyQueue, AgreesWithAnOrderedSetOnAnyKeys) {
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_random<std::uint32_t>(seed, 50, 20000, false);
-}
-
-// 8-bit tags wrap after about a hundred sets of one state: the restart of a tag (stale entries
-// of the state dropped first) is exercised thousands of times, and no stale entry may revive.
-TEST(KeyQueue, TagsThatWrapAroundKeepTheOrder) {
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) run_random<std::uint8_t>(seed, 8, 30000, seed % 2 == 0);
-}
-
-// One state re-keyed past the wrap of its 8-bit tag while its first, stale entry is still held:
-// without the restart of the tag that entry would match again and come out first.
-TEST(KeyQueue, AStaleEntryDoesNotReviveWhenItsTagWraps) {
-  std::vector<std::uint8_t> tags(2, 0);
-  KeyQueue<std::uint8_t> q;
-  q.attach(tags.data());
-  q.set(0, {1000.0, 0.0});
-  q.set(1, {3000.0, 0.0});
-  for (int i = 0; i < 300; ++i) q.set(0, {5000.0 + i, 0.0});
-  const auto* top = q.top();
-  ASSERT_NE(top, nullptr);
-  EXPECT_EQ(top->state, 1u);
-  EXPECT_EQ(top->k1, 3000.0);
-  q.pop();
-  top = q.top();
-  ASSERT_NE(top, nullptr);
-  EXPECT_EQ(top->state, 0u);
-  EXPECT_EQ(top->k1, 5299.0);
-  q.pop();
-  EXPECT_EQ(q.top(), nullptr);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_random(seed, 50, 20000, false);
 }
 
 // A Dijkstra-like use, as ComputeShortestPath makes of it: pop the least, push keys at or above
@@ -156,10 +135,9 @@ TEST(KeyQueue, AStaleEntryDoesNotReviveWhenItsTagWraps) {
 TEST(KeyQueue, SearchPatternWithTiesAndRoundingBelow) {
   Rng rng(5, "test.key_queue.search");
   constexpr int kStates = 5000;
-  std::vector<std::uint32_t> tags(kStates, 0);
-  KeyQueue<> q;
-  q.attach(tags.data());
   Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
   q.set(0, {10.0, 0.0});
   ref.set(0, 10.0, 0.0);
   long popped = 0;
@@ -190,10 +168,9 @@ TEST(KeyQueue, SearchPatternWithTiesAndRoundingBelow) {
 // radix heap; the order stays exact throughout.
 TEST(KeyQueue, ManyKeysBelowAreMergedBack) {
   constexpr std::uint32_t kStates = 20000;
-  std::vector<std::uint32_t> tags(kStates, 0);
-  KeyQueue<> q;
-  q.attach(tags.data());
   Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
   for (std::uint32_t s = 0; s < 2000; ++s) {
     q.set(s, {100.0 + s, 1.0});
     ref.set(s, 100.0 + s, 1.0);
@@ -212,8 +189,9 @@ TEST(KeyQueue, ManyKeysBelowAreMergedBack) {
   while (const auto* top = q.top()) {
     ASSERT_FALSE(ref.order.empty());
     ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), *ref.order.begin());
+    const std::uint32_t top_state = top->state;
     q.pop();
-    ref.order.erase(ref.order.begin());
+    ref.remove(top_state);
   }
   EXPECT_TRUE(ref.order.empty());
 }
