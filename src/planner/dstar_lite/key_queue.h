@@ -169,8 +169,10 @@ class KeyQueue {
     if (a.k2 != b.k2) return a.k2 < b.k2;
     return a.state < b.state;
   }
-  // For the low part's std:: heap functions: a max-heap on "later".
-  static bool later(const Entry& a, const Entry& b) { return less(b, a); }
+  // For the low part's std:: heap functions: a max-heap on "later" (a type, so that it inlines).
+  struct Later {
+    bool operator()(const Entry& a, const Entry& b) const { return less(b, a); }
+  };
 
   /// 0 if x == last_, else 1 + the index of the highest bit where they differ (x >= last_).
   std::size_t bucket_of(U128 x) const {
@@ -206,7 +208,7 @@ class KeyQueue {
     const U128 x = key128(e);
     if (x < last_) {
       low_.push_back(e);
-      std::push_heap(low_.begin(), low_.end(), later);
+      std::push_heap(low_.begin(), low_.end(), Later{});
       if (low_.size() > kRebuildLowMin && low_.size() > radix_count_ / 2) {
         rebuild([](Entry&) { return true; });  // the low part has become the queue: one radix heap again
       }
@@ -260,7 +262,7 @@ class KeyQueue {
 
   void drop_top() {
     if (top_low_) {
-      std::pop_heap(low_.begin(), low_.end(), later);
+      std::pop_heap(low_.begin(), low_.end(), Later{});
       low_.pop_back();
     } else {
       zero_.pop_back();
