@@ -333,10 +333,15 @@ void DStarLitePlanner::update_vertex(std::uint32_t s) {
 }
 
 // A new rhs, and UpdateVertex only if it changed: with g and rhs as they were, the state's queue
-// membership is right already and its key at worst stale, which the search tolerates.
+// membership is right already and its key at worst stale, which the search tolerates. Nor when
+// g stays below rhs: min(g, rhs) is g before and after, so the state's live entry stays live
+// with its key (a new one would only leave a stale entry behind).
 inline void DStarLitePlanner::set_rhs(std::uint32_t s, double rhs) {
-  if (node_[s].rhs == rhs) return;
+  const double old = node_[s].rhs;
+  if (old == rhs) return;
   node_[s].rhs = rhs;
+  const double g = node_[s].g;
+  if (g < old && g < rhs) return;
   update_vertex(s);
 }
 
@@ -679,17 +684,17 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
         if (v < node_[s].rhs) {
           node_[s].rhs = v;
           best_move_[s] = static_cast<std::uint8_t>(d);
-          // update_vertex(s), with the key from the cell's h.
+          // update_vertex(s), with the key from the cell's h; only if min(g, rhs) changed, i.e.
+          // v < g (g <= v: consistent now, or min(g, rhs) = g before and after, see set_rhs()).
           const double g = node_[s].g;
-          if (g != v) {
+          if (v < g) {
             const std::size_t c = cell_index(s);
             if (c != h_cell) {
               h_cell = c;
               h_val = h_to(start_, c);
             }
-            const double m = std::min(g, v);
-            queue_.set(s, {m + h_val + km_, m});
-          }  // else consistent now: its entries are stale
+            queue_.set(s, {v + h_val + km_, v});
+          }
         } else if (v == node_[s].rhs && d < best_move_[s]) {
           best_move_[s] = static_cast<std::uint8_t>(d);  // a tie: the lower move, as compute_rhs()
         }
