@@ -11,6 +11,8 @@
 #include <span>
 #include <stdexcept>
 
+#include <sys/mman.h>
+
 #include "lattice/lattice.h"
 
 // The graph. A state is (cell, incoming direction d in 0..7), plus (start cell, kNoDir) for the
@@ -104,6 +106,31 @@ void DStarLitePlanner::ZeroedArray<T>::reset(std::size_t n) {
   data_ = static_cast<T*>(std::calloc(n > 0 ? n : 1, sizeof(T)));
   if (!data_) throw std::bad_alloc();
   size_ = n;
+}
+
+DStarLitePlanner::HugePageDoubles::~HugePageDoubles() { clear(); }
+
+void DStarLitePlanner::HugePageDoubles::clear() {
+  if (map_) munmap(map_, map_bytes_);
+  map_ = nullptr;
+  map_bytes_ = 0;
+  data_ = nullptr;
+}
+
+void DStarLitePlanner::HugePageDoubles::assign(std::size_t n, double value) {
+  clear();
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  map_bytes_ = std::max<std::size_t>(n, 1) * sizeof(double) + kHuge;  // room to start on a 2 MiB boundary
+  map_ = mmap(nullptr, map_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (map_ == MAP_FAILED) {
+    map_ = nullptr;
+    throw std::bad_alloc();
+  }
+  const auto a = reinterpret_cast<std::uintptr_t>(map_);
+  const std::uintptr_t aligned = (a + kHuge - 1) / kHuge * kHuge;
+  madvise(reinterpret_cast<void*>(aligned), map_bytes_ - (aligned - a), MADV_HUGEPAGE);  // advice only
+  data_ = reinterpret_cast<double*>(aligned);
+  std::fill(data_, data_ + n, value);
 }
 
 namespace {

@@ -160,7 +160,26 @@ class DStarLitePlanner final : public Planner {
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
   int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
   long total_expansions_ = 0;
-  std::vector<double> potential_;  // per padded cell: turn-free cost from the first start on the static map
+  /// Doubles in memory of their own that asks for transparent huge pages: every page of it is
+  /// written (the potential covers the map), so 2 MiB pages cost no extra memory and save the
+  /// page faults of 4 KiB ones (thousands per first plan on a big map).
+  class HugePageDoubles {
+   public:
+    HugePageDoubles() = default;
+    HugePageDoubles(const HugePageDoubles&) = delete;
+    HugePageDoubles& operator=(const HugePageDoubles&) = delete;
+    ~HugePageDoubles();
+    void assign(std::size_t n, double value);
+    void clear();
+    double& operator[](std::size_t i) { return data_[i]; }
+    double operator[](std::size_t i) const { return data_[i]; }
+
+   private:
+    void* map_ = nullptr;
+    std::size_t map_bytes_ = 0;
+    double* data_ = nullptr;
+  };
+  HugePageDoubles potential_;  // per padded cell: turn-free cost from the first start on the static map
   bool use_potential_ = false;
   bool potential_wanted_ = true;
   bool rekey_pending_ = false;     // the heuristic changed: every key is recomputed first
