@@ -101,7 +101,7 @@ class DStarLitePlanner final : public Planner {
   std::vector<std::uint8_t> grid_;      // padded cells: occupied / padding / near-obstacle bits
   /// The per-state arrays come from calloc: a first plan pays (in time and in resident memory)
   /// only for the pages its search touches. So each record is stored so that all-zero bytes
-  /// mean its initial value (g = rhs = inf, not queued, no move).
+  /// mean its initial value (g = rhs = inf, no move).
   template <class T>
   class ZeroedArray {
    public:
