@@ -171,6 +171,10 @@ struct ClonalParams {
 struct DmiaParams : ClonalParams {
   int danger_radius = 4;  ///< R in cells (Definition 3); AIS-PP uses the same R for its via cell
   int max_radius = 64;    ///< widening (if any) stops here
+  /// dmia-repair only: its widening (feasibility and splices) stops here instead of max_radius.
+  /// 0 = auto: the larger of max_radius and a quarter of the lattice's longer side (detours grow
+  /// with the map; src/planner/clonal/README.md gives the measurements behind the quarter).
+  int splice_radius = 0;
 };
 
 struct AisParams : ClonalParams {};

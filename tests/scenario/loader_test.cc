@@ -57,7 +57,7 @@ obstacles:
 robot: {start: [0, 0], goal: [11, 5], speed_mps: 4, radius_m: 0.2, sensor_range_m: 3}
 planner:
   algorithm: ais
-  dmia: {clones: 40, population: 30, selected: 5, clonal_rate: 0.8, mutation_rate: 0.3, crossover_rate: 0.1, stall_generations: 12, max_generations: 200, budget_ms: 50, infeasible_penalty: 500, danger_radius: 3, max_radius: 20}
+  dmia: {clones: 40, population: 30, selected: 5, clonal_rate: 0.8, mutation_rate: 0.3, crossover_rate: 0.1, stall_generations: 12, max_generations: 200, budget_ms: 50, infeasible_penalty: 500, danger_radius: 3, max_radius: 20, splice_radius: 90}
   ais: {clones: 41, population: 31, selected: 6, clonal_rate: 0.7, mutation_rate: 0.4, crossover_rate: 0.15, stall_generations: 13, max_generations: 201, budget_ms: 51, infeasible_penalty: 501}
 output: {frames: every, frame_width_px: 640, pixels_per_cell: 8, dump_lattice: true}
 expect: {outcome: reached, collisions_max: 0, replans_min: 1, replans_max: 20, f_max: 80, steps_max: 300}
@@ -171,6 +171,7 @@ TEST(ScenarioLoader, FullScenarioFillsEveryField) {
   EXPECT_EQ(s.planner.dmia.infeasible_penalty, 500.0);
   EXPECT_EQ(s.planner.dmia.danger_radius, 3);
   EXPECT_EQ(s.planner.dmia.max_radius, 20);
+  EXPECT_EQ(s.planner.dmia.splice_radius, 90);
   EXPECT_EQ(s.planner.ais.clones, 41);
   EXPECT_EQ(s.planner.ais.population, 31);
   EXPECT_EQ(s.planner.ais.selected, 6);
@@ -237,6 +238,7 @@ TEST(ScenarioLoader, EveryDefault) {
   EXPECT_EQ(s.planner.dmia.infeasible_penalty, 1000.0);
   EXPECT_EQ(s.planner.dmia.danger_radius, 4);
   EXPECT_EQ(s.planner.dmia.max_radius, 64);
+  EXPECT_EQ(s.planner.dmia.splice_radius, 0);  // auto
   EXPECT_EQ(s.planner.ais.clones, 50);
   EXPECT_EQ(s.output.frames, FramesMode::Events);
   EXPECT_EQ(s.output.frame_width_px, 800);
@@ -323,6 +325,8 @@ TEST(ScenarioLoader, SpecToJsonRoundTrips) {
   const nlohmann::json jm = spec_to_json(load_scenario_text(kMinimal, "m.yaml", ""));
   EXPECT_EQ(jm["robot"]["speed_mps"], 10.0);
   EXPECT_EQ(jm["planner"]["dmia"]["danger_radius"], 4);
+  EXPECT_EQ(jm["planner"]["dmia"]["splice_radius"], "auto");
+  EXPECT_EQ(ja["planner"]["dmia"]["splice_radius"], 90);
   EXPECT_EQ(jm["expect"], nlohmann::json::object());
   EXPECT_FALSE(jm.contains("map"));
   EXPECT_EQ(spec_to_json(load_scenario_text(jm.dump(), "m.yaml", "")), jm);
@@ -388,6 +392,16 @@ TEST(ScenarioLoaderErrors, NonFiniteAndRanges) {
             "t.yaml:1:10: lattice: 5000 x 5000 cells is too large; allowed: at most 16777216 cells (e.g. 4096 x 4096)");
   EXPECT_EQ(error_of(with("planner: {dmia: {danger_radius: 8, max_radius: 4}}\n")),
             "t.yaml:3:48: planner.dmia.max_radius: max_radius 4 is below danger_radius 8; allowed: max_radius >= danger_radius");
+  EXPECT_EQ(error_of(with("planner: {dmia: {danger_radius: 8, max_radius: 100, splice_radius: 4}}\n")),
+            "t.yaml:3:68: planner.dmia.splice_radius: splice_radius 4 is below danger_radius 8; allowed: auto, or an integer >= danger_radius");
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: wide}}\n")),
+            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, got 'wide'; allowed: auto, or an integer >= danger_radius");
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: \"64\"}}\n")),
+            "t.yaml:3:33: planner.dmia.splice_radius: expected an integer, got the quoted string \"64\"; allowed: an integer in [1, 16777216]");
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: [64]}}\n")).substr(0, 72),
+            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, go");
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: 0}}\n")),
+            "t.yaml:3:33: planner.dmia.splice_radius: got 0; allowed: an integer in [1, 16777216]");
 }
 
 TEST(ScenarioLoaderErrors, EnumsAndPlanner) {

@@ -102,7 +102,8 @@ struct ClonalMode {
   /// The hybrid's replans: before each run of Steps 3-7 (and each quality round), the memory
   /// cell is replaced by Operators::splice_area() of it when that is better (lower affinity).
   bool seed_area_splice = false;
-  /// The hybrid's quality widening: each wider area (2R, 4R, ... up to max_radius, all of them)
+  /// The hybrid's quality widening: each wider area (2R, 4R, ... up to max_radius, all of them;
+  /// the hybrid sets max_radius to its splice_radius ceiling)
   /// is tried by its splice_area() seed alone (one local search, no clonal run; the clonal loop
   /// works in the area of the base R). No early stop: a replan's memory cell may be stale, so
   /// its own F bounds nothing. Otherwise a clonal run per wider area, stopping when one does not pay.

@@ -3,7 +3,8 @@
 // - the first plan is one global exact search (counted in PlanResult::exact_searches);
 // - the mutation joins the cut points by a least-affinity local A* (the repair operator);
 // - each run starts from the best detour through the whole danger area (splice_area());
-// - after the clonal loop at R, the areas of 2R, 4R, ... up to max_radius are each tried by one
+// - after the clonal loop at R, the areas of 2R, 4R, ... up to its ceiling (planner.dmia.
+//   splice_radius; auto: the larger of max_radius and a quarter of the lattice) are each tried by one
 //   such splice (quality widening to the end; the memory cell can be stale after the world moved,
 //   so no early stop);
 // - an event with no feasible antibody is answered by the global exact search (a counted
@@ -31,6 +32,9 @@ class DmiaRepairPlanner final : public Planner {
 
   /// `params` with the hybrid's operator, widening and fallback.
   static DmiaParams hybrid(DmiaParams params);
+  /// Where the hybrid's widening stops on `lattice`: splice_radius, or with auto (0) the largest of
+  /// max_radius, danger_radius and a quarter of the lattice's longer side (rounded up).
+  static int widening_ceiling(const DmiaParams& params, const Lattice& lattice);
 
  private:
   DmiaParams params_;

@@ -1,5 +1,7 @@
 // The `planner` section: the algorithm and the clonal planners' parameters (dmia-repair, the
 // hybrid, reads planner.dmia with its own operator, widening and fallback).
+#include <cctype>
+
 #include "scenario/load/internal.h"
 
 namespace dmiasim::load {
@@ -39,7 +41,7 @@ void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
   if (auto v = f.get("algorithm")) pl.algorithm = kPlannerNames[read_enum(r_, *v, "planner.algorithm", kPlannerNames, "planner")];
   if (auto v = f.get("dmia")) {
     std::vector<std::string> keys = kClonalKeys;
-    keys.insert(keys.end(), {"danger_radius", "max_radius"});
+    keys.insert(keys.end(), {"danger_radius", "max_radius", "splice_radius"});
     Fields d(r_, *v, "planner.dmia", keys);
     read_clonal(d, "planner.dmia", pl.dmia);
     if (auto x = d.get("danger_radius")) pl.dmia.danger_radius = read_int32(r_, *x, "planner.dmia.danger_radius", 1, kMaxSide);
@@ -50,6 +52,24 @@ void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
               "max_radius " + std::to_string(pl.dmia.max_radius) + " is below danger_radius " +
                   std::to_string(pl.dmia.danger_radius),
               "allowed: max_radius >= danger_radius");
+    }
+    // The hybrid's widening ceiling: `auto` (kept as 0) or a radius no smaller than R.
+    if (auto x = d.get("splice_radius")) {
+      const bool word = x->IsScalar() && !x->Scalar().empty() && std::isalpha(static_cast<unsigned char>(x->Scalar()[0]));
+      if (x->IsScalar() && x->Scalar() == "auto") {  // quoted or not, as names are
+        pl.dmia.splice_radius = 0;
+      } else if (word || !x->IsScalar()) {
+        r_.fail(*x, "planner.dmia.splice_radius", "expected auto or an integer, got " + describe(*x),
+                "allowed: auto, or an integer >= danger_radius");
+      } else {
+        pl.dmia.splice_radius = read_int32(r_, *x, "planner.dmia.splice_radius", 1, kMaxSide);
+        if (pl.dmia.splice_radius < pl.dmia.danger_radius) {
+          r_.fail(*x, "planner.dmia.splice_radius",
+                  "splice_radius " + std::to_string(pl.dmia.splice_radius) + " is below danger_radius " +
+                      std::to_string(pl.dmia.danger_radius),
+                  "allowed: auto, or an integer >= danger_radius");
+        }
+      }
     }
   }
   if (auto v = f.get("ais")) {

@@ -149,6 +149,11 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   json dmia = clonal_json(s.planner.dmia);
   dmia["danger_radius"] = s.planner.dmia.danger_radius;
   dmia["max_radius"] = s.planner.dmia.max_radius;
+  if (s.planner.dmia.splice_radius > 0) {
+    dmia["splice_radius"] = s.planner.dmia.splice_radius;
+  } else {
+    dmia["splice_radius"] = "auto";
+  }
   j["planner"] = {{"algorithm", s.planner.algorithm}, {"dmia", dmia}, {"ais", clonal_json(s.planner.ais)}};
   // (dmia-repair reads planner.dmia and fixes mutation/widen/fallback itself, planner/clonal/
   // dmia_repair.h; nothing extra here, so this JSON stays a loadable scenario.)

@@ -77,6 +77,59 @@ TEST(DmiaRepair, ReplanAroundABlockedMemoryCell) {
   EXPECT_LE(med, 1.0 + 1e-9);
 }
 
+TEST(DmiaRepair, WideningCeilingIsAQuarterOfTheLatticeUnlessSet) {
+  DmiaParams p;  // danger_radius 4, max_radius 64, splice_radius auto (0)
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(40, 40, 1.0)), 64);     // max_radius
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(256, 256, 1.0)), 64);   // 256 / 4
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(512, 512, 1.0)), 128);  // 512 / 4
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(1006, 1674, 1.0)), 419);  // longer side, rounded up
+  p.max_radius = 200;
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(512, 512, 1.0)), 200);
+  p.splice_radius = 32;  // set: it alone decides (never below R)
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(512, 512, 1.0)), 32);
+  p.danger_radius = 40;
+  EXPECT_EQ(DmiaRepairPlanner::widening_ceiling(p, Lattice(512, 512, 1.0)), 40);
+}
+
+TEST(DmiaRepair, OnALargeLatticeTheWideningReachesBeyondMaxRadius) {
+  // A 300 x 160 lattice (auto ceiling 75): the memory cell runs along row 80; a wall at x = 150
+  // from row 10 to row 150 cuts it. The nearest gap is 71 rows off the path, out of reach of every
+  // area up to max_radius = 64 (R = 64 covers rows 17..143), so with splice_radius 64 the hybrid
+  // finds nothing feasible and falls back to the global search; with auto it finds the detour
+  // itself at R = 75.
+  Problem p;
+  p.name = "wall across a long corridor";
+  p.lat = Lattice(300, 160, 1.0);
+  p.start = {5, 80};
+  p.goal = {294, 80};
+  for (int y = 10; y <= 150; ++y) p.lat.set_static({150, y}, true);
+  for (int x = p.start.x; x <= p.goal.x; ++x) p.memory.push_back({x, 80});
+  p.danger.radius = 4;
+  p.danger.points = {{150, 80}};
+  p.danger.path_indices = {150 - p.start.x};
+  p.f_star = plan_exact(p.lat, p.cost, p.start, p.goal).cost.total;
+  DmiaParams params;
+  params.stall_generations = 3;
+  {
+    DmiaRepairPlanner planner(params, 1);
+    const PlanResult r = planner.solve(testing_maps::request_for(p));
+    ASSERT_TRUE(has_path(r.status)) << to_string(r.status);
+    EXPECT_EQ(check_path(p.cost, p.lat, r.path), PathCheck::Ok);
+    EXPECT_FALSE(r.global_fallback);
+    EXPECT_EQ(r.exact_searches, 0);
+    EXPECT_EQ(r.radius_used, 75);
+    EXPECT_GE(r.cost.total, p.f_star - 1e-9);
+    std::printf("auto ceiling: R used %d, F %.2f, F* %.2f\n", r.radius_used, r.cost.total, p.f_star);
+  }
+  params.splice_radius = 64;
+  DmiaRepairPlanner planner(params, 1);
+  const PlanResult r = planner.solve(testing_maps::request_for(p));
+  ASSERT_TRUE(has_path(r.status)) << to_string(r.status);
+  EXPECT_TRUE(r.global_fallback);
+  EXPECT_EQ(r.exact_searches, 1);
+  EXPECT_EQ(r.radius_used, 64);
+}
+
 TEST(DmiaRepair, TheFirstPlanIsOneCountedExactSearch) {
   // The hybrid does not start from the straight line: its memory cell is the exact optimum,
   // found by one global search that is counted (exact_searches) but is not a fallback.

@@ -64,7 +64,7 @@ bool mutate(Operators& ops, MutationOperator op, Antibody& ab, MutationScope sco
 class Mutation : public ::testing::TestWithParam<MutationOperator> {};
 INSTANTIATE_TEST_SUITE_P(BothOperators, Mutation,
                          ::testing::Values(MutationOperator::Stochastic, MutationOperator::Repair),
-                         [](const auto& info) { return std::string(to_name(info.param)); });
+                         [](const auto& test_param) { return std::string(to_name(test_param.param)); });
 
 TEST_P(Mutation, NeverChangesCellsOutsideTheDangerAreaNorDoesCrossover) {
   const MutationOperator op = GetParam();
