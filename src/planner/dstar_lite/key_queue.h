@@ -65,6 +65,7 @@ class KeyQueue {
     mask_lo_ = mask_hi_ = 0;
     radix_count_ = 0;
     last_ = 0;
+    clean_size_ = 0;
   }
 
   /// Queues an entry for s with key (k1, k2); the caller's predicate decides which of a state's
@@ -92,17 +93,22 @@ class KeyQueue {
   /// Removes the entry top() returned.
   void pop() { drop_top(); }
 
-  /// Every live entry's key replaced by key_of(state, k2) (a Key), stale entries dropped, and the
-  /// radix heap rebuilt from the least key.
+  /// Every entry's key replaced by key_of(state, k2) (a Key) and the radix heap rebuilt from the
+  /// least key. A stale entry stays stale, so telling them apart (a look at every entry's state,
+  /// a cache miss each) is left to top(), except when the queue has doubled since the last time
+  /// stale entries were dropped here: then they are, which bounds the stale entries a long run
+  /// can pile up at no more than O(1) amortised work per entry.
   template <class F>
   void rekey(F&& key_of) {
+    const bool drop = size() > 2 * clean_size_ + kRebuildLowMin;
     rebuild([&](Entry& e) {
-      if (!live_(e)) return false;
+      if (drop && !live_(e)) return false;
       const Key k = key_of(e.state, e.k2);
       e.k1 = k.k1 + 0.0;
       e.k2 = k.k2 + 0.0;
       return true;
     });
+    if (drop) clean_size_ = size();
   }
 
   /// Entries held, stale ones included.
@@ -286,7 +292,9 @@ class KeyQueue {
       all[kept++] = e;
     }
     all.resize(kept);
+    const std::size_t clean = clean_size_;
     clear();
+    clean_size_ = clean;
     last_ = kept > 0 ? least : 0;
     for (const Entry& e : all) insert(e);
   }
@@ -303,6 +311,7 @@ class KeyQueue {
   std::size_t radix_count_ = 0;              // entries in bucket_
   U128 last_ = 0;
   bool top_low_ = false;  // where top()'s entry is
+  std::size_t clean_size_ = 0;  // size() after the last rekey() that dropped the stale entries
 };
 
 }  // namespace dmiasim

@@ -163,6 +163,58 @@ TEST(KeyQueue, SearchPatternWithTiesAndRoundingBelow) {
   EXPECT_GT(last_k1, 10.0);
 }
 
+// rekey() leaves stale entries in place (they stay stale) until the queue has doubled since it
+// last dropped them; then it drops them. Either way the order afterwards is exact.
+TEST(KeyQueue, RekeyDropsStaleEntriesOnlyOnceTheQueueHasGrown) {
+  Rng rng(9, "test.key_queue.rekey");
+  Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
+  auto fn = [](std::uint32_t st, double k2) { return QueueKey{k2 + 0.5 * static_cast<double>(st % 3), k2}; };
+  auto rekey_ref = [&]() {
+    Reference next;
+    for (const auto& [st, k] : ref.key) next.set(st, k.second + 0.5 * static_cast<double>(st % 3), k.second);
+    ref = next;
+  };
+  for (std::uint32_t s = 0; s < 100; ++s) {
+    const double k2 = rng.uniform_int(0, 50);
+    q.set(s, {k2, k2});
+    ref.set(s, k2, k2);
+  }
+  q.rekey(fn);  // 100 entries: below the threshold, nothing is stale anyway
+  rekey_ref();
+  EXPECT_EQ(q.size(), 100u);
+  for (int i = 0; i < 300; ++i) {  // 300 new keys: 300 stale entries, still below the threshold
+    const auto s = static_cast<std::uint32_t>(rng.uniform_int(0, 99));
+    const double k2 = rng.uniform_int(0, 50);
+    q.set(s, {k2, k2});
+    ref.set(s, k2, k2);
+  }
+  q.rekey(fn);
+  rekey_ref();
+  EXPECT_EQ(q.size(), 400u) << "a small queue keeps its stale entries";
+  for (int i = 0; i < 10000; ++i) {
+    const auto s = static_cast<std::uint32_t>(rng.uniform_int(0, 99));
+    const double k2 = rng.uniform_int(0, 50) + 0.25 * rng.uniform_int(0, 3);
+    q.set(s, {k2, k2});
+    ref.set(s, k2, k2);
+  }
+  q.rekey(fn);
+  rekey_ref();
+  // 10,400 entries before; the live ones are the 100 current keys and the older entries that
+  // happen to carry the same key (the predicate cannot tell those apart).
+  EXPECT_LT(q.size(), 1000u) << "grown past twice its clean size, the queue drops its stale entries";
+  EXPECT_GE(q.size(), 100u);
+  while (const auto* top = q.top()) {
+    ASSERT_FALSE(ref.order.empty());
+    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), *ref.order.begin());
+    const std::uint32_t top_state = top->state;
+    q.pop();
+    ref.remove(top_state);
+  }
+  EXPECT_TRUE(ref.order.empty());
+}
+
 // A repair's pattern: the radix part's minimum has risen far, then thousands of keys come below
 // it. The low part takes them and, grown to a good share of the queue, is merged into a fresh
 // radix heap; the order stays exact throughout.
