@@ -279,7 +279,8 @@ class KeyQueue {
   // Every entry that keep(e) keeps (it may change e's key) into one radix heap from the least.
   template <class Keep>
   void rebuild(Keep&& keep) {
-    std::vector<Entry> all;
+    std::vector<Entry>& all = scratch_;  // kept between calls: no fresh pages to fault in each time
+    all.clear();
     all.reserve(size());
     all.insert(all.end(), low_.begin(), low_.end());
     all.insert(all.end(), zero_.begin(), zero_.end());
@@ -297,6 +298,7 @@ class KeyQueue {
     clean_size_ = clean;
     last_ = kept > 0 ? least : 0;
     for (const Entry& e : all) insert(e);
+    all.clear();
   }
 
   Live live_{};
@@ -311,6 +313,7 @@ class KeyQueue {
   std::size_t radix_count_ = 0;              // entries in bucket_
   U128 last_ = 0;
   bool top_low_ = false;  // where top()'s entry is
+  std::vector<Entry> scratch_;  // rebuild()'s copy of the entries
   std::size_t clean_size_ = 0;  // size() after the last rekey() that dropped the stale entries
 };
 
