@@ -470,10 +470,10 @@ TEST(DStarLite, SeesChangesThroughCopiesAndLongHistories) {
   expect_matches_exact(planner.solve(request(same_rev, m, start, goal)), same_rev, m, start, goal, "short history");
 }
 
-// A run like the benchmark's, on a lattice big enough that the queue is split (a far part that
-// is refilled as the start's key rises): the robot walks its path, blocks land on the path ahead
-// and are lifted again, and every replan must cost what A* from scratch costs.
-TEST(DStarLite, SplitQueueAgreesWithAStarAlongARun) {
+// A run like the benchmark's: the robot walks its path, blocks land on the path ahead and are
+// lifted again, and every replan must cost what A* from scratch costs. The repairs queue keys
+// below the queue's last minimum, so both parts of the queue (key_queue.h) are used.
+TEST(DStarLite, BothQueuePartsAgreeWithAStarAlongARun) {
   for (const double density : {0.0, 0.1}) {
     Rng rng(77, "test.dstar.split");
     Lattice lat = density > 0 ? random_lattice(rng, 160, 160, density) : Lattice(160, 160, 1.0);
