@@ -65,6 +65,19 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
     write_compare(res, dir, o.force);
     out << compare_table(res) << "output in " << display_name(dir) << "\n";
     out.flush();
+    // A run that a planner's exception (or the physics) ended is no result: the tables are
+    // written (they count it as not reached), but the command fails and says which runs.
+    int failed = 0;
+    for (const CompareRun& r : res.runs) {
+      if (r.outcome != "planner_error" && r.outcome != "error") continue;
+      ++failed;
+      err << "dmiasim compare: " << r.planner << ", seed " << r.seed << ": " << r.outcome << ": " << r.error << "\n";
+    }
+    if (failed > 0) {
+      err << "dmiasim compare: " << failed << " of " << res.runs.size() << (res.runs.size() == 1 ? " run" : " runs")
+          << " ended with an error; the tables in " << display_name(dir) << " count them as not reached\n";
+      return kExitInternal;
+    }
     return kExitOk;
   } catch (const InputError& e) {
     err << e.what() << "\n";

@@ -170,6 +170,8 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
 
   const SimState& s = sim.state();
   run.outcome = std::string(to_string(s.outcome));
+  if (s.outcome == Outcome::PlannerError) run.error = s.error;
+  if (s.outcome == Outcome::Error) run.error = s.outcome_reason;
   run.steps = s.step;
   run.executed = s.executed;
   run.collisions = s.collisions_total;
@@ -667,6 +669,7 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["planner"] = r.planner;
     x["seed"] = r.seed;
     x["outcome"] = r.outcome;
+    if (!r.error.empty()) x["error"] = r.error;
     x["steps"] = r.steps;
     x["distance"] = r.executed.distance;
     x["turns"] = r.executed.turns;

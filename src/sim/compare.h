@@ -112,6 +112,8 @@ struct CompareRun {
   std::string planner;
   std::uint64_t seed = 0;
   std::string outcome;
+  /// Outcome planner_error: what the planner threw; outcome error: why the physics stopped.
+  std::string error;
   long steps = 0;
   CostBreakdown executed;  ///< F of the executed trajectory (state().executed)
   long collisions = 0;           ///< the total (robot + obstacle)

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #ifdef DMIASIM_TEST_RUN_COMMAND
+#include "app/compare_command.h"
 #include "app/run_command.h"
 #endif
 #include "lattice/lattice.h"
@@ -223,6 +224,47 @@ TEST(PlannerRegistry, RunCommandTakesARegisteredNameAndExitsThreeOnItsError) {
   o.out_dir = (dir / "nope").string();
   EXPECT_EQ(run_scenario(o), kExitBadInput);
   EXPECT_FALSE(fs::exists(dir / "nope"));
+  fs::remove_all(dir);
+}
+
+TEST(PlannerRegistry, CompareCommandWritesItsTablesAndExitsThreeWhenAPlannerThrew) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("dmiasim_registry_compare_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  Registration bad("throws", TestPlanner::Mode::ThrowsAt, 2);
+  CompareCommandOptions o;
+  o.scenario = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml";
+  o.planners = "astar,throws";
+  o.seeds = "1-2";
+  o.out_dir = (dir / "cmp").string();
+  o.quiet = true;
+  std::ostringstream out, err;
+  EXPECT_EQ(run_compare_command(o, out, err), kExitInternal);
+  EXPECT_NE(err.str().find("throws, seed 1: planner_error: boom at call 2"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("throws, seed 2: planner_error: boom at call 2"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("2 of 4 runs ended with an error"), std::string::npos) << err.str();
+  EXPECT_EQ(err.str().find("astar, seed"), std::string::npos) << err.str();
+  std::ifstream f(dir / "cmp" / "compare.json");
+  ASSERT_TRUE(f.good());
+  std::stringstream text;
+  text << f.rdbuf();
+  const auto j = nlohmann::json::parse(text.str());
+  int errors = 0;
+  for (const auto& r : j["runs"]) {
+    if (r["planner"] == "throws") {
+      EXPECT_EQ(r["outcome"], "planner_error");
+      EXPECT_EQ(r["error"], "boom at call 2");
+      ++errors;
+    } else {
+      EXPECT_FALSE(r.contains("error"));
+    }
+  }
+  EXPECT_EQ(errors, 2);
+  // Without the failing planner the same command succeeds.
+  o.planners = "astar";
+  o.force = true;
+  std::ostringstream out2, err2;
+  EXPECT_EQ(run_compare_command(o, out2, err2), kExitOk) << err2.str();
   fs::remove_all(dir);
 }
 #endif
