@@ -92,24 +92,47 @@ class PlanningInterrupt : public ::testing::Test {
     EXPECT_TRUE(fs::exists(dir_ / "out" / "trajectory.csv"));
   }
 
+  /// The proof that the planner itself stopped (not a clock): the interrupted first event is
+  /// recorded with status timeout. A planner that ignored the signal would finish its search and
+  /// record status exact (A*) or approximate (DMIA-PP) before the loop saw the signal.
+  nlohmann::json first_event() {
+    std::ifstream f(dir_ / "out" / "events.jsonl");
+    std::string line;
+    if (!std::getline(f, line)) return {};
+    return nlohmann::json::parse(line);
+  }
+
+  void expect_event_cut_short() {
+    const nlohmann::json e = first_event();
+    ASSERT_TRUE(e.is_object()) << "no event in events.jsonl";
+    EXPECT_EQ(e["trigger"], "initial");
+    EXPECT_EQ(e["status"], "timeout");
+  }
+
   fs::path dir_;
 };
 
-// The safety nets (10 s, 5 s) are far above a prompt exit (milliseconds) and far below what
-// happens without polling (over ten minutes for DMIA-PP; 6.5 s measured for A* after SIGINT).
+// The event's status (timeout, not exact) is what shows that the planner stopped. The time nets
+// only keep a broken build from hanging the suite: 10 s for DMIA-PP, whose event runs for over
+// ten minutes without polling; 60 s for A*, which without polling would end its search in a few
+// seconds (about 3 s since its search got faster), so for it the net proves nothing alone.
 TEST_F(PlanningInterrupt, SigtermEndsALongDmiaEvent) {
   EXPECT_EQ(run_and_signal(kLongDmia, SIGTERM, 10.0), 143) << sp::read_all((dir_ / "stderr").string());
   expect_outputs_kept();
+  expect_event_cut_short();
 }
 
 TEST_F(PlanningInterrupt, SigintEndsALongDmiaEvent) {
   EXPECT_EQ(run_and_signal(kLongDmia, SIGINT, 10.0), 130) << sp::read_all((dir_ / "stderr").string());
   expect_outputs_kept();
+  expect_event_cut_short();
 }
 
 TEST_F(PlanningInterrupt, SigintEndsAnAStarSearchOnTheLargestLattice) {
-  EXPECT_EQ(run_and_signal(long_astar(), SIGINT, 5.0), 130) << sp::read_all((dir_ / "stderr").string());
+  EXPECT_EQ(run_and_signal(long_astar(), SIGINT, 60.0), 130) << sp::read_all((dir_ / "stderr").string());
   expect_outputs_kept();
+  expect_event_cut_short();
+  EXPECT_TRUE(first_event()["path"].empty());
 }
 
 }  // namespace
