@@ -392,16 +392,25 @@ TEST(ScenarioLoaderErrors, NonFiniteAndRanges) {
             "t.yaml:1:10: lattice: 5000 x 5000 cells is too large; allowed: at most 16777216 cells (e.g. 4096 x 4096)");
   EXPECT_EQ(error_of(with("planner: {dmia: {danger_radius: 8, max_radius: 4}}\n")),
             "t.yaml:3:48: planner.dmia.max_radius: max_radius 4 is below danger_radius 8; allowed: max_radius >= danger_radius");
+  const std::string splice_allowed = "; allowed: auto, or an integer from danger_radius (4) to 16777216";
   EXPECT_EQ(error_of(with("planner: {dmia: {danger_radius: 8, max_radius: 100, splice_radius: 4}}\n")),
-            "t.yaml:3:68: planner.dmia.splice_radius: splice_radius 4 is below danger_radius 8; allowed: auto, or an integer >= danger_radius");
+            "t.yaml:3:68: planner.dmia.splice_radius: splice_radius 4 is below danger_radius 8; allowed: auto, or an "
+            "integer from danger_radius (8) to 16777216");
   EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: wide}}\n")),
-            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, got 'wide'; allowed: auto, or an integer >= danger_radius");
+            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, got 'wide'" + splice_allowed);
   EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: \"64\"}}\n")),
-            "t.yaml:3:33: planner.dmia.splice_radius: expected an integer, got the quoted string \"64\"; allowed: an integer in [1, 16777216]");
-  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: [64]}}\n")).substr(0, 72),
-            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, go");
+            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, got the quoted string \"64\"" +
+                splice_allowed);
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: [64]}}\n")),
+            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, got a list" + splice_allowed);
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: 3.5}}\n")),
+            "t.yaml:3:33: planner.dmia.splice_radius: expected auto or an integer, got '3.5'" + splice_allowed);
+  EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: 99999999999999999999}}\n")),
+            "t.yaml:3:33: planner.dmia.splice_radius: got 99999999999999999999 (too large)" + splice_allowed);
   EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: 0}}\n")),
-            "t.yaml:3:33: planner.dmia.splice_radius: got 0; allowed: an integer in [1, 16777216]");
+            "t.yaml:3:33: planner.dmia.splice_radius: splice_radius 0 is below danger_radius 4" + splice_allowed);
+  EXPECT_EQ(load_scenario_text(with("planner: {dmia: {splice_radius: +90}}\n"), "t.yaml", "").planner.dmia.splice_radius, 90);
+  EXPECT_EQ(load_scenario_text(with("planner: {dmia: {splice_radius: \"auto\"}}\n"), "t.yaml", "").planner.dmia.splice_radius, 0);
 }
 
 TEST(ScenarioLoaderErrors, EnumsAndPlanner) {

@@ -1,6 +1,8 @@
 // The `planner` section: the algorithm and the clonal planners' parameters (dmia-repair, the
 // hybrid, reads planner.dmia with its own operator, widening and fallback).
-#include <cctype>
+#include <charconv>
+#include <string>
+#include <system_error>
 
 #include "scenario/load/internal.h"
 
@@ -53,22 +55,29 @@ void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
                   std::to_string(pl.dmia.danger_radius),
               "allowed: max_radius >= danger_radius");
     }
-    // The hybrid's widening ceiling: `auto` (kept as 0) or a radius no smaller than R.
+    // The hybrid's widening ceiling: `auto` (kept as 0) or a radius no smaller than R. One
+    // message names both forms, whatever was wrong.
     if (auto x = d.get("splice_radius")) {
-      const bool word = x->IsScalar() && !x->Scalar().empty() && std::isalpha(static_cast<unsigned char>(x->Scalar()[0]));
-      if (x->IsScalar() && x->Scalar() == "auto") {  // quoted or not, as names are
+      const std::string path = "planner.dmia.splice_radius";
+      const std::string allowed = "allowed: auto, or an integer from danger_radius (" +
+                                  std::to_string(pl.dmia.danger_radius) + ") to " + std::to_string(kMaxSide);
+      if (!x->IsScalar()) r_.fail(*x, path, "expected auto or an integer, got " + describe(*x), allowed);
+      const std::string& t = x->Scalar();
+      if (t == "auto") {  // quoted or not, as names are
         pl.dmia.splice_radius = 0;
-      } else if (word || !x->IsScalar()) {
-        r_.fail(*x, "planner.dmia.splice_radius", "expected auto or an integer, got " + describe(*x),
-                "allowed: auto, or an integer >= danger_radius");
       } else {
-        pl.dmia.splice_radius = read_int32(r_, *x, "planner.dmia.splice_radius", 1, kMaxSide);
-        if (pl.dmia.splice_radius < pl.dmia.danger_radius) {
-          r_.fail(*x, "planner.dmia.splice_radius",
-                  "splice_radius " + std::to_string(pl.dmia.splice_radius) + " is below danger_radius " +
-                      std::to_string(pl.dmia.danger_radius),
-                  "allowed: auto, or an integer >= danger_radius");
+        long long value = 0;
+        const char* first = t.data() + (!t.empty() && t[0] == '+' ? 1 : 0);  // +8 reads as 8, as elsewhere
+        const auto res = std::from_chars(first, t.data() + t.size(), value);
+        if (is_quoted(*x) || t.empty() || res.ec == std::errc::invalid_argument || res.ptr != t.data() + t.size()) {
+          r_.fail(*x, path, "expected auto or an integer, got " + describe(*x), allowed);
         }
+        if (res.ec == std::errc::result_out_of_range || value > kMaxSide) r_.fail(*x, path, "got " + t + " (too large)", allowed);
+        if (value < pl.dmia.danger_radius) {
+          r_.fail(*x, path, "splice_radius " + t + " is below danger_radius " + std::to_string(pl.dmia.danger_radius),
+                  allowed);
+        }
+        pl.dmia.splice_radius = static_cast<int>(value);
       }
     }
   }
