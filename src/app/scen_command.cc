@@ -28,6 +28,16 @@ namespace fs = std::filesystem;
 
 constexpr double kRelTolerance = 1e-4;  // the stored lengths carry 8 or more decimals
 
+// A named file that exists but is no regular file (a FIFO would block the reader, a device be
+// read until memory runs out, a folder fail later) is refused by name, not reported missing.
+void refuse_if_not_regular(const fs::path& p, const SourceLoc& at, const std::string& what) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (ec || !fs::exists(st) || fs::is_regular_file(st)) return;
+  throw InputError(at, "", what + " " + p.string() + " is not a regular file (a FIFO, a device or a folder)",
+                   "give the path of a file");
+}
+
 // The map a query names: relative to the .scen's folder, else its base name in that folder.
 std::string resolve_map(const std::string& scen_path, const ScenQuery& q) {
   const fs::path dir = fs::path(scen_path).parent_path();
@@ -35,6 +45,8 @@ std::string resolve_map(const std::string& scen_path, const ScenQuery& q) {
   if (fs::is_regular_file(named)) return named.string();
   const fs::path base = dir / fs::path(q.map_name).filename();
   if (fs::is_regular_file(base)) return base.string();
+  refuse_if_not_regular(named, SourceLoc{scen_path, q.line, 0}, "map file");
+  refuse_if_not_regular(base, SourceLoc{scen_path, q.line, 0}, "map file");
   throw InputError(SourceLoc{scen_path, q.line, 0}, "",
                    "map file '" + q.map_name + "' not found (looked for " + named.string() + " and " +
                        base.string() + ")",
@@ -231,6 +243,8 @@ std::string resolve_patch(const std::string& scen_path, const GppcScen& scen) {
   if (fs::is_regular_file(named)) return named.string();
   const fs::path base = dir / fs::path(scen.patch_file).filename();
   if (fs::is_regular_file(base)) return base.string();
+  refuse_if_not_regular(named, SourceLoc{scen_path, 5, 7}, "patch file");
+  refuse_if_not_regular(base, SourceLoc{scen_path, 5, 7}, "patch file");
   throw InputError(SourceLoc{scen_path, 5, 7}, "", "patch file '" + scen.patch_file + "' not found (looked for " +
                                                        named.string() + ")",
                    "put the .patch file next to the .scen");

@@ -234,6 +234,27 @@ TEST_F(Hardening, ScenRefusesDevicesAndFifos) {
   EXPECT_EQ(m.code, 2) << m.err;
 }
 
+TEST_F(Hardening, ScenRefusesAPatchFileThatIsAFifoOrADevice) {
+  // GPPC version 2: the .scen names its patch file; a FIFO there would block the reader forever
+  // and a device would be read until memory runs out.
+  const fs::path fifo = dir_ / "work" / "pipe.patch";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& patch : {fifo.string(), std::string("/dev/zero")}) {
+    write("work/p.scen", "version 2\nheight 3\nwidth 3\ncost 1 octile\npatch " + patch + "\ncommands\nQ 0 0 0 2 2 2.82842712\n");
+    const sp::Result r = run({"scen", "p.scen"});
+    EXPECT_EQ(r.code, 2) << patch << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << patch;
+  }
+  // Version 1: the map a query names, the same way.
+  const fs::path map_fifo = dir_ / "work" / "pipe.map";
+  ASSERT_EQ(::mkfifo(map_fifo.c_str(), 0600), 0);
+  write("work/m.scen", "version 1\n0\tpipe.map\t3\t3\t0\t0\t2\t2\t2.82842712\n");
+  const sp::Result r = run({"scen", "m.scen"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("m.scen:2: map file pipe.map is not a regular file"), std::string::npos) << r.err;
+}
+
 TEST_F(Hardening, ScenExpectedCostNanOrInfIsAnError) {
   write("work/m.map", "type octile\nheight 3\nwidth 3\nmap\n...\n...\n...\n");
   for (const std::string cost : {"nan", "inf", "-inf", "NaN", "infinity"}) {
