@@ -138,8 +138,9 @@ bool key_applies(const std::string& key, const std::string& algorithm) {
   };
   // Who reads what (src/planner/factory.cc): dmia and the dmia-repair hybrid read planner.dmia;
   // ais reads planner.ais and, for its reach R, planner.dmia.danger_radius and max_radius; the
-  // exact planners read neither block.
+  // exact planners read neither block; splice_radius is the hybrid's alone.
   const bool dmia_family = algorithm == "dmia" || algorithm.rfind("dmia-", 0) == 0;
+  if (in("planner.dmia.splice_radius")) return algorithm == "dmia-repair";
   if (in("planner.dmia.danger_radius") || in("planner.dmia.max_radius")) return dmia_family || algorithm == "ais";
   if (in("planner.dmia")) return dmia_family;
   if (in("planner.ais")) return algorithm == "ais";

@@ -328,6 +328,11 @@ TEST_F(Hardening, SweepDoesNotRepeatRunsWhosePlannerIgnoresAKey) {
                              "--set", "planner.dmia.danger_radius=2,3"});
   ASSERT_EQ(r2.code, 0) << r2.err;
   EXPECT_NE(r2.err.find("sweep: 3 runs (1 duplicate not run"), std::string::npos) << r2.err;
+  // splice_radius is read by the hybrid alone: swept for dmia-repair, not for dmia.
+  const sp::Result r3 = run({"sweep", "small.yaml", "--out", "s3", "--seeds", "1", "--set",
+                             "planner.algorithm=dmia,dmia-repair", "--set", "planner.dmia.splice_radius=auto,8"});
+  ASSERT_EQ(r3.code, 0) << r3.err;
+  EXPECT_NE(r3.err.find("sweep: 3 runs (1 duplicate not run"), std::string::npos) << r3.err;
 }
 
 TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
