@@ -48,6 +48,18 @@ struct RefLive {
 };
 using Queue = KeyQueue<RefLive>;
 
+// Pops the queue empty, each top checked against the reference's least entry.
+void expect_drains_in_order(Queue& q, Reference& ref) {
+  while (const auto* top = q.top()) {
+    ASSERT_FALSE(ref.order.empty());
+    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), *ref.order.begin());
+    const std::uint32_t top_state = top->state;
+    q.pop();
+    ref.remove(top_state);
+  }
+  EXPECT_TRUE(ref.order.empty());
+}
+
 // Keys from a few values (exact ties in k1, in k2 and in both), from a continuum, and inf.
 double draw(Rng& rng, double base) {
   switch (rng.uniform_int(0, 5)) {
@@ -108,14 +120,7 @@ void run_random(std::uint64_t seed, int states, int ops, bool rising) {
     }
   }
   // Drain: the whole order.
-  while (const auto* top = q.top()) {
-    ASSERT_FALSE(ref.order.empty());
-    const auto& [k1, k2, st] = *ref.order.begin();
-    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), std::make_tuple(k1, k2, st));
-    q.pop();
-    ref.remove(st);
-  }
-  EXPECT_TRUE(ref.order.empty());
+  expect_drains_in_order(q, ref);
   EXPECT_GT(pops, ops / 20);
   EXPECT_GT(below, 0) << "no key came below the last minimum";
 }
@@ -205,14 +210,7 @@ TEST(KeyQueue, RekeyDropsStaleEntriesOnlyOnceTheQueueHasGrown) {
   // happen to carry the same key (the predicate cannot tell those apart).
   EXPECT_LT(q.size(), 1000u) << "grown past twice its clean size, the queue drops its stale entries";
   EXPECT_GE(q.size(), 100u);
-  while (const auto* top = q.top()) {
-    ASSERT_FALSE(ref.order.empty());
-    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), *ref.order.begin());
-    const std::uint32_t top_state = top->state;
-    q.pop();
-    ref.remove(top_state);
-  }
-  EXPECT_TRUE(ref.order.empty());
+  expect_drains_in_order(q, ref);
 }
 
 // A repair's pattern: the radix part's minimum has risen far, then thousands of keys come below
@@ -238,14 +236,7 @@ TEST(KeyQueue, ManyKeysBelowAreMergedBack) {
   EXPECT_GT(most_low, 1000u);
   EXPECT_LT(q.low_size(), most_low) << "the low part was never merged back";
   EXPECT_EQ(q.size(), ref.order.size());
-  while (const auto* top = q.top()) {
-    ASSERT_FALSE(ref.order.empty());
-    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), *ref.order.begin());
-    const std::uint32_t top_state = top->state;
-    q.pop();
-    ref.remove(top_state);
-  }
-  EXPECT_TRUE(ref.order.empty());
+  expect_drains_in_order(q, ref);
 }
 
 }  // namespace
