@@ -60,6 +60,10 @@ struct PlanRequest {
   Cell goal;
   /// The current memory cell P^M from the start cell to the goal (empty at the first plan).
   const Path* memory = nullptr;
+  /// `memory` is the last event's best answer that was not feasible (status Infeasible): it was
+  /// never driven, and the robot held its cell. Clonal planners start from it (Step 5: the best
+  /// antibody "will become a new memory cell") unless their `memory: reset` ablation says not to.
+  bool memory_infeasible = false;
   DangerInfo danger;
   Termination termination;
   /// Step index of the simulation (for logging); -1 outside a simulation.
@@ -81,9 +85,25 @@ struct PlanResult {
   bool global_fallback = false;
   /// Searches a clonal planner ran for this event: local A* reconnections of the repair operator
   /// (cache hits not counted) and global exact searches (the fallback). The stochastic operator
-  /// of `dmia` and `ais` runs none; the BFS reachability check is not counted (it finds no path).
+  /// of `dmia` and `ais` runs none; the BFS reachability check is counted apart (below).
   long local_searches = 0;
   long exact_searches = 0;
+  /// Clonal planners: moves taken by the stochastic operator's obstacle-avoiding walks (the
+  /// operator's own work; no search), and breadth-first reachability checks run when nothing
+  /// feasible was found (each floods the lattice once; it answers no_path or not, finds no path).
+  long walk_steps = 0;
+  long reachability_checks = 0;
+  /// Clonal planners: the generation after which the best antibody was first feasible (0: the
+  /// memory cell P^M itself was), -1 if none was (Fig. 2: "After one generation of evolution, a
+  /// feasible path appeared"). Search planners leave it -1.
+  int first_feasible_generation = -1;
+  /// Status Infeasible: the returned antibody's violations (occupied cells entered and illegal
+  /// moves, the count its eq. 3 penalty multiplies); 0 otherwise.
+  int violations = 0;
+  /// Clonal planners: why the last run of Steps 3-7 ended ("stall" for g*, "generation_cap",
+  /// "iteration_cap", "evaluation_cap", "budget", "signal", "idle": no clone could change any
+  /// more); "none" when no run happened. Search planners leave it "none".
+  std::string stop = "none";
   std::vector<double> best_f_per_generation;  ///< clonal planners: best F after each generation
   double wall_ms = 0.0;                  ///< filled in by the caller
 };

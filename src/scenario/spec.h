@@ -151,6 +151,36 @@ enum class RadiusWidening {
   Quality,      ///< Feasibility, and also while a wider area still lowers F (the hybrid)
 };
 
+/// Where the stochastic danger mutation's new stretch may lie (`confine:`, planner.dmia only).
+enum class DangerConfinement {
+  /// Definition 4 confines where the mutation appears: the danger index j lies in the danger area
+  /// and the cut points in [j - R, j + R]; the new stretch may leave the area (the default).
+  Cut,
+  /// The whole result stays in the area: every replaced and every new cell lies in it, so cells
+  /// outside the area never change (the ablation: no detour wider than the area exists).
+  Area,
+};
+/// How the stochastic mutation joins its cut points (`stretch:`).
+enum class StretchRule {
+  /// A randomised obstacle-avoiding walk through the via cell (walk.h): the lattice line where
+  /// nothing is in the way, around an obstacle's boundary (hand drawn at random) where something
+  /// is; it rejoins the old path at the first kept cell it meets (the default).
+  Walk,
+  /// Lattice lines cut -> via -> cut that may cross obstacles (the eq. 3 penalty then counts).
+  Line,
+};
+/// The memory cell P_0^M of the first plan (`initial:`; Fig. 2: "we randomly set an
+/// inappropriate path P_0^M for memory cell").
+enum class InitialPath {
+  Line,    ///< the straight lattice line from start to goal (it may cross obstacles)
+  Random,  ///< obstacle-avoiding walks start -> a random free via cell -> goal
+};
+/// What the next event starts from after an event that found nothing feasible (`memory:`).
+enum class MemoryRule {
+  Keep,   ///< Step 5: the best antibody, feasible or not, is the next event's P^M (never driven)
+  Reset,  ///< the ablation: the next event starts from P_0^M again
+};
+
 /// Parameters shared by the clonal planners (DMIA-PP, AIS-PP and the dmia-repair hybrid).
 struct ClonalParams {
   int clones = 50;              ///< N: clones of the memory cell (Step 3)
@@ -166,6 +196,9 @@ struct ClonalParams {
   MutationOperator mutation = MutationOperator::Stochastic;  ///< Step 4's operator
   ClonalFallback fallback = ClonalFallback::None;            ///< no feasible antibody: what then
   RadiusWidening widen = RadiusWidening::None;               ///< R fixed unless asked
+  StretchRule stretch = StretchRule::Walk;                   ///< the stochastic mutation's new stretch
+  InitialPath initial = InitialPath::Line;                   ///< P_0^M of the first plan
+  MemoryRule memory = MemoryRule::Keep;                      ///< after an infeasible event
 };
 
 struct DmiaParams : ClonalParams {
@@ -175,6 +208,7 @@ struct DmiaParams : ClonalParams {
   /// 0 = auto: the larger of max_radius and a quarter of the lattice's longer side (detours grow
   /// with the map; src/planner/clonal/README.md gives the measurements behind the quarter).
   int splice_radius = 0;
+  DangerConfinement confine = DangerConfinement::Cut;  ///< where the danger mutation may act
 };
 
 struct AisParams : ClonalParams {};
@@ -182,6 +216,10 @@ struct AisParams : ClonalParams {};
 /// The names of the enums above as the scenario file spells them.
 inline const char* to_name(MutationOperator m) { return m == MutationOperator::Repair ? "repair" : "stochastic"; }
 inline const char* to_name(ClonalFallback f) { return f == ClonalFallback::Exact ? "exact" : "none"; }
+inline const char* to_name(DangerConfinement c) { return c == DangerConfinement::Area ? "area" : "cut"; }
+inline const char* to_name(StretchRule s) { return s == StretchRule::Line ? "line" : "walk"; }
+inline const char* to_name(InitialPath i) { return i == InitialPath::Random ? "random" : "line"; }
+inline const char* to_name(MemoryRule m) { return m == MemoryRule::Reset ? "reset" : "keep"; }
 inline const char* to_name(RadiusWidening w) {
   return w == RadiusWidening::Quality ? "quality" : w == RadiusWidening::Feasibility ? "feasibility" : "none";
 }

@@ -20,6 +20,7 @@ PlanResult AisPlanner::solve(const PlanRequest& request) {
   mode.max_radius = max_radius_;
   mode.widen = params_.widen;
   mode.fallback = params_.fallback;
+  mode.stochastic.walk = params_.stretch == StretchRule::Walk;  // the same operator, anchored anywhere
   mode.idle_without_danger = false;  // no danger signal: AIS always optimises
   mode.infeasible_stall = 0;         // the full g*: its mutations land on the danger only now and then
   mode.whole_initial_line_in_danger = false;  // no danger area

@@ -10,12 +10,26 @@
 
 namespace dmiasim {
 
+const char* to_name(ClonalStop s) {
+  switch (s) {
+    case ClonalStop::None: return "none";
+    case ClonalStop::Stall: return "stall";
+    case ClonalStop::GenerationCap: return "generation_cap";
+    case ClonalStop::IterationCap: return "iteration_cap";
+    case ClonalStop::EvaluationCap: return "evaluation_cap";
+    case ClonalStop::Budget: return "budget";
+    case ClonalStop::Signal: return "signal";
+    case ClonalStop::Idle: return "idle";
+  }
+  return "none";
+}
+
 bool ClonalSearch::mutate_clone(Antibody& ab, MutationOperator op, MutationScope scope, int radius,
                                 const DangerArea& area, ScoreContext& sc, Rng& rng) {
   // A few tries: a draw can pick a segment that reconnects to exactly what was there (or, for the
   // stochastic operator, a via cell that is not free or a line that leaves the area).
   for (int attempt = 0; attempt < kMutationTries; ++attempt) {
-    const bool changed = op == MutationOperator::Stochastic ? ops_.mutate_stochastic(ab, scope, radius, area, sc, rng)
+    const bool changed = op == MutationOperator::Stochastic ? ops_.mutate_stochastic(ab, scope, radius, area, sc, rng, rule_)
                                                             : ops_.mutate_repair(ab, scope, radius, area, sc, rng);
     if (changed) return true;
   }
@@ -35,7 +49,7 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
   parents_.resize(1);
   parents_[0] = memory;
   counts_.assign(1, n_clones);  // Step 3: N clones of the memory cell
-  int stall = 0;
+  int stall = 0, idle = 0;
   for (;;) {
     // Steps 3/7 + 4: clone each parent counts_[i] times and mutate each clone with probability
     // T_m. A clone left unmutated (or that reconnects unchanged) is a copy of its parent, which
@@ -43,11 +57,19 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
     // If the draw mutates none, one clone of the best is mutated, so every generation explores.
     // Every mutated clone is one affinity evaluation: the evaluation cap is checked before each.
     std::size_t n_active = 0;
+    const bool per_point = rule_.per_danger_point && params.mutation == MutationOperator::Stochastic &&
+                           scope != MutationScope::WholePath;
     auto spawn = [&](const Antibody& parent) {
       if (n_active == clones_.size()) clones_.emplace_back();
       Antibody& c = clones_[n_active];
       c = parent;
-      if (mutate_clone(c, params.mutation, scope, radius, area, sc, rng)) ++n_active;
+      if (!mutate_clone(c, params.mutation, scope, radius, area, sc, rng)) return;
+      ++n_active;
+      // One danger mutation per danger point the clone still has (each one evaluation, within
+      // the cap): at most as many more as it had violations, stopping once it is feasible.
+      for (int more = c.violations; per_point && more > 0 && !c.feasible() && limits.can_evaluate(1); --more) {
+        if (!mutate_clone(c, params.mutation, scope, radius, area, sc, rng)) break;
+      }
     };
     for (std::size_t i = 0; i < parents_.size() && limits.can_evaluate(1); ++i) {
       for (int k = 0; k < counts_[i] && limits.can_evaluate(1); ++k) {
@@ -55,11 +77,23 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
       }
     }
     if (n_active == 0 && limits.can_evaluate(1)) spawn(parents_[0]);
-    if (n_active == 0 && !limits.can_evaluate(1)) break;  // the evaluation cap: no generation left
+    if (n_active == 0 && !limits.can_evaluate(1)) {  // the evaluation cap: no generation left
+      out.stop = ClonalStop::EvaluationCap;
+      break;
+    }
+    // No clone changed (every draw was rejected or reproduced its parent) for kIdleGenerations
+    // generations in a row: the population can no longer change, so waiting for g* or a budget
+    // could only spin.
+    idle = n_active == 0 ? idle + 1 : 0;
+    if (idle >= kIdleGenerations) {
+      out.stop = ClonalStop::Idle;
+      break;
+    }
     // Crossover of consecutive pairs with probability T_x (two evaluations: both children).
     for (std::size_t i = 0; i + 1 < n_active; i += 2) {
       if (limits.can_evaluate(2) && rng.bernoulli(params.crossover_rate)) {
-        ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng);
+        ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng,
+                        params.mutation == MutationOperator::Repair || rule_.confine_to_area);
       }
     }
     for (std::size_t i = 0; i < n_active; ++i) clones_[i].hash = path_hash(clones_[i].path);
@@ -97,13 +131,24 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
       ++stall;
     }
     best_per_generation.push_back(out.best.affinity);
+    if (limits.first_feasible_generation < 0 && out.best.feasible()) {
+      limits.first_feasible_generation = limits.generations_done;
+    }
 
     // Step 5: the best unchanged for g* generations, or a cap or the time budget. While nothing
     // feasible has been found, a shorter stall ends the run: solve_clonal() then widens R.
     const int g_star = std::max(1, params.stall_generations);
     const int stall_limit = (out.best.feasible() || infeasible_stall <= 0) ? g_star : std::min(g_star, infeasible_stall);
-    if (stall >= stall_limit || out.generations >= params.max_generations ||
-        limits.exhausted()) {
+    if (stall >= stall_limit) {
+      out.stop = ClonalStop::Stall;
+      break;
+    }
+    if (out.generations >= params.max_generations) {
+      out.stop = ClonalStop::GenerationCap;
+      break;
+    }
+    if (limits.exhausted()) {
+      out.stop = limits.stop_reason();
       break;
     }
 
@@ -165,6 +210,31 @@ Path initial_memory(const PlanRequest& request, std::vector<int>& loop_scratch) 
   return out;
 }
 
+Path random_initial_path(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, int margin, Rng& rng,
+                         ObstacleWalk& walker, std::vector<int>& loop_scratch) {
+  const int half = std::max(std::abs(goal.x - start.x), std::abs(goal.y - start.y)) / 2;
+  const int grow = std::max(margin, half);
+  const int x0 = std::max(0, std::min(start.x, goal.x) - grow), x1 = std::min(lat.width() - 1, std::max(start.x, goal.x) + grow);
+  const int y0 = std::max(0, std::min(start.y, goal.y) - grow), y1 = std::min(lat.height() - 1, std::max(start.y, goal.y) + grow);
+  const long cap = ObstacleWalk::default_cap(lat);
+  Path out;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const Cell via{rng.uniform_int(x0, x1), rng.uniform_int(y0, y1)};
+    if (!lat.free(via) && via != start) continue;
+    out.assign(1, start);
+    if (!walker.walk(lat, cost, start, via, rng, cap, out)) continue;
+    if (!walker.walk(lat, cost, via, goal, rng, cap, out)) continue;
+    remove_loops(out, lat.width(), lat.height(), loop_scratch);
+    return out;
+  }
+  out.assign(1, start);
+  if (walker.walk(lat, cost, start, goal, rng, cap, out)) {
+    remove_loops(out, lat.width(), lat.height(), loop_scratch);
+    return out;
+  }
+  return straight_line(start, goal, cost.connectivity);
+}
+
 bool reachable(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, ClonalWorkspace& ws) {
   const std::size_t cells = static_cast<std::size_t>(lat.size());
   if (ws.seen_stamp.size() != cells) {
@@ -219,16 +289,23 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   }
 
   ws.score.reset(lat, m, params.infeasible_penalty);
+  ws.search.set_rule(mode.stochastic);
   const long searches_before = ws.search.searches_run();
+  const long walk_before = ws.search.walk_steps();
+  ClonalLimits limits;
   auto finish = [&](PlanStatus status, Path path) {
     result.status = status;
     result.iterations = result.generations;
     result.evaluations = ws.score.evaluations();
     result.local_searches = ws.search.searches_run() - searches_before;
+    result.walk_steps = ws.search.walk_steps() - walk_before;
+    result.first_feasible_generation = static_cast<int>(limits.first_feasible_generation);
     result.path = std::move(path);
     if (!result.path.empty()) result.cost = evaluate(m, lat, result.path);
   };
-  const bool first_plan = request.memory == nullptr || request.memory->empty();
+  // The `memory: reset` ablation forgets an infeasible memory cell: the event starts from P_0^M.
+  const bool forget = request.memory_infeasible && params.memory == MemoryRule::Reset;
+  const bool first_plan = request.memory == nullptr || request.memory->empty() || forget;
   if (first_plan && mode.exact_first_plan) {
     // The hybrid seeds its memory cell with the exact optimum: a path nothing can improve, so no
     // generation runs. Counted as an exact search (not a fallback: nothing failed).
@@ -238,8 +315,16 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     return result;
   }
   Antibody memory;
-  memory.path = initial_memory(request, ws.loops);
+  const int base_radius = std::max(1, request.danger.radius > 0 ? request.danger.radius : mode.radius);
+  if (first_plan && params.initial == InitialPath::Random) {
+    memory.path = random_initial_path(lat, m, start, goal, base_radius, rng, ws.search.walker(), ws.loops);
+  } else if (forget) {
+    memory.path = straight_line(start, goal, m.connectivity);
+  } else {
+    memory.path = initial_memory(request, ws.loops);
+  }
   ws.score.score(memory);  // Step 1: P^M is the first antibody scored (one evaluation)
+  if (memory.feasible()) limits.first_feasible_generation = 0;
   const double memory_f = memory.f;  // the memory cell's F terms, before any repair
 
   // Step 0 / Definition 2: the danger points are the signalled ones plus every cell of the memory
@@ -257,7 +342,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   if (first_plan && mode.whole_initial_line_in_danger) {
     points.insert(points.end(), memory.path.begin() + 1, memory.path.end());
   }
-  int radius = std::max(1, request.danger.radius > 0 ? request.danger.radius : mode.radius);
+  int radius = base_radius;
   result.radius_used = radius;
 
   // Step 2: no danger signal, nothing to do.
@@ -266,7 +351,6 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     return result;
   }
 
-  ClonalLimits limits;
   limits.clock = &clock;
   limits.score = &ws.score;
   limits.termination = &request.termination;
@@ -288,13 +372,20 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     Antibody s = from;
     if (ws.search.splice_area(s, r, ws.area, ws.score, rng) && s.affinity < from.affinity - 1e-9) from = std::move(s);
   };
+  // The first plan with the cut confined: the whole antibody is in danger (see ClonalMode).
+  const MutationScope scope = first_plan && mode.whole_initial_line_in_danger && mode.scope == MutationScope::DangerArea &&
+                                      params.mutation == MutationOperator::Stochastic &&
+                                      !mode.stochastic.confine_to_area
+                                  ? MutationScope::WholeAntibody
+                                  : mode.scope;
   for (;;) {
-    if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, radius);
+    if (scope == MutationScope::DangerArea) ws.area.build(lat, points, radius);
     seed(memory, radius);
-    ClonalSearch::Outcome run = ws.search.run(memory, params, mode.scope, radius, ws.area, ws.score, rng, limits,
+    ClonalSearch::Outcome run = ws.search.run(memory, params, scope, radius, ws.area, ws.score, rng, limits,
                                               result.best_f_per_generation, infeasible_stall);
     result.generations += run.generations;
     result.radius_used = radius;
+    result.stop = to_name(run.stop);
     best = std::move(run.best);
     if (best.feasible()) {
       found = true;
@@ -304,6 +395,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
       // Not a fallback: a BFS that answers only whether any feasible path exists (it returns
       // none), so an unreachable goal is NoPath, as the exact planner says, not "infeasible".
       checked_reachable = true;
+      ++result.reachability_checks;  // one flood fill of the lattice: work, counted
       if (!reachable(lat, m, start, goal, ws)) {
         finish(PlanStatus::NoPath, {});
         return result;
@@ -329,7 +421,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   while (found && mode.widen == RadiusWidening::Quality && radius < mode.max_radius && !limits.exhausted() &&
          worth_widening()) {
     const int wider = std::min(2 * radius, mode.max_radius);
-    if (mode.scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
+    if (scope == MutationScope::DangerArea) ws.area.build(lat, points, wider);
     Antibody start_round = best;
     seed(start_round, wider);
     if (mode.widen_by_splices) {
@@ -341,9 +433,10 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     }
     ClonalParams round = params;
     if (mode.widen_stall > 0) round.stall_generations = std::min(params.stall_generations, mode.widen_stall);
-    ClonalSearch::Outcome run = ws.search.run(start_round, round, mode.scope, wider, ws.area, ws.score, rng, limits,
+    ClonalSearch::Outcome run = ws.search.run(start_round, round, scope, wider, ws.area, ws.score, rng, limits,
                                               result.best_f_per_generation, infeasible_stall);
     result.generations += run.generations;
+    result.stop = to_name(run.stop);
     radius = wider;
     result.radius_used = wider;
     if (!(run.best.feasible() && run.best.affinity < best.affinity - 1e-9)) break;
@@ -374,6 +467,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
     return result;
   }
   // No feasible antibody and no fallback: the best antibody, shown but never driven.
+  result.violations = best.violations;
   finish(PlanStatus::Infeasible, std::move(best.path));
   return result;
 }

@@ -14,6 +14,19 @@
 
 namespace dmiasim {
 
+/// Why the last run of Steps 3-7 of a solve() ended (PlanResult::stop names it).
+enum class ClonalStop {
+  None,            ///< no run (first plan by exact search, Step 2's s = 0, bad request)
+  Stall,           ///< Step 5: the best unchanged for g* generations
+  GenerationCap,   ///< max_generations of one run
+  IterationCap,    ///< request.termination.max_iterations generations over the solve
+  EvaluationCap,   ///< request.termination.max_evaluations
+  Budget,          ///< wall time
+  Signal,          ///< SIGINT / SIGTERM
+  Idle,            ///< kIdleGenerations generations in a row in which no clone changed
+};
+const char* to_name(ClonalStop s);
+
 /// When a run of Step 5 must stop besides g* (shared by all widening rounds of one solve()).
 struct ClonalLimits {
   const Stopwatch* clock = nullptr;
@@ -23,6 +36,8 @@ struct ClonalLimits {
   long max_generations = 0;    ///< over the whole solve() (request.termination.max_iterations)
   long max_evaluations = 0;    ///< over the whole solve() (request.termination.max_evaluations)
   long generations_done = 0;   ///< so far in this solve()
+  /// The generation after which the best antibody was first feasible (0: P^M itself was), -1: not yet.
+  long first_feasible_generation = -1;
   bool interrupted = false;    ///< a signal was seen (sticky)
   /// Whether `k` more antibodies may be scored (checked before each clone and each crossover).
   bool can_evaluate(long k) const { return score->evaluations() + k <= max_evaluations; }
@@ -32,6 +47,13 @@ struct ClonalLimits {
     return interrupted || generations_done >= max_generations || score->evaluations() >= max_evaluations ||
            clock->elapsed_ms() >= budget_ms;
   }
+  /// Which limit exhausted() saw (call after it returned true).
+  ClonalStop stop_reason() const {
+    if (interrupted) return ClonalStop::Signal;
+    if (generations_done >= max_generations) return ClonalStop::IterationCap;
+    if (score->evaluations() >= max_evaluations) return ClonalStop::EvaluationCap;
+    return ClonalStop::Budget;
+  }
 };
 
 /// Steps 3-7 with their buffers (reused across generations and calls).
@@ -40,6 +62,7 @@ class ClonalSearch {
   struct Outcome {
     Antibody best;
     int generations = 0;
+    ClonalStop stop = ClonalStop::None;
   };
   /// From memory cell `memory` (scored), runs generations until Step 5 stops; appends the best
   /// affinity after each generation to `best_per_generation`.
@@ -61,11 +84,21 @@ class ClonalSearch {
 
   /// Local A* searches the repair operator has run (cumulative; 0 with the stochastic one).
   long searches_run() const { return ops_.searches_run(); }
+  /// Moves of the stochastic operator's walks (cumulative).
+  long walk_steps() const { return ops_.walk_steps(); }
+  /// The stochastic operator's choices for the next runs.
+  void set_rule(const StochasticRule& rule) { rule_ = rule; }
+  /// The operators' walker (the random initial path walks with it too).
+  ObstacleWalk& walker() { return ops_.walker(); }
 
   static constexpr int kMutationTries = 3;
+  /// Generations in a row in which no clone changed that end a run (Step 5 cannot be met by an
+  /// unchanging population before g* or a budget much larger than this).
+  static constexpr int kIdleGenerations = 50;
 
  private:
   Operators ops_;
+  StochasticRule rule_;
   std::vector<Antibody> clones_, parents_, next_parents_;
   std::vector<int> order_, counts_;
   std::vector<double> fitness_;
@@ -76,6 +109,8 @@ struct ClonalMode {
   MutationScope scope = MutationScope::DangerArea;
   int radius = 4;       ///< R when the request gives none (DMIA: danger radius; AIS: the same R)
   int max_radius = 64;  ///< widening (if any) stops here
+  /// The stochastic mutation's confinement and stretch (planner.dmia.confine, .stretch).
+  StochasticRule stochastic;
   /// Whether and when R grows within one event (the paper fixes R: None).
   RadiusWidening widen = RadiusWidening::None;
   /// No feasible antibody at the end: the best antibody as Infeasible, or the exact search.
@@ -92,8 +127,11 @@ struct ClonalMode {
   /// cell's own F (its terms, ignoring the danger) by this fraction of F, and the last wider round
   /// lowered F by at least this fraction.
   double widen_gain = 0.01;
-  /// DMIA, first plan (no memory cell): every cell of the straight line P_0^M is a danger point
-  /// (Step 1 sets s = 1 for the whole "inappropriate" path), not only its occupied cells.
+  /// DMIA, first plan (no memory cell): Step 1 sets s = 1 for the whole "inappropriate" P_0^M.
+  /// With the stochastic operator confined to the cut (the default), every cell of each antibody
+  /// is then in danger (MutationScope::WholeAntibody: the area follows the antibody, occupied
+  /// cells drawn first); confined to the area (the ablation) or with the repair operator, every
+  /// cell of P_0^M is a danger point and the area is the band around it.
   bool whole_initial_line_in_danger = true;
   /// The hybrid's first plan (no memory cell): one global exact search instead of the clonal loop
   /// from the straight line (counted in PlanResult::exact_searches; not a fallback). The paper's
@@ -127,6 +165,14 @@ struct ClonalWorkspace {
 /// (Chebyshev distance; the later one on ties) and the memory continues from there; if it does
 /// not end at the goal, a straight line joins its end to the goal; loops are then removed.
 Path initial_memory(const PlanRequest& request, std::vector<int>& loop_scratch);
+
+/// Fig. 2's "randomly set" P_0^M (`initial: random`): obstacle-avoiding walks start -> v -> goal
+/// through a via cell v drawn uniformly from the free cells of the box around start and goal
+/// (grown on every side by half their Chebyshev distance, at least `margin`), loops removed. A
+/// walk that fails (a pocket, a cap) draws again, up to 8 times; then the walk start -> goal
+/// alone; if that fails too, the straight line (infeasible: the penalty counts).
+Path random_initial_path(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, int margin, Rng& rng,
+                         ObstacleWalk& walker, std::vector<int>& loop_scratch);
 
 /// Whether a feasible path from start to goal exists (BFS over move_allowed).
 bool reachable(const Lattice& lat, const CostModel& cost, Cell start, Cell goal, ClonalWorkspace& ws);

@@ -9,6 +9,9 @@ ClonalMode dmia_mode(const DmiaParams& params) {
   mode.max_radius = params.max_radius;
   mode.widen = params.widen;
   mode.fallback = params.fallback;
+  mode.stochastic.confine_to_area = params.confine == DangerConfinement::Area;
+  mode.stochastic.walk = params.stretch == StretchRule::Walk;
+  mode.stochastic.per_danger_point = params.confine == DangerConfinement::Cut;
   mode.idle_without_danger = true;  // Step 2: s = 0, nothing to do
   return mode;
 }

@@ -250,7 +250,7 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
     for (int x = x0; x <= x1; ++x) {
       const Cell c{x, y};
       std::uint8_t v = 0;
-      if (scope == MutationScope::WholePath || area.contains(c)) v |= kEnter;
+      if (scope != MutationScope::DangerArea || area.contains(c)) v |= kEnter;
       if (!lat.free(c)) v |= kOcc;
       if (sc.near(c)) v |= kNear;
       row[x - x0] = v;
@@ -418,28 +418,31 @@ bool Operators::splice_area(Antibody& ab, int radius, const DangerArea& area, Sc
 }
 
 bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
-                                  ScoreContext& sc, Rng& rng) {
+                                  ScoreContext& sc, Rng& rng, const StochasticRule& rule) {
   const Lattice& lat = sc.lattice();
-  const Connectivity conn = sc.cost().connectivity;
+  const CostModel& cost = sc.cost();
+  const Connectivity conn = cost.connectivity;
   const Path& p = ab.path;
   const int n = static_cast<int>(p.size());
   if (n < 2) return false;
   const int r = std::max(1, radius);
   const bool danger = scope == MutationScope::DangerArea;
+  const bool in_area_only = danger && rule.confine_to_area;
   // The danger index j. Definition 4: "the value of point p_j is 1" (occupied), inside the area.
   // Once the antibody has no such point it is feasible there, and Steps 4-7 go on improving it
   // until g*: then j is any of its cells in the area (the paper is silent; this keeps the
-  // mutation confined to the area, as Definition 4 asks). AIS-PP: j anywhere ("the area of the
+  // mutation anchored in the area, as Definition 4 asks). AIS-PP: j anywhere ("the area of the
   // mutation operator was the whole path").
   int j = -1;
-  if (danger) {
+  if (danger || scope == MutationScope::WholeAntibody) {
+    const bool whole = !danger;  // WholeAntibody: every cell of the antibody counts as in the area
     int count = 0;
     for (int k = 1; k < n; ++k) {
-      if (area.contains(p[k]) && lat.occupied(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
+      if ((whole || area.contains(p[k])) && lat.occupied(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
     }
     if (count == 0) {
       for (int k = 0; k < n; ++k) {
-        if (area.contains(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
+        if ((whole || area.contains(p[k])) && rng.uniform_int(0, count++) == 0) j = k;
       }
     }
     if (count == 0) return false;
@@ -449,27 +452,48 @@ bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius,
   // Cut points in Definition 4's index range [j-R, j+R], on either side of j.
   int a = std::max(0, j - rng.uniform_int(1, r));
   int b = std::min(n - 1, j + rng.uniform_int(1, r));
-  if (danger) clip_to_area(p, j, area, a, b);
+  if (in_area_only) clip_to_area(p, j, area, a, b);
+  if (rule.walk && !in_area_only) {
+    // A walk cannot leave or enter an obstacle: a cut point inside one moves along the path to the
+    // nearest free cell outside it (path[0] is the robot's cell; the goal is free).
+    while (a > 0 && !lat.free(p[a])) --a;
+    while (b < n - 1 && !lat.free(p[b])) ++b;
+  }
   if (b <= a) return false;
   // A random free via cell in the square |x - x_j| < R, |y - y_j| < R around p_j (Definition 3's
-  // square; DMIA-PP: also inside the danger area). A few draws; none free: no mutation.
+  // square; confined to the area: also inside it). A few draws; none free: no mutation.
   const Cell cj = p[j];
   const int reach = r - 1;
   Cell via{};
   bool have_via = false;
   for (int attempt = 0; attempt < kViaDraws && !have_via; ++attempt) {
     via = {rng.uniform_int(cj.x - reach, cj.x + reach), rng.uniform_int(cj.y - reach, cj.y + reach)};
-    have_via = lat.free(via) && (!danger || area.contains(via));
+    have_via = lat.free(via) && (!in_area_only || area.contains(via));
   }
   if (!have_via) return false;
-  // cut -> via -> cut by lattice lines (Bresenham; 4-connected: x then y). They may cross
-  // obstacles: the antibody then carries the eq. 3 penalty and selection removes it.
-  segment_ = straight_line(p[a], via, conn);
-  leg_ = straight_line(via, p[b], conn);
-  segment_.insert(segment_.end(), leg_.begin() + 1, leg_.end());
-  if (danger) {
+  segment_.clear();
+  segment_.push_back(p[a]);
+  if (rule.walk) {
+    // path[a] -> via -> the old path: the second walk stops on path[b] or on any kept cell after
+    // it, whichever it meets first (the cut then ends there).
+    const long cap = ObstacleWalk::default_cap(lat);
+    if (!walker_.walk(lat, cost, p[a], via, rng, cap, segment_)) return false;
+    walker_.clear_joins(lat);
+    // Confined to the area, the cells after b must stay: the walk must end on path[b] itself.
+    for (int k = b; k < (in_area_only ? b + 1 : n); ++k) walker_.mark_join(lat, p[k], k);
+    int joined = -1;
+    if (!walker_.walk(lat, cost, via, p[b], rng, cap, segment_, &joined)) return false;
+    if (joined >= 0) b = joined;
+  } else {
+    // cut -> via -> cut by lattice lines (Bresenham; 4-connected: x then y). They may cross
+    // obstacles: the antibody then carries the eq. 3 penalty and selection removes it.
+    segment_ = straight_line(p[a], via, conn);
+    leg_ = straight_line(via, p[b], conn);
+    segment_.insert(segment_.end(), leg_.begin() + 1, leg_.end());
+  }
+  if (in_area_only) {
     for (std::size_t i = 1; i + 1 < segment_.size(); ++i) {
-      if (!area.contains(segment_[i])) return false;  // a line left the area: not a danger mutation
+      if (!area.contains(segment_[i])) return false;  // left the area: not a danger mutation here
     }
   }
   if (segment_unchanged(p, a, b)) return false;
@@ -480,9 +504,9 @@ bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius,
     take_spliced(ab, a, b, sc);
     return true;
   }
-  // A loop with the kept part was cut. DMIA-PP: the new cells all lie in the area, so the cells
-  // outside it are a subsequence of the old ones; the same count means none was cut away.
-  if (danger) {
+  // A loop with the kept part was cut. Confined to the area: the new cells all lie in the area, so
+  // the cells outside it are a subsequence of the old ones; the same count means none was cut.
+  if (in_area_only) {
     auto outside = [&](const Path& q) {
       return std::count_if(q.begin(), q.end(), [&](Cell c) { return !area.contains(c); });
     };
@@ -495,7 +519,7 @@ bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius,
 }
 
 bool Operators::crossover(Antibody& x, Antibody& y, MutationScope scope, const DangerArea& area,
-                          ScoreContext& sc, Rng& rng) {
+                          ScoreContext& sc, Rng& rng, bool confine_to_area) {
   const Lattice& lat = sc.lattice();
   const int nx = static_cast<int>(x.path.size()), ny = static_cast<int>(y.path.size());
   if (nx < 3 || ny < 3) return false;
@@ -531,7 +555,7 @@ bool Operators::crossover(Antibody& x, Antibody& y, MutationScope scope, const D
     if (!lat.inside(c) || pos_stamp_[lat.index(c)] != pos_epoch_) continue;
     if (danger && !area.contains(c)) continue;
     const int q = pos_[lat.index(c)];
-    if (danger && outside_before_[static_cast<std::size_t>(q)] != outside_before_p) continue;
+    if (danger && confine_to_area && outside_before_[static_cast<std::size_t>(q)] != outside_before_p) continue;
     if (x.path[p + 1] == y.path[q + 1]) continue;  // same next cell: swapping changes nothing here
     if (rng.uniform_int(0, count++) == 0) {
       cut_x = p;

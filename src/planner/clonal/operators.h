@@ -10,6 +10,7 @@
 #include "core/cell.h"
 #include "core/rng.h"
 #include "planner/clonal/antibody.h"
+#include "planner/clonal/walk.h"
 
 namespace dmiasim {
 
@@ -38,6 +39,24 @@ class DangerArea {
 enum class MutationScope {
   DangerArea,  ///< DMIA-PP (Definition 4): anchored at a danger point, new cells inside the area
   WholePath,   ///< AIS-PP: anchored anywhere along the path, no area
+  /// DMIA-PP's first plan (Step 1 sets s = 1 for the whole inappropriate P_0^M): every cell of
+  /// each antibody is in danger, so the area follows the antibody. j is an occupied cell of the
+  /// antibody when it has any (Definition 4's p_j = 1), else any of its cells; no area to keep.
+  WholeAntibody,
+};
+
+/// The choices of the stochastic danger mutation (scenario keys `confine` and `stretch`).
+struct StochasticRule {
+  /// DangerArea scope only: every replaced and every new cell must lie in the area (the ablation),
+  /// instead of the cut alone (Definition 4 read as where the mutation appears; the default).
+  bool confine_to_area = false;
+  /// Join the cut points through the via cell by obstacle-avoiding walks (walk.h), rejoining the
+  /// old path at the first kept cell met; false: by lattice lines that may cross obstacles.
+  bool walk = true;
+  /// DMIA-PP: a mutated clone that still enters occupied cells is mutated again, once per danger
+  /// point it has left (Step 4's danger mutation at every point where the antibody is 1), each
+  /// mutation one evaluation; false: one mutation per clone (AIS-PP, the area ablation).
+  bool per_danger_point = false;
 };
 
 /// The mutation and crossover operators with their scratch buffers (reused across calls: no heap
@@ -47,15 +66,19 @@ class Operators {
   /// The paper's danger mutation (Definition 4), no search in it: draw a danger index j
   /// (DangerArea: an occupied cell of the antibody inside the area, or once it has none any of
   /// its cells inside the area; WholePath: any index of the path), cut points a in [j-R, j-1]
-  /// and b in [j+1, j+R], a random free via cell v in the square |x - x_j| < R, |y - y_j| < R
-  /// (DangerArea: also inside the area, Definition 3), and replace path(a, b) by the lattice
-  /// lines path[a] -> v -> path[b] (straight_line(), contiguous under the connectivity). The new
-  /// cells may cross obstacles: the antibody keeps its eq. 3 penalty. DangerArea: every replaced
-  /// and every new cell lies in the area, so cells outside it never change. Loops with the kept
-  /// part are removed. Scores the antibody (incrementally when no loop was cut) and counts one
-  /// evaluation; hash is left stale. False if nothing changed (no evaluation counted).
+  /// and b in [j+1, j+R], a random free via cell v in the square |x - x_j| < R, |y - y_j| < R,
+  /// and replace path(a, b) by a new stretch path[a] -> v -> path[b]:
+  /// - rule.walk: obstacle-avoiding walks (walk.h). A cut point inside an obstacle moves along
+  ///   the path to the nearest free cell (a walk cannot start or end inside one), and the second
+  ///   walk ends at the first kept cell after the cut that it meets. The stretch is feasible.
+  /// - else: the lattice lines (straight_line()), which may cross obstacles (eq. 3 penalty).
+  /// rule.confine_to_area (DangerArea): v, every replaced and every new cell lie in the area, so
+  /// cells outside it never change; otherwise only j and the cut are the danger area's, and the
+  /// stretch may leave the area. Loops with the kept part are removed. Scores the antibody
+  /// (incrementally when no loop was cut) and counts one evaluation; hash is left stale. False
+  /// if nothing changed (no evaluation counted).
   bool mutate_stochastic(Antibody& ab, MutationScope scope, int radius, const DangerArea& area,
-                         ScoreContext& sc, Rng& rng);
+                         ScoreContext& sc, Rng& rng, const StochasticRule& rule);
 
   /// The hybrid's repair mutation (dmia-repair): pick anchor indices j <= j2 (DangerArea: occupied
   /// cells of the antibody if it has any, as in Definition 4, else any of its cells inside the
@@ -81,6 +104,10 @@ class Operators {
 
   /// Local A* searches run so far (cache hits excluded); only mutate_repair() runs any.
   long searches_run() const { return searches_run_; }
+  /// Moves taken by the stochastic operator's walks so far (cumulative).
+  long walk_steps() const { return walker_.steps_taken(); }
+  /// The walker, shared with the random initial path.
+  ObstacleWalk& walker() { return walker_; }
 
   /// The randomised reconnection: a least-affinity route from path[a] to path[b] through the
   /// allowed cells of the box around `anchor` and `anchor2` (+- radius), either direct or through a random via cell
@@ -94,11 +121,12 @@ class Operators {
                  MutationScope scope,
                  const DangerArea& area, ScoreContext& sc, Rng& rng, Path& segment, bool allow_via = true);
 
-  /// Crossover: at a cell both antibodies visit (inside the area for DangerArea, with as many
-  /// outside cells before it in both) after which they differ, swap their tails; loops that form
-  /// are removed. Rescores both (two evaluations). False if no such cell (nothing scored).
+  /// Crossover: at a cell both antibodies visit (inside the area for DangerArea; confined to the
+  /// area, also with as many outside cells before it in both, so no outside cell changes) after
+  /// which they differ, swap their tails; loops that form are removed. Rescores both (two
+  /// evaluations). False if no such cell (nothing scored).
   bool crossover(Antibody& x, Antibody& y, MutationScope scope, const DangerArea& area, ScoreContext& sc,
-                 Rng& rng);
+                 Rng& rng, bool confine_to_area);
 
   /// Forgets the remembered local searches; call whenever the lattice, cost or area may differ.
   void begin_run();
@@ -152,6 +180,7 @@ class Operators {
   std::vector<int> outside_before_;  // crossover: cells outside the area before each index
   std::uint32_t pos_epoch_ = 0;
   long searches_run_ = 0;
+  ObstacleWalk walker_;
 };
 
 /// eq. 4: N_i = Q * fitness_i / sum(fitness), rounded by largest remainder so the counts sum to

@@ -58,15 +58,22 @@ inline const std::vector<std::string> kFramesNames = {"none", "events", "every"}
 inline const std::vector<std::string> kMetricNames = {"unit", "octile"};
 inline const std::vector<std::string> kMapKeys = {"rows", "file", "ros", "image", "occupied_thresh", "free_thresh", "negate", "mode"};
 inline const std::vector<std::string> kRosModeNames = {"trinary", "scale", "raw"};
-inline const std::vector<std::string> kOutcomeNames = {"reached", "timeout", "no_path"};
+inline const std::vector<std::string> kOutcomeNames = {"reached", "timeout", "no_path", "infeasible"};
 inline const std::vector<std::string> kClonalKeys = {"clones",          "population",        "selected",
                                               "clonal_rate",     "mutation_rate",     "crossover_rate",
                                               "stall_generations", "max_generations", "budget_ms",
-                                              "infeasible_penalty", "mutation", "fallback", "widen"};
+                                              "infeasible_penalty", "mutation", "fallback", "widen",
+                                              "stretch", "initial", "memory"};
 // planner.<dmia|ais>.mutation / fallback / widen (MutationOperator, ClonalFallback, RadiusWidening).
 inline const std::vector<std::string> kMutationNames = {"stochastic", "repair"};
 inline const std::vector<std::string> kFallbackNames = {"none", "exact"};
 inline const std::vector<std::string> kWidenNames = {"none", "feasibility", "quality"};
+// planner.<dmia|ais>.stretch / initial / memory and planner.dmia.confine (StretchRule, InitialPath,
+// MemoryRule, DangerConfinement), in enum order.
+inline const std::vector<std::string> kStretchNames = {"walk", "line"};
+inline const std::vector<std::string> kInitialNames = {"line", "random"};
+inline const std::vector<std::string> kMemoryNames = {"keep", "reset"};
+inline const std::vector<std::string> kConfineNames = {"cut", "area"};
 
 // ---------------------------------------------------------------------------------------------
 // Small string helpers (reader.cc).

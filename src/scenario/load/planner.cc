@@ -35,6 +35,15 @@ void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c)
   if (auto v = f.get("widen")) {
     c.widen = static_cast<RadiusWidening>(read_enum(r_, *v, join_path(p, "widen"), kWidenNames, "widening rule"));
   }
+  if (auto v = f.get("stretch")) {
+    c.stretch = static_cast<StretchRule>(read_enum(r_, *v, join_path(p, "stretch"), kStretchNames, "stretch rule"));
+  }
+  if (auto v = f.get("initial")) {
+    c.initial = static_cast<InitialPath>(read_enum(r_, *v, join_path(p, "initial"), kInitialNames, "initial path"));
+  }
+  if (auto v = f.get("memory")) {
+    c.memory = static_cast<MemoryRule>(read_enum(r_, *v, join_path(p, "memory"), kMemoryNames, "memory rule"));
+  }
 }
 
 void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
@@ -43,9 +52,13 @@ void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
   if (auto v = f.get("algorithm")) pl.algorithm = kPlannerNames[read_enum(r_, *v, "planner.algorithm", kPlannerNames, "planner")];
   if (auto v = f.get("dmia")) {
     std::vector<std::string> keys = kClonalKeys;
-    keys.insert(keys.end(), {"danger_radius", "max_radius", "splice_radius"});
+    keys.insert(keys.end(), {"danger_radius", "max_radius", "splice_radius", "confine"});
     Fields d(r_, *v, "planner.dmia", keys);
     read_clonal(d, "planner.dmia", pl.dmia);
+    if (auto x = d.get("confine")) {
+      pl.dmia.confine = static_cast<DangerConfinement>(
+          read_enum(r_, *x, "planner.dmia.confine", kConfineNames, "danger confinement"));
+    }
     if (auto x = d.get("danger_radius")) pl.dmia.danger_radius = read_int32(r_, *x, "planner.dmia.danger_radius", 1, kMaxSide);
     if (auto x = d.get("max_radius")) pl.dmia.max_radius = read_int32(r_, *x, "planner.dmia.max_radius", 1, kMaxSide);
     if (pl.dmia.max_radius < pl.dmia.danger_radius) {

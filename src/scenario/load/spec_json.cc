@@ -33,7 +33,10 @@ nlohmann::json clonal_json(const ClonalParams& c) {
           {"infeasible_penalty", c.infeasible_penalty},
           {"mutation", to_name(c.mutation)},
           {"fallback", to_name(c.fallback)},
-          {"widen", to_name(c.widen)}};
+          {"widen", to_name(c.widen)},
+          {"stretch", to_name(c.stretch)},
+          {"initial", to_name(c.initial)},
+          {"memory", to_name(c.memory)}};
 }
 
 }  // namespace
@@ -149,6 +152,7 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   json dmia = clonal_json(s.planner.dmia);
   dmia["danger_radius"] = s.planner.dmia.danger_radius;
   dmia["max_radius"] = s.planner.dmia.max_radius;
+  dmia["confine"] = to_name(s.planner.dmia.confine);
   if (s.planner.dmia.splice_radius > 0) {
     dmia["splice_radius"] = s.planner.dmia.splice_radius;
   } else {

@@ -1,4 +1,4 @@
-dmiasim_test(clonal_test SOURCES antibody_test.cc operators_test.cc dmia_test.cc dmia_repair_test.cc ais_test.cc ablation_test.cc
+dmiasim_test(clonal_test SOURCES antibody_test.cc walk_test.cc operators_test.cc dmia_test.cc dmia_repair_test.cc ais_test.cc ablation_test.cc
   DEPS dmiasim::planner_clonal dmiasim::planner_astar dmiasim::lattice dmiasim::cost dmiasim::core)
 # Eq. 4's clone counts pinned without ties, and the crossover and Step 6 parameters acting on the
 # search (tests/mutants: a bug in either is caught here).

@@ -51,7 +51,13 @@ TEST(Ablation, PopulationBeatsPopulationOneAtEqualEvaluations) {
       DmiaPlanner planner(params, seed);
       const PlanResult r = planner.solve(req);
       EXPECT_LE(r.evaluations, kEvaluations);
-      EXPECT_GE(r.evaluations, kEvaluations - 1);  // the evaluations, not g*, end both
+      // The evaluations, not g*, end both; or nothing could change any more (the detour left the
+      // danger area, where the danger mutation acts).
+      if (r.stop == "evaluation_cap") {
+        EXPECT_GE(r.evaluations, kEvaluations - 1) << p.name;
+      } else {
+        EXPECT_EQ(r.stop, "idle") << p.name;
+      }
       sum += r.best_f_per_generation.back() / p.f_star;
     }
     return sum / double(problems.size());

@@ -43,7 +43,14 @@ void expect_sound(const PlanResult& r, const Problem& p) {
     EXPECT_LE(r.best_f_per_generation[g], r.best_f_per_generation[g - 1]);  // elitist
   }
   EXPECT_EQ(r.radius_used, p.danger.radius);  // R fixed: the paper's rule, the default
-  EXPECT_GE(r.evaluations, 1 + r.generations);  // P^M, then at least one clone per generation
+  // P^M, then at least one clone in every generation that lowered the best (a generation in which
+  // no clone could change scores nothing; kIdleGenerations of them in a row end the run).
+  long improved = 0;
+  for (std::size_t g = 1; g < r.best_f_per_generation.size(); ++g) {
+    improved += r.best_f_per_generation[g] < r.best_f_per_generation[g - 1] ? 1 : 0;
+  }
+  EXPECT_GE(r.evaluations, 1 + improved);
+  EXPECT_NE(r.stop, "none");
   expect_no_search(r, p.name);
 }
 
@@ -83,11 +90,12 @@ TEST(Dmia, ReplanAroundABlockedMemoryCell) {
   std::printf("dmia replan: %d runs, %d infeasible, mean F/F* %.4f, median %.4f, max %.4f, mean evaluations %.0f\n",
               t.runs, t.infeasible, mean_of(t.ratios), testing_maps::median(t.ratios),
               *std::max_element(t.ratios.begin(), t.ratios.end()), double(t.evaluations) / t.runs);
-  // Measured over these 300 runs: 110 infeasible (all 50 of rooms4/rooms8 (0,0), whose 3 x 3 block
-  // sits between two rooms, so every detour leaves R = 4; the rest on random maps), mean F/F*
-  // 1.0734 and median 1.0548 over the feasible ones. The bounds leave about 20% of that margin.
-  EXPECT_LE(t.infeasible, 130);
-  EXPECT_LE(mean_of(t.ratios), 1.09);
+  // Measured over these 300 runs (the cut confined to the area, the stretch a walk that may leave
+  // it, one danger mutation per danger point): 0 infeasible (110 under the old `confine: area,
+  // stretch: line` rule, all 50 runs of rooms4/rooms8 (0,0) among them), mean F/F* 1.0831 and
+  // median 1.0548. The bounds leave about 20% of that margin above 1.
+  EXPECT_LE(t.infeasible, 6);
+  EXPECT_LE(mean_of(t.ratios), 1.10);
   EXPECT_LE(testing_maps::median(t.ratios), 1.07);
 }
 
@@ -122,10 +130,11 @@ TEST(Dmia, FirstPlanFromTheStraightLine) {
   std::printf("dmia first plan: %d runs, %d infeasible, mean F/F* %.4f, median %.4f\n", runs, infeasible,
               ratios.empty() ? 0.0 : mean_of(ratios), ratios.empty() ? 0.0 : testing_maps::median(ratios));
   ASSERT_FALSE(ratios.empty());
-  // Measured: 20 of 60 infeasible, mean F/F* 1.341, median 1.301 over the feasible ones (the
-  // hybrid: 0 infeasible, mean 1.016). Bounds with a margin of about a quarter of that.
-  EXPECT_LE(infeasible, 26);
-  EXPECT_LE(mean_of(ratios), 1.42);
+  // Measured: 0 of 60 infeasible, mean F/F* 1.358, median 1.314 (under the old area rule 20 of 60
+  // infeasible, mean 1.341 over the 40 feasible ones; the hybrid: 0 infeasible, mean 1.016).
+  // Bounds with a margin of about a quarter of that.
+  EXPECT_LE(infeasible, 3);
+  EXPECT_LE(mean_of(ratios), 1.45);
 }
 
 TEST(Dmia, TheFaithfulOperatorNeverRunsASearch) {
@@ -152,8 +161,75 @@ TEST(Dmia, TheFaithfulOperatorNeverRunsASearch) {
   EXPECT_GT(hybrid_searches, 0);
 }
 
-// A wall across the straight line y = 16, open only at y < 10: no detour fits in R = 4 (the via
-// cell stays within 3 cells of the wall's danger point), one fits in R = 8.
+// Two walls across a 60 x 60 map, their gaps at opposite ends (x = 20 open at the top, x = 40 at
+// the bottom): every path from (5, 30) to (55, 30) leaves the danger band of R = 4 around the
+// straight line by more than 20 cells.
+Problem two_walls() {
+  Problem p;
+  p.name = "two walls 60 x 60";
+  p.lat = Lattice(60, 60, 1.0);
+  for (int y = 0; y <= 51; ++y) p.lat.set_static({20, y}, true);
+  for (int y = 8; y < 60; ++y) p.lat.set_static({40, y}, true);
+  p.start = {5, 30};
+  p.goal = {55, 30};
+  p.danger.radius = DmiaParams{}.danger_radius;
+  return p;
+}
+
+TEST(Dmia, FirstPlansAroundWallsFarWiderThanTheDangerBandAreFeasible) {
+  // With the defaults (the cut confined to the danger area, the stretch an obstacle-avoiding
+  // walk that may leave it), from either initial path; no search, no fallback.
+  const Problem p = two_walls();
+  const PlanResult exact = plan_exact(p.lat, p.cost, p.start, p.goal);
+  ASSERT_TRUE(has_path(exact.status));
+  for (const InitialPath initial : {InitialPath::Line, InitialPath::Random}) {
+    int feasible = 0;
+    std::vector<double> ratios;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      DmiaParams params;
+      params.initial = initial;
+      DmiaPlanner planner(params, seed);
+      PlanRequest req = testing_maps::request_for(p);
+      req.memory = nullptr;
+      const PlanResult r = planner.solve(req);
+      expect_sound(r, p);
+      if (r.status != PlanStatus::Approximate) continue;
+      ++feasible;
+      EXPECT_EQ(r.reachability_checks, 0);
+      EXPECT_GE(r.first_feasible_generation, 0);
+      EXPECT_GT(r.walk_steps, 0);
+      ratios.push_back(r.cost.total / exact.cost.total);
+    }
+    std::printf("dmia first plan, two walls, initial %s: %d of 20 feasible, F/F* median %.4f\n", to_name(initial),
+                feasible, ratios.empty() ? 0.0 : testing_maps::median(ratios));
+    EXPECT_GE(feasible, 19) << to_name(initial);
+  }
+}
+
+TEST(Dmia, ConfinedToTheAreaTheTwoWallsAreNeverPassed) {
+  // The ablation (`confine: area`, `stretch: line`, the rule before): cells outside the danger
+  // area never change, and no path around the walls lies inside the band.
+  const Problem p = two_walls();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    DmiaParams params;
+    params.confine = DangerConfinement::Area;
+    params.stretch = StretchRule::Line;
+    DmiaPlanner planner(params, seed);
+    PlanRequest req = testing_maps::request_for(p);
+    req.memory = nullptr;
+    const PlanResult r = planner.solve(req);
+    EXPECT_EQ(r.status, PlanStatus::Infeasible);
+    EXPECT_EQ(r.reachability_checks, 1);  // the flood fill that told infeasible from no_path, counted
+    EXPECT_EQ(r.walk_steps, 0);
+    EXPECT_GT(r.violations, 0);
+    expect_no_search(r, "confined");
+  }
+}
+
+// A wall across the straight line y = 16, open only at y < 10. Under the ablation (`confine: area`,
+// `stretch: line`: every new cell inside the area) no detour fits in R = 4 (the via cell stays
+// within 3 cells of the wall's danger point), one fits in R = 8; with the defaults the walk gets
+// round it at R = 4.
 struct WallProblem {
   Lattice lat{40, 30, 1.0};
   CostModel m;
@@ -171,11 +247,38 @@ struct WallProblem {
   }
 };
 
-TEST(Dmia, NothingFeasibleIsInfeasibleNotAnExactPath) {
+// The ablation's parameters: the danger mutation confined to the area, joined by lattice lines.
+DmiaParams area_lines_dmia() {
+  DmiaParams p;
+  p.confine = DangerConfinement::Area;
+  p.stretch = StretchRule::Line;
+  return p;
+}
+AisParams lines_ais() {
+  AisParams p;
+  p.stretch = StretchRule::Line;
+  return p;
+}
+
+TEST(Dmia, WithTheDefaultsTheWallIsPassedAtR4) {
   const WallProblem w;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     DmiaPlanner dmia(DmiaParams{}, seed);
     AisPlanner ais(AisParams{}, seed);
+    for (const PlanResult& r : {dmia.solve(w.request()), ais.solve(w.request())}) {
+      ASSERT_EQ(r.status, PlanStatus::Approximate) << "seed " << seed;
+      EXPECT_EQ(check_path(w.m, w.lat, r.path), PathCheck::Ok);
+      EXPECT_EQ(r.radius_used, 4);
+      expect_no_search(r, "wall, defaults");
+    }
+  }
+}
+
+TEST(Dmia, NothingFeasibleIsInfeasibleNotAnExactPath) {
+  const WallProblem w;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    DmiaPlanner dmia(area_lines_dmia(), seed);
+    AisPlanner ais(lines_ais(), seed);
     for (const PlanResult& r : {dmia.solve(w.request()), ais.solve(w.request())}) {
       ASSERT_EQ(r.status, PlanStatus::Infeasible) << "seed " << seed;
       EXPECT_FALSE(has_path(r.status));
@@ -195,9 +298,9 @@ TEST(Dmia, TheExactFallbackOnlyWhenAskedAndCounted) {
   const WallProblem w;
   const PlanResult exact = plan_exact(w.lat, w.m, {2, 16}, {37, 16});
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    DmiaParams dp;
+    DmiaParams dp = area_lines_dmia();
     dp.fallback = ClonalFallback::Exact;
-    AisParams ap;
+    AisParams ap = lines_ais();
     ap.fallback = ClonalFallback::Exact;
     DmiaPlanner dmia(dp, seed);
     AisPlanner ais(ap, seed);
@@ -216,7 +319,7 @@ TEST(Dmia, FeasibilityWideningIsAnOptionThatWidens) {
   const WallProblem w;
   int feasible = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    DmiaParams dp;
+    DmiaParams dp = area_lines_dmia();
     dp.widen = RadiusWidening::Feasibility;
     DmiaPlanner dmia(dp, seed);
     const PlanResult r = dmia.solve(w.request());
@@ -303,10 +406,14 @@ TEST(Dmia, HonoursTheEvaluationCap) {
       for (const PlanResult& r : {dmia.solve(req), ais.solve(req)}) {
         EXPECT_LE(r.evaluations, cap) << p.name;
         // Checked before every antibody: the cap is used up to the last one or two (a crossover
-        // scores two children, so it is skipped when only one evaluation is left).
-        if (cap >= 60) {
-          EXPECT_GE(r.evaluations, cap - 1) << p.name;
+        // scores two children, so it is skipped when only one evaluation is left), unless the
+        // run ended first on the generation cap or on kIdleGenerations generations in a row in
+        // which no clone changed.
+        if (cap >= 60 && r.stop == "evaluation_cap") EXPECT_GE(r.evaluations, cap - 1) << p.name;
+        if (cap >= 60 && r.stop != "evaluation_cap") {
+          EXPECT_TRUE(r.stop == "generation_cap" || r.stop == "idle") << p.name << ": " << r.stop;
         }
+        if (cap <= 7) EXPECT_TRUE(r.stop == "evaluation_cap" || r.stop == "none") << p.name << ": " << r.stop;
         if (cap == 1) {
           EXPECT_EQ(r.generations, 0);  // only P^M was scored
         }
@@ -327,7 +434,12 @@ TEST(Dmia, CountsEveryAntibodyScored) {
     DmiaPlanner dmia(dp, 4);
     const PlanResult r = dmia.solve(testing_maps::request_for(p));
     EXPECT_LE(r.evaluations, 1 + r.generations) << p.name;
-    EXPECT_GE(r.evaluations, 1 + r.generations / 2) << p.name;
+    // Every generation that lowered the best scored at least its one clone.
+    long improved = 0;
+    for (std::size_t g = 1; g < r.best_f_per_generation.size(); ++g) {
+      improved += r.best_f_per_generation[g] < r.best_f_per_generation[g - 1] ? 1 : 0;
+    }
+    EXPECT_GE(r.evaluations, 1 + improved) << p.name;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <numeric>
 #include <set>
@@ -55,9 +56,14 @@ TEST(DangerArea, StrictSquareOfDefinition3) {
   EXPECT_FALSE(area.contains({10, 13}));
 }
 
+// The ablation's rule: every replaced and every new cell inside the area, joined by lines.
+constexpr StochasticRule kAreaLines{true, false};
+// The default: only the cut confined, the stretch an obstacle-avoiding walk.
+constexpr StochasticRule kCutWalk{false, true};
+
 bool mutate(Operators& ops, MutationOperator op, Antibody& ab, MutationScope scope, int radius,
-            const DangerArea& area, ScoreContext& sc, Rng& rng) {
-  return op == MutationOperator::Stochastic ? ops.mutate_stochastic(ab, scope, radius, area, sc, rng)
+            const DangerArea& area, ScoreContext& sc, Rng& rng, const StochasticRule& rule = kAreaLines) {
+  return op == MutationOperator::Stochastic ? ops.mutate_stochastic(ab, scope, radius, area, sc, rng, rule)
                                             : ops.mutate_repair(ab, scope, radius, area, sc, rng);
 }
 
@@ -66,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(BothOperators, Mutation,
                          ::testing::Values(MutationOperator::Stochastic, MutationOperator::Repair),
                          [](const auto& test_param) { return std::string(to_name(test_param.param)); });
 
-TEST_P(Mutation, NeverChangesCellsOutsideTheDangerAreaNorDoesCrossover) {
+TEST_P(Mutation, ConfinedToTheAreaNeverChangesCellsOutsideItNorDoesCrossover) {
   const MutationOperator op = GetParam();
   for (const Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
     const Lattice lat = blocked_room();
@@ -120,7 +126,7 @@ TEST_P(Mutation, NeverChangesCellsOutsideTheDangerAreaNorDoesCrossover) {
       Antibody other = memory;
       for (int rep = 0; rep < 3; ++rep) mutate(ops, op, other, MutationScope::DangerArea, 4, area, sc, rng);
       Antibody x = ab;
-      if (ops.crossover(x, other, MutationScope::DangerArea, area, sc, rng)) {
+      if (ops.crossover(x, other, MutationScope::DangerArea, area, sc, rng, true)) {
         ASSERT_TRUE(valid_shape(x.path, conn));
         ASSERT_TRUE(valid_shape(other.path, conn));
         ASSERT_EQ(outside(x.path, area), kept) << "seed " << seed;
@@ -190,11 +196,92 @@ TEST(StochasticMutation, ViaCellAndLinesOnly) {
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
     Rng rng(seed, "test.local");
     Antibody ab = memory;
-    if (!ops.mutate_stochastic(ab, MutationScope::WholePath, 2, none, sc, rng)) continue;
+    if (!ops.mutate_stochastic(ab, MutationScope::WholePath, 2, none, sc, rng, kAreaLines)) continue;
     for (const Cell c : ab.path) EXPECT_LE(std::abs(c.y - 4), 1) << "seed " << seed;
     EXPECT_LE(ab.path.size(), memory.path.size() + 2);
   }
   EXPECT_EQ(ops.searches_run(), 0);
+}
+
+// A 40 x 30 room with a wall across x = 20 from y = 0 to y = 26 (a gap at y = 27..29): far wider
+// than the danger band of R = 4 around the straight line y = 5.
+Lattice wide_wall_room() {
+  Lattice lat(40, 30, 1.0);
+  for (int y = 0; y <= 26; ++y) lat.set_static({20, y}, true);
+  return lat;
+}
+
+TEST(StochasticMutation, TheCutIsTheDangerAreasTheStretchWalksAroundWhatIsWiderThanTheArea) {
+  // Definition 4 confines where the mutation appears: j is an occupied cell in the area and the
+  // cut points lie in [j - R, j + R]; the new stretch (walks through a via cell in the square
+  // around p_j) may leave the area. One mutation of the straight line clears the wall.
+  for (const Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
+    const Lattice lat = wide_wall_room();
+    CostModel m;
+    m.connectivity = conn;
+    ScoreContext sc;
+    sc.reset(lat, m, 1000.0);
+    Antibody memory;
+    memory.path = straight_line({2, 5}, {37, 5}, conn);
+    sc.score(memory);
+    ASSERT_EQ(memory.violations, 1);
+    const std::vector<Cell> points = {{20, 5}};
+    DangerArea area;
+    area.build(lat, points, 4);
+    Operators ops;
+    int feasible = 0, left_area = 0;
+    for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+      Rng rng(seed, "test.cut");
+      Antibody ab = memory;
+      const long evals = sc.evaluations();
+      if (!ops.mutate_stochastic(ab, MutationScope::DangerArea, 4, area, sc, rng, kCutWalk)) continue;
+      EXPECT_EQ(sc.evaluations(), evals + 1);
+      ASSERT_TRUE(valid_shape(ab.path, conn));
+      ASSERT_EQ(ab.path.front(), memory.path.front());
+      ASSERT_EQ(ab.path.back(), memory.path.back());
+      Antibody full = ab;
+      sc.score(full);
+      ASSERT_NEAR(ab.f, full.f, 1e-6);
+      ASSERT_EQ(ab.violations, full.violations);
+      // The change starts inside [j - R, j + R] of the only danger index j = 18 (cell (20, 5)).
+      std::size_t first = 0;
+      while (first < ab.path.size() && ab.path[first] == memory.path[first]) ++first;
+      EXPECT_GE(first, 18u - 4u);
+      EXPECT_LE(first, 18u);
+      if (ab.feasible()) ++feasible;
+      if (std::any_of(ab.path.begin(), ab.path.end(), [&](Cell c) { return !area.contains(c) && c.y > 9; })) {
+        ++left_area;
+      }
+    }
+    EXPECT_GE(feasible, 90) << (conn == Connectivity::Eight ? "8" : "4");  // the walk finds the gap
+    EXPECT_GE(left_area, 90);  // through the gap at y >= 27, far outside the area
+    EXPECT_EQ(ops.searches_run(), 0);
+    EXPECT_GT(ops.walk_steps(), 0);
+  }
+}
+
+TEST(StochasticMutation, ConfinedToTheAreaTheWideWallCannotBePassed) {
+  // The ablation: with every new cell inside the area no antibody of the wide-wall room is feasible.
+  const Lattice lat = wide_wall_room();
+  CostModel m;
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  Antibody memory;
+  memory.path = straight_line({2, 5}, {37, 5}, Connectivity::Eight);
+  sc.score(memory);
+  const std::vector<Cell> points = {{20, 5}};
+  DangerArea area;
+  area.build(lat, points, 4);
+  Operators ops;
+  for (const StochasticRule rule : {kAreaLines, StochasticRule{true, true}}) {
+    for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+      Rng rng(seed, "test.area");
+      Antibody ab = memory;
+      for (int rep = 0; rep < 10; ++rep) ops.mutate_stochastic(ab, MutationScope::DangerArea, 4, area, sc, rng, rule);
+      EXPECT_FALSE(ab.feasible());
+      EXPECT_EQ(outside(ab.path, area), outside(memory.path, area));
+    }
+  }
 }
 
 TEST(SpliceArea, TheHybridsSeedIsTheBestDetourInsideTheArea) {
@@ -258,7 +345,7 @@ TEST(Crossover, SwapsTailsAndStaysAPath) {
   none.build(lat, {}, 1);
   Operators ops;
   Rng rng(3, "test.crossover");
-  ASSERT_TRUE(ops.crossover(x, y, MutationScope::WholePath, none, sc, rng));
+  ASSERT_TRUE(ops.crossover(x, y, MutationScope::WholePath, none, sc, rng, false));
   // The only shared interior cell with different successors is (3,3).
   EXPECT_EQ(x.path, (Path{{0, 0}, {1, 1}, {2, 2}, {3, 3}, {3, 4}, {4, 5}, {5, 5}, {6, 5}, {7, 5}}));
   EXPECT_EQ(y.path, (Path{{0, 0}, {1, 0}, {2, 1}, {3, 2}, {3, 3}, {4, 3}, {5, 3}, {6, 4}, {7, 5}}));
@@ -267,7 +354,8 @@ TEST(Crossover, SwapsTailsAndStaysAPath) {
   DangerArea far;
   const std::vector<Cell> pts = {{10, 10}};
   far.build(lat, pts, 2);
-  EXPECT_FALSE(ops.crossover(x, y, MutationScope::DangerArea, far, sc, rng));
+  EXPECT_FALSE(ops.crossover(x, y, MutationScope::DangerArea, far, sc, rng, false));
+  EXPECT_FALSE(ops.crossover(x, y, MutationScope::DangerArea, far, sc, rng, true));
 }
 
 TEST(CloneCounts, Eq4SumsToQ) {
