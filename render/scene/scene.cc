@@ -354,6 +354,7 @@ std::vector<LegendEntry> legend_entries(const Snapshot& snap, const Palette& pal
       {Swatch::Square, pal.start, "start"},
       {Swatch::Square, pal.goal, "goal"},
   };
+  if (!snap.held.empty()) e.push_back({Swatch::Dashed, pal.held_path, "infeasible best (kept, not driven)"});
   if (snap.sensor_range_m > 0.0) {
     e.push_back({Swatch::Ring, pal.sensor, "sensor range"});
     e.push_back({Swatch::Square, with_alpha(pal.unseen_cell, 140), "unseen obstacle"});
@@ -484,6 +485,10 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
   } else {
     b.polyline(b.centres(snap.path), std::max(2.0f, 0.3f * cell_px), false, pal.path, Layer::NewPath);
   }
+
+  // The kept infeasible antibody (the next event's memory cell; the robot holds): dashed, bold.
+  b.dashed(b.centres(snap.held), std::max(2.0f, 0.25f * cell_px), std::max(4.0f, 0.6f * cell_px),
+           std::max(3.0f, 0.35f * cell_px), pal.held_path, Layer::NewPath);
 
   // Danger points (the path cells found occupied), fading with the area.
   for (Cell p : snap.danger.points) {

@@ -89,6 +89,7 @@ struct Palette {
   Rgba danger_area{230, 30, 30, 56};        ///< Definition 3's square, translucent
   Rgba danger_point{200, 0, 0, 255};
   Rgba old_path{150, 172, 222, 255};        ///< faded, dashed
+  Rgba held_path{235, 120, 20, 255};        ///< the kept infeasible antibody: dashed, never driven
   Rgba path{20, 80, 220, 255};
   Rgba trail{110, 200, 200, 255};
   Rgba robot{0, 150, 150, 255};

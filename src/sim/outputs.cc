@@ -234,6 +234,8 @@ nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) 
   j["danger_points"] = cells_json(ev.danger.points);
   j["danger_path_indices"] = ev.danger.path_indices;
   j["danger_radius"] = ev.danger.radius;
+  // Whether the event started from the last event's infeasible best (kept, never driven).
+  j["memory_infeasible"] = ev.memory_infeasible;
   j["planner"] = ev.planner;
   j["status"] = std::string(to_string(r.status));
   j["wall_ms"] = r.wall_ms;
@@ -244,8 +246,15 @@ nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) 
   j["global_fallback"] = r.global_fallback;
   j["local_searches"] = r.local_searches;
   j["exact_searches"] = r.exact_searches;
+  j["walk_steps"] = r.walk_steps;
+  j["reachability_checks"] = r.reachability_checks;
+  j["first_feasible_generation"] = r.first_feasible_generation;
+  j["stop"] = r.stop;
   j["best_f_per_generation"] = r.best_f_per_generation;
   j["path"] = cells_json(has_path(r.status) ? r.path : Path{});
+  // An infeasible answer is never driven; its antibody (the next event's memory cell) is kept.
+  j["infeasible_path"] = cells_json(r.status == PlanStatus::Infeasible ? r.path : Path{});
+  j["violations"] = r.violations;
   j["cost"] = cost_json(r.cost);
   j["lattice"] = lattice_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(lattice_file);
   return j;
@@ -305,6 +314,8 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   j["fallbacks"] = s.fallbacks;
   j["infeasible_events"] = s.infeasible_events;
   j["searches"] = {{"local", s.local_searches}, {"exact", s.exact_searches}};
+  j["walk_steps"] = s.walk_steps;
+  j["reachability_checks"] = s.reachability_checks;
   j["evaluations"] = {{"total", s.evaluations}, {"median_per_event", median}};
   if (s.outcome == Outcome::PlannerError) j["error"] = s.error;  // only then: other summaries unchanged
   return j;

@@ -20,6 +20,7 @@ std::string_view to_string(Outcome o) {
     case Outcome::Interrupted: return "interrupted";
     case Outcome::Error: return "error";
     case Outcome::PlannerError: return "planner_error";
+    case Outcome::Infeasible: return "infeasible";
   }
   return "?";
 }
@@ -171,7 +172,13 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   ev.trigger = trigger;
   ev.planner = std::string(planner_->name());
   ev.start = start;
-  if (!s.memory.empty()) ev.old_path = remaining_from(start);
+  if (!s.memory.empty()) {
+    ev.old_path = remaining_from(start);
+  } else if (!s.held.empty()) {
+    ev.old_path = s.held;  // Step 5: the last event's best antibody, though it was infeasible
+  }
+  const bool memory_infeasible = s.memory.empty() && !s.held.empty();
+  ev.memory_infeasible = memory_infeasible;
   ev.danger = danger;
 
   PlanRequest req;
@@ -180,6 +187,7 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   req.start = start;
   req.goal = model_.spec.robot.goal;
   req.memory = &ev.old_path;
+  req.memory_infeasible = memory_infeasible;
   req.danger = std::move(danger);
   req.termination = termination();
   req.step = s.step;
@@ -191,6 +199,8 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   s.infeasible_events += ev.result.status == PlanStatus::Infeasible ? 1 : 0;
   s.evaluations += ev.result.evaluations;
   s.local_searches += ev.result.local_searches;
+  s.walk_steps += ev.result.walk_steps;
+  s.reachability_checks += ev.result.reachability_checks;
   s.exact_searches += ev.result.exact_searches;
   s.plan_evaluations.push_back(ev.result.evaluations);
   if (trigger != Trigger::Initial) ++s.replans;
@@ -200,6 +210,7 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   const bool at_start_centre = (s.robot_m - lat.centre(start)).squaredNorm() < 1e-18;
   if (has_path(ev.result.status) && !ev.result.path.empty() && ev.result.path.front() == start) {
     s.memory = ev.result.path;
+    s.held.clear();
     s.path_index = 0;
     s.last_plan_ok = true;
     // Mid-cell: on to the centre of the cell ahead, or (it was occupied) back to the last one.
@@ -207,6 +218,11 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
     s.heading = start;
   } else {
     s.memory.clear();  // no path: the robot waits where it is (trigger "blocked" next step)
+    // An infeasible best antibody is kept for the next event (never driven); anything else is not.
+    s.held.clear();
+    if (ev.result.status == PlanStatus::Infeasible && !ev.result.path.empty() && ev.result.path.front() == start) {
+      s.held = ev.result.path;
+    }
     s.path_index = 0;
     s.last_plan_ok = false;
     s.approaching = false;
@@ -403,6 +419,12 @@ void Simulation::add_trail_point(const Vec2& p_m) {
   s.trail_m.push_back(p_m);
 }
 
+Outcome Simulation::timeout_outcome() const {
+  const SimState& s = state_;
+  if (s.last_plan_ok) return Outcome::Timeout;
+  return s.last_status == PlanStatus::Infeasible ? Outcome::Infeasible : Outcome::NoPath;
+}
+
 void Simulation::start() {
   SimState& s = state_;
   rasterise(true);
@@ -417,9 +439,7 @@ void Simulation::start() {
   }
   plan(Trigger::Initial, {});  // Step 0 / Step 1: the first memory cell
   if (s.last_plan_ok && s.memory.size() == 1) s.outcome = Outcome::Reached;
-  if (s.outcome == Outcome::Running && model_.spec.max_steps <= 0) {
-    s.outcome = s.last_plan_ok ? Outcome::Timeout : Outcome::NoPath;
-  }
+  if (s.outcome == Outcome::Running && model_.spec.max_steps <= 0) s.outcome = timeout_outcome();
   if (observer_ != nullptr) observer_->on_step(*this);
 }
 
@@ -473,9 +493,7 @@ bool Simulation::step() {
   if (s.outcome == Outcome::Running && s.last_plan_ok && s.memory.size() == 1 && s.robot_m == s.lattice.centre(goal)) {
     s.outcome = Outcome::Reached;
   }
-  if (s.outcome == Outcome::Running && k >= model_.spec.max_steps) {
-    s.outcome = s.last_plan_ok ? Outcome::Timeout : Outcome::NoPath;
-  }
+  if (s.outcome == Outcome::Running && k >= model_.spec.max_steps) s.outcome = timeout_outcome();
   if (observer_ != nullptr) observer_->on_step(*this);
   return !done();
 }
@@ -547,6 +565,7 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
   if (!s.memory.empty()) {
     snap.path.assign(s.memory.begin() + static_cast<std::ptrdiff_t>(s.path_index), s.memory.end());
   }
+  snap.held = s.held;
   // The latest event (this one on an event frame) stays in step frames until the next one.
   const PlanEvent* last = event != nullptr ? event : last_event();
   snap.weights = model_.spec.cost.weights;

@@ -61,7 +61,10 @@ namespace dmiasim {
 /// Error: the physics produced a non-finite body state; SimState::outcome_reason names it.
 /// PlannerError: the planner threw PlannerError (planner/factory.h), e.g. a Python planner raised;
 /// the run ended there and SimState::error holds the text.
-enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted, Error, PlannerError };
+/// Infeasible: max_steps ran out while the robot held on the planner's infeasible answers (a
+/// path existed, the last plan found none that it could drive), told apart from Timeout (it was
+/// driving) and NoPath (no path existed).
+enum class Outcome { Running, Reached, Timeout, NoPath, Interrupted, Error, PlannerError, Infeasible };
 std::string_view to_string(Outcome o);
 
 enum class Trigger { Initial, Danger, Blocked };
@@ -82,6 +85,8 @@ struct PlanEvent {
   std::string planner;
   Cell start;
   Path old_path;      ///< the remaining memory cell before the event, from `start`
+  /// old_path is the last event's infeasible best (held, never driven), not a driven path.
+  bool memory_infeasible = false;
   PlanResult result;  ///< wall_ms filled in
 };
 
@@ -118,6 +123,10 @@ struct SimState {
   std::vector<std::vector<int>> body_cells;  ///< per obstacle: the lattice cells it overlaps now
 
   Path memory;            ///< P^M, the memory cell (empty while no path is known)
+  /// The last event's best answer when it was infeasible (from that event's start): never driven,
+  /// it is the next event's memory cell (request.memory_infeasible) and is drawn apart. Cleared
+  /// when a path is adopted.
+  Path held;
   /// memory[path_index] is the first cell of the remaining memory cell: the robot's cell, or
   /// (approaching) the cell it drives to the centre of first.
   std::size_t path_index = 0;
@@ -157,6 +166,8 @@ struct SimState {
   long infeasible_events = 0;  ///< events answered with PlanStatus::Infeasible
   long evaluations = 0;        ///< affinity evaluations over all events
   long local_searches = 0;     ///< PlanResult::local_searches over all events
+  long walk_steps = 0;         ///< PlanResult::walk_steps over all events
+  long reachability_checks = 0;  ///< PlanResult::reachability_checks over all events
   long exact_searches = 0;     ///< PlanResult::exact_searches over all events (fallbacks, seeds)
   std::vector<long> plan_evaluations;  ///< per event (8 bytes each, like plan_wall_ms)
   std::vector<Vec2> trail_m;  ///< bounded, see kTrailMaxPoints
@@ -221,6 +232,9 @@ class Simulation {
   void refresh_perceived();
   bool perceivable(int cell_index) const;
   void plan(Trigger trigger, DangerInfo danger);
+  /// The outcome of a run whose max_steps ran out: Timeout while driving, Infeasible while holding
+  /// on an infeasible answer, NoPath while holding for lack of any path.
+  Outcome timeout_outcome() const;
   /// Where a replan would start now (see the header comment) and the remaining memory cell
   /// from there.
   Cell replan_start() const;

@@ -45,6 +45,9 @@ struct Snapshot {
   /// video shows every danger signal: the memory cell before it, its danger points and radius.
   Path old_path;  ///< the memory cell before the latest event (empty if none)
   Path path;      ///< the current memory cell
+  /// The last event's infeasible best antibody, kept as the next event's memory cell and never
+  /// driven (empty unless the robot holds on an infeasible answer): drawn apart from `path`.
+  Path held;
   DangerInfo danger;
   long event_step = -1;     ///< step of the latest event (-1: none yet)
   long event_age_steps = 0; ///< steps since it (0 on its own frame): step frames fade it out

@@ -22,8 +22,10 @@ namespace fs = std::filesystem;
 using testing_subprocess::Result;
 
 // A 24 x 16 room; a wall at x = 12 from y = 5 up crosses the straight line y = 10. With R = 2 the
-// first plan's danger area is the band y = 9..11 along the line, so no detour fits (the gap is
-// at y < 5): DMIA-PP finds nothing feasible at every event.
+// first plan's danger area is the band y = 9..11 along the line, so no detour fits inside it (the
+// gap is at y < 5): under the ablation `confine: area` (cells outside the area never change) with
+// lattice-line stretches, DMIA-PP finds nothing feasible at every event. With the defaults the
+// detour may leave the area.
 constexpr const char* kWallScenario = R"(name: clonal-wall
 seed: 1
 dt_s: 0.1
@@ -50,7 +52,7 @@ map:
 robot: {start: [2, 10], goal: [21, 10]}
 planner:
   algorithm: dmia
-  dmia: {danger_radius: 2}
+  dmia: {danger_radius: 2, confine: area, stretch: line}
 output: {frames: none}
 )";
 
@@ -101,15 +103,76 @@ TEST_F(ClonalRun, InfeasibleEventsHoldTheRobotAndAskAgain) {
     }
   }
   const nlohmann::json s = summary("dmia");
-  // The run ends at max_steps without moving (the simulation names that outcome; today no_path,
-  // as for any run whose last plan had no path).
-  EXPECT_NE(s["outcome"], "reached");
+  // The run ends at max_steps without moving, on infeasible answers while a path exists: its own
+  // outcome, neither timeout (driving) nor no_path (none exists).
+  EXPECT_EQ(s["outcome"], "infeasible");
+  EXPECT_EQ(s["reachability_checks"], static_cast<long>(ev.size()));  // one flood fill per event, counted
   EXPECT_EQ(s["steps"], 6);
   EXPECT_EQ(s["executed"]["distance"], 0.0);
   // The effective scenario names the operator, the fallback and the widening.
   EXPECT_EQ(s["scenario"]["planner"]["dmia"]["mutation"], "stochastic");
   EXPECT_EQ(s["scenario"]["planner"]["dmia"]["fallback"], "none");
   EXPECT_EQ(s["scenario"]["planner"]["dmia"]["widen"], "none");
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["confine"], "area");
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["stretch"], "line");
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["memory"], "keep");
+  EXPECT_EQ(s["scenario"]["planner"]["dmia"]["initial"], "line");
+}
+
+TEST_F(ClonalRun, TheInfeasibleBestIsTheNextEventsMemoryCell) {
+  // Step 5: the best antibody "will become a new memory cell", feasible or not. Each event after
+  // the first starts from the last one's infeasible best (recorded with its violations), so on an
+  // unchanging map its first generation is at least as good as where the last event ended.
+  const Result r = run("keep", {"--max-steps", "4"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<nlohmann::json> ev = events("keep");
+  ASSERT_EQ(ev.size(), 5u);
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    ASSERT_EQ(ev[i]["status"], "infeasible");
+    EXPECT_FALSE(ev[i]["infeasible_path"].empty()) << i;
+    EXPECT_GE(ev[i]["violations"].get<int>(), 1) << i;
+    EXPECT_EQ(ev[i]["memory_infeasible"], i > 0) << i;
+    if (i == 0) continue;
+    const std::vector<double> before = ev[i - 1]["best_f_per_generation"], now = ev[i]["best_f_per_generation"];
+    ASSERT_FALSE(before.empty());
+    ASSERT_FALSE(now.empty());
+    EXPECT_LE(now.front(), before.back()) << i;
+  }
+  // The ablation `memory: reset` starts every event from the straight line again.
+  const Result reset = run("reset", {"--max-steps", "4", "--set", "planner.dmia.memory=reset"});
+  ASSERT_EQ(reset.code, 0) << reset.err;
+  const std::vector<nlohmann::json> rv = events("reset");
+  ASSERT_EQ(rv.size(), 5u);
+  for (std::size_t i = 1; i < rv.size(); ++i) {
+    EXPECT_EQ(rv[i]["memory_infeasible"], true) << i;  // it was offered, and forgotten
+    const std::vector<double> now = rv[i]["best_f_per_generation"];
+    ASSERT_FALSE(now.empty());
+    // From the line again, its first generation is no better than one from the kept antibody.
+    EXPECT_GE(now.front(), ev[i]["best_f_per_generation"].front().get<double>() - 1e-9) << i;
+  }
+  EXPECT_EQ(summary("reset")["scenario"]["planner"]["dmia"]["memory"], "reset");
+}
+
+TEST_F(ClonalRun, WithTheDefaultsTheDetourMayLeaveTheDangerArea) {
+  // The same wall under DMIA-PP's defaults (the cut confined to the danger area, the stretch an
+  // obstacle-avoiding walk): the robot gets round it, without a search or a fallback.
+  const Result r = run("default", {"--set", "planner.dmia.confine=cut", "--set", "planner.dmia.stretch=walk",
+                                   "--max-steps", "200"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = summary("default");
+  EXPECT_EQ(s["outcome"], "reached");
+  EXPECT_EQ(s["searches"]["local"], 0);
+  EXPECT_EQ(s["searches"]["exact"], 0);
+  EXPECT_EQ(s["fallbacks"], 0);
+  EXPECT_GT(s["walk_steps"].get<long>(), 0);
+  const std::vector<nlohmann::json> ev = events("default");
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0]["status"], "approximate");
+  // The first plan's path goes below the wall's end at y = 4, outside the band y = 9..11.
+  bool below = false;
+  for (const auto& c : ev[0]["path"]) below = below || c[1].get<int>() < 5;
+  EXPECT_TRUE(below);
+  EXPECT_GE(ev[0]["first_feasible_generation"].get<int>(), 1);  // the line itself crosses the wall
 }
 
 TEST_F(ClonalRun, TheExactFallbackOnlyWhenTheScenarioAsks) {
@@ -157,7 +220,8 @@ TEST_F(ClonalRun, BadPlannerKeysAreErrorsThatNameTheKey) {
   {
     // In the file: the error names file:line:col.
     std::string text = kWallScenario;
-    text.replace(text.find("dmia: {danger_radius: 2}"), 24, "dmia: {danger_radius: 2, widen: wider}");
+    const std::string from = "dmia: {danger_radius: 2, confine: area, stretch: line}";
+    text.replace(text.find(from), from.size(), "dmia: {danger_radius: 2, widen: wider}");
     std::ofstream(dir_ / "wall.yaml") << text;
     const Result r = run("bad3", {});
     EXPECT_EQ(r.code, 2);
