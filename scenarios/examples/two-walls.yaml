@@ -76,3 +76,13 @@ planner:
   algorithm: dmia
   dmia: {danger_radius: 4, widen: none}
 output: {frames: events}
+# Margins measured over seeds 1-20 on 2026-12-23 (dmia defaults): 20 of 20 reached, F 132..352
+# (A*: 104), 125..247 steps, no replan, no infeasible event, no collision.
+expect:
+  outcome: reached
+  collisions_max: 0
+  replans_max: 0
+  infeasible_max: 0
+  fallbacks_max: 0
+  f_max: 420
+  steps_max: 290
