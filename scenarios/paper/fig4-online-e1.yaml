@@ -41,23 +41,26 @@ obstacles:
     type: static
     shape: {polygon: [[20, 9], [26, 10], [23, 14]]}
 robot: {start: [1, 1], goal: [28, 28]}
-# The paper gives no R for this figure. With R = 4 fixed, the danger area of the first plan (a band
-# of R - 1 cells either side of the straight line P_0^M) cannot get around the obstacles: measured
-# 0 of 20 seeds reach the goal (every event infeasible). `widen: feasibility` doubles R only while
-# no antibody is feasible (AIS-PP gets the same rule); docs/reproductions.md.
+# The paper gives no R for this figure: R = 4 (the default) fixed, as the paper fixes R per run.
+# Under the old reading of Definition 4 (cells outside the danger area never change) no seed
+# reached the goal with R = 4 and these files widened R (`widen: feasibility`); with the cut
+# confined and the stretch free to leave the area (the default) no widening is needed, and
+# neither planner widens (docs/reproductions.md).
 planner:
   algorithm: dmia
-  dmia: {widen: feasibility}
-  ais: {widen: feasibility}   # the same rule for the baseline
+  dmia: {widen: none}
+  ais: {widen: none}
 output: {frames: events}
 # Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
-# 2026-12-17: F 50..70, 45..52 steps, 3 danger replans every seed, no collision.
+# 2026-12-23 (the cut confined to the danger area, walks that may leave it, memory kept): F
+# 48..57, 45..47 steps, 3 danger replans every seed, no infeasible event, no collision.
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 3
   replans_max: 5
   danger_replans_min: 3
-  f_max: 74
-  steps_max: 57
+  f_max: 63
+  steps_max: 52
   fallbacks_max: 0
+  infeasible_max: 0

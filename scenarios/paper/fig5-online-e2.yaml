@@ -42,23 +42,27 @@ obstacles:
     type: static  # a long block with a lip on the left: the robot climbs the corridor x = 1
     shape: {polygon: [[0, 0], [26, 0], [26, 7], [2, 7], [2, 1], [1, 1], [1, 9], [0, 9]]}
 robot: {start: [1, 1], goal: [27, 2]}
-# The paper gives no R for this figure. With R = 4 fixed, the danger area of the first plan (a band
-# of R - 1 cells either side of the straight line P_0^M) cannot get around the obstacles: measured
-# 0 of 20 seeds reach the goal (every event infeasible). `widen: feasibility` doubles R only while
-# no antibody is feasible (AIS-PP gets the same rule); docs/reproductions.md.
+# The paper gives no R for this figure: R = 4 (the default) fixed, as the paper fixes R per run.
+# Under the old reading of Definition 4 (cells outside the danger area never change) no seed
+# reached the goal with R = 4 and these files widened R (`widen: feasibility`); with the cut
+# confined and the stretch free to leave the area (the default) no widening is needed, and
+# neither planner widens (docs/reproductions.md).
 planner:
   algorithm: dmia
-  dmia: {widen: feasibility}
-  ais: {widen: feasibility}   # the same rule for the baseline
+  dmia: {widen: none}
+  ais: {widen: none}
 output: {frames: events}
 # Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
-# 2026-12-17: F 66..79, 52..73 steps, 3 danger replans every seed and up to 22 blocked ones (infeasible events), no collision.
+# 2026-12-23 (the cut confined to the danger area, walks that may leave it, memory kept): F
+# 64..104, 50..80 steps, 2..3 danger replans (the detour taken decides whether the third jump
+# lands on the path), no infeasible event, no collision.
 expect:
   outcome: reached
   collisions_max: 0
-  replans_min: 3
-  replans_max: 30
-  danger_replans_min: 3
-  f_max: 83
-  steps_max: 80
+  replans_min: 2
+  replans_max: 6
+  danger_replans_min: 2
+  f_max: 112
+  steps_max: 88
   fallbacks_max: 0
+  infeasible_max: 0

@@ -46,13 +46,16 @@ planner:
   dmia: {danger_radius: 16, widen: none}
 output: {frames: events}
 # Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
-# 2026-12-17: R = 16 fixed: F 48..71, 45..61 steps, 2..5 replans (2..3 danger), no collision. With R = 4 fixed: 0 of 20 reach the goal.
+# 2026-12-23 (the cut confined to the danger area, walks that may leave it, memory kept): R = 16
+# fixed: F 47..54, 45 steps, 3 danger replans, no infeasible event, no collision (R = 4 fixed, the
+# defaults: 20 of 20 reach, see docs/reproductions.md).
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 2
-  replans_max: 7
+  replans_max: 5
   danger_replans_min: 2
-  f_max: 75
-  steps_max: 66
+  f_max: 59
+  steps_max: 50
   fallbacks_max: 0
+  infeasible_max: 0

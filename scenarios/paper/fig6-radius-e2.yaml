@@ -47,13 +47,15 @@ planner:
   dmia: {danger_radius: 16, widen: none}
 output: {frames: events}
 # Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
-# 2026-12-17: R = 16 fixed: F 71..80, 54..66 steps, 2..15 replans (2..3 danger), no collision. With R = 4 fixed: 0 of 20 reach the goal.
+# 2026-12-23 (the cut confined to the danger area, walks that may leave it, memory kept): R = 16
+# fixed: F 61..65, 51..56 steps, 2..3 danger replans, no infeasible event, no collision.
 expect:
   outcome: reached
   collisions_max: 0
   replans_min: 2
-  replans_max: 18
+  replans_max: 6
   danger_replans_min: 2
-  f_max: 84
-  steps_max: 72
+  f_max: 71
+  steps_max: 62
   fallbacks_max: 0
+  infeasible_max: 0

@@ -70,12 +70,14 @@ obstacles:
 robot: {start: [0, 0], goal: [31, 31], speed_mps: 2.0}
 planner: {algorithm: dmia}
 output: {frames: events}
-# Margins for dmia (the paper-faithful stochastic DMIA-PP), measured over seeds 1-20 on 2026-12-17
-# after the no-reversing rule: reached 20 of 20, F 55..103, <= 2 collisions (crawlers walk into the
-# robot), 250..351 steps, 0 fallbacks, 0..24 danger replans (mean 7.9).
+# Margins for the randomised planner (dmia as written here), measured over seeds 1-20 on
+# 2026-12-23 (the cut confined to the danger area, walks that may leave it, memory kept): reached
+# 20 of 20, F 51..129, <= 5 collisions (crawlers walk into the robot), 240..537 steps, 0
+# fallbacks, no infeasible event, 0..20 danger replans.
 expect:
   outcome: reached
-  collisions_max: 3
-  f_max: 108
-  steps_max: 380
+  collisions_max: 6
+  f_max: 140
+  steps_max: 580
   fallbacks_max: 0
+  infeasible_max: 0

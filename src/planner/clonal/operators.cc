@@ -462,10 +462,12 @@ bool Operators::mutate_stochastic(Antibody& ab, MutationScope scope, int radius,
   if (b <= a) return false;
   // A random free via cell in the square |x - x_j| < R, |y - y_j| < R around p_j (Definition 3's
   // square; confined to the area: also inside it). A few draws; none free: no mutation.
+  // With walks, half the mutations go direct (the via cell is path[a] itself): the stretch is then
+  // the one walk path[a] -> path[b], which straightens what a via cell would bend.
   const Cell cj = p[j];
   const int reach = r - 1;
-  Cell via{};
-  bool have_via = false;
+  Cell via = p[a];
+  bool have_via = rule.walk && rng.bernoulli(0.5);
   for (int attempt = 0; attempt < kViaDraws && !have_via; ++attempt) {
     via = {rng.uniform_int(cj.x - reach, cj.x + reach), rng.uniform_int(cj.y - reach, cj.y + reach)};
     have_via = lat.free(via) && (!in_area_only || area.contains(via));

@@ -67,7 +67,8 @@ class Operators {
   /// (DangerArea: an occupied cell of the antibody inside the area, or once it has none any of
   /// its cells inside the area; WholePath: any index of the path), cut points a in [j-R, j-1]
   /// and b in [j+1, j+R], a random free via cell v in the square |x - x_j| < R, |y - y_j| < R,
-  /// and replace path(a, b) by a new stretch path[a] -> v -> path[b]:
+  /// (with walks, half the time v = path[a]: a direct stretch), and replace path(a, b) by a new
+  /// stretch path[a] -> v -> path[b]:
   /// - rule.walk: obstacle-avoiding walks (walk.h). A cut point inside an obstacle moves along
   ///   the path to the nearest free cell (a walk cannot start or end inside one), and the second
   ///   walk ends at the first kept cell after the cut that it meets. The stretch is feasible.
