@@ -3,12 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <csignal>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/compare.h"
@@ -28,6 +30,14 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
     co.seeds = parse_seeds(o.seeds);
     co.equal_time = o.equal_time;
     co.equal_evaluations = o.equal_evaluations;
+    if (o.evaluation_axis == "per-event") {
+      co.evaluation_axis = EvaluationAxis::PerEvent;
+    } else if (o.evaluation_axis == "per-run") {
+      co.evaluation_axis = EvaluationAxis::PerRun;
+    } else {
+      throw InputError({}, "--equal-evaluations", "unknown axis '" + o.evaluation_axis + "'",
+                       "use --equal-evaluations (per event), --equal-evaluations=per-event or --equal-evaluations=per-run");
+    }
     for (const std::string& kv : o.sets) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos || eq == 0) {
@@ -41,15 +51,25 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
   }
 
   try {
-    // The output folder is checked before hours of runs, and again when it is written.
+    // The output folder is checked, made and written to before hours of runs: a destination
+    // that is refused (an existing file or folder) is bad input, one that cannot be created or
+    // written is an I/O error; either way no run starts.
     const std::string name = load_scenario_file(co.scenario, co.sets).name;
-    std::string dir;
+    const std::string wanted = o.out_dir.empty() ? default_compare_dir(name) : o.out_dir;
     try {
-      dir = checked_output_dir(o.out_dir.empty() ? default_compare_dir(name) : o.out_dir, o.force, "compare.json");
+      (void)checked_output_dir(wanted, o.force, "compare.json");
     } catch (const OutputError& e) {
       err << "dmiasim compare: " << e.what() << "\n";
       return kExitBadInput;
     }
+    std::unique_ptr<CompareOutput> output;
+    try {
+      output = std::make_unique<CompareOutput>(wanted, o.force);
+    } catch (const OutputError& e) {
+      err << "dmiasim compare: " << e.what() << "; nothing was run\n";
+      return kExitInternal;
+    }
+    const std::string dir = output->dir();
     if (!o.quiet) {
       // On a terminal one line redrawn in place; in a log or a pipe one line per finished run.
       const bool tty = &err == &std::cerr && ::isatty(STDERR_FILENO) != 0;
@@ -61,10 +81,20 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
         }
       };
     }
+    // From here SIGINT/SIGTERM stop the running simulation at its next step; the finished runs
+    // are written, marked partial.
+    install_interrupt_handlers();
     const CompareResult res = run_compare(co);
-    write_compare(res, dir, o.force);
+    output->publish(res);
     out << compare_table(res) << "output in " << display_name(dir) << "\n";
     out.flush();
+    if (res.partial && interrupt_requested()) {
+      const int sig = interrupt_signal();
+      err << "\ndmiasim compare: interrupted by " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ": "
+          << res.runs.size() << " of " << res.planned_runs << " runs finished and written to " << display_name(dir)
+          << " marked partial (compare.json \"partial\": true); the run in progress was dropped\n";
+      return interrupt_exit_code();
+    }
     // A run that a planner's exception (or the physics) ended is no result: the tables are
     // written (they count it as not reached), but the command fails and says which runs.
     int failed = 0;
@@ -99,11 +129,16 @@ void add_compare_command(CLI::App& app, std::function<int()>& action) {
   cmd->add_option("--planners", opts->planners, "Comma-separated planners (default: every built planner)");
   cmd->add_option("--seeds", opts->seeds, "Seeds: 1-20, 1,3,5 or 7 (default 1-20)");
   cmd->add_flag("--equal-time", opts->equal_time,
-                "Give ais, at each event, the wall time dmia used at the same event of the same seed; "
-                "ais's stall rule is switched off so it uses the whole budget (paper, Table 1)");
-  cmd->add_flag("--equal-evaluations", opts->equal_evaluations,
-                "Give ais, at each event, the affinity evaluations dmia used at the same event of the same seed "
-                "(termination.max_evaluations; stall rule and generation cap off): the primary fairness axis");
+                "Cap ais, at each event, by the wall time dmia used at the same event of the same seed (never "
+                "below 1 ms); ais keeps its own g* and widening (paper, Table 1)");
+  cmd->add_option("--equal-evaluations", opts->evaluation_axis,
+                  "Cap ais by the affinity evaluations dmia used on the same seed (the primary fairness axis): "
+                  "per-event (the default when no value is given): event i gets dmia's count at event i; per-run: "
+                  "the run gets dmia's total as a pool, each event what is left. Never below one generation "
+                  "(planner.ais.clones + 1); ais keeps its own g* and widening")
+      ->expected(0, 1)
+      ->default_str("per-event")
+      ->each([opts](const std::string&) { opts->equal_evaluations = true; });
   cmd->add_option("--out", opts->out_dir, "Output folder (default out/compare-<scenario name>)");
   cmd->add_flag("--force", opts->force, "Replace the output folder if it exists");
   cmd->add_option("--set", opts->sets, "Override any scenario key for every run: KEY.PATH=VALUE (repeatable)");

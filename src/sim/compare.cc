@@ -1,7 +1,9 @@
 #include "sim/compare.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/number_text.h"
 #include "lattice/lattice.h"
 #include "model/model.h"
@@ -26,9 +29,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// With --equal-time AIS-PP must stop on the budget only: g* and the cap are set to the
-/// loader's maximum (10^7 generations).
-constexpr const char* kNoStall = "10000000";
 
 InputError seeds_error(const std::string& text, const std::string& problem) {
   return InputError({}, "--seeds", "'" + text + "': " + problem, "write seeds as 1-20, 1,3,5 or 7");
@@ -116,11 +116,12 @@ class CompareObserver final : public SimObserver {
   CompareRun& run_;
 };
 
-/// What dmia used at each event of a seed: ais's budgets under --equal-time or
-/// --equal-evaluations (null: no budget).
+/// What dmia used on a seed: ais's budgets under --equal-time or --equal-evaluations.
 struct Budgets {
-  const std::vector<double>* wall_ms = nullptr;
-  const std::vector<long>* evaluations = nullptr;
+  const std::vector<double>* wall_ms = nullptr;    ///< per event (equal time)
+  const std::vector<long>* evaluations = nullptr;  ///< per event (equal evaluations)
+  bool per_run = false;                            ///< evaluations: their sum is one pool
+  long floor_evaluations = 0;
 };
 
 long median_evaluations(const std::vector<long>& v) {
@@ -128,16 +129,10 @@ long median_evaluations(const std::vector<long>& v) {
   return std::lround(median_of(d));  // an even count: the mean of the middle two, rounded
 }
 
-CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::string& planner_name, Budgets budgets) {
-  const std::vector<double>* budgets_ms = budgets.wall_ms;
-  const std::vector<long>* budgets_ev = budgets.evaluations;
+CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::string& planner_name, const Budgets& budgets) {
   Overrides ov = o.sets;
   ov.emplace_back("seed", std::to_string(seed));
   ov.emplace_back("planner.algorithm", planner_name);
-  if (budgets_ms != nullptr || budgets_ev != nullptr) {
-    ov.emplace_back("planner.ais.stall_generations", kNoStall);
-    ov.emplace_back("planner.ais.max_generations", kNoStall);
-  }
   // A registered planner's name is set after loading (the loader knows the built-in names only).
   ScenarioSpec spec = load_scenario_file_with_planners(o.scenario, ov);
   spec.output.frames = FramesMode::None;
@@ -148,15 +143,29 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
     throw InputError({}, "--planners", "planner '" + planner_name + "' is not built into this dmiasim",
                      "leave it out of --planners");
   }
+  // The wrappers stay owned by the simulation; these see their records after the run.
+  const BudgetedPlanner* timed = nullptr;
+  const EvaluationBudgetedPlanner* counted = nullptr;
   double fallback_ms = 0.0;
-  if (budgets_ms != nullptr) {
-    fallback_ms = median_of(*budgets_ms);
-    planner = std::make_unique<BudgetedPlanner>(std::move(planner), *budgets_ms, fallback_ms);
+  long pool = 0;
+  if (budgets.wall_ms != nullptr) {
+    fallback_ms = median_of(*budgets.wall_ms);
+    auto w = std::make_unique<BudgetedPlanner>(std::move(planner), *budgets.wall_ms, fallback_ms, kTimeFloorMs);
+    timed = w.get();
+    planner = std::move(w);
   }
-  long fallback_ev = 0;
-  if (budgets_ev != nullptr) {
-    fallback_ev = median_evaluations(*budgets_ev);
-    planner = std::make_unique<EvaluationBudgetedPlanner>(std::move(planner), *budgets_ev, fallback_ev);
+  if (budgets.evaluations != nullptr) {
+    std::unique_ptr<EvaluationBudgetedPlanner> w;
+    if (budgets.per_run) {
+      for (long e : *budgets.evaluations) pool += e;
+      w = EvaluationBudgetedPlanner::with_pool(std::move(planner), pool, budgets.floor_evaluations);
+    } else {
+      w = std::make_unique<EvaluationBudgetedPlanner>(std::move(planner), *budgets.evaluations,
+                                                      median_evaluations(*budgets.evaluations),
+                                                      budgets.floor_evaluations);
+    }
+    counted = w.get();
+    planner = std::move(w);
   }
 
   CompareRun run;
@@ -178,17 +187,24 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
   run.collisions_robot = s.collisions_robot;
   run.collisions_obstacle = s.collisions_obstacle;
   run.wait_steps = s.wait_steps;
+  run.held_steps = s.wait_steps_no_path + s.wait_steps_infeasible;
   run.replans = s.replans;
   run.danger_signals = s.danger_signals;
-  if (budgets_ms != nullptr) {
+  if (timed != nullptr) {
     for (std::size_t i = 0; i < run.events.size(); ++i) {
-      run.events[i].budget_ms = i < budgets_ms->size() ? (*budgets_ms)[i] : fallback_ms;
+      run.events[i].budget_ms = std::max(i < budgets.wall_ms->size() ? (*budgets.wall_ms)[i] : fallback_ms, kTimeFloorMs);
+      run.events[i].budget_floored = i < timed->floored().size() && timed->floored()[i];
     }
   }
-  if (budgets_ev != nullptr) {
-    for (std::size_t i = 0; i < run.events.size(); ++i) {
-      run.events[i].evaluation_budget = i < budgets_ev->size() ? (*budgets_ev)[i] : fallback_ev;
+  if (counted != nullptr) {
+    const std::vector<EvaluationCall>& calls = counted->calls();
+    for (std::size_t i = 0; i < run.events.size() && i < calls.size(); ++i) {
+      run.events[i].evaluation_budget = calls[i].budget;
+      run.events[i].budget_floored = calls[i].floored;
+      if (budgets.per_run) run.events[i].pool_before = calls[i].pool_before;
+      run.pool_overdraft += calls[i].overdraft;
     }
+    if (budgets.per_run) run.evaluation_pool = pool;
   }
   return run;
 }
@@ -201,6 +217,13 @@ std::string fmt(const std::optional<double>& v, int decimals) {
 }
 
 std::string fmt(double v, int decimals) { return fmt(std::optional<double>(v), decimals); }
+
+/// A p-value: 4 significant digits, scientific below 0.001.
+std::string fmt_p(double p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, p < 1e-3 ? "%.2e" : "%.4f", p);
+  return buf;
+}
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -215,18 +238,46 @@ std::string ci_cell(const MeanCi& m, int decimals) {
   return fmt(m.half_width, decimals);
 }
 
+std::string ratio_of(int k, int n) { return std::to_string(k) + "/" + std::to_string(n); }
+
+/// The outcomes every outcome table shows, in this order, then any other the runs had.
+const std::vector<std::string>& standard_outcomes() {
+  static const std::vector<std::string> o = {"reached", "timeout", "infeasible", "no_path"};
+  return o;
+}
+
+std::vector<std::string> outcome_names(const CompareResult& res) {
+  std::vector<std::string> names = standard_outcomes();
+  for (const CompareRow& r : res.rows) {
+    for (const auto& [name, count] : r.outcomes) {
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  return names;
+}
+
+int outcome_count(const CompareRow& r, const std::string& name) {
+  const auto it = r.outcomes.find(name);
+  return it == r.outcomes.end() ? 0 : it->second;
+}
+
 const std::vector<Column>& columns() {
   static const std::vector<Column> cols = {
+      {"reached", [](const CompareRow& r) { return ratio_of(r.reached, r.runs); }},
+      {"success", [](const CompareRow& r) { return fmt(r.success, 2); }},
+      {"95% Wilson", [](const CompareRow& r) {
+         return r.runs == 0 ? std::string("-") : fmt(r.success_ci.lower, 2) + "-" + fmt(r.success_ci.upper, 2);
+       }},
+      {"F (reached)", [](const CompareRow& r) { return fmt(r.f, 2); }},
+      {"F 95% ±", [](const CompareRow& r) { return ci_cell(r.f_ci, 2); }},
       {"distance", [](const CompareRow& r) { return fmt(r.distance, 2); }},
       {"turns", [](const CompareRow& r) { return fmt(r.turns, 2); }},
       {"clearance", [](const CompareRow& r) { return fmt(r.clearance, 2); }},
-      {"F", [](const CompareRow& r) { return fmt(r.f, 2); }},
-      {"F 95% ±", [](const CompareRow& r) { return ci_cell(r.f_ci, 2); }},
-      {"success", [](const CompareRow& r) { return fmt(r.success, 2); }},
+      {"wait steps", [](const CompareRow& r) { return fmt(r.wait_steps, 2); }},
+      {"held", [](const CompareRow& r) { return fmt(r.held_steps, 2); }},
       {"collisions", [](const CompareRow& r) { return fmt(r.collisions, 2); }},
       {"by robot", [](const CompareRow& r) { return fmt(r.collisions_robot, 2); }},
       {"by obstacle", [](const CompareRow& r) { return fmt(r.collisions_obstacle, 2); }},
-      {"wait steps", [](const CompareRow& r) { return fmt(r.wait_steps, 2); }},
       {"replans", [](const CompareRow& r) { return fmt(r.replans, 2); }},
       {"danger", [](const CompareRow& r) { return fmt(r.danger_replans, 2); }},
       {"median ms", [](const CompareRow& r) { return fmt(r.median_ms, 3); }},
@@ -236,9 +287,32 @@ const std::vector<Column>& columns() {
       {"F/F* median", [](const CompareRow& r) { return fmt(r.ratio_median, 4); }},
       {"fallbacks", [](const CompareRow& r) { return std::to_string(r.global_fallbacks); }},
       {"infeasible", [](const CompareRow& r) { return std::to_string(r.infeasible_events); }},
+      {"floored", [](const CompareRow& r) { return std::to_string(r.floored_events); }},
   };
   return cols;
 }
+
+/// What each table's numbers are over: printed under the tables and in compare.md.
+const char* kMainLegend =
+    "n = runs (one per planner and seed). reached: runs that reached the goal / runs; success with its 95% Wilson "
+    "interval. F (reached), F 95% ±, distance, turns, clearance: the executed path, mean over the reached runs only "
+    "(n = reached; interval Student t, n - 1 dof). Per run, mean over all runs: wait steps (the robot did not move), "
+    "held (of those, held for lack of a drivable path: no path or an infeasible plan), collisions, replans, danger "
+    "(danger replans). Over all planning events: median/p95 ms, evals/event (median affinity evaluations), F/F*. "
+    "Event counts: fallbacks (an exact fallback search answered), infeasible (the best infeasible antibody: the robot "
+    "held), floored (equal budgets: the floor raised the event's budget).";
+const char* kOutcomeLegend =
+    "n = runs. infeasible: the step limit was reached while the planner's last answer was an infeasible antibody "
+    "although a path existed; timeout: the step limit otherwise; no_path: no path to the goal existed.";
+const char* kPhaseLegend =
+    "n/of: first plan = runs whose first event returned a path / runs; replans = replan events with a path / replan "
+    "events; executed = reached runs / runs. Means over the n paths.";
+const char* kPairLegend =
+    "Per pair of planners on the seeds both finished (n = seeds): d = F(a) - F(b) of executed F, negative: a better. "
+    "t: over the seeds both reached (n = both). Wilcoxon: over every seed, an unreached run ranked worse than every "
+    "reached one, two unreached runs tied (a zero, dropped); a only / b only / neither: seeds where only that side "
+    "reached, or neither. p-values two-sided; Wilcoxon exact up to 50 ranked seeds, else normal with tie and "
+    "continuity corrections.";
 
 /// Table 1 by phase: one line per planner and phase.
 struct PhaseLine {
@@ -257,18 +331,58 @@ std::vector<PhaseLine> phase_lines(const CompareResult& res) {
 }
 
 const std::vector<std::string>& phase_titles() {
-  static const std::vector<std::string> t = {"planner", "phase", "n", "distance", "turns", "clearance",
+  static const std::vector<std::string> t = {"planner", "phase", "n/of", "distance", "turns", "clearance",
                                              "F", "F 95% ±", "F/F* mean", "F/F* median"};
   return t;
 }
 
 std::vector<std::string> phase_cells(const PhaseLine& l) {
   const PhaseStats& p = *l.stats;
-  return {l.planner, l.phase, std::to_string(p.n), fmt(p.distance, 2), fmt(p.turns, 2), fmt(p.clearance, 2),
+  return {l.planner, l.phase, ratio_of(p.n, p.of), fmt(p.distance, 2), fmt(p.turns, 2), fmt(p.clearance, 2),
           fmt(p.f, 2), ci_cell(p.f_ci, 2), fmt(p.ratio_mean, 4), fmt(p.ratio_median, 4)};
 }
 
-/// Fixed-width text: the first column left-aligned (and the second when left2), the rest right.
+std::vector<std::string> outcome_titles(const CompareResult& res) {
+  std::vector<std::string> t = {"planner", "runs"};
+  for (const std::string& o : outcome_names(res)) t.push_back(o);
+  return t;
+}
+
+std::vector<std::vector<std::string>> outcome_lines(const CompareResult& res) {
+  std::vector<std::vector<std::string>> out;
+  const std::vector<std::string> names = outcome_names(res);
+  for (const CompareRow& r : res.rows) {
+    std::vector<std::string> line = {r.planner, std::to_string(r.runs)};
+    for (const std::string& o : names) line.push_back(std::to_string(outcome_count(r, o)));
+    out.push_back(line);
+  }
+  return out;
+}
+
+const std::vector<std::string>& pair_titles() {
+  static const std::vector<std::string> t = {"a", "b", "seeds", "both", "a only", "b only", "neither", "mean d",
+                                             "d 95% CI", "t", "p (t)", "W+", "W-", "p (Wilcoxon)"};
+  return t;
+}
+
+std::vector<std::vector<std::string>> pair_lines(const CompareResult& res) {
+  std::vector<std::vector<std::string>> out;
+  for (const ComparePair& p : res.pairs) {
+    const PairedComparison& c = p.stats;
+    const PairedT& t = c.t;
+    const Wilcoxon& w = c.wilcoxon;
+    out.push_back({p.a, p.b, std::to_string(c.n_pairs), std::to_string(c.both_reached),
+                   std::to_string(c.only_a_reached), std::to_string(c.only_b_reached),
+                   std::to_string(c.neither_reached), t.n > 0 ? fmt(t.mean_diff, 2) : "-",
+                   t.n >= 2 ? fmt(t.ci95_low, 2) + " to " + fmt(t.ci95_high, 2) : "-",
+                   t.has_test() ? fmt(t.t, 3) : "-", t.has_test() ? fmt_p(t.p_two_sided) : "-",
+                   w.has_test() ? fmt(w.w_plus, 1) : "-", w.has_test() ? fmt(w.w_minus, 1) : "-",
+                   w.has_test() ? fmt_p(w.p_two_sided) + (w.exact ? " exact" : " normal") : "-"});
+  }
+  return out;
+}
+
+/// Fixed-width text: the first `left_columns` columns left-aligned, the rest right.
 std::string aligned(const std::vector<std::vector<std::string>>& cells, std::size_t left_columns) {
   std::vector<std::size_t> width(cells.front().size(), 0);
   // Column widths in characters: "±" is two bytes in UTF-8 and one character on screen.
@@ -297,6 +411,23 @@ std::string aligned(const std::vector<std::vector<std::string>>& cells, std::siz
   return s.str();
 }
 
+/// A Markdown table: the first `left_columns` columns left-aligned.
+std::string markdown_table(const std::vector<std::string>& titles, const std::vector<std::vector<std::string>>& lines,
+                           std::size_t left_columns) {
+  std::ostringstream s;
+  s << '|';
+  for (const std::string& t : titles) s << ' ' << t << " |";
+  s << "\n|";
+  for (std::size_t i = 0; i < titles.size(); ++i) s << (i < left_columns ? "---|" : "---:|");
+  s << '\n';
+  for (const auto& line : lines) {
+    s << '|';
+    for (const std::string& c : line) s << ' ' << c << " |";
+    s << '\n';
+  }
+  return s.str();
+}
+
 std::string notes(const CompareResult& res, const char* prefix) {
   std::string out;
   for (const CompareRow& r : res.rows) {
@@ -306,9 +437,40 @@ std::string notes(const CompareResult& res, const char* prefix) {
   return out;
 }
 
-std::string budget_text(const CompareOptions& o) {
-  if (o.equal_evaluations) return "equal evaluations for ais";
-  if (o.equal_time) return "equal time for ais";
+std::string budget_text(const CompareResult& res) {
+  const CompareOptions& o = res.options;
+  if (o.equal_evaluations) {
+    return "equal evaluations " + std::string(to_string(o.evaluation_axis)) + " for ais (floor " +
+           std::to_string(res.evaluation_floor) + " evaluations)";
+  }
+  if (o.equal_time) return "equal time for ais (floor " + shortest_number(kTimeFloorMs) + " ms)";
+  return "";
+}
+
+/// The budget rule in one sentence, for compare.json and compare.md.
+std::string budget_rule(const CompareResult& res) {
+  const CompareOptions& o = res.options;
+  const std::string keep =
+      "; ais keeps its own stopping rule (planner.ais.stall_generations g*, max_generations) and widening rule "
+      "(planner.ais.widen), as dmia keeps planner.dmia's: the budget is a ceiling, not a target";
+  if (o.equal_evaluations && o.evaluation_axis == EvaluationAxis::PerRun) {
+    return "ais's run may use at most the affinity evaluations dmia used over its run on the same seed, as a pool: "
+           "each event's termination.max_evaluations is what is left of the pool, and what the event used is taken "
+           "off; no event gets less than the floor of " + std::to_string(res.evaluation_floor) +
+           " (planner.ais.clones + 1: P^M once and one per clone of a generation), so once the pool is used up "
+           "every event gets the floor (counted as floored, its use beyond the pool as pool_overdraft)" + keep;
+  }
+  if (o.equal_evaluations) {
+    return "ais at event i gets termination.max_evaluations = the affinity evaluations dmia used at event i of the "
+           "same seed (beyond dmia's count: dmia's median, rounded), never less than the floor of " +
+           std::to_string(res.evaluation_floor) +
+           " (planner.ais.clones + 1: P^M once and one per clone of a generation; counted as floored)" + keep;
+  }
+  if (o.equal_time) {
+    return "ais at event i gets termination.budget_ms = the wall time dmia used at event i of the same seed "
+           "(beyond: dmia's median), never less than " + shortest_number(kTimeFloorMs) + " ms (counted as floored)" +
+           keep;
+  }
   return "";
 }
 
@@ -329,11 +491,16 @@ std::string seeds_text(const std::vector<std::uint64_t>& seeds) {
   return s;
 }
 
+std::string partial_text(const CompareResult& res) {
+  return "PARTIAL: interrupted, " + std::to_string(res.runs.size()) + " of " + std::to_string(res.planned_runs) +
+         " runs finished; the tables hold only those";
+}
+
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
   f.close();
-  if (!f) throw OutputError("cannot write " + path);
+  if (!f) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
 }
 
 }  // namespace
@@ -380,16 +547,19 @@ std::vector<std::string> parse_planner_list(const std::string& text) {
   return out;
 }
 
-BudgetedPlanner::BudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<double> budgets_ms, double fallback_ms)
-    : inner_(std::move(inner)), budgets_ms_(std::move(budgets_ms)), fallback_ms_(fallback_ms) {}
+BudgetedPlanner::BudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<double> budgets_ms, double fallback_ms,
+                                 double floor_ms)
+    : inner_(std::move(inner)), budgets_ms_(std::move(budgets_ms)), fallback_ms_(fallback_ms), floor_ms_(floor_ms) {}
 
 double BudgetedPlanner::next_budget_ms() const {
-  return calls_ < budgets_ms_.size() ? budgets_ms_[calls_] : fallback_ms_;
+  return std::max(calls_ < budgets_ms_.size() ? budgets_ms_[calls_] : fallback_ms_, floor_ms_);
 }
 
 PlanResult BudgetedPlanner::solve(const PlanRequest& request) {
   PlanRequest r = request;  // the simulation's request stays as it was
+  const double raw = calls_ < budgets_ms_.size() ? budgets_ms_[calls_] : fallback_ms_;
   r.termination.budget_ms = next_budget_ms();
+  floored_.push_back(raw < floor_ms_);
   ++calls_;
   return inner_->solve(r);
 }
@@ -397,25 +567,56 @@ PlanResult BudgetedPlanner::solve(const PlanRequest& request) {
 void BudgetedPlanner::reset() {
   inner_->reset();
   calls_ = 0;
+  floored_.clear();
 }
 
-EvaluationBudgetedPlanner::EvaluationBudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<long> budgets, long fallback)
-    : inner_(std::move(inner)), budgets_(std::move(budgets)), fallback_(fallback) {}
+EvaluationBudgetedPlanner::EvaluationBudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<long> budgets,
+                                                     long fallback, long floor)
+    : inner_(std::move(inner)), budgets_(std::move(budgets)), fallback_(fallback), floor_(floor) {}
 
-long EvaluationBudgetedPlanner::next_budget() const { return calls_ < budgets_.size() ? budgets_[calls_] : fallback_; }
+std::unique_ptr<EvaluationBudgetedPlanner> EvaluationBudgetedPlanner::with_pool(std::unique_ptr<Planner> inner,
+                                                                                long pool, long floor) {
+  auto p = std::make_unique<EvaluationBudgetedPlanner>(std::move(inner), std::vector<long>{}, 0, floor);
+  p->per_run_ = true;
+  p->pool_ = p->pool_left_ = std::max(0L, pool);
+  return p;
+}
+
+long EvaluationBudgetedPlanner::raw_budget() const {
+  if (per_run_) return pool_left_;
+  return calls_ < budgets_.size() ? budgets_[calls_] : fallback_;
+}
+
+long EvaluationBudgetedPlanner::next_budget() const { return std::max(raw_budget(), floor_); }
 
 PlanResult EvaluationBudgetedPlanner::solve(const PlanRequest& request) {
   PlanRequest r = request;  // the simulation's request stays as it was
-  r.termination.max_evaluations = next_budget();
+  EvaluationCall call;
+  call.budget = next_budget();
+  call.floored = raw_budget() < floor_;
+  call.pool_before = per_run_ ? pool_left_ : 0;
+  r.termination.max_evaluations = call.budget;
   ++calls_;
-  return inner_->solve(r);
+  PlanResult result = inner_->solve(r);
+  call.used = result.evaluations;
+  if (per_run_) {
+    call.overdraft = std::max(0L, call.used - pool_left_);
+    pool_left_ = std::max(0L, pool_left_ - call.used);
+  }
+  calls_log_.push_back(call);
+  return result;
 }
 
 void EvaluationBudgetedPlanner::reset() {
   inner_->reset();
   calls_ = 0;
+  pool_left_ = pool_;
+  calls_log_.clear();
 }
 
+long evaluation_floor(const ClonalParams& ais) { return static_cast<long>(std::max(1, ais.clones)) + 1; }
+
+std::string_view to_string(EvaluationAxis a) { return a == EvaluationAxis::PerRun ? "per-run" : "per-event"; }
 
 std::optional<double> CompareEvent::ratio() const {
   if (!has_path || !f_star || *f_star <= 0.0) return std::nullopt;
@@ -459,9 +660,10 @@ struct PhaseSums {
 CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& runs) {
   CompareRow row;
   row.planner = planner;
-  double coll = 0.0, rep = 0.0, danger = 0.0, coll_robot = 0.0, coll_obstacle = 0.0, waits = 0.0;
+  double coll = 0.0, rep = 0.0, danger = 0.0, coll_robot = 0.0, coll_obstacle = 0.0, waits = 0.0, held = 0.0;
   std::vector<double> walls, ratios, evaluations;
   PhaseSums first, replan, executed;
+  int first_events = 0;
   for (const CompareRun& r : runs) {
     if (r.planner != planner) continue;
     ++row.runs;
@@ -469,9 +671,12 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
     coll_robot += static_cast<double>(r.collisions_robot);
     coll_obstacle += static_cast<double>(r.collisions_obstacle);
     waits += static_cast<double>(r.wait_steps);
+    held += static_cast<double>(r.held_steps);
     rep += static_cast<double>(r.replans);
     danger += static_cast<double>(r.danger_signals);
-    if (r.outcome == "reached") {
+    ++row.outcomes[r.outcome];
+    row.pool_overdraft += r.pool_overdraft;
+    if (r.reached()) {
       ++row.reached;
       executed.add(r.executed);
     }
@@ -485,15 +690,19 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
       if (!e.has_path && e.f_star) ++row.events_without_path;
       if (e.global_fallback) ++row.global_fallbacks;
       if (e.infeasible) ++row.infeasible_events;
+      if (e.budget_floored) ++row.floored_events;
       // The first event of a run is its first plan; every later one is a replan.
       PhaseSums& phase = i == 0 ? first : replan;
+      if (i == 0) ++first_events;
       if (e.has_path) phase.add(e.cost);
       if (q) phase.ratios.push_back(*q);
     }
   }
+  row.success_ci = wilson_interval(row.reached, row.runs);
   if (row.runs == 0) return row;
   const double n = row.runs;
   row.success = row.reached / n;
+  row.held_steps = held / n;
   row.collisions = coll / n;
   row.collisions_robot = coll_robot / n;
   row.collisions_obstacle = coll_obstacle / n;
@@ -501,8 +710,11 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
   row.replans = rep / n;
   row.danger_replans = danger / n;
   row.first = first.stats();
+  row.first.of = row.runs;
   row.replan = replan.stats();
+  row.replan.of = static_cast<int>(walls.size()) - first_events;  // every event after a run's first
   row.executed = executed.stats();
+  row.executed.of = row.runs;
   row.distance = row.executed.distance;
   row.turns = row.executed.turns;
   row.clearance = row.executed.clearance;
@@ -521,6 +733,31 @@ CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& 
     row.ratio_median = median_of(ratios);
   }
   return row;
+}
+
+std::vector<ComparePair> pair_runs(const std::vector<std::string>& planners, const std::vector<CompareRun>& runs) {
+  std::vector<ComparePair> pairs;
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    for (std::size_t k = i + 1; k < planners.size(); ++k) {
+      ComparePair pair;
+      pair.a = planners[i];
+      pair.b = planners[k];
+      // Seeds in the order their first run appears; a seed counts when both planners finished it.
+      std::vector<std::optional<double>> fa, fb;
+      for (const CompareRun& ra : runs) {
+        if (ra.planner != pair.a) continue;
+        const auto rb = std::find_if(runs.begin(), runs.end(),
+                                     [&](const CompareRun& r) { return r.planner == pair.b && r.seed == ra.seed; });
+        if (rb == runs.end()) continue;
+        pair.seeds.push_back(ra.seed);
+        fa.push_back(ra.reached() ? std::optional<double>(ra.executed.total) : std::nullopt);
+        fb.push_back(rb->reached() ? std::optional<double>(rb->executed.total) : std::nullopt);
+      }
+      pair.stats = compare_paired(fa, fb);
+      pairs.push_back(std::move(pair));
+    }
+  }
+  return pairs;
 }
 
 CompareResult run_compare(const CompareOptions& o) {
@@ -546,6 +783,7 @@ CompareResult run_compare(const CompareOptions& o) {
   const ScenarioSpec probe = load_scenario_file(o.scenario, o.sets);
   res.scenario_name = probe.name;
   res.scenario_file = o.scenario;
+  if (o.equal_evaluations) res.evaluation_floor = evaluation_floor(probe.planner.ais);
 
   // With equal time or evaluations DMIA-PP runs first: what it used is AIS-PP's budget.
   std::vector<std::string> order;
@@ -553,26 +791,39 @@ CompareResult run_compare(const CompareOptions& o) {
   for (const auto& p : o.planners) {
     if (!(paired && p == "dmia")) order.push_back(p);
   }
-  const std::size_t total = order.size() * o.seeds.size();
+  res.planned_runs = order.size() * o.seeds.size();
   for (std::uint64_t seed : o.seeds) {
+    if (interrupt_requested()) break;
     std::vector<double> dmia_ms;
     std::vector<long> dmia_evaluations;
+    bool dmia_done = false;
     for (const std::string& p : order) {
+      if (interrupt_requested()) break;
       Budgets budgets;
+      if (p == "ais" && paired && !dmia_done) break;  // no budget without dmia's run
       if (p == "ais" && o.equal_time) budgets.wall_ms = &dmia_ms;
-      if (p == "ais" && o.equal_evaluations) budgets.evaluations = &dmia_evaluations;
+      if (p == "ais" && o.equal_evaluations) {
+        budgets.evaluations = &dmia_evaluations;
+        budgets.per_run = o.evaluation_axis == EvaluationAxis::PerRun;
+        budgets.floor_evaluations = res.evaluation_floor;
+      }
       CompareRun run = run_one(o, seed, p, budgets);
+      // A run a signal cut short is no result: it is left out, and nothing more starts.
+      if (run.outcome == "interrupted") break;
       if (paired && p == "dmia") {
+        dmia_done = true;
         for (const CompareEvent& e : run.events) {
           dmia_ms.push_back(e.wall_ms);
           dmia_evaluations.push_back(e.evaluations);
         }
       }
       res.runs.push_back(std::move(run));
-      if (o.progress) o.progress(res.runs.size(), total);
+      if (o.progress) o.progress(res.runs.size(), res.planned_runs);
     }
   }
+  res.partial = res.runs.size() < res.planned_runs;
   for (const auto& p : o.planners) res.rows.push_back(aggregate(p, res.runs));
+  res.pairs = pair_runs(o.planners, res.runs);
   return res;
 }
 
@@ -581,6 +832,7 @@ namespace {
 nlohmann::json phase_json(const PhaseStats& p) {
   nlohmann::json j;
   j["n"] = p.n;
+  j["of"] = p.of;
   j["distance"] = opt_json(p.distance);
   j["turns"] = opt_json(p.turns);
   j["clearance"] = opt_json(p.clearance);
@@ -595,11 +847,51 @@ nlohmann::json phase_json(const PhaseStats& p) {
 std::string csv_opt(const std::optional<double>& v) { return v ? shortest_number(*v) : std::string(); }
 std::string csv_ci(const MeanCi& m) { return m.has_ci() ? shortest_number(m.half_width) : std::string(); }
 
+nlohmann::json pair_json(const ComparePair& p) {
+  const PairedComparison& c = p.stats;
+  nlohmann::json j;
+  j["a"] = p.a;
+  j["b"] = p.b;
+  j["seeds"] = p.seeds;
+  j["n_pairs"] = c.n_pairs;
+  j["both_reached"] = c.both_reached;
+  j["only_a_reached"] = c.only_a_reached;
+  j["only_b_reached"] = c.only_b_reached;
+  j["neither_reached"] = c.neither_reached;
+  j["pairs_with_unreached"] = c.with_unreached();
+  const PairedT& t = c.t;
+  nlohmann::json tj;
+  tj["n"] = t.n;
+  tj["mean_diff"] = t.n > 0 ? nlohmann::json(t.mean_diff) : nlohmann::json(nullptr);
+  tj["sd_diff"] = t.n >= 2 ? nlohmann::json(t.sd_diff) : nlohmann::json(nullptr);
+  tj["ci95"] = t.n >= 2 ? nlohmann::json::array({t.ci95_low, t.ci95_high}) : nlohmann::json(nullptr);
+  tj["df"] = t.has_test() ? nlohmann::json(t.df) : nlohmann::json(nullptr);
+  tj["t"] = t.has_test() ? nlohmann::json(t.t) : nlohmann::json(nullptr);
+  tj["p_two_sided"] = t.has_test() ? nlohmann::json(t.p_two_sided) : nlohmann::json(nullptr);
+  j["paired_t"] = tj;
+  const Wilcoxon& w = c.wilcoxon;
+  nlohmann::json wj;
+  wj["n_pairs"] = w.n_pairs;
+  wj["zeros"] = w.zeros;
+  wj["n_ranked"] = w.n_ranked;
+  wj["w_plus"] = w.w_plus;
+  wj["w_minus"] = w.w_minus;
+  wj["ties"] = w.ties;
+  wj["method"] = !w.has_test() ? "none" : w.exact ? "exact" : "normal";
+  wj["z"] = w.has_test() && !w.exact ? nlohmann::json(w.z) : nlohmann::json(nullptr);
+  wj["p_two_sided"] = w.has_test() ? nlohmann::json(w.p_two_sided) : nlohmann::json(nullptr);
+  j["wilcoxon"] = wj;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json compare_json(const CompareResult& res) {
   nlohmann::json j;
   j["scenario"] = res.scenario_name;
+  j["partial"] = res.partial;
+  j["planned_runs"] = res.planned_runs;
+  j["finished_runs"] = res.runs.size();
   nlohmann::json settings;
   settings["scenario_file"] = res.scenario_file;
   settings["planners"] = res.options.planners;
@@ -607,24 +899,25 @@ nlohmann::json compare_json(const CompareResult& res) {
   settings["seeds_text"] = seeds_text(res.options.seeds);
   settings["equal_time"] = res.options.equal_time;
   settings["equal_evaluations"] = res.options.equal_evaluations;
+  settings["evaluation_axis"] =
+      res.options.equal_evaluations ? nlohmann::json(std::string(to_string(res.options.evaluation_axis))) : nlohmann::json(nullptr);
+  settings["evaluation_floor"] = res.options.equal_evaluations ? nlohmann::json(res.evaluation_floor) : nlohmann::json(nullptr);
+  settings["time_floor_ms"] = res.options.equal_time ? nlohmann::json(kTimeFloorMs) : nlohmann::json(nullptr);
   nlohmann::json sets = nlohmann::json::array();
   for (const auto& [k, v] : res.options.sets) sets.push_back(k + "=" + v);
   settings["sets"] = sets;
-  settings["means"] = "distance, turns, clearance, F over the runs that reached the goal; the rest over all runs";
+  settings["means"] = "distance, turns, clearance, F over the runs that reached the goal (n = reached); the rest over all runs (n = runs)";
+  settings["n"] = nlohmann::json{{"rows", kMainLegend}, {"outcomes", kOutcomeLegend}, {"phases", kPhaseLegend},
+                                 {"pairs", kPairLegend}};
   settings["ci"] = "f_ci95_half_width: 95% confidence interval of mean F, Student t with n - 1 degrees of freedom";
+  settings["success_ci"] = wilson_rule();
+  settings["paired_t"] = paired_t_rule();
+  settings["wilcoxon"] = wilcoxon_rule();
   settings["ratio"] = "F/F* per planning event: F of the returned path, F* = plan_exact() on the lattice the planner saw";
   settings["phases"] = "first: each run's first plan; replans: every later event; executed: the driven trajectory";
-  if (res.options.equal_time) {
-    settings["equal_time_rule"] =
-        "ais at event i gets the wall time dmia used at event i of the same seed (beyond: dmia's median), "
-        "with planner.ais.stall_generations and max_generations set to 10000000";
-  }
-  if (res.options.equal_evaluations) {
-    settings["equal_evaluations_rule"] =
-        "ais at event i gets termination.max_evaluations = the affinity evaluations dmia used at event i of the "
-        "same seed (beyond: dmia's median, rounded), with planner.ais.stall_generations and max_generations set "
-        "to 10000000";
-  }
+  settings["held_steps"] = "steps the robot held for lack of a drivable path (no path, or an infeasible plan)";
+  if (res.options.equal_time) settings["equal_time_rule"] = budget_rule(res);
+  if (res.options.equal_evaluations) settings["equal_evaluations_rule"] = budget_rule(res);
   nlohmann::json notes_json = nlohmann::json::object();
   for (const CompareRow& r : res.rows) {
     if (const std::string n = planner_note(r.planner); !n.empty()) notes_json[r.planner] = n;
@@ -637,15 +930,22 @@ nlohmann::json compare_json(const CompareResult& res) {
     row["runs"] = r.runs;
     row["reached"] = r.reached;
     row["success"] = r.success;
+    row["success_ci95"] = {{"method", "wilson"}, {"lower", r.success_ci.lower}, {"upper", r.success_ci.upper}};
+    nlohmann::json outcomes = nlohmann::json::object();
+    for (const std::string& o : standard_outcomes()) outcomes[o] = 0;
+    for (const auto& [name, count] : r.outcomes) outcomes[name] = count;
+    row["outcomes"] = outcomes;
     row["distance"] = opt_json(r.distance);
     row["turns"] = opt_json(r.turns);
     row["clearance"] = opt_json(r.clearance);
     row["f"] = opt_json(r.f);
+    row["f_n"] = r.executed.n;
     row["f_ci95_half_width"] = r.f_ci.has_ci() ? nlohmann::json(r.f_ci.half_width) : nlohmann::json(nullptr);
     row["collisions"] = r.collisions;
     row["collisions_robot"] = r.collisions_robot;
     row["collisions_obstacle"] = r.collisions_obstacle;
     row["wait_steps"] = r.wait_steps;
+    row["held_steps"] = r.held_steps;
     row["replans"] = r.replans;
     row["danger_replans"] = r.danger_replans;
     row["events"] = r.events;
@@ -657,12 +957,17 @@ nlohmann::json compare_json(const CompareResult& res) {
     row["events_without_path"] = r.events_without_path;
     row["global_fallbacks"] = r.global_fallbacks;
     row["infeasible_events"] = r.infeasible_events;
+    row["floored_events"] = r.floored_events;
+    row["pool_overdraft"] = r.pool_overdraft;
     row["ratio_mean"] = opt_json(r.ratio_mean);
     row["ratio_median"] = opt_json(r.ratio_median);
     row["phases"] = {{"first", phase_json(r.first)}, {"replans", phase_json(r.replan)}, {"executed", phase_json(r.executed)}};
     rows[r.planner] = row;
   }
   j["rows"] = rows;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const ComparePair& p : res.pairs) pairs.push_back(pair_json(p));
+  j["pairs"] = pairs;
   nlohmann::json runs = nlohmann::json::array();
   for (const CompareRun& r : res.runs) {
     nlohmann::json x;
@@ -679,21 +984,24 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["collisions_robot"] = r.collisions_robot;
     x["collisions_obstacle"] = r.collisions_obstacle;
     x["wait_steps"] = r.wait_steps;
+    x["held_steps"] = r.held_steps;
     x["replans"] = r.replans;
     x["danger_signals"] = r.danger_signals;
     x["events"] = r.events.size();
     x["moved_steps"] = r.moved_steps;
     double total_ms = 0.0;
-    long fallbacks = 0, infeasible = 0, evaluations = 0;
+    long fallbacks = 0, infeasible = 0, evaluations = 0, floored = 0;
     nlohmann::json ratios = nlohmann::json::array(), walls = nlohmann::json::array(),
                    budgets = nlohmann::json::array(), fallback_flags = nlohmann::json::array(),
                    evals = nlohmann::json::array(), eval_budgets = nlohmann::json::array(),
                    statuses = nlohmann::json::array(), triggers = nlohmann::json::array(),
-                   event_f = nlohmann::json::array();
+                   event_f = nlohmann::json::array(), floored_flags = nlohmann::json::array(),
+                   pool_before = nlohmann::json::array();
     for (const CompareEvent& e : r.events) {
       total_ms += e.wall_ms;
       fallbacks += e.global_fallback ? 1 : 0;
       infeasible += e.infeasible ? 1 : 0;
+      floored += e.budget_floored ? 1 : 0;
       evaluations += e.evaluations;
       ratios.push_back(opt_json(e.ratio()));
       walls.push_back(e.wall_ms);
@@ -701,6 +1009,8 @@ nlohmann::json compare_json(const CompareResult& res) {
       fallback_flags.push_back(e.global_fallback);
       evals.push_back(e.evaluations);
       eval_budgets.push_back(e.evaluation_budget ? nlohmann::json(*e.evaluation_budget) : nlohmann::json(nullptr));
+      floored_flags.push_back(e.budget_floored);
+      pool_before.push_back(e.pool_before ? nlohmann::json(*e.pool_before) : nlohmann::json(nullptr));
       statuses.push_back(e.status);
       triggers.push_back(e.trigger);
       event_f.push_back(e.has_path ? nlohmann::json(e.f) : nlohmann::json(nullptr));
@@ -708,7 +1018,10 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["wall_total_ms"] = total_ms;
     x["fallbacks"] = fallbacks;
     x["infeasible_events"] = infeasible;
+    x["floored_events"] = floored;
     x["evaluations"] = evaluations;
+    x["evaluation_pool"] = r.evaluation_pool ? nlohmann::json(*r.evaluation_pool) : nlohmann::json(nullptr);
+    x["pool_overdraft"] = r.pool_overdraft;
     x["event_ratios"] = ratios;
     x["event_f"] = event_f;
     x["event_wall_ms"] = walls;
@@ -716,6 +1029,8 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["event_global_fallback"] = fallback_flags;
     x["event_evaluations"] = evals;
     x["event_evaluation_budget"] = eval_budgets;
+    x["event_budget_floored"] = floored_flags;
+    x["event_pool_before"] = pool_before;
     x["event_status"] = statuses;
     x["event_trigger"] = triggers;
     runs.push_back(x);
@@ -728,7 +1043,11 @@ std::string compare_csv(const CompareResult& res) {
   std::ostringstream s;
   s << "planner,runs,reached,success,distance,turns,clearance,f,f_ci95_half_width,collisions,replans,"
        "danger_replans,events,median_ms,p95_ms,evaluations,evaluations_median,ratio_events,ratio_mean,"
-       "ratio_median,global_fallbacks,infeasible_events,hybrid,collisions_robot,collisions_obstacle,wait_steps\n";
+       "ratio_median,global_fallbacks,infeasible_events,hybrid,collisions_robot,collisions_obstacle,wait_steps,"
+       "held_steps,success_ci95_lower,success_ci95_upper,floored_events,pool_overdraft";
+  const std::vector<std::string> names = outcome_names(res);
+  for (const std::string& o : names) s << ",outcome_" << o;
+  s << '\n';
   const auto n = [](double v) { return shortest_number(v); };
   for (const CompareRow& r : res.rows) {
     s << r.planner << ',' << r.runs << ',' << r.reached << ',' << n(r.success) << ',' << csv_opt(r.distance) << ','
@@ -737,20 +1056,44 @@ std::string compare_csv(const CompareResult& res) {
       << n(r.median_ms) << ',' << n(r.p95_ms) << ',' << r.evaluations << ',' << n(r.evaluations_median) << ','
       << r.ratio_events << ',' << csv_opt(r.ratio_mean) << ',' << csv_opt(r.ratio_median) << ','
       << r.global_fallbacks << ',' << r.infeasible_events << ',' << (planner_note(r.planner).empty() ? 0 : 1) << ','
-      << n(r.collisions_robot) << ',' << n(r.collisions_obstacle) << ',' << n(r.wait_steps) << '\n';
+      << n(r.collisions_robot) << ',' << n(r.collisions_obstacle) << ',' << n(r.wait_steps) << ','
+      << n(r.held_steps) << ',' << n(r.success_ci.lower) << ',' << n(r.success_ci.upper) << ',' << r.floored_events
+      << ',' << r.pool_overdraft;
+    for (const std::string& o : names) s << ',' << outcome_count(r, o);
+    s << '\n';
   }
   return s.str();
 }
 
 std::string compare_phases_csv(const CompareResult& res) {
   std::ostringstream s;
-  s << "planner,phase,n,distance,turns,clearance,f,f_ci95_half_width,ratio_events,ratio_mean,ratio_median\n";
+  s << "planner,phase,n,of,distance,turns,clearance,f,f_ci95_half_width,ratio_events,ratio_mean,ratio_median\n";
   for (const PhaseLine& l : phase_lines(res)) {
     const PhaseStats& p = *l.stats;
     std::string phase = l.phase == "first plan" ? "first" : l.phase;
-    s << l.planner << ',' << phase << ',' << p.n << ',' << csv_opt(p.distance) << ',' << csv_opt(p.turns) << ','
-      << csv_opt(p.clearance) << ',' << csv_opt(p.f) << ',' << csv_ci(p.f_ci) << ',' << p.ratio_events << ','
-      << csv_opt(p.ratio_mean) << ',' << csv_opt(p.ratio_median) << '\n';
+    s << l.planner << ',' << phase << ',' << p.n << ',' << p.of << ',' << csv_opt(p.distance) << ','
+      << csv_opt(p.turns) << ',' << csv_opt(p.clearance) << ',' << csv_opt(p.f) << ',' << csv_ci(p.f_ci) << ','
+      << p.ratio_events << ',' << csv_opt(p.ratio_mean) << ',' << csv_opt(p.ratio_median) << '\n';
+  }
+  return s.str();
+}
+
+std::string compare_pairs_csv(const CompareResult& res) {
+  std::ostringstream s;
+  s << "a,b,n_pairs,both_reached,only_a_reached,only_b_reached,neither_reached,mean_diff,ci95_low,ci95_high,t,df,"
+       "p_t,wilcoxon_n_ranked,wilcoxon_zeros,w_plus,w_minus,wilcoxon_method,p_wilcoxon\n";
+  const auto n = [](double v) { return shortest_number(v); };
+  for (const ComparePair& p : res.pairs) {
+    const PairedComparison& c = p.stats;
+    const PairedT& t = c.t;
+    const Wilcoxon& w = c.wilcoxon;
+    s << p.a << ',' << p.b << ',' << c.n_pairs << ',' << c.both_reached << ',' << c.only_a_reached << ','
+      << c.only_b_reached << ',' << c.neither_reached << ',' << (t.n > 0 ? n(t.mean_diff) : "") << ','
+      << (t.n >= 2 ? n(t.ci95_low) : "") << ',' << (t.n >= 2 ? n(t.ci95_high) : "") << ','
+      << (t.has_test() ? n(t.t) : "") << ',' << (t.has_test() ? n(t.df) : "") << ','
+      << (t.has_test() ? n(t.p_two_sided) : "") << ',' << w.n_ranked << ',' << w.zeros << ',' << n(w.w_plus) << ','
+      << n(w.w_minus) << ',' << (!w.has_test() ? "none" : w.exact ? "exact" : "normal") << ','
+      << (w.has_test() ? n(w.p_two_sided) : "") << '\n';
   }
   return s.str();
 }
@@ -758,36 +1101,33 @@ std::string compare_phases_csv(const CompareResult& res) {
 std::string compare_markdown(const CompareResult& res) {
   std::ostringstream s;
   s << "# compare: " << res.scenario_name << "\n\n";
+  if (res.partial) s << "**" << partial_text(res) << ".**\n\n";
   s << "- scenario: `" << res.scenario_file << "`\n";
   s << "- seeds: " << seeds_text(res.options.seeds) << " (" << res.options.seeds.size() << ")\n";
-  s << "- equal time: " << (res.options.equal_time ? "yes (ais gets dmia's per-event wall time; g* off)" : "no") << "\n";
+  s << "- equal time: " << (res.options.equal_time ? "yes: " + budget_rule(res) : "no") << "\n";
   s << "- equal evaluations: "
-    << (res.options.equal_evaluations ? "yes (ais gets dmia's per-event affinity evaluations; g* off)" : "no") << "\n";
+    << (res.options.equal_evaluations ? std::string(to_string(res.options.evaluation_axis)) + ": " + budget_rule(res)
+                                      : "no")
+    << "\n";
   for (const auto& [k, v] : res.options.sets) s << "- set: `" << k << "=" << v << "`\n";
-  s << "- distance, turns, clearance, F: means over runs that reached the goal; F 95% ±: half-width of the 95%"
-       " confidence interval of mean F (Student t, n - 1 dof); danger: danger replans per run; evals/event: median"
-       " affinity evaluations per planning event; F/F* over planning events; fallbacks: events answered by an exact"
-       " fallback search; infeasible: events answered with the best infeasible antibody (the robot held)\n";
+  s << "- " << kMainLegend << "\n";
   s << notes(res, "- ");
-  s << "\n| planner |";
-  for (const Column& c : columns()) s << ' ' << c.title << " |";
-  s << "\n|---|";
-  for (std::size_t i = 0; i < columns().size(); ++i) s << "---:|";
-  s << '\n';
+  std::vector<std::string> titles = {"planner"};
+  for (const Column& c : columns()) titles.emplace_back(c.title);
+  std::vector<std::vector<std::string>> lines;
   for (const CompareRow& r : res.rows) {
-    s << "| " << r.planner << " |";
-    for (const Column& c : columns()) s << ' ' << c.cell(r) << " |";
-    s << '\n';
+    std::vector<std::string> line = {r.planner};
+    for (const Column& c : columns()) line.push_back(c.cell(r));
+    lines.push_back(line);
   }
-  s << "\n## Table 1 by phase\n\n|";
-  for (const std::string& t : phase_titles()) s << ' ' << t << " |";
-  s << "\n|---|---|";
-  for (std::size_t i = 2; i < phase_titles().size(); ++i) s << "---:|";
-  s << '\n';
-  for (const PhaseLine& l : phase_lines(res)) {
-    s << '|';
-    for (const std::string& c : phase_cells(l)) s << ' ' << c << " |";
-    s << '\n';
+  s << '\n' << markdown_table(titles, lines, 1);
+  s << "\n## Outcomes\n\n" << kOutcomeLegend << "\n\n" << markdown_table(outcome_titles(res), outcome_lines(res), 1);
+  std::vector<std::vector<std::string>> phases;
+  for (const PhaseLine& l : phase_lines(res)) phases.push_back(phase_cells(l));
+  s << "\n## Table 1 by phase\n\n" << kPhaseLegend << "\n\n" << markdown_table(phase_titles(), phases, 2);
+  if (!res.pairs.empty()) {
+    s << "\n## Paired statistics of executed F\n\n" << kPairLegend << "\n\n"
+      << markdown_table(pair_titles(), pair_lines(res), 2);
   }
   return s.str();
 }
@@ -803,36 +1143,70 @@ std::string compare_table(const CompareResult& res) {
     cells.push_back(line);
   }
   std::ostringstream s;
-  const std::string budget = budget_text(res.options);
+  const std::string budget = budget_text(res);
+  if (res.partial) s << partial_text(res) << "\n";
   s << res.scenario_name << ": " << res.options.seeds.size() << " seeds (" << seeds_text(res.options.seeds) << ")"
     << (budget.empty() ? "" : ", " + budget) << "\n";
   s << aligned(cells, 1);
+  s << kMainLegend << "\n";
   s << notes(res, "");
+  std::vector<std::vector<std::string>> outcomes = {outcome_titles(res)};
+  for (auto& l : outcome_lines(res)) outcomes.push_back(l);
+  s << "\nOutcomes (" << kOutcomeLegend << ")\n" << aligned(outcomes, 1);
   std::vector<std::vector<std::string>> phases = {phase_titles()};
   for (const PhaseLine& l : phase_lines(res)) phases.push_back(phase_cells(l));
-  s << "\nTable 1 by phase (first plan: each run's first event; replans: every later event)\n";
+  s << "\nTable 1 by phase (" << kPhaseLegend << ")\n";
   s << aligned(phases, 2);
+  if (!res.pairs.empty()) {
+    std::vector<std::vector<std::string>> pairs = {pair_titles()};
+    for (auto& l : pair_lines(res)) pairs.push_back(l);
+    s << "\nPaired statistics of executed F (" << kPairLegend << ")\n" << aligned(pairs, 2);
+  }
   return s.str();
 }
 
 std::string default_compare_dir(const std::string& scenario_name) { return "out/compare-" + name_slug(scenario_name); }
 
-void write_compare(const CompareResult& res, const std::string& dir_in, bool force) {
+CompareOutput::CompareOutput(const std::string& dir, bool force)
+    : dir_(checked_output_dir(dir, force, "compare.json")), force_(force) {
   // The folder rules of sim/outputs.h: a file is never replaced, a folder only with force and
-  // only if it holds an earlier compare.json; nothing beside it is removed.
-  const std::string dir = checked_output_dir(dir_in, force, "compare.json");
+  // only if it holds an earlier compare.json; nothing beside it is removed. The parent folders
+  // are made now and the temporary folder is written to once, so an unwritable destination
+  // fails here, before the first run.
   std::error_code ec;
-  const std::string tmp = make_temp_dir(dir);
+  const fs::path parent = fs::path(dir_).parent_path();
+  if (!parent.empty()) {
+    fs::create_directories(parent, ec);
+    if (ec) throw OutputError("cannot create " + parent.string() + " (for " + dir_ + "): " + ec.message());
+  }
+  tmp_ = make_temp_dir(dir_);
   try {
-    write_file(tmp + "/compare.json", compare_json(res).dump(2) + "\n");
-    write_file(tmp + "/compare.csv", compare_csv(res));
-    write_file(tmp + "/compare-phases.csv", compare_phases_csv(res));
-    write_file(tmp + "/compare.md", compare_markdown(res));
-    publish_dir(tmp, dir, force, "compare.json");
+    write_file(tmp_ + "/compare.json", "{}\n");  // replaced by publish()
   } catch (...) {
-    fs::remove_all(tmp, ec);
+    fs::remove_all(tmp_, ec);
     throw;
   }
+}
+
+CompareOutput::~CompareOutput() {
+  if (published_) return;
+  std::error_code ec;
+  fs::remove_all(tmp_, ec);
+}
+
+void CompareOutput::publish(const CompareResult& res) {
+  write_file(tmp_ + "/compare.json", compare_json(res).dump(2) + "\n");
+  write_file(tmp_ + "/compare.csv", compare_csv(res));
+  write_file(tmp_ + "/compare-phases.csv", compare_phases_csv(res));
+  write_file(tmp_ + "/compare-pairs.csv", compare_pairs_csv(res));
+  write_file(tmp_ + "/compare.md", compare_markdown(res));
+  publish_dir(tmp_, dir_, force_, "compare.json");
+  published_ = true;
+}
+
+void write_compare(const CompareResult& res, const std::string& dir, bool force) {
+  CompareOutput out(dir, force);
+  out.publish(res);
 }
 
 }  // namespace dmiasim
