@@ -314,6 +314,21 @@ const char* kPairLegend =
     "reached, or neither. p-values two-sided; Wilcoxon exact up to 50 ranked seeds, else normal with tie and "
     "continuity corrections.";
 
+/// `text` broken into lines of at most `width` characters at spaces, each ending in a newline.
+std::string wrapped(const std::string& text, std::size_t width = 100) {
+  std::string out, line;
+  std::istringstream words(text);
+  for (std::string w; words >> w;) {
+    if (!line.empty() && line.size() + 1 + w.size() > width) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + w;
+  }
+  if (!line.empty()) out += line + "\n";
+  return out;
+}
+
 /// Table 1 by phase: one line per planner and phase.
 struct PhaseLine {
   std::string planner, phase;
@@ -1148,19 +1163,18 @@ std::string compare_table(const CompareResult& res) {
   s << res.scenario_name << ": " << res.options.seeds.size() << " seeds (" << seeds_text(res.options.seeds) << ")"
     << (budget.empty() ? "" : ", " + budget) << "\n";
   s << aligned(cells, 1);
-  s << kMainLegend << "\n";
+  s << wrapped(kMainLegend);
   s << notes(res, "");
   std::vector<std::vector<std::string>> outcomes = {outcome_titles(res)};
   for (auto& l : outcome_lines(res)) outcomes.push_back(l);
-  s << "\nOutcomes (" << kOutcomeLegend << ")\n" << aligned(outcomes, 1);
+  s << "\nOutcomes\n" << aligned(outcomes, 1) << wrapped(kOutcomeLegend);
   std::vector<std::vector<std::string>> phases = {phase_titles()};
   for (const PhaseLine& l : phase_lines(res)) phases.push_back(phase_cells(l));
-  s << "\nTable 1 by phase (" << kPhaseLegend << ")\n";
-  s << aligned(phases, 2);
+  s << "\nTable 1 by phase\n" << aligned(phases, 2) << wrapped(kPhaseLegend);
   if (!res.pairs.empty()) {
     std::vector<std::vector<std::string>> pairs = {pair_titles()};
     for (auto& l : pair_lines(res)) pairs.push_back(l);
-    s << "\nPaired statistics of executed F (" << kPairLegend << ")\n" << aligned(pairs, 2);
+    s << "\nPaired statistics of executed F\n" << aligned(pairs, 2) << wrapped(kPairLegend);
   }
   return s.str();
 }
@@ -1177,7 +1191,7 @@ CompareOutput::CompareOutput(const std::string& dir, bool force)
   const fs::path parent = fs::path(dir_).parent_path();
   if (!parent.empty()) {
     fs::create_directories(parent, ec);
-    if (ec) throw OutputError("cannot create " + parent.string() + " (for " + dir_ + "): " + ec.message());
+    if (ec) throw OutputError("cannot create the folder " + parent.string() + " that is to hold " + dir_ + ": " + ec.message());
   }
   tmp_ = make_temp_dir(dir_);
   try {
