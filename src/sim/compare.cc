@@ -283,11 +283,11 @@ const std::vector<Column>& columns() {
       {"median ms", [](const CompareRow& r) { return fmt(r.median_ms, 3); }},
       {"p95 ms", [](const CompareRow& r) { return fmt(r.p95_ms, 3); }},
       {"evals/event", [](const CompareRow& r) { return fmt(r.evaluations_median, 0); }},
+      {"floored", [](const CompareRow& r) { return std::to_string(r.floored_events); }},
       {"F/F* mean", [](const CompareRow& r) { return fmt(r.ratio_mean, 4); }},
       {"F/F* median", [](const CompareRow& r) { return fmt(r.ratio_median, 4); }},
       {"fallbacks", [](const CompareRow& r) { return std::to_string(r.global_fallbacks); }},
       {"infeasible", [](const CompareRow& r) { return std::to_string(r.infeasible_events); }},
-      {"floored", [](const CompareRow& r) { return std::to_string(r.floored_events); }},
   };
   return cols;
 }

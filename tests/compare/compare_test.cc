@@ -304,7 +304,10 @@ TEST_F(CompareTest, EqualTimeGivesAisDmiasWallTimePerEvent) {
   for (const CompareEvent& e : dmia.events) walls.push_back(e.wall_ms);
   const double median = wall_stats(walls).median_ms;
   for (std::size_t i = 0; i < ais.events.size(); ++i) {
-    EXPECT_EQ(ais.events[i].budget_ms, i < walls.size() ? walls[i] : median) << i;
+    // Never below the floor of kTimeFloorMs, and counted when raised.
+    const double want = i < walls.size() ? walls[i] : median;
+    EXPECT_EQ(ais.events[i].budget_ms, std::max(want, kTimeFloorMs)) << i;
+    EXPECT_EQ(ais.events[i].budget_floored, want < kTimeFloorMs) << i;
   }
   for (const CompareEvent& e : dmia.events) EXPECT_TRUE(std::isinf(e.budget_ms));
 }

@@ -283,7 +283,7 @@ TEST_F(EqualEvaluations, RowsCountFallbacksInfeasibleEventsAndEvaluationsFromThe
   }
   std::ifstream md(dir_ / "out" / "compare.md");
   const std::string mdt((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(mdt.find("| evals/event | F/F* mean | F/F* median | fallbacks | infeasible | floored |"), std::string::npos) << mdt;
+  EXPECT_NE(mdt.find("| evals/event | floored | F/F* mean | F/F* median | fallbacks | infeasible |"), std::string::npos) << mdt;
   EXPECT_NE(mdt.find("## Paired statistics of executed F"), std::string::npos) << mdt;
 }
 

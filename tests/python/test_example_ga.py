@@ -16,7 +16,8 @@ def test_ga_example_prints_its_table_beside_dmia_ais_astar_and_writes_a_frame(tm
                        capture_output=True, text=True, env=dict(os.environ), timeout=300)
     print(r.stdout)
     assert r.returncode == 0, r.stderr
-    rows = {m.group(1): m.group(0) for m in re.finditer(r"^(dmia|ais|astar|ga) +[0-9.]+ .*$", r.stdout, re.M)}
+    # The main table's rows: the planner, then its reached runs as k/n.
+    rows = {m.group(1): m.group(0) for m in re.finditer(r"^(dmia|ais|astar|ga) +[0-9]+/[0-9]+ .*$", r.stdout, re.M)}
     assert set(rows) == {"dmia", "ais", "astar", "ga"}
     # A* is exact: F/F* = 1; the GA's own figures are whatever they are (F/F* >= 1). The row ends
     # F/F* mean, F/F* median, fallbacks, infeasible.
