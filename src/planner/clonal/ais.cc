@@ -21,7 +21,9 @@ PlanResult AisPlanner::solve(const PlanRequest& request) {
   mode.widen = params_.widen;
   mode.fallback = params_.fallback;
   mode.idle_without_danger = false;  // no danger signal: AIS always optimises
-  mode.infeasible_stall = 0;         // the full g*: its mutations land on the danger only now and then
+  // mode.infeasible_stall keeps ClonalMode's default, DMIA-PP's: with widening asked for, a run
+  // that has found nothing feasible ends after as many stalled generations as DMIA-PP's does, so
+  // both widen R by the same rule (and a budget from compare caps both alike).
   mode.whole_initial_line_in_danger = false;  // no danger area
   // request.danger.radius (the simulation's R) is AIS-PP's R too; its points play no part.
   return solve_clonal(request, params_, mode, rng_, ws_);
