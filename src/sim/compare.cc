@@ -93,6 +93,8 @@ class CompareObserver final : public SimObserver {
     ce.has_path = has_path(ev.result.status) && !ev.result.path.empty();
     ce.infeasible = ev.result.status == PlanStatus::Infeasible;
     ce.global_fallback = ev.result.global_fallback;
+    ce.generations = ev.result.generations;
+    ce.radius_used = ev.result.radius_used;
     if (ce.has_path) {
       ce.cost = evaluate(spec.cost, lat, ev.result.path);
       ce.f = ce.cost.total;
@@ -1011,7 +1013,8 @@ nlohmann::json compare_json(const CompareResult& res) {
                    evals = nlohmann::json::array(), eval_budgets = nlohmann::json::array(),
                    statuses = nlohmann::json::array(), triggers = nlohmann::json::array(),
                    event_f = nlohmann::json::array(), floored_flags = nlohmann::json::array(),
-                   pool_before = nlohmann::json::array();
+                   pool_before = nlohmann::json::array(), radii = nlohmann::json::array(),
+                   generations = nlohmann::json::array();
     for (const CompareEvent& e : r.events) {
       total_ms += e.wall_ms;
       fallbacks += e.global_fallback ? 1 : 0;
@@ -1026,6 +1029,8 @@ nlohmann::json compare_json(const CompareResult& res) {
       eval_budgets.push_back(e.evaluation_budget ? nlohmann::json(*e.evaluation_budget) : nlohmann::json(nullptr));
       floored_flags.push_back(e.budget_floored);
       pool_before.push_back(e.pool_before ? nlohmann::json(*e.pool_before) : nlohmann::json(nullptr));
+      radii.push_back(e.radius_used);
+      generations.push_back(e.generations);
       statuses.push_back(e.status);
       triggers.push_back(e.trigger);
       event_f.push_back(e.has_path ? nlohmann::json(e.f) : nlohmann::json(nullptr));
@@ -1046,6 +1051,8 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["event_evaluation_budget"] = eval_budgets;
     x["event_budget_floored"] = floored_flags;
     x["event_pool_before"] = pool_before;
+    x["event_radius"] = radii;
+    x["event_generations"] = generations;
     x["event_status"] = statuses;
     x["event_trigger"] = triggers;
     runs.push_back(x);

@@ -160,6 +160,8 @@ struct CompareEvent {
   double f = 0.0;          ///< cost.total
   std::optional<double> f_star;  ///< the exact optimum there (none: no path exists)
   bool global_fallback = false;  ///< dmia/ais: the path came from the last-resort exact search
+  int generations = 0;   ///< clonal planners: generations run
+  int radius_used = 0;   ///< clonal planners: the danger radius R finally used (after any widening)
   /// F / F*, when both exist and F* > 0.
   std::optional<double> ratio() const;
 };

@@ -115,6 +115,35 @@ TEST_F(EqualEvaluations, AnEventThatScoredNothingGivesTheFloorNotZero) {
   EXPECT_NE(r.out.find("floor 21 evaluations"), std::string::npos) << r.out;
 }
 
+// At R = 1 the stochastic mutation cannot change an antibody, so on fig5 (widen: feasibility for
+// both planners) only widening leads to a feasible path. Under equal evaluations AIS-PP keeps its
+// own g* and the same widening rule as DMIA-PP: both widen R past 1 (with g* lifted to 10^7,
+// AIS-PP used to spend its whole budget at R = 1 and never widen).
+TEST_F(EqualEvaluations, AisWidensByTheSameRuleAsDmiaUnderTheBudget) {
+  const std::string fig5 = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig5-online-e2.yaml";
+  const sp::Result r = sp::run({"compare", fig5, "--quiet", "--out", (dir_ / "out").string(), "--planners", "dmia,ais",
+                                "--seeds", "1-2", "--equal-evaluations", "--set", "planner.dmia.danger_radius=1",
+                                "--set", "planner.dmia.max_radius=16", "--set", "max_steps=40"},
+                               dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = read_json();
+  EXPECT_NE(j["settings"]["equal_evaluations_rule"].get<std::string>().find("keeps its own stopping rule"),
+            std::string::npos);
+  for (const char* planner : {"dmia", "ais"}) {
+    int widened = 0, events = 0;
+    for (const json& run : j["runs"]) {
+      if (run["planner"] != planner) continue;
+      for (const json& radius : run["event_radius"]) {
+        ++events;
+        widened += radius.get<int>() > 1 ? 1 : 0;
+        EXPECT_LE(radius.get<int>(), 16) << planner;
+      }
+    }
+    EXPECT_GT(events, 0) << planner;
+    EXPECT_GT(widened, 0) << planner << " never widened R past 1";
+  }
+}
+
 // --equal-evaluations=per-run: the pool is DMIA-PP's total over the seed's run; event i may use
 // what is left (never below the floor), and what it used is taken off.
 TEST_F(EqualEvaluations, PerRunPoolArithmetic) {
