@@ -24,8 +24,9 @@
 //   planner's event), infeasible events (the planner returned its best infeasible antibody),
 //   run outcomes (read generically from the simulation: reached, timeout, no_path, ...), wait
 //   steps, and steps held for lack of a drivable path.
-// - SIGINT/SIGTERM: the running simulation stops at its next step; that run is dropped, the
-//   finished ones are aggregated and written, marked partial.
+// - SIGINT/SIGTERM (interrupt_requested(), core/interrupt.h): the running simulation stops at its
+//   next step; that run is dropped, no run starts after it, and the finished ones are aggregated
+//   (CompareResult::partial).
 #pragma once
 
 #include <cstdint>
@@ -138,9 +139,6 @@ struct CompareOptions {
   Overrides sets;                      ///< applied to every run (before seed and planner)
   /// Called after every run with (done, total); may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
-  /// Polled after every run (and, through the simulation, every step): true stops the comparison
-  /// with what has finished (CompareResult::partial). Empty: interrupt_requested().
-  std::function<bool()> stop;
 };
 
 /// One planning event as the comparison sees it.

@@ -5,12 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "planner/factory.h"
 #include "model/model.h"
 #include "reference_optimum.h"
@@ -310,6 +312,25 @@ TEST_F(CompareTest, EqualTimeGivesAisDmiasWallTimePerEvent) {
     EXPECT_EQ(ais.events[i].budget_floored, want < kTimeFloorMs) << i;
   }
   for (const CompareEvent& e : dmia.events) EXPECT_TRUE(std::isinf(e.budget_ms));
+}
+
+// A signal before the first run: nothing runs, the result says it is partial and how many runs
+// were planned, and the tables still render (with a PARTIAL line).
+TEST_F(CompareTest, AnInterruptBeforeTheFirstRunGivesAnEmptyPartialResult) {
+  CompareOptions o = options();
+  o.seeds = {1, 2};
+  request_interrupt(SIGINT);
+  const CompareResult r = run_compare(o);
+  clear_interrupt();
+  EXPECT_TRUE(r.partial);
+  EXPECT_TRUE(r.runs.empty());
+  EXPECT_EQ(r.planned_runs, 8u);  // 4 planners x 2 seeds
+  ASSERT_EQ(r.rows.size(), 4u);
+  EXPECT_EQ(r.rows[0].runs, 0);
+  EXPECT_EQ(r.pairs.size(), 6u);
+  EXPECT_EQ(r.pairs[0].stats.n_pairs, 0u);
+  EXPECT_NE(compare_table(r).find("PARTIAL: interrupted, 0 of 8 runs finished"), std::string::npos);
+  EXPECT_TRUE(compare_json(r)["partial"].get<bool>());
 }
 
 TEST_F(CompareTest, EqualTimeNeedsBothClonalPlanners) {
