@@ -304,8 +304,10 @@ const char* kMainLegend =
     "Event counts: fallbacks (an exact fallback search answered), infeasible (the best infeasible antibody: the robot "
     "held), floored (equal budgets: the floor raised the event's budget).";
 const char* kOutcomeLegend =
-    "n = runs. infeasible: the step limit was reached while the planner's last answer was an infeasible antibody "
-    "although a path existed; timeout: the step limit otherwise; no_path: no path to the goal existed.";
+    "n = runs. Outcomes as the simulation names them: infeasible: the step limit was reached while the planner's "
+    "last answer was an infeasible antibody although a path existed; timeout: the step limit was reached while the "
+    "last plan had a path; no_path: the run ended on a plan without a path; others (planner_error, error) as they "
+    "come.";
 const char* kPhaseLegend =
     "n/of: first plan = runs whose first event returned a path / runs; replans = replan events with a path / replan "
     "events; executed = reached runs / runs. Means over the n paths.";
