@@ -5,8 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <functional>
 #include <optional>
 #include <set>
+#include <sstream>
+#include <unordered_map>
 #include <utility>
 
 #include "core/error.h"
@@ -48,20 +51,9 @@ bool params_less(const json& a, const json& b, const std::vector<std::string>& k
   return false;
 }
 
-double number_at(const json& j, std::initializer_list<const char*> path) {
-  const json* cur = &j;
-  for (const char* k : path) {
-    if (!cur->is_object() || !cur->contains(k)) return 0.0;
-    cur = &(*cur)[k];
-  }
-  return cur->is_number() ? cur->get<double>() : 0.0;
-}
-
 std::string string_at(const json& j, const char* a) {
   return j.is_object() && j.contains(a) && j[a].is_string() ? j[a].get<std::string>() : "";
 }
-
-bool reached(const json& rec) { return string_at(rec.value("summary", json::object()), "outcome") == "reached"; }
 
 // A parsed file gives unsigned numbers; records built in memory may hold signed ones.
 std::uint64_t seed_of(const json& rec) {
@@ -95,109 +87,320 @@ std::string md_escape(const std::string& s) {
   return out;
 }
 
-std::vector<json> sorted_records(const std::vector<json>& records) {
-  const std::vector<std::string> keys = param_keys(records);
-  std::vector<json> out = records;
-  std::stable_sort(out.begin(), out.end(), [&](const json& a, const json& b) {
-    const json pa = a.value("params", json::object()), pb = b.value("params", json::object());
-    if (params_less(pa, pb, keys)) return true;
-    if (params_less(pb, pa, keys)) return false;
-    return seed_of(a) < seed_of(b);
+// The key path of a field, its place in RunRecord::values, and whether older summaries may lack it.
+struct FieldPath {
+  RunField field;
+  std::vector<const char*> path;
+  bool required;
+};
+
+const std::vector<FieldPath>& field_paths() {
+  static const std::vector<FieldPath> paths = {
+      {RunField::F, {"executed", "F"}, true},
+      {RunField::distance, {"executed", "distance"}, true},
+      {RunField::turns, {"executed", "turns"}, true},
+      {RunField::clearance, {"executed", "clearance"}, true},
+      {RunField::cells, {"executed", "cells"}, true},
+      {RunField::steps, {"steps"}, true},
+      {RunField::replans, {"replans"}, true},
+      {RunField::danger_signals, {"danger_signals"}, true},
+      {RunField::collisions, {"collisions", "count"}, true},
+      {RunField::events, {"events"}, true},
+      {RunField::median_plan_ms, {"planner_wall_ms", "median_ms"}, true},
+      {RunField::p95_plan_ms, {"planner_wall_ms", "p95_ms"}, true},
+      {RunField::total_plan_ms, {"planner_wall_ms", "total_ms"}, true},
+      {RunField::fallbacks, {"fallbacks"}, false},
+      {RunField::infeasible_events, {"infeasible_events"}, false},
+      {RunField::evaluations, {"evaluations", "total"}, false},
+      {RunField::evaluations_median_per_event, {"evaluations", "median_per_event"}, false},
+      {RunField::collisions_robot, {"collisions", "robot"}, false},
+      {RunField::collisions_obstacle, {"collisions", "obstacle"}, false},
+      {RunField::wait_steps, {"waits", "steps"}, false},
+  };
+  return paths;
+}
+
+std::string dotted(const std::vector<const char*>& path, std::size_t upto) {
+  std::string s = "summary";
+  for (std::size_t i = 0; i < upto; ++i) s.append(".").append(path[i]);
+  return s;
+}
+
+// The line without what legitimately differs between two runs of the same run id (wall time).
+json comparable(json line) {
+  if (line.is_object() && line.contains("summary") && line["summary"].is_object()) line["summary"].erase("planner_wall_ms");
+  return line;
+}
+
+// The first key path where a and b differ ("" when they are equal).
+std::string first_difference(const json& a, const json& b, const std::string& path) {
+  if (a.type() != b.type()) return path.empty() ? "(the whole line)" : path;
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string sub = path.empty() ? it.key() : path + "." + it.key();
+      if (!b.contains(it.key())) return sub;
+      if (std::string d = first_difference(it.value(), b[it.key()], sub); !d.empty()) return d;
+    }
+    for (auto it = b.begin(); it != b.end(); ++it) {
+      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+    }
+    return "";
+  }
+  if (a.is_array()) {
+    if (a.size() != b.size()) return path;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (std::string d = first_difference(a[i], b[i], path + "[" + std::to_string(i) + "]"); !d.empty()) return d;
+    }
+    return "";
+  }
+  return a == b ? "" : (path.empty() ? "(the whole line)" : path);
+}
+
+std::string scenario_sha(const json& r) {
+  if (!r.is_object() || !r.contains("summary") || !r["summary"].is_object()) return "";
+  const json& s = r["summary"];
+  return s.contains("scenario_sha256") && s["scenario_sha256"].is_string() ? s["scenario_sha256"].get<std::string>() : "";
+}
+
+// Parses a result line without the effective scenario (summary.scenario, the bulk of a line),
+// which the report never reads: the tree built per line stays small.
+json parse_without_scenario(std::string_view text) {
+  std::string top_key;
+  json::parser_callback_t skip = [&top_key](int depth, json::parse_event_t event, json& parsed) {
+    if (event != json::parse_event_t::key) return true;
+    if (depth == 1) {
+      top_key = parsed.get<std::string>();
+    } else if (depth == 2 && top_key == "summary" && parsed == "scenario") {
+      return false;
+    }
+    return true;
+  };
+  return json::parse(text, skip, /*allow_exceptions=*/false);
+}
+
+// Builds MergedResults from lines, one call per line; owns the run-id index and the combinations.
+class Merger {
+ public:
+  explicit Merger(MergedResults& m) : m_(m) {}
+
+  // `full_line` re-reads a line in full (with its scenario) for the comparison of duplicates.
+  void add(const json& line, std::uint32_t file, std::uint64_t line_no, std::uint64_t offset,
+           const std::function<json(std::uint32_t file, std::uint64_t offset)>& full_line) {
+    const std::string& path = m_.files[file];
+    ParsedRun parsed = parse_run(line);
+    if (!parsed.record) {
+      skip(path, line_no, parsed.problem);
+      return;
+    }
+    RunRecord& rec = *parsed.record;
+    rec.file = file;
+    rec.offset = offset;
+    rec.line_no = line_no;
+    const auto [it, fresh] = by_id_.emplace(rec.run_id, m_.records.size());
+    if (!fresh) {
+      const RunRecord& first = m_.records[it->second];
+      const json a = full_line(first.file, first.offset), b = full_line(file, offset);
+      const std::string first_at = m_.files[first.file] + ":" + std::to_string(first.line_no);
+      if (scenario_sha(a) != scenario_sha(b)) {
+        throw InputError({path, static_cast<int>(line_no), 0}, "summary.scenario_sha256",
+                         "run " + rec.run_id + " is also in " + first_at + " but of a different scenario (scenario_sha256 differs)",
+                         "report merges sweeps of one scenario: give only the folders of the same scenario");
+      }
+      const std::string diff = first_difference(comparable(a), comparable(b), "");
+      if (!diff.empty()) {
+        throw InputError({path, static_cast<int>(line_no), 0}, diff,
+                         "run " + rec.run_id + " is also at " + first_at + " with different content",
+                         "a run id names one run: remove the stale line, or report the folders apart");
+      }
+      ++m_.duplicates;
+      return;
+    }
+    const std::string key = parsed.params.dump();
+    const auto [cit, new_combination] = combination_.emplace(key, static_cast<std::uint32_t>(m_.combinations.size()));
+    if (new_combination) m_.combinations.push_back(std::move(parsed.params));
+    rec.combination = cit->second;
+    m_.records.push_back(std::move(rec));
+  }
+
+  void skip(const std::string& path, std::uint64_t line_no, const std::string& why) {
+    ++m_.malformed;
+    std::size_t& named = named_per_file_[path];
+    if (++named <= kNamedPerFile) {
+      m_.warnings.push_back(path + ":" + std::to_string(line_no) + ": not a result line (" + why + "); skipped");
+    }
+  }
+
+  // After a file: how many more skipped lines it had than were named.
+  void end_file(const std::string& path) {
+    const std::size_t named = named_per_file_[path];
+    if (named > kNamedPerFile) {
+      m_.warnings.push_back(path + ": " + std::to_string(named - kNamedPerFile) + " more lines that are not results; skipped");
+    }
+  }
+
+ private:
+  static constexpr std::size_t kNamedPerFile = 10;
+  MergedResults& m_;
+  std::unordered_map<std::string, std::size_t> by_id_;
+  std::unordered_map<std::string, std::uint32_t> combination_;
+  std::map<std::string, std::size_t> named_per_file_;
+};
+
+// Record indexes sorted like the rows (combination by combination), then by seed, then input order.
+std::vector<std::size_t> sorted_order(const MergedResults& m, std::vector<std::size_t>* combination_rank) {
+  const std::vector<std::string> keys = param_keys(m);
+  std::vector<std::size_t> combos(m.combinations.size());
+  for (std::size_t i = 0; i < combos.size(); ++i) combos[i] = i;
+  std::stable_sort(combos.begin(), combos.end(), [&](std::size_t a, std::size_t b) {
+    return params_less(m.combinations[a], m.combinations[b], keys);
   });
-  return out;
+  std::vector<std::size_t> rank(combos.size());
+  for (std::size_t r = 0; r < combos.size(); ++r) rank[combos[r]] = r;
+  std::vector<std::size_t> order(m.records.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const RunRecord& ra = m.records[a];
+    const RunRecord& rb = m.records[b];
+    if (rank[ra.combination] != rank[rb.combination]) return rank[ra.combination] < rank[rb.combination];
+    return ra.seed < rb.seed;
+  });
+  if (combination_rank != nullptr) *combination_rank = std::move(rank);
+  return order;
 }
 
 }  // namespace
 
+ParsedRun parse_run(const json& line) {
+  ParsedRun out;
+  auto fail = [&out](std::string why) {
+    out.problem = std::move(why);
+    return out;
+  };
+  if (!line.is_object()) return fail("not a JSON object");
+  if (!line.contains("run_id") || !line["run_id"].is_string() || line["run_id"].get<std::string>().empty()) {
+    return fail("run_id is missing or not a string");
+  }
+  if (!line.contains("params") || !line["params"].is_object()) return fail("params is missing or not an object");
+  if (!line.contains("seed") || !line["seed"].is_number_integer() ||
+      (!line["seed"].is_number_unsigned() && line["seed"].get<std::int64_t>() < 0)) {
+    return fail("seed is missing or not a non-negative integer");
+  }
+  if (!line.contains("summary") || !line["summary"].is_object()) return fail("summary is missing or not an object");
+  const json& s = line["summary"];
+  if (!s.contains("outcome") || !s["outcome"].is_string()) return fail("summary.outcome is missing or not a string");
+  if (s.contains("planner") && !s["planner"].is_string()) return fail("summary.planner is not a string");
+  RunRecord rec;
+  rec.run_id = line["run_id"].get<std::string>();
+  rec.seed = seed_of(line);
+  rec.outcome = s["outcome"].get<std::string>();
+  rec.planner = string_at(s, "planner");
+  for (const FieldPath& f : field_paths()) {
+    const json* cur = &s;
+    bool absent = false;
+    for (std::size_t i = 0; i < f.path.size(); ++i) {
+      if (!cur->is_object()) return fail(dotted(f.path, i) + " is not an object");
+      if (!cur->contains(f.path[i])) {
+        absent = true;
+        if (f.required) return fail(dotted(f.path, i + 1) + " is missing");
+        break;
+      }
+      cur = &(*cur)[f.path[i]];
+    }
+    if (absent) continue;  // a counter older summaries lack: 0
+    if (!cur->is_number()) return fail(dotted(f.path, f.path.size()) + " is not a number");
+    rec.values[static_cast<std::size_t>(f.field)] = cur->get<double>();
+  }
+  out.params = line["params"];
+  out.record = std::move(rec);
+  return out;
+}
+
+MergedResults merge_records(const std::vector<json>& lines) {
+  MergedResults m;
+  m.files.push_back("<memory>");
+  Merger merger(m);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    merger.add(lines[i], 0, i + 1, i, [&lines](std::uint32_t, std::uint64_t at) { return lines[at]; });
+  }
+  merger.end_file("<memory>");
+  return m;
+}
+
 MergedResults merge_results(const std::vector<std::string>& dirs) {
   MergedResults m;
-  std::set<std::string> seen;
-  // run id -> (file, scenario_sha256) of the record kept: the same id from another scenario is
-  // not a duplicate but a different run, and mixing them would make the table wrong.
-  std::map<std::string, std::pair<std::string, std::string>> scenario_of;
-  auto scenario_sha = [](const json& r) -> std::string {
-    if (!r.contains("summary") || !r["summary"].is_object()) return "";
-    const json& s = r["summary"];
-    return s.contains("scenario_sha256") && s["scenario_sha256"].is_string() ? s["scenario_sha256"].get<std::string>() : "";
-  };
+  Merger merger(m);
   for (const std::string& d : dirs) {
     std::error_code ec;
     const std::string path = fs::is_directory(d, ec) ? (fs::path(d) / "results.jsonl").string() : d;
     if (!fs::is_regular_file(path, ec)) throw SweepIoError(path + ": no results file (is " + d + " a sweep folder?)");
-    const ResultsScan s = read_results(path);
-    if (s.truncated_tail) m.warnings.push_back(path + ": the last line is incomplete (an interrupted run); ignored");
-    for (std::size_t line : s.bad_lines) {
-      m.warnings.push_back(path + ":" + std::to_string(line) + ": not a result line; ignored");
-    }
-    for (const json& r : s.records) {
-      const std::string id = r["run_id"].get<std::string>();
-      if (seen.insert(id).second) {
-        scenario_of[id] = {path, scenario_sha(r)};
-        m.records.push_back(r);
-        continue;
+    const auto file = static_cast<std::uint32_t>(m.files.size());
+    m.files.push_back(path);
+    auto full_line = [&m](std::uint32_t f, std::uint64_t offset) {
+      const std::string text = line_at(m.files[f], offset);
+      return json_too_deep(text, kMaxJsonDepth) ? json() : json::parse(text, nullptr, false);
+    };
+    const bool torn = for_each_line(path, [&](std::uint64_t line_no, std::uint64_t offset, std::string_view text) {
+      if (text.empty()) return;
+      // nlohmann's parser recurses once per nesting level: a line deeper than any result line is
+      // refused before it is parsed (a line nested 60,000 deep would overflow the stack).
+      if (json_too_deep(text, kMaxJsonDepth)) {
+        merger.skip(path, line_no, "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        return;
       }
-      const auto& [first_path, first_sha] = scenario_of[id];
-      if (scenario_sha(r) != first_sha) {
-        throw InputError({path, 0, 0}, "",
-                         "run " + id + " is also in " + first_path + " but of a different scenario (scenario_sha256 differs)",
-                         "report merges sweeps of one scenario: give only the folders of the same scenario");
+      const json line = parse_without_scenario(text);
+      if (line.is_discarded()) {
+        merger.skip(path, line_no, "not valid JSON");
+        return;
       }
-      ++m.duplicates;
-    }
+      merger.add(line, file, line_no, offset, full_line);
+    });
+    merger.end_file(path);
+    if (torn) m.warnings.push_back(path + ": the last line is incomplete (an interrupted run); ignored");
   }
   return m;
 }
 
-std::vector<std::string> param_keys(const std::vector<json>& records) {
+std::vector<std::string> param_keys(const MergedResults& m) {
   std::set<std::string> keys;
-  for (const json& r : records) {
-    if (!r.contains("params") || !r["params"].is_object()) continue;
-    for (auto it = r["params"].begin(); it != r["params"].end(); ++it) keys.insert(it.key());
+  for (const json& p : m.combinations) {
+    for (auto it = p.begin(); it != p.end(); ++it) keys.insert(it.key());
   }
   return {keys.begin(), keys.end()};
 }
 
-std::vector<ReportRow> group_results(const std::vector<json>& records) {
-  const std::vector<json> sorted = sorted_records(records);
-  std::vector<ReportRow> rows;
-  std::vector<std::vector<const json*>> members;
-  std::map<std::string, std::size_t> index;  // params dump -> row
-  for (const json& r : sorted) {
-    const json params = r.value("params", json::object());
-    const auto [it, fresh] = index.emplace(params.dump(), rows.size());
-    if (fresh) {
-      rows.emplace_back();
-      rows.back().params = params;
-      members.emplace_back();
-    }
-    members[it->second].push_back(&r);
-  }
+std::vector<ReportRow> group_results(const MergedResults& m) {
+  std::vector<std::size_t> rank;
+  const std::vector<std::size_t> order = sorted_order(m, &rank);
+  std::vector<ReportRow> rows(m.combinations.size());
+  std::vector<std::vector<std::size_t>> members(m.combinations.size());
+  for (std::size_t i : order) members[rank[m.records[i].combination]].push_back(i);
+  for (std::size_t c = 0; c < m.combinations.size(); ++c) rows[rank[c]].params = m.combinations[c];
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ReportRow& row = rows[i];
     std::vector<double> f, dist, turns, clear, success, replans, collisions, median, danger, fallbacks, infeasible,
         evaluations, coll_robot, coll_obstacle, waits;
-    for (const json* r : members[i]) {
-      const json s = r->value("summary", json::object());
+    for (std::size_t k : members[i]) {
+      const RunRecord& r = m.records[k];
       ++row.runs;
-      const bool ok = reached(*r);
+      const bool ok = r.reached();
       success.push_back(ok ? 1.0 : 0.0);
       if (ok) {
         ++row.reached;
-        f.push_back(number_at(s, {"executed", "F"}));
-        dist.push_back(number_at(s, {"executed", "distance"}));
-        turns.push_back(number_at(s, {"executed", "turns"}));
-        clear.push_back(number_at(s, {"executed", "clearance"}));
+        f.push_back(r.at(RunField::F));
+        dist.push_back(r.at(RunField::distance));
+        turns.push_back(r.at(RunField::turns));
+        clear.push_back(r.at(RunField::clearance));
       }
-      replans.push_back(number_at(s, {"replans"}));
-      collisions.push_back(number_at(s, {"collisions", "count"}));
-      coll_robot.push_back(number_at(s, {"collisions", "robot"}));
-      coll_obstacle.push_back(number_at(s, {"collisions", "obstacle"}));
-      waits.push_back(number_at(s, {"waits", "steps"}));
-      median.push_back(number_at(s, {"planner_wall_ms", "median_ms"}));
-      danger.push_back(number_at(s, {"danger_signals"}));
-      fallbacks.push_back(number_at(s, {"fallbacks"}));
-      infeasible.push_back(number_at(s, {"infeasible_events"}));
-      evaluations.push_back(number_at(s, {"evaluations", "total"}));
+      replans.push_back(r.at(RunField::replans));
+      collisions.push_back(r.at(RunField::collisions));
+      coll_robot.push_back(r.at(RunField::collisions_robot));
+      coll_obstacle.push_back(r.at(RunField::collisions_obstacle));
+      waits.push_back(r.at(RunField::wait_steps));
+      median.push_back(r.at(RunField::median_plan_ms));
+      danger.push_back(r.at(RunField::danger_signals));
+      fallbacks.push_back(r.at(RunField::fallbacks));
+      infeasible.push_back(r.at(RunField::infeasible_events));
+      evaluations.push_back(r.at(RunField::evaluations));
     }
     row.f = mean_ci95(f);
     row.distance = mean_ci95(dist);
@@ -214,13 +417,13 @@ std::vector<ReportRow> group_results(const std::vector<json>& records) {
     row.fallbacks = mean_ci95(fallbacks);
     row.infeasible = mean_ci95(infeasible);
     row.evaluations = mean_ci95(evaluations);
-    if (!members[i].empty()) row.planner = string_at(members[i].front()->value("summary", json::object()), "planner");
+    if (!members[i].empty()) row.planner = m.records[members[i].front()].planner;
   }
   return rows;
 }
 
-std::string report_csv(const std::vector<json>& records) {
-  const std::vector<std::string> keys = param_keys(records);
+void write_report_csv(const MergedResults& m, std::ostream& os) {
+  const std::vector<std::string> keys = param_keys(m);
   // append(), not `"," + text`: GCC 12 gives a -Wrestrict false positive on the latter.
   std::string out = "run_id";
   auto field = [&out](const std::string& text) { out.append(",").append(text); };
@@ -228,27 +431,26 @@ std::string report_csv(const std::vector<json>& records) {
   out += ",seed,planner,outcome,reached,F,distance,turns,clearance,cells,steps,replans,danger_signals,"
          "collisions,events,median_plan_ms,p95_plan_ms,total_plan_ms,fallbacks,infeasible_events,evaluations,"
          "evaluations_median_per_event,collisions_robot,collisions_obstacle,wait_steps\n";
-  for (const json& r : sorted_records(records)) {
-    const json s = r.value("summary", json::object());
-    const json params = r.value("params", json::object());
-    out += csv_field(string_at(r, "run_id"));
+  os << out;
+  for (std::size_t i : sorted_order(m, nullptr)) {
+    const RunRecord& r = m.records[i];
+    const json& params = m.combinations[r.combination];
+    out = csv_field(r.run_id);
     for (const std::string& k : keys) field(csv_field(param_text(params, k)));
-    field(std::to_string(seed_of(r)));
-    field(csv_field(string_at(s, "planner")));
-    field(csv_field(string_at(s, "outcome")));
-    field(reached(r) ? "1" : "0");
-    for (auto path : {std::initializer_list<const char*>{"executed", "F"}, {"executed", "distance"},
-                      {"executed", "turns"}, {"executed", "clearance"}, {"executed", "cells"}, {"steps"},
-                      {"replans"}, {"danger_signals"}, {"collisions", "count"}, {"events"},
-                      {"planner_wall_ms", "median_ms"}, {"planner_wall_ms", "p95_ms"},
-                      {"planner_wall_ms", "total_ms"}, {"fallbacks"}, {"infeasible_events"},
-                      {"evaluations", "total"}, {"evaluations", "median_per_event"}, {"collisions", "robot"},
-                      {"collisions", "obstacle"}, {"waits", "steps"}}) {
-      field(shortest_number(number_at(s, path)));
-    }
+    field(std::to_string(r.seed));
+    field(csv_field(r.planner));
+    field(csv_field(r.outcome));
+    field(r.reached() ? "1" : "0");
+    for (double v : r.values) field(shortest_number(v));
     out += "\n";
+    os << out;
   }
-  return out;
+}
+
+std::string report_csv(const MergedResults& m) {
+  std::ostringstream out;
+  write_report_csv(m, out);
+  return out.str();
 }
 
 std::string report_markdown(const std::vector<ReportRow>& rows, const std::vector<std::string>& keys) {

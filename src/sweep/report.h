@@ -1,8 +1,16 @@
 // `dmiasim report`: the results.jsonl of several sweep folders merged (one record per run id),
 // grouped by parameter combination, as a per-run CSV and a Markdown table of means with 95%
-// confidence intervals (sweep/stats.h).
+// confidence intervals (sweep/stats.h). The files are read line by line and each run is kept as a
+// compact record (its id, parameters, seed and the numbers the tables show), so memory grows with
+// the number of runs, not with the size of the lines (the effective scenario each line carries is
+// skipped while parsing).
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -12,14 +20,57 @@
 
 namespace dmiasim {
 
-struct MergedResults {
-  std::vector<nlohmann::json> records;  ///< one per run id, first seen wins, in input order
-  std::size_t duplicates = 0;           ///< records dropped because their run id was seen
-  std::vector<std::string> warnings;    ///< torn last lines, unreadable lines
+/// The numbers of a run the CSV and the table show, in CSV column order.
+enum class RunField : std::size_t {
+  F, distance, turns, clearance, cells, steps, replans, danger_signals, collisions, events, median_plan_ms,
+  p95_plan_ms, total_plan_ms, fallbacks, infeasible_events, evaluations, evaluations_median_per_event,
+  collisions_robot, collisions_obstacle, wait_steps, count
+};
+inline constexpr std::size_t kRunFieldCount = static_cast<std::size_t>(RunField::count);
+
+/// One run as the report keeps it (a few hundred bytes, whatever the line's size).
+struct RunRecord {
+  std::string run_id;
+  std::uint32_t combination = 0;  ///< index into MergedResults::combinations
+  std::uint64_t seed = 0;
+  std::string planner, outcome;
+  std::array<double, kRunFieldCount> values{};
+  std::uint32_t file = 0;      ///< index into MergedResults::files
+  std::uint64_t offset = 0;    ///< byte offset of its line in that file
+  std::uint64_t line_no = 0;   ///< 1-based
+  bool reached() const { return outcome == "reached"; }
+  double at(RunField f) const { return values[static_cast<std::size_t>(f)]; }
 };
 
-/// Reads DIR/results.jsonl of every folder (or the file itself when a path names a file).
-/// Throws SweepIoError when one has no results file.
+/// A result line's run, or why it is not one (the key path that is missing or of the wrong type).
+/// The line's params must be an object, its seed a non-negative integer, its summary an object
+/// with a string outcome and numbers for the executed path, steps, replans, danger signals,
+/// collisions, events and planning times; the newer counters (fallbacks, infeasible events,
+/// evaluations, collision kinds, wait steps) may be absent (older results: 0) but not of another type.
+struct ParsedRun {
+  std::optional<RunRecord> record;
+  nlohmann::json params;  ///< the line's params (when it is a run)
+  std::string problem;    ///< why it is not (when record is empty)
+};
+ParsedRun parse_run(const nlohmann::json& line);
+
+struct MergedResults {
+  std::vector<RunRecord> records;          ///< one per run id, first seen wins, in input order
+  std::vector<nlohmann::json> combinations;  ///< distinct params objects, in order of first sight
+  std::vector<std::string> files;          ///< the results files read
+  std::size_t duplicates = 0;              ///< identical lines dropped because their run id was seen
+  std::size_t malformed = 0;               ///< complete lines skipped because they are not a run
+  std::vector<std::string> warnings;       ///< torn last lines, skipped lines (the first few of each file)
+};
+
+/// Merges in-memory lines (tests, and the Python-free tools): each is checked like a file line;
+/// a line that is not a run is counted in `malformed` and named in `warnings` as "<memory>:N".
+MergedResults merge_records(const std::vector<nlohmann::json>& lines);
+
+/// Reads DIR/results.jsonl of every folder (or the file itself when a path names a file), line by
+/// line. A run id seen again with the same content (apart from planner_wall_ms, which differs
+/// between reruns of the same run) counts once; with other content it is an InputError naming
+/// both lines. Throws SweepIoError when a file is missing or cannot be read.
 MergedResults merge_results(const std::vector<std::string>& dirs);
 
 /// One parameter combination. Path numbers (F, distance, turns, clearance) are over the runs
@@ -40,14 +91,15 @@ struct ReportRow {
   MeanCi median_ms;   ///< of each run's median planning-event wall time
 };
 
-/// Every parameter key in the records, sorted.
-std::vector<std::string> param_keys(const std::vector<nlohmann::json>& records);
+/// Every parameter key of the combinations, sorted.
+std::vector<std::string> param_keys(const MergedResults& merged);
 
 /// Groups the records by their params; rows sorted key by key, numbers numerically.
-std::vector<ReportRow> group_results(const std::vector<nlohmann::json>& records);
+std::vector<ReportRow> group_results(const MergedResults& merged);
 
 /// One CSV line per run (sorted like the rows, then by seed), with a header.
-std::string report_csv(const std::vector<nlohmann::json>& records);
+void write_report_csv(const MergedResults& merged, std::ostream& out);
+std::string report_csv(const MergedResults& merged);
 
 /// The Markdown table of the rows (with a line saying what the columns are).
 std::string report_markdown(const std::vector<ReportRow>& rows, const std::vector<std::string>& keys);

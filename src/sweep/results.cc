@@ -4,9 +4,13 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace dmiasim {
@@ -61,7 +65,10 @@ ResultsScan scan_results(std::string_view text) {
       s.bad_lines.push_back(line_no);
       continue;
     }
-    if (s.ids.insert(j["run_id"].get<std::string>()).second) s.records.push_back(std::move(j));
+    if (s.ids.insert(j["run_id"].get<std::string>()).second) {
+      s.records.push_back(std::move(j));
+      s.record_lines.push_back(line_no);
+    }
   }
   return s;
 }
@@ -76,6 +83,122 @@ ResultsScan read_results(const std::string& path) {
   buf << in.rdbuf();
   if (in.bad()) throw SweepIoError("cannot read " + path);
   return scan_results(buf.str());
+}
+
+namespace {
+// Closes a descriptor on every way out of a reader.
+struct FdCloser {
+  int fd;
+  ~FdCloser() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+}  // namespace
+
+bool for_each_line(const std::string& path,
+                   const std::function<void(std::uint64_t, std::uint64_t, std::string_view)>& on_line) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw SweepIoError("cannot open " + path + ": " + std::strerror(errno));
+  const FdCloser closer{fd};
+  constexpr std::size_t kBlock = 1 << 20;
+  std::string pending;             // the start of a line whose newline is not read yet
+  std::uint64_t pending_at = 0;    // its offset
+  std::uint64_t line_no = 0, read_total = 0;
+  std::vector<char> block(kBlock);
+  for (;;) {
+    const ssize_t n = ::read(fd, block.data(), block.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw SweepIoError("cannot read " + path + ": " + std::strerror(errno));
+    if (n == 0) break;
+    const std::string_view chunk(block.data(), static_cast<std::size_t>(n));
+    std::size_t pos = 0;
+    while (pos < chunk.size()) {
+      const std::size_t nl = chunk.find('\n', pos);
+      if (nl == std::string_view::npos) {
+        if (pending.empty()) pending_at = read_total + pos;
+        pending.append(chunk.substr(pos));
+        break;
+      }
+      ++line_no;
+      if (pending.empty()) {
+        on_line(line_no, read_total + pos, chunk.substr(pos, nl - pos));
+      } else {
+        pending.append(chunk.substr(pos, nl - pos));
+        on_line(line_no, pending_at, pending);
+        pending.clear();
+      }
+      pos = nl + 1;
+    }
+    read_total += static_cast<std::uint64_t>(n);
+  }
+  return !pending.empty();
+}
+
+std::string line_at(const std::string& path, std::uint64_t offset) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw SweepIoError("cannot open " + path + ": " + std::strerror(errno));
+  const FdCloser closer{fd};
+  std::string line;
+  char buf[1 << 16];
+  for (off_t at = static_cast<off_t>(offset);;) {
+    const ssize_t n = ::pread(fd, buf, sizeof buf, at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw SweepIoError("cannot read " + path + ": " + std::strerror(errno));
+    if (n == 0) return line;
+    const std::string_view chunk(buf, static_cast<std::size_t>(n));
+    const std::size_t nl = chunk.find('\n');
+    line.append(chunk.substr(0, nl));
+    if (nl != std::string_view::npos) return line;
+    at += n;
+  }
+}
+
+std::string write_temp_beside(const std::string& dest, const std::string& text) {
+  static std::atomic<unsigned> counter{0};
+  std::random_device rd;
+  const std::filesystem::path d(dest);
+  const std::filesystem::path dir = d.parent_path().empty() ? std::filesystem::path(".") : d.parent_path();
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    char suffix[64];
+    std::snprintf(suffix, sizeof suffix, ".tmp-%ld-%u-%08x", static_cast<long>(::getpid()), counter++, rd());
+    tmp = (dir / ("." + d.filename().string() + suffix)).string();
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST) throw SweepIoError("cannot create a file in " + dir.string() + ": " + std::strerror(errno));
+  }
+  if (fd < 0) throw SweepIoError("cannot find a free temporary name in " + dir.string());
+  auto fail = [&](int err) {
+    ::unlink(tmp.c_str());
+    return SweepIoError("cannot write " + dest + ": " + std::strerror(err));
+  };
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw fail(err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw fail(err);
+  }
+  if (::close(fd) != 0) throw fail(errno);
+  return tmp;
+}
+
+void write_file_atomically(const std::string& dest, const std::string& text) {
+  const std::string tmp = write_temp_beside(dest, text);
+  if (::rename(tmp.c_str(), dest.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw SweepIoError("cannot rename onto " + dest + ": " + std::strerror(err));
+  }
 }
 
 ResultsAppender::ResultsAppender(const std::string& path, bool fsync_each) : path_(path), fsync_each_(fsync_each) {
@@ -106,9 +229,14 @@ ResultsAppender::ResultsAppender(const std::string& path, bool fsync_each) : pat
     at += n;
   }
   existing_ = scan_results(text);
-  if (existing_.good_bytes != text.size() && ::ftruncate(fd_, static_cast<off_t>(existing_.good_bytes)) != 0) {
-    throw fail("cannot truncate", errno);
+  existing_bytes_ = text.size();
+}
+
+void ResultsAppender::drop_torn_tail() {
+  if (existing_.good_bytes != existing_bytes_ && ::ftruncate(fd_, static_cast<off_t>(existing_.good_bytes)) != 0) {
+    throw SweepIoError("cannot truncate " + path_ + ": " + std::strerror(errno));
   }
+  existing_bytes_ = existing_.good_bytes;
 }
 
 ResultsAppender::~ResultsAppender() {

@@ -12,6 +12,11 @@ if(TARGET dmiasim)
   target_compile_definitions(sweep_interrupt_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(sweep_interrupt_test dmiasim)
 
+  # `dmiasim report` and `dmiasim sweep` on damaged folders, hostile destinations and changed inputs.
+  dmiasim_test(sweep_report_damage_test SOURCES report_damage_test.cc DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(sweep_report_damage_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
+  add_dependencies(sweep_report_damage_test dmiasim)
+
   # Sharding with GNU parallel: the union of --shard K/3 equals the unsharded sweep.
   # The script exits 77 (skipped) when /usr/bin/parallel is absent.
   add_test(NAME sweep/shards_with_gnu_parallel

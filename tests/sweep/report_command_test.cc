@@ -37,7 +37,9 @@ class ReportCommand : public ::testing::Test {
 };
 
 const char* const kLine =
-    R"({"params":{"planner.algorithm":"dmia"},"run_id":"abc","seed":1,"summary":{"outcome":"reached","executed":{"F":50}}})";
+    R"({"params":{"planner.algorithm":"dmia"},"run_id":"abc","seed":1,"summary":{"outcome":"reached",)"
+    R"("executed":{"F":50,"distance":40,"turns":4,"clearance":6,"cells":41},"steps":60,"replans":1,"danger_signals":1,)"
+    R"("collisions":{"count":0},"events":2,"planner_wall_ms":{"median_ms":0.5,"p95_ms":0.7,"total_ms":1.2}}})";
 
 TEST_F(ReportCommand, WritesCsvAndMarkdownBesideTheFirstFolder) {
   write(dir_ / "a" / "results.jsonl", std::string(kLine) + "\n");

@@ -58,7 +58,7 @@ std::vector<std::string> fields_of(const std::string& line) {
 }
 
 TEST(ReportCounts, CsvCarriesTheCountersPerRun) {
-  const std::vector<json> recs = {record("a", "dmia", 1, 2, 3, 4000, 5, 60.1)};
+  const MergedResults recs = merge_records({record("a", "dmia", 1, 2, 3, 4000, 5, 60.1)});
   const std::vector<std::string> lines = lines_of(report_csv(recs));
   ASSERT_EQ(lines.size(), 2u);
   const std::vector<std::string> head = fields_of(lines[0]), row = fields_of(lines[1]);
@@ -82,7 +82,7 @@ TEST(ReportCounts, CsvCarriesTheCountersPerRun) {
 TEST(ReportCounts, EveryCsvNumberIsItsShortestRoundTripText) {
   std::vector<json> recs;
   for (int s = 1; s <= 4; ++s) recs.push_back(record(std::string("r").append(std::to_string(s)), "ais", s, s, 0, 123 * s, s, 59.0 + 0.1 * s));
-  const std::vector<std::string> lines = lines_of(report_csv(recs));
+  const std::vector<std::string> lines = lines_of(report_csv(merge_records(recs)));
   for (std::size_t k = 1; k < lines.size(); ++k) {
     for (const std::string& f : fields_of(lines[k])) {
       char* end = nullptr;
@@ -94,7 +94,7 @@ TEST(ReportCounts, EveryCsvNumberIsItsShortestRoundTripText) {
 }
 
 TEST(ReportCounts, MarkdownShowsTheCountersWithIntervals) {
-  const std::vector<json> recs = {record("a", "dmia", 1, 2, 0, 100, 3, 60), record("b", "dmia", 2, 4, 0, 300, 5, 62)};
+  const MergedResults recs = merge_records({record("a", "dmia", 1, 2, 0, 100, 3, 60), record("b", "dmia", 2, 4, 0, 300, 5, 62)});
   const std::vector<ReportRow> rows = group_results(recs);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_DOUBLE_EQ(rows[0].fallbacks.mean, 3.0);
@@ -109,7 +109,7 @@ TEST(ReportCounts, MarkdownShowsTheCountersWithIntervals) {
 }
 
 TEST(ReportCounts, AHybridPlannerIsLabelledUnderTheTable) {
-  const std::vector<json> recs = {record("a", "dmia-repair", 1, 0, 0, 10, 3, 60)};
+  const MergedResults recs = merge_records({record("a", "dmia-repair", 1, 0, 0, 10, 3, 60)});
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
   EXPECT_NE(md.find("Note: dmia-repair is a hybrid"), std::string::npos) << md;
 }

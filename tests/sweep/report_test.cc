@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "sweep/results.h"
 
 namespace dmiasim {
@@ -46,12 +47,14 @@ std::vector<json> sample() {
 
 TEST(Report, ParamKeysAreSortedAndCollectedFromEveryRecord) {
   std::vector<json> recs = sample();
-  recs.push_back({{"run_id", "x"}, {"params", {{"alpha", "1"}}}, {"seed", 1}, {"summary", json::object()}});
-  EXPECT_EQ(param_keys(recs), (std::vector<std::string>{"alpha", "planner.algorithm", "planner.dmia.danger_radius"}));
+  json extra = record("x", "dmia", "8", 1, "reached", 60, 2);
+  extra["params"] = {{"alpha", "1"}};
+  recs.push_back(extra);
+  EXPECT_EQ(param_keys(merge_records(recs)), (std::vector<std::string>{"alpha", "planner.algorithm", "planner.dmia.danger_radius"}));
 }
 
 TEST(Report, GroupsByCombinationSortedWithNumbersByValue) {
-  const std::vector<ReportRow> rows = group_results(sample());
+  const std::vector<ReportRow> rows = group_results(merge_records(sample()));
   ASSERT_EQ(rows.size(), 4u);
   // planner.algorithm sorts as text (ais < dmia), the radius as a number (2 < 8 < 16).
   EXPECT_EQ(rows[0].params["planner.algorithm"], "ais");
@@ -75,7 +78,7 @@ TEST(Report, GroupsByCombinationSortedWithNumbersByValue) {
 }
 
 TEST(Report, CsvHasOneLinePerRunSortedLikeTheRows) {
-  const std::string csv = report_csv(sample());
+  const std::string csv = report_csv(merge_records(sample()));
   std::istringstream in(csv);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
@@ -93,14 +96,14 @@ TEST(Report, CsvHasOneLinePerRunSortedLikeTheRows) {
 }
 
 TEST(Report, CsvQuotesFieldsWithCommas) {
-  const std::vector<json> recs = {
-      {{"run_id", "q"}, {"params", {{"robot.goal", "[5,6]"}}}, {"seed", 1}, {"summary", {{"outcome", "reached"}}}}};
-  const std::string csv = report_csv(recs);
+  json q = record("q", "dmia", "8", 1, "reached", 60, 2);
+  q["params"] = {{"robot.goal", "[5,6]"}};
+  const std::string csv = report_csv(merge_records({q}));
   EXPECT_NE(csv.find("\nq,\"[5,6]\",1,"), std::string::npos) << csv;
 }
 
 TEST(Report, MarkdownTableOfMeansWithIntervals) {
-  const std::vector<json> recs = sample();
+  const MergedResults recs = merge_records(sample());
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
   EXPECT_NE(md.find("| planner.algorithm | planner.dmia.danger_radius | runs | success | F |"), std::string::npos) << md;
   // 8: F 62 ± 12.706205 * 2 = 25.41; success 0.67 ± ...; ais: one run, no interval.
@@ -111,9 +114,57 @@ TEST(Report, MarkdownTableOfMeansWithIntervals) {
 }
 
 TEST(Report, MarkdownShowsADashWhenNoRunReached) {
-  const std::vector<json> recs = {record("a", "dmia", "8", 1, "timeout", 90, 1), record("b", "dmia", "8", 2, "no_path", 90, 1)};
+  const MergedResults recs = merge_records({record("a", "dmia", "8", 1, "timeout", 90, 1), record("b", "dmia", "8", 2, "no_path", 90, 1)});
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
   EXPECT_NE(md.find("| dmia | 8 | 2 | 0.00 ± 0.00 | — |"), std::string::npos) << md;
+}
+
+// Lines that look like results but would be counted as runs with zeros are skipped, each with
+// the key path that is wrong, and counted.
+TEST(Report, MalformedRunsAreSkippedWithTheKeyPath) {
+  json no_summary = record("a", "dmia", "8", 1, "reached", 60, 2);
+  no_summary.erase("summary");
+  json list_summary = record("b", "dmia", "8", 2, "reached", 60, 2);
+  list_summary["summary"] = json::array({1, 2});
+  json text_f = record("c", "dmia", "8", 3, "reached", 60, 2);
+  text_f["summary"]["executed"]["F"] = "big";
+  json no_outcome = record("d", "dmia", "8", 4, "reached", 60, 2);
+  no_outcome["summary"].erase("outcome");
+  json text_counter = record("e", "dmia", "8", 5, "reached", 60, 2);
+  text_counter["summary"]["fallbacks"] = "2";
+  json negative_seed = record("f", "dmia", "8", 6, "reached", 60, 2);
+  negative_seed["seed"] = -1;
+  const MergedResults m = merge_records(
+      {record("ok", "dmia", "8", 7, "reached", 60, 2), no_summary, list_summary, text_f, no_outcome, text_counter, negative_seed});
+  ASSERT_EQ(m.records.size(), 1u);
+  EXPECT_EQ(m.malformed, 6u);
+  ASSERT_EQ(m.warnings.size(), 6u);
+  EXPECT_NE(m.warnings[0].find("<memory>:2: not a result line (summary is missing or not an object)"), std::string::npos) << m.warnings[0];
+  EXPECT_NE(m.warnings[1].find("summary is missing or not an object"), std::string::npos) << m.warnings[1];
+  EXPECT_NE(m.warnings[2].find("summary.executed.F is not a number"), std::string::npos) << m.warnings[2];
+  EXPECT_NE(m.warnings[3].find("summary.outcome is missing"), std::string::npos) << m.warnings[3];
+  EXPECT_NE(m.warnings[4].find("summary.fallbacks is not a number"), std::string::npos) << m.warnings[4];
+  EXPECT_NE(m.warnings[5].find("seed is missing or not a non-negative integer"), std::string::npos) << m.warnings[5];
+  EXPECT_DOUBLE_EQ(group_results(m)[0].success.mean, 1.0);
+}
+
+TEST(Report, AChangedDuplicateIsAnErrorAndAnIdenticalOneCountsOnce) {
+  json first = record("r1", "dmia", "8", 1, "reached", 60, 2);
+  json rerun = first;
+  rerun["summary"]["planner_wall_ms"]["median_ms"] = 7.5;  // wall time differs between reruns
+  const MergedResults same = merge_records({first, rerun});
+  EXPECT_EQ(same.records.size(), 1u);
+  EXPECT_EQ(same.duplicates, 1u);
+  json changed = first;
+  changed["summary"]["executed"]["F"] = 61;
+  try {
+    merge_records({first, changed});
+    FAIL() << "a changed duplicate was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("<memory>:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("run r1 is also at <memory>:1 with different content"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key_path(), "summary.executed.F");
+  }
 }
 
 class ReportMerge : public ::testing::Test {
@@ -141,10 +192,11 @@ TEST_F(ReportMerge, FoldersAndFilesMergeOneRecordPerRunId) {
       merge_results({(dir_ / "a").string(), (dir_ / "b").string(), (dir_ / "extra.jsonl").string()});
   ASSERT_EQ(m.records.size(), 5u);
   EXPECT_EQ(m.duplicates, 1u);
-  EXPECT_EQ(m.records[3]["run_id"], "r4");
+  EXPECT_EQ(m.records[3].run_id, "r4");
+  EXPECT_EQ(m.malformed, 1u);
   ASSERT_EQ(m.warnings.size(), 2u);
   EXPECT_NE(m.warnings[0].find("incomplete"), std::string::npos);
-  EXPECT_NE(m.warnings[1].find("extra.jsonl:2: not a result line"), std::string::npos) << m.warnings[1];
+  EXPECT_NE(m.warnings[1].find("extra.jsonl:2: not a result line (not valid JSON)"), std::string::npos) << m.warnings[1];
 }
 
 TEST_F(ReportMerge, AFolderWithoutResultsIsAnError) {

@@ -110,6 +110,10 @@ TEST_F(ResultsFile, ReopeningKeepsCompleteLinesAndCutsATornTail) {
     ResultsAppender a(path_);
     EXPECT_EQ(a.existing().ids, (std::set<std::string>{"a", "b"}));
     EXPECT_TRUE(a.existing().truncated_tail);
+    EXPECT_EQ(a.existing().record_lines, (std::vector<std::size_t>{1, 2}));
+    // Nothing is cut until the sweep has checked the folder is its own.
+    EXPECT_EQ(read_file(path_), "{\"run_id\":\"a\"}\n{\"run_id\":\"b\"}\n{\"run_id\":\"c\",\"sum");
+    a.drop_torn_tail();
     EXPECT_EQ(read_file(path_), "{\"run_id\":\"a\"}\n{\"run_id\":\"b\"}\n");
     a.append("{\"run_id\":\"c\"}");
   }
