@@ -1,7 +1,10 @@
 #include "sweep/sweep.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -9,10 +12,12 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -71,54 +76,151 @@ std::string file_text(const std::string& path) {
   return buf.str();
 }
 
-/// DIR/sweep.json names the scenario and the SHA-256 of every input file (the scenario, and the
-/// maps and images it and the --set values name), so a resume after any of them changed is refused
-/// instead of mixing results of different inputs. A sweep.json written before inputs_sha256
-/// existed is checked by its scenario_sha256 alone.
-int check_manifest(const std::string& dir, const std::string& scenario, const std::set<std::string>& input_files,
-                   std::ostream& err) {
-  const std::string path = (fs::path(dir) / "sweep.json").string();
-  const std::string sha = sha256_hex(file_text(scenario));
-  json inputs = json::object();
-  inputs["scenario"] = sha;  // by role, not by path: a resume from another folder is the same sweep
-  for (const std::string& f : input_files) inputs[f] = sha256_hex(file_text(f));
-  const std::string inputs_sha = sha256_hex(inputs.dump());
+/// What a sweep folder's results were made from: the scenario's text and every input file it
+/// and the --set values name (maps of each kind, the image a ROS map YAML names).
+struct SweepIdentity {
+  std::string scenario;      ///< the path as given
+  std::string scenario_sha;  ///< SHA-256 of its text
+  json inputs;               ///< sweep.json's "inputs": {"scenario": sha, absolute path: sha}
+  std::string inputs_sha;    ///< SHA-256 of `inputs` (sweep.json)
+  /// What every results line carries as inputs_sha256: the same contents keyed by path relative
+  /// to the scenario's folder, so a copied or moved folder tree keeps its identity.
+  std::string line_sha;
+};
+
+SweepIdentity identity_of(const std::string& scenario, const std::set<std::string>& input_files) {
+  SweepIdentity id;
+  id.scenario = scenario;
+  id.scenario_sha = sha256_hex(file_text(scenario));
+  id.inputs = json::object();
+  id.inputs["scenario"] = id.scenario_sha;  // by role, not by path: a resume from another folder is the same sweep
+  json relative = json::object();
+  relative["scenario"] = id.scenario_sha;
   std::error_code ec;
-  if (fs::exists(path, ec)) {
+  const fs::path base = fs::absolute(fs::path(scenario), ec).parent_path();
+  for (const std::string& f : input_files) {
+    const std::string sha = sha256_hex(file_text(f));
+    id.inputs[f] = sha;
+    relative["file:" + fs::path(f).lexically_relative(base).generic_string()] = sha;
+  }
+  id.inputs_sha = sha256_hex(id.inputs.dump());
+  id.line_sha = sha256_hex(relative.dump());
+  return id;
+}
+
+/// Whether DIR holds this sweep's results: every results line names the inputs it was made from
+/// (inputs_sha256), so a folder is recognised even when its sweep.json is missing, empty or
+/// truncated; sweep.json names the scenario and each input's SHA-256, for a message that says
+/// what changed. Lines from before inputs_sha256 existed are judged by sweep.json alone. A
+/// missing or unreadable sweep.json is written again (atomically) once the lines agree.
+int check_folder(const std::string& dir, const SweepIdentity& id, const ResultsScan& scan, const std::string& results_path,
+                 std::ostream& err) {
+  const std::string path = (fs::path(dir) / "sweep.json").string();
+  enum class Manifest { Absent, Unreadable, Valid } state = Manifest::Absent;
+  json m;
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(path, ec))) {
     const std::string text = file_text(path);
-    const json m = json_too_deep(text, kMaxJsonDepth) ? json() : json::parse(text, nullptr, false);
-    if (m.is_object() && m.value("scenario_sha256", "") != sha) {
-      err << "dmiasim sweep: " << dir << " holds results of another scenario (" << m.value("scenario", "?")
-          << ", different contents); give this sweep its own --out\n";
-      return kExitBadInput;
+    m = json_too_deep(text, kMaxJsonDepth) ? json() : json::parse(text, nullptr, false);
+    state = m.is_object() && m.contains("scenario_sha256") && m["scenario_sha256"].is_string() ? Manifest::Valid : Manifest::Unreadable;
+  }
+  auto manifest_problem = [&]() -> std::string {
+    if (state != Manifest::Valid) return "";
+    if (m.value("scenario_sha256", "") != id.scenario_sha) {
+      const std::string name = m.contains("scenario") && m["scenario"].is_string() ? m["scenario"].get<std::string>() : "?";
+      return "holds results of another scenario (" + name + ", different contents)";
     }
-    if (m.is_object() && m.contains("inputs_sha256") && m.value("inputs_sha256", "") != inputs_sha) {
+    if (m.contains("inputs_sha256") && m.value("inputs_sha256", "") != id.inputs_sha) {
       std::string changed;
       const json old = m.value("inputs", json::object());
-      for (auto it = inputs.begin(); it != inputs.end(); ++it) {
+      for (auto it = id.inputs.begin(); it != id.inputs.end(); ++it) {
         if (!old.is_object() || old.value(it.key(), "") != it.value()) changed += (changed.empty() ? "" : ", ") + it.key();
       }
-      err << "dmiasim sweep: " << dir << " holds results made from other input files (changed since: "
-          << (changed.empty() ? "the set of files" : changed) << "); give this sweep its own --out\n";
+      return "holds results made from other input files (changed since: " + (changed.empty() ? "the set of files" : changed) + ")";
+    }
+    return "";
+  };
+  std::size_t legacy = 0, foreign_line = 0;
+  for (std::size_t i = 0; i < scan.records.size(); ++i) {
+    const json& r = scan.records[i];
+    if (!r.contains("inputs_sha256")) {
+      ++legacy;
+    } else if (!r["inputs_sha256"].is_string() || r["inputs_sha256"].get<std::string>() != id.line_sha) {
+      foreign_line = scan.record_lines[i];
+      break;
+    }
+  }
+  if (foreign_line > 0) {
+    std::string problem = manifest_problem();
+    if (problem.empty()) problem = "holds results of another scenario, or made from input files that have changed since";
+    err << "dmiasim sweep: " << dir << " " << problem << " (" << results_path << ":" << foreign_line
+        << ": its inputs_sha256 is not this sweep's); give this sweep its own --out\n";
+    return kExitBadInput;
+  }
+  if (state == Manifest::Valid) {
+    if (const std::string problem = manifest_problem(); !problem.empty()) {
+      err << "dmiasim sweep: " << dir << " " << problem << "; give this sweep its own --out\n";
       return kExitBadInput;
     }
-    if (m.is_object()) return kExitOk;
+    return kExitOk;
   }
-  const json m = {{"scenario", scenario}, {"scenario_sha256", sha}, {"inputs", inputs}, {"inputs_sha256", inputs_sha}};
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << m.dump(2) << "\n";
-  out.close();
-  if (!out) {
-    err << "dmiasim sweep: cannot write " << path << "\n";
+  if (legacy > 0) {
+    err << "dmiasim sweep: " << dir << ": sweep.json is " << (state == Manifest::Absent ? "missing" : "unreadable (empty or truncated)")
+        << " and " << legacy << (legacy == 1 ? " results line does" : " results lines do")
+        << " not say which inputs made them (written by an older dmiasim): cannot tell whether they are this sweep's; "
+           "give this sweep its own --out, or put the folder's sweep.json back\n";
+    return kExitBadInput;
+  }
+  if (state == Manifest::Unreadable) {
+    err << "dmiasim sweep: " << path << " was unreadable (empty or truncated); written again"
+        << (scan.records.empty() ? "" : " (the results lines are this sweep's)") << "\n";
+  }
+  const json manifest = {{"scenario", id.scenario}, {"scenario_sha256", id.scenario_sha}, {"inputs", id.inputs},
+                         {"inputs_sha256", id.inputs_sha}, {"line_inputs_sha256", id.line_sha}};
+  try {
+    write_file_atomically(path, manifest.dump(2) + "\n");
+  } catch (const SweepIoError& e) {
+    err << "dmiasim sweep: " << e.what() << "\n";
     return kExitInternal;
   }
   return kExitOk;
 }
 
+/// Temporary run folders (runs/<id>.tmp-<pid>, and .old-<pid> ones moved aside for a rerun) of
+/// processes that are gone: a sweep killed mid-run leaves them; this one holds the folder's lock,
+/// so no other sweep is writing there. Returns the names removed.
+std::vector<std::string> remove_stale_run_folders(const std::string& dir) {
+  static const std::regex kTemp(R"(.+\.(tmp|old)-([0-9]{1,10})(-[0-9]+)?)");
+  std::vector<std::string> removed;
+  std::error_code ec;
+  const fs::path runs = fs::path(dir) / "runs";
+  if (!fs::is_directory(fs::symlink_status(runs, ec))) return removed;
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(runs, ec)) {
+    const std::string name = e.path().filename().string();
+    std::smatch mt;
+    if (!std::regex_match(name, mt, kTemp)) continue;
+    const long pid = std::stol(mt[2].str());
+    if (pid == static_cast<long>(::getpid())) continue;
+    // Alive: signal 0 is delivered, or refused for lack of permission (the process exists).
+    const bool alive = pid > 0 && pid <= std::numeric_limits<pid_t>::max() &&
+                       (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+    if (alive) continue;
+    stale.push_back(e.path());
+  }
+  std::sort(stale.begin(), stale.end());
+  for (const fs::path& p : stale) {
+    fs::remove_all(p, ec);
+    if (!ec) removed.push_back("runs/" + p.filename().string());
+  }
+  return removed;
+}
+
 }  // namespace
 
-std::string result_line(const SweepRun& run, const json& summary) {
-  const json line = {{"run_id", run.id}, {"params", params_json(run.params)}, {"seed", run.seed}, {"summary", summary}};
+std::string result_line(const SweepRun& run, const json& summary, const std::string& inputs_sha256) {
+  const json line = {{"inputs_sha256", inputs_sha256}, {"run_id", run.id}, {"params", params_json(run.params)},
+                     {"seed", run.seed}, {"summary", summary}};
   return line.dump();
 }
 
@@ -218,14 +320,35 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     err << "dmiasim sweep: cannot create " << o.out_dir << ": " << ec.message() << "\n";
     return kExitInternal;
   }
-  if (const int rc = check_manifest(o.out_dir, o.scenario, input_files, err); rc != kExitOk) return rc;
+  const SweepIdentity identity = identity_of(o.scenario, input_files);
   const std::string results_path = (fs::path(o.out_dir) / "results.jsonl").string();
+  const bool had_results = fs::exists(fs::symlink_status(results_path, ec));
   std::unique_ptr<ResultsAppender> appender;
   try {
     appender = std::make_unique<ResultsAppender>(results_path, o.fsync);
   } catch (const SweepIoError& e) {
     err << "dmiasim sweep: " << e.what() << "\n";
     return kExitInternal;
+  }
+  // Under the lock: the folder is this sweep's (from its lines, then sweep.json) before anything
+  // in it changes; a refused folder is left as it was.
+  if (const int rc = check_folder(o.out_dir, identity, appender->existing(), results_path, err); rc != kExitOk) {
+    appender.reset();
+    if (!had_results) fs::remove(results_path, ec);
+    return rc;
+  }
+  try {
+    appender->drop_torn_tail();
+  } catch (const SweepIoError& e) {
+    err << "dmiasim sweep: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  if (const std::vector<std::string> removed = remove_stale_run_folders(o.out_dir); !removed.empty()) {
+    std::string names;
+    for (std::size_t i = 0; i < removed.size() && i < 5; ++i) names += (i == 0 ? "" : ", ") + removed[i];
+    if (removed.size() > 5) names += " and " + std::to_string(removed.size() - 5) + " more";
+    err << "dmiasim sweep: removed " << removed.size() << (removed.size() == 1 ? " temporary run folder" : " temporary run folders")
+        << " of a stopped sweep in " << o.out_dir << ": " << names << " (their runs are not in results.jsonl and run again)\n";
   }
   const ResultsScan& done_scan = appender->existing();
   if (done_scan.truncated_tail) {
@@ -325,7 +448,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     }
     // A run cut short by SIGINT/SIGTERM is not a result: it is not written and runs again on resume.
     if (summary.value("outcome", "") == "interrupted") return false;
-    appender->append(result_line(r, summary));
+    appender->append(result_line(r, summary, identity.line_sha));
     ++written;
     check_run(r, summary, model.spec.expect);
     return true;

@@ -39,8 +39,9 @@ struct SweepOptions {
   std::function<FrameWriter(const Model&)> make_frame_writer;
 };
 
-/// The line a run writes: {"params", "run_id", "seed", "summary"} (keys sorted, compact).
-std::string result_line(const SweepRun& run, const nlohmann::json& summary);
+/// The line a run writes: {"inputs_sha256", "params", "run_id", "seed", "summary"} (keys sorted,
+/// compact); inputs_sha256 names the scenario text and input files the sweep was made from.
+std::string result_line(const SweepRun& run, const nlohmann::json& summary, const std::string& inputs_sha256);
 
 /// The expectations of `expect` checked against a stored summary (what `run --check` checks).
 std::vector<std::string> check_summary(const ExpectSpec& expect, const nlohmann::json& summary);
