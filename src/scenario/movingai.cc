@@ -144,23 +144,29 @@ ScenFile parse_scen(const std::string& text, const std::string& file_name) {
   const std::vector<Line> lines = split_lines(text);
   std::size_t li = 0;
   while (li < lines.size() && blank(lines[li].text)) ++li;
-  if (li < lines.size()) {
+  // The version line is required: without it an empty or cut-off file would pass as "0 queries".
+  if (li == lines.size()) {
+    fail(file_name, lines.empty() ? 1 : lines.back().number, 1, "no 'version' line (the file has no content)",
+         "a MovingAI scenario file starts with 'version 1', then one query per line");
+  }
+  {
     const std::vector<Token> t = split_fields(lines[li].text);
-    if (t[0].text == "version") {
-      const int n = lines[li].number;
-      if (t.size() != 2) fail(file_name, n, 1, "'version' takes one number", "write 'version 1'");
-      const std::string_view v = t[1].text;
-      if (v == "2" || v == "2.0") {
-        fail(file_name, n, t[1].col,
-             "version 2 (GPPC dynamic) scenario where a version 1 file was expected",
-             "read it with load_gppc_scen / `dmiasim scen`, which replays its patch file");
-      }
-      if (v != "1" && v != "1.0") {
-        fail(file_name, n, t[1].col, "unsupported scenario version " + quoted(v), "use a version 1 scenario file");
-      }
-      ++li;
+    const int n = lines[li].number;
+    if (t[0].text != "version") {
+      fail(file_name, n, t[0].col, "expected the 'version' line first, found " + quoted(t[0].text),
+           "a MovingAI scenario file starts with 'version 1'");
     }
-    // A file without a version line is read as version 1.
+    if (t.size() != 2) fail(file_name, n, 1, "'version' takes one number", "write 'version 1'");
+    const std::string_view v = t[1].text;
+    if (v == "2" || v == "2.0") {
+      fail(file_name, n, t[1].col,
+           "version 2 (GPPC dynamic) scenario where a version 1 file was expected",
+           "read it with load_gppc_scen / `dmiasim scen`, which replays its patch file");
+    }
+    if (v != "1" && v != "1.0") {
+      fail(file_name, n, t[1].col, "unsupported scenario version " + quoted(v), "use a version 1 scenario file");
+    }
+    ++li;
   }
   const char* fields_fix = "each line is: bucket map width height start_x start_y goal_x goal_y optimal_length";
   for (; li < lines.size(); ++li) {
