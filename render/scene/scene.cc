@@ -77,7 +77,9 @@ std::vector<std::string> cost_items(const Snapshot& snap) {
   std::vector<std::string> items;
   if (snap.has_path) {
     const CostWeights& w = snap.weights;
-    items.push_back("F = w_d*distance + w_t*turns + w_c*clearance");
+    // Two different F: the plan's (what the robot would drive from here) and the executed path's so
+    // far (what summary.json's executed F ends at); each is named so neither is read as the other.
+    items.push_back("plan F = w_d*distance + w_t*turns + w_c*clearance");
     items.push_back("= " + format_number(w.distance) + "*" + format_number(snap.cost.distance) + " + " +
                     format_number(w.turn) + "*" + std::to_string(snap.cost.turns) + " + " +
                     format_number(w.clearance) + "*" + std::to_string(snap.cost.clearance) + " = " +
@@ -87,6 +89,7 @@ std::vector<std::string> cost_items(const Snapshot& snap) {
   } else if (snap.event_step >= 0) {
     items.emplace_back("no path (the latest plan found none)");
   }
+  if (snap.event_step >= 0) items.push_back("executed F so far = " + format_number(snap.executed.total));
   if (snap.waiting) {
     items.push_back("robot waiting (" + std::to_string(snap.wait_steps) + (snap.wait_steps == 1 ? " step)" : " steps)"));
   }

@@ -121,9 +121,10 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size,
 std::string status_line(const Snapshot& snap);
 std::vector<std::string> status_items(const Snapshot& snap);
 
-/// The cost line: "F = w_d*distance + w_t*turns + w_c*clearance = 1*46 + 1*7 + 1*6 = 59", or
-/// "no path (the latest plan found none)", or "no feasible path (...)" for an infeasible best
-/// antibody; then "robot waiting (5 steps)" while it waits.
+/// The cost line: the latest plan's F, "plan F = w_d*distance + w_t*turns + w_c*clearance = 1*46 +
+/// 1*7 + 1*6 = 59", or "no path (the latest plan found none)", or "no feasible path (...)" for an
+/// infeasible best antibody; then the executed path's F so far, "executed F so far = 31" (what
+/// summary.json's executed F ends at); then "robot waiting (5 steps)" while it waits.
 std::string cost_line(const Snapshot& snap);
 std::vector<std::string> cost_items(const Snapshot& snap);
 

@@ -537,6 +537,7 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
   snap.robot_m = s.robot_m;
   snap.robot_radius_m = model_.spec.robot.radius_m;
   snap.trail_m = s.trail_m;
+  snap.executed = s.executed;
   // A waiting robot (its wait steps, issue 13) is drawn as waiting, with the current streak.
   if (s.outcome != Outcome::Reached) {
     snap.wait_steps = s.wait_streak;

@@ -50,7 +50,8 @@ struct Snapshot {
   long event_age_steps = 0; ///< steps since it (0 on its own frame): step frames fade it out
   bool has_path = false;    ///< the latest plan found a path; false draws "no path", not F = 0
   std::string plan_status;  ///< the latest plan's status ("exact", "infeasible", "no_path", ...)
-  CostBreakdown cost;   ///< of `path`
+  CostBreakdown cost;   ///< of the latest plan (the memory cell it returned), not of what was driven
+  CostBreakdown executed;  ///< of the cells the robot has entered so far (summary.json's executed at the end)
   CostWeights weights;  ///< F = w_d*distance + w_t*turns + w_c*clearance
   std::string planner;
   int generations = 0;

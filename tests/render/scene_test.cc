@@ -127,11 +127,12 @@ TEST(RenderScene, StatusAndCostLinesAreSpelledOut) {
   s.planner = "dmia";
   s.replan_ms = 3.2;
   EXPECT_EQ(status_line(s), "step 16   time 1.60 s   danger signals 2   generations 26   planner dmia   R = 4");
-  EXPECT_EQ(cost_line(s), "F = w_d*distance + w_t*turns + w_c*clearance = 1*46 + 1*7 + 1*6 = 59");
+  s.executed = {12.0, 3, 2, 17.0};
+  EXPECT_EQ(cost_line(s), "plan F = w_d*distance + w_t*turns + w_c*clearance = 1*46 + 1*7 + 1*6 = 59   executed F so far = 17");
   // The weighted terms add up to F.
   s.weights = {2.0, 0.5, 3.0};
   s.cost = {46.97, 7, 6, 2.0 * 46.97 + 0.5 * 7 + 3.0 * 6};  // octile distances are not integers
-  EXPECT_EQ(cost_line(s), "F = w_d*distance + w_t*turns + w_c*clearance = 2*47.0 + 0.5*7 + 3*6 = 115.4");
+  EXPECT_EQ(cost_line(s), "plan F = w_d*distance + w_t*turns + w_c*clearance = 2*47.0 + 0.5*7 + 3*6 = 115.4   executed F so far = 17");
   // Wall time only when asked (output.frame_wall_time): it differs between runs.
   s.show_wall_time = true;
   EXPECT_EQ(status_line(s), "step 16   time 1.60 s   danger signals 2   generations 26   planner dmia   R = 4   replan 3.2 ms");
@@ -151,10 +152,10 @@ TEST(RenderScene, StatusAndCostLinesAreSpelledOut) {
   s.cost = {};
   s.waiting = true;
   s.wait_steps = 5;
-  EXPECT_EQ(cost_line(s), "no path (the latest plan found none)   robot waiting (5 steps)");
-  EXPECT_EQ(cost_line(s).find("F ="), std::string::npos);
+  EXPECT_EQ(cost_line(s), "no path (the latest plan found none)   executed F so far = 17   robot waiting (5 steps)");
+  EXPECT_EQ(cost_line(s).find("plan F ="), std::string::npos);
   s.plan_status = "infeasible";  // dmia's best antibody, not a path the robot may drive
-  EXPECT_EQ(cost_line(s), "no feasible path (the latest plan's best is infeasible)   robot waiting (5 steps)");
+  EXPECT_EQ(cost_line(s), "no feasible path (the latest plan's best is infeasible)   executed F so far = 17   robot waiting (5 steps)");
   EXPECT_EQ(format_number(-0.0), "0");
   EXPECT_EQ(format_number(2.25), "2.2");
 }
