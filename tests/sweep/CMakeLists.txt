@@ -1,6 +1,7 @@
 # Mirrors src/sweep: the pure pieces (grid, stats, results file, report) and the sweep engine.
 dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep_core dmiasim::sim)
 dmiasim_test(sweep_stats_test SOURCES stats_test.cc DEPS dmiasim::sweep_core)
+dmiasim_test(sweep_paired_stats_test SOURCES paired_stats_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_results_test SOURCES results_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_report_test SOURCES report_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_report_counts_test SOURCES report_counts_test.cc DEPS dmiasim::sweep_core)
