@@ -384,6 +384,7 @@ std::vector<ReportRow> group_results(const MergedResults& m) {
       ++row.runs;
       const bool ok = r.reached();
       success.push_back(ok ? 1.0 : 0.0);
+      row.f_by_seed.emplace(r.seed, ok ? std::optional<double>(r.at(RunField::F)) : std::nullopt);
       if (ok) {
         ++row.reached;
         f.push_back(r.at(RunField::F));
@@ -407,6 +408,7 @@ std::vector<ReportRow> group_results(const MergedResults& m) {
     row.turns = mean_ci95(turns);
     row.clearance = mean_ci95(clear);
     row.success = mean_ci95(success);
+    row.success_ci = wilson_interval(static_cast<int>(row.reached), static_cast<int>(row.runs));
     row.replans = mean_ci95(replans);
     row.collisions = mean_ci95(collisions);
     row.collisions_robot = mean_ci95(coll_robot);
@@ -453,6 +455,103 @@ std::string report_csv(const MergedResults& m) {
   return out.str();
 }
 
+std::vector<PairedRow> paired_rows(const std::vector<ReportRow>& rows) {
+  auto planner_of = [](const ReportRow& r) {
+    return !r.planner.empty() ? r.planner : param_text(r.params, "planner.algorithm");
+  };
+  auto compatible = [](const ReportRow& a, const ReportRow& b) {
+    for (auto it = a.params.begin(); it != a.params.end(); ++it) {
+      if (it.key() == "planner.algorithm" || !b.params.contains(it.key())) continue;
+      if (param_text(a.params, it.key()) != param_text(b.params, it.key())) return false;
+    }
+    return true;
+  };
+  std::vector<PairedRow> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = i + 1; j < rows.size(); ++j) {
+      if (planner_of(rows[i]) == planner_of(rows[j]) || !compatible(rows[i], rows[j])) continue;
+      std::vector<std::optional<double>> a, b;
+      for (const auto& [seed, f] : rows[i].f_by_seed) {
+        const auto other = rows[j].f_by_seed.find(seed);
+        if (other == rows[j].f_by_seed.end()) continue;
+        a.push_back(f);
+        b.push_back(other->second);
+      }
+      if (a.empty()) continue;
+      out.push_back({i, j, compare_paired(a, b)});
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string row_label(const ReportRow& r) {
+  std::string label = !r.planner.empty() ? r.planner : param_text(r.params, "planner.algorithm");
+  std::string rest;
+  for (auto it = r.params.begin(); it != r.params.end(); ++it) {
+    if (it.key() == "planner.algorithm") continue;
+    const std::string& k = it.key();
+    const std::size_t dot = k.rfind('.');
+    rest.append(rest.empty() ? "" : ", ").append(dot == std::string::npos ? k : k.substr(dot + 1)).append("=");
+    rest.append(param_text(r.params, k));
+  }
+  return rest.empty() ? label : label + " (" + rest + ")";
+}
+
+std::string p_text(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, p < 1e-4 ? "%.1e" : "%.4f", p);
+  return buf;
+}
+
+std::string wilson_cell(const BinomialCi& c) {
+  if (c.trials == 0) return "—";
+  return num(c.rate, 2) + " [" + num(c.lower, 2) + ", " + num(c.upper, 2) + "]";
+}
+
+// Pairs shown in the table at most (a sweep of many combinations would make thousands).
+constexpr std::size_t kMaxPairsShown = 200;
+
+std::string paired_markdown(const std::vector<ReportRow>& rows) {
+  const std::vector<PairedRow> pairs = paired_rows(rows);
+  if (pairs.empty()) return "";
+  auto column = [](std::string& line, const std::string& text) { line.append(" ").append(text).append(" |"); };
+  std::string out = "\nPaired comparisons of executed F on the same seeds (a − b: negative means a is cheaper). ";
+  out.append(paired_t_rule()).append(". ").append(wilcoxon_rule()).append(".\n\n");
+  out.append("| a | b | seeds | both reached | only a reached | only b reached | neither | mean F a − b [95% CI] |"
+             " paired t p | W+ | W− | Wilcoxon p |\n");
+  out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (std::size_t k = 0; k < pairs.size() && k < kMaxPairsShown; ++k) {
+    const PairedRow& p = pairs[k];
+    const PairedComparison& c = p.comparison;
+    std::string line = "|";
+    column(line, md_escape(row_label(rows[p.a])));
+    column(line, md_escape(row_label(rows[p.b])));
+    for (std::size_t v : {c.n_pairs, c.both_reached, c.only_a_reached, c.only_b_reached, c.neither_reached}) {
+      column(line, std::to_string(v));
+    }
+    if (c.t.n == 0) {
+      column(line, "—");
+    } else if (c.t.n < 2) {
+      column(line, num(c.t.mean_diff, 2) + " (n=1)");
+    } else {
+      column(line, num(c.t.mean_diff, 2) + " [" + num(c.t.ci95_low, 2) + ", " + num(c.t.ci95_high, 2) + "]");
+    }
+    column(line, c.t.has_test() ? p_text(c.t.p_two_sided) : "—");
+    column(line, c.wilcoxon.has_test() ? num(c.wilcoxon.w_plus, 1) : "—");
+    column(line, c.wilcoxon.has_test() ? num(c.wilcoxon.w_minus, 1) : "—");
+    column(line, c.wilcoxon.has_test() ? p_text(c.wilcoxon.p_two_sided) + (c.wilcoxon.exact ? " (exact)" : " (normal)") : "—");
+    out.append(line).append("\n");
+  }
+  if (pairs.size() > kMaxPairsShown) {
+    out.append("\n").append(std::to_string(pairs.size() - kMaxPairsShown)).append(" more pairs not shown.\n");
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string report_markdown(const std::vector<ReportRow>& rows, const std::vector<std::string>& keys) {
   // Built with append(): GCC 12 gives a -Wrestrict false positive on long `" " + a + " | "` chains.
   auto column = [](std::string& line, const std::string& text) { line.append(" ").append(text).append(" |"); };
@@ -461,7 +560,7 @@ std::string report_markdown(const std::vector<ReportRow>& rows, const std::vecto
       "clearance are over the runs that reached the goal; the rest over all runs. Plan ms: each run's "
       "median planning-event wall time. Danger: danger replans; fallbacks: events answered by an exact fallback "
       "search; infeasible: events answered with the best infeasible antibody; evaluations: affinity evaluations "
-      "(all per run).\n\n";
+      "(all per run). Success: reached runs / runs with the 95% Wilson score interval [low, high].\n\n";
   std::string head = "|", rule = "|";
   for (const std::string& k : keys) {
     column(head, md_escape(k));
@@ -475,7 +574,8 @@ std::string report_markdown(const std::vector<ReportRow>& rows, const std::vecto
     std::string line = "|";
     for (const std::string& k : keys) column(line, md_escape(param_text(r.params, k)));
     column(line, std::to_string(r.runs));
-    for (const MeanCi* m : {&r.success, &r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.danger_replans,
+    column(line, wilson_cell(r.success_ci));
+    for (const MeanCi* m : {&r.f, &r.distance, &r.turns, &r.clearance, &r.replans, &r.danger_replans,
                             &r.collisions, &r.collisions_robot, &r.collisions_obstacle, &r.wait_steps}) {
       column(line, cell(*m, 2));
     }
@@ -490,6 +590,7 @@ std::string report_markdown(const std::vector<ReportRow>& rows, const std::vecto
       out.append("\nNote: ").append(planner_note(r.planner)).append(".\n");
     }
   }
+  out.append(paired_markdown(rows));
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sweep/paired_stats.h"
 #include "sweep/stats.h"
 
 namespace dmiasim {
@@ -81,6 +83,7 @@ struct ReportRow {
   std::size_t runs = 0, reached = 0;
   MeanCi f, distance, turns, clearance;  ///< reached runs
   MeanCi success;     ///< 1 reached, 0 not, over all runs
+  BinomialCi success_ci;  ///< the same as reached / runs with its Wilson interval (the table shows this)
   MeanCi replans, collisions;
   MeanCi danger_replans;  ///< danger-triggered replans per run
   MeanCi fallbacks;       ///< events per run answered by an exact fallback search
@@ -89,7 +92,19 @@ struct ReportRow {
   MeanCi collisions_robot, collisions_obstacle;  ///< the two kinds (summary collisions.robot / .obstacle)
   MeanCi wait_steps;                             ///< summary waits.steps
   MeanCi median_ms;   ///< of each run's median planning-event wall time
+  /// Each seed's executed F (none when that run did not reach the goal), for the paired tests.
+  std::map<std::uint64_t, std::optional<double>> f_by_seed;
 };
+
+/// Two rows compared on their common seeds: rows of different planners whose other parameters
+/// agree wherever both have them (a key only one has is one the other planner does not read).
+struct PairedRow {
+  std::size_t a = 0, b = 0;  ///< indexes into the rows, a < b
+  PairedComparison comparison;
+};
+
+/// Every such pair with at least one common seed, in row order.
+std::vector<PairedRow> paired_rows(const std::vector<ReportRow>& rows);
 
 /// Every parameter key of the combinations, sorted.
 std::vector<std::string> param_keys(const MergedResults& merged);

@@ -46,7 +46,7 @@ TEST_F(ReportCommand, WritesCsvAndMarkdownBesideTheFirstFolder) {
   ASSERT_EQ(run({{(dir_ / "a").string()}, ""}), kExitOk) << err_.str();
   EXPECT_TRUE(fs::exists(dir_ / "a" / "report.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "a" / "report.md"));
-  EXPECT_NE(out_.str().find("| dmia | 1 | 1.00 (n=1) | 50.00 (n=1) |"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("| dmia | 1 | 1.00 [0.21, 1.00] | 50.00 (n=1) |"), std::string::npos) << out_.str();
   EXPECT_NE(out_.str().find("1 run in 1 combination"), std::string::npos) << out_.str();
   ASSERT_EQ(run({{(dir_ / "a").string()}, (dir_ / "out" / "merged").string()}), kExitOk) << err_.str();
   EXPECT_TRUE(fs::exists(dir_ / "out" / "merged.csv"));

@@ -103,7 +103,7 @@ TEST_F(ReportDamage, LinesThatAreNotRunsAreSkippedWithACount) {
   EXPECT_NE(r.err.find("results.jsonl:7: not a result line (params is missing or not an object); skipped"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("skipped 4 lines that are not a result (not counted as runs)"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("3 runs in 1 combination"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("| 3 | 1.00 ± 0.00 |"), std::string::npos) << r.out;  // success stays 1
+  EXPECT_NE(r.out.find("| 3 | 1.00 [0.44, 1.00] |"), std::string::npos) << r.out;  // success stays 3 of 3
   EXPECT_EQ(lines_of(read(work() / "a" / "report.csv")).size(), 4u);
 }
 

@@ -107,16 +107,17 @@ TEST(Report, MarkdownTableOfMeansWithIntervals) {
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
   EXPECT_NE(md.find("| planner.algorithm | planner.dmia.danger_radius | runs | success | F |"), std::string::npos) << md;
   // 8: F 62 ± 12.706205 * 2 = 25.41; success 0.67 ± ...; ais: one run, no interval.
-  EXPECT_NE(md.find("| dmia | 8 | 3 | 0.67 ± "), std::string::npos) << md;
+  // Success: 2 of 3 with its Wilson interval (z = 1.959964): centre 0.5731, half-width 0.3654.
+  EXPECT_NE(md.find("| dmia | 8 | 3 | 0.67 [0.21, 0.94] |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 62.00 ± 25.41 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| ais | 8 | 1 | 1.00 (n=1) | 80.00 (n=1) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ais | 8 | 1 | 1.00 [0.21, 1.00] | 80.00 (n=1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("95% confidence intervals"), std::string::npos);
 }
 
 TEST(Report, MarkdownShowsADashWhenNoRunReached) {
   const MergedResults recs = merge_records({record("a", "dmia", "8", 1, "timeout", 90, 1), record("b", "dmia", "8", 2, "no_path", 90, 1)});
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
-  EXPECT_NE(md.find("| dmia | 8 | 2 | 0.00 ± 0.00 | — |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| dmia | 8 | 2 | 0.00 [0.00, 0.66] | — |"), std::string::npos) << md;
 }
 
 // Lines that look like results but would be counted as runs with zeros are skipped, each with
@@ -165,6 +166,39 @@ TEST(Report, AChangedDuplicateIsAnErrorAndAnIdenticalOneCountsOnce) {
     EXPECT_NE(std::string(e.what()).find("run r1 is also at <memory>:1 with different content"), std::string::npos) << e.what();
     EXPECT_EQ(e.key_path(), "summary.executed.F");
   }
+}
+
+// Rows of different planners on the same seeds are compared pairwise: a paired t over the seeds
+// both reached and a Wilcoxon signed-rank test over every seed, unreached runs ranked worst.
+TEST(Report, PlannersOnTheSameSeedsAreComparedPairwise) {
+  std::vector<json> recs;
+  const double dmia_f[] = {60, 62, 61, 65, 59, 63};
+  const double ais_f[] = {64, 66, 61.5, 70, 62, 66};
+  for (int seed = 1; seed <= 6; ++seed) {
+    recs.push_back(record("d" + std::to_string(seed), "dmia", "8", seed, "reached", dmia_f[seed - 1], 1));
+    // ais misses the goal on seed 6: only dmia reached there.
+    recs.push_back(record("a" + std::to_string(seed), "ais", "8", seed, seed == 6 ? "timeout" : "reached", ais_f[seed - 1], 1));
+  }
+  recs.push_back(record("x", "dmia", "2", 1, "reached", 60, 1));  // another R: not paired with ais at R 8
+  const MergedResults m = merge_records(recs);
+  const std::vector<ReportRow> rows = group_results(m);
+  const std::vector<PairedRow> pairs = paired_rows(rows);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(rows[pairs[0].a].planner, "ais");
+  EXPECT_EQ(rows[pairs[0].b].planner, "dmia");
+  const PairedComparison& c = pairs[0].comparison;
+  EXPECT_EQ(c.n_pairs, 6u);
+  EXPECT_EQ(c.both_reached, 5u);
+  EXPECT_EQ(c.only_b_reached, 1u);
+  // ais - dmia over seeds 1-5: 4, 4, 0.5, 5, 3 -> mean 3.3.
+  EXPECT_NEAR(c.t.mean_diff, 3.3, 1e-12);
+  // Wilcoxon: every difference positive (seed 6: ais failed, +inf) -> W- = 0, exact p = 2/64.
+  EXPECT_DOUBLE_EQ(c.wilcoxon.w_minus, 0.0);
+  EXPECT_NEAR(c.wilcoxon.p_two_sided, 2.0 / 64.0, 1e-12);
+  const std::string md = report_markdown(rows, param_keys(m));
+  EXPECT_NE(md.find("Paired comparisons of executed F on the same seeds"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ais (danger_radius=8) | dmia (danger_radius=8) | 6 | 5 | 0 | 1 | 0 | 3.30 ["), std::string::npos) << md;
+  EXPECT_NE(md.find("| 21.0 | 0.0 | 0.0312 (exact) |"), std::string::npos) << md;
 }
 
 class ReportMerge : public ::testing::Test {
