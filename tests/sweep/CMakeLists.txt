@@ -17,6 +17,9 @@ if(TARGET dmiasim)
   dmiasim_test(sweep_report_damage_test SOURCES report_damage_test.cc DEPS nlohmann_json::nlohmann_json)
   target_compile_definitions(sweep_report_damage_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(sweep_report_damage_test dmiasim)
+  dmiasim_test(sweep_resume_damage_test SOURCES resume_damage_test.cc DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(sweep_resume_damage_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
+  add_dependencies(sweep_resume_damage_test dmiasim)
 
   # Sharding with GNU parallel: the union of --shard K/3 equals the unsharded sweep.
   # The script exits 77 (skipped) when /usr/bin/parallel is absent.
@@ -24,6 +27,13 @@ if(TARGET dmiasim)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shard_parallel_test.sh $<TARGET_FILE:dmiasim>
       ${PROJECT_SOURCE_DIR}/scenarios/examples/crawler.yaml ${CMAKE_CURRENT_BINARY_DIR}/shard_parallel)
   set_tests_properties(sweep/shards_with_gnu_parallel PROPERTIES SKIP_RETURN_CODE 77)
+
+  # tools/plot on a real sweep with damage added (Debian's python3 carries NumPy and matplotlib).
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME tools/plot
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py ${PROJECT_SOURCE_DIR}/tools/plot
+        $<TARGET_FILE:dmiasim> ${CMAKE_CURRENT_BINARY_DIR}/plot_test ${PROJECT_SOURCE_DIR}/scenarios/examples/crawler.yaml)
+  endif()
 
   # Every subcommand answers --help with exit 0 and a usage line; --version prints the version.
   add_test(NAME app/help_on_every_subcommand
