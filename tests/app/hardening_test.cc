@@ -271,6 +271,14 @@ TEST_F(Hardening, ScenExpectedCostNanOrInfIsAnError) {
   }
 }
 
+TEST_F(Hardening, ScenRefusesAnEmptyFile) {
+  write("work/empty.scen", "");
+  const sp::Result r = run({"scen", "empty.scen"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("empty.scen:1:1: no 'version' line"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("0 queries"), std::string::npos) << r.out;
+}
+
 TEST_F(Hardening, ReportSurvivesDeeplyNestedJson) {
   fs::create_directories(dir_ / "work" / "deep");
   write("work/deep/results.jsonl", std::string(60000, '[') + std::string(60000, ']') + "\n");

@@ -152,6 +152,25 @@ TEST(MovingAiScen, BadLinesAndVersions) {
             "b.scen:1:9: version 2 (GPPC dynamic) scenario where a version 1 file was expected; read it with "
             "load_gppc_scen / `dmiasim scen`, which replays its patch file");
   EXPECT_EQ(error_of("version 7\n"), "b.scen:1:9: unsupported scenario version '7'; use a version 1 scenario file");
+  // The version line is required: an empty or cut-off file is not "0 queries".
+  EXPECT_EQ(error_of(""), "b.scen:1:1: no 'version' line (the file has no content); a MovingAI scenario file "
+                          "starts with 'version 1', then one query per line");
+  EXPECT_EQ(error_of("\n  \n\n"), "b.scen:3:1: no 'version' line (the file has no content); a MovingAI scenario file "
+                                  "starts with 'version 1', then one query per line");
+  EXPECT_EQ(error_of("\n0 m.map 3 2 0 0 2 1 3\n"),
+            "b.scen:2:1: expected the 'version' line first, found '0'; a MovingAI scenario file starts with 'version 1'");
+}
+
+TEST(MovingAiScen, TheCommandRefusesAFileWithoutAVersionLine) {
+  TempDir dir("noversion");
+  for (const std::string text : {"", "\n\n", "0\tm.map\t3\t2\t0\t0\t2\t1\t2.41421356\n"}) {
+    const std::string scen = dir.write("n.scen", text);
+    std::ostringstream out, err;
+    EXPECT_EQ(run_scen_command(scen, "", out, err), kExitBadInput) << text;
+    EXPECT_NE(err.str().find("n.scen:"), std::string::npos) << err.str();
+    EXPECT_NE(err.str().find("'version 1'"), std::string::npos) << err.str();
+    EXPECT_EQ(out.str().find("0 queries"), std::string::npos) << out.str();
+  }
 }
 
 // ---- dmiasim scen on synthetic files ----
