@@ -89,6 +89,7 @@ std::vector<std::string> cost_items(const Snapshot& snap) {
   } else if (snap.event_step >= 0) {
     items.emplace_back("no path (the latest plan found none)");
   }
+  // The driven path's F beside the plan's: two different numbers, each named.
   if (snap.event_step >= 0) items.push_back("executed F so far = " + format_number(snap.executed.total));
   if (snap.waiting) {
     items.push_back("robot waiting (" + std::to_string(snap.wait_steps) + (snap.wait_steps == 1 ? " step)" : " steps)"));

@@ -163,7 +163,7 @@ TEST(MovingAiScen, BadLinesAndVersions) {
 
 TEST(MovingAiScen, TheCommandRefusesAFileWithoutAVersionLine) {
   TempDir dir("noversion");
-  for (const std::string text : {"", "\n\n", "0\tm.map\t3\t2\t0\t0\t2\t1\t2.41421356\n"}) {
+  for (const std::string& text : {std::string(""), std::string("\n\n"), std::string("0\tm.map\t3\t2\t0\t0\t2\t1\t2.41421356\n")}) {
     const std::string scen = dir.write("n.scen", text);
     std::ostringstream out, err;
     EXPECT_EQ(run_scen_command(scen, "", out, err), kExitBadInput) << text;

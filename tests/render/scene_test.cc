@@ -493,29 +493,34 @@ TEST(RenderScene, ScaleBarLengthIsInMetres) {
 
 TEST(RenderScene, StripTextFitsTheFrameAndFollowsItsSize) {
   samples::SampleFrame f = samples::handmade();
-  f.snap.waiting = true;
-  f.snap.wait_steps = 12;
   // From 240 px up every item fits (smaller text where needed); a 120 px frame cannot hold the
-  // formula at the smallest size (5 px): its text is clipped, not a failure.
+  // formula at the smallest size (5 px): its text is clipped, not a failure. A moving robot's
+  // caption fits at the full size from 640 px; a waiting robot's, one item longer (the plan's F,
+  // the executed F and the wait on one line), at most a tenth smaller.
   EXPECT_NO_THROW(build_scene(f.model, f.snap, {120, 90 + text_strip_px(120)}));
-  for (const int width : {1600, 1200, 800, 640, 320, 240}) {
-    const FrameSize size{width, width * 3 / 4 + text_strip_px(width)};
-    const Scene s = build_scene(f.model, f.snap, size);
-    int texts = 0;
-    for (const Shape& o : s.shapes) {
-      if (o.kind != DrawKind::Text) continue;
-      ++texts;
-      const int sz = static_cast<int>(o.text_px);
-      EXPECT_LE(sz, text_size_px(width));
-      if (width >= 640) {
-        EXPECT_EQ(sz, text_size_px(width)) << width << ": " << o.text;  // no shrinking needed
+  for (const bool waiting : {false, true}) {
+    f.snap.waiting = waiting;
+    f.snap.wait_steps = waiting ? 12 : 0;
+    for (const int width : {1600, 1200, 800, 640, 320, 240}) {
+      const FrameSize size{width, width * 3 / 4 + text_strip_px(width)};
+      const Scene s = build_scene(f.model, f.snap, size);
+      int texts = 0;
+      for (const Shape& o : s.shapes) {
+        if (o.kind != DrawKind::Text) continue;
+        ++texts;
+        const int sz = static_cast<int>(o.text_px);
+        EXPECT_LE(sz, text_size_px(width));
+        if (width >= 640) {
+          // No shrinking needed; a waiting robot's caption shrinks by at most a tenth.
+          EXPECT_GE(sz, waiting ? text_size_px(width) * 9 / 10 : text_size_px(width)) << width << ": " << o.text;
+        }
+        EXPECT_LE(o.points[0].x + static_cast<float>(font::measure_px(o.text, sz)), static_cast<float>(width) + 0.5f)
+            << width << ": " << o.text;
+        EXPECT_LE(o.points[0].y + static_cast<float>(font::line_px(sz)), static_cast<float>(size.height_px) + 0.5f)
+            << width << ": " << o.text;
       }
-      EXPECT_LE(o.points[0].x + static_cast<float>(font::measure_px(o.text, sz)), static_cast<float>(width) + 0.5f)
-          << width << ": " << o.text;
-      EXPECT_LE(o.points[0].y + static_cast<float>(font::line_px(sz)), static_cast<float>(size.height_px) + 0.5f)
-          << width << ": " << o.text;
+      EXPECT_GT(texts, 10) << width;
     }
-    EXPECT_GT(texts, 10) << width;
   }
 }
 

@@ -70,7 +70,9 @@ TEST_F(ReportCommand, AnUnwritablePrefixIsAnIoError) {
   write(dir_ / "a" / "results.jsonl", std::string(kLine) + "\n");
   write(dir_ / "file", "x");  // a file where the prefix's folder should be
   EXPECT_EQ(run({{(dir_ / "a").string()}, (dir_ / "file" / "report").string()}), kExitInternal);
-  EXPECT_NE(err_.str().find("cannot write"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("cannot create " + (dir_ / "file").string() + ": Not a directory; nothing written"),
+            std::string::npos) << err_.str();
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "report.csv"));
 }
 
 }  // namespace

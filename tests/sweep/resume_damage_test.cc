@@ -72,7 +72,7 @@ TEST_F(ResumeDamage, EveryResultsLineNamesItsInputs) {
 
 // sweep.json missing, empty, or cut in half: the lines still tell the folder is another scenario's.
 TEST_F(ResumeDamage, AForeignFolderIsRefusedWhateverHappenedToItsSweepJson) {
-  for (const std::string damage : {"missing", "empty", "truncated"}) {
+  for (const std::string& damage : {std::string("missing"), std::string("empty"), std::string("truncated")}) {
     SCOPED_TRACE(damage);
     fs::remove_all(dir_ / "work" / "a");
     ASSERT_EQ(run({"sweep", "small.yaml", "--out", "a", "--seeds", "1-3", "-q"}).code, 0);
@@ -92,7 +92,9 @@ TEST_F(ResumeDamage, AForeignFolderIsRefusedWhateverHappenedToItsSweepJson) {
     EXPECT_EQ(same.code, 0) << same.err;
     EXPECT_NE(same.out.find("0 runs written, 3 skipped"), std::string::npos) << same.out;
     EXPECT_EQ(read("work/a/sweep.json"), manifest);
-    if (damage != "missing") EXPECT_NE(same.err.find("sweep.json was unreadable (empty or truncated); written again"), std::string::npos) << same.err;
+    if (damage != "missing") {
+      EXPECT_NE(same.err.find("sweep.json was unreadable (empty or truncated); written again"), std::string::npos) << same.err;
+    }
   }
 }
 
@@ -132,7 +134,7 @@ TEST_F(ResumeDamage, TemporaryRunFoldersOfAStoppedSweepAreRemovedAndReported) {
   ASSERT_EQ(run({"sweep", "small.yaml", "--out", "a", "--seeds", "1", "--keep-runs", "-q"}).code, 0);
   const std::string dead = std::to_string(dead_pid());
   const std::string alive = std::to_string(::getpid());  // this test: a live process
-  for (const std::string name : {"r1.tmp-" + dead, "r2.tmp-" + dead + "-3", "r3.old-" + dead, "r4.tmp-" + alive}) {
+  for (const std::string& name : {"r1.tmp-" + dead, "r2.tmp-" + dead + "-3", "r3.old-" + dead, "r4.tmp-" + alive}) {
     write("work/a/runs/" + name + "/summary.json", "{}");
   }
   write("work/a/runs/notes.tmp-x/readme", "not a run folder name");
