@@ -35,6 +35,15 @@ if(TARGET dmiasim)
         $<TARGET_FILE:dmiasim> ${CMAKE_CURRENT_BINARY_DIR}/plot_test ${PROJECT_SOURCE_DIR}/scenarios/examples/crawler.yaml)
   endif()
 
+  # Peak memory and time of `dmiasim report` on a large results file (labelled bench; small here,
+  # --lines 50000 by hand: README, Benchmarks).
+  if(EXISTS /usr/bin/time AND EXISTS /usr/bin/python3)
+    add_test(NAME bench/report_memory
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/report_memory.py $<TARGET_FILE:dmiasim>
+        ${PROJECT_SOURCE_DIR}/scenarios/examples/bouncing.yaml --lines 2000)
+    set_tests_properties(bench/report_memory PROPERTIES LABELS bench)
+  endif()
+
   # Every subcommand answers --help with exit 0 and a usage line; --version prints the version.
   add_test(NAME app/help_on_every_subcommand
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:dmiasim> ${PROJECT_VERSION})
