@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstdio>  // renameat2
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -55,8 +56,11 @@ void commit_both(TempFile& a, const fs::path& dest_a, TempFile& b, const fs::pat
   } else {
     throw SweepIoError(system_error("cannot rename onto", dest_a.string(), errno));
   }
-  if (::rename(b.path.c_str(), dest_b.c_str()) != 0) {
-    const int err = errno;
+  // Test seam (tests/sweep/report_damage_test.cc): with DMIASIM_TEST_FAIL_SECOND_RENAME set, the
+  // second rename fails as a refusing file system's would, so the swap back is tested.
+  const bool fail_second = std::getenv("DMIASIM_TEST_FAIL_SECOND_RENAME") != nullptr;
+  if (fail_second || ::rename(b.path.c_str(), dest_b.c_str()) != 0) {
+    const int err = fail_second ? EACCES : errno;
     if (swapped) {
       ::renameat2(AT_FDCWD, a.path.c_str(), AT_FDCWD, dest_a.c_str(), RENAME_EXCHANGE);
     } else {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -183,6 +185,30 @@ TEST_F(ReportDamage, AFailedWriteReplacesNeitherFileNamesTheReasonAndLeavesNoTem
     EXPECT_EQ(read(work() / "a" / "report.md"), "old md\n");
     EXPECT_EQ(extra_files(work() / "a", {"results.jsonl", "sweep.json", "report.csv", "report.md"}), std::vector<std::string>{});
   }
+  // The second rename refused (after the first file was swapped in): the first is swapped back,
+  // so both are as they were; also when there was no old first file.
+  write("work/a/report.csv", "old csv\n");
+  write("work/a/report.md", "old md\n");
+  ::setenv("DMIASIM_TEST_FAIL_SECOND_RENAME", "1", 1);
+  const sp::Result swap = run({"report", "a"});
+  fs::remove(work() / "a" / "report.csv");
+  fs::remove(work() / "a" / "report.md");
+  const sp::Result fresh = run({"report", "a"});
+  ::unsetenv("DMIASIM_TEST_FAIL_SECOND_RENAME");
+  EXPECT_EQ(swap.code, 3) << swap.err;
+  EXPECT_NE(swap.err.find("cannot rename onto a/report.md: Permission denied"), std::string::npos) << swap.err;
+  EXPECT_EQ(fresh.code, 3) << fresh.err;
+  EXPECT_FALSE(fs::exists(work() / "a" / "report.csv"));
+  EXPECT_FALSE(fs::exists(work() / "a" / "report.md"));
+  EXPECT_EQ(extra_files(work() / "a", {"results.jsonl", "sweep.json"}), std::vector<std::string>{});
+  write("work/a/report.csv", "old csv\n");
+  write("work/a/report.md", "old md\n");
+  ::setenv("DMIASIM_TEST_FAIL_SECOND_RENAME", "1", 1);
+  run({"report", "a"});
+  ::unsetenv("DMIASIM_TEST_FAIL_SECOND_RENAME");
+  EXPECT_EQ(read(work() / "a" / "report.csv"), "old csv\n");
+  EXPECT_EQ(read(work() / "a" / "report.md"), "old md\n");
+  EXPECT_EQ(extra_files(work() / "a", {"results.jsonl", "sweep.json", "report.csv", "report.md"}), std::vector<std::string>{});
   // A destination that is a folder: refused before anything moves.
   fs::create_directories(work() / "x.md");
   const sp::Result dir_dest = run({"report", "a", "--out", "x"});
