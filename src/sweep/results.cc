@@ -163,7 +163,10 @@ std::string write_temp_beside(const std::string& dest, const std::string& text) 
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
     char suffix[64];
     std::snprintf(suffix, sizeof suffix, ".tmp-%ld-%u-%08x", static_cast<long>(::getpid()), counter++, rd());
-    tmp = (dir / ("." + d.filename().string() + suffix)).string();
+    // append(): GCC 12 gives a -Wrestrict false positive on `"." + name + suffix`.
+    std::string name = ".";
+    name.append(d.filename().string()).append(suffix);
+    tmp = (dir / name).string();
     fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd < 0 && errno != EEXIST) throw SweepIoError("cannot create a file in " + dir.string() + ": " + std::strerror(errno));
   }
