@@ -103,6 +103,8 @@ TEST(Simulation, StaticRunFollowsTheInitialPlanToTheGoal) {
   EXPECT_DOUBLE_EQ(s.executed.total, again.total);
   EXPECT_EQ(s.wait_steps, 0);
   EXPECT_EQ(s.trail_m.size(), 62u);
+  // The last frame's executed F is summary.json's.
+  EXPECT_DOUBLE_EQ(sim->snapshot().executed.total, s.executed.total);
 }
 
 TEST(Simulation, SlowRobotCarriesDistanceAcrossCellBoundaries) {
@@ -617,6 +619,10 @@ TEST(Simulation, SnapshotDescribesTheCurrentMoment) {
   EXPECT_FALSE(snap.bodies[0].outline.polygons_m.empty());
   EXPECT_EQ(snap.trail_m.size(), 6u);
   EXPECT_EQ(snap.robot_m, sim.state().robot_m);
+  // The driven path's F so far (the frame's "executed F so far"), not the plan's.
+  EXPECT_GT(snap.executed.total, 0.0);
+  EXPECT_DOUBLE_EQ(snap.executed.total, sim.state().executed.total);
+  EXPECT_NE(snap.executed.total, snap.cost.total);
   ASSERT_FALSE(snap.path.empty());
   EXPECT_EQ(snap.path.front(), sim.state().robot_cell);
   EXPECT_EQ(snap.path.back(), spec.robot.goal);
