@@ -156,6 +156,33 @@ TEST_F(ResultsFile, ConcurrentAppendsNeverInterleave) {
   EXPECT_FALSE(s.truncated_tail);
 }
 
+// Lines are handed over one by one with their offsets, also a line longer than the 1 MiB block
+// (it spans reads) and the line after it; a torn tail is reported, not handed over.
+TEST_F(ResultsFile, ForEachLineReadsInBlocksAndKnowsEveryOffset) {
+  const std::string big(3 * 1024 * 1024 + 17, 'x');
+  const std::string text = "first\n\n" + big + "\nlast\ntorn";
+  write_file(path_, text);
+  std::vector<std::uint64_t> numbers, offsets;
+  std::vector<std::string> lines;
+  const bool torn = for_each_line(path_, [&](std::uint64_t n, std::uint64_t at, std::string_view line) {
+    numbers.push_back(n);
+    offsets.push_back(at);
+    lines.emplace_back(line);
+  });
+  EXPECT_TRUE(torn);
+  EXPECT_EQ(numbers, (std::vector<std::uint64_t>{1, 2, 3, 4}));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "first");
+  EXPECT_EQ(lines[1], "");
+  EXPECT_EQ(lines[2], big);
+  EXPECT_EQ(lines[3], "last");
+  for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_EQ(line_at(path_, offsets[i]), lines[i]) << i;
+  EXPECT_EQ(offsets[3], 7u + big.size() + 1u);
+  write_file(path_, "a\nb\n");
+  EXPECT_FALSE(for_each_line(path_, [](std::uint64_t, std::uint64_t, std::string_view) {}));
+  EXPECT_THROW(for_each_line((dir_ / "missing").string(), [](std::uint64_t, std::uint64_t, std::string_view) {}), SweepIoError);
+}
+
 TEST_F(ResultsFile, AnUnwritableFolderIsAnIoError) {
   if (::geteuid() == 0) GTEST_SKIP() << "root ignores file permissions";
   fs::permissions(dir_, fs::perms::owner_read | fs::perms::owner_exec);
