@@ -153,7 +153,7 @@ int run_report_command(const ReportCommandOptions& o, std::ostream& out, std::os
 void add_report_command(CLI::App& app, std::function<int()>& action) {
   auto opts = std::make_shared<ReportCommandOptions>();
   CLI::App* cmd = app.add_subcommand("report", "Merge sweep folders into a per-run CSV and a Markdown table of means with 95% CIs");
-  cmd->add_option("dirs", opts->dirs, "Sweep folders (or results.jsonl files); run ids seen twice count once")->required();
+  cmd->add_option("dirs", opts->dirs, "Sweep folders (or results.jsonl files); a run seen twice counts once, a run id with two contents is an error")->required();
   cmd->add_option("--out", opts->out_prefix, "Write PREFIX.csv and PREFIX.md (default <first DIR>/report)");
   cmd->footer(
       "Lines that are not a run are skipped with a warning and a count. Exit codes: 0 ok, 2 a folder without "
