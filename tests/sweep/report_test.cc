@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "sweep/results.h"
 
 namespace dmiasim {
@@ -46,12 +47,14 @@ std::vector<json> sample() {
 
 TEST(Report, ParamKeysAreSortedAndCollectedFromEveryRecord) {
   std::vector<json> recs = sample();
-  recs.push_back({{"run_id", "x"}, {"params", {{"alpha", "1"}}}, {"seed", 1}, {"summary", json::object()}});
-  EXPECT_EQ(param_keys(recs), (std::vector<std::string>{"alpha", "planner.algorithm", "planner.dmia.danger_radius"}));
+  json extra = record("x", "dmia", "8", 1, "reached", 60, 2);
+  extra["params"] = {{"alpha", "1"}};
+  recs.push_back(extra);
+  EXPECT_EQ(param_keys(merge_records(recs)), (std::vector<std::string>{"alpha", "planner.algorithm", "planner.dmia.danger_radius"}));
 }
 
 TEST(Report, GroupsByCombinationSortedWithNumbersByValue) {
-  const std::vector<ReportRow> rows = group_results(sample());
+  const std::vector<ReportRow> rows = group_results(merge_records(sample()));
   ASSERT_EQ(rows.size(), 4u);
   // planner.algorithm sorts as text (ais < dmia), the radius as a number (2 < 8 < 16).
   EXPECT_EQ(rows[0].params["planner.algorithm"], "ais");
@@ -75,7 +78,7 @@ TEST(Report, GroupsByCombinationSortedWithNumbersByValue) {
 }
 
 TEST(Report, CsvHasOneLinePerRunSortedLikeTheRows) {
-  const std::string csv = report_csv(sample());
+  const std::string csv = report_csv(merge_records(sample()));
   std::istringstream in(csv);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
@@ -93,27 +96,109 @@ TEST(Report, CsvHasOneLinePerRunSortedLikeTheRows) {
 }
 
 TEST(Report, CsvQuotesFieldsWithCommas) {
-  const std::vector<json> recs = {
-      {{"run_id", "q"}, {"params", {{"robot.goal", "[5,6]"}}}, {"seed", 1}, {"summary", {{"outcome", "reached"}}}}};
-  const std::string csv = report_csv(recs);
+  json q = record("q", "dmia", "8", 1, "reached", 60, 2);
+  q["params"] = {{"robot.goal", "[5,6]"}};
+  const std::string csv = report_csv(merge_records({q}));
   EXPECT_NE(csv.find("\nq,\"[5,6]\",1,"), std::string::npos) << csv;
 }
 
 TEST(Report, MarkdownTableOfMeansWithIntervals) {
-  const std::vector<json> recs = sample();
+  const MergedResults recs = merge_records(sample());
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
   EXPECT_NE(md.find("| planner.algorithm | planner.dmia.danger_radius | runs | success | F |"), std::string::npos) << md;
   // 8: F 62 ± 12.706205 * 2 = 25.41; success 0.67 ± ...; ais: one run, no interval.
-  EXPECT_NE(md.find("| dmia | 8 | 3 | 0.67 ± "), std::string::npos) << md;
+  // Success: 2 of 3 with its Wilson interval (z = 1.959964): centre 0.5731, half-width 0.3654.
+  EXPECT_NE(md.find("| dmia | 8 | 3 | 0.67 [0.21, 0.94] |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 62.00 ± 25.41 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| ais | 8 | 1 | 1.00 (n=1) | 80.00 (n=1) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ais | 8 | 1 | 1.00 [0.21, 1.00] | 80.00 (n=1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("95% confidence intervals"), std::string::npos);
 }
 
 TEST(Report, MarkdownShowsADashWhenNoRunReached) {
-  const std::vector<json> recs = {record("a", "dmia", "8", 1, "timeout", 90, 1), record("b", "dmia", "8", 2, "no_path", 90, 1)};
+  const MergedResults recs = merge_records({record("a", "dmia", "8", 1, "timeout", 90, 1), record("b", "dmia", "8", 2, "no_path", 90, 1)});
   const std::string md = report_markdown(group_results(recs), param_keys(recs));
-  EXPECT_NE(md.find("| dmia | 8 | 2 | 0.00 ± 0.00 | — |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| dmia | 8 | 2 | 0.00 [0.00, 0.66] | — |"), std::string::npos) << md;
+}
+
+// Lines that look like results but would be counted as runs with zeros are skipped, each with
+// the key path that is wrong, and counted.
+TEST(Report, MalformedRunsAreSkippedWithTheKeyPath) {
+  json no_summary = record("a", "dmia", "8", 1, "reached", 60, 2);
+  no_summary.erase("summary");
+  json list_summary = record("b", "dmia", "8", 2, "reached", 60, 2);
+  list_summary["summary"] = json::array({1, 2});
+  json text_f = record("c", "dmia", "8", 3, "reached", 60, 2);
+  text_f["summary"]["executed"]["F"] = "big";
+  json no_outcome = record("d", "dmia", "8", 4, "reached", 60, 2);
+  no_outcome["summary"].erase("outcome");
+  json text_counter = record("e", "dmia", "8", 5, "reached", 60, 2);
+  text_counter["summary"]["fallbacks"] = "2";
+  json negative_seed = record("f", "dmia", "8", 6, "reached", 60, 2);
+  negative_seed["seed"] = -1;
+  const MergedResults m = merge_records(
+      {record("ok", "dmia", "8", 7, "reached", 60, 2), no_summary, list_summary, text_f, no_outcome, text_counter, negative_seed});
+  ASSERT_EQ(m.records.size(), 1u);
+  EXPECT_EQ(m.malformed, 6u);
+  ASSERT_EQ(m.warnings.size(), 6u);
+  EXPECT_NE(m.warnings[0].find("<memory>:2: not a result line (summary is missing or not an object)"), std::string::npos) << m.warnings[0];
+  EXPECT_NE(m.warnings[1].find("summary is missing or not an object"), std::string::npos) << m.warnings[1];
+  EXPECT_NE(m.warnings[2].find("summary.executed.F is not a number"), std::string::npos) << m.warnings[2];
+  EXPECT_NE(m.warnings[3].find("summary.outcome is missing"), std::string::npos) << m.warnings[3];
+  EXPECT_NE(m.warnings[4].find("summary.fallbacks is not a number"), std::string::npos) << m.warnings[4];
+  EXPECT_NE(m.warnings[5].find("seed is missing or not a non-negative integer"), std::string::npos) << m.warnings[5];
+  EXPECT_DOUBLE_EQ(group_results(m)[0].success.mean, 1.0);
+}
+
+TEST(Report, AChangedDuplicateIsAnErrorAndAnIdenticalOneCountsOnce) {
+  json first = record("r1", "dmia", "8", 1, "reached", 60, 2);
+  json rerun = first;
+  rerun["summary"]["planner_wall_ms"]["median_ms"] = 7.5;  // wall time differs between reruns
+  const MergedResults same = merge_records({first, rerun});
+  EXPECT_EQ(same.records.size(), 1u);
+  EXPECT_EQ(same.duplicates, 1u);
+  json changed = first;
+  changed["summary"]["executed"]["F"] = 61;
+  try {
+    merge_records({first, changed});
+    FAIL() << "a changed duplicate was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("<memory>:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("run r1 is also at <memory>:1 with different content"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key_path(), "summary.executed.F");
+  }
+}
+
+// Rows of different planners on the same seeds are compared pairwise: a paired t over the seeds
+// both reached and a Wilcoxon signed-rank test over every seed, unreached runs ranked worst.
+TEST(Report, PlannersOnTheSameSeedsAreComparedPairwise) {
+  std::vector<json> recs;
+  const double dmia_f[] = {60, 62, 61, 65, 59, 63};
+  const double ais_f[] = {64, 66, 61.5, 70, 62, 66};
+  for (int seed = 1; seed <= 6; ++seed) {
+    recs.push_back(record("d" + std::to_string(seed), "dmia", "8", seed, "reached", dmia_f[seed - 1], 1));
+    // ais misses the goal on seed 6: only dmia reached there.
+    recs.push_back(record("a" + std::to_string(seed), "ais", "8", seed, seed == 6 ? "timeout" : "reached", ais_f[seed - 1], 1));
+  }
+  recs.push_back(record("x", "dmia", "2", 1, "reached", 60, 1));  // another R: not paired with ais at R 8
+  const MergedResults m = merge_records(recs);
+  const std::vector<ReportRow> rows = group_results(m);
+  const std::vector<PairedRow> pairs = paired_rows(rows);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(rows[pairs[0].a].planner, "ais");
+  EXPECT_EQ(rows[pairs[0].b].planner, "dmia");
+  const PairedComparison& c = pairs[0].comparison;
+  EXPECT_EQ(c.n_pairs, 6u);
+  EXPECT_EQ(c.both_reached, 5u);
+  EXPECT_EQ(c.only_b_reached, 1u);
+  // ais - dmia over seeds 1-5: 4, 4, 0.5, 5, 3 -> mean 3.3.
+  EXPECT_NEAR(c.t.mean_diff, 3.3, 1e-12);
+  // Wilcoxon: every difference positive (seed 6: ais failed, +inf) -> W- = 0, exact p = 2/64.
+  EXPECT_DOUBLE_EQ(c.wilcoxon.w_minus, 0.0);
+  EXPECT_NEAR(c.wilcoxon.p_two_sided, 2.0 / 64.0, 1e-12);
+  const std::string md = report_markdown(rows, param_keys(m));
+  EXPECT_NE(md.find("Paired comparisons of executed F on the same seeds"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ais (danger_radius=8) | dmia (danger_radius=8) | 6 | 5 | 0 | 1 | 0 | 3.30 ["), std::string::npos) << md;
+  EXPECT_NE(md.find("| 21.0 | 0.0 | 0.0312 (exact) |"), std::string::npos) << md;
 }
 
 class ReportMerge : public ::testing::Test {
@@ -141,10 +226,11 @@ TEST_F(ReportMerge, FoldersAndFilesMergeOneRecordPerRunId) {
       merge_results({(dir_ / "a").string(), (dir_ / "b").string(), (dir_ / "extra.jsonl").string()});
   ASSERT_EQ(m.records.size(), 5u);
   EXPECT_EQ(m.duplicates, 1u);
-  EXPECT_EQ(m.records[3]["run_id"], "r4");
+  EXPECT_EQ(m.records[3].run_id, "r4");
+  EXPECT_EQ(m.malformed, 1u);
   ASSERT_EQ(m.warnings.size(), 2u);
   EXPECT_NE(m.warnings[0].find("incomplete"), std::string::npos);
-  EXPECT_NE(m.warnings[1].find("extra.jsonl:2: not a result line"), std::string::npos) << m.warnings[1];
+  EXPECT_NE(m.warnings[1].find("extra.jsonl:2: not a result line (not valid JSON)"), std::string::npos) << m.warnings[1];
 }
 
 TEST_F(ReportMerge, AFolderWithoutResultsIsAnError) {
