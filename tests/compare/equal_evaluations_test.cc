@@ -255,7 +255,9 @@ TEST_F(EqualEvaluations, PairedStatisticsFollowTheRunsAndOutcomesAreCounted) {
       for (double v : both) ss += (v - mean) * (v - mean);
       const double sd = std::sqrt(ss / static_cast<double>(both.size() - 1));
       EXPECT_NEAR(p["paired_t"]["mean_diff"].get<double>(), mean, 1e-9);
-      if (sd > 0) EXPECT_NEAR(p["paired_t"]["t"].get<double>(), mean / (sd / std::sqrt(double(both.size()))), 1e-9);
+      if (sd > 0) {
+        EXPECT_NEAR(p["paired_t"]["t"].get<double>(), mean / (sd / std::sqrt(double(both.size()))), 1e-9);
+      }
     }
   }
   for (const char* planner : {"dmia", "ais", "astar"}) {
