@@ -115,15 +115,18 @@ TEST_F(EqualEvaluations, AnEventThatScoredNothingGivesTheFloorNotZero) {
   EXPECT_NE(r.out.find("floor 21 evaluations"), std::string::npos) << r.out;
 }
 
-// At R = 1 the stochastic mutation cannot change an antibody, so on fig5 (widen: feasibility for
-// both planners) only widening leads to a feasible path. Under equal evaluations AIS-PP keeps its
-// own g* and the same widening rule as DMIA-PP: both widen R past 1 (with g* lifted to 10^7,
-// AIS-PP used to spend its whole budget at R = 1 and never widen).
+// At R = 1 with lattice-line stretches (`stretch: line`) the stochastic mutation has no via cell and
+// cannot change an antibody, so on fig5 with `widen: feasibility` for both planners only widening
+// leads to a feasible path. Under equal evaluations AIS-PP keeps its own g* and the same widening
+// rule as DMIA-PP: both widen R past 1 (with g* lifted to 10^7, AIS-PP used to spend its whole
+// budget at R = 1 and never widen).
 TEST_F(EqualEvaluations, AisWidensByTheSameRuleAsDmiaUnderTheBudget) {
   const std::string fig5 = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig5-online-e2.yaml";
   const sp::Result r = sp::run({"compare", fig5, "--quiet", "--out", (dir_ / "out").string(), "--planners", "dmia,ais",
                                 "--seeds", "1-2", "--equal-evaluations", "--set", "planner.dmia.danger_radius=1",
-                                "--set", "planner.dmia.max_radius=16", "--set", "max_steps=40"},
+                                "--set", "planner.dmia.max_radius=16", "--set", "max_steps=40",
+                                "--set", "planner.dmia.widen=feasibility", "--set", "planner.ais.widen=feasibility",
+                                "--set", "planner.dmia.stretch=line", "--set", "planner.ais.stretch=line"},
                                dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = read_json();
