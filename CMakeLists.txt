@@ -62,8 +62,9 @@ target_compile_options(dmiasim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 add_library(dmiasim::warnings ALIAS dmiasim_warnings)
 
 # dmiasim_module(NAME SOURCES... DEPS ...): a static library dmiasim_NAME aliased dmiasim::NAME.
+# TEST_ONLY: for tests and benchmarks; not installed (a build of the CLI alone never makes it).
 function(dmiasim_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(M "TEST_ONLY" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(dmiasim_${name} STATIC ${M_SOURCES})
   add_library(dmiasim::${name} ALIAS dmiasim_${name})
   target_include_directories(dmiasim_${name} PUBLIC
@@ -71,7 +72,9 @@ function(dmiasim_module name)
     $<INSTALL_INTERFACE:include/dmiasim>)
   target_link_libraries(dmiasim_${name} PUBLIC ${M_DEPS} PRIVATE dmiasim_warnings ${M_PRIVATE_DEPS})
   set_target_properties(dmiasim_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
-  set_property(GLOBAL APPEND PROPERTY DMIASIM_MODULES dmiasim_${name})
+  if(NOT M_TEST_ONLY)
+    set_property(GLOBAL APPEND PROPERTY DMIASIM_MODULES dmiasim_${name})
+  endif()
 endfunction()
 
 add_subdirectory(src)

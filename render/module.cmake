@@ -26,6 +26,6 @@ dmiasim_module(render
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/frame_renderer.cc
   DEPS dmiasim::render_scene dmiasim::render_image dmiasim::render_gl)
 # Hand-made frames for the tests, the golden image and the benchmark; not linked by the app.
-dmiasim_module(render_samples
+dmiasim_module(render_samples TEST_ONLY
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/samples/samples.cc
   DEPS dmiasim::lattice dmiasim::core)

@@ -151,6 +151,25 @@ DangerInfo Simulation::detect_danger(const Path& remaining) const {
   return d;
 }
 
+DangerInfo Simulation::danger_now() const {
+  DangerInfo d;
+  if (state_.last_plan_ok) d = detect_danger(remaining_from(replan_start()));
+  d.radius = model_.spec.planner.dmia.danger_radius;
+  return d;
+}
+
+void Simulation::drive(Path path) {
+  SimState& s = state_;
+  assert(!done() && !path.empty() && path.front() == s.robot_cell);
+  assert((s.robot_m - known().centre(s.robot_cell)).squaredNorm() < 1e-18);
+  s.memory = std::move(path);
+  s.path_index = 0;
+  s.approaching = false;
+  s.heading = s.robot_cell;
+  s.last_plan_ok = true;
+  s.last_status = PlanStatus::Approximate;
+}
+
 bool Simulation::blocked_unchanged(Cell start) const {
   const SimState& s = state_;
   if (s.last_status != PlanStatus::NoPath || start != nopath_start_) return false;
@@ -416,7 +435,9 @@ void Simulation::start() {
     return;
   }
   plan(Trigger::Initial, {});  // Step 0 / Step 1: the first memory cell
-  if (s.last_plan_ok && s.memory.size() == 1) s.outcome = Outcome::Reached;
+  // A one-cell plan is the goal itself (a planner's path ends there); drive() may hold the robot
+  // elsewhere with one cell.
+  if (s.last_plan_ok && s.memory.size() == 1 && s.memory.front() == model_.spec.robot.goal) s.outcome = Outcome::Reached;
   if (s.outcome == Outcome::Running && model_.spec.max_steps <= 0) {
     s.outcome = s.last_plan_ok ? Outcome::Timeout : Outcome::NoPath;
   }

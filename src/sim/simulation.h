@@ -211,6 +211,16 @@ class Simulation {
   const PhysicsWorld& world() const { return *world_; }
   bool done() const { return state_.outcome != Outcome::Running; }
 
+  /// The danger check the loop runs after a step (Definitions 2-3), at this moment: the occupied
+  /// cells of the remaining memory cell from where a replan would start, with R set. For callers
+  /// that show the danger points between steps (the Python binding's observation).
+  DangerInfo danger_now() const;
+  /// Drives the robot along `path` from now on, as if a planner had answered it, without a
+  /// planning event: for callers that steer the robot one move at a time (the Python action
+  /// mode). Precondition: the run is going, the robot stands at the centre of path.front() ==
+  /// state().robot_cell.
+  void drive(Path path);
+
   /// A picture of the current moment for the renderer; `event` marks a planning event.
   Snapshot snapshot(const PlanEvent* event = nullptr) const;
 
