@@ -354,9 +354,11 @@ py::object run_impl(PySimulation& ps, const py::object& out, bool force, const s
       ~Detach() { sim.set_observer(nullptr); }
     } detach{sim};
     sim.set_observer(&writer);
-    guarded(ps, [&] { sim.run(); });
-    py::gil_scoped_release release;
-    summary = writer.finish(sim);
+    // The outputs of the steps so far are written before a planner's exception is raised again.
+    guarded(ps, [&] {
+      sim.run();
+      summary = writer.finish(sim);
+    });
   }
   ps.events_seen = sim.events().size();
   ps.executed_f = sim.state().executed.total;

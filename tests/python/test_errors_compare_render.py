@@ -37,14 +37,14 @@ def test_an_exception_ends_the_run_and_keeps_the_outputs(tmp_path):
     assert len(events) == 2
     rows = (out / "trajectory.csv").read_text().splitlines()
     assert len(rows) >= 2 and rows[0].startswith("step,")
-    assert not sim.step()  # over
+    assert not sim.advance()  # over
 
 
 def test_an_exception_while_stepping_by_hand():
     sim = dmiasim.Simulation(dmiasim.compile(dmiasim.load_scenario_file(str(MOVERS))), FailsOnCall(1))
     with pytest.raises(ZeroDivisionError):
         sim.step()
-    assert sim.outcome == "planner_error" and not sim.step()
+    assert sim.outcome == "planner_error" and not sim.advance()
 
 
 def test_a_bad_return_value_is_a_planner_error():

@@ -62,7 +62,7 @@ def test_robot_bodies_memory_danger_and_R():
         for (x, y) in b["cells"]:
             assert occ[y, x] == 1
     # Step until a danger signal: the event carries the danger points on the old memory cell and R.
-    while sim.step() and sim.danger_signals == 0:
+    while sim.advance() and sim.danger_signals == 0:
         pass
     ev = [e for e in sim.events if e.trigger == "danger"][0]
     assert ev.danger.radius == 6
@@ -90,7 +90,7 @@ def test_run_returns_the_summary_and_matches_the_binary(binary, tmp_path):
 
 def test_stepping_by_hand_gives_the_same_run_as_run():
     a = make(FIG7, "astar")
-    while a.step():
+    while a.advance():
         pass
     b = make(FIG7, "astar")
     b.run()
