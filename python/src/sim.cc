@@ -314,6 +314,10 @@ py::object run_impl(PySimulation& ps, const py::object& out, bool force, const s
   InUse use(ps, "run()");
   if (ps.started) throw std::runtime_error("run() runs a fresh simulation: it has started already; call reset() first");
   if (ps.action_mode) throw std::runtime_error("run() needs a planner; in action mode drive the robot with step(action)");
+  const FramesMode frames_mode = parse_frames(frames);
+  if (out.is_none() && (frames_mode != FramesMode::None || dump_lattice)) {
+    bad_value(frames_mode != FramesMode::None ? "frames" : "dump_lattice", "needs out (the folder the files go to)");
+  }
   Simulation& sim = ps.sim();
   sim.keep_events(true);
   nlohmann::json summary;
@@ -327,7 +331,7 @@ py::object run_impl(PySimulation& ps, const py::object& out, bool force, const s
     if (!py::isinstance<py::str>(out) && !py::hasattr(out, "__fspath__")) bad_type("out", "expected a folder name", out);
     oo.dir = py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>();
     oo.force = force;
-    oo.frames = parse_frames(frames);
+    oo.frames = frames_mode;
     oo.dump_lattice = dump_lattice;
     oo.version = DMIASIM_VERSION;
 #ifdef DMIASIM_HAVE_RENDER

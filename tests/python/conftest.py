@@ -34,3 +34,23 @@ def binary():
     if not BINARY or not os.path.exists(BINARY):
         pytest.skip("DMIASIM_BINARY is not set (run through ctest)")
     return BINARY
+
+# A robot so slow that a run takes many seconds (1e7 steps of about 1 us): for Ctrl-C and threads.
+SLOW_YAML = """
+name: py-slow-room
+seed: 1
+max_steps: 10000000
+lattice: {width: 10, height: 8}
+robot: {start: [0, 0], goal: [9, 7], speed_mps: 0.00001}
+planner: {algorithm: astar}
+output: {frames: none}
+"""
+
+
+def drop_ms(x):
+    """x without its wall-time fields (`*_ms` keys), which are the only ones that vary between runs."""
+    if isinstance(x, dict):
+        return {k: drop_ms(v) for k, v in x.items() if not k.endswith("_ms")}
+    if isinstance(x, list):
+        return [drop_ms(v) for v in x]
+    return x
