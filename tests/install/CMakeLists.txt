@@ -26,3 +26,17 @@ add_test(NAME install/consumer_project
     "-DCXX_FLAGS=${_consumer_cxx_flags}" "-DLINKER_FLAGS=${_consumer_link_flags}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install/consumer_project PROPERTIES TIMEOUT 600)
+
+# The README's Python install (a venv, pip install --no-build-isolation, pip wheel) and the module's
+# pytest files run from that venv outside the source tree. Skipped by name when no venv can be made.
+if(TARGET dmiasim_python)
+  set(_venv_binary "")
+  if(TARGET dmiasim)
+    set(_venv_binary $<TARGET_FILE:dmiasim>)
+  endif()
+  add_test(NAME install/python_venv
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_venv_test.py ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python-venv ${_venv_binary})
+  set_tests_properties(install/python_venv PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "skipped: "
+    RESOURCE_LOCK dmiasim_build_tree)
+endif()

@@ -4,4 +4,7 @@ import sys
 import dmiasim
 
 sim = dmiasim.Simulation(dmiasim.compile(dmiasim.load_scenario_file(sys.argv[1])))
-print(dmiasim.__file__, sim.run()["outcome"])
+outcome = sim.run()["outcome"]
+# The shipped scenarios run from the installed package too.
+shipped = dmiasim.Simulation(dmiasim.scenario_path("paper/fig7-crawler.yaml")).run()["outcome"]
+print(dmiasim.__file__, outcome if shipped == "reached" else "shipped fig7: " + shipped)
