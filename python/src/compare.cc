@@ -94,8 +94,7 @@ CompareResult compare(const py::object& scenario, const py::object& planners, co
   std::string dir;
   if (!out.is_none()) {
     // As the CLI: the output folder is checked before the runs, and again when it is written.
-    const std::string name = load_scenario_file(o.scenario, o.sets).name;
-    (void)name;
+    (void)load_scenario_file(o.scenario, o.sets);  // a bad scenario or override is said first, as the CLI does
     dir = checked_output_dir(py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>(), force,
                              "compare.json");
   }

@@ -109,6 +109,7 @@ void bind_render(py::module_& m) {
   // The renderer render_frame() and write_png() reuse: one per simulation, model and width.
   m.def("_renderer_for",
         [](py::object sim, std::optional<int> width_px) {
+          as_simulation(sim);
           PySimulation& ps = sim.cast<PySimulation&>();
           const int w = width_px.value_or(0);
           if (!ps.renderer || ps.renderer_model != &ps.model() || ps.renderer_width != w) {

@@ -33,3 +33,11 @@ def test_a_reset_with_another_seed_gets_a_new_renderer():
     assert dmiasim.render_frame(sim, width_px=160).shape[1] == 160
     with pytest.raises(ValueError, match="this Renderer was made for another model"):
         old.render(sim)
+
+
+def test_render_arguments_are_checked():
+    with pytest.raises(TypeError, match="simulation: expected a dmiasim.Simulation"):
+        dmiasim.render_frame(42)
+    sim = dmiasim.Simulation(str(FIG7), "astar")
+    with pytest.raises(ValueError, match="width_px: 8 is outside 16..16384"):
+        dmiasim.render_frame(sim, width_px=8)
