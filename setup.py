@@ -11,6 +11,7 @@ dmiasim._dmiasim is the CMake target dmiasim_python, built in
 Only the module and the libraries it links are built. The package ships the pure-Python part,
 the type stubs, py.typed and the scenarios (dmiasim.scenarios_dir()).
 """
+import importlib.util
 import os
 import pathlib
 import re
@@ -71,11 +72,6 @@ def choose_build_dir():
 
 class CMakeBuild(build_ext):
     def build_extension(self, ext):
-        try:
-            import numpy  # noqa: F401  (the module's arrays need it at run time)
-        except ImportError:
-            fail(f"{sys.executable} cannot import numpy; make the venv with "
-                 "`/usr/bin/python3 -m venv --system-site-packages .venv` so Debian's python3-numpy is seen")
         cmake = shutil.which("cmake") or fail("cmake is not on PATH (tools/setup installs it)")
         build_dir, configure = choose_build_dir()
         env = dict(os.environ)
@@ -111,6 +107,13 @@ class BuildPyWithScenarios(build_py):
             shutil.rmtree(dest)
         shutil.copytree(ROOT / "scenarios", dest)
 
+
+# Offline there is no index to fetch these from: say which interpreter lacks what, and the fix.
+_missing = [m for m in ("numpy", "wheel") if importlib.util.find_spec(m) is None]
+if _missing:
+    fail(f"{sys.executable} cannot import {' and '.join(_missing)}; make the venv with Debian's interpreter and "
+         "packages: `/usr/bin/python3 -m venv --system-site-packages .venv`, then "
+         "`.venv/bin/python -m pip install --no-build-isolation .`")
 
 # setuptools' own build folders go under build/pip, beside CMake's trees (never over them).
 (ROOT / "build" / "pip").mkdir(parents=True, exist_ok=True)
