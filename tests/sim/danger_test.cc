@@ -117,5 +117,66 @@ TEST(Danger, ThePointsComeInPathOrderAndOnlyOnce) {
   EXPECT_EQ(ev->danger.path_indices, (std::vector<int>{4, 5, 12}));
 }
 
+// Simulation::danger_now() is the check the loop itself runs: read from inside the planner at
+// the danger event (the state the loop just checked), it equals the request's danger points and
+// indices. Before the boxes appear and once the plan is dropped it is empty; R is always set.
+class RecordingPlanner final : public Planner {
+ public:
+  std::string_view name() const override { return "recording"; }
+  PlanResult solve(const PlanRequest& request) override {
+    ++calls;
+    PlanResult r;
+    if (calls == 2) {
+      seen = sim->danger_now();
+      asked = request.danger;
+      return r;  // NoPath: the robot waits from here on
+    }
+    for (int x = request.start.x; x <= request.goal.x; ++x) r.path.push_back(Cell{x, 1});
+    r.status = PlanStatus::Exact;
+    r.cost = evaluate(*request.cost, *request.lattice, r.path);
+    return r;
+  }
+  const Simulation* sim = nullptr;
+  int calls = 0;
+  DangerInfo seen, asked;
+};
+
+TEST(Danger, DangerNowIsTheLoopsOwnCheck) {
+  const Model model = compile(load_scenario_text(scenario({Cell{6, 1}, Cell{9, 1}}), "danger.yaml", "."));
+  auto planner = std::make_unique<RecordingPlanner>();
+  RecordingPlanner* p = planner.get();
+  Simulation sim(model, std::move(planner));
+  p->sim = &sim;
+  sim.start();
+  sim.step();
+  sim.step();
+  EXPECT_TRUE(sim.danger_now().points.empty());  // the boxes appear at step 3
+  EXPECT_EQ(sim.danger_now().radius, model.spec.planner.dmia.danger_radius);
+  sim.step();
+  ASSERT_EQ(p->calls, 2);
+  EXPECT_EQ(p->seen.points, (std::vector<Cell>{Cell{6, 1}, Cell{9, 1}}));
+  EXPECT_EQ(p->seen.points, p->asked.points);
+  EXPECT_EQ(p->seen.path_indices, p->asked.path_indices);
+  EXPECT_TRUE(sim.danger_now().points.empty());  // no plan any more: nothing to be in danger
+}
+
+// Simulation::drive() replaces the memory cell without a planning event; the robot follows it
+// and the executed F counts the cells it enters.
+TEST(Danger, DriveMovesTheRobotWithoutAnEvent) {
+  const Model model = compile(load_scenario_text(scenario({}), "drive.yaml", "."));
+  Simulation sim(model, std::make_unique<ScriptedPlanner>());
+  sim.start();
+  ASSERT_EQ(sim.state().robot_cell, (Cell{1, 1}));
+  sim.drive({Cell{1, 1}, Cell{2, 1}});  // 1 m at 1 m per step
+  sim.step();
+  EXPECT_EQ(sim.state().robot_cell, (Cell{2, 1}));
+  sim.drive({Cell{2, 1}});  // stay
+  sim.step();
+  EXPECT_EQ(sim.state().robot_cell, (Cell{2, 1}));
+  EXPECT_EQ(sim.events().size(), 1u);  // the initial plan only
+  EXPECT_EQ(sim.state().cells_entered, 2);
+  EXPECT_NEAR(sim.state().executed.distance, 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace dmiasim
