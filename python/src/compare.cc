@@ -134,6 +134,16 @@ CompareResult compare(const py::object& scenario, const py::object& planners, co
     throw;
   }
   res.options.progress = nullptr;  // it refers to this call's arguments
+  if (scope.interrupted()) {
+    // run_compare() itself stops on the signal (the run in progress dropped, the finished ones
+    // kept): Ctrl-C in Python is KeyboardInterrupt all the same, with what was done.
+    py::dict summary;
+    summary["outcome"] = "interrupted";
+    summary["runs_done"] = res.runs.size();
+    summary["runs_total"] = res.planned_runs;
+    scope.raise_interrupt(summary);
+    throw std::runtime_error("compare stopped");  // not reached: raise_interrupt raised
+  }
   if (!dir.empty()) write_compare(res, dir, force);
   return res;
 }

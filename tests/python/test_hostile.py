@@ -199,7 +199,9 @@ try:
 except KeyboardInterrupt as e:
     print("KeyboardInterrupt", e.summary["outcome"], e.summary["runs_done"], e.summary["runs_total"])
 """, tmp_path)
-    assert "KeyboardInterrupt interrupted 1 6" in out, out
+    # The run in progress is cut short and dropped, as the CLI's compare drops it: none of the 6
+    # runs finished (each takes many seconds).
+    assert "KeyboardInterrupt interrupted 0 6" in out, out
     assert seconds < 5, f"{seconds:.1f} s after SIGINT"
 
 

@@ -127,7 +127,8 @@ def test_an_invalid_path_is_infeasible_and_never_driven():
     summary = sim.run()
     assert all(e.result.status == "infeasible" for e in sim.events)
     assert sim.robot["cell"] == (0, 0) and summary["executed"]["cells"] == 1
-    assert summary["outcome"] == "no_path"
+    # It held on infeasible answers until max_steps while a path existed: its own outcome.
+    assert summary["outcome"] == "infeasible"
 
 
 def test_a_kept_request_cannot_be_read_after_its_event():
