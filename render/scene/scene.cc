@@ -340,7 +340,7 @@ struct LegendEntry {
   std::string label;
 };
 
-std::vector<LegendEntry> legend_entries(const Snapshot& snap, const Palette& pal) {
+std::vector<LegendEntry> legend_entries(const Model& model, const Snapshot& snap, const Palette& pal) {
   std::vector<LegendEntry> e = {
       {Swatch::Dot, pal.robot, "robot"},
       {Swatch::Ring, pal.waiting, "waiting"},
@@ -354,6 +354,13 @@ std::vector<LegendEntry> legend_entries(const Snapshot& snap, const Palette& pal
       {Swatch::Square, pal.start, "start"},
       {Swatch::Square, pal.goal, "goal"},
   };
+  if (std::find(model.unknown.begin(), model.unknown.end(), 1) != model.unknown.end()) {
+    e.push_back({Swatch::Square, pal.unknown_cell, model.spec.map.unknown_free ? "unknown (free)" : "unknown"});
+  }
+  if (snap.lattice != nullptr && snap.lattice->footprint().size() > 1) {
+    e.push_back({Swatch::Square, with_alpha(pal.footprint_band, 150), "robot radius"});
+  }
+  if (!model.inflation.empty()) e.push_back({Swatch::Square, with_alpha(pal.inflation_band, 140), "inflation"});
   if (snap.sensor_range_m > 0.0) {
     e.push_back({Swatch::Ring, pal.sensor, "sensor range"});
     e.push_back({Swatch::Square, with_alpha(pal.unseen_cell, 140), "unseen obstacle"});
@@ -390,15 +397,40 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
   // sensor range) those it cannot see in grey.
   {
     const auto n = static_cast<std::size_t>(lat->size());
-    std::vector<std::uint8_t> stat(n), moving(n), unseen(n);
+    const bool has_unknown = model.unknown.size() == n;
+    const bool has_inflation = model.inflation.size() == n;
+    const bool has_footprint = lat->footprint().size() > 1;
+    std::vector<std::uint8_t> stat(n), moving(n), unseen(n), unknown, band, cost_hi, cost_mid, cost_lo;
+    if (has_unknown) unknown.assign(n, 0);
+    if (has_footprint) band.assign(n, 0);
+    if (has_inflation) {
+      cost_hi.assign(n, 0);
+      cost_mid.assign(n, 0);
+      cost_lo.assign(n, 0);
+    }
     for (int i = 0; i < lat->size(); ++i) {
       const auto k = static_cast<std::size_t>(i);
-      stat[k] = lat->is_static(i) ? 1 : 0;
-      const bool dyn = lat->occupied(i) && !lat->is_static(i);
-      const bool visible = seen == nullptr || seen->occupied(i);
+      const bool is_unknown = has_unknown && model.unknown[k] != 0;
+      // Unknown cells in their own grey whether they block or not; other static cells dark.
+      stat[k] = lat->is_static(i) && !is_unknown ? 1 : 0;
+      if (is_unknown) unknown[k] = 1;
+      const bool dyn = lat->obstacle(i) && !lat->is_static(i);
+      const bool visible = seen == nullptr || seen->obstacle(i);
       moving[k] = dyn && visible ? 1 : 0;
       unseen[k] = dyn && !visible ? 1 : 0;
+      if (has_footprint && lat->inflated(i)) band[k] = 1;
+      if (has_inflation && !lat->occupied(i) && model.inflation[k] != 0) {
+        const int c = model.inflation[k];  // 0..252, in three shades
+        (c > 168 ? cost_hi : c > 84 ? cost_mid : cost_lo)[k] = 1;
+      }
     }
+    if (has_inflation) {
+      b.cell_runs(cost_lo, with_alpha(pal.inflation_band, static_cast<std::uint8_t>(pal.inflation_band.a / 3)), Layer::StaticCells);
+      b.cell_runs(cost_mid, with_alpha(pal.inflation_band, static_cast<std::uint8_t>(2 * pal.inflation_band.a / 3)), Layer::StaticCells);
+      b.cell_runs(cost_hi, pal.inflation_band, Layer::StaticCells);
+    }
+    if (has_footprint) b.cell_runs(band, pal.footprint_band, Layer::StaticCells);
+    if (has_unknown) b.cell_runs(unknown, pal.unknown_cell, Layer::StaticCells);
     b.cell_runs(stat, pal.static_cell, Layer::StaticCells);
     b.cell_runs(moving, pal.moving_cell, Layer::MovingCells);
     b.cell_runs(unseen, pal.unseen_cell, Layer::MovingCells);
@@ -500,7 +532,7 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
 
   // The robot: a disc of its radius with a darker rim; an amber ring while it waits.
   {
-    const float r = std::max(2.0f, static_cast<float>(snap.robot_radius_m) * px_per_m);
+    const float r = std::max(kMinRobotRadiusPx, static_cast<float>(snap.robot_radius_m) * px_per_m);
     if (snap.waiting) b.disc(rp, r + std::max(2.0f, 0.35f * r), pal.waiting, Layer::Robot);
     b.disc(rp, r, pal.robot_edge, Layer::Robot);
     b.disc(rp, std::max(1.0f, r - std::max(1.0f, 0.2f * r)), pal.robot, Layer::Robot);
@@ -522,7 +554,7 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
       bool new_block = false;  // starts a new line
       bool alert = false;
     };
-    const std::vector<LegendEntry> legend = legend_entries(snap, pal);
+    const std::vector<LegendEntry> legend = legend_entries(model, snap, pal);
     std::vector<Item> items;
     bool first = true;
     for (std::string& t : status_items(snap)) {

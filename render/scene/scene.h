@@ -77,6 +77,9 @@ struct Palette {
   Rgba static_cell{58, 60, 68, 255};
   Rgba moving_cell{255, 150, 40, 96};       ///< translucent: the cells under a moving body
   Rgba unseen_cell{120, 120, 130, 70};      ///< cells of obstacles outside the sensor range
+  Rgba unknown_cell{150, 162, 160, 255};    ///< a map's unknown cells (map_server's -1), as rviz greys them
+  Rgba footprint_band{0, 170, 210, 80};     ///< free cells the robot's centre may not enter (its radius)
+  Rgba inflation_band{150, 90, 210, 60};    ///< nav2's inflation cost band, strongest next to the footprint
   Rgba static_outline{175, 185, 210, 255};  ///< a fixed body's true outline over its cells
   Rgba body_unseen{135, 135, 145, 255};     ///< outline of a body the robot cannot see
   Rgba sensor{0, 150, 150, 150};            ///< the sensor range circle
@@ -99,6 +102,10 @@ struct Palette {
   Rgba text{28, 28, 28, 255};
   Rgba alert{190, 20, 20, 255};             ///< "no path"
 };
+
+/// The robot is drawn at its true radius, but never smaller than this (a real robot on a big map
+/// would otherwise be a speck).
+inline constexpr float kMinRobotRadiusPx = 3.5f;
 
 /// Steps over which the latest event's danger area, danger points and old path fade on step
 /// frames, to kFadeFloor of their alpha, where they stay until the next event.

@@ -107,6 +107,9 @@ int run_scenario(const RunOptions& o) {
     return kExitBadInput;
   }
   const ScenarioSpec& spec = model->spec;
+  if (!o.quiet) {
+    for (const std::string& w : spec.warnings) std::cerr << "warning: " << w << "\n";
+  }
 
   FramesMode frames = spec.output.frames;
   if (!o.frames.empty()) {

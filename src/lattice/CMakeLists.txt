@@ -1,1 +1,1 @@
-dmiasim_module(lattice SOURCES lattice.cc rasterise.cc pgm.cc DEPS dmiasim::core)
+dmiasim_module(lattice SOURCES lattice.cc footprint.cc rasterise.cc pgm.cc DEPS dmiasim::core)

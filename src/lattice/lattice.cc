@@ -29,7 +29,8 @@ Lattice::Lattice(int width, int height, double cell_m)
 
 Lattice::Lattice(const Lattice& o)
     : width_(o.width_), height_(o.height_), cell_m_(o.cell_m_), static_(o.static_), count_(o.count_),
-      occ_(o.occ_), revision_(o.revision_), lineage_(next_lineage()), journal_from_(o.revision_) {}
+      occ_(o.occ_), footprint_radius_m_(o.footprint_radius_m_), disc_(o.disc_), static_near_(o.static_near_),
+      dyn_near_(o.dyn_near_), revision_(o.revision_), lineage_(next_lineage()), journal_from_(o.revision_) {}
 
 Lattice& Lattice::operator=(const Lattice& o) {
   if (this == &o) return *this;
@@ -39,6 +40,10 @@ Lattice& Lattice::operator=(const Lattice& o) {
   static_ = o.static_;
   count_ = o.count_;
   occ_ = o.occ_;
+  footprint_radius_m_ = o.footprint_radius_m_;
+  disc_ = o.disc_;
+  static_near_ = o.static_near_;
+  dyn_near_ = o.dyn_near_;
   revision_ = o.revision_;
   lineage_ = next_lineage();
   journal_.clear();
@@ -48,7 +53,9 @@ Lattice& Lattice::operator=(const Lattice& o) {
 
 Lattice::Lattice(Lattice&& o) noexcept
     : width_(o.width_), height_(o.height_), cell_m_(o.cell_m_), static_(std::move(o.static_)),
-      count_(std::move(o.count_)), occ_(std::move(o.occ_)), revision_(o.revision_), lineage_(o.lineage_),
+      count_(std::move(o.count_)), occ_(std::move(o.occ_)), footprint_radius_m_(o.footprint_radius_m_),
+      disc_(std::move(o.disc_)), static_near_(std::move(o.static_near_)), dyn_near_(std::move(o.dyn_near_)),
+      revision_(o.revision_), lineage_(o.lineage_),
       journal_(std::move(o.journal_)), journal_from_(o.journal_from_) {
   o.lineage_ = next_lineage();
   o.journal_.clear();
@@ -63,6 +70,10 @@ Lattice& Lattice::operator=(Lattice&& o) noexcept {
   static_ = std::move(o.static_);
   count_ = std::move(o.count_);
   occ_ = std::move(o.occ_);
+  footprint_radius_m_ = o.footprint_radius_m_;
+  disc_ = std::move(o.disc_);
+  static_near_ = std::move(o.static_near_);
+  dyn_near_ = std::move(o.dyn_near_);
   revision_ = o.revision_;
   lineage_ = o.lineage_;
   journal_ = std::move(o.journal_);
@@ -92,7 +103,8 @@ bool Lattice::changes_since(std::uint64_t r, std::span<const int>& flips) const 
 }
 
 void Lattice::refresh(int i) {
-  const std::uint8_t v = (static_[i] != 0 || count_[i] != 0) ? 1 : 0;
+  const std::uint8_t v = dilated() ? ((static_near_[i] != 0 || dyn_near_[i] != 0) ? 1 : 0)
+                                   : ((static_[i] != 0 || count_[i] != 0) ? 1 : 0);
   if (v != occ_[i]) {
     occ_[i] = v;
     record_flip(i);
@@ -102,20 +114,107 @@ void Lattice::refresh(int i) {
 void Lattice::set_static(Cell c, bool blocked) {
   assert(inside(c));
   const int i = index(c);
-  static_[i] = blocked ? 1 : 0;
-  refresh(i);
+  const std::uint8_t v = blocked ? 1 : 0;
+  if (static_[i] == v) return;
+  static_[i] = v;
+  if (dilated()) {
+    restamp_static(i);
+  } else {
+    refresh(i);
+  }
 }
 
 void Lattice::add_dynamic(int i) {
   assert(i >= 0 && i < size());
   ++count_[i];
-  refresh(i);
+  if (dilated()) {
+    if (count_[i] == 1) stamp_dynamic(i, +1);
+  } else {
+    refresh(i);
+  }
 }
 
 void Lattice::remove_dynamic(int i) {
   assert(i >= 0 && i < size() && count_[i] > 0);
   --count_[i];
-  refresh(i);
+  if (dilated()) {
+    if (count_[i] == 0) stamp_dynamic(i, -1);
+  } else {
+    refresh(i);
+  }
+}
+
+void Lattice::stamp_dynamic(int i, int delta) {
+  const int x = i % width_, y = i / width_;
+  for (const CellOffset& o : disc_) {
+    const int qx = x + o.dx, qy = y + o.dy;
+    if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
+    const int q = qy * width_ + qx;
+    dyn_near_[static_cast<std::size_t>(q)] = static_cast<std::uint32_t>(static_cast<long long>(dyn_near_[static_cast<std::size_t>(q)]) + delta);
+    refresh(q);
+  }
+}
+
+void Lattice::restamp_static(int i) {
+  const int x = i % width_, y = i / width_;
+  for (const CellOffset& o : disc_) {
+    const int qx = x + o.dx, qy = y + o.dy;
+    if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
+    std::uint8_t near = 0;
+    for (const CellOffset& p : disc_) {
+      const int px = qx + p.dx, py = qy + p.dy;
+      if (px < 0 || py < 0 || px >= width_ || py >= height_) continue;
+      if (static_[static_cast<std::size_t>(py * width_ + px)] != 0) {
+        near = 1;
+        break;
+      }
+    }
+    const int q = qy * width_ + qx;
+    static_near_[static_cast<std::size_t>(q)] = near;
+    refresh(q);
+  }
+}
+
+void Lattice::set_footprint(double radius_m) {
+  assert(radius_m >= 0 && radius_m / cell_m_ <= kMaxFootprintRadiusCells);
+  footprint_radius_m_ = radius_m;
+  disc_ = footprint_offsets(radius_m, cell_m_);
+  const auto n = static_cast<std::size_t>(size());
+  if (!dilated()) {
+    static_near_.clear();
+    dyn_near_.clear();
+    for (int i = 0; i < size(); ++i) refresh(i);
+    return;
+  }
+  // Static part in one pass: only static cells with a non-static 4-neighbour can be the nearest
+  // obstacle of a cell outside the static cells, so only they stamp their disc.
+  static_near_.assign(n, 0);
+  dyn_near_.assign(n, 0);
+  auto st = [&](int x, int y) { return static_[static_cast<std::size_t>(y * width_ + x)] != 0; };
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      if (!st(x, y)) continue;
+      static_near_[static_cast<std::size_t>(y * width_ + x)] = 1;
+      const bool border = (x > 0 && !st(x - 1, y)) || (x + 1 < width_ && !st(x + 1, y)) ||
+                          (y > 0 && !st(x, y - 1)) || (y + 1 < height_ && !st(x, y + 1));
+      if (!border) continue;
+      for (const CellOffset& o : disc_) {
+        const int qx = x + o.dx, qy = y + o.dy;
+        if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
+        static_near_[static_cast<std::size_t>(qy * width_ + qx)] = 1;
+      }
+    }
+  }
+  for (int i = 0; i < size(); ++i) {
+    if (count_[static_cast<std::size_t>(i)] == 0) continue;
+    const int x = i % width_, y = i / width_;
+    for (const CellOffset& o : disc_) {
+      const int qx = x + o.dx, qy = y + o.dy;
+      if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
+      ++dyn_near_[static_cast<std::size_t>(qy * width_ + qx)];
+    }
+  }
+  for (int i = 0; i < size(); ++i) refresh(i);
 }
 
 void Lattice::set_dynamic_cells(std::span<const Cell> cells) {
@@ -131,7 +230,11 @@ void Lattice::clear_dynamic() {
   for (int i = 0; i < size(); ++i) {
     if (count_[i] != 0) {
       count_[i] = 0;
-      refresh(i);
+      if (dilated()) {
+        stamp_dynamic(i, -1);
+      } else {
+        refresh(i);
+      }
     }
   }
 }

@@ -1,5 +1,8 @@
 // The planning lattice: W x H square cells of side cell_m, each free or occupied.
-// Occupancy = static map cells + a per-cell count of the moving bodies that overlap the cell.
+// Obstacle cells = static map cells + a per-cell count of the moving bodies that overlap the cell.
+// Occupancy is the configuration space of a disc robot (lattice/footprint.h): a cell is occupied
+// when an obstacle cell lies closer than the footprint radius to its centre. Without a footprint
+// (or with one of at most half a cell) occupancy and obstacle cells are the same.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +10,7 @@
 #include <vector>
 
 #include "core/cell.h"
+#include "lattice/footprint.h"
 
 namespace dmiasim {
 
@@ -34,9 +38,15 @@ class Lattice {
   int index(Cell c) const { return c.y * width_ + c.x; }
   Cell cell(int index) const { return {index % width_, index / width_}; }
 
-  /// Occupied: a static cell, or overlapped by at least one moving body. Outside is not occupied.
+  /// Occupied for the robot's centre: an obstacle cell (static, or overlapped by at least one
+  /// moving body) within the footprint radius. Outside is not occupied.
   bool occupied(Cell c) const { return inside(c) && occ_[index(c)] != 0; }
   bool occupied(int index) const { return occ_[index] != 0; }
+  /// An obstacle cell as rasterised: static, or overlapped by a moving body (no footprint).
+  bool obstacle(Cell c) const { return inside(c) && obstacle(index(c)); }
+  bool obstacle(int index) const { return static_[index] != 0 || count_[index] != 0; }
+  /// Occupied only because an obstacle cell lies within the footprint radius (the inflated band).
+  bool inflated(int index) const { return occ_[index] != 0 && !obstacle(index); }
   bool is_static(Cell c) const { return inside(c) && static_[index(c)] != 0; }
   bool is_static(int index) const { return static_[index] != 0; }
   /// Free: inside the lattice and not occupied.
@@ -50,6 +60,14 @@ class Lattice {
   /// and by the GPPC patch replay. Static cells are kept.
   void set_dynamic_cells(std::span<const Cell> cells);
   void clear_dynamic();
+
+  /// The robot's footprint: from now on a cell is occupied when an obstacle cell lies closer
+  /// than radius_m to its centre (0 <= radius_m <= kMaxFootprintRadiusCells cells). Occupancy
+  /// changes are recorded like any other. Static cells set later update their neighbourhood.
+  void set_footprint(double radius_m);
+  double footprint_radius_m() const { return footprint_radius_m_; }
+  /// The disc of cells the footprint covers around a cell (the cell itself first).
+  const std::vector<CellOffset>& footprint() const { return disc_; }
 
   /// 0/1 per cell, row-major from the bottom row: the combined occupancy.
   const std::vector<std::uint8_t>& occupancy() const { return occ_; }
@@ -75,12 +93,21 @@ class Lattice {
  private:
   void refresh(int index);
   void record_flip(int index);
+  bool dilated() const { return disc_.size() > 1; }
+  /// Adds `delta` to the dynamic footprint count of every cell in the disc around `index`.
+  void stamp_dynamic(int index, int delta);
+  /// Recomputes the static footprint of the cells in the disc around `index`.
+  void restamp_static(int index);
 
   int width_ = 0, height_ = 0;
   double cell_m_ = 1.0;
   std::vector<std::uint8_t> static_;   // 1 = static obstacle
   std::vector<std::uint16_t> count_;   // moving bodies overlapping the cell
-  std::vector<std::uint8_t> occ_;      // static_ || count_ > 0
+  std::vector<std::uint8_t> occ_;      // static_near_ || dyn_near_ > 0 (no footprint: static_ || count_ > 0)
+  double footprint_radius_m_ = 0.0;
+  std::vector<CellOffset> disc_{CellOffset{}};  // the footprint's cells; {(0, 0)}: none
+  std::vector<std::uint8_t> static_near_;  // a static cell within the footprint (with a footprint only)
+  std::vector<std::uint32_t> dyn_near_;    // cells with moving bodies within the footprint (idem)
   std::uint64_t revision_ = 0;
   std::uint64_t lineage_ = 0;
   // The flips numbered journal_from_ + 1 .. revision_, oldest first: the history changes_since()

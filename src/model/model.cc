@@ -3,10 +3,12 @@
 #include "model/model.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <string>
 
+#include "lattice/footprint.h"
 #include "lattice/rasterise.h"
 #include "model/polygon.h"
 
@@ -155,6 +157,32 @@ Model compile(ScenarioSpec spec) {
   };
   check_robot_cell(spec.robot.start, "robot.start");
   check_robot_cell(spec.robot.goal, "robot.goal");
+  // The robot's centre must keep its radius from every static cell (its configuration space).
+  if (!(spec.robot.radius_m / spec.cell_m <= kMaxFootprintRadiusCells))
+    throw InputError(spec.robot.loc, "robot.radius_m",
+                     "the robot's radius is " + std::to_string(spec.robot.radius_m / spec.cell_m) + " cells",
+                     "allowed: at most " + std::to_string(static_cast<int>(kMaxFootprintRadiusCells)) +
+                         " cells; give a smaller robot.radius_m or a larger cell_m");
+  const std::vector<CellOffset> disc = footprint_offsets(spec.robot.radius_m, spec.cell_m);
+  auto check_clearance = [&](Cell c, const std::string& key) {
+    for (const CellOffset& o : disc) {
+      const Cell q{c.x + o.dx, c.y + o.dy};
+      if (!inside(q)) continue;
+      if (const std::string b = blocker(q); !b.empty()) {
+        const bool metres = key == "robot.start" ? spec.robot.start_m.has_value() : spec.robot.goal_m.has_value();
+        char gap[32];
+        std::snprintf(gap, sizeof gap, "%.4g", centre_to_cell_m(o.dx, o.dy, spec.cell_m));
+        char radius[32];
+        std::snprintf(radius, sizeof radius, "%.4g", spec.robot.radius_m);
+        throw InputError(spec.robot.loc, metres ? key + "_m" : key,
+                         "cell " + cell_str(c) + " is " + gap + " m from cell " + cell_str(q) + " of " + b +
+                             ", closer than the robot's radius " + radius + " m",
+                         "move it into open space, or give a smaller robot.radius_m");
+      }
+    }
+  };
+  check_clearance(spec.robot.start, "robot.start");
+  check_clearance(spec.robot.goal, "robot.goal");
 
   auto check_crawler_cells = [&](const std::vector<Cell>& cells, const SourceLoc& loc,
                                  const std::string& key) {
@@ -190,6 +218,10 @@ Model compile(ScenarioSpec spec) {
   m.width = w;
   m.height = h;
   m.cell_m = spec.cell_m;
+  if (spec.map.unknown.size() == n_cells) m.unknown = std::move(spec.map.unknown);
+  if (spec.robot.inflation_radius_m > spec.robot.radius_m)
+    m.inflation = inflation_band(blocked, w, h, spec.cell_m, spec.robot.radius_m, spec.robot.inflation_radius_m,
+                                 spec.robot.cost_scaling_factor);
   m.static_blocked = std::move(blocked);
   m.spec = std::move(spec);
   return m;

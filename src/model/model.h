@@ -25,10 +25,17 @@ struct Model {
   /// Map cells plus the cells of fixed obstacles, row-major from the bottom row.
   std::vector<std::uint8_t> static_blocked;
   std::vector<ObstacleModel> obstacles;  ///< same order as spec.obstacles
+  /// The map's unknown cells (ROS maps and images; blocked unless map.unknown is free), same
+  /// layout; empty for other maps. Frames draw them apart.
+  std::vector<std::uint8_t> unknown;
+  /// nav2's inflation cost (0..252, lattice/footprint.h) of each cell from the static cells, for a
+  /// band between robot.radius_m and robot.inflation_radius_m; empty without a band.
+  std::vector<std::uint8_t> inflation;
 };
 
 /// Resolves defaults, decomposes polygons, burns fixed obstacles into the static map and checks
-/// what only the compiled model can tell (start or goal blocked). Throws InputError.
+/// what only the compiled model can tell (start or goal blocked, or closer to a static cell than
+/// the robot's radius). Throws InputError.
 Model compile(ScenarioSpec spec);
 
 }  // namespace dmiasim

@@ -39,9 +39,15 @@ struct MapSpec {
   OccupancyRule occupancy;  ///< image: from the scenario's keys; ros: from the YAML
   std::string image_resolved;  ///< ros: the image the YAML names (absolute)
   double resolution_m = 0.0;   ///< ros: metres per pixel (the cell size unless lattice.cell_m is given)
-  std::array<double, 3> origin = {0.0, 0.0, 0.0};  ///< ros: [x_m, y_m, yaw_rad]; recorded, not applied
+  /// ros: [x_m, y_m, yaw_rad] of the lower-left pixel's corner; robot.start_m and goal_m are
+  /// taken through it (the yaw is ignored, as nav2 ignores it)
+  std::array<double, 3> origin = {0.0, 0.0, 0.0};
+  /// ros and image: unknown cells (map_server's -1) are free (nav2's allow_unknown), not blocked
+  bool unknown_free = false;
   /// Blocked cells after loading, row-major from the bottom row (y up), width*height entries.
   std::vector<std::uint8_t> blocked;
+  /// ros and image: the unknown cells (blocked or not, per unknown_free), same layout; else empty
+  std::vector<std::uint8_t> unknown;
   SourceLoc loc;
 };
 
@@ -120,12 +126,24 @@ struct ObstacleSpec {
   SourceLoc loc;
 };
 
+/// The default robot.radius_m on a ROS map_server map: nav2's turtlebot robot_radius.
+inline constexpr double kRosMapRobotRadiusM = 0.22;
+
 struct RobotSpec {
   Cell start;
   Cell goal;
   /// Speed along the path. <= 0 in the file is an error; default: one cell per step (cell_m/dt_s).
   double speed_mps = 0.0;
-  double radius_m = 0.0;  ///< default 0.3 * cell_m
+  /// The robot's disc (its configuration space on the lattice, lattice/footprint.h); default
+  /// kRosMapRobotRadiusM on a ROS map, else 0.3 * cell_m.
+  double radius_m = 0.0;
+  /// The start and goal as given in map-frame metres (robot.start_m, goal_m); start and goal
+  /// hold the cells they fall in.
+  std::optional<Vec2> start_m, goal_m;
+  /// nav2's inflation_radius: cells whose centre is closer than this to an obstacle cell (and not
+  /// closer than radius_m) get nav2's inflation cost, drawn in frames; 0 = no band.
+  double inflation_radius_m = 0.0;
+  double cost_scaling_factor = 10.0;  ///< nav2's cost_scaling_factor, per metre
   /// Only moving obstacles within this range are perceived; 0 = the whole map is known (paper).
   double sensor_range_m = 0.0;
   SourceLoc loc;
@@ -236,6 +254,10 @@ struct ScenarioSpec {
   PlannerSpec planner;
   OutputSpec output;
   ExpectSpec expect;
+
+  /// What the loader accepted but a user may want to know (e.g. a ROS YAML key nav2 ignores), one
+  /// line each, "file:line:col: ..."; `dmiasim run` prints them.
+  std::vector<std::string> warnings;
 
   std::string source_file;  ///< the scenario file as given
   std::string source_text;  ///< its bytes (for the sha256 in summary.json)

@@ -57,6 +57,8 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   for (int i = 0; i < state_.lattice.size(); ++i) {
     if (model_.static_blocked[static_cast<std::size_t>(i)] != 0) state_.lattice.set_static(state_.lattice.cell(i), true);
   }
+  // Every planner, the danger check and the robot's stops see the robot's configuration space.
+  state_.lattice.set_footprint(model_.spec.robot.radius_m);
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
   state_.robot_cell = model_.spec.robot.start;
@@ -78,6 +80,16 @@ void Simulation::rasterise(bool all) {
     const BodyState& b = world_->body(i);
     if (!all && !b.moved) continue;
     auto& cells = state_.body_cells[static_cast<std::size_t>(i)];
+    if (state_.lattice.footprint().size() > 1) {
+      // With a footprint every cell a body enters or leaves updates a disc of counters: add the
+      // new cells before removing the old, so the cells it keeps never drop to zero.
+      scratch_cells_.clear();
+      if (b.present) world_->cells(i, scratch_cells_);
+      for (int c : scratch_cells_) state_.lattice.add_dynamic(c);
+      for (int c : cells) state_.lattice.remove_dynamic(c);
+      cells.swap(scratch_cells_);
+      continue;
+    }
     for (int c : cells) state_.lattice.remove_dynamic(c);
     cells.clear();
     if (b.present) world_->cells(i, cells);
@@ -239,6 +251,7 @@ bool Simulation::goal_reachable_for_good() {
     if (!stays) continue;
     for (int c : state_.body_cells[static_cast<std::size_t>(i)]) permanent.set_static(permanent.cell(c), true);
   }
+  permanent.set_footprint(model_.spec.robot.radius_m);  // the robot's centre keeps its radius from them
   const Cell start = model_.spec.robot.start, goal = model_.spec.robot.goal;
   const CostModel& cost = model_.spec.cost;
   // Flood fill by the planners' own move rule (connectivity, no corner cutting).
@@ -269,11 +282,13 @@ bool Simulation::goal_reachable_for_good() {
     }
     return count;
   };
-  if (permanent.is_static(start) || permanent.is_static(goal)) {
-    const bool at_start = permanent.is_static(start);
+  if (permanent.occupied(start) || permanent.occupied(goal)) {
+    const bool at_start = permanent.occupied(start);
     const Cell c = at_start ? start : goal;
     state_.outcome_reason = std::string(at_start ? "the start" : "the goal") + " (" + std::to_string(c.x) + ", " +
-                            std::to_string(c.y) + ") lies under a static obstacle that never leaves";
+                            std::to_string(c.y) + ") lies " +
+                            (permanent.is_static(c) ? "under" : "within the robot's radius of") +
+                            " a static obstacle that never leaves";
     return false;
   }
   bool found = false;

@@ -56,7 +56,9 @@ inline const std::vector<std::string> kModeNames = {"loop", "pingpong", "once"};
 inline const std::vector<std::string> kActionNames = {"appear", "disappear", "jump"};
 inline const std::vector<std::string> kFramesNames = {"none", "events", "every"};
 inline const std::vector<std::string> kMetricNames = {"unit", "octile"};
-inline const std::vector<std::string> kMapKeys = {"rows", "file", "ros", "image", "occupied_thresh", "free_thresh", "negate", "mode"};
+inline const std::vector<std::string> kMapKeys = {"rows", "file", "ros", "image", "occupied_thresh", "free_thresh", "negate", "mode",
+                                                  "unknown"};
+inline const std::vector<std::string> kUnknownNames = {"blocked", "free"};
 inline const std::vector<std::string> kRosModeNames = {"trinary", "scale", "raw"};
 inline const std::vector<std::string> kOutcomeNames = {"reached", "timeout", "no_path"};
 inline const std::vector<std::string> kClonalKeys = {"clones",          "population",        "selected",
@@ -333,6 +335,8 @@ class Loader {
 
   // robot.cc
   void read_robot(const YAML::Node& n, ScenarioSpec& s);
+  /// A map-frame point (robot.start_m, goal_m) as the free cell it falls in.
+  Cell read_free_point(const YAML::Node& n, const std::string& path, const ScenarioSpec& s, Vec2& point_m);
 
   // obstacles.cc
   void read_obstacles(const YAML::Node& n, ScenarioSpec& s);

@@ -46,6 +46,13 @@ void Loader::read_map(const YAML::Node& n, ScenarioSpec& s, bool cell_m_given) {
       }
     }
   }
+  if (auto v = f.get("unknown")) {
+    if (sources[0] != "ros" && sources[0] != "image") {
+      r_.fail(f.key_node("unknown"), f.path("unknown"), "only for map.ros and map.image",
+              "remove it: " + sources[0] + " maps have no unknown cells");
+    }
+    m.unknown_free = read_enum(r_, *v, "map.unknown", kUnknownNames, "unknown") == 1;
+  }
   if (sources[0] == "rows") {
     read_rows(*f.get("rows"), s);
   } else if (sources[0] == "file") {
@@ -92,7 +99,8 @@ void Loader::read_ros_map(const YAML::Node& n, ScenarioSpec& s, bool cell_m_give
   MapSpec& m = s.map;
   m.format = "ros";
   RosMapYaml info;
-  GridMap g = load_ros_map(p.string(), p.string(), &info);  // errors name the YAML's or the image's position
+  GridMap g = load_ros_map(p.string(), p.string(), &info, m.unknown_free, &m.unknown);  // errors name the YAML's or the image's position
+  for (std::string& w : info.warnings) s.warnings.push_back(std::move(w));
   std::error_code ec;
   m.image_resolved = fs::absolute(info.image_resolved, ec).lexically_normal().string();
   m.occupancy = info.rule;
@@ -118,7 +126,7 @@ void Loader::read_image_map(const Fields& f, ScenarioSpec& s) {
   const YAML::Node n = *f.get("image");
   const fs::path p = map_path(n, "map.image", "a PGM or PNG image", m);
   m.format = "image";
-  take_grid(n, "map.image", load_occupancy_image(p.string(), p.string(), rule), s);
+  take_grid(n, "map.image", load_occupancy_image(p.string(), p.string(), rule, m.unknown_free, &m.unknown), s);
 }
 
 void Loader::read_rows(const YAML::Node& n, ScenarioSpec& s) {

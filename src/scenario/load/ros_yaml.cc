@@ -40,8 +40,25 @@ RosMapYaml read_ros_map_yaml(const std::string& path, const std::string& shown) 
   }
   static const std::vector<std::string> kRosKeys = {"image", "resolution", "origin", "occupied_thresh",
                                                      "free_thresh", "negate", "mode"};
-  Fields f(r, root, "", kRosKeys);
   RosMapYaml y;
+  // map_server reads only its own keys and ignores the rest (map_saver writes none, but tools add
+  // e.g. frame_id): accepted here too, with a warning each.
+  std::vector<std::string> allowed = kRosKeys;
+  if (root.IsMap()) {
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) continue;  // Fields reports it
+      const std::string& name = key.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+      allowed.push_back(name);
+      const SourceLoc at = r.loc(key);
+      std::string w = at.file + ":" + std::to_string(at.line) + ":" + std::to_string(at.col) + ": " + printable(name) +
+                      ": not a map_server key, ignored (as nav2 ignores it)";
+      if (auto near = closest(name, kRosKeys)) w += "; did you mean " + *near + "?";
+      y.warnings.push_back(std::move(w));
+    }
+  }
+  Fields f(r, root, "", allowed);
   const YAML::Node image = f.need("image", "<the PGM or PNG file, relative to this YAML>");
   y.image = read_string(r, image, "image");
   if (y.image.empty()) r.fail(image, "image", "empty path", "write the PGM or PNG file's path");

@@ -146,6 +146,11 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
                 {"speed_mps", s.robot.speed_mps > 0.0 ? s.robot.speed_mps : s.cell_m / s.dt_s},
                 {"radius_m", s.robot.radius_m > 0.0 ? s.robot.radius_m : 0.3 * s.cell_m},
                 {"sensor_range_m", s.robot.sensor_range_m}};
+  if (s.robot.inflation_radius_m > 0.0) {
+    j["robot"]["inflation_radius_m"] = s.robot.inflation_radius_m;
+    j["robot"]["cost_scaling_factor"] = s.robot.cost_scaling_factor;
+  }
+  if (s.map.unknown_free && (s.map.format == "ros" || s.map.format == "image")) j["map"]["unknown"] = "free";
   json dmia = clonal_json(s.planner.dmia);
   dmia["danger_radius"] = s.planner.dmia.danger_radius;
   dmia["max_radius"] = s.planner.dmia.max_radius;
