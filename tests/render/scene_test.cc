@@ -235,6 +235,60 @@ TEST(RenderScene, SensorRangeAndUnseenObstacles) {
   EXPECT_EQ(on(build_scene(f.model, f.snap, kTinySize), Layer::MovingCells)[0]->colour, pal.moving_cell);
 }
 
+// A real map as rviz shows it: the map's unknown cells in their own grey (apart from the static
+// cells), the cells the robot's radius keeps it out of, the inflation band, and a robot drawn at
+// its true size but never smaller than kMinRobotRadiusPx.
+TEST(RenderScene, UnknownCellsFootprintBandAndInflationAreDrawnApart) {
+  samples::SampleFrame f = samples::tiny();  // static (0, 0), a moving body on (2, 2); 100 px cells
+  f.model.unknown.assign(12, 0);
+  f.model.unknown[3] = 1;  // cell (3, 0): unknown and blocked
+  f.lattice->set_static({3, 0}, true);
+  const Palette pal;
+  auto count_colour = [](const std::vector<const Shape*>& shapes, Rgba c) {
+    return std::count_if(shapes.begin(), shapes.end(), [c](const Shape* s) { return s->colour == c; });
+  };
+  {
+    const Scene s = build_scene(f.model, f.snap, kTinySize);
+    const auto cells = on(s, Layer::StaticCells);
+    ASSERT_EQ(count_colour(cells, pal.unknown_cell), 1);
+    ASSERT_EQ(count_colour(cells, pal.static_cell), 1);  // (0, 0) only
+    for (const Shape* c : cells) {
+      if (c->colour == pal.unknown_cell) expect_rect(*c, 300.0f, 200.0f, 400.0f, 300.0f);
+    }
+    EXPECT_EQ(count_colour(cells, pal.footprint_band), 0);  // no footprint yet
+  }
+  // A robot of radius 0.6 cells: the 4-neighbours of every obstacle cell are banned to its centre.
+  f.lattice->set_footprint(0.6);
+  f.snap.robot_radius_m = 0.6;
+  const Scene s = build_scene(f.model, f.snap, kTinySize);
+  const auto cells = on(s, Layer::StaticCells);
+  // Band cells: (1,0), (0,1) around (0,0); (2,0), (3,1) around (3,0); (2,1), (1,2), (3,2) around
+  // (2,2): rows y = 0: x 1-2 (one run), y = 1: x 0, x 2-3; y = 2: x 1, x 3.
+  EXPECT_EQ(count_colour(cells, pal.footprint_band), 5);
+  const auto moving = on(s, Layer::MovingCells);
+  ASSERT_EQ(moving.size(), 1u);  // the body's own cell, not its band
+  bool legend_unknown = false, legend_band = false;
+  for (const Shape& o : s.shapes) {
+    legend_unknown = legend_unknown || (o.kind == DrawKind::Text && o.text == "unknown");
+    legend_band = legend_band || (o.kind == DrawKind::Text && o.text == "robot radius");
+  }
+  EXPECT_TRUE(legend_unknown);
+  EXPECT_TRUE(legend_band);
+  // nav2's inflation band in three shades of one colour.
+  f.model.inflation.assign(12, 0);
+  f.model.inflation[static_cast<std::size_t>(f.lattice->index({1, 1}))] = 200;
+  f.model.inflation[static_cast<std::size_t>(f.lattice->index({2, 1}))] = 100;  // banned: not drawn
+  const auto with_band = on(build_scene(f.model, f.snap, kTinySize), Layer::StaticCells);
+  EXPECT_EQ(count_colour(with_band, pal.inflation_band), 1);
+  // A robot far smaller than a pixel is still a visible disc.
+  f.snap.robot_radius_m = 0.001;
+  const auto robot = on(build_scene(f.model, f.snap, kTinySize), Layer::Robot);
+  ASSERT_EQ(robot.size(), 2u);
+  EXPECT_FLOAT_EQ(robot[0]->radius_px, kMinRobotRadiusPx);
+  f.snap.robot_radius_m = 0.25;  // 25 px at 100 px per metre: its true size
+  EXPECT_FLOAT_EQ(on(build_scene(f.model, f.snap, kTinySize), Layer::Robot)[0]->radius_px, 25.0f);
+}
+
 TEST(RenderScene, WaitingRobotHasARing) {
   samples::SampleFrame f = samples::tiny();
   EXPECT_EQ(on(build_scene(f.model, f.snap, kTinySize), Layer::Robot).size(), 2u);

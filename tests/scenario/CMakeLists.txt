@@ -6,3 +6,10 @@ dmiasim_test(scenario_gppc_test SOURCES gppc_test.cc ${PROJECT_SOURCE_DIR}/src/a
 # ROS map_server maps and occupancy images as scenario maps.
 dmiasim_test(scenario_rosmap_test SOURCES rosmap_test.cc
   DEPS dmiasim::scenario dmiasim::image nlohmann_json::nlohmann_json)
+# nav2's depot and warehouse maps through the real binary (skipped when the maps are absent).
+if(TARGET dmiasim)
+  dmiasim_test(scenario_real_maps_test SOURCES real_maps_test.cc DEPS dmiasim::scenario nlohmann_json::nlohmann_json)
+  target_include_directories(scenario_real_maps_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)
+  target_compile_definitions(scenario_real_maps_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
+  add_dependencies(scenario_real_maps_test dmiasim)
+endif()
