@@ -170,9 +170,15 @@ void Lattice::restamp_static(int i) {
       }
     }
     const int q = qy * width_ + qx;
-    static_near_[static_cast<std::size_t>(q)] = near;
+    static_near_[static_cast<std::size_t>(q)] = near != 0 || near_border(qx, qy) ? 1 : 0;
     refresh(q);
   }
+}
+
+bool Lattice::near_border(int x, int y) const {
+  // The lattice's edge is a wall (the physics puts one there): centres closer than the radius to it.
+  const double r = footprint_radius_m_ / cell_m_;
+  return x + 0.5 < r || width_ - (x + 0.5) < r || y + 0.5 < r || height_ - (y + 0.5) < r;
 }
 
 void Lattice::set_footprint(double radius_m) {
@@ -193,6 +199,7 @@ void Lattice::set_footprint(double radius_m) {
   auto st = [&](int x, int y) { return static_[static_cast<std::size_t>(y * width_ + x)] != 0; };
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
+      if (near_border(x, y)) static_near_[static_cast<std::size_t>(y * width_ + x)] = 1;
       if (!st(x, y)) continue;
       static_near_[static_cast<std::size_t>(y * width_ + x)] = 1;
       const bool border = (x > 0 && !st(x - 1, y)) || (x + 1 < width_ && !st(x + 1, y)) ||

@@ -61,8 +61,9 @@ class Lattice {
   void set_dynamic_cells(std::span<const Cell> cells);
   void clear_dynamic();
 
-  /// The robot's footprint: from now on a cell is occupied when an obstacle cell lies closer
-  /// than radius_m to its centre (0 <= radius_m <= kMaxFootprintRadiusCells cells). Occupancy
+  /// The robot's footprint: from now on a cell is occupied when an obstacle cell, or the
+  /// lattice's edge (a wall), lies closer than radius_m to its centre (0 <= radius_m <=
+  /// kMaxFootprintRadiusCells cells). Occupancy
   /// changes are recorded like any other. Static cells set later update their neighbourhood.
   void set_footprint(double radius_m);
   double footprint_radius_m() const { return footprint_radius_m_; }
@@ -96,6 +97,8 @@ class Lattice {
   bool dilated() const { return disc_.size() > 1; }
   /// Adds `delta` to the dynamic footprint count of every cell in the disc around `index`.
   void stamp_dynamic(int index, int delta);
+  /// The cell's centre is closer than the footprint radius to the lattice's edge.
+  bool near_border(int x, int y) const;
   /// Recomputes the static footprint of the cells in the disc around `index`.
   void restamp_static(int index);
 

@@ -307,10 +307,12 @@ TEST_F(Robot, AGoalInAPocketOfTheDepotMapEndsBeforeTheFirstStep) {
     GTEST_SKIP() << "nav2's depot map not found at " << maps.string()
                  << " (set DMIASIM_ROS_MAPS_DIR to the folder holding depot.yaml)";
   }
-  // Start in the big free region (174,677 cells), goal in a 51-cell pocket at the top edge.
+  // Start in the big free region (174,677 cells), goal in a 51-cell pocket at the top edge. The
+  // robot is smaller than half a cell, so its footprint is its cell alone (the pocket is too
+  // narrow for the 0.22 m default of a ROS map).
   const std::string scenario = write("depot.yaml", "name: depot-pocket\nmax_steps: 20000\nmap: {ros: " +
                                                        fs::absolute(maps / "depot.yaml").string() +
-                                                       "}\nrobot: {start: [291, 297], goal: [584, 306]}\n"
+                                                       "}\nrobot: {start: [291, 297], goal: [584, 306], radius_m: 0.02}\n"
                                                        "planner: {algorithm: dmia}\n");
   const fs::path out = dir_ / "out";
   const sp::Result r = run({"run", scenario, "--frames", "none", "--out", out.string()});

@@ -29,6 +29,8 @@ std::vector<std::uint8_t> brute_force(const Lattice& lat, double radius_m) {
   for (int i = 0; i < lat.size(); ++i) {
     const Cell c = lat.cell(i);
     const Vec2 p = lat.centre(c);
+    const double w_m = lat.width() * lat.cell_m(), h_m = lat.height() * lat.cell_m();
+    if (std::min({p.x(), p.y(), w_m - p.x(), h_m - p.y()}) < radius_m) out[static_cast<std::size_t>(i)] = 1;  // the edge
     for (int j = 0; j < lat.size() && out[static_cast<std::size_t>(i)] == 0; ++j) {
       if (!lat.obstacle(j)) continue;
       const Cell o = lat.cell(j);
@@ -65,21 +67,24 @@ TEST(Footprint, DiscOfAtMostHalfACellIsTheCellAlone) {
 TEST(Footprint, StaticCellsBlockTheirDiscAndObstacleKeepsTheRasterisedCells) {
   Lattice lat(9, 9, 1.0);
   lat.set_static({4, 4}, true);
+  // (The edge is 0.5 cells from the outer cells' centres: a radius of 0.75 bans them too.)
   lat.set_footprint(0.75);  // 4-neighbours and diagonals
   for (int y = 0; y < 9; ++y) {
     for (int x = 0; x < 9; ++x) {
-      const bool near = std::abs(x - 4) <= 1 && std::abs(y - 4) <= 1;
+      const bool edge = x == 0 || y == 0 || x == 8 || y == 8;
+      const bool near = (std::abs(x - 4) <= 1 && std::abs(y - 4) <= 1) || edge;
       EXPECT_EQ(lat.occupied({x, y}), near) << x << "," << y;
       EXPECT_EQ(lat.obstacle({x, y}), x == 4 && y == 4);
       EXPECT_EQ(lat.inflated(lat.index({x, y})), near && !(x == 4 && y == 4));
     }
   }
   // A static cell set after the footprint updates its neighbourhood; clearing it frees it again.
-  lat.set_static({0, 0}, true);
-  EXPECT_TRUE(lat.occupied({1, 1}));
-  lat.set_static({0, 0}, false);
-  EXPECT_FALSE(lat.occupied({1, 1}));
+  lat.set_static({1, 1}, true);
+  EXPECT_TRUE(lat.occupied({2, 2}));
+  lat.set_static({1, 1}, false);
+  EXPECT_FALSE(lat.occupied({2, 2}));
   EXPECT_TRUE(lat.occupied({3, 3}));
+  EXPECT_TRUE(lat.occupied({0, 5}));  // the edge stays
 }
 
 TEST(Footprint, RandomStaticAndMovingCellsMatchTheDefinitionAndTheHistory) {

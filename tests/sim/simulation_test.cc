@@ -427,7 +427,10 @@ TEST(Simulation, CollisionsAreCountedOncePerContactAndByWhoMoved) {
   }
 }
 
-TEST(Simulation, DrivingPastAnObstacleTooCloseIsTheRobotsCollision) {
+// The planners see the robot's configuration space: a robot wider than its cell no longer drives
+// the straight row right past the post (which used to be the robot's collision), it keeps its
+// radius from the post's cells and reaches the goal without touching it.
+TEST(Simulation, ARobotWiderThanItsCellKeepsItsRadiusFromAPostBesideItsRow) {
   MoversSceneDef d;
   d.movers = 0;
   d.width = 16;
@@ -447,10 +450,12 @@ TEST(Simulation, DrivingPastAnObstacleTooCloseIsTheRobotsCollision) {
   auto sim = run(with_post);
   const SimState& s = sim->state();
   EXPECT_EQ(s.outcome, Outcome::Reached);
-  ASSERT_EQ(s.collisions_total, 1);
-  EXPECT_EQ(s.collisions_robot, 1);
-  EXPECT_EQ(s.collisions[0].id, "post");
-  EXPECT_EQ(s.collisions[0].kind, CollisionKind::Robot);
+  EXPECT_EQ(s.collisions_total, 0);
+  // Its trail keeps 0.8 m from the post's cell (8, 2), the square [8, 9] x [2, 3].
+  for (const Vec2& p : s.trail_m) {
+    const double dx = std::max({8.0 - p.x(), 0.0, p.x() - 9.0}), dy = std::max({2.0 - p.y(), 0.0, p.y() - 3.0});
+    EXPECT_GE(std::hypot(dx, dy), 0.8 - 1e-9) << p.x() << ", " << p.y();
+  }
 }
 
 TEST(Simulation, SensorRangeLimitsWhatCountsAsDanger) {

@@ -53,7 +53,7 @@ void Loader::read_robot(const YAML::Node& n, ScenarioSpec& s) {
       c = read_free_point(*v, metre_path, s, p);
       m = p;
     } else {
-      c = read_free_cell(f.need(cell_key, "[x, y] (a cell), or " + metre_key + ": [x_m, y_m]"), cell_path, s);
+      c = read_free_cell(f.need(cell_key, "[x, y]"), cell_path, s);
     }
   }
   rb.speed_mps = s.cell_m / s.dt_s;  // one cell per step
