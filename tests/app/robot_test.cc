@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -275,9 +276,10 @@ TEST_F(Robot, ABoxSweepingOverTheWaitingRobotIsTheObstaclesCollision) {
   }
 }
 
-TEST_F(Robot, DrivingTooCloseToAPostIsTheRobotsCollision) {
+TEST_F(Robot, ARobotWiderThanItsCellPlansAroundAPostBesideItsRow) {
   // A robot wider than its cell, the straight row the optimum (no clearance weight), a post in
-  // the next row: the robot brushes it on the way.
+  // the next row: the planner sees the robot's configuration space, so the robot keeps its
+  // radius from the post instead of brushing it on the way.
   const std::string scenario = write("post.yaml", R"(name: post
 dt_s: 0.1
 max_steps: 60
@@ -293,11 +295,13 @@ planner: {algorithm: astar}
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = read_json(out / "summary.json");
   EXPECT_EQ(s["outcome"], "reached");
-  EXPECT_EQ(s["collisions"]["count"], 1);
-  EXPECT_EQ(s["collisions"]["robot"], 1);
-  EXPECT_EQ(s["collisions"]["obstacle"], 0);
-  EXPECT_EQ(s["collisions"]["list"][0]["kind"], "robot");
+  EXPECT_EQ(s["collisions"]["count"], 0);
   EXPECT_EQ(s["waits"]["steps"], 0);
+  // Every point 0.8 m from the post's cell [8, 9] x [2, 3].
+  for (const Row& p : read_trajectory(out / "trajectory.csv")) {
+    const double dx = std::max({8.0 - p.x_m, 0.0, p.x_m - 9.0}), dy = std::max({2.0 - p.y_m, 0.0, p.y_m - 3.0});
+    EXPECT_GE(std::hypot(dx, dy), 0.8 - 1e-9) << "step " << p.step;
+  }
 }
 
 TEST_F(Robot, AGoalInAPocketOfTheDepotMapEndsBeforeTheFirstStep) {
