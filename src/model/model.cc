@@ -2,6 +2,7 @@
 // checks only the compiled lattice can make.
 #include "model/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -158,22 +159,36 @@ Model compile(ScenarioSpec spec) {
   check_robot_cell(spec.robot.start, "robot.start");
   check_robot_cell(spec.robot.goal, "robot.goal");
   // The robot's centre must keep its radius from every static cell (its configuration space).
-  if (!(spec.robot.radius_m / spec.cell_m <= kMaxFootprintRadiusCells))
+  if (!(spec.robot.radius_m / spec.cell_m <= kMaxFootprintRadiusCells)) {
+    char cells[32];
+    std::snprintf(cells, sizeof cells, "%.4g", spec.robot.radius_m / spec.cell_m);
     throw InputError(spec.robot.loc, "robot.radius_m",
-                     "the robot's radius is " + std::to_string(spec.robot.radius_m / spec.cell_m) + " cells",
+                     std::string("the robot's radius is ") + cells + " cells",
                      "allowed: at most " + std::to_string(static_cast<int>(kMaxFootprintRadiusCells)) +
                          " cells; give a smaller robot.radius_m or a larger cell_m");
+  }
   const std::vector<CellOffset> disc = footprint_offsets(spec.robot.radius_m, spec.cell_m);
   auto check_clearance = [&](Cell c, const std::string& key) {
+    const bool metres = key == "robot.start" ? spec.robot.start_m.has_value() : spec.robot.goal_m.has_value();
+    char radius[32];
+    std::snprintf(radius, sizeof radius, "%.4g", spec.robot.radius_m);
+    // The lattice's edge is a wall too (the physics puts one there).
+    const double edge_m = std::min({(c.x + 0.5) * spec.cell_m, (w - c.x - 0.5) * spec.cell_m, (c.y + 0.5) * spec.cell_m,
+                                    (h - c.y - 0.5) * spec.cell_m});
+    if (edge_m < spec.robot.radius_m) {
+      char gap[32];
+      std::snprintf(gap, sizeof gap, "%.4g", edge_m);
+      throw InputError(spec.robot.loc, metres ? key + "_m" : key,
+                       "cell " + cell_str(c) + " is " + gap + " m from the lattice's edge, closer than the robot's radius " +
+                           radius + " m",
+                       "move it into open space, or give a smaller robot.radius_m");
+    }
     for (const CellOffset& o : disc) {
       const Cell q{c.x + o.dx, c.y + o.dy};
       if (!inside(q)) continue;
       if (const std::string b = blocker(q); !b.empty()) {
-        const bool metres = key == "robot.start" ? spec.robot.start_m.has_value() : spec.robot.goal_m.has_value();
         char gap[32];
         std::snprintf(gap, sizeof gap, "%.4g", centre_to_cell_m(o.dx, o.dy, spec.cell_m));
-        char radius[32];
-        std::snprintf(radius, sizeof radius, "%.4g", spec.robot.radius_m);
         throw InputError(spec.robot.loc, metres ? key + "_m" : key,
                          "cell " + cell_str(c) + " is " + gap + " m from cell " + cell_str(q) + " of " + b +
                              ", closer than the robot's radius " + radius + " m",

@@ -116,6 +116,33 @@ TEST(Compile, StartOrGoalBlocked) {
             "<= y < 10");
 }
 
+TEST(Compile, StartAndGoalKeepTheRobotsRadiusFromStaticCellsAndTheEdge) {
+  ScenarioSpec s = base_spec();  // blocked cells (2, 8) and (3, 8), 1 m cells
+  s.robot.start = {4, 4};
+  s.robot.goal = {4, 7};
+  s.robot.radius_m = 0.6;  // the 4-neighbours' squares are 0.5 m away: (3, 8) is not, (4, 8) is free
+  EXPECT_EQ(error_of(s), "");
+  s.robot.goal = {3, 7};  // right below (3, 8)
+  EXPECT_EQ(error_of(s),
+            "test.yaml:20:3: robot.goal: cell (3, 7) is 0.5 m from cell (3, 8) of the map, closer than the robot's "
+            "radius 0.6 m; move it into open space, or give a smaller robot.radius_m");
+  s.robot.goal = {4, 7};
+  s.robot.radius_m = 0.75;  // now the diagonal (3, 8), 0.707 m away, is too close as well
+  s.robot.goal_m = Vec2(4.5, 7.5);
+  EXPECT_EQ(error_of(s),
+            "test.yaml:20:3: robot.goal_m: cell (4, 7) is 0.7071 m from cell (3, 8) of the map, closer than the "
+            "robot's radius 0.75 m; move it into open space, or give a smaller robot.radius_m");
+  s = base_spec();
+  s.robot.radius_m = 0.6;  // (0, 0)'s centre is 0.5 m from the lattice's edge
+  EXPECT_EQ(error_of(s),
+            "test.yaml:20:3: robot.start: cell (0, 0) is 0.5 m from the lattice's edge, closer than the robot's "
+            "radius 0.6 m; move it into open space, or give a smaller robot.radius_m");
+  s.robot.radius_m = 200.0;
+  EXPECT_EQ(error_of(s),
+            "test.yaml:20:3: robot.radius_m: the robot's radius is 200 cells; allowed: at most 128 cells; give "
+            "a smaller robot.radius_m or a larger cell_m");
+}
+
 TEST(Compile, CrawlerCells) {
   ScenarioSpec s = base_spec();
   ObstacleSpec c;
