@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -82,6 +83,8 @@ struct Case {
   /// on main without the footprint), so they run a few steps only and are checked if they reach.
   bool exact;
 };
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.map << " " << c.planner; }
 
 class RealMaps : public ::testing::TestWithParam<Case> {
  protected:
