@@ -121,7 +121,7 @@ TEST_P(RealMaps, EveryPlannerThatReachesKeepsTheRobotsRadiusFromTheMap) {
   } else if (s["outcome"] != "reached") {
     GTEST_SKIP() << c.planner << " did not reach the goal on " << c.map << " (" << s["outcome"] << ")";
   }
-  for (const auto& col : s["collisions"]["list"]) EXPECT_NE(col["id"], "map") << "at step " << col["step"];
+  for (const auto& col : s["collisions"]["list"]) EXPECT_NE(col.value("obstacle", ""), "map") << "at step " << col["step"];
   EXPECT_EQ(s["collisions"]["robot"], 0);
 
   // The map as nav2 reads it, straight from its files; the lattice is its pixels.
