@@ -415,6 +415,27 @@ TEST_F(RosMapFiles, StartAndGoalInMapFrameMetresGoThroughTheOrigin) {
   EXPECT_EQ(r.robot.goal, (Cell{3, 0}));
 }
 
+TEST_F(RosMapFiles, TheRobotsFootprintKeysDefaultsAndErrors) {
+  write_office();
+  write("maps/office.yaml", kRosYaml);
+  // A ROS map gives a robot of nav2's size; other maps the paper's 0.3 cells.
+  EXPECT_DOUBLE_EQ(load(std::string("map: {ros: maps/office.yaml}\n") + kRobot).robot.radius_m, kRosMapRobotRadiusM);
+  EXPECT_DOUBLE_EQ(load("map: {rows: ['....']}\nlattice: {cell_m: 0.5}\nrobot: {start: [0, 0], goal: [3, 0]}\n").robot.radius_m, 0.15);
+  const ScenarioSpec s = load(std::string("map: {ros: maps/office.yaml}\n") +
+                              "robot: {start: [1, 0], goal: [2, 2], radius_m: 0.1, inflation_radius_m: 0.3, cost_scaling_factor: 3}\n");
+  EXPECT_DOUBLE_EQ(s.robot.inflation_radius_m, 0.3);
+  EXPECT_DOUBLE_EQ(s.robot.cost_scaling_factor, 3.0);
+  EXPECT_EQ(spec_to_json(s)["robot"]["inflation_radius_m"], 0.3);
+  const std::string f = p("s.yaml");
+  EXPECT_EQ(error_of(std::string("map: {ros: maps/office.yaml}\n") +
+                     "robot: {start: [1, 0], goal: [2, 2], radius_m: 0.2, inflation_radius_m: 0.1}\n"),
+            f + ":2:73: robot.inflation_radius_m: the band ends at 0.1 m, inside the robot's radius 0.2 m; give at "
+                "least robot.radius_m (nav2's inflation_radius is measured from the obstacle), or 0 for none");
+  EXPECT_EQ(error_of(std::string("map: {ros: maps/office.yaml}\n") + "robot: {start: [1, 0], goal: [2, 2], radius_m: 7}\n"),
+            f + ":2:48: robot.radius_m: the robot's radius 7 m is 140 cells of 0.05 m; allowed: at most 128 cells "
+                "(6.4 m); give a smaller robot.radius_m or a larger lattice.cell_m");
+}
+
 TEST_F(RosMapFiles, ImageErrorsComeThroughWithTheImagesName) {
   write("maps/office.yaml", kRosYaml);
   write("maps/office.pgm", std::string("P5 4 3 255\n") + std::string(5, '\xfe'));

@@ -12,6 +12,14 @@ const std::vector<std::string> kRobotKeys = {"start",  "goal",     "start_m",   
                                              "sensor_range_m"};
 const NumRange kScalingRange{0.0, 1e6, false, false};
 
+/// A length in cells for a message: to one decimal, without a trailing ".0".
+std::string cells_text(double cells) {
+  const double tenths = std::round(cells * 10.0);
+  const long long whole = static_cast<long long>(tenths / 10.0);
+  const long long frac = static_cast<long long>(tenths) % 10;
+  return std::to_string(whole) + (frac != 0 ? "." + std::to_string(frac) : "");
+}
+
 }  // namespace
 
 Cell Loader::read_free_point(const YAML::Node& n, const std::string& path, const ScenarioSpec& s, Vec2& point_m) {
@@ -69,7 +77,7 @@ void Loader::read_robot(const YAML::Node& n, ScenarioSpec& s) {
   const double max_radius_m = kMaxFootprintRadiusCells * s.cell_m;
   if (rb.radius_m > max_radius_m) {
     r_.fail(f.has("radius_m") ? *f.get("radius_m") : n, "robot.radius_m",
-            "the robot's radius " + fmt_double(rb.radius_m) + " m is " + fmt_double(rb.radius_m / s.cell_m) +
+            "the robot's radius " + fmt_double(rb.radius_m) + " m is " + cells_text(rb.radius_m / s.cell_m) +
                 " cells of " + fmt_double(s.cell_m) + " m",
             "allowed: at most " + fmt_double(kMaxFootprintRadiusCells) + " cells (" + fmt_double(max_radius_m) +
                 " m); give a smaller robot.radius_m or a larger lattice.cell_m");
@@ -83,7 +91,7 @@ void Loader::read_robot(const YAML::Node& n, ScenarioSpec& s) {
               "give at least robot.radius_m (nav2's inflation_radius is measured from the obstacle), or 0 for none");
     }
     if (rb.inflation_radius_m > max_radius_m) {
-      r_.fail(*v, "robot.inflation_radius_m", "the band reaches " + fmt_double(rb.inflation_radius_m / s.cell_m) + " cells",
+      r_.fail(*v, "robot.inflation_radius_m", "the band reaches " + cells_text(rb.inflation_radius_m / s.cell_m) + " cells",
               "allowed: at most " + fmt_double(kMaxFootprintRadiusCells) + " cells (" + fmt_double(max_radius_m) + " m)");
     }
   }
