@@ -78,10 +78,6 @@ double min_clearance_m(const GridMap& g, double cell_m, const std::vector<Point>
 struct Case {
   const char* map;
   const char* planner;
-  /// The paper's clonal planners find no feasible path on these maps at all (measured: warehouse
-  /// 3000 steps of infeasible answers, 226 s for dmia and 608 s for ais; depot 2000 steps, the same
-  /// on main without the footprint), so they run a few steps only and are checked if they reach.
-  bool exact;
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.map << " " << c.planner; }
@@ -111,16 +107,13 @@ TEST_P(RealMaps, EveryPlannerThatReachesKeepsTheRobotsRadiusFromTheMap) {
   const fs::path out = dir_ / "out";
   std::vector<std::string> args = {"run", scenario.string(), "--planner", c.planner, "--set", "map.ros=" + yaml.string(),
                                    "--set", "robot.radius_m=0.25", "--frames", "none", "--out", out.string(), "-q"};
-  if (!c.exact) args.insert(args.end(), {"--max-steps", "20"});
   const sp::Result r = sp::run(args, dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  if (c.exact) {
-    ASSERT_EQ(s["outcome"], "reached") << c.map << " " << c.planner;
-  } else if (s["outcome"] != "reached") {
-    GTEST_SKIP() << c.planner << " did not reach the goal on " << c.map << " (" << s["outcome"] << ")";
-  }
+  // Every planner reaches the goal, the paper's clonal planners too (measured on 2026-12-23: dmia
+  // 529 and 895 steps, ais 403 and 842, on depot and warehouse, about a second each).
+  ASSERT_EQ(s["outcome"], "reached") << c.map << " " << c.planner;
   for (const auto& col : s["collisions"]["list"]) EXPECT_NE(col.value("obstacle", ""), "map") << "at step " << col["step"];
   EXPECT_EQ(s["collisions"]["robot"], 0);
 
@@ -137,10 +130,10 @@ TEST_P(RealMaps, EveryPlannerThatReachesKeepsTheRobotsRadiusFromTheMap) {
 
 INSTANTIATE_TEST_SUITE_P(
     Nav2, RealMaps,
-    ::testing::Values(Case{"depot", "astar", true}, Case{"depot", "dstar-lite", true}, Case{"depot", "dmia-repair", true},
-                      Case{"depot", "dmia", false}, Case{"depot", "ais", false}, Case{"warehouse", "astar", true},
-                      Case{"warehouse", "dstar-lite", true}, Case{"warehouse", "dmia-repair", true},
-                      Case{"warehouse", "dmia", false}, Case{"warehouse", "ais", false}),
+    ::testing::Values(Case{"depot", "astar"}, Case{"depot", "dstar-lite"}, Case{"depot", "dmia-repair"},
+                      Case{"depot", "dmia"}, Case{"depot", "ais"}, Case{"warehouse", "astar"},
+                      Case{"warehouse", "dstar-lite"}, Case{"warehouse", "dmia-repair"},
+                      Case{"warehouse", "dmia"}, Case{"warehouse", "ais"}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = std::string(i.param.map) + "_" + i.param.planner;
       std::replace(n.begin(), n.end(), '-', '_');
