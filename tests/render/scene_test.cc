@@ -279,15 +279,18 @@ TEST(RenderScene, UnknownCellsFootprintBandAndInflationAreDrawnApart) {
   f.model.inflation.assign(12, 0);
   f.model.inflation[static_cast<std::size_t>(f.lattice->index({1, 1}))] = 200;
   f.model.inflation[static_cast<std::size_t>(f.lattice->index({2, 1}))] = 100;  // banned: not drawn
-  const auto with_band = on(build_scene(f.model, f.snap, kTinySize), Layer::StaticCells);
-  EXPECT_EQ(count_colour(with_band, pal.inflation_band), 1);
+  // (on() points into its scene: each scene is kept while its shapes are read.)
+  const Scene banded = build_scene(f.model, f.snap, kTinySize);
+  EXPECT_EQ(count_colour(on(banded, Layer::StaticCells), pal.inflation_band), 1);
   // A robot far smaller than a pixel is still a visible disc.
   f.snap.robot_radius_m = 0.001;
-  const auto robot = on(build_scene(f.model, f.snap, kTinySize), Layer::Robot);
+  const Scene tiny_robot = build_scene(f.model, f.snap, kTinySize);
+  const auto robot = on(tiny_robot, Layer::Robot);
   ASSERT_EQ(robot.size(), 2u);
   EXPECT_FLOAT_EQ(robot[0]->radius_px, kMinRobotRadiusPx);
   f.snap.robot_radius_m = 0.25;  // 25 px at 100 px per metre: its true size
-  EXPECT_FLOAT_EQ(on(build_scene(f.model, f.snap, kTinySize), Layer::Robot)[0]->radius_px, 25.0f);
+  const Scene true_size = build_scene(f.model, f.snap, kTinySize);
+  EXPECT_FLOAT_EQ(on(true_size, Layer::Robot)[0]->radius_px, 25.0f);
 }
 
 TEST(RenderScene, WaitingRobotHasARing) {
