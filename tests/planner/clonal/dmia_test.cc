@@ -498,6 +498,45 @@ TEST(Dmia, SameSeedSamePath) {
   }
 }
 
+// Step 5: "the optimal antibody in P_g^M2 keeps unchanged for continuous g* generation". A run
+// that ends on the stall rule ends exactly g* generations after its last improvement (or after g*
+// generations when none improved), for DMIA-PP and AIS-PP, at two values of g*.
+TEST(Dmia, TheStallRuleStopsExactlyGStarGenerationsAfterTheLastImprovement) {
+  const std::vector<Problem> problems = testing_maps::replan_problems(4);
+  int stalls = 0;
+  for (const int g_star : {4, 10}) {
+    for (const Problem& p : problems) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        DmiaParams dp;
+        dp.stall_generations = g_star;
+        AisParams ap;
+        ap.stall_generations = g_star;
+        DmiaPlanner dmia(dp, seed);
+        AisPlanner ais(ap, seed);
+        for (const PlanResult& r : {dmia.solve(testing_maps::request_for(p)), ais.solve(testing_maps::request_for(p))}) {
+          if (r.stop != "stall") continue;
+          ++stalls;
+          const std::vector<double>& g = r.best_f_per_generation;
+          const int n = static_cast<int>(g.size());
+          ASSERT_EQ(n, r.generations);
+          int last_improvement = -1;  // the generation (0-based) whose best was last lower than before
+          for (int k = 1; k < n; ++k) {
+            if (g[static_cast<std::size_t>(k)] < g[static_cast<std::size_t>(k - 1)] - 1e-9) last_improvement = k;
+          }
+          if (last_improvement < 0) {
+            // No improvement after the first generation: the first one either improved on P^M
+            // (then g* more followed) or did not (then the run is g* long).
+            EXPECT_TRUE(n == g_star || n == g_star + 1) << p.name << " seed " << seed << ": " << n;
+          } else {
+            EXPECT_EQ(n - 1 - last_improvement, g_star) << p.name << " seed " << seed;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(stalls, 50);  // the rule is exercised, not skipped
+}
+
 TEST(Dmia, HonoursTheGenerationCap) {
   const std::vector<Problem> problems = testing_maps::replan_problems(4);
   for (const Problem& p : problems) {
