@@ -92,8 +92,7 @@ ClonalSearch::Outcome ClonalSearch::run(const Antibody& memory, const ClonalPara
     // Crossover of consecutive pairs with probability T_x (two evaluations: both children).
     for (std::size_t i = 0; i + 1 < n_active; i += 2) {
       if (limits.can_evaluate(2) && rng.bernoulli(params.crossover_rate)) {
-        ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng,
-                        params.mutation == MutationOperator::Repair || rule_.confine_to_area);
+        ops_.crossover(clones_[i], clones_[i + 1], scope, area, sc, rng, rule_.confine_to_area);
       }
     }
     for (std::size_t i = 0; i < n_active; ++i) clones_[i].hash = path_hash(clones_[i].path);

@@ -31,6 +31,8 @@ PlanResult DmiaRepairPlanner::solve(const PlanRequest& request) {
   mode.exact_first_plan = true;
   mode.seed_area_splice = true;
   mode.widen_by_splices = true;
+  // The hybrid's crossover keeps every cell outside the danger area, as its repair mutation does.
+  mode.stochastic.confine_to_area = true;
   mode.max_radius = widening_ceiling(params_, *request.lattice);
   return solve_clonal(request, params_, mode, rng_, ws_);
 }
