@@ -80,9 +80,17 @@ std::vector<std::string> cost_items(const Snapshot& snap) {
     // Two different F: the plan's (what the robot would drive from here) and the executed path's so
     // far (what summary.json's executed F ends at); each is named so neither is read as the other.
     items.push_back("plan F = w_d*distance + w_t*turns + w_c*clearance");
+    // B: the cells next to an obstacle, plus the inflation band's share where there is a band.
+    std::string b_term = std::to_string(snap.cost.clearance);
+    if (snap.cost.banded) {
+      b_term.insert(0, "(");
+      b_term.append(" + ");
+      b_term.append(format_number(snap.cost.band));
+      b_term.append(")");
+    }
     items.push_back("= " + format_number(w.distance) + "*" + format_number(snap.cost.distance) + " + " +
                     format_number(w.turn) + "*" + std::to_string(snap.cost.turns) + " + " +
-                    format_number(w.clearance) + "*" + std::to_string(snap.cost.clearance) + " = " +
+                    format_number(w.clearance) + "*" + b_term + " = " +
                     format_number(snap.cost.total));
   } else if (snap.plan_status == "infeasible") {
     items.emplace_back("no feasible path (the latest plan's best is infeasible)");

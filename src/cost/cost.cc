@@ -23,10 +23,16 @@ int near_obstacle(const Lattice& lat, Cell c) {
   return 0;
 }
 
+double clearance_of(const Lattice& lat, Cell c) {
+  if (near_obstacle(lat, c)) return 1.0;
+  if (!lat.has_clearance_band() || !lat.inside(c)) return 0.0;
+  return lat.band_cost(lat.index(c)) / kBandCostFull;
+}
+
 double step_cost(const CostModel& m, const Lattice& lat, int prev_dir, int dir, Cell to) {
   double c = m.weights.distance * move_length(m, dir);
   if (prev_dir != kNoDir && prev_dir != dir) c += m.weights.turn;
-  if (m.weights.clearance != 0.0 && near_obstacle(lat, to)) c += m.weights.clearance;
+  if (m.weights.clearance != 0.0) c += m.weights.clearance * clearance_of(lat, to);
   return c;
 }
 
@@ -45,9 +51,14 @@ CostBreakdown evaluate(const CostModel& m, const Lattice& lat, std::span<const C
       if (prev != kNoDir && prev != d) ++b.turns;
       prev = d;
     }
-    b.clearance += near_obstacle(lat, c);
+    if (near_obstacle(lat, c))
+      ++b.clearance;
+    else if (lat.has_clearance_band() && lat.inside(c))
+      b.band += lat.band_cost(lat.index(c)) / kBandCostFull;
   }
-  b.total = m.weights.distance * b.distance + m.weights.turn * b.turns + m.weights.clearance * b.clearance;
+  b.banded = lat.has_clearance_band();
+  b.total = m.weights.distance * b.distance + m.weights.turn * b.turns +
+            m.weights.clearance * (b.clearance + b.band);
   return b;
 }
 

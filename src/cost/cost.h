@@ -6,7 +6,10 @@
 //                  `octile`: diagonal moves sqrt 2);
 //   turns     (C, smoothness): direction changes between consecutive moves;
 //   clearance (B): entered cells (every cell but the first) 8-adjacent to an occupied cell.
-//                  Outside the lattice is not an obstacle.
+//                  Outside the lattice is not an obstacle. With nav2's inflation band on the
+//                  lattice (robot.inflation_radius_m), every other entered cell adds its band
+//                  cost / 252 (nav2's 0..252 scale, so a fraction below 1): B is then the count
+//                  of cells next to an obstacle plus the band's share, clearance_of() per cell.
 #pragma once
 
 #include <span>
@@ -35,9 +38,14 @@ struct CostModel {
 struct CostBreakdown {
   double distance = 0.0;
   int turns = 0;
-  int clearance = 0;
+  int clearance = 0;   ///< entered cells next to an occupied cell
+  double band = 0.0;   ///< the inflation band's share of B (the other cells' cost / 252)
+  bool banded = false; ///< the lattice has a band (so `band` is reported)
   double total = 0.0;  ///< F
 };
+
+/// The top of nav2's inflation scale: a band cost of kBandCostFull would weigh one clearance unit.
+inline constexpr double kBandCostFull = 252.0;
 
 /// Length of the move in direction index d (see kDirX/kDirY).
 double move_length(const CostModel& m, int dir);
@@ -48,6 +56,10 @@ double step_cost(const CostModel& m, const Lattice& lat, int prev_dir, int dir, 
 
 /// 1 if `c` is 8-adjacent to an occupied cell (the clearance term B), else 0.
 int near_obstacle(const Lattice& lat, Cell c);
+
+/// The clearance term B of entering `c`: 1 next to an occupied cell, else the lattice's
+/// inflation band cost / kBandCostFull (0 without a band or outside the lattice).
+double clearance_of(const Lattice& lat, Cell c);
 
 /// F(P) and its breakdown on `lat`. The path need not be valid (planners score infeasible
 /// antibodies too); non-adjacent steps are charged their Euclidean length and count as turns.

@@ -30,7 +30,7 @@ Lattice::Lattice(int width, int height, double cell_m)
 Lattice::Lattice(const Lattice& o)
     : width_(o.width_), height_(o.height_), cell_m_(o.cell_m_), static_(o.static_), count_(o.count_),
       occ_(o.occ_), footprint_radius_m_(o.footprint_radius_m_), disc_(o.disc_), static_near_(o.static_near_),
-      dyn_near_(o.dyn_near_), revision_(o.revision_), lineage_(next_lineage()), journal_from_(o.revision_) {}
+      dyn_near_(o.dyn_near_), band_(o.band_), revision_(o.revision_), lineage_(next_lineage()), journal_from_(o.revision_) {}
 
 Lattice& Lattice::operator=(const Lattice& o) {
   if (this == &o) return *this;
@@ -44,6 +44,7 @@ Lattice& Lattice::operator=(const Lattice& o) {
   disc_ = o.disc_;
   static_near_ = o.static_near_;
   dyn_near_ = o.dyn_near_;
+  band_ = o.band_;
   revision_ = o.revision_;
   lineage_ = next_lineage();
   journal_.clear();
@@ -55,11 +56,19 @@ Lattice::Lattice(Lattice&& o) noexcept
     : width_(o.width_), height_(o.height_), cell_m_(o.cell_m_), static_(std::move(o.static_)),
       count_(std::move(o.count_)), occ_(std::move(o.occ_)), footprint_radius_m_(o.footprint_radius_m_),
       disc_(std::move(o.disc_)), static_near_(std::move(o.static_near_)), dyn_near_(std::move(o.dyn_near_)),
-      revision_(o.revision_), lineage_(o.lineage_),
+      band_(std::move(o.band_)), revision_(o.revision_), lineage_(o.lineage_),
       journal_(std::move(o.journal_)), journal_from_(o.journal_from_) {
   o.lineage_ = next_lineage();
   o.journal_.clear();
   o.journal_from_ = o.revision_;
+}
+
+void Lattice::set_clearance_band(std::vector<std::uint8_t> cost) {
+  assert(cost.empty() || cost.size() == static_cast<std::size_t>(size()));
+  band_ = std::move(cost);
+  lineage_ = next_lineage();
+  journal_.clear();
+  journal_from_ = revision_;
 }
 
 Lattice& Lattice::operator=(Lattice&& o) noexcept {
@@ -74,6 +83,7 @@ Lattice& Lattice::operator=(Lattice&& o) noexcept {
   disc_ = std::move(o.disc_);
   static_near_ = std::move(o.static_near_);
   dyn_near_ = std::move(o.dyn_near_);
+  band_ = std::move(o.band_);
   revision_ = o.revision_;
   lineage_ = o.lineage_;
   journal_ = std::move(o.journal_);

@@ -70,6 +70,16 @@ class Lattice {
   /// The disc of cells the footprint covers around a cell (the cell itself first).
   const std::vector<CellOffset>& footprint() const { return disc_; }
 
+  /// nav2's inflation cost band (0..252 per cell, footprint.h's inflation_band(); empty: none),
+  /// priced by the clearance term B (cost/cost.h). It is the static map's band: moving bodies do
+  /// not add to it, and static cells set later do not update it. Setting it gives the lattice a
+  /// new lineage(), so an incremental planner that saw the old one starts afresh.
+  void set_clearance_band(std::vector<std::uint8_t> cost);
+  bool has_clearance_band() const { return !band_.empty(); }
+  /// The band's cost of cell `index` (0 without a band).
+  std::uint8_t band_cost(int index) const { return band_.empty() ? 0 : band_[static_cast<std::size_t>(index)]; }
+  const std::vector<std::uint8_t>& clearance_band() const { return band_; }
+
   /// 0/1 per cell, row-major from the bottom row: the combined occupancy.
   const std::vector<std::uint8_t>& occupancy() const { return occ_; }
   const std::vector<std::uint8_t>& static_cells() const { return static_; }
@@ -111,6 +121,7 @@ class Lattice {
   std::vector<CellOffset> disc_{CellOffset{}};  // the footprint's cells; {(0, 0)}: none
   std::vector<std::uint8_t> static_near_;  // a static cell within the footprint (with a footprint only)
   std::vector<std::uint32_t> dyn_near_;    // cells with moving bodies within the footprint (idem)
+  std::vector<std::uint8_t> band_;         // nav2 inflation cost per cell, or empty
   std::uint64_t revision_ = 0;
   std::uint64_t lineage_ = 0;
   // The flips numbered journal_from_ + 1 .. revision_, oldest first: the history changes_since()

@@ -998,6 +998,7 @@ nlohmann::json compare_json(const CompareResult& res) {
     x["distance"] = r.executed.distance;
     x["turns"] = r.executed.turns;
     x["clearance"] = r.executed.clearance;
+    if (r.executed.banded) x["clearance_band"] = r.executed.band;  // B's inflation-band share
     x["f"] = r.executed.total;
     x["collisions"] = r.collisions;
     x["collisions_robot"] = r.collisions_robot;

@@ -27,7 +27,10 @@ nlohmann::json cells_json(const std::vector<Cell>& cells) {
 }
 
 nlohmann::json cost_json(const CostBreakdown& c) {
-  return {{"distance", c.distance}, {"turns", c.turns}, {"clearance", c.clearance}, {"total", c.total}};
+  nlohmann::json j = {{"distance", c.distance}, {"turns", c.turns}, {"clearance", c.clearance}};
+  if (c.banded) j["clearance_band"] = c.band;  // only on a lattice with an inflation band
+  j["total"] = c.total;
+  return j;
 }
 
 std::FILE* open_or_throw(const std::string& path) {
@@ -301,6 +304,7 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
                    {"clearance", s.executed.clearance},
                    {"F", s.executed.total},
                    {"cells", s.cells_entered}};
+  if (s.executed.banded) j["executed"]["clearance_band"] = s.executed.band;
   const WallStats w = wall_stats(s.plan_wall_ms);
   j["planner_wall_ms"] = {{"total_ms", w.total_ms}, {"median_ms", w.median_ms}, {"p95_ms", w.p95_ms}, {"max_ms", w.max_ms}};
   j["events"] = s.events;

@@ -60,6 +60,8 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   }
   // Every planner, the danger check and the robot's stops see the robot's configuration space.
   state_.lattice.set_footprint(model_.spec.robot.radius_m);
+  // nav2's inflation band beyond the footprint, priced by the clearance term B (cost/cost.h).
+  if (!model_.inflation.empty()) state_.lattice.set_clearance_band(model_.inflation);
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
   state_.robot_cell = model_.spec.robot.start;
@@ -405,6 +407,8 @@ void Simulation::score_entries(const std::vector<Cell>& newly_entered) {
     s.executed.distance += with.distance - without.distance;
     s.executed.turns += with.turns - without.turns;
     s.executed.clearance += with.clearance - without.clearance;
+    s.executed.band += with.band - without.band;
+    s.executed.banded = with.banded;
     s.executed.total += with.total - without.total;
     s.before_last_entered = s.last_entered;
     s.last_entered = c;

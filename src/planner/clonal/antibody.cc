@@ -25,13 +25,19 @@ void ScoreContext::reset(const Lattice& lat, const CostModel& cost, double infea
   }
 }
 
-int ScoreContext::near(Cell c) {
+namespace {
+// The cache's code for "8-adjacent to an occupied cell": above every band cost (0..252).
+constexpr std::uint8_t kNearCode = 253;
+}  // namespace
+
+double ScoreContext::clearance(Cell c) {
   const int i = lat_->index(c);
   if (near_stamp_[i] != epoch_) {
     near_stamp_[i] = epoch_;
-    near_[i] = static_cast<std::uint8_t>(near_obstacle(*lat_, c));
+    near_[i] = near_obstacle(*lat_, c) ? kNearCode : lat_->band_cost(i);
   }
-  return near_[i];
+  const std::uint8_t v = near_[i];
+  return v == kNearCode ? 1.0 : (v == 0 ? 0.0 : v / kBandCostFull);
 }
 
 ScoreContext::MoveScore ScoreContext::move(std::span<const Cell> path, int k) {
@@ -56,10 +62,10 @@ ScoreContext::MoveScore ScoreContext::move(std::span<const Cell> path, int k) {
     }
   }
   if (lat.inside(c)) {
-    s.f += m.weights.clearance * near(c);
+    s.f += m.weights.clearance * clearance(c);
     if (lat.occupied(c)) ++s.violations;
   } else {
-    s.f += m.weights.clearance * near_obstacle(lat, c);
+    s.f += m.weights.clearance * clearance_of(lat, c);
     ++s.violations;
   }
   return s;

@@ -24,7 +24,7 @@ struct Antibody {
 };
 
 /// What scoring needs: the lattice, the cost model, the eq. 3 penalty, and a per-solve cache of
-/// the clearance term B (near_obstacle is 8 lookups; a path cell is scored many times).
+/// the clearance term B (clearance_of is 8 lookups; a path cell is scored many times).
 class ScoreContext {
  public:
   void reset(const Lattice& lat, const CostModel& cost, double infeasible_penalty);
@@ -32,8 +32,9 @@ class ScoreContext {
   const Lattice& lattice() const { return *lat_; }
   const CostModel& cost() const { return *cost_; }
   double penalty() const { return penalty_; }
-  /// near_obstacle(lat, c) for an in-lattice cell, cached.
-  int near(Cell c);
+  /// clearance_of(lat, c) for an in-lattice cell, cached: 1 next to an occupied cell, else the
+  /// inflation band's cost / 252 (0 without a band).
+  double clearance(Cell c);
 
   /// Score of the move into path[k] (1 <= k < path.size()), mirroring evaluate(): its length,
   /// a turn against the move before it, the clearance term of path[k]; and its violations.
@@ -56,7 +57,7 @@ class ScoreContext {
   const CostModel* cost_ = nullptr;
   double penalty_ = 0.0;
   std::vector<std::uint32_t> near_stamp_;
-  std::vector<std::uint8_t> near_;
+  std::vector<std::uint8_t> near_;  // kNearCode next to an occupied cell, else the band cost
   std::uint32_t epoch_ = 0;
   long evaluations_ = 0;
 };

@@ -36,7 +36,6 @@ void DangerArea::build(const Lattice& lat, std::span<const Cell> points, int rad
 namespace {
 constexpr std::uint8_t kEnter = 1;  // may be entered (the target is always enterable)
 constexpr std::uint8_t kOcc = 2;    // not free: occupied (or outside the lattice)
-constexpr std::uint8_t kNear = 4;   // clearance term B: 8-adjacent to an occupied cell
 }  // namespace
 
 namespace {
@@ -200,7 +199,7 @@ bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, Sco
       const std::uint8_t cq = code[q];
       if (q != target && !(cq & kEnter)) continue;
       // The move's eq. 3 cost (as step_cost) plus the penalty for what makes it infeasible.
-      double cost = move_cost[d] + (d_in != kNoDir && d_in != d ? wt : 0.0) + ((cq & kNear) ? wc : 0.0);
+      double cost = move_cost[d] + (d_in != kNoDir && d_in != d ? wt : 0.0) + wc * clear_[static_cast<std::size_t>(q)];
       int viol = (cq & kOcc) ? 1 : 0;
       if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & kOcc)) ++viol;  // corner cut
       cost += penalty * viol;
@@ -245,14 +244,16 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   bh_ = y1 - y0 + 1;
   const int pw = bw_ + 2, ph = bh_ + 2;
   codes_.assign(static_cast<std::size_t>(pw) * ph, kOcc);  // the ring: never entered
+  clear_.assign(codes_.size(), 0.0);
   for (int y = y0; y <= y1; ++y) {
     std::uint8_t* row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
+    double* clear_row = clear_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
     for (int x = x0; x <= x1; ++x) {
       const Cell c{x, y};
       std::uint8_t v = 0;
       if (scope != MutationScope::DangerArea || area.contains(c)) v |= kEnter;
       if (!lat.free(c)) v |= kOcc;
-      if (sc.near(c)) v |= kNear;
+      clear_row[x - x0] = sc.clearance(c);
       row[x - x0] = v;
     }
   }

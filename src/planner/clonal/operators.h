@@ -154,6 +154,7 @@ class Operators {
   // The current box, and per cell of it (with a one-cell ring) what a move into it meets.
   int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;
   std::vector<std::uint8_t> codes_;
+  std::vector<double> clear_;  // the clearance term B of each box cell (clearance_of), parallel to codes_
   std::vector<double> g_;
   std::vector<std::int32_t> parent_;
   std::vector<std::uint32_t> stamp_;
