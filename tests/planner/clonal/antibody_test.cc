@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <set>
+#include <vector>
 
+#include "cost/cost.h"
 #include "lattice/lattice.h"
 #include "test_maps.h"
 
@@ -94,6 +97,42 @@ TEST(ScoreContext, CornerCutIsAViolation) {
   sc.score(ab);
   EXPECT_EQ(ab.violations, 1);
   EXPECT_EQ(check_path(m, lat, ab.path), PathCheck::CornerCut);
+}
+
+// With nav2's inflation band on the lattice the cached clearance term is the band's share, so
+// the incremental score still equals evaluate() cell for cell (cost/cost.h's clearance_of()).
+TEST(ScoreContext, MatchesEvaluateOnALatticeWithAnInflationBand) {
+  Lattice lat = testing_maps::from_rows({
+      "............",
+      "............",
+      "............",
+      "....####....",
+      "............",
+      "............",
+      "............",
+  });
+  std::vector<std::uint8_t> band(static_cast<std::size_t>(lat.size()), 0);
+  for (int i = 0; i < lat.size(); ++i) {
+    const Cell c = lat.cell(i);
+    if (!lat.occupied(c)) band[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(17 * (c.x % 5) + 3 * c.y);
+  }
+  lat.set_clearance_band(band);
+  CostModel m;
+  m.weights = {1.0, 0.5, 4.0};
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  for (const Path& p : {straight_line({0, 0}, {11, 6}, Connectivity::Eight),
+                        straight_line({0, 5}, {11, 5}, Connectivity::Eight),
+                        straight_line({2, 1}, {9, 6}, Connectivity::Eight)}) {
+    Antibody ab;
+    ab.path = p;
+    sc.score(ab);
+    const CostBreakdown b = evaluate(m, lat, p);
+    EXPECT_TRUE(b.banded);
+    EXPECT_GT(b.band, 0.0);
+    EXPECT_NEAR(ab.f, b.total, 1e-9);
+    for (const Cell c : p) EXPECT_DOUBLE_EQ(sc.clearance(c), clearance_of(lat, c));
+  }
 }
 
 }  // namespace

@@ -231,5 +231,59 @@ TEST_F(ClonalRun, BadPlannerKeysAreErrorsThatNameTheKey) {
   }
 }
 
+// nav2's inflation band priced by the clearance term B (cost/cost.h): with robot.inflation_radius_m
+// above the radius, every clonal planner's events and the run's executed path report B in two
+// parts, and F adds both: F = w_d distance + w_t turns + w_c (clearance + clearance_band).
+TEST_F(ClonalRun, TheInflationBandIsPartOfEveryClonalPlannersF) {
+  std::ofstream(dir_ / "band.yaml") << R"(name: clonal-band
+seed: 2
+dt_s: 0.1
+lattice: {cell_m: 0.1}
+max_steps: 80
+cost: {connectivity: 8, metric: unit, w_distance: 1, w_turn: 0.5, w_clearance: 2}
+map:
+  rows:
+    - "........................"
+    - "........................"
+    - "........................"
+    - "........................"
+    - "......############......"
+    - "........................"
+    - "........................"
+    - "........................"
+    - "........................"
+robot: {start: [1, 6], goal: [22, 2], radius_m: 0.04, inflation_radius_m: 0.45, cost_scaling_factor: 4}
+planner: {algorithm: dmia}
+output: {frames: none}
+)";
+  for (const std::string planner : {"dmia", "dmia-repair", "ais"}) {
+    const Result r = testing_subprocess::run({"run", (dir_ / "band.yaml").string(), "--out", (dir_ / planner).string(),
+                                              "-q", "--planner", planner},
+                                             dir_);
+    ASSERT_EQ(r.code, 0) << planner << ": " << r.err;
+    const nlohmann::json s = summary(planner);
+    EXPECT_EQ(s["outcome"], "reached") << planner;
+    const nlohmann::json& x = s["executed"];
+    ASSERT_TRUE(x.contains("clearance_band")) << planner << ": " << x.dump();
+    EXPECT_GT(x["clearance_band"].get<double>(), 0.0) << planner;
+    const double f = x["distance"].get<double>() + 0.5 * x["turns"].get<double>() +
+                     2.0 * (x["clearance"].get<double>() + x["clearance_band"].get<double>());
+    EXPECT_NEAR(x["F"].get<double>(), f, 1e-9) << planner;
+    int with_path = 0;
+    for (const nlohmann::json& e : events(planner)) {
+      if (e["path"].empty()) continue;
+      ++with_path;
+      const nlohmann::json& c = e["cost"];
+      ASSERT_TRUE(c.contains("clearance_band")) << planner << ": " << c.dump();
+      EXPECT_NEAR(c["total"].get<double>(),
+                  c["distance"].get<double>() + 0.5 * c["turns"].get<double>() +
+                      2.0 * (c["clearance"].get<double>() + c["clearance_band"].get<double>()),
+                  1e-9)
+          << planner;
+    }
+    EXPECT_GT(with_path, 0) << planner;
+  }
+}
+
 }  // namespace
 }  // namespace dmiasim
