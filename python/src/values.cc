@@ -136,13 +136,17 @@ void bind_values(py::module_& m) {
   py::class_<CostBreakdown>(m, "CostBreakdown", "F(P) and its parts (paper eq. 2-3)")
       .def_readonly("distance", &CostBreakdown::distance)
       .def_readonly("turns", &CostBreakdown::turns)
-      .def_readonly("clearance", &CostBreakdown::clearance)
+      .def_readonly("clearance", &CostBreakdown::clearance, "entered cells next to an occupied cell")
+      .def_readonly("clearance_band", &CostBreakdown::band,
+                    "the inflation band's share of B (0 on a lattice without a band)")
       .def_readonly("total", &CostBreakdown::total, "F")
       .def_property_readonly("F", [](const CostBreakdown& c) { return c.total; })
       .def("__repr__", [](const CostBreakdown& c) {
         std::ostringstream s;
         s << "CostBreakdown(F=" << c.total << ", distance=" << c.distance << ", turns=" << c.turns
-          << ", clearance=" << c.clearance << ")";
+          << ", clearance=" << c.clearance;
+        if (c.banded) s << ", clearance_band=" << c.band;
+        s << ")";
         return s.str();
       });
 
