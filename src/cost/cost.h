@@ -39,9 +39,10 @@ struct CostBreakdown {
   double distance = 0.0;
   int turns = 0;
   int clearance = 0;   ///< entered cells next to an occupied cell
+  double total = 0.0;  ///< F
+  // After total, so that {distance, turns, clearance, total} still fills the first four.
   double band = 0.0;   ///< the inflation band's share of B (the other cells' cost / 252)
   bool banded = false; ///< the lattice has a band (so `band` is reported)
-  double total = 0.0;  ///< F
 };
 
 /// The top of nav2's inflation scale: a band cost of kBandCostFull would weigh one clearance unit.
