@@ -246,6 +246,10 @@ template <class Block>
 struct Search {
   static constexpr bool kTurns = std::is_same_v<Block, CellEight>;
   const std::uint8_t* grid;
+  // With nav2's inflation band (clearance on): per padded cell its band cost (0..252), and the
+  // clearance charge of entering a cell of each band cost; null without a band.
+  const std::uint8_t* band = nullptr;
+  const double* band_charge = nullptr;
   Block* blocks;
   std::uint32_t epoch;
   int pw;  // padded width
@@ -278,6 +282,14 @@ struct Search {
 
   static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
 
+  // The clearance term of entering padded cell p whose grid code is `code`: step_cost()'s
+  // w_clearance * clearance_of() (the full weight next to an obstacle, else the band's share).
+  double enter_charge(std::size_t p, std::uint8_t code) const {
+    if (!clearance_on) return 0.0;
+    if (code & kNear) return clear_cost;
+    return band ? band_charge[band[p]] : 0.0;
+  }
+
   // The interrupt is polled from the first expansion on (a signal that came before the solve
   // stops it at once), the clock from the 1024th.
   bool out_of_budget() {
@@ -306,7 +318,7 @@ struct Search {
       if (e.g > out[b]) continue;
       if (out_of_budget()) return false;
       ++expansions;
-      const double enter = e.g + ((clearance_on && (grid[b] & kNear)) ? clear_cost : 0.0);
+      const double enter = e.g + enter_charge(b, grid[b]);
       for (int d = 0; d < 8; d += dir_step) {
         const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
         if (grid[a] & kBlocked) continue;
@@ -359,7 +371,7 @@ struct Search {
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
         if (kTurns && in_slot != kNoDir && in_slot != d) ng += turn_cost;
-        if (clearance_on && (code & kNear)) ng += clear_cost;
+        ng += enter_charge(nq, code);
         if (hcell && hcell[nq] == kInf) continue;  // the goal cannot be reached from there
         Block& n = blocks[nq];
         std::uint32_t s;
@@ -483,6 +495,17 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
       }
     }
   }
+  // nav2's inflation band, padded like the grid (static: the patches above never touch it).
+  if (need_near && lat.has_clearance_band()) {
+    const auto& band = lat.clearance_band();
+    band_grid_.assign(cells, 0);
+    for (int y = 0; y < h; ++y) {
+      std::copy_n(band.data() + static_cast<std::size_t>(y) * w, w,
+                  band_grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1);
+    }
+  } else {
+    band_grid_.clear();
+  }
   grid_valid_ = true;
   grid_near_ = need_near;
   grid_w_ = w;
@@ -534,8 +557,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   }
 
   // Integral weights (the paper's 1/1/1 on the unit metric) go through Dial's bucket queue in
-  // exact integer quanta; anything else through the banded heap.
-  const double k = integral_scale(m, turns_on, clearance_on);
+  // exact integer quanta; anything else through the banded heap. An inflation band makes the
+  // clearance charges fractions of w_clearance (band cost / 252), which no small multiplier
+  // makes integral: those searches take the exact non-integral queues.
+  const bool banded = clearance_on && !band_grid_.empty();
+  const double k = banded ? 0.0 : integral_scale(m, turns_on, clearance_on);
   const bool bucketed = k > 0.0;
   const double scale = bucketed ? k : 1.0;
   auto quant = [&](double v) { return bucketed ? std::round(v * scale) : v; };
@@ -554,6 +580,12 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
     s.turn_cost = quant(m.weights.turn);
     s.clear_cost = quant(m.weights.clearance);
+    if (banded) {
+      // step_cost()'s charge, w_clearance * (band cost / kBandCostFull), once per band cost.
+      for (int b = 0; b < 256; ++b) band_charge_[b] = m.weights.clearance * (b / kBandCostFull);
+      s.band = band_grid_.data();
+      s.band_charge = band_charge_;
+    }
     s.scale = scale;
     s.round_h = bucketed;
     s.model = &m;

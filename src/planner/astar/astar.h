@@ -83,6 +83,8 @@ class AStarPlanner final : public Planner {
   bool grid_valid_ = false, grid_near_ = false;
   int grid_w_ = 0, grid_h_ = 0;
   std::uint64_t grid_lineage_ = 0, grid_revision_ = 0;
+  std::vector<std::uint8_t> band_grid_;  ///< padded inflation band (0..252), empty without one
+  double band_charge_[256] = {};         ///< clearance charge per band cost
   std::vector<std::uint8_t> row_or_;  ///< one row of scratch for the near-obstacle dilation
   std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
   /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.

@@ -187,7 +187,8 @@ inline bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
 }
 
 inline double DStarLitePlanner::cost(int in_dir, int dir, std::size_t to) const {
-  return cost_[in_dir][dir][(grid_[to] & kNear) ? 1 : 0];
+  if (grid_[to] & kNear) return cost_[in_dir][dir][1];
+  return band_.empty() ? cost_[in_dir][dir][0] : cost_[in_dir][dir][0] + band_charge_[band_[to]];
 }
 
 double DStarLitePlanner::edge_cost(Cell from, int in_dir, int dir) const {
@@ -330,7 +331,9 @@ bool DStarLitePlanner::build_potential(const Lattice& lat, Cell from, const Term
                        sg[p + static_cast<std::size_t>(kDirY[d] * pw_)]) & (kS | kP))) {
         continue;
       }
-      const double v = it.first + cost_[kNoDir][d][(sg[q] & kN) ? 1 : 0];
+      const double v = it.first + ((sg[q] & kN) ? cost_[kNoDir][d][1]
+                                                : band_.empty() ? cost_[kNoDir][d][0]
+                                                                : cost_[kNoDir][d][0] + band_charge_[band_[q]]);
       if (v < potential_[q]) {
         potential_[q] = v;
         push(v, q);
@@ -431,6 +434,20 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
       }
     }
   }
+  // nav2's inflation band, padded: static for the whole search (moving bodies do not add to it),
+  // so changes never touch it; a lattice with another band starts the search afresh (solve()).
+  band_.clear();
+  band_source_.clear();
+  if (m.weights.clearance != 0.0 && lat.has_clearance_band()) {
+    band_source_ = lat.clearance_band();
+    band_.assign(cells, 0);
+    for (int y = 0; y < height_; ++y) {
+      std::copy_n(band_source_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width_), width_,
+                  band_.data() + padded(Cell{0, y}));
+    }
+    // step_cost()'s charge, w_clearance * (band cost / kBandCostFull), added to the clear column.
+    for (int b = 0; b < 256; ++b) band_charge_[b] = m.weights.clearance * (b / kBandCostFull);
+  }
   mark_.reset(cells);
   mark_epoch_ = 0;
 
@@ -454,6 +471,16 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     update_vertex(s);
   }
   initialised_ = true;
+}
+
+// Whether `lat` prices the clearance band the search was built with (the band is static: another
+// one changes edge costs everywhere, so the search starts afresh). Compared only when the
+// lattice is not the one seen last (a lineage is given one band).
+bool DStarLitePlanner::same_band(const Lattice& lat) const {
+  const bool want = model_.weights.clearance != 0.0 && lat.has_clearance_band();
+  if (want != !band_source_.empty()) return false;
+  if (!want || lat.lineage() == seen_lineage_) return true;
+  return lat.clearance_band() == band_source_;
 }
 
 // Finds the cells whose occupancy changed since the last call, updates the padded grid, then
@@ -570,8 +597,9 @@ void DStarLitePlanner::recompute_cell(std::size_t p) {
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
       const double g = node_[state(q, d)].g;
       const int near = (grid_[q] & kNear) ? 1 : 0;
+      const bool banded = !near && !band_.empty();
       for (int in = 0; in < kSlots; ++in) {
-        const double v = cost_[in][d][near] + g;
+        const double v = (banded ? cost_[in][d][0] + band_charge_[band_[q]] : cost_[in][d][near]) + g;
         if (v < best[in]) {  // ascending d: the lowest move wins ties, as in compute_rhs()
           best[in] = v;
           move[in] = static_cast<std::uint8_t>(d);
@@ -800,7 +828,7 @@ PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
   }
 
   if (!initialised_ || goal != goal_ || lat.width() != width_ || lat.height() != height_ ||
-      !same_model(m, model_)) {
+      !same_model(m, model_) || !same_band(lat)) {
     initialise(lat, m, start, goal, request.termination);
   } else {
     sync_occupancy(lat);

@@ -60,6 +60,7 @@ class DStarLitePlanner final : public Planner {
 
   void initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal, const Termination& term);
   void sync_occupancy(const Lattice& lat);
+  bool same_band(const Lattice& lat) const;
   void move_start(Cell start);
   /// Returns false if the termination condition stopped it before the start was consistent.
   bool compute_shortest_path(const Termination& term, long& expansions);
@@ -156,6 +157,11 @@ class DStarLitePlanner final : public Planner {
   ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)
+  /// nav2's inflation band (clearance on): per padded cell its cost 0..252, empty without one;
+  /// a cell not next to an obstacle adds band_charge_[cost] to column 0 of cost_.
+  std::vector<std::uint8_t> band_;
+  std::vector<std::uint8_t> band_source_;  // the lattice's band the search was built with
+  double band_charge_[256] = {};
   int offset_[8] = {};                  // padded index step per direction
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
   int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing

@@ -11,6 +11,7 @@
 
 #include "core/interrupt.h"
 #include "core/rng.h"
+#include "lattice/footprint.h"
 #include "lattice/lattice.h"
 
 namespace dmiasim {
@@ -143,6 +144,88 @@ TEST(AStar, TurnWeightedOctileMatchesBruteForceOnLargerLattices) {
     EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
   }
   EXPECT_GT(with_path, 25);
+}
+
+// nav2's inflation band on the static cells of `lat` (cells of 1 m, the robot's radius 0.4 m,
+// the band 3.5 m wide), set on the lattice: the clearance term then prices every entered cell.
+void add_band(Lattice& lat, double scaling) {
+  lat.set_clearance_band(inflation_band(lat.static_cells(), lat.width(), lat.height(), 1.0, 0.4, 3.5, scaling));
+}
+
+// With a band the clearance charges are fractions of w_clearance: A* must still return the
+// optimum of F = the brute-force Dijkstra over step_cost(), whatever the weights (integral ones
+// included, which leave Dial's buckets for the exact non-integral queues), with moving bodies
+// (their neighbours pay the full weight, the band stays the static map's).
+TEST(AStar, InflationBandMatchesBruteForce) {
+  Rng rng(7171, "test.astar.band");
+  AStarPlanner planner;
+  int with_path = 0, band_mattered = 0;
+  for (int trial = 0; trial < 160; ++trial) {
+    const int w = rng.uniform_int(6, 32), h = rng.uniform_int(6, 32);
+    Lattice lat = random_lattice(rng, w, h, 0.25 * rng.uniform());
+    add_band(lat, 0.5 + 2.5 * rng.uniform());
+    if (trial % 3 == 0) {
+      std::vector<Cell> bodies;
+      for (int b = rng.uniform_int(1, 6); b > 0; --b) bodies.push_back({rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)});
+      lat.set_dynamic_cells(bodies);
+    }
+    CostModel m;
+    m.connectivity = trial % 4 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = trial % 3 == 1 ? Metric::Unit : Metric::Octile;
+    m.weights = {0.2 + 1.8 * rng.uniform(), trial % 2 == 0 ? 0.0 : 0.1 + 2.0 * rng.uniform(), 0.2 + 3.0 * rng.uniform()};
+    if (trial % 5 == 0) m.weights = {1.0, trial % 2 == 0 ? 0.0 : 1.0, 1.0};  // integral weights
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal) || start == goal) continue;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    const PlanResult r = planner.solve(req);
+    const double want = dijkstra_f(lat, m, start, goal);
+    if (want == kInf) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+    const CostBreakdown b = evaluate(m, lat, r.path);
+    EXPECT_TRUE(b.banded);
+    EXPECT_NEAR(b.total, r.cost.total, 1e-12) << "trial " << trial;
+    // The same lattice without its band: a different optimum wherever the band was on the way.
+    Lattice bare = lat;
+    bare.set_clearance_band({});
+    req.lattice = &bare;
+    const PlanResult plain = planner.solve(req);
+    ASSERT_EQ(plain.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_LE(plain.cost.total, r.cost.total + 1e-9) << "trial " << trial;
+    if (b.band > 0.0) ++band_mattered;
+  }
+  EXPECT_GT(with_path, 90);
+  EXPECT_GT(band_mattered, 60);
+}
+
+// A band-free cell costs what it did: on a lattice whose band is all zero, A* returns the paths
+// and F of the lattice without a band (the band is priced, never a cost of its own).
+TEST(AStar, ZeroBandGivesTheBarePaths) {
+  Rng rng(99, "test.astar.band.zero");
+  AStarPlanner planner;
+  for (int trial = 0; trial < 30; ++trial) {
+    Lattice lat = random_lattice(rng, 24, 24, 0.2);
+    Lattice banded = lat;
+    banded.set_clearance_band(std::vector<std::uint8_t>(static_cast<std::size_t>(lat.size()), 0));
+    CostModel m;
+    m.weights = {1.0, trial % 2 == 0 ? 0.0 : 0.7, 1.3};
+    const Cell goal{23, 23};
+    if (lat.occupied(goal)) continue;
+    const PlanResult a = plan_exact(lat, m, Cell{0, 0}, goal);
+    const PlanResult b = plan_exact(banded, m, Cell{0, 0}, goal);
+    ASSERT_EQ(a.status, b.status);
+    EXPECT_NEAR(a.cost.total, b.cost.total, 1e-9) << "trial " << trial;
+  }
 }
 
 TEST(AStar, IntegralWeightsMatchBruteForce) {

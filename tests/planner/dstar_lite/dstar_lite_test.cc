@@ -13,6 +13,7 @@
 
 #include "core/interrupt.h"
 #include "core/rng.h"
+#include "lattice/footprint.h"
 #include "lattice/lattice.h"
 #include "planner/astar/astar.h"
 
@@ -183,6 +184,113 @@ TEST(DStarLite, MatchesBruteForceAndAStarUnderMovingBodies) {
   }
   EXPECT_EQ(checks, 12 * 25);
   EXPECT_GT(with_path, 150);
+}
+
+// nav2's inflation band on the static cells (cells of 1 m, robot radius 0.4 m, 3.5 m band).
+void add_band(Lattice& lat, double scaling) {
+  lat.set_clearance_band(inflation_band(lat.static_cells(), lat.width(), lat.height(), 1.0, 0.4, 3.5, scaling));
+}
+
+// With nav2's inflation band every entered cell pays its share of w_clearance. D* Lite's first
+// plan and every repair (moving bodies, the robot stepping on) must equal the brute-force
+// Dijkstra over step_cost(), and evaluate() of its path its F; the band is static, so the
+// repairs keep it and the potential stays in use.
+TEST(DStarLite, InflationBandMatchesBruteForceAlongARun) {
+  Rng rng(517, "test.dstar.band");
+  int checks = 0, with_path = 0, band_on_path = 0;
+  for (int map = 0; map < 10; ++map) {
+    const int w = rng.uniform_int(12, 36), h = rng.uniform_int(12, 36);
+    Lattice lat = random_lattice(rng, w, h, 0.25 * rng.uniform());
+    add_band(lat, 0.5 + 2.5 * rng.uniform());
+    CostModel m = random_model(rng, map % 3 == 0 ? Connectivity::Four : Connectivity::Eight,
+                               map % 2 == 0 ? Metric::Octile : Metric::Unit);
+    m.weights.clearance = 0.3 + 2.0 * rng.uniform();
+    if (map % 4 == 1) m.weights = {1.0, 1.0, 1.0};
+    if (map % 4 == 2) m.weights.turn = 0.0;  // one state per cell
+    Cell start = random_free_cell(rng, lat);
+    const Cell goal = random_free_cell(rng, lat);
+    DStarLitePlanner planner;
+    planner.set_check_extraction(true);
+    PlanResult r = planner.solve(request(lat, m, start, goal));
+    for (int step = 0; step < 15; ++step) {
+      const std::string where = "map " + std::to_string(map) + " step " + std::to_string(step);
+      const double want = dijkstra_f(lat, m, start, goal);
+      if (want == kInf) {
+        EXPECT_EQ(r.status, PlanStatus::NoPath) << where;
+      } else {
+        ASSERT_EQ(r.status, PlanStatus::Exact) << where;
+        EXPECT_NEAR(r.cost.total, want, kTol) << where;
+        const CostBreakdown b = evaluate(m, lat, r.path);
+        EXPECT_EQ(b.total, r.cost.total) << where;
+        if (b.band > 0.0) ++band_on_path;
+        ++with_path;
+      }
+      expect_matches_exact(r, lat, m, start, goal, where);
+      if (::testing::Test::HasFatalFailure()) return;
+      EXPECT_TRUE(planner.uses_potential()) << where;
+      ++checks;
+      std::vector<Cell> bodies;
+      for (int b = rng.uniform_int(0, 4); b > 0; --b) {
+        Cell c{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+        if (r.path.size() > 3 && rng.bernoulli(0.5)) {
+          c = r.path[static_cast<std::size_t>(rng.uniform_int(2, static_cast<int>(r.path.size()) - 1))];
+        }
+        if (c != goal) bodies.push_back(c);
+      }
+      lat.set_dynamic_cells(bodies);
+      if (r.path.size() > 1 && rng.bernoulli(0.5)) start = r.path[1];
+      r = planner.solve(request(lat, m, start, goal));
+    }
+  }
+  EXPECT_EQ(checks, 10 * 15);
+  EXPECT_GT(with_path, 100);
+  EXPECT_GT(band_on_path, 60);
+}
+
+// The edge costs it keeps price the band exactly as step_cost() does, and a lattice given another
+// band (or none) is searched afresh, not repaired with the old band's costs.
+TEST(DStarLite, BandEdgeCostsAndANewBandStartsAfresh) {
+  Rng rng(518, "test.dstar.band.edges");
+  Lattice lat = random_lattice(rng, 20, 20, 0.2);
+  add_band(lat, 1.0);
+  CostModel m;
+  m.weights = {1.0, 0.5, 2.0};
+  const Cell start = random_free_cell(rng, lat), goal = random_free_cell(rng, lat);
+  DStarLitePlanner planner;
+  planner.solve(request(lat, m, start, goal));
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 20; ++x) {
+      for (int in = 0; in <= kNoDir; ++in) {
+        for (int d = 0; d < 8; ++d) {
+          const Cell a{x, y}, b{x + kDirX[d], y + kDirY[d]};
+          const double want = move_allowed(m, lat, a, b) ? step_cost(m, lat, in, d, b) : kInf;
+          ASSERT_EQ(planner.edge_cost(a, in, d), want) << x << "," << y << " in " << in << " d " << d;
+        }
+      }
+    }
+  }
+  for (const double scaling : {3.0, 0.3}) {
+    add_band(lat, scaling);
+    const PlanResult r = planner.solve(request(lat, m, start, goal));
+    const double want = dijkstra_f(lat, m, start, goal);
+    ASSERT_NE(want, kInf) << scaling;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << scaling;
+    EXPECT_NEAR(r.cost.total, want, kTol) << scaling;
+    // Afresh: the expansions of a new planner's first plan (kept, the search would expand nothing).
+    DStarLitePlanner fresh;
+    const PlanResult f = fresh.solve(request(lat, m, start, goal));
+    EXPECT_EQ(r.iterations, f.iterations) << scaling;
+    EXPECT_EQ(r.path, f.path) << scaling;
+  }
+  Lattice bare = lat;
+  bare.set_clearance_band({});
+  const PlanResult r = planner.solve(request(bare, m, start, goal));
+  const double want = dijkstra_f(bare, m, start, goal);
+  ASSERT_NE(want, kInf);
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_NEAR(r.cost.total, want, kTol);
+  DStarLitePlanner fresh;
+  EXPECT_EQ(r.iterations, fresh.solve(request(bare, m, start, goal)).iterations);
 }
 
 // A cell of the static map that becomes free invalidates the potential: the keys fall back to the
