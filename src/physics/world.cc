@@ -96,6 +96,17 @@ struct PhysicsWorld::Impl {
   Rng rng;
   std::vector<Obstacle> obs;
   std::string fault;  // the first non-finite body state, see PhysicsWorld::fault()
+  // Each body's state before the step being taken, kept between steps so that a step allocates
+  // nothing (a crawler's cells are copied into the capacity the last step left).
+  struct Before {
+    bool present;
+    Vec2 p;
+    double a;
+    b2Transform xf;
+    std::vector<Cell> cells;
+  };
+  std::vector<Before> before;
+  mutable std::vector<Vec2> piece_m;  // one convex piece in world metres, for cells()
 
   explicit Impl(const Model& m) : model(m), rng(m.spec.seed, "obstacles") {}
 
@@ -347,18 +358,15 @@ struct PhysicsWorld::Impl {
   }
 
   void step(long k, const Vec2& robot_target_m) {
-    struct Before {
-      bool present;
-      Vec2 p;
-      double a;
-      b2Transform xf;
-      std::vector<Cell> cells;
-    };
-    std::vector<Before> before(obs.size());
+    before.resize(obs.size());
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const Obstacle& o = obs[i];
-      before[i] = {o.state.present, o.state.position_m, o.state.angle_rad,
-                   o.body ? o.body->GetTransform() : b2Transform(), o.state.crawler_cells};
+      Before& b = before[i];
+      b.present = o.state.present;
+      b.p = o.state.position_m;
+      b.a = o.state.angle_rad;
+      b.xf = o.body ? o.body->GetTransform() : b2Transform();
+      b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
     }
 
     apply_schedule(k);
@@ -460,6 +468,36 @@ struct PhysicsWorld::Impl {
       for (const Vec2& v : piece) world_m.push_back(o.state.position_m + rotate(v, o.state.angle_rad));
       out.polygons_m.push_back(std::move(world_m));
     }
+  }
+
+  // The cells of obstacle i, rasterised from the same outline as outline() gives, without
+  // building it (no allocation once piece_m has grown to the largest piece).
+  void cells(int i, std::vector<int>& out) const {
+    const Obstacle& o = obs[i];
+    if (!o.state.present || !finite(o)) return;
+    const std::size_t first = out.size();
+    if (o.spec->motion == MotionKind::Crawler) {
+      const double half_m = model.cell_m / 2;
+      for (Cell c : o.state.crawler_cells) {
+        const Vec2 m = cell_centre(c);
+        const Vec2 square[4] = {m + Vec2(-half_m, -half_m), m + Vec2(half_m, -half_m), m + Vec2(half_m, half_m),
+                                m + Vec2(-half_m, half_m)};
+        rasterise_convex(square, model.width, model.height, model.cell_m, out);
+      }
+    } else if (o.spec->shape.kind == ShapeKind::Circle) {
+      rasterise_circle(o.state.position_m, o.spec->shape.radius_m, model.width, model.height, model.cell_m, out);
+    } else {
+      for (const auto& piece : o.om->pieces_m) {
+        piece_m.resize(piece.size());
+        for (std::size_t v = 0; v < piece.size(); ++v) piece_m[v] = o.state.position_m + rotate(piece[v], o.state.angle_rad);
+        rasterise_convex(piece_m, model.width, model.height, model.cell_m, out);
+      }
+    }
+    // Pieces of one body may share cells: each cell once, in increasing order. One piece's cells
+    // already are (rasterise_*() go row by row, left to right), so most bodies skip the sort.
+    const auto from = out.begin() + static_cast<std::ptrdiff_t>(first);
+    if (!std::is_sorted(from, out.end())) std::sort(from, out.end());
+    out.erase(std::unique(from, out.end()), out.end());
   }
 
   // A body whose state left float range or became NaN is never drawn or rasterised.
@@ -570,18 +608,7 @@ const BodyState& PhysicsWorld::body(int i) const { return impl_->obs.at(i).state
 
 void PhysicsWorld::outline(int i, BodyOutline& out) const { impl_->outline(i, out); }
 
-void PhysicsWorld::cells(int i, std::vector<int>& out) const {
-  BodyOutline shape;
-  impl_->outline(i, shape);
-  const Model& m = impl_->model;
-  const std::size_t first = out.size();
-  for (const auto& poly : shape.polygons_m) rasterise_convex(poly, m.width, m.height, m.cell_m, out);
-  for (std::size_t c = 0; c < shape.circle_centres_m.size(); ++c)
-    rasterise_circle(shape.circle_centres_m[c], shape.circle_radii_m[c], m.width, m.height, m.cell_m, out);
-  // Pieces of one body may share cells: each cell once.
-  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
-  out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()), out.end());
-}
+void PhysicsWorld::cells(int i, std::vector<int>& out) const { impl_->cells(i, out); }
 
 Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
 

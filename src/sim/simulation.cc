@@ -83,20 +83,23 @@ void Simulation::rasterise(bool all) {
     const BodyState& b = world_->body(i);
     if (!all && !b.moved) continue;
     auto& cells = state_.body_cells[static_cast<std::size_t>(i)];
-    if (state_.lattice.footprint().size() > 1) {
-      // With a footprint every cell a body enters or leaves updates a disc of counters: add the
-      // new cells before removing the old, so the cells it keeps never drop to zero.
-      scratch_cells_.clear();
-      if (b.present) world_->cells(i, scratch_cells_);
-      for (int c : scratch_cells_) state_.lattice.add_dynamic(c);
-      for (int c : cells) state_.lattice.remove_dynamic(c);
-      cells.swap(scratch_cells_);
-      continue;
+    scratch_cells_.clear();
+    if (b.present) world_->cells(i, scratch_cells_);
+    // Old and new cells are both sorted: only the cells the body entered or left touch the
+    // lattice. The entered ones go first, so that with a footprint no disc counter the body
+    // keeps drops to zero in between; the lattice ends as removing all and adding all would
+    // leave it, without flipping the cells the body stays on twice.
+    auto old_it = cells.begin();
+    for (const int c : scratch_cells_) {
+      while (old_it != cells.end() && *old_it < c) ++old_it;
+      if (old_it == cells.end() || *old_it != c) state_.lattice.add_dynamic(c);
     }
-    for (int c : cells) state_.lattice.remove_dynamic(c);
-    cells.clear();
-    if (b.present) world_->cells(i, cells);
-    for (int c : cells) state_.lattice.add_dynamic(c);
+    auto new_it = scratch_cells_.begin();
+    for (const int c : cells) {
+      while (new_it != scratch_cells_.end() && *new_it < c) ++new_it;
+      if (new_it == scratch_cells_.end() || *new_it != c) state_.lattice.remove_dynamic(c);
+    }
+    cells.swap(scratch_cells_);  // both buffers keep their capacity for the next steps
   }
 }
 

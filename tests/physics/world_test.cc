@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/rng.h"
+#include "lattice/rasterise.h"
 #include "physics/static_walls.h"
 
 namespace dmiasim {
@@ -309,6 +310,66 @@ TEST(PhysicsWorld, CrawlerIsDeterministicPerSeed) {
   const CrawlerRun c = run_crawler(crawler_model(43, 0.5), 300);
   EXPECT_EQ(a.cells, b.cells);
   EXPECT_NE(a.cells, c.cells);
+}
+
+// cells() without building the outline: the cells of rasterising every piece of outline() (each
+// cell once, in increasing order), for rotating boxes, a concave polygon (several convex pieces
+// that share cells), bouncing discs and a crawler, step after step and across the lattice's edge.
+TEST(PhysicsWorld, CellsAreTheRasterisedOutline) {
+  ScenarioSpec s = empty_spec(30, 24);
+  ObstacleSpec spin = box_at("spin", MotionKind::Velocity, {4.0, 5.0}, 0.9);
+  spin.velocity_mps = {0.61, 0.33};
+  spin.angular_velocity_dps = 47;
+  s.obstacles.push_back(spin);
+  ObstacleSpec ell = box_at("ell", MotionKind::Velocity, {20.0, 6.0});
+  ell.shape.kind = ShapeKind::Polygon;
+  ell.shape.vertices_m = {{-1.5, -1.5}, {1.5, -1.5}, {1.5, -0.4}, {-0.4, -0.4}, {-0.4, 1.5}, {-1.5, 1.5}};
+  ell.velocity_mps = {-0.2, 0.45};
+  ell.angular_velocity_dps = -23;
+  s.obstacles.push_back(ell);
+  s.obstacles.push_back(ball_at("ball1", {10.3, 12.2}, {2.1, -1.3}, 0.7));
+  s.obstacles.push_back(ball_at("ball2", {15.6, 8.1}, {-1.7, 2.4}, 1.3));
+  const Model m = compile(s);
+  ASSERT_GT(m.obstacles[1].pieces_m.size(), 1u);
+  PhysicsWorld w(m);
+  auto from_outline = [&](int i) {
+    BodyOutline o;
+    w.outline(i, o);
+    std::vector<int> v;
+    for (const auto& poly : o.polygons_m) rasterise_convex(poly, m.width, m.height, m.cell_m, v);
+    for (std::size_t c = 0; c < o.circle_centres_m.size(); ++c) {
+      rasterise_circle(o.circle_centres_m[c], o.circle_radii_m[c], m.width, m.height, m.cell_m, v);
+    }
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  std::vector<int> cells;
+  int nonempty = 0;
+  for (long k = 1; k <= 300; ++k) {
+    w.step(k, park(m));
+    for (int i = 0; i < w.body_count(); ++i) {
+      cells.assign(3, -7);  // cells() appends
+      w.cells(i, cells);
+      std::vector<int> want{-7, -7, -7};
+      const std::vector<int> o = from_outline(i);
+      want.insert(want.end(), o.begin(), o.end());
+      ASSERT_EQ(cells, want) << "step " << k << " body " << i;
+      if (!o.empty()) ++nonempty;
+    }
+  }
+  EXPECT_GT(nonempty, 900);
+  const Model cm = crawler_model(3, 1.0);
+  PhysicsWorld cw(cm);
+  for (long k = 1; k <= 50; ++k) {
+    cw.step(k, park(cm));
+    cells.clear();
+    cw.cells(0, cells);
+    std::vector<int> want;
+    for (const Cell c : cw.body(0).crawler_cells) want.push_back(c.y * cm.width + c.x);
+    std::sort(want.begin(), want.end());
+    ASSERT_EQ(cells, want) << "step " << k;
+  }
 }
 
 TEST(PhysicsWorld, CrawlerCellsAndOutline) {
