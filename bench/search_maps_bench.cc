@@ -273,14 +273,16 @@ const Lattice* warehouse() {
   return lat ? &*lat : nullptr;
 }
 
-template <class P>
+// full: F with w_turn = w_clearance = 1; else distance only (octile, w_turn = w_clearance = 0),
+// the query nav2's NavFn answers (bench/peers.py runs it beside this one).
+template <class P, bool full = true>
 void first_plan(benchmark::State& state) {
   const Lattice* lat = warehouse();
   if (!lat) {
     state.SkipWithError("warehouse.yaml not found (set DMIASIM_ROS_MAPS_DIR)");
     return;
   }
-  const CostModel cost = octile_model(1.0, 1.0);
+  const CostModel cost = full ? octile_model(1.0, 1.0) : octile_model(0.0, 0.0);
   PlanRequest req;
   req.lattice = lat;
   req.cost = &cost;
@@ -301,6 +303,8 @@ void BM_Warehouse_FirstPlan_AStar(benchmark::State& state) { first_plan<AStarPla
 void BM_Warehouse_FirstPlan_DStarLite(benchmark::State& state) { first_plan<DStarLitePlanner>(state); }
 BENCHMARK(BM_Warehouse_FirstPlan_AStar)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime();
 BENCHMARK(BM_Warehouse_FirstPlan_DStarLite)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime();
+void BM_Warehouse_FirstPlan_AStar_DistanceOnly(benchmark::State& state) { first_plan<AStarPlanner, false>(state); }
+BENCHMARK(BM_Warehouse_FirstPlan_AStar_DistanceOnly)->Unit(benchmark::kMillisecond)->Iterations(5)->MeasureProcessCPUTime();
 
 fs::path dmiasim_binary() {
   if (const char* v = std::getenv("DMIASIM_BIN"); v && *v) return v;
