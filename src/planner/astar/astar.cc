@@ -41,12 +41,21 @@ struct Later {
 };
 
 // Any weights, turns free: a ring of f-bands of width `band` (1/kBandsPerMove of the cheapest
-// move), only the band being drained kept as a binary heap. The heap stays small (one band, not the whole open list); f
-// never drops below the current band (consistent heuristic), so the order is exact.
+// move). f never drops below the current band (consistent heuristic), so the bands are drained in
+// order and, within the band being drained, entries leave in the order of Later: the least
+// (f, larger g, lower state) first, exactly as one binary heap over the whole open list would
+// give them. Entries pushed into a band before it is reached are sorted once when it is (one
+// sort of an array is far cheaper than a heap pop per entry); entries pushed into the band being
+// drained go to a stack when they precede its top (the deeper successors of the entry just popped,
+// on the same f: most of them where the heuristic is exact), else to a heap beside it; each pop
+// takes the least of the three heads.
 struct BandQueue {
   std::vector<std::vector<Entry>>& ring;  // a power-of-two size, so a mask picks the slot
+  std::vector<Entry>& stack;              // entries pushed into band `cur`, the least on top
+  std::vector<Entry>& side;               // heap of the other entries pushed into band `cur`
   double per_band;                        // 1 / band width (multiplying keeps the order of f)
   std::int64_t cur = 0;  // absolute index of the band being drained
+  std::size_t head = 0;  // the next entry of at(cur), sorted when the band was reached
   std::size_t count = 0;
   Later later;
   std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
@@ -55,26 +64,52 @@ struct BandQueue {
     // max(): rounding may put a successor a hair below the band being drained.
     const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f * per_band));
     assert(b - cur < static_cast<std::int64_t>(ring.size()));
-    std::vector<Entry>& v = at(b);
-    v.push_back(e);
-    if (b == cur) std::push_heap(v.begin(), v.end(), later);
+    if (b == cur) {
+      if (stack.empty() || later(stack.back(), e)) {
+        stack.push_back(e);
+      } else {
+        side.push_back(e);
+        std::push_heap(side.begin(), side.end(), later);
+      }
+    } else {
+      at(b).push_back(e);
+    }
     ++count;
   }
   Entry pop() {
-    while (at(cur).empty()) {
+    for (;;) {
+      std::vector<Entry>& v = at(cur);
+      const bool sorted_left = head < v.size();
+      if (!stack.empty() && (!sorted_left || later(v[head], stack.back())) &&
+          (side.empty() || later(side.front(), stack.back()))) {
+        const Entry e = stack.back();
+        stack.pop_back();
+        --count;
+        return e;
+      }
+      if (!side.empty() && (!sorted_left || later(v[head], side.front()))) {
+        std::pop_heap(side.begin(), side.end(), later);
+        const Entry e = side.back();
+        side.pop_back();
+        --count;
+        return e;
+      }
+      if (sorted_left) {
+        --count;
+        return v[head++];
+      }
+      v.clear();  // the band is drained
+      head = 0;
       ++cur;
       std::vector<Entry>& next = at(cur);
-      std::make_heap(next.begin(), next.end(), later);
+      std::sort(next.begin(), next.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
     }
-    std::vector<Entry>& v = at(cur);
-    std::pop_heap(v.begin(), v.end(), later);
-    const Entry e = v.back();
-    v.pop_back();
-    --count;
-    return e;
   }
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
+    head = 0;
+    stack.clear();
+    side.clear();
     for (auto& v : ring) v.clear();
   }
 };
@@ -652,7 +687,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
       if (buckets_.size() < ring) buckets_.resize(ring);
       auto make = [&](double f0) {
-        BandQueue q{buckets_, 1.0 / band, 0, 0, Later{}};
+        BandQueue q{buckets_, side_stack_, side_heap_, 1.0 / band, 0, 0, 0, Later{}};
         q.start(f0);
         return q;
       };

@@ -89,6 +89,8 @@ class AStarPlanner final : public Planner {
   std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
   /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
   std::vector<std::vector<Entry>> buckets_;
+  /// The banded queue's entries pushed into the band being drained: a stack (least on top) and a heap.
+  std::vector<Entry> side_stack_, side_heap_;
   /// The turn-weighted searches' queue (non-integral weights): per band of f, its levels of
   /// (quantised) equal f; their chunks, and the free ones among them, kept between solves.
   std::vector<std::vector<Level>> level_ring_;
