@@ -144,7 +144,7 @@ else:
                     ("BM_Warehouse_FirstPlan_AStar_DistanceOnly", "A*, distance only", "dmiasim::AStarPlanner::solve*", 5),
                     ("BM_Warehouse_FirstPlan_AStar", "A*, full cost F", "dmiasim::AStarPlanner::solve*", 3),
                     ("BM_Warehouse_FirstPlan_DStarLite", "D* Lite, full cost F", "dmiasim::DStarLitePlanner::solve*", 3)):
-                ir = callgrind([search_bench, f"--benchmark_filter={key}$"], toggle) / iters
+                ir = callgrind([search_bench, f"--benchmark_filter={key}/"], toggle) / iters
                 print(ratio_line(label, ir, nav_ir, "Ir"))
 
 # ---- the loop against a plain Box2D loop ------------------------------------------------------
