@@ -58,6 +58,11 @@ struct BandQueue {
   std::size_t head = 0;  // the next entry of at(cur), sorted when the band was reached
   std::size_t count = 0;
   Later later;
+  // The search's records when they are one per cell (state = padded cell): entries whose state
+  // has a lower g by the time their band is reached are stale, and dropped before the sort (the
+  // search would skip them; g only falls, so they would still be stale when popped). Null: none
+  // dropped.
+  const CellOne* records = nullptr;
   std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
   void push(const Entry& e) {
@@ -102,6 +107,19 @@ struct BandQueue {
       head = 0;
       ++cur;
       std::vector<Entry>& next = at(cur);
+      if (records != nullptr) {
+        const std::size_t before = next.size();
+        Entry dropped{};
+        std::erase_if(next, [this, &dropped](const Entry& e) {
+          if (e.g <= records[e.state].g) return false;
+          dropped = e;
+          return true;
+        });
+        count -= before - next.size();
+        // Everything left was stale: hand one back for the search to skip, so that it then finds
+        // the queue empty (pop() is only called on a non-empty queue).
+        if (count == 0) return dropped;
+      }
       std::sort(next.begin(), next.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
     }
   }
@@ -688,6 +706,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (buckets_.size() < ring) buckets_.resize(ring);
       auto make = [&](double f0) {
         BandQueue q{buckets_, side_stack_, side_heap_, 1.0 / band, 0, 0, 0, Later{}};
+        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.records = s.blocks;
         q.start(f0);
         return q;
       };
