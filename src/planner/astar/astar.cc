@@ -11,6 +11,8 @@
 #include <span>
 #include <type_traits>
 
+#include <sys/mman.h>
+
 #include "lattice/lattice.h"
 
 namespace dmiasim {
@@ -478,18 +480,50 @@ struct Search {
 }  // namespace
 
 template <class T>
-void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n) {
+void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
   static_assert(std::is_trivially_copyable_v<T>);
   if (n <= size) return;
-  data.reset(static_cast<T*>(std::calloc(n, sizeof(T))));  // all stamps 0: never current
-  if (!data) throw std::bad_alloc();
+  release();
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const std::size_t bytes = n * sizeof(T);
+  if (huge && bytes >= 4 * kHuge) {
+    // Zero pages from the kernel (all stamps 0: never current), the array on a 2 MiB boundary.
+    map_bytes = bytes + kHuge;
+    void* m = mmap(nullptr, map_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (m == MAP_FAILED) throw std::bad_alloc();
+    map = m;
+    const auto a = reinterpret_cast<std::uintptr_t>(m);
+    const std::uintptr_t aligned = (a + kHuge - 1) / kHuge * kHuge;
+    madvise(reinterpret_cast<void*>(aligned), map_bytes - (aligned - a), MADV_HUGEPAGE);  // advice only
+    data = reinterpret_cast<T*>(aligned);
+  } else {
+    data = static_cast<T*>(std::calloc(n, sizeof(T)));  // all stamps 0: never current
+    if (!data) throw std::bad_alloc();
+  }
   size = n;
+}
+
+template <class T>
+void AStarPlanner::ZeroedArray<T>::release() {
+  if (map != nullptr) {
+    munmap(map, map_bytes);
+  } else {
+    std::free(data);
+  }
+  data = nullptr;
+  map = nullptr;
+  map_bytes = 0;
+  size = 0;
 }
 
 template <class T>
 void AStarPlanner::ZeroedArray<T>::clear_stamps() {
   for (std::size_t i = 0; i < size; ++i) data[i].stamp = 0;
 }
+
+// The destructor (inline in the header) needs release() for both record kinds.
+template struct AStarPlanner::ZeroedArray<AStarPlanner::CellOne>;
+template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
   const int w = lat.width(), h = lat.height();
@@ -599,9 +633,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool turns_on = m.weights.turn != 0.0;
   assert(cells * 8 < kStartState);
   if (turns_on) {
-    eight_.ensure(cells);
+    eight_.ensure(cells, false);
   } else {
-    one_.ensure(cells);
+    one_.ensure(cells, true);
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
     one_.clear_stamps();
@@ -740,11 +774,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   };
   if (turns_on) {
     Search<CellEight> s;
-    s.blocks = eight_.data.get();
+    s.blocks = eight_.get();
     run(s);
   } else {
     Search<CellOne> s;
-    s.blocks = one_.data.get();
+    s.blocks = one_.get();
     run(s);
   }
   return result;

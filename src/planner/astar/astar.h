@@ -58,17 +58,26 @@ class AStarPlanner final : public Planner {
   };
 
  private:
-  /// A zero-filled array from calloc: pages no search touches are never faulted in, so a first
-  /// plan pays (in time and resident memory) only for the cells it reaches.
+  /// A zero-filled array: pages no search touches are never faulted in, so a first plan pays
+  /// (in time and resident memory) only for the parts of the map it reaches. With `huge`, a
+  /// large one is an anonymous mapping that asks for transparent huge pages: one fault per 2 MiB
+  /// instead of per 4 KiB (thousands fewer on a big map), at the price of whole 2 MiB pages
+  /// resident where the search reaches: worth it for the 16-byte turn-free records, not for the
+  /// 80-byte ones of the turn-weighted search (2.5x the resident memory of a warehouse run).
   template <class T>
   struct ZeroedArray {
-    struct Free {
-      void operator()(T* p) const { std::free(p); }
-    };
-    std::unique_ptr<T[], Free> data;
-    std::size_t size = 0;
-    void ensure(std::size_t n);
+    ZeroedArray() = default;
+    ZeroedArray(const ZeroedArray&) = delete;
+    ZeroedArray& operator=(const ZeroedArray&) = delete;
+    ~ZeroedArray() { release(); }
+    T* get() const { return data; }
+    void ensure(std::size_t n, bool huge);
     void clear_stamps();
+    void release();
+    T* data = nullptr;
+    void* map = nullptr;  // the mapping when it is one (else data is from calloc)
+    std::size_t map_bytes = 0;
+    std::size_t size = 0;
   };
 
   /// The padded lattice (blocked / near-obstacle bits) for the lattice state it was built from;
