@@ -128,10 +128,11 @@ else:
                  "BM_Warehouse_FirstPlan_AStar": "A*, full cost F",
                  "BM_Warehouse_FirstPlan_DStarLite": "D* Lite, full cost F"}
         print(f"\nwarehouse first plan, wall time per plan ({load()}); NavFn: median of 5, ours: mean of the benchmark's iterations")
-        print("| planner | ours | NavFn Dijkstra | ratio |\n|---|---|---|---|")
+        print("| planner | ours | NavFn Dijkstra | ratio | |\n|---|---|---|---|---|")
         for key, label in names.items():
             if key in bench and "error_message" not in bench[key]:
-                print(ratio_line(label, bench[key]["real_time"], navfn_ms, "ms"))
+                print(ratio_line(label, bench[key]["real_time"], navfn_ms, "ms") +
+                      f" ours {bench[key]['cpu_time']:.4g} ms CPU |")
         if "BM_Warehouse_FirstPlan_AStar" in bench and "BM_Warehouse_FirstPlan_DStarLite" in bench:
             d, s = bench["BM_Warehouse_FirstPlan_DStarLite"], bench["BM_Warehouse_FirstPlan_AStar"]
             print(f"D* Lite's full-cost first plan / A*'s: {d['cpu_time'] / s['cpu_time']:.2f}x CPU")
