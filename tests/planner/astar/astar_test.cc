@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <csignal>
 #include <functional>
 #include <limits>
@@ -226,6 +227,46 @@ TEST(AStar, ZeroBandGivesTheBarePaths) {
     ASSERT_EQ(a.status, b.status);
     EXPECT_NEAR(a.cost.total, b.cost.total, 1e-9) << "trial " << trial;
   }
+}
+
+// The turn-free queue's order pinned: the paths and expansion counts of 2526 random turn-free
+// queries (integral and non-integral weights, 4- and 8-connected, unit and octile), hashed. The
+// value is the one the binary-heap-per-band queue gave before the bands were sorted instead, so a
+// change of tie order (a different path of the same F, other expansions) shows here.
+TEST(AStar, TurnFreeTieOrderPinned) {
+  Rng rng(77, "eq");
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  AStarPlanner planner;
+  long n = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const int w = rng.uniform_int(5, 70), h = rng.uniform_int(5, 70);
+    Lattice lat(w, h, 1.0);
+    const double density = 0.3 * rng.uniform();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (rng.bernoulli(density)) lat.set_static({x, y}, true);
+      }
+    }
+    CostModel m;
+    m.connectivity = t % 5 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = t % 3 == 0 ? Metric::Unit : Metric::Octile;
+    m.weights = {0.3 + rng.uniform(), 0.0, t % 2 ? 0.0 : 0.1 + 2 * rng.uniform()};
+    if (t % 7 == 0) m.weights.distance = 1.0;
+    const Cell s{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell g{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(g)) continue;
+    PlanRequest r;
+    r.lattice = &lat;
+    r.cost = &m;
+    r.start = s;
+    r.goal = g;
+    const PlanResult res = planner.solve(r);
+    for (const Cell c : res.path) hash = (hash ^ static_cast<std::uint64_t>(c.x * 131 + c.y)) * 1099511628211ull;
+    hash = (hash ^ static_cast<std::uint64_t>(res.iterations)) * 1099511628211ull;
+    ++n;
+  }
+  EXPECT_EQ(n, 2526);
+  EXPECT_EQ(hash, 0x395c94fc47c49ba5ull);
 }
 
 TEST(AStar, IntegralWeightsMatchBruteForce) {
