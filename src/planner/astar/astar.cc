@@ -11,6 +11,8 @@
 #include <span>
 #include <type_traits>
 
+#include <sys/mman.h>
+
 #include "lattice/lattice.h"
 
 namespace dmiasim {
@@ -41,40 +43,93 @@ struct Later {
 };
 
 // Any weights, turns free: a ring of f-bands of width `band` (1/kBandsPerMove of the cheapest
-// move), only the band being drained kept as a binary heap. The heap stays small (one band, not the whole open list); f
-// never drops below the current band (consistent heuristic), so the order is exact.
+// move). f never drops below the current band (consistent heuristic), so the bands are drained in
+// order and, within the band being drained, entries leave in the order of Later: the least
+// (f, larger g, lower state) first, exactly as one binary heap over the whole open list would
+// give them. Entries pushed into a band before it is reached are sorted once when it is (one
+// sort of an array is far cheaper than a heap pop per entry); entries pushed into the band being
+// drained go to a stack when they precede its top (the deeper successors of the entry just popped,
+// on the same f: most of them where the heuristic is exact), else to a heap beside it; each pop
+// takes the least of the three heads.
 struct BandQueue {
   std::vector<std::vector<Entry>>& ring;  // a power-of-two size, so a mask picks the slot
+  std::vector<Entry>& stack;              // entries pushed into band `cur`, the least on top
+  std::vector<Entry>& side;               // heap of the other entries pushed into band `cur`
   double per_band;                        // 1 / band width (multiplying keeps the order of f)
   std::int64_t cur = 0;  // absolute index of the band being drained
+  std::size_t head = 0;  // the next entry of at(cur), sorted when the band was reached
   std::size_t count = 0;
   Later later;
+  // The search's records when they are one per cell (state = padded cell): entries whose state
+  // has a lower g by the time their band is reached are stale, and dropped before the sort (the
+  // search would skip them; g only falls, so they would still be stale when popped). Null: none
+  // dropped.
+  const CellOne* records = nullptr;
   std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
   void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the band being drained.
     const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f * per_band));
     assert(b - cur < static_cast<std::int64_t>(ring.size()));
-    std::vector<Entry>& v = at(b);
-    v.push_back(e);
-    if (b == cur) std::push_heap(v.begin(), v.end(), later);
+    if (b == cur) {
+      if (stack.empty() || later(stack.back(), e)) {
+        stack.push_back(e);
+      } else {
+        side.push_back(e);
+        std::push_heap(side.begin(), side.end(), later);
+      }
+    } else {
+      at(b).push_back(e);
+    }
     ++count;
   }
   Entry pop() {
-    while (at(cur).empty()) {
+    for (;;) {
+      std::vector<Entry>& v = at(cur);
+      const bool sorted_left = head < v.size();
+      if (!stack.empty() && (!sorted_left || later(v[head], stack.back())) &&
+          (side.empty() || later(side.front(), stack.back()))) {
+        const Entry e = stack.back();
+        stack.pop_back();
+        --count;
+        return e;
+      }
+      if (!side.empty() && (!sorted_left || later(v[head], side.front()))) {
+        std::pop_heap(side.begin(), side.end(), later);
+        const Entry e = side.back();
+        side.pop_back();
+        --count;
+        return e;
+      }
+      if (sorted_left) {
+        --count;
+        return v[head++];
+      }
+      v.clear();  // the band is drained
+      head = 0;
       ++cur;
       std::vector<Entry>& next = at(cur);
-      std::make_heap(next.begin(), next.end(), later);
+      if (records != nullptr) {
+        const std::size_t before = next.size();
+        Entry dropped{};
+        std::erase_if(next, [this, &dropped](const Entry& e) {
+          if (e.g <= records[e.state].g) return false;
+          dropped = e;
+          return true;
+        });
+        count -= before - next.size();
+        // Everything left was stale: hand one back for the search to skip, so that it then finds
+        // the queue empty (pop() is only called on a non-empty queue).
+        if (count == 0) return dropped;
+      }
+      std::sort(next.begin(), next.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
     }
-    std::vector<Entry>& v = at(cur);
-    std::pop_heap(v.begin(), v.end(), later);
-    const Entry e = v.back();
-    v.pop_back();
-    --count;
-    return e;
   }
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
+    head = 0;
+    stack.clear();
+    side.clear();
     for (auto& v : ring) v.clear();
   }
 };
@@ -246,6 +301,10 @@ template <class Block>
 struct Search {
   static constexpr bool kTurns = std::is_same_v<Block, CellEight>;
   const std::uint8_t* grid;
+  // With nav2's inflation band (clearance on): per padded cell its band cost (0..252), and the
+  // clearance charge of entering a cell of each band cost; null without a band.
+  const std::uint8_t* band = nullptr;
+  const double* band_charge = nullptr;
   Block* blocks;
   std::uint32_t epoch;
   int pw;  // padded width
@@ -278,6 +337,14 @@ struct Search {
 
   static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
 
+  // The clearance term of entering padded cell p whose grid code is `code`: step_cost()'s
+  // w_clearance * clearance_of() (the full weight next to an obstacle, else the band's share).
+  double enter_charge(std::size_t p, std::uint8_t code) const {
+    if (!clearance_on) return 0.0;
+    if (code & kNear) return clear_cost;
+    return band ? band_charge[band[p]] : 0.0;
+  }
+
   // The interrupt is polled from the first expansion on (a signal that came before the solve
   // stops it at once), the clock from the 1024th.
   bool out_of_budget() {
@@ -306,7 +373,7 @@ struct Search {
       if (e.g > out[b]) continue;
       if (out_of_budget()) return false;
       ++expansions;
-      const double enter = e.g + ((clearance_on && (grid[b] & kNear)) ? clear_cost : 0.0);
+      const double enter = e.g + enter_charge(b, grid[b]);
       for (int d = 0; d < 8; d += dir_step) {
         const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
         if (grid[a] & kBlocked) continue;
@@ -359,7 +426,7 @@ struct Search {
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
         if (kTurns && in_slot != kNoDir && in_slot != d) ng += turn_cost;
-        if (clearance_on && (code & kNear)) ng += clear_cost;
+        ng += enter_charge(nq, code);
         if (hcell && hcell[nq] == kInf) continue;  // the goal cannot be reached from there
         Block& n = blocks[nq];
         std::uint32_t s;
@@ -413,18 +480,50 @@ struct Search {
 }  // namespace
 
 template <class T>
-void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n) {
+void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
   static_assert(std::is_trivially_copyable_v<T>);
   if (n <= size) return;
-  data.reset(static_cast<T*>(std::calloc(n, sizeof(T))));  // all stamps 0: never current
-  if (!data) throw std::bad_alloc();
+  release();
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const std::size_t bytes = n * sizeof(T);
+  if (huge && bytes >= 4 * kHuge) {
+    // Zero pages from the kernel (all stamps 0: never current), the array on a 2 MiB boundary.
+    map_bytes = bytes + kHuge;
+    void* m = mmap(nullptr, map_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (m == MAP_FAILED) throw std::bad_alloc();
+    map = m;
+    const auto a = reinterpret_cast<std::uintptr_t>(m);
+    const std::uintptr_t aligned = (a + kHuge - 1) / kHuge * kHuge;
+    madvise(reinterpret_cast<void*>(aligned), map_bytes - (aligned - a), MADV_HUGEPAGE);  // advice only
+    data = reinterpret_cast<T*>(aligned);
+  } else {
+    data = static_cast<T*>(std::calloc(n, sizeof(T)));  // all stamps 0: never current
+    if (!data) throw std::bad_alloc();
+  }
   size = n;
+}
+
+template <class T>
+void AStarPlanner::ZeroedArray<T>::release() {
+  if (map != nullptr) {
+    munmap(map, map_bytes);
+  } else {
+    std::free(data);
+  }
+  data = nullptr;
+  map = nullptr;
+  map_bytes = 0;
+  size = 0;
 }
 
 template <class T>
 void AStarPlanner::ZeroedArray<T>::clear_stamps() {
   for (std::size_t i = 0; i < size; ++i) data[i].stamp = 0;
 }
+
+// The destructor (inline in the header) needs release() for both record kinds.
+template struct AStarPlanner::ZeroedArray<AStarPlanner::CellOne>;
+template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
   const int w = lat.width(), h = lat.height();
@@ -483,6 +582,17 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
       }
     }
   }
+  // nav2's inflation band, padded like the grid (static: the patches above never touch it).
+  if (need_near && lat.has_clearance_band()) {
+    const auto& band = lat.clearance_band();
+    band_grid_.assign(cells, 0);
+    for (int y = 0; y < h; ++y) {
+      std::copy_n(band.data() + static_cast<std::size_t>(y) * w, w,
+                  band_grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1);
+    }
+  } else {
+    band_grid_.clear();
+  }
   grid_valid_ = true;
   grid_near_ = need_near;
   grid_w_ = w;
@@ -523,9 +633,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool turns_on = m.weights.turn != 0.0;
   assert(cells * 8 < kStartState);
   if (turns_on) {
-    eight_.ensure(cells);
+    eight_.ensure(cells, false);
   } else {
-    one_.ensure(cells);
+    one_.ensure(cells, true);
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
     one_.clear_stamps();
@@ -534,8 +644,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   }
 
   // Integral weights (the paper's 1/1/1 on the unit metric) go through Dial's bucket queue in
-  // exact integer quanta; anything else through the banded heap.
-  const double k = integral_scale(m, turns_on, clearance_on);
+  // exact integer quanta; anything else through the banded heap. An inflation band makes the
+  // clearance charges fractions of w_clearance (band cost / 252), which no small multiplier
+  // makes integral: those searches take the exact non-integral queues.
+  const bool banded = clearance_on && !band_grid_.empty();
+  const double k = banded ? 0.0 : integral_scale(m, turns_on, clearance_on);
   const bool bucketed = k > 0.0;
   const double scale = bucketed ? k : 1.0;
   auto quant = [&](double v) { return bucketed ? std::round(v * scale) : v; };
@@ -554,6 +667,12 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
     s.turn_cost = quant(m.weights.turn);
     s.clear_cost = quant(m.weights.clearance);
+    if (banded) {
+      // step_cost()'s charge, w_clearance * (band cost / kBandCostFull), once per band cost.
+      for (int b = 0; b < 256; ++b) band_charge_[b] = m.weights.clearance * (b / kBandCostFull);
+      s.band = band_grid_.data();
+      s.band_charge = band_charge_;
+    }
     s.scale = scale;
     s.round_h = bucketed;
     s.model = &m;
@@ -620,7 +739,8 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
       if (buckets_.size() < ring) buckets_.resize(ring);
       auto make = [&](double f0) {
-        BandQueue q{buckets_, 1.0 / band, 0, 0, Later{}};
+        BandQueue q{buckets_, side_stack_, side_heap_, 1.0 / band, 0, 0, 0, Later{}};
+        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.records = s.blocks;
         q.start(f0);
         return q;
       };
@@ -654,11 +774,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   };
   if (turns_on) {
     Search<CellEight> s;
-    s.blocks = eight_.data.get();
+    s.blocks = eight_.get();
     run(s);
   } else {
     Search<CellOne> s;
-    s.blocks = one_.data.get();
+    s.blocks = one_.get();
     run(s);
   }
   return result;
