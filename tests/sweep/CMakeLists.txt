@@ -52,3 +52,14 @@ endif()
 # `dmiasim report` through run_report_command(); report_command.cc is linked in directly (no main()).
 dmiasim_test(sweep_report_command_test SOURCES report_command_test.cc ${PROJECT_SOURCE_DIR}/src/app/report_command.cc
   DEPS dmiasim::sweep_core CLI11::CLI11)
+
+# Resume identity for every kind of input file a scenario or a --set value can name.
+if(TARGET dmiasim)
+  dmiasim_test(sweep_resume_identity_test SOURCES resume_identity_test.cc)
+  target_compile_definitions(sweep_resume_identity_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
+  add_dependencies(sweep_resume_identity_test dmiasim)
+  # `dmiasim report`'s CSV and Markdown recomputed from results.jsonl.
+  dmiasim_test(sweep_report_fields_test SOURCES report_fields_test.cc DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(sweep_report_fields_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
+  add_dependencies(sweep_report_fields_test dmiasim)
+endif()

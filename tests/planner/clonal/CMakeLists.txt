@@ -10,3 +10,7 @@ if(TARGET dmiasim)
   target_compile_definitions(clonal_run_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(clonal_run_test dmiasim)
 endif()
+# The counting rules (evaluation and generation caps, fallbacks) pinned to exact numbers; small and
+# fast, so the mutants of those rules rebuild and run this binary only.
+dmiasim_test(clonal_counting_test SOURCES counting_rules_test.cc
+  DEPS dmiasim::planner_clonal dmiasim::planner_astar dmiasim::lattice dmiasim::cost dmiasim::core)

@@ -1,0 +1,193 @@
+// compare.json's per-planner rows and compare.csv recomputed from the runs the same compare.json
+// lists (each run's per-event arrays), through the real binary, by the README's definitions: F,
+// distance, turns and clearance over the reached runs with the Student t half-width of F; the
+// per-run counters over all runs; wall time, evaluations and F/F* over all planning events;
+// success with its Wilson interval; the outcome counts. And the exact budget rule: with AIS-PP's
+// own stopping rules lifted, it spends exactly the evaluations it is given.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../app/records.h"
+#include "../app/subprocess.h"
+
+namespace dmiasim {
+namespace {
+namespace fs = std::filesystem;
+namespace sp = testing_subprocess;
+namespace rec = testing_records;
+using nlohmann::json;
+
+class CompareDerived : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("compare_derived_test-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  json compare(const std::string& scenario, std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> args = {"compare", std::string(DMIASIM_SOURCE_DIR) + "/" + scenario, "--quiet", "--out",
+                                     (dir_ / out).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const sp::Result r = sp::run(args, dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return rec::read_json(dir_ / out / "compare.json");
+  }
+  fs::path dir_;
+};
+
+double num(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
+
+void expect_close(double got, double want, const std::string& what) {
+  EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, std::abs(want))) << what;
+}
+
+TEST_F(CompareDerived, EveryRowIsItsRunsRecomputed) {
+  const json j = compare("scenarios/paper/fig4-online-e1.yaml", {"--planners", "dmia,ais,astar", "--seeds", "1-5"}, "out");
+  std::map<std::string, std::vector<json>> runs;
+  for (const json& r : j["runs"]) runs[r["planner"].get<std::string>()].push_back(r);
+  ASSERT_EQ(runs.size(), 3u);
+  const auto csv = rec::read_csv(dir_ / "out" / "compare.csv");
+  ASSERT_EQ(csv.size(), 3u);
+  for (const auto& [planner, list] : runs) {
+    const json& row = j["rows"][planner];
+    const std::string p = planner + ": ";
+    // Per run: the run's own counters are its event arrays' counts and sums.
+    std::vector<double> f, dist, turns, clear, replans, danger, waits, walls, evals, ratios;
+    long reached = 0, events = 0, fallbacks = 0, infeasible = 0, evaluations = 0;
+    std::map<std::string, long> outcomes;
+    for (const json& r : list) {
+      const std::size_t n_ev = r["event_evaluations"].size();
+      EXPECT_EQ(r["events"].get<std::size_t>(), n_ev) << p;
+      long run_evals = 0, run_fb = 0, run_inf = 0, run_replans = 0, run_danger = 0;
+      for (std::size_t i = 0; i < n_ev; ++i) {
+        run_evals += r["event_evaluations"][i].get<long>();
+        run_fb += r["event_global_fallback"][i].get<bool>() ? 1 : 0;
+        run_inf += r["event_status"][i] == "infeasible" ? 1 : 0;
+        run_replans += r["event_trigger"][i] != "initial" ? 1 : 0;
+        run_danger += r["event_trigger"][i] == "danger" ? 1 : 0;
+        walls.push_back(r["event_wall_ms"][i].get<double>());
+        evals.push_back(r["event_evaluations"][i].get<double>());
+        if (!r["event_ratios"][i].is_null()) ratios.push_back(r["event_ratios"][i].get<double>());
+      }
+      EXPECT_EQ(r["evaluations"].get<long>(), run_evals) << p;
+      EXPECT_EQ(r["fallbacks"].get<long>(), run_fb) << p;
+      EXPECT_EQ(r["infeasible_events"].get<long>(), run_inf) << p;
+      EXPECT_EQ(r["replans"].get<long>(), run_replans) << p;
+      EXPECT_EQ(r["danger_signals"].get<long>(), run_danger) << p;
+      events += static_cast<long>(n_ev);
+      fallbacks += run_fb;
+      infeasible += run_inf;
+      evaluations += run_evals;
+      ++outcomes[r["outcome"].get<std::string>()];
+      if (r["outcome"] == "reached") {
+        ++reached;
+        f.push_back(r["f"].get<double>());
+        dist.push_back(r["distance"].get<double>());
+        turns.push_back(r["turns"].get<double>());
+        clear.push_back(r["clearance"].get<double>());
+      }
+      replans.push_back(r["replans"].get<double>());
+      danger.push_back(r["danger_signals"].get<double>());
+      waits.push_back(r["wait_steps"].get<double>());
+    }
+    const long n = static_cast<long>(list.size());
+    EXPECT_EQ(row["runs"].get<long>(), n) << p;
+    EXPECT_EQ(row["reached"].get<long>(), reached) << p;
+    expect_close(row["success"].get<double>(), static_cast<double>(reached) / static_cast<double>(n), p + "success");
+    const auto [lo, hi] = rec::wilson(reached, n);
+    expect_close(row["success_ci95"]["lower"].get<double>(), std::max(0.0, lo), p + "wilson lower");
+    expect_close(row["success_ci95"]["upper"].get<double>(), std::min(1.0, hi), p + "wilson upper");
+    EXPECT_EQ(row["f_n"].get<long>(), reached) << p;
+    expect_close(row["f"].get<double>(), rec::mean(f), p + "f");
+    expect_close(row["f_ci95_half_width"].get<double>(), rec::ci95_half_width(f), p + "f half-width");
+    expect_close(row["distance"].get<double>(), rec::mean(dist), p + "distance");
+    expect_close(row["turns"].get<double>(), rec::mean(turns), p + "turns");
+    expect_close(row["clearance"].get<double>(), rec::mean(clear), p + "clearance");
+    expect_close(row["replans"].get<double>(), rec::mean(replans), p + "replans");
+    expect_close(row["danger_replans"].get<double>(), rec::mean(danger), p + "danger replans");
+    expect_close(row["wait_steps"].get<double>(), rec::mean(waits), p + "wait steps");
+    EXPECT_EQ(row["events"].get<long>(), events) << p;
+    EXPECT_EQ(row["global_fallbacks"].get<long>(), fallbacks) << p;
+    EXPECT_EQ(row["infeasible_events"].get<long>(), infeasible) << p;
+    EXPECT_EQ(row["evaluations"].get<long>(), evaluations) << p;
+    expect_close(row["evaluations_median"].get<double>(), rec::median(evals), p + "evaluations median");
+    expect_close(row["median_ms"].get<double>(), rec::median(walls), p + "median ms");
+    expect_close(row["p95_ms"].get<double>(), rec::p95(walls), p + "p95 ms");
+    EXPECT_EQ(row["ratio_events"].get<std::size_t>(), ratios.size()) << p;
+    if (!ratios.empty()) {
+      expect_close(num(row["ratio_mean"]), rec::mean(ratios), p + "ratio mean");
+      expect_close(num(row["ratio_median"]), rec::median(ratios), p + "ratio median");
+    }
+    for (const auto& [name, count] : outcomes) EXPECT_EQ(row["outcomes"][name].get<long>(), count) << p << name;
+
+    // compare.csv: the same row, number for number.
+    const auto at = std::find_if(csv.begin(), csv.end(), [&](const auto& c) { return c.at("planner") == planner; });
+    ASSERT_NE(at, csv.end()) << p;
+    for (const char* key : {"runs", "reached", "events", "evaluations", "global_fallbacks", "infeasible_events"}) {
+      EXPECT_EQ(std::stol(at->at(key)), row[key].get<long>()) << p << key;
+    }
+    for (const char* key : {"success", "f", "distance", "turns", "clearance", "f_ci95_half_width", "replans",
+                            "danger_replans", "median_ms", "p95_ms", "evaluations_median", "wait_steps"}) {
+      EXPECT_EQ(std::stod(at->at(key)), row[key].get<double>()) << p << key;  // shortest round trip: exact
+    }
+    EXPECT_EQ(std::stol(at->at("outcome_reached")), reached) << p;
+  }
+}
+
+// --equal-evaluations (per event) with AIS-PP's g* and generation cap lifted: only the budget
+// stops it, and since the cap is checked before each antibody and a skipped crossover's
+// left-over evaluation goes to the next generation's first clone, every event spends exactly its
+// budget (README, "Equal budgets": event i may use the evaluations DMIA-PP used at event i).
+TEST_F(CompareDerived, AisWithItsStoppingRulesLiftedSpendsExactlyItsBudget) {
+  const std::vector<std::string> lifted = {"--set", "planner.ais.stall_generations=1000000", "--set",
+                                           "planner.ais.max_generations=1000000"};
+  std::vector<std::string> per_event = {"--planners", "dmia,ais", "--seeds", "1-4", "--equal-evaluations"};
+  per_event.insert(per_event.end(), lifted.begin(), lifted.end());
+  const json j = compare("scenarios/paper/fig4-online-e1.yaml", per_event, "per-event");
+  int events = 0;
+  for (const json& r : j["runs"]) {
+    if (r["planner"] != "ais") continue;
+    for (std::size_t i = 0; i < r["event_evaluations"].size(); ++i) {
+      ++events;
+      EXPECT_EQ(r["event_evaluations"][i].get<long>(), r["event_evaluation_budget"][i].get<long>())
+          << "seed " << r["seed"] << " event " << i;
+    }
+  }
+  EXPECT_GE(events, 12);
+
+  // Per run: the first event may use the whole pool and does; every later one gets the floor
+  // (clones + 1 = 51) and uses it, all of it beyond the pool.
+  std::vector<std::string> per_run = {"--planners", "dmia,ais", "--seeds", "1-4", "--equal-evaluations=per-run"};
+  per_run.insert(per_run.end(), lifted.begin(), lifted.end());
+  const json k = compare("scenarios/paper/fig4-online-e1.yaml", per_run, "per-run");
+  std::map<long, long> dmia_total;
+  for (const json& r : k["runs"]) {
+    if (r["planner"] == "dmia") dmia_total[r["seed"].get<long>()] = r["evaluations"].get<long>();
+  }
+  for (const json& r : k["runs"]) {
+    if (r["planner"] != "ais") continue;
+    const long pool = r["evaluation_pool"].get<long>();
+    EXPECT_EQ(pool, dmia_total.at(r["seed"].get<long>()));
+    const json& used = r["event_evaluations"];
+    ASSERT_GE(used.size(), 2u);
+    EXPECT_EQ(used[0].get<long>(), pool) << "seed " << r["seed"];
+    long later = 0;
+    for (std::size_t i = 1; i < used.size(); ++i) {
+      EXPECT_EQ(used[i].get<long>(), 51) << "seed " << r["seed"] << " event " << i;
+      EXPECT_EQ(r["event_pool_before"][i].get<long>(), 0);
+      later += used[i].get<long>();
+    }
+    EXPECT_EQ(r["pool_overdraft"].get<long>(), later) << "seed " << r["seed"];
+    EXPECT_EQ(r["evaluations"].get<long>(), pool + later) << "seed " << r["seed"];
+    EXPECT_EQ(r["floored_events"].get<long>(), static_cast<long>(used.size()) - 1) << "seed " << r["seed"];
+  }
+}
+
+}  // namespace
+}  // namespace dmiasim
