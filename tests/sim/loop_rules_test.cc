@@ -143,6 +143,9 @@ TEST(LoopRules, TheCellAheadOccupiedAfterAMidCellReplanIsADangerReplanAndABackUp
   EXPECT_DOUBLE_EQ(r.x_m[4], 1.5);
   EXPECT_EQ(r.sim->state().wait_steps, 0);  // it always moved
   EXPECT_EQ(r.sim->state().danger_signals, 2);
+  // Executed cells: (1, 1), whose centre it backs up to (no new entry: the same cell), then the
+  // detour (1, 2), (2, 2) ... (9, 2) and the goal (10, 1).
+  EXPECT_EQ(r.sim->state().cells_entered, 11);
   EXPECT_EQ(r.sim->state().outcome, Outcome::Reached);
 }
 

@@ -58,7 +58,7 @@ int fewest_turns(const Lattice& lat, Cell start, Cell goal, bool eight) {
 }
 
 PlanResult solve(const Lattice& lat, const CostModel& m, Cell s, Cell g) {
-  AStarPlanner planner;
+  static AStarPlanner planner;  // reused, as the simulation reuses its planner
   PlanRequest req;
   req.lattice = &lat;
   req.cost = &m;
@@ -132,38 +132,41 @@ TEST(AStarHeuristic, OnAnEmptyLatticeTheFewestTurnsAreZeroOnARayAndOneElsewhere)
   }
 }
 
-// Admissible and consistent: the optimum under fractional weights on cluttered lattices, from
-// several starts, with the start's first move free and turns charged at every change.
-TEST(AStarHeuristic, FractionalWeightsGiveTheOptimumFromEveryStart) {
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    Lattice lat(12, 10, 1.0);
+// Admissible and consistent: the optimum under fractional weights on many small cluttered
+// lattices, between random cells, where paths wind and states often head away from the goal (the
+// states whose turn term is easiest to get wrong).
+TEST(AStarHeuristic, FractionalWeightsGiveTheOptimumBetweenRandomCells) {
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     Rng rng(seed, "test.admissible");
-    for (int y = 0; y < 10; ++y) {
-      for (int x = 0; x < 12; ++x) {
-        if (rng.bernoulli(0.25)) lat.set_static({x, y}, true);
+    const int w = 6 + static_cast<int>(rng.uniform_int(0, 6)), h = 6 + static_cast<int>(rng.uniform_int(0, 6));
+    Lattice lat(w, h, 1.0);
+    const double fraction = 0.15 + 0.2 * rng.uniform();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (rng.bernoulli(fraction)) lat.set_static({x, y}, true);
       }
     }
-    const Cell g{11, 9};
+    const Cell s{static_cast<int>(rng.uniform_int(0, w - 1)), static_cast<int>(rng.uniform_int(0, h - 1))};
+    const Cell g{static_cast<int>(rng.uniform_int(0, w - 1)), static_cast<int>(rng.uniform_int(0, h - 1))};
     lat.set_static(g, false);
     CostModel m;
-    m.metric = Metric::Octile;
-    m.weights.distance = 1.0;
-    m.weights.turn = 2.7;
-    m.weights.clearance = 0.35;
-    for (int sx = 0; sx < 12; sx += 3) {
-      for (int sy = 0; sy < 10; sy += 3) {
-        const Cell s{sx, sy};
-        const auto ref = testing_reference::optimum(lat, m, s, g);
-        const PlanResult r = solve(lat, m, s, g);
-        if (!ref) {
-          EXPECT_FALSE(has_path(r.status));
-          continue;
-        }
-        ASSERT_TRUE(has_path(r.status)) << "seed " << seed;
-        EXPECT_NEAR(r.cost.total, *ref, 1e-9 * std::max(1.0, *ref)) << "seed " << seed << " start " << sx << "," << sy;
-      }
+    m.connectivity = seed % 3 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = seed % 5 < 2 ? Metric::Unit : Metric::Octile;  // fractional weights keep the turn term on
+    m.weights.distance = seed % 2 == 0 ? 0.001 : 1.0;
+    m.weights.turn = seed % 2 == 0 ? 1000.0 : 1.0 + 4.0 * rng.uniform();
+    m.weights.clearance = seed % 4 == 1 ? 0.35 : 0.0;
+    const auto ref = testing_reference::optimum(lat, m, s, g);
+    const PlanResult r = solve(lat, m, s, g);
+    if (!ref) {
+      EXPECT_FALSE(has_path(r.status)) << "seed " << seed;
+      continue;
     }
+    ASSERT_TRUE(has_path(r.status)) << "seed " << seed;
+    ++solved;
+    EXPECT_NEAR(r.cost.total, *ref, 1e-9 * std::max(1.0, *ref)) << "seed " << seed;
   }
+  EXPECT_GT(solved, 250);
 }
 
 }  // namespace
