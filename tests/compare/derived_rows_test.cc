@@ -126,6 +126,36 @@ TEST_F(CompareDerived, EveryRowIsItsRunsRecomputed) {
     }
     for (const auto& [name, count] : outcomes) EXPECT_EQ(row["outcomes"][name].get<long>(), count) << p << name;
 
+    // By phase (README: "first plans with a path / runs, replans with a path / replans, reached
+    // runs / runs"), from each run's per-event F and F/F*.
+    std::vector<double> first_f, replan_f, first_q, replan_q;
+    long replan_events = 0;
+    for (const json& r : list) {
+      for (std::size_t i = 0; i < r["event_f"].size(); ++i) {
+        const json& ef = r["event_f"][i];
+        const json& eq = r["event_ratios"][i];
+        if (i > 0) ++replan_events;
+        if (!ef.is_null()) (i == 0 ? first_f : replan_f).push_back(ef.get<double>());
+        if (!eq.is_null()) (i == 0 ? first_q : replan_q).push_back(eq.get<double>());
+      }
+    }
+    const json& ph = row["phases"];
+    EXPECT_EQ(ph["first"]["n"].get<std::size_t>(), first_f.size()) << p;
+    EXPECT_EQ(ph["first"]["of"].get<long>(), n) << p;
+    expect_close(ph["first"]["f"].get<double>(), rec::mean(first_f), p + "first f");
+    EXPECT_EQ(ph["first"]["ratio_events"].get<std::size_t>(), first_q.size()) << p;
+    EXPECT_EQ(ph["replans"]["n"].get<std::size_t>(), replan_f.size()) << p;
+    EXPECT_EQ(ph["replans"]["of"].get<long>(), replan_events) << p;
+    if (!replan_f.empty()) expect_close(ph["replans"]["f"].get<double>(), rec::mean(replan_f), p + "replan f");
+    EXPECT_EQ(ph["replans"]["ratio_events"].get<std::size_t>(), replan_q.size()) << p;
+    if (!replan_q.empty()) {
+      expect_close(num(ph["replans"]["ratio_mean"]), rec::mean(replan_q), p + "replan ratio mean");
+      expect_close(num(ph["replans"]["ratio_median"]), rec::median(replan_q), p + "replan ratio median");
+    }
+    EXPECT_EQ(ph["executed"]["n"].get<long>(), reached) << p;
+    EXPECT_EQ(ph["executed"]["of"].get<long>(), n) << p;
+    expect_close(ph["executed"]["f"].get<double>(), rec::mean(f), p + "executed f");
+
     // compare.csv: the same row, number for number.
     const auto at = std::find_if(csv.begin(), csv.end(), [&](const auto& c) { return c.at("planner") == planner; });
     ASSERT_NE(at, csv.end()) << p;
@@ -187,6 +217,31 @@ TEST_F(CompareDerived, AisWithItsStoppingRulesLiftedSpendsExactlyItsBudget) {
     EXPECT_EQ(r["evaluations"].get<long>(), pool + later) << "seed " << r["seed"];
     EXPECT_EQ(r["floored_events"].get<long>(), static_cast<long>(used.size()) - 1) << "seed " << r["seed"];
   }
+}
+
+// --equal-time (README, "Equal budgets"): "event i gets DMIA-PP's wall time at event i (beyond:
+// its median)", never less than the floor of 1 ms, and a raised budget is flagged floored.
+TEST_F(CompareDerived, EqualTimeBudgetsAreDmiasWallTimesWithTheFloor) {
+  const json j = compare("scenarios/paper/fig4-online-e1.yaml", {"--planners", "dmia,ais", "--seeds", "1-4", "--equal-time"},
+                         "time");
+  EXPECT_EQ(j["settings"]["time_floor_ms"].get<double>(), 1.0);
+  std::map<long, std::vector<double>> dmia_walls;
+  for (const json& r : j["runs"]) {
+    if (r["planner"] == "dmia") dmia_walls[r["seed"].get<long>()] = r["event_wall_ms"].get<std::vector<double>>();
+  }
+  int events = 0;
+  for (const json& r : j["runs"]) {
+    if (r["planner"] != "ais") continue;
+    const std::vector<double>& w = dmia_walls.at(r["seed"].get<long>());
+    ASSERT_FALSE(w.empty());
+    for (std::size_t i = 0; i < r["event_budget_ms"].size(); ++i) {
+      ++events;
+      const double want = i < w.size() ? w[i] : rec::median(w);
+      EXPECT_EQ(r["event_budget_ms"][i].get<double>(), std::max(want, 1.0)) << "seed " << r["seed"] << " event " << i;
+      EXPECT_EQ(r["event_budget_floored"][i].get<bool>(), want < 1.0) << "seed " << r["seed"] << " event " << i;
+    }
+  }
+  EXPECT_GE(events, 12);
 }
 
 }  // namespace

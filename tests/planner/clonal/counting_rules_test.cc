@@ -135,5 +135,27 @@ TEST(ClonalCounting, NothingFeasibleRunsOneReachabilityCheckAndAtMostOneExactFal
   }
 }
 
+// Result (README): "best_f_per_generation = best affinity after each generation (never rises
+// within a solve)", one entry per generation, and `generations` = `iterations` over all runs.
+TEST(ClonalCounting, TheBestAffinityNeverRisesAndHasOneEntryPerGeneration) {
+  int solves = 0;
+  for (const Problem& p : testing_maps::replan_problems(4)) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      DmiaPlanner dmia(DmiaParams{}, seed);
+      AisPlanner ais(AisParams{}, seed);
+      const PlanRequest req = testing_maps::request_for(p);
+      for (const PlanResult& r : {dmia.solve(req), ais.solve(req)}) {
+        ++solves;
+        EXPECT_EQ(r.best_f_per_generation.size(), static_cast<std::size_t>(r.generations)) << p.name;
+        EXPECT_EQ(r.iterations, r.generations) << p.name;
+        for (std::size_t k = 1; k < r.best_f_per_generation.size(); ++k) {
+          EXPECT_LE(r.best_f_per_generation[k], r.best_f_per_generation[k - 1]) << p.name << " generation " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(solves, 50);
+}
+
 }  // namespace
 }  // namespace dmiasim
