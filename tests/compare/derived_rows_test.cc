@@ -219,6 +219,104 @@ TEST_F(CompareDerived, AisWithItsStoppingRulesLiftedSpendsExactlyItsBudget) {
   }
 }
 
+// Paired statistics (README, "paired statistics"): d = F(a) - F(b) per seed; the paired t over
+// the seeds both reached; the Wilcoxon W+ and W- over every seed, a run that did not reach the goal
+// ranked worse than every reached one (two unreached: a zero, dropped), tied |d| mid-ranked. And
+// compare-phases.csv / compare-pairs.csv carry the JSON's numbers.
+TEST_F(CompareDerived, PairsAndTheirCsvFilesAreTheRunsRecomputed) {
+  const json j = compare("scenarios/paper/fig4-online-e1.yaml",
+                         {"--planners", "dmia,ais,astar", "--seeds", "1-6", "--set", "max_steps=47"}, "pairs");
+  std::map<std::string, std::map<long, json>> runs;
+  for (const json& r : j["runs"]) runs[r["planner"].get<std::string>()][r["seed"].get<long>()] = r;
+  const auto pairs_csv = rec::read_csv(dir_ / "pairs" / "compare-pairs.csv");
+  ASSERT_EQ(j["pairs"].size(), 3u);
+  ASSERT_EQ(pairs_csv.size(), 3u);
+  int mixed = 0;
+  for (const json& pr : j["pairs"]) {
+    const std::string a = pr["a"], b = pr["b"], what = a + " - " + b + ": ";
+    std::vector<double> both, signed_d;  // signed_d: +-inf for one unreached side
+    long only_a = 0, only_b = 0, neither = 0;
+    for (const auto& [seed, ra] : runs.at(a)) {
+      const json& rb = runs.at(b).at(seed);
+      const bool ka = ra["outcome"] == "reached", kb = rb["outcome"] == "reached";
+      if (ka && kb) {
+        both.push_back(ra["f"].get<double>() - rb["f"].get<double>());
+        signed_d.push_back(both.back());
+      } else if (ka) {
+        ++only_a;
+        signed_d.push_back(-INFINITY);
+      } else if (kb) {
+        ++only_b;
+        signed_d.push_back(INFINITY);
+      } else {
+        ++neither;
+        signed_d.push_back(0.0);
+      }
+    }
+    mixed += only_a + only_b + neither > 0 ? 1 : 0;
+    EXPECT_EQ(pr["both_reached"].get<long>(), static_cast<long>(both.size())) << what;
+    EXPECT_EQ(pr["only_a_reached"].get<long>(), only_a) << what;
+    EXPECT_EQ(pr["only_b_reached"].get<long>(), only_b) << what;
+    EXPECT_EQ(pr["neither_reached"].get<long>(), neither) << what;
+    const json& t = pr["paired_t"];
+    EXPECT_EQ(t["n"].get<std::size_t>(), both.size()) << what;
+    if (both.size() >= 2) {
+      const double m = rec::mean(both);
+      expect_close(t["mean_diff"].get<double>(), m, what + "mean d");
+      expect_close(t["df"].get<double>(), static_cast<double>(both.size() - 1), what + "df");
+      const double half = rec::ci95_half_width(both);
+      expect_close(t["ci95"][0].get<double>(), m - half, what + "ci low");
+      expect_close(t["ci95"][1].get<double>(), m + half, what + "ci high");
+    }
+    // Wilcoxon: zeros dropped, |d| ranked with mid-ranks (every infinite |d| ties with the others).
+    std::vector<double> nz;
+    for (double d : signed_d) {
+      if (d != 0.0) nz.push_back(d);
+    }
+    double w_plus = 0.0, w_minus = 0.0;
+    for (double d : nz) {
+      double below = 0.0, equal = 0.0;
+      for (double e : nz) {
+        below += std::abs(e) < std::abs(d) ? 1.0 : 0.0;
+        equal += std::abs(e) == std::abs(d) ? 1.0 : 0.0;
+      }
+      const double rank = below + (equal + 1.0) / 2.0;
+      (d > 0 ? w_plus : w_minus) += rank;
+    }
+    const json& w = pr["wilcoxon"];
+    EXPECT_EQ(w["n_ranked"].get<std::size_t>(), nz.size()) << what;
+    EXPECT_EQ(w["zeros"].get<std::size_t>(), signed_d.size() - nz.size()) << what;
+    expect_close(w["w_plus"].get<double>(), w_plus, what + "W+");
+    expect_close(w["w_minus"].get<double>(), w_minus, what + "W-");
+    // compare-pairs.csv: the same pair.
+    const auto row = std::find_if(pairs_csv.begin(), pairs_csv.end(),
+                                  [&](const auto& c) { return c.at("a") == a && c.at("b") == b; });
+    ASSERT_NE(row, pairs_csv.end()) << what;
+    EXPECT_EQ(std::stol(row->at("both_reached")), static_cast<long>(both.size())) << what;
+    EXPECT_EQ(std::stod(row->at("w_plus")), w["w_plus"].get<double>()) << what;
+    EXPECT_EQ(std::stod(row->at("w_minus")), w["w_minus"].get<double>()) << what;
+    EXPECT_EQ(std::stod(row->at("p_wilcoxon")), w["p_two_sided"].get<double>()) << what;
+    if (both.size() >= 2) {
+      EXPECT_EQ(std::stod(row->at("mean_diff")), t["mean_diff"].get<double>()) << what;
+    }
+  }
+  EXPECT_GE(mixed, 1) << "no pair had an unreached run: the ranking rule was not exercised";
+
+  // compare-phases.csv: each planner's three phases as in compare.json.
+  const auto phases_csv = rec::read_csv(dir_ / "pairs" / "compare-phases.csv");
+  int checked = 0;
+  for (const auto& c : phases_csv) {
+    const json& ph = j["rows"][c.at("planner")]["phases"][c.at("phase")];
+    EXPECT_EQ(std::stol(c.at("n")), ph["n"].get<long>()) << c.at("planner") << " " << c.at("phase");
+    EXPECT_EQ(std::stol(c.at("of")), ph["of"].get<long>()) << c.at("planner") << " " << c.at("phase");
+    if (!ph["f"].is_null()) {
+      EXPECT_EQ(std::stod(c.at("f")), ph["f"].get<double>()) << c.at("planner") << " " << c.at("phase");
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+}
+
 // --equal-time (README, "Equal budgets"): "event i gets DMIA-PP's wall time at event i (beyond:
 // its median)", never less than the floor of 1 ms, and a raised budget is flagged floored.
 TEST_F(CompareDerived, EqualTimeBudgetsAreDmiasWallTimesWithTheFloor) {

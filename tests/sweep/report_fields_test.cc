@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -43,17 +44,17 @@ class ReportFields : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(ReportFields, CsvAndMarkdownAreTheResultsRecomputed) {
-  const std::string scenario = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml";
-  const sp::Result s = sp::run({"sweep", scenario, "--set", "planner.algorithm=dmia,astar", "--seeds", "1-5", "--jobs",
-                                "1", "-q", "--out", (dir_ / "s").string()},
-                               dir_);
+// Sweeps `scenario` over `planners` and seeds 1-5 into DIR/NAME, reports it, and checks both files.
+void check_report(const fs::path& dir, const std::string& scenario, const std::string& planners, const std::string& name) {
+  const sp::Result s = sp::run({"sweep", scenario, "--set", "planner.algorithm=" + planners, "--seeds", "1-5", "--jobs",
+                                "1", "-q", "--out", (dir / name).string()},
+                               dir);
   ASSERT_EQ(s.code, 0) << s.err;
-  const sp::Result r = sp::run({"report", (dir_ / "s").string()}, dir_);
+  const sp::Result r = sp::run({"report", (dir / name).string()}, dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::vector<json> lines = rec::read_jsonl(dir_ / "s" / "results.jsonl");
+  const std::vector<json> lines = rec::read_jsonl(dir / name / "results.jsonl");
   ASSERT_EQ(lines.size(), 10u);
-  const auto csv = rec::read_csv(dir_ / "s" / "report.csv");
+  const auto csv = rec::read_csv(dir / name / "report.csv");
   ASSERT_EQ(csv.size(), lines.size());
 
   std::map<std::string, std::vector<json>> by_planner;
@@ -85,7 +86,7 @@ TEST_F(ReportFields, CsvAndMarkdownAreTheResultsRecomputed) {
   }
 
   // report.md: one row per planner, the columns in the README's order.
-  const std::string md = sp::read_all((dir_ / "s" / "report.md").string());
+  const std::string md = sp::read_all((dir / name / "report.md").string());
   std::map<std::string, std::vector<std::string>> md_rows;
   std::size_t at = 0;
   while ((at = md.find("\n| ", at)) != std::string::npos) {
@@ -129,14 +130,37 @@ TEST_F(ReportFields, CsvAndMarkdownAreTheResultsRecomputed) {
     std::snprintf(success, sizeof success, "%.2f [%.2f, %.2f]", static_cast<double>(reached) / static_cast<double>(n),
                   std::max(0.0, lo), std::min(1.0, hi));
     EXPECT_EQ(row[2], success) << planner;
-    auto two = [](const std::vector<double>& v) { return fmt("%.2f ± %.2f", rec::mean(v), rec::ci95_half_width(v)); };
+    // README: a mean with its 95% half-width; "(n=1)" without one; a dash over no run.
+    auto cell = [](const char* format, const std::vector<double>& v) {
+      if (v.empty()) return std::string("—");
+      if (v.size() == 1) return fmt(format, v[0], 0.0).substr(0, fmt(format, v[0], 0.0).find(" ±")) + " (n=1)";
+      return fmt(format, rec::mean(v), rec::ci95_half_width(v));
+    };
+    auto two = [&](const std::vector<double>& v) { return cell("%.2f ± %.2f", v); };
     const std::vector<std::pair<int, std::string>> want = {
         {3, two(f)},       {4, two(dist)},    {5, two(turns)},  {6, two(clear)},  {7, two(replans)},
         {8, two(danger)},  {9, two(coll)},    {10, two(coll_r)}, {11, two(coll_o)}, {12, two(waits)},
-        {13, fmt("%.3f ± %.3f", rec::mean(ms), rec::ci95_half_width(ms))},
-        {14, two(fb)},     {15, two(inf)},    {16, fmt("%.0f ± %.0f", rec::mean(ev), rec::ci95_half_width(ev))}};
+        {13, cell("%.3f ± %.3f", ms)},
+        {14, two(fb)},     {15, two(inf)},    {16, cell("%.0f ± %.0f", ev)}};
     for (const auto& [col, text] : want) EXPECT_EQ(row[static_cast<std::size_t>(col)], text) << planner << " column " << col;
   }
+}
+
+TEST_F(ReportFields, CsvAndMarkdownAreTheResultsRecomputed) {
+  check_report(dir_, std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml", "dmia,astar", "s");
+}
+
+// At 60 steps DMIA-PP reaches the goal in some seeds and A* (69 steps) in none: F and the path
+// terms are over the reached runs only (a dash over none), success and the rest over all runs.
+TEST_F(ReportFields, PathColumnsAreOverTheReachedRunsOnly) {
+  std::string text = sp::read_all(std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/movers-replan.yaml");
+  const std::size_t at = text.find("max_steps: 400");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "max_steps: 60");
+  std::ofstream(dir_ / "short.yaml") << text;
+  check_report(dir_, (dir_ / "short.yaml").string(), "dmia,astar", "short");
+  const std::string md = sp::read_all((dir_ / "short" / "report.md").string());
+  EXPECT_NE(md.find("| astar | 5 | 0.00 [0.00, 0.43] | — |"), std::string::npos) << md;
 }
 
 }  // namespace
