@@ -94,7 +94,8 @@ CompareResult compare(const py::object& scenario, const py::object& planners, co
   std::string dir;
   if (!out.is_none()) {
     // As the CLI: the output folder is checked before the runs, and again when it is written.
-    (void)load_scenario_file(o.scenario, o.sets);  // a bad scenario or override is said first, as the CLI does
+    // A bad scenario or override is said first, as the CLI does.
+    (void)load_scenario_file_with_planners(o.scenario, o.sets);
     dir = checked_output_dir(py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>(), force,
                              "compare.json");
   }

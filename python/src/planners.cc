@@ -95,8 +95,25 @@ PlannerFactory python_factory(const py::object& obj, const std::string& name, co
     bad_type(arg, "a planner is a name or an object with a solve(request) method", obj);
   }
   auto held = std::make_shared<GilObject>(obj);
-  return [held, name](const PlannerSpec&, std::uint64_t seed) -> std::unique_ptr<Planner> {
+  return [held, name](const PlannerSpec& spec, std::uint64_t seed) -> std::unique_ptr<Planner> {
     py::gil_scoped_acquire gil;
+    // The planner's own scenario section (planner.<name>), as a dict, before reset(seed).
+    if (const auto sec = spec.sections.find(name); sec != spec.sections.end()) {
+      const SourceLoc& at = sec->second.loc;
+      const std::string where = at.file + ":" + std::to_string(at.line) + ":" + std::to_string(at.col);
+      if (!py::hasattr(held->obj, "configure")) {
+        throw PlannerError("planner '" + name + "': the scenario gives it a section planner." + name + " (" + where +
+                           ") but the planner has no configure(section) method to take it");
+      }
+      try {
+        held->obj.attr("configure")(py::module_::import("json").attr("loads")(sec->second.json));
+      } catch (py::error_already_set& e) {
+        const std::string text = python_error_text(e);
+        keep_planner_exception(e);
+        throw PlannerError("planner '" + name + "': configure(planner." + name + " from " + where +
+                           ") raised: " + text);
+      }
+    }
     try {
       if (py::hasattr(held->obj, "reset")) held->obj.attr("reset")(seed);
     } catch (py::error_already_set& e) {

@@ -54,7 +54,7 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
     // The output folder is checked, made and written to before hours of runs: a destination
     // that is refused (an existing file or folder) is bad input, one that cannot be created or
     // written is an I/O error; either way no run starts.
-    const std::string name = load_scenario_file(co.scenario, co.sets).name;
+    const std::string name = load_scenario_file_with_planners(co.scenario, co.sets).name;
     const std::string wanted = o.out_dir.empty() ? default_compare_dir(name) : o.out_dir;
     try {
       (void)checked_output_dir(wanted, o.force, "compare.json");

@@ -21,22 +21,78 @@ namespace dmiasim {
 
 namespace {
 
-const std::vector<std::string>& builtin_names() {
-  static const std::vector<std::string> names = {"dmia", "dmia-repair", "ais", "astar", "dstar-lite"};
-  return names;
+Termination clonal_termination(const ClonalParams& c) {
+  Termination t;
+  if (c.budget_ms > 0.0) t.budget_ms = c.budget_ms;
+  t.max_iterations = c.max_generations;
+  return t;
 }
 
-bool is_builtin(const std::string& name) {
-  const auto& b = builtin_names();
-  return std::find(b.begin(), b.end(), name) != b.end();
+/// The built-in planners, in the order the CLI lists them: one entry each, the only place in
+/// dmiasim outside a planner's own folder that names it.
+const std::vector<PlannerInfo>& builtin_entries() {
+  static const std::vector<PlannerInfo> entries = [] {
+    std::vector<PlannerInfo> e;
+#ifdef DMIASIM_HAVE_CLONAL
+    e.push_back({.name = "dmia",
+                 .reads = {"planner.dmia"},
+                 .ignores = {"planner.dmia.splice_radius"},  // the hybrid's alone
+                 .termination = [](const PlannerSpec& s) { return clonal_termination(s.dmia); },
+                 .make = [](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
+                   return std::make_unique<DmiaPlanner>(s.dmia, seed);
+                 }});
+    // The hybrid reads planner.dmia (R, population, ...) with its own operator, widening, fallback.
+    e.push_back({.name = "dmia-repair",
+                 .reads = {"planner.dmia"},
+                 .note = "dmia-repair is a hybrid, not the paper's DMIA-PP: its first plan is one exact A* search, "
+                         "its danger mutation joins the cut points by an exact local A* repair, each replan then "
+                         "splices the best detour through danger areas of 2R, 4R, ... up to splice_radius (auto: a "
+                         "quarter of the lattice, at least max_radius) by one local A* each, and it may fall back to "
+                         "a global search",
+                 .termination = [](const PlannerSpec& s) { return clonal_termination(s.dmia); },
+                 .make = [](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
+                   return std::make_unique<DmiaRepairPlanner>(s.dmia, seed);
+                 }});
+    // AIS-PP's R is DMIA-PP's (planner.dmia.danger_radius): the same operator, the same reach.
+    e.push_back({.name = "ais",
+                 .reads = {"planner.ais", "planner.dmia.danger_radius", "planner.dmia.max_radius"},
+                 .termination = [](const PlannerSpec& s) { return clonal_termination(s.ais); },
+                 .make = [](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
+                   return std::make_unique<AisPlanner>(s.ais, seed, s.dmia.danger_radius, s.dmia.max_radius);
+                 }});
+#endif
+    e.push_back({.name = "astar",
+                 .reads_danger_radius = false,
+                 .make = [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> {
+                   return std::make_unique<AStarPlanner>();
+                 }});
+#ifdef DMIASIM_HAVE_DSTAR
+    e.push_back({.name = "dstar-lite",
+                 .reads_danger_radius = false,
+                 .make = [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> {
+                   return std::make_unique<DStarLitePlanner>();
+                 }});
+#endif
+    return e;
+  }();
+  return entries;
 }
+
+const PlannerInfo* find_builtin(const std::string& name) {
+  for (const PlannerInfo& e : builtin_entries()) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+bool is_builtin(const std::string& name) { return find_builtin(name) != nullptr; }
 
 /// The run-time registry. Never destroyed: a factory may hold objects of an embedding runtime
 /// (a Python planner) that must not be released after that runtime has shut down; the Python
 /// module unregisters its planners at interpreter exit.
 struct Registry {
   std::mutex mutex;
-  std::vector<std::pair<std::string, std::shared_ptr<const PlannerFactory>>> entries;
+  std::vector<std::shared_ptr<const PlannerInfo>> entries;
 };
 
 Registry& registry() {
@@ -44,13 +100,18 @@ Registry& registry() {
   return *r;
 }
 
-std::shared_ptr<const PlannerFactory> find_factory(const std::string& name) {
+std::shared_ptr<const PlannerInfo> find_registered(const std::string& name) {
   Registry& r = registry();
   const std::lock_guard<std::mutex> lock(r.mutex);
-  for (const auto& [n, f] : r.entries) {
-    if (n == name) return f;
+  for (const auto& e : r.entries) {
+    if (e->name == name) return e;
   }
   return nullptr;
+}
+
+/// `key` is `section` or lies under it (a dotted key or an indexed one).
+bool under(const std::string& key, const std::string& section) {
+  return key == section || key.rfind(section + ".", 0) == 0 || key.rfind(section + "[", 0) == 0;
 }
 
 /// Scores a registered planner's answer as a built-in one is scored, and refuses to drive an
@@ -62,6 +123,9 @@ class CheckedPlanner final : public Planner {
   void reset() override { inner_->reset(); }
 
   PlanResult solve(const PlanRequest& request) override {
+    // The contract's answers come from here, as a built-in planner's do: bad ends and start ==
+    // goal never reach the registered planner.
+    if (auto trivial = answer_trivial_request(request)) return *std::move(trivial);
     PlanResult r = inner_->solve(request);
     if (!has_path(r.status) && r.status != PlanStatus::Infeasible) {
       r.cost = {};
@@ -87,45 +151,54 @@ bool valid_name(const std::string& name) {
   });
 }
 
-/// Takes the `planner.algorithm` overrides out when the last one names a registered planner.
-std::optional<std::string> take_registered_algorithm(Overrides& overrides) {
-  std::optional<std::string> last;
-  for (const auto& [k, v] : overrides) {
-    if (k == "planner.algorithm") last = v;
-  }
-  if (!last || !is_registered_planner(*last)) return std::nullopt;
-  std::erase_if(overrides, [](const auto& kv) { return kv.first == "planner.algorithm"; });
-  return last;
-}
-
 }  // namespace
 
 std::vector<std::string> planner_names() {
-  std::vector<std::string> names = builtin_names();
+  std::vector<std::string> names;
+  for (const PlannerInfo& e : builtin_entries()) names.push_back(e.name);
   Registry& r = registry();
   const std::lock_guard<std::mutex> lock(r.mutex);
-  for (const auto& e : r.entries) names.push_back(e.first);
+  for (const auto& e : r.entries) names.push_back(e->name);
   return names;
 }
 
+std::optional<PlannerInfo> planner_info(const std::string& name) {
+  if (const PlannerInfo* b = find_builtin(name)) return *b;
+  if (const auto e = find_registered(name)) return *e;
+  return std::nullopt;
+}
+
+bool planner_reads_key(const std::string& algorithm, const std::string& key) {
+  if (!under(key, "planner") || under(key, "planner.algorithm")) return true;
+  const std::optional<PlannerInfo> info = planner_info(algorithm);
+  if (!info) return false;
+  const auto in = [&](const std::vector<std::string>& sections) {
+    return std::any_of(sections.begin(), sections.end(), [&](const std::string& s) { return under(key, s); });
+  };
+  return in(info->reads) && !in(info->ignores);
+}
+
+Termination planner_termination(const std::string& algorithm, const PlannerSpec& spec) {
+  if (const PlannerInfo* b = find_builtin(algorithm); b != nullptr && b->termination) return b->termination(spec);
+  if (const auto e = find_registered(algorithm); e != nullptr && e->termination) return e->termination(spec);
+  return Termination{};
+}
+
+bool planner_reads_danger_radius(const std::string& name) {
+  const std::optional<PlannerInfo> info = planner_info(name);
+  return !info || info->reads_danger_radius;
+}
+
+std::string planner_note(const std::string& name) {
+  const std::optional<PlannerInfo> info = planner_info(name);
+  return info ? info->note : std::string();
+}
+
 std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerSpec& spec, std::uint64_t seed) {
-  if (name == "astar") return std::make_unique<AStarPlanner>();
-#ifdef DMIASIM_HAVE_DSTAR
-  if (name == "dstar-lite") return std::make_unique<DStarLitePlanner>();
-#endif
-#ifdef DMIASIM_HAVE_CLONAL
-  if (name == "dmia") return std::make_unique<DmiaPlanner>(spec.dmia, seed);
-  // The hybrid reads planner.dmia (R, population, ...) with its own operator, widening, fallback.
-  if (name == "dmia-repair") return std::make_unique<DmiaRepairPlanner>(spec.dmia, seed);
-  // AIS-PP's R is DMIA-PP's (planner.dmia.danger_radius): the same operator, the same reach.
-  if (name == "ais") {
-    return std::make_unique<AisPlanner>(spec.ais, seed, spec.dmia.danger_radius, spec.dmia.max_radius);
-  }
-#endif
-  if (is_builtin(name)) return nullptr;  // a built-in planner left out of this build
+  if (const PlannerInfo* b = find_builtin(name)) return b->make(spec, seed);
   // Called outside the lock: a factory may take its time (or take an embedding runtime's lock).
-  if (const auto factory = find_factory(name)) {
-    std::unique_ptr<Planner> inner = (*factory)(spec, seed);
+  if (const auto e = find_registered(name)) {
+    std::unique_ptr<Planner> inner = e->make(spec, seed);
     if (!inner) return nullptr;
     return std::make_unique<CheckedPlanner>(name, std::move(inner));
   }
@@ -133,33 +206,42 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerSpec
 }
 
 void register_planner(const std::string& name, PlannerFactory factory) {
+  PlannerInfo info;
+  info.name = name;
+  info.make = std::move(factory);
+  register_planner(std::move(info));
+}
+
+void register_planner(PlannerInfo info) {
+  const std::string& name = info.name;
   if (!valid_name(name)) {
     throw std::invalid_argument("planner name '" + name + "': use letters, digits, '-', '_' and '.' only");
   }
   if (is_builtin(name)) throw std::invalid_argument("planner name '" + name + "' is a built-in planner's");
-  if (!factory) throw std::invalid_argument("planner '" + name + "': the factory is empty");
-  auto f = std::make_shared<const PlannerFactory>(std::move(factory));
+  if (!info.make) throw std::invalid_argument("planner '" + name + "': the factory is empty");
+  if (info.reads.empty()) info.reads.push_back("planner." + name);
+  auto entry = std::make_shared<const PlannerInfo>(std::move(info));
   Registry& r = registry();
-  std::shared_ptr<const PlannerFactory> old;  // released outside the lock
+  std::shared_ptr<const PlannerInfo> old;  // released outside the lock
   {
     const std::lock_guard<std::mutex> lock(r.mutex);
     for (auto& e : r.entries) {
-      if (e.first == name) {
-        old = std::exchange(e.second, f);
+      if (e->name == entry->name) {
+        old = std::exchange(e, entry);
         return;
       }
     }
-    r.entries.emplace_back(name, std::move(f));
+    r.entries.push_back(std::move(entry));
   }
 }
 
 bool unregister_planner(const std::string& name) {
   Registry& r = registry();
-  std::shared_ptr<const PlannerFactory> old;  // released outside the lock
+  std::shared_ptr<const PlannerInfo> old;  // released outside the lock
   const std::lock_guard<std::mutex> lock(r.mutex);
   for (auto it = r.entries.begin(); it != r.entries.end(); ++it) {
-    if (it->first == name) {
-      old = std::move(it->second);
+    if ((*it)->name == name) {
+      old = std::move(*it);
       r.entries.erase(it);
       return true;
     }
@@ -167,23 +249,28 @@ bool unregister_planner(const std::string& name) {
   return false;
 }
 
-bool is_registered_planner(const std::string& name) { return find_factory(name) != nullptr; }
+bool is_registered_planner(const std::string& name) { return find_registered(name) != nullptr; }
+
+namespace {
+
+/// The registered names: the loader lets them stand in `planner.algorithm` and keeps their sections.
+std::vector<std::string> registered_names() {
+  std::vector<std::string> names;
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  for (const auto& e : r.entries) names.push_back(e->name);
+  return names;
+}
+
+}  // namespace
 
 ScenarioSpec load_scenario_file_with_planners(const std::string& path, const Overrides& overrides) {
-  Overrides ov = overrides;
-  const std::optional<std::string> name = take_registered_algorithm(ov);
-  ScenarioSpec spec = load_scenario_file(path, ov);
-  if (name) spec.planner.algorithm = *name;
-  return spec;
+  return load_scenario_file(path, overrides, registered_names());
 }
 
 ScenarioSpec load_scenario_text_with_planners(std::string_view yaml, const std::string& file_name,
                                               const std::string& base_dir, const Overrides& overrides) {
-  Overrides ov = overrides;
-  const std::optional<std::string> name = take_registered_algorithm(ov);
-  ScenarioSpec spec = load_scenario_text(yaml, file_name, base_dir, ov);
-  if (name) spec.planner.algorithm = *name;
-  return spec;
+  return load_scenario_text(yaml, file_name, base_dir, overrides, registered_names());
 }
 
 }  // namespace dmiasim

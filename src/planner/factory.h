@@ -17,6 +17,32 @@
 
 namespace dmiasim {
 
+/// Makes one instance of a planner for one run (a simulation owns it). Called with the
+/// scenario's planner section and the run's seed, from whichever thread starts the run.
+using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlannerSpec& spec, std::uint64_t seed)>;
+
+/// What a planner states about itself, once: the registry's entry. The loop, the sweep grid,
+/// the study tables, the CLI and the Python module read these instead of testing names.
+struct PlannerInfo {
+  std::string name;  ///< as the scenario (`planner.algorithm`), the CLI and the tables spell it
+  /// The scenario keys (as --set spells them) that can change this planner's runs: a key under
+  /// `planner.` changes a run only when it is or lies under one of `reads` and under none of
+  /// `ignores` (`planner.algorithm` changes every run). A registered planner reads
+  /// `planner.<name>`, its own section, which reaches it raw in PlannerSpec::sections.
+  std::vector<std::string> reads;
+  std::vector<std::string> ignores;
+  /// Whether the planner reads PlanRequest::danger.radius (R, planner.dmia.danger_radius); the
+  /// loop leaves it 0 in the requests of a planner that does not.
+  bool reads_danger_radius = true;
+  /// The note every experiment table prints under a planner that is not the paper's algorithm
+  /// under its own name (a hybrid); empty when none is needed.
+  std::string note;
+  /// The caps the loop puts on each request from the scenario's planner section; null: none but
+  /// the interrupt.
+  std::function<Termination(const PlannerSpec&)> termination;
+  PlannerFactory make;
+};
+
 /// The planner names, in the order the CLI lists them: the built-in ones, then the registered
 /// ones in registration order. A copy: the registry may change while the caller holds it.
 std::vector<std::string> planner_names();
@@ -26,9 +52,23 @@ std::vector<std::string> planner_names();
 /// A registered planner comes wrapped in a checking adapter (see register_planner).
 std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerSpec& spec, std::uint64_t seed);
 
-/// Makes one instance of a registered planner for one run (a simulation owns it). Called with
-/// the scenario's planner section and the run's seed, from whichever thread starts the run.
-using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlannerSpec& spec, std::uint64_t seed)>;
+/// The entry of a built-in or registered planner (a copy); nullopt for an unknown name.
+std::optional<PlannerInfo> planner_info(const std::string& name);
+
+/// Whether the scenario key `key` (as --set spells it) can change a run of `algorithm` (see
+/// PlannerInfo::reads). Keys outside `planner.` change every run; for an unknown name only
+/// `planner.algorithm` does.
+bool planner_reads_key(const std::string& algorithm, const std::string& key);
+
+/// The caps the loop puts on the requests of `algorithm`'s runs (see PlannerInfo::termination).
+Termination planner_termination(const std::string& algorithm, const PlannerSpec& spec);
+
+/// Whether the loop passes R in the requests of the planner named `name`; true for a name the
+/// registry does not know (an unregistered planner object handed to a simulation directly).
+bool planner_reads_danger_radius(const std::string& name);
+
+/// The table note of `name` (PlannerInfo::note); empty when none is needed or the name is unknown.
+std::string planner_note(const std::string& name);
 
 /// A registered planner that cannot answer at all (its code threw, e.g. a Python exception)
 /// throws this from solve(); Simulation::run() ends the run with outcome `planner_error` and
@@ -42,12 +82,18 @@ class PlannerError : public std::runtime_error {
 /// (`--planner`, `--planners`). A name registered again is replaced. Throws std::invalid_argument
 /// for a built-in name, or a name that is empty or holds anything but letters, digits, '-', '_'
 /// and '.' (names travel in comma-separated lists and in folder names).
-/// Every instance is wrapped so that it is scored like a built-in planner and cannot claim more
+/// Every instance is wrapped so that it keeps the contract of a built-in planner (a request with a
+/// start outside the lattice, a goal outside or occupied, or start == goal gets the shared answer
+/// of answer_trivial_request() without reaching it), is scored like one and cannot claim more
 /// than it delivers: the cost is recomputed with evaluate() on the request's lattice, and a path
 /// that is not a valid path from the start to the goal (check_path) gets status Infeasible (shown,
 /// never driven), as a randomised built-in planner's best infeasible antibody does.
 /// Thread-safe; planners made before a replacement keep working.
 void register_planner(const std::string& name, PlannerFactory factory);
+
+/// The same with the whole entry (a plugin that states which keys it reads, its caps, its note).
+/// An empty `reads` becomes {"planner.<name>"}.
+void register_planner(PlannerInfo info);
 
 /// Removes a registered name; false when it was not registered. Built-in names are never removed.
 bool unregister_planner(const std::string& name);
@@ -55,11 +101,9 @@ bool unregister_planner(const std::string& name);
 /// True for a name that register_planner() added (and not a built-in one).
 bool is_registered_planner(const std::string& name);
 
-/// load_scenario_file() / load_scenario_text() for callers that let `planner.algorithm` name a
-/// registered planner. The scenario loader knows only the built-in names, so when the last
-/// `planner.algorithm` override names a registered planner, every `planner.algorithm` override is
-/// taken out before loading and the name is set on the loaded spec. A scenario file must still
-/// name a built-in planner in its own `planner.algorithm`.
+/// load_scenario_file() / load_scenario_text() for callers that let `planner.algorithm` (in the
+/// file or in an override) name a registered planner, and let a registered planner have its own
+/// section `planner.<name>` (kept raw in PlannerSpec::sections and handed to its factory).
 ScenarioSpec load_scenario_file_with_planners(const std::string& path, const Overrides& overrides);
 ScenarioSpec load_scenario_text_with_planners(std::string_view yaml, const std::string& file_name,
                                               const std::string& base_dir, const Overrides& overrides);

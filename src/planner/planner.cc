@@ -1,6 +1,7 @@
 #include "planner/planner.h"
 
 #include "core/interrupt.h"
+#include "lattice/lattice.h"
 
 namespace dmiasim {
 
@@ -18,5 +19,26 @@ std::string_view to_string(PlanStatus s) {
 }
 
 bool Termination::interrupted() const { return interrupt_requested(); }
+
+std::optional<PlanResult> answer_trivial_request(const PlanRequest& request) {
+  const Lattice& lat = *request.lattice;
+  const Cell start = request.start, goal = request.goal;
+  PlanResult result;
+  if (!lat.inside(start)) {
+    result.status = PlanStatus::InvalidStart;
+    return result;
+  }
+  if (!lat.inside(goal) || lat.occupied(goal)) {
+    result.status = PlanStatus::InvalidGoal;
+    return result;
+  }
+  if (start == goal) {
+    result.status = PlanStatus::Exact;
+    result.path = {start};
+    result.cost = evaluate(*request.cost, lat, result.path);
+    return result;
+  }
+  return std::nullopt;
+}
 
 }  // namespace dmiasim

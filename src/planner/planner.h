@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -107,6 +108,12 @@ struct PlanResult {
   std::vector<double> best_f_per_generation;  ///< clonal planners: best F after each generation
   double wall_ms = 0.0;                  ///< filled in by the caller
 };
+
+/// The answers every planner gives alike before it searches (OMPL's INVALID_START and
+/// INVALID_GOAL): a start outside the lattice (InvalidStart), a goal outside it or occupied
+/// (InvalidGoal), and start == goal (the one-cell path, status Exact: F = 0, nothing is cheaper).
+/// nullopt: the request is one to search. Every built-in planner calls it first.
+std::optional<PlanResult> answer_trivial_request(const PlanRequest& request);
 
 class Planner {
  public:

@@ -19,11 +19,16 @@ namespace dmiasim {
 using Overrides = std::vector<std::pair<std::string, std::string>>;
 
 /// Loads and validates a scenario file. Relative paths in it resolve against its folder.
-ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides = {});
+/// `registered_planners`: names, besides the built-in planners, that `planner.algorithm` may
+/// name, each allowed a section `planner.<name>` of its own that is kept raw
+/// (PlannerSpec::sections); the planner registry passes its names (planner/factory.h).
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides = {},
+                                const std::vector<std::string>& registered_planners = {});
 
 /// The same from text; `file_name` is used in messages, `base_dir` resolves relative paths.
-ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name,
-                                const std::string& base_dir, const Overrides& overrides = {});
+ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
+                                const Overrides& overrides = {},
+                                const std::vector<std::string>& registered_planners = {});
 
 /// The effective scenario: every key with defaults filled in, in the file's own key names,
 /// such that writing it back as YAML and loading it gives the same spec.

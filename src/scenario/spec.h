@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -242,10 +243,21 @@ inline const char* to_name(RadiusWidening w) {
   return w == RadiusWidening::Quality ? "quality" : w == RadiusWidening::Feasibility ? "feasibility" : "none";
 }
 
+/// A registered planner's own section `planner.<name>`, kept as the file wrote it: its JSON text
+/// (scalars typed as YAML reads them: quoted ones stay strings) and where it starts, so the
+/// planner can report a bad key at file:line:col.
+struct PlannerSection {
+  std::string json;
+  SourceLoc loc;
+};
+
 struct PlannerSpec {
-  std::string algorithm = "dmia";  ///< astar | dstar-lite | dmia | dmia-repair | ais
+  /// A built-in planner's name or a registered one's (planner/factory.h, planner_names()).
+  std::string algorithm = "dmia";
   DmiaParams dmia;
   AisParams ais;
+  /// The sections of registered planners, by planner name (the built-in ones are read above).
+  std::map<std::string, PlannerSection> sections;
   SourceLoc loc;
 };
 

@@ -799,7 +799,7 @@ CompareResult run_compare(const CompareOptions& o) {
   CompareResult res;
   res.options = o;
   // Bad scenario or override: fail before the first run.
-  const ScenarioSpec probe = load_scenario_file(o.scenario, o.sets);
+  const ScenarioSpec probe = load_scenario_file_with_planners(o.scenario, o.sets);
   res.scenario_name = probe.name;
   res.scenario_file = o.scenario;
   if (o.equal_evaluations) res.evaluation_floor = evaluation_floor(probe.planner.ais);

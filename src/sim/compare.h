@@ -40,10 +40,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cost/cost.h"
+#include "planner/factory.h"
 #include "planner/planner.h"
 #include "scenario/loader.h"
 #include "sweep/paired_stats.h"
-#include "sweep/planner_notes.h"
 #include "sweep/stats.h"
 
 namespace dmiasim {

@@ -53,6 +53,7 @@ std::unique_ptr<Planner> make_scenario_planner(const Model& model) {
 Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
     : model_(model), planner_(std::move(planner)) {
   assert(planner_ != nullptr);
+  reads_danger_radius_ = planner_reads_danger_radius(std::string(planner_->name()));
   world_ = std::make_unique<PhysicsWorld>(model_);
   state_.lattice = Lattice(model_.width, model_.height, model_.cell_m);
   for (int i = 0; i < state_.lattice.size(); ++i) {
@@ -116,16 +117,7 @@ void Simulation::refresh_perceived() {
 }
 
 Termination Simulation::termination() const {
-  Termination t;
-  const PlannerSpec& ps = model_.spec.planner;
-  const ClonalParams* clonal = nullptr;
-  if (ps.algorithm == "dmia" || ps.algorithm == "dmia-repair") clonal = &ps.dmia;  // the hybrid reads planner.dmia
-  if (ps.algorithm == "ais") clonal = &ps.ais;
-  if (clonal != nullptr) {
-    if (clonal->budget_ms > 0.0) t.budget_ms = clonal->budget_ms;
-    t.max_iterations = clonal->max_generations;
-  }
-  return t;
+  return planner_termination(model_.spec.planner.algorithm, model_.spec.planner);
 }
 
 Cell Simulation::replan_start() const {
@@ -221,6 +213,7 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   req.memory = &ev.old_path;
   req.memory_infeasible = memory_infeasible;
   req.danger = std::move(danger);
+  if (!reads_danger_radius_) req.danger.radius = 0;  // R only to the planners that read it
   req.termination = termination();
   req.step = s.step;
   const Stopwatch watch;

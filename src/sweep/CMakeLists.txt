@@ -1,7 +1,7 @@
 # Parameter sweeps (dmiasim sweep) and merged reports (dmiasim report).
 # The pure pieces (grid, results file, statistics, report) need no simulation.
-dmiasim_module(sweep_core SOURCES grid.cc planner_notes.cc results.cc stats.cc paired_stats.cc report.cc
-  DEPS dmiasim::sim_checks dmiasim::core nlohmann_json::nlohmann_json)
+dmiasim_module(sweep_core SOURCES grid.cc results.cc stats.cc paired_stats.cc report.cc
+  DEPS dmiasim::sim_checks dmiasim::core dmiasim::planners nlohmann_json::nlohmann_json)
 dmiasim_module(sweep SOURCES sweep.cc
   DEPS dmiasim::sweep_core dmiasim::sim dmiasim::scenario dmiasim::model dmiasim::planners Threads::Threads)
 # The dmiasim executable (src/app) is defined after the modules; link this module into it once

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "planner/factory.h"
 #include "sim/sha256.h"
 
 namespace dmiasim {
@@ -133,18 +134,7 @@ std::vector<SweepRun> expand(const std::vector<SweepAxis>& axes, const std::vect
 }
 
 bool key_applies(const std::string& key, const std::string& algorithm) {
-  auto in = [&](const std::string& section) {
-    return key == section || key.rfind(section + ".", 0) == 0 || key.rfind(section + "[", 0) == 0;
-  };
-  // Who reads what (src/planner/factory.cc): dmia and the dmia-repair hybrid read planner.dmia;
-  // ais reads planner.ais and, for its reach R, planner.dmia.danger_radius and max_radius; the
-  // exact planners read neither block; splice_radius is the hybrid's alone.
-  const bool dmia_family = algorithm == "dmia" || algorithm.rfind("dmia-", 0) == 0;
-  if (in("planner.dmia.splice_radius")) return algorithm == "dmia-repair";
-  if (in("planner.dmia.danger_radius") || in("planner.dmia.max_radius")) return dmia_family || algorithm == "ais";
-  if (in("planner.dmia")) return dmia_family;
-  if (in("planner.ais")) return algorithm == "ais";
-  return true;
+  return planner_reads_key(algorithm, key);  // who reads what: each planner's registry entry
 }
 
 SweepGrid::SweepGrid(std::vector<SweepAxis> axes, std::vector<std::uint64_t> seeds, std::string base_algorithm)

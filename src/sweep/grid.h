@@ -53,9 +53,9 @@ struct SweepRun {
   bool duplicate = false;
 };
 
-/// Whether `key` can change a run of `algorithm`: planner.dmia.* only for dmia and dmia-* hybrids
-/// (danger_radius and max_radius also for ais, whose reach they set), planner.ais.* only for ais;
-/// every other key for every planner.
+/// Whether `key` can change a run of `algorithm`: a key under `planner.` only when the planner's
+/// registry entry reads it (planner/factory.h, PlannerInfo::reads); every other key for every
+/// planner.
 bool key_applies(const std::string& key, const std::string& algorithm);
 
 /// The largest sweep (combinations x seeds) run_sweep accepts.

@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 #include "core/number_text.h"
-#include "sweep/planner_notes.h"
+#include "planner/factory.h"
 #include "sweep/results.h"
 
 namespace dmiasim {

@@ -290,7 +290,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     if (interrupt_requested()) return stopped_early(planned);
     try {
       // The first seed stands for all: a seed is a plain integer and cannot make a spec invalid.
-      const Model model = compile(load_scenario_file(o.scenario, overrides_of(p, seeds.empty() ? 0 : seeds.front())));
+      const Model model =
+          compile(load_scenario_file_with_planners(o.scenario, overrides_of(p, seeds.empty() ? 0 : seeds.front())));
       if (seeds.empty()) seeds.push_back(model.spec.seed);
       if (base_algorithm.empty()) base_algorithm = model.spec.planner.algorithm;
       if (!model.spec.map.file_resolved.empty()) input_files.insert(model.spec.map.file_resolved);
@@ -399,7 +400,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     // A resumed run is checked from its stored summary.
     if (o.check && it->second->contains("summary")) {
       try {
-        const ScenarioSpec spec = load_scenario_file(o.scenario, overrides_of(r.params, r.seed));
+        const ScenarioSpec spec = load_scenario_file_with_planners(o.scenario, overrides_of(r.params, r.seed));
         check_run(r, (*it->second)["summary"], spec.expect);
       } catch (const InputError& e) {
         message("dmiasim sweep: " + std::string(e.what()) + " (combination " + describe(r.params) + ")");
@@ -429,7 +430,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   // Returns false for a run cut short by SIGINT/SIGTERM.
   auto execute = [&](const SweepRun& r) -> bool {
-    const Model model = compile(load_scenario_file(o.scenario, overrides_of(r.params, r.seed)));  // InputError: a bad combination
+    const Model model = compile(
+        load_scenario_file_with_planners(o.scenario, overrides_of(r.params, r.seed)));  // InputError: a bad combination
     std::unique_ptr<Planner> planner = make_scenario_planner(model);
     Simulation sim(model, std::move(planner));
     json summary;

@@ -499,20 +499,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const Stopwatch clock;
   PlanResult result;
   const Cell start = request.start, goal = request.goal;
-  if (!lat.inside(start)) {
-    result.status = PlanStatus::InvalidStart;
-    return result;
-  }
-  if (!lat.inside(goal) || lat.occupied(goal)) {
-    result.status = PlanStatus::InvalidGoal;
-    return result;
-  }
-  if (start == goal) {
-    result.status = PlanStatus::Exact;
-    result.path = {start};
-    result.cost = evaluate(m, lat, result.path);
-    return result;
-  }
+  if (auto trivial = answer_trivial_request(request)) return *std::move(trivial);  // bad ends, start == goal
 
   const bool clearance_on = m.weights.clearance != 0.0;
   update_grid(lat, clearance_on);

@@ -271,21 +271,7 @@ PlanResult solve_clonal(const PlanRequest& request, const ClonalParams& params, 
   const Stopwatch clock;
   PlanResult result;
   const Cell start = request.start, goal = request.goal;
-  // The same answers as the exact planner for bad ends.
-  if (!lat.inside(start)) {
-    result.status = PlanStatus::InvalidStart;
-    return result;
-  }
-  if (!lat.inside(goal) || lat.occupied(goal)) {
-    result.status = PlanStatus::InvalidGoal;
-    return result;
-  }
-  if (start == goal) {
-    result.status = PlanStatus::Exact;  // F = 0: nothing can be cheaper
-    result.path = {start};
-    result.cost = evaluate(m, lat, result.path);
-    return result;
-  }
+  if (auto trivial = answer_trivial_request(request)) return *std::move(trivial);  // bad ends, start == goal
 
   ws.score.reset(lat, m, params.infeasible_penalty);
   ws.search.set_rule(mode.stochastic);

@@ -784,20 +784,7 @@ PlanResult DStarLitePlanner::solve(const PlanRequest& request) {
   const CostModel& m = *request.cost;
   PlanResult result;
   const Cell start = request.start, goal = request.goal;
-  if (!lat.inside(start)) {
-    result.status = PlanStatus::InvalidStart;
-    return result;
-  }
-  if (!lat.inside(goal) || lat.occupied(goal)) {
-    result.status = PlanStatus::InvalidGoal;
-    return result;
-  }
-  if (start == goal) {
-    result.status = PlanStatus::Exact;
-    result.path = {start};
-    result.cost = evaluate(m, lat, result.path);
-    return result;
-  }
+  if (auto trivial = answer_trivial_request(request)) return *std::move(trivial);  // bad ends, start == goal
 
   if (!initialised_ || goal != goal_ || lat.width() != width_ || lat.height() != height_ ||
       !same_model(m, model_)) {

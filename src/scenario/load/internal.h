@@ -308,7 +308,8 @@ void apply_override(YAML::Node& root, Reader& r, const std::string& key_path, co
 
 class Loader {
  public:
-  Loader(Reader& r, std::string base_dir) : r_(r), base_dir_(std::move(base_dir)) {}
+  Loader(Reader& r, std::string base_dir, std::vector<std::string> registered_planners = {})
+      : r_(r), base_dir_(std::move(base_dir)), registered_planners_(std::move(registered_planners)) {}
 
   ScenarioSpec load(const YAML::Node& root);  // top.cc
 
@@ -371,6 +372,7 @@ class Loader {
 
   Reader& r_;
   std::string base_dir_;
+  std::vector<std::string> registered_planners_;  ///< planner.algorithm may name these too
 };
 
 }  // namespace dmiasim::load

@@ -1,12 +1,46 @@
 // The `planner` section: the algorithm and the clonal planners' parameters (dmia-repair, the
 // hybrid, reads planner.dmia with its own operator, widening and fallback).
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <string>
 #include <system_error>
+
+#include <nlohmann/json.hpp>
 
 #include "scenario/load/internal.h"
 
 namespace dmiasim::load {
+
+namespace {
+
+/// A YAML node as JSON, scalars typed as YAML reads them (a quoted scalar stays a string).
+nlohmann::json raw_json(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return nullptr;
+  if (n.IsSequence()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& e : n) a.push_back(raw_json(e));
+    return a;
+  }
+  if (n.IsMap()) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = raw_json(kv.second);
+    return o;
+  }
+  const std::string& t = n.Scalar();
+  if (is_quoted(n)) return t;
+  if (t == "true" || t == "True" || t == "TRUE") return true;
+  if (t == "false" || t == "False" || t == "FALSE") return false;
+  long long i = 0;
+  const auto ri = std::from_chars(t.data(), t.data() + t.size(), i);
+  if (ri.ec == std::errc{} && ri.ptr == t.data() + t.size()) return i;
+  double d = 0.0;
+  const auto rd = std::from_chars(t.data(), t.data() + t.size(), d);
+  if (rd.ec == std::errc{} && rd.ptr == t.data() + t.size() && std::isfinite(d)) return d;
+  return t;
+}
+
+}  // namespace
 
 void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c) {
   auto i32 = [&](const char* key, int& field, long long lo, long long hi) {
@@ -47,13 +81,24 @@ void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c)
 }
 
 void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
-  Fields f(r_, n, "planner", {"algorithm", "dmia", "ais"});
+  std::vector<std::string> keys = {"algorithm", "dmia", "ais"};
+  std::vector<std::string> names = kPlannerNames;
+  for (const std::string& name : registered_planners_) {
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    names.push_back(name);
+    if (std::find(keys.begin(), keys.end(), name) == keys.end()) keys.push_back(name);
+  }
+  Fields f(r_, n, "planner", keys);
   pl.loc = r_.loc(n);
-  if (auto v = f.get("algorithm")) pl.algorithm = kPlannerNames[read_enum(r_, *v, "planner.algorithm", kPlannerNames, "planner")];
+  if (auto v = f.get("algorithm")) pl.algorithm = names[read_enum(r_, *v, "planner.algorithm", names, "planner")];
+  for (const std::string& name : registered_planners_) {
+    if (name == "algorithm" || name == "dmia" || name == "ais") continue;
+    if (auto v = f.get(name)) pl.sections[name] = PlannerSection{raw_json(*v).dump(), r_.loc(*v)};
+  }
   if (auto v = f.get("dmia")) {
-    std::vector<std::string> keys = kClonalKeys;
-    keys.insert(keys.end(), {"danger_radius", "max_radius", "splice_radius", "confine"});
-    Fields d(r_, *v, "planner.dmia", keys);
+    std::vector<std::string> dmia_keys = kClonalKeys;
+    dmia_keys.insert(dmia_keys.end(), {"danger_radius", "max_radius", "splice_radius", "confine"});
+    Fields d(r_, *v, "planner.dmia", dmia_keys);
     read_clonal(d, "planner.dmia", pl.dmia);
     if (auto x = d.get("confine")) {
       pl.dmia.confine = static_cast<DangerConfinement>(

@@ -164,6 +164,7 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
     dmia["splice_radius"] = "auto";
   }
   j["planner"] = {{"algorithm", s.planner.algorithm}, {"dmia", dmia}, {"ais", clonal_json(s.planner.ais)}};
+  for (const auto& [name, section] : s.planner.sections) j["planner"][name] = json::parse(section.json);
   // (dmia-repair reads planner.dmia and fixes mutation/widen/fallback itself, planner/clonal/
   // dmia_repair.h; nothing extra here, so this JSON stays a loadable scenario.)
   j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},

@@ -127,7 +127,7 @@ Cell Loader::read_free_cell(const YAML::Node& n, const std::string& path, const 
 // -------------------------------------------------------------------------------------------------
 
 ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
-                                const Overrides& overrides) {
+                                const Overrides& overrides, const std::vector<std::string>& registered_planners) {
   if (yaml.size() > kMaxScenarioBytes) {
     throw InputError({file_name, 0, 0}, "", "scenario is " + std::to_string(yaml.size()) + " bytes",
                      "allowed: at most 16 MiB (16777216 bytes)");
@@ -157,14 +157,15 @@ ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_n
     throw InputError(reader.loc(root), "", "expected a map of keys at the top level, got " + describe(root),
                      "start the file with keys such as lattice:, map:, robot:");
   }
-  Loader loader(reader, base_dir);
+  Loader loader(reader, base_dir, registered_planners);
   ScenarioSpec spec = loader.load(root);
   spec.source_file = file_name;
   spec.source_text = std::string(yaml);
   return spec;
 }
 
-ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides) {
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides,
+                                const std::vector<std::string>& registered_planners) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw InputError({path, 0, 0}, "", "cannot open the scenario: file not found", "check the path");
@@ -179,7 +180,7 @@ ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overri
   std::ostringstream buf;
   buf << in.rdbuf();
   const std::string base_dir = fs::path(path).parent_path().string();
-  return load_scenario_text(buf.str(), path, base_dir, overrides);
+  return load_scenario_text(buf.str(), path, base_dir, overrides, registered_planners);
 }
 
 }  // namespace dmiasim

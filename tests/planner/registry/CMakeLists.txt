@@ -7,3 +7,5 @@ if(TARGET dmiasim_app)
 else()
   dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::sim dmiasim::planners)
 endif()
+# What each planner's registry entry states, and the loop, the sweep grid and the loader reading it.
+dmiasim_test(planner_entries_test SOURCES entries_test.cc DEPS dmiasim::sim dmiasim::sweep_core dmiasim::planners)
