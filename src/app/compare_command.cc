@@ -29,6 +29,7 @@ int run_compare_command(const CompareCommandOptions& o, std::ostream& out, std::
     }
     co.seeds = parse_seeds(o.seeds);
     co.equal_time = o.equal_time;
+    co.jobs = o.jobs;
     co.equal_evaluations = o.equal_evaluations;
     if (o.evaluation_axis == "per-event") {
       co.evaluation_axis = EvaluationAxis::PerEvent;
@@ -142,6 +143,10 @@ void add_compare_command(CLI::App& app, std::function<int()>& action) {
   cmd->add_option("--out", opts->out_dir, "Output folder (default out/compare-<scenario name>)");
   cmd->add_flag("--force", opts->force, "Replace the output folder if it exists");
   cmd->add_option("--set", opts->sets, "Override any scenario key for every run: KEY.PATH=VALUE (repeatable)");
+  cmd->add_option("-j,--jobs", opts->jobs,
+                  "Seeds side by side on this many threads, 1 to 1024 (default 1); compare.json is the same apart "
+                  "from wall times (the *_ms keys)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_flag("-q,--quiet", opts->quiet, "No progress on stderr");
   cmd->callback([opts, &action] { action = [opts] { return run_compare_command(*opts, std::cout, std::cerr); }; });
 }

@@ -23,6 +23,7 @@ struct CompareCommandOptions {
   std::string out_dir;  ///< empty: out/compare-<scenario name>
   bool force = false;
   bool quiet = false;   ///< no progress on stderr
+  int jobs = 1;         ///< seeds side by side on this many threads
   std::vector<std::string> sets;  ///< key.path=value overrides for every run
 };
 

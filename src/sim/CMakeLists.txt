@@ -2,4 +2,4 @@
 dmiasim_module(sim_checks SOURCES sha256.cc expect.cc DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 dmiasim_module(sim SOURCES simulation.cc outputs.cc scenes.cc compare.cc
   DEPS dmiasim::sim_checks dmiasim::sweep_core dmiasim::physics dmiasim::planners dmiasim::scenario dmiasim::model dmiasim::lattice
-       dmiasim::cost nlohmann_json::nlohmann_json)
+       dmiasim::cost nlohmann_json::nlohmann_json Threads::Threads)

@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -811,15 +815,16 @@ CompareResult run_compare(const CompareOptions& o) {
     if (!(paired && p == "dmia")) order.push_back(p);
   }
   res.planned_runs = order.size() * o.seeds.size();
-  for (std::uint64_t seed : o.seeds) {
-    if (interrupt_requested()) break;
+  // One seed's runs in order (dmia before ais: its use is ais's budget). A run a signal cut short
+  // is no result: it is left out, and nothing more starts.
+  auto run_seed = [&](std::uint64_t seed, const std::function<void(CompareRun)>& done) {
     std::vector<double> dmia_ms;
     std::vector<long> dmia_evaluations;
     bool dmia_done = false;
     for (const std::string& p : order) {
-      if (interrupt_requested()) break;
+      if (interrupt_requested()) return;
       Budgets budgets;
-      if (p == "ais" && paired && !dmia_done) break;  // no budget without dmia's run
+      if (p == "ais" && paired && !dmia_done) return;  // no budget without dmia's run
       if (p == "ais" && o.equal_time) budgets.wall_ms = &dmia_ms;
       if (p == "ais" && o.equal_evaluations) {
         budgets.evaluations = &dmia_evaluations;
@@ -827,8 +832,7 @@ CompareResult run_compare(const CompareOptions& o) {
         budgets.floor_evaluations = res.evaluation_floor;
       }
       CompareRun run = run_one(o, seed, p, budgets);
-      // A run a signal cut short is no result: it is left out, and nothing more starts.
-      if (run.outcome == "interrupted") break;
+      if (run.outcome == "interrupted") return;
       if (paired && p == "dmia") {
         dmia_done = true;
         for (const CompareEvent& e : run.events) {
@@ -836,8 +840,58 @@ CompareResult run_compare(const CompareOptions& o) {
           dmia_evaluations.push_back(e.evaluations);
         }
       }
-      res.runs.push_back(std::move(run));
-      if (o.progress) o.progress(res.runs.size(), res.planned_runs);
+      done(std::move(run));
+    }
+  };
+  if (o.jobs <= 1 || o.seeds.size() <= 1) {
+    for (std::uint64_t seed : o.seeds) {
+      if (interrupt_requested()) break;
+      run_seed(seed, [&](CompareRun run) {
+        res.runs.push_back(std::move(run));
+        if (o.progress) o.progress(res.runs.size(), res.planned_runs);
+      });
+    }
+  } else {
+    // --jobs N: the seeds go to N threads, each seed's runs stay in order on one thread; the runs
+    // are gathered in seed order, so the result is --jobs 1's (wall times apart). After a signal
+    // no seed starts, and only the seeds before the first incomplete one are kept, as --jobs 1
+    // keeps them.
+    std::vector<std::vector<CompareRun>> by_seed(o.seeds.size());
+    std::mutex mutex;
+    std::size_t next = 0, finished = 0;
+    std::exception_ptr failure;
+    auto worker = [&] {
+      for (;;) {
+        std::size_t i = 0;
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (next >= o.seeds.size() || failure || interrupt_requested()) return;
+          i = next++;
+        }
+        try {
+          run_seed(o.seeds[i], [&](CompareRun run) {
+            const std::lock_guard<std::mutex> lock(mutex);
+            by_seed[i].push_back(std::move(run));
+            ++finished;
+            if (o.progress) o.progress(finished, res.planned_runs);
+          });
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (!failure) failure = std::current_exception();
+          return;
+        }
+      }
+    };
+    std::vector<std::thread> threads;
+    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(o.jobs), o.seeds.size());
+    threads.reserve(n);
+    for (std::size_t t = 0; t < n; ++t) threads.emplace_back(worker);
+    for (std::thread& t : threads) t.join();
+    if (failure) std::rethrow_exception(failure);
+    for (std::vector<CompareRun>& runs : by_seed) {
+      const bool whole = runs.size() == order.size();
+      for (CompareRun& r : runs) res.runs.push_back(std::move(r));
+      if (!whole) break;
     }
   }
   res.partial = res.runs.size() < res.planned_runs;

@@ -137,8 +137,12 @@ struct CompareOptions {
   bool equal_evaluations = false;      ///< likewise; not together with equal_time
   EvaluationAxis evaluation_axis = EvaluationAxis::PerEvent;  ///< with equal_evaluations
   Overrides sets;                      ///< applied to every run (before seed and planner)
-  /// Called after every run with (done, total); may be empty.
+  /// Called after every run with (done, total); may be empty. With jobs > 1 it is called from
+  /// the worker threads, one call at a time.
   std::function<void(std::size_t, std::size_t)> progress;
+  /// Threads running seeds side by side (each seed's runs in order on one thread); the result is
+  /// the same as with 1, apart from wall times.
+  int jobs = 1;
 };
 
 /// One planning event as the comparison sees it.
