@@ -10,7 +10,7 @@ set_target_properties(dmiasim_python PROPERTIES CXX_VISIBILITY_PRESET hidden VIS
 set_target_properties(dmiasim_python PROPERTIES OUTPUT_NAME _dmiasim
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/dmiasim)
 target_include_directories(dmiasim_python PRIVATE src)
-target_link_libraries(dmiasim_python PRIVATE dmiasim::sim dmiasim::planners dmiasim::scenario dmiasim::model
+target_link_libraries(dmiasim_python PRIVATE dmiasim::study dmiasim::sim dmiasim::planners dmiasim::scenario dmiasim::model
   dmiasim::cost nlohmann_json::nlohmann_json dmiasim_warnings)
 target_compile_definitions(dmiasim_python PRIVATE DMIASIM_VERSION="${PROJECT_VERSION}")
 if(TARGET dmiasim_render)

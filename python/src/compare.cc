@@ -8,7 +8,7 @@
 #include "binding.h"
 #include "core/interrupt.h"
 #include "planner/factory.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 #include "sim/outputs.h"
 
 namespace dmiasim::py_binding {
@@ -152,7 +152,7 @@ CompareResult compare(const py::object& scenario, const py::object& planners, co
 }  // namespace
 
 void bind_compare(py::module_& m) {
-  py::class_<CompareRow>(m, "CompareRow", "One Table 1 row (sim/compare.h)")
+  py::class_<CompareRow>(m, "CompareRow", "One Table 1 row (study/compare.h)")
       .def_readonly("planner", &CompareRow::planner)
       .def_readonly("runs", &CompareRow::runs)
       .def_readonly("reached", &CompareRow::reached)

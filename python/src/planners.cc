@@ -6,7 +6,7 @@
 #include "binding.h"
 #include "model/model.h"
 #include "planner/factory.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 
 namespace dmiasim::py_binding {
 namespace {

@@ -5,7 +5,7 @@
 if(TARGET dmiasim_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
   file(GLOB _app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
   list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
-  set(_app_deps dmiasim::sim dmiasim::scenario dmiasim::planners CLI11::CLI11 nlohmann_json::nlohmann_json)
+  set(_app_deps dmiasim::study dmiasim::sim dmiasim::scenario dmiasim::planners CLI11::CLI11 nlohmann_json::nlohmann_json)
   if(TARGET dmiasim_sweep)
     list(APPEND _app_deps dmiasim::sweep)
   endif()

@@ -13,7 +13,7 @@
 #include "core/interrupt.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 #include "sim/outputs.h"
 
 namespace dmiasim {

@@ -1,5 +1,5 @@
 // `dmiasim compare SCENARIO.yaml --planners ... --seeds ...`: every planner on every seed,
-// closed loop, aggregated into the paper's Table 1 (the engine is sim/compare.h).
+// closed loop, aggregated into the paper's Table 1 (the engine is study/compare.h).
 #pragma once
 
 #include <functional>

@@ -27,7 +27,7 @@
 #include "core/interrupt.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 #include "sim/expect.h"
 #include "sim/sha256.h"
 #include "sim/simulation.h"

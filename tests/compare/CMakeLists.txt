@@ -1,9 +1,9 @@
-dmiasim_test(compare_test SOURCES compare_test.cc DEPS dmiasim::sim nlohmann_json::nlohmann_json)
+dmiasim_test(compare_test SOURCES compare_test.cc DEPS dmiasim::study dmiasim::sim nlohmann_json::nlohmann_json)
 # EvaluationBudgetedPlanner and the issue-10 counters of aggregate().
-dmiasim_test(compare_budget_test SOURCES budget_test.cc DEPS dmiasim::sim)
+dmiasim_test(compare_budget_test SOURCES budget_test.cc DEPS dmiasim::study dmiasim::sim)
 # `dmiasim compare` through run_compare_command(); compare_command.cc is linked in directly (no main()).
 dmiasim_test(app_compare_test SOURCES compare_command_test.cc ${PROJECT_SOURCE_DIR}/src/app/compare_command.cc
-  DEPS dmiasim::sim dmiasim::scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
+  DEPS dmiasim::study dmiasim::sim dmiasim::scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
 # --equal-evaluations and the counters through the real binary and its compare.json.
 if(TARGET dmiasim)
   dmiasim_test(compare_equal_evaluations_test SOURCES equal_evaluations_test.cc

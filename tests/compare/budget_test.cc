@@ -1,4 +1,4 @@
-// EvaluationBudgetedPlanner and the issue-10 counts of aggregate() (sim/compare.h).
+// EvaluationBudgetedPlanner and the issue-10 counts of aggregate() (study/compare.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "sim/compare.h"
+#include "study/compare_report.h"
 #include "sweep/stats.h"
 
 namespace dmiasim {

@@ -1,7 +1,7 @@
-// The comparison engine (sim/compare.h): row keys, exactness of astar (against an independent
+// The comparison engine (study/compare.h): row keys, exactness of astar (against an independent
 // Dijkstra), identical obstacle motion across planners, determinism, the equal-time budgets, seed
 // and planner list parsing, outputs.
-#include "sim/compare.h"
+#include "study/compare_report.h"
 
 #include <gtest/gtest.h>
 

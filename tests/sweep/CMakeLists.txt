@@ -1,5 +1,5 @@
 # Mirrors src/sweep: the pure pieces (grid, stats, results file, report) and the sweep engine.
-dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep_core dmiasim::sim)
+dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep_core dmiasim::study dmiasim::sim)
 dmiasim_test(sweep_stats_test SOURCES stats_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_paired_stats_test SOURCES paired_stats_test.cc DEPS dmiasim::sweep_core)
 dmiasim_test(sweep_results_test SOURCES results_test.cc DEPS dmiasim::sweep_core)
@@ -9,7 +9,7 @@ dmiasim_test(sweep_engine_test SOURCES sweep_test.cc DEPS dmiasim::sweep)
 
 if(TARGET dmiasim)
   # The dmiasim binary itself: SIGINT/SIGTERM sent to a running `dmiasim sweep`, then a resume.
-  dmiasim_test(sweep_interrupt_test SOURCES interrupt_test.cc DEPS dmiasim::sweep_core dmiasim::sim)
+  dmiasim_test(sweep_interrupt_test SOURCES interrupt_test.cc DEPS dmiasim::sweep_core dmiasim::study dmiasim::sim)
   target_compile_definitions(sweep_interrupt_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(sweep_interrupt_test dmiasim)
 

@@ -1,5 +1,5 @@
 // The sweep grid (sweep/grid.h): value lists, axes, the cross product, run ids, shards; and the
-// --seeds syntax the sweep takes from sim/compare.h.
+// --seeds syntax the sweep takes from study/compare.h.
 #include "sweep/grid.h"
 
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 
 namespace dmiasim {
 namespace {

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../app/subprocess.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 #include "sweep/grid.h"
 
 namespace dmiasim {

@@ -2,10 +2,10 @@
 # helpers and the compare engine see them, and PlannerError ending a run.
 if(TARGET dmiasim_app)
   # With dmiasim::app: `run --planner NAME` of a registered planner through run_scenario().
-  dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::sim dmiasim::planners dmiasim::app)
+  dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::study dmiasim::sim dmiasim::planners dmiasim::app)
   target_compile_definitions(planner_registry_test PRIVATE DMIASIM_TEST_RUN_COMMAND=1)
 else()
-  dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::sim dmiasim::planners)
+  dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::study dmiasim::sim dmiasim::planners)
 endif()
 # What each planner's registry entry states, and the loop, the sweep grid and the loader reading it.
 dmiasim_test(planner_entries_test SOURCES entries_test.cc DEPS dmiasim::sim dmiasim::sweep_core dmiasim::planners)

@@ -20,7 +20,7 @@
 #include "planner/astar/astar.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "sim/compare.h"
+#include "study/compare_report.h"
 #include "sim/outputs.h"
 #include "sim/simulation.h"
 

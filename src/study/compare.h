@@ -37,12 +37,11 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "cost/cost.h"
 #include "planner/factory.h"
 #include "planner/planner.h"
 #include "scenario/loader.h"
+#include "study/budget.h"
 #include "sweep/paired_stats.h"
 #include "sweep/stats.h"
 
@@ -56,68 +55,6 @@ std::vector<std::string> parse_planner_list(const std::string& text);
 
 /// Under --equal-time no event of ais gets less than this wall time, ms.
 inline constexpr double kTimeFloorMs = 1.0;
-
-/// Wraps a planner and sets request.termination.budget_ms per call: budgets_ms[i] at the i-th
-/// solve() since construction or reset(), fallback_ms beyond them, never below floor_ms.
-class BudgetedPlanner final : public Planner {
- public:
-  BudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<double> budgets_ms, double fallback_ms,
-                  double floor_ms = 0.0);
-  std::string_view name() const override { return inner_->name(); }
-  PlanResult solve(const PlanRequest& request) override;
-  void reset() override;
-  /// The budget the next solve() will get, ms.
-  double next_budget_ms() const;
-  /// Per solve() since construction or reset(): whether the floor raised its budget.
-  const std::vector<bool>& floored() const { return floored_; }
-
- private:
-  std::unique_ptr<Planner> inner_;
-  std::vector<double> budgets_ms_;
-  double fallback_ms_;
-  double floor_ms_;
-  std::size_t calls_ = 0;
-  std::vector<bool> floored_;
-};
-
-/// What one solve() of an EvaluationBudgetedPlanner was given and used.
-struct EvaluationCall {
-  long budget = 0;        ///< termination.max_evaluations it got (the floor included)
-  bool floored = false;   ///< the floor raised it (the per-event budget or the pool left was lower)
-  long used = 0;          ///< PlanResult::evaluations
-  long pool_before = 0;   ///< per-run pool: what was left before the call (0 per event)
-  long overdraft = 0;     ///< per-run pool: evaluations used beyond what was left (on floored calls)
-};
-
-/// Wraps a planner and sets request.termination.max_evaluations per call, never below `floor`:
-/// - per event: budgets[i] at the i-th solve() since construction or reset(), fallback beyond;
-/// - per run (with_pool): each solve() may use all that is left of `pool`; what it used is then
-///   taken off (the pool never goes below 0; use beyond it, on a floored call, is an overdraft).
-class EvaluationBudgetedPlanner final : public Planner {
- public:
-  EvaluationBudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<long> budgets, long fallback, long floor = 0);
-  static std::unique_ptr<EvaluationBudgetedPlanner> with_pool(std::unique_ptr<Planner> inner, long pool, long floor);
-  std::string_view name() const override { return inner_->name(); }
-  PlanResult solve(const PlanRequest& request) override;
-  void reset() override;
-  /// The evaluation cap the next solve() will get.
-  long next_budget() const;
-  /// Per-run pool: what is left of it (0 per event).
-  long pool_left() const { return pool_left_; }
-  const std::vector<EvaluationCall>& calls() const { return calls_log_; }
-
- private:
-  /// The budget before the floor.
-  long raw_budget() const;
-  std::unique_ptr<Planner> inner_;
-  std::vector<long> budgets_;
-  long fallback_;
-  long floor_;
-  bool per_run_ = false;
-  long pool_ = 0, pool_left_ = 0;
-  std::size_t calls_ = 0;
-  std::vector<EvaluationCall> calls_log_;
-};
 
 /// Under --equal-evaluations no event of ais gets fewer evaluations than this: one generation's
 /// worth for its parameters, the memory cell P^M scored once plus one per clone of Step 3 (N + 1).
@@ -261,48 +198,5 @@ CompareResult run_compare(const CompareOptions& options);
 
 /// Aggregates runs of one planner.
 CompareRow aggregate(const std::string& planner, const std::vector<CompareRun>& runs);
-
-/// compare.json: {"scenario", "settings", "rows": {planner: row}, "runs": [...]}. The only fields
-/// that vary between identical invocations are the wall-time ones (`*_ms`).
-nlohmann::json compare_json(const CompareResult& result);
-/// compare.csv: a header and one line per planner.
-std::string compare_csv(const CompareResult& result);
-/// compare-phases.csv: Table 1 per planner and phase (first, replans, executed).
-std::string compare_phases_csv(const CompareResult& result);
-/// compare.md: the settings and the table in Markdown.
-std::string compare_markdown(const CompareResult& result);
-/// The fixed-width table printed on stdout.
-std::string compare_table(const CompareResult& result);
-
-/// "out/compare-<scenario name>".
-std::string default_compare_dir(const std::string& scenario_name);
-
-/// compare-pairs.csv: one line per pair of planners.
-std::string compare_pairs_csv(const CompareResult& result);
-
-/// The output folder of a comparison, made ready before the first run: the destination is
-/// checked (checked_output_dir's rules) and the temporary folder beside it is created and
-/// written to, so a destination that cannot be created or written fails before hours of runs.
-/// Destroying it without publish() removes the temporary folder.
-class CompareOutput {
- public:
-  /// Throws OutputError (with the system's reason) when the folder cannot be made or written.
-  CompareOutput(const std::string& dir, bool force);
-  ~CompareOutput();
-  CompareOutput(const CompareOutput&) = delete;
-  CompareOutput& operator=(const CompareOutput&) = delete;
-  const std::string& dir() const { return dir_; }
-  /// Writes compare.json, compare.csv, compare-phases.csv, compare-pairs.csv and compare.md and
-  /// renames the folder in place. Throws OutputError.
-  void publish(const CompareResult& result);
-
- private:
-  std::string dir_, tmp_;
-  bool force_;
-  bool published_ = false;
-};
-
-/// CompareOutput(dir, force).publish(result) in one call.
-void write_compare(const CompareResult& result, const std::string& dir, bool force);
 
 }  // namespace dmiasim
