@@ -8,8 +8,8 @@
 #include "binding.h"
 #include "core/interrupt.h"
 #include "planner/factory.h"
-#include "study/compare_report.h"
 #include "sim/outputs.h"
+#include "study/compare_report.h"
 
 namespace dmiasim::py_binding {
 namespace {

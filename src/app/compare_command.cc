@@ -13,8 +13,8 @@
 #include "core/interrupt.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "study/compare_report.h"
 #include "sim/outputs.h"
+#include "study/compare_report.h"
 
 namespace dmiasim {
 

@@ -27,10 +27,10 @@
 #include "core/interrupt.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "study/compare_report.h"
 #include "sim/expect.h"
 #include "sim/sha256.h"
 #include "sim/simulation.h"
+#include "study/compare_report.h"
 #include "sweep/results.h"
 
 namespace dmiasim {

@@ -46,8 +46,13 @@ class CompareJobs : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   json compare(const std::string& out, std::vector<std::string> extra) {
-    std::vector<std::string> args = {"compare", std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig4-online-e1.yaml",
-                                     "--quiet", "--seeds", "1-5", "--out", (dir_ / out).string()};
+    std::vector<std::string> args = {"compare",
+                                     std::string(DMIASIM_SOURCE_DIR) + "/scenarios/paper/fig4-online-e1.yaml",
+                                     "--quiet",
+                                     "--seeds",
+                                     "1-5",
+                                     "--out",
+                                     (dir_ / out).string()};
     args.insert(args.end(), extra.begin(), extra.end());
     const sp::Result r = sp::run(args, dir_);
     EXPECT_EQ(r.code, 0) << r.err;

@@ -20,9 +20,9 @@
 #include "planner/astar/astar.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "study/compare_report.h"
 #include "sim/outputs.h"
 #include "sim/simulation.h"
+#include "study/compare_report.h"
 
 namespace dmiasim {
 namespace {
