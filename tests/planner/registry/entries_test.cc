@@ -5,11 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include <unistd.h>
 
 #include "core/error.h"
 #include "model/model.h"
@@ -18,6 +24,7 @@
 #include "scenario/loader.h"
 #include "sim/simulation.h"
 #include "sweep/grid.h"
+#include "sweep/sweep.h"
 
 namespace dmiasim {
 namespace {
@@ -250,6 +257,39 @@ TEST(PlannerEntries, ARegisteredPlannerIsNamedInTheFileAndGetsItsOwnSection) {
                InputError);
   // Without the registry's names the plain loader refuses the section, as it always did.
   EXPECT_THROW((void)load_scenario_text(kOwnSection, "own.yaml", "."), InputError);
+}
+
+TEST(PlannerEntries, ASweepRunsARegisteredPlannerAndDropsRunsThatDifferOnlyInItsSection) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("planner_entries_sweep-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scenario = dir / "own.yaml";
+  std::ofstream(scenario) << kOwnSection;
+  const auto seen = std::make_shared<Seen>();
+  Registration reg(named("rec"), seen);
+  SweepOptions o;
+  o.scenario = scenario.string();
+  o.sets = {"planner.algorithm=rec,astar", "planner.rec.depth=1,2"};
+  o.out_dir = (dir / "sweep").string();
+  std::ostringstream out, err;
+  ASSERT_EQ(run_sweep(o, out, err), 0) << err.str();
+  std::ifstream results(dir / "sweep" / "results.jsonl");
+  std::set<std::string> planners_depths;
+  std::string line;
+  int lines = 0;
+  while (std::getline(results, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    ++lines;
+    EXPECT_EQ(j["summary"]["outcome"], "reached") << line;
+    const std::string depth = j["params"].contains("planner.rec.depth") ? j["params"]["planner.rec.depth"].dump() : "-";
+    planners_depths.insert(j["summary"]["planner"].get<std::string>() + ":" + depth);
+  }
+  // rec reads planner.rec.depth: two runs; astar does not: its two combinations are one run.
+  EXPECT_EQ(lines, 3);
+  EXPECT_EQ(planners_depths, (std::set<std::string>{"rec:\"1\"", "rec:\"2\"", "astar:-"}));
+  EXPECT_EQ(seen->sections.count("rec"), 1u);
+  fs::remove_all(dir);
 }
 
 }  // namespace
