@@ -1,77 +1,85 @@
-// The budget decorators of the compare study: a planner wrapped so that each solve() gets a
-// wall-time budget (BudgetedPlanner) or an affinity-evaluation cap (EvaluationBudgetedPlanner)
-// taken from another planner's run on the same seed (compare --equal-time, --equal-evaluations).
+// The budget decorator of the compare study: a planner wrapped so that each solve() gets a cap
+// taken from another planner's run on the same seed, on one of two axes: wall time
+// (termination.budget_ms, compare --equal-time) or affinity evaluations
+// (termination.max_evaluations, compare --equal-evaluations). One implementation for both; the
+// axis only picks the request field and the unit.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "planner/planner.h"
 
 namespace dmiasim {
 
-/// Wraps a planner and sets request.termination.budget_ms per call: budgets_ms[i] at the i-th
-/// solve() since construction or reset(), fallback_ms beyond them, never below floor_ms.
-class BudgetedPlanner final : public Planner {
- public:
-  BudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<double> budgets_ms, double fallback_ms,
-                  double floor_ms = 0.0);
-  std::string_view name() const override { return inner_->name(); }
-  PlanResult solve(const PlanRequest& request) override;
-  void reset() override;
-  /// The budget the next solve() will get, ms.
-  double next_budget_ms() const;
-  /// Per solve() since construction or reset(): whether the floor raised its budget.
-  const std::vector<bool>& floored() const { return floored_; }
-
- private:
-  std::unique_ptr<Planner> inner_;
-  std::vector<double> budgets_ms_;
-  double fallback_ms_;
-  double floor_ms_;
-  std::size_t calls_ = 0;
-  std::vector<bool> floored_;
+enum class BudgetAxis {
+  WallTime,     ///< termination.budget_ms, in ms
+  Evaluations,  ///< termination.max_evaluations, affinity evaluations
 };
 
-/// What one solve() of an EvaluationBudgetedPlanner was given and used.
-struct EvaluationCall {
-  long budget = 0;        ///< termination.max_evaluations it got (the floor included)
-  bool floored = false;   ///< the floor raised it (the per-event budget or the pool left was lower)
-  long used = 0;          ///< PlanResult::evaluations
-  long pool_before = 0;   ///< per-run pool: what was left before the call (0 per event)
-  long overdraft = 0;     ///< per-run pool: evaluations used beyond what was left (on floored calls)
+/// What one solve() of a BudgetedPlanner was given and used (`Value`: ms or evaluations).
+template <class Value>
+struct BudgetCall {
+  Value budget{};        ///< the cap it got (the floor included)
+  bool floored = false;  ///< the floor raised it (the per-event budget or the pool left was lower)
+  Value used{};          ///< what it used: PlanResult::evaluations, or its wall time in ms
+  Value pool_before{};   ///< per-run pool: what was left before the call (0 per event)
+  Value overdraft{};     ///< per-run pool: use beyond what was left (on floored calls)
 };
 
-/// Wraps a planner and sets request.termination.max_evaluations per call, never below `floor`:
+/// Wraps a planner and sets the axis's field of request.termination per call, never below `floor`:
 /// - per event: budgets[i] at the i-th solve() since construction or reset(), fallback beyond;
 /// - per run (with_pool): each solve() may use all that is left of `pool`; what it used is then
 ///   taken off (the pool never goes below 0; use beyond it, on a floored call, is an overdraft).
-class EvaluationBudgetedPlanner final : public Planner {
+template <BudgetAxis Axis>
+class Budgeted final : public Planner {
  public:
-  EvaluationBudgetedPlanner(std::unique_ptr<Planner> inner, std::vector<long> budgets, long fallback, long floor = 0);
-  static std::unique_ptr<EvaluationBudgetedPlanner> with_pool(std::unique_ptr<Planner> inner, long pool, long floor);
+  using Value = std::conditional_t<Axis == BudgetAxis::WallTime, double, long>;
+
+  Budgeted(std::unique_ptr<Planner> inner, std::vector<Value> budgets, Value fallback, Value floor = Value{})
+      : inner_(std::move(inner)), budgets_(std::move(budgets)), fallback_(fallback), floor_(floor) {}
+  static std::unique_ptr<Budgeted> with_pool(std::unique_ptr<Planner> inner, Value pool, Value floor) {
+    auto p = std::make_unique<Budgeted>(std::move(inner), std::vector<Value>{}, Value{}, floor);
+    p->per_run_ = true;
+    p->pool_ = p->pool_left_ = std::max(Value{}, pool);
+    return p;
+  }
   std::string_view name() const override { return inner_->name(); }
   PlanResult solve(const PlanRequest& request) override;
   void reset() override;
-  /// The evaluation cap the next solve() will get.
-  long next_budget() const;
+  /// The cap the next solve() will get.
+  Value next_budget() const;
   /// Per-run pool: what is left of it (0 per event).
-  long pool_left() const { return pool_left_; }
-  const std::vector<EvaluationCall>& calls() const { return calls_log_; }
+  Value pool_left() const { return pool_left_; }
+  /// Per solve() since construction or reset().
+  const std::vector<BudgetCall<Value>>& calls() const { return calls_log_; }
+  /// Per solve() since construction or reset(): whether the floor raised its budget.
+  std::vector<bool> floored() const;
 
  private:
   /// The budget before the floor.
-  long raw_budget() const;
+  Value raw_budget() const;
   std::unique_ptr<Planner> inner_;
-  std::vector<long> budgets_;
-  long fallback_;
-  long floor_;
+  std::vector<Value> budgets_;
+  Value fallback_;
+  Value floor_;
   bool per_run_ = false;
-  long pool_ = 0, pool_left_ = 0;
+  Value pool_{}, pool_left_{};
   std::size_t calls_ = 0;
-  std::vector<EvaluationCall> calls_log_;
+  std::vector<BudgetCall<Value>> calls_log_;
 };
+
+extern template class Budgeted<BudgetAxis::WallTime>;
+extern template class Budgeted<BudgetAxis::Evaluations>;
+
+/// compare --equal-time: ms per event.
+using BudgetedPlanner = Budgeted<BudgetAxis::WallTime>;
+/// compare --equal-evaluations: affinity evaluations per event, or a pool per run.
+using EvaluationBudgetedPlanner = Budgeted<BudgetAxis::Evaluations>;
+using EvaluationCall = BudgetCall<long>;
 
 }  // namespace dmiasim

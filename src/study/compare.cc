@@ -199,7 +199,7 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
   if (timed != nullptr) {
     for (std::size_t i = 0; i < run.events.size(); ++i) {
       run.events[i].budget_ms = std::max(i < budgets.wall_ms->size() ? (*budgets.wall_ms)[i] : fallback_ms, kTimeFloorMs);
-      run.events[i].budget_floored = i < timed->floored().size() && timed->floored()[i];
+      run.events[i].budget_floored = i < timed->calls().size() && timed->calls()[i].floored;
     }
   }
   if (counted != nullptr) {

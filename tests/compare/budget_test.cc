@@ -117,10 +117,10 @@ TEST(EvaluationBudget, APoolIsSpentInOrderAndTheFloorOverdraftIsCounted) {
 TEST(TimeBudget, TheFloorRaisesSmallBudgets) {
   std::vector<long> caps;
   BudgetedPlanner p(std::make_unique<CapRecorder>(caps), {0.01, 5.0}, 0.0, kTimeFloorMs);
-  EXPECT_DOUBLE_EQ(p.next_budget_ms(), kTimeFloorMs);
+  EXPECT_DOUBLE_EQ(p.next_budget(), kTimeFloorMs);
   PlanRequest req;
   p.solve(req);
-  EXPECT_DOUBLE_EQ(p.next_budget_ms(), 5.0);
+  EXPECT_DOUBLE_EQ(p.next_budget(), 5.0);
   p.solve(req);
   p.solve(req);  // beyond: the fallback 0, floored
   EXPECT_EQ(p.floored(), (std::vector<bool>{true, false, true}));
