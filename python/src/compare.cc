@@ -8,8 +8,8 @@
 #include "binding.h"
 #include "core/interrupt.h"
 #include "planner/factory.h"
-#include "sim/compare.h"
 #include "sim/outputs.h"
+#include "study/compare_report.h"
 
 namespace dmiasim::py_binding {
 namespace {
@@ -94,7 +94,8 @@ CompareResult compare(const py::object& scenario, const py::object& planners, co
   std::string dir;
   if (!out.is_none()) {
     // As the CLI: the output folder is checked before the runs, and again when it is written.
-    (void)load_scenario_file(o.scenario, o.sets);  // a bad scenario or override is said first, as the CLI does
+    // A bad scenario or override is said first, as the CLI does.
+    (void)load_scenario_file_with_planners(o.scenario, o.sets);
     dir = checked_output_dir(py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>(), force,
                              "compare.json");
   }
@@ -151,7 +152,7 @@ CompareResult compare(const py::object& scenario, const py::object& planners, co
 }  // namespace
 
 void bind_compare(py::module_& m) {
-  py::class_<CompareRow>(m, "CompareRow", "One Table 1 row (sim/compare.h)")
+  py::class_<CompareRow>(m, "CompareRow", "One Table 1 row (study/compare.h)")
       .def_readonly("planner", &CompareRow::planner)
       .def_readonly("runs", &CompareRow::runs)
       .def_readonly("reached", &CompareRow::reached)
