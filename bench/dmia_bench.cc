@@ -185,7 +185,7 @@ void BM_AStarExactReplan(benchmark::State& state) {
 }
 
 // The same local changes at 512 x 512: the hybrid's replan against D* Lite's repair of its own
-// earlier search (issue 10: dmia-repair's median replan <= 2x D* Lite's). D* Lite plans on the
+// earlier search (the target: dmia-repair's median replan <= 2x D* Lite's). D* Lite plans on the
 // lattice before the change (untimed), the 3 x 3 block is set on that same lattice (so D* Lite
 // reads it from the change history, as in a simulation), and the replan after it is timed.
 void BM_DmiaRepairReplan3x3_512(benchmark::State& state) { replan<DmiaRepairPlanner, DmiaParams>(state, 512); }

@@ -1,6 +1,6 @@
 // Frames per second of the renderer on one core (LP_NUM_THREADS=0): a 64 x 64 lattice with 20
 // obstacles at 800 and 1600 px wide. Frame = build scene + draw + readback + text + PNG encode.
-// Targets (issue 13): >= 200 fps at 800 on one core (BM_Frame/800/3: feathered edges, what
+// Targets: >= 200 fps at 800 on one core (BM_Frame/800/3: feathered edges, what
 // `dmiasim run --frames every` draws); `--frames every` on fig7 at 800 px >= 250 frames per wall
 // second end to end on 2 cores (BM_DmiasimRunFig7: the binary itself; BM_Fig7Run/2 is the same
 // pipeline in-process, 500 steps). Run: build/<dir>/bench/render_bench
@@ -169,7 +169,7 @@ void BM_Fig7Run(benchmark::State& state) {
 }
 BENCHMARK(BM_Fig7Run)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
-// The end-to-end figure of issue 13, as a user gets it: the dmiasim binary (a child process) runs
+// The end-to-end figure, as a user gets it: the dmiasim binary (a child process) runs
 // `dmiasim run scenarios/paper/fig7-crawler.yaml --frames every -q` at its default 800 px, process
 // start, OSMesa loading and shader compilation included. "fps" is frames written per wall second of
 // the whole run (the target: >= 250 on this 2-core machine), "fps_cpu" frames per CPU second of

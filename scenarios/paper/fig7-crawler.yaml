@@ -3,7 +3,7 @@
 # square forward or stays (probability 0.5 each); start (green) bottom-left, goal (red) top-right.
 # Unit metric and every weight 1, as in Table 1 (distance + direction changes + obstacles).
 # The paper gives no coordinates: this 32 x 32 layout and the crawlers' first cells are our own.
-# Departure from the figure (issue 10, docs/reproductions.md): three crawlers, each the paper's
+# Departure from the figure (docs/reproductions.md): three crawlers, each the paper's
 # O1..O8 (8 squares, move probability 0.5), straddle the diagonal at (4..11, 8), (12..19, 18) and
 # (20..27, 23), and the robot drives at 2 m/s (0.2 cells per step). With the paper's single
 # crawler a run saw 0.2 (A*) to 0.5 (DMIA-PP) danger replans, so Table 1 compared first plans;

@@ -308,7 +308,7 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   const WallStats w = wall_stats(s.plan_wall_ms);
   j["planner_wall_ms"] = {{"total_ms", w.total_ms}, {"median_ms", w.median_ms}, {"p95_ms", w.p95_ms}, {"max_ms", w.max_ms}};
   j["events"] = s.events;
-  // Issue 10: every fallback, infeasible event and affinity evaluation is counted; the counts
+  // Every fallback, infeasible event and affinity evaluation is counted, so no planner's work hides; the counts
   // agree with events.jsonl line by line.
   std::vector<long> per_event = s.plan_evaluations;
   std::sort(per_event.begin(), per_event.end());

@@ -129,7 +129,7 @@ Cell Simulation::replan_start() const {
   const SimState& s = state_;
   const Lattice& lat = known();
   const bool at_centre = (s.robot_m - lat.centre(s.robot_cell)).squaredNorm() < 1e-18;
-  // Between two centres: on into the cell ahead when it is free, never back (issue 13).
+  // Between two centres: on into the cell ahead when it is free, never back (turning round mid-cell would undo a move already driven).
   if (!at_centre && s.heading != s.robot_cell && lat.free(s.heading)) return s.heading;
   return s.robot_cell;
 }
@@ -501,7 +501,7 @@ bool Simulation::step() {
                                          : (s.waiting == WaitReason::NoPath ? s.wait_steps_no_path : s.wait_steps_infeasible));
   }
   if (!world_->fault().empty()) {
-    // Never rasterise a non-finite body (issue 11, class 1): end the run with what it has.
+    // Never rasterise a non-finite body (Box2D's state can turn NaN, e.g. friction 1e20): end the run with what it has.
     s.outcome = Outcome::Error;
     s.outcome_reason = world_->fault();
     if (observer_ != nullptr) observer_->on_step(*this);
@@ -593,7 +593,7 @@ Snapshot Simulation::snapshot(const PlanEvent* event) const {
   snap.robot_radius_m = model_.spec.robot.radius_m;
   snap.trail_m = s.trail_m;
   snap.executed = s.executed;
-  // A waiting robot (its wait steps, issue 13) is drawn as waiting, with the current streak.
+  // A waiting robot (its wait steps) is drawn as waiting, with the current streak.
   if (s.outcome != Outcome::Reached) {
     snap.wait_steps = s.wait_streak;
     snap.waiting = s.waiting != WaitReason::None || !s.last_plan_ok;

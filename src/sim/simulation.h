@@ -160,7 +160,7 @@ struct SimState {
   long replans = 0;  ///< planning events after the initial one
   long events = 0;   ///< planning events (the initial one included)
   std::vector<double> plan_wall_ms;
-  /// Issue 10: every fallback, infeasible event and affinity evaluation is counted (events.jsonl
+  /// Every fallback, infeasible event and affinity evaluation is counted (events.jsonl
   /// has them per event; these are the run's totals, kept because events are not).
   long fallbacks = 0;          ///< events whose path came from a clonal planner's exact fallback
   long infeasible_events = 0;  ///< events answered with PlanStatus::Infeasible

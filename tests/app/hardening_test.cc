@@ -1,4 +1,4 @@
-// Hostile inputs of issue 11 through the real binary (forked, tests/app/subprocess.h): values past
+// Hostile inputs through the real binary (forked, tests/app/subprocess.h): values past
 // float range given by --set, names that would become paths or terminal escapes, output folders
 // that must never be removed, integer options that must not wrap, readers given devices and
 // FIFOs, nan expected costs, JSON nested 60,000 deep, resumes after an input file changed, and

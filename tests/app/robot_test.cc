@@ -1,5 +1,5 @@
-// The robot in a moving world, through the real binary (issue 13, "The robot"; issue 11 classes
-// 1 and 5 at run time): no reversing after a replan, waits and the two kinds of collision counted
+// The robot in a moving world, through the real binary (README, "The robot"; hostile numbers at
+// run time): no reversing after a replan, waits and the two kinds of collision counted
 // in summary.json and marked in trajectory.csv, unreachable goals ended before the first step,
 // repeated proven no-path answers collapsed, a body that goes non-finite ending the run cleanly.
 #include <gtest/gtest.h>
@@ -333,7 +333,7 @@ TEST_F(Robot, AGoalInAPocketOfTheDepotMapEndsBeforeTheFirstStep) {
 }
 
 TEST_F(Robot, AFrictionThatWouldMakeBodiesNonFiniteIsRefusedAtLoad) {
-  // Issue 11, class 1: friction 1e20 between two colliding balls made their state NaN during the
+  // Friction 1e20 between two colliding balls made their state NaN during the
   // run. The loader now refuses it (friction is limited to [0, 10]); the run-time guard for a body
   // that still goes non-finite is tested on the physics world itself (tests/physics/world_test.cc,
   // which builds the spec directly), since no loadable scenario reaches it any more.
@@ -355,7 +355,7 @@ planner: {algorithm: astar}
   EXPECT_FALSE(fs::exists(out));
 }
 
-// Issue 13: each example scenario about moving obstacles replans in at least 18 of seeds 1-20,
+// Each example scenario about moving obstacles replans in at least 18 of seeds 1-20,
 // with its own planner, as `compare` reports it.
 TEST_F(Robot, EveryMovingObstacleExampleReplansInAtLeast18Of20Seeds) {
   for (const char* name : {"movers-replan", "crawler", "bouncing"}) {

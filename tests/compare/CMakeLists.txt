@@ -1,5 +1,5 @@
 dmiasim_test(compare_test SOURCES compare_test.cc DEPS dmiasim::study dmiasim::sim nlohmann_json::nlohmann_json)
-# EvaluationBudgetedPlanner and the issue-10 counters of aggregate().
+# EvaluationBudgetedPlanner and the work counters of aggregate().
 dmiasim_test(compare_budget_test SOURCES budget_test.cc DEPS dmiasim::study dmiasim::sim)
 # `dmiasim compare` through run_compare_command(); compare_command.cc is linked in directly (no main()).
 dmiasim_test(app_compare_test SOURCES compare_command_test.cc ${PROJECT_SOURCE_DIR}/src/app/compare_command.cc

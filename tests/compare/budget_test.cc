@@ -1,4 +1,4 @@
-// EvaluationBudgetedPlanner and the issue-10 counts of aggregate() (study/compare.h).
+// EvaluationBudgetedPlanner and the work counts of aggregate() (study/compare.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -82,7 +82,7 @@ TEST(PhysicsScenarios, EveryScenarioRunsWithIntactBodies) {
   EXPECT_GT(ran, 0);
 }
 
-// Issue 13: a crawler's pace given per second (crawler.moves_per_s) keeps its speed when dt_s
+// A crawler's pace given per second (crawler.moves_per_s) keeps its speed when dt_s
 // changes; the per-step move_probability does not. Squares crawled over 200 s, in one open room.
 double squares_per_s(const std::string& pace, double dt_s) {
   const std::string text = "dt_s: " + std::to_string(dt_s) +

@@ -641,7 +641,7 @@ TEST(PhysicsWorld, LargeRandomMapBuildsAndReportsMapOverlaps) {
   EXPECT_GE(checked_free, 10);
 }
 
-// Issue 11, class 1 at run time: friction 1e20 between two colliding dynamic balls turns their
+// At run time: friction 1e20 between two colliding dynamic balls turns their
 // state into NaN; the world says so, and the bodies have no outline and no cells afterwards, so
 // nothing non-finite reaches the rasteriser.
 TEST(PhysicsWorld, NonFiniteBodyStateIsReportedAndNeverRasterised) {

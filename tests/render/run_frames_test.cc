@@ -127,7 +127,7 @@ TEST_F(RunFrames, BadFrameSizeIsBadInputAndWritesNothing) {
   EXPECT_TRUE(folders().empty());
 }
 
-// Issue 11, class 7: a valid 10 x 1000 lattice with the default frames (800 px wide) would need
+// A valid 10 x 1000 lattice with the default frames (800 px wide) would need
 // 80,000 rows, past the GL limit; the frame is made narrower instead (aspect ratio kept) and the
 // run succeeds. 16384 px wide on a square lattice likewise fits within 16384 rows.
 TEST_F(RunFrames, TallLatticeGetsFramesWithinTheGlLimit) {

@@ -71,7 +71,7 @@ TEST(RenderLayout, FrameSizeKeepsTheAspectRatioAndAddsTheStrip) {
   EXPECT_EQ(s.height_px, 67 + 40);
 }
 
-// Class 7 of issue 11: a valid 10 x 1000 lattice at the default 800 px would be 80,000 rows; the
+// A valid 10 x 1000 lattice at the default 800 px would be 80,000 rows; the
 // frame gets narrower (aspect ratio kept) so that both sides fit the GL limit.
 TEST(RenderLayout, TallLatticesGetANarrowerFrameWithinTheGlLimit) {
   Model m;

@@ -17,7 +17,7 @@ foreach(rel ${_scenarios})
   set_tests_properties(scenario/${rel} PROPERTIES TIMEOUT 60 LABELS scenario)
 endforeach()
 
-# The paper scenarios again over seeds 1-5 (issue 10: a randomised planner is checked over several
+# The paper scenarios again over seeds 1-5 (a randomised planner is checked over several
 # seeds, not one): `dmiasim sweep --check` checks every run against the file's expect block and
 # exits 1 if one fails. The folder is removed first, so a rerun runs (and checks) every seed.
 foreach(rel ${_scenarios})

@@ -1,4 +1,4 @@
-// The issue-10 expect keys (fallbacks_max, infeasible_max, danger_replans_min) through the real
+// The work-counter expect keys (fallbacks_max, infeasible_max, danger_replans_min) through the real
 // binary: `dmiasim run --check` reads them from the scenario (here set with --set), checks them
 // against summary.json's counters, prints each failure and exits 1; a bad bound is exit 2.
 #include <gtest/gtest.h>

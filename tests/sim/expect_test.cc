@@ -57,7 +57,7 @@ TEST(Expect, FailureMessagesNameKeyBoundAndValue) {
   EXPECT_EQ(rep.failures[5], "expect.steps_max: expected <= 100, got 120");
 }
 
-TEST(Expect, CountersOfIssue10PassAndFail) {
+TEST(Expect, WorkCountersPassAndFail) {
   ExpectSpec e;
   e.fallbacks_max = 0;
   e.infeasible_max = 2;

@@ -1,4 +1,4 @@
-// The issue-10 counters in `dmiasim report` (sweep/report.h): fallbacks, infeasible events,
+// The work counters in `dmiasim report` (sweep/report.h): fallbacks, infeasible events,
 // affinity evaluations and danger replans per run in the CSV and the Markdown table; the CSV's
 // numbers in their shortest round-trip form; the hybrid note.
 #include <gtest/gtest.h>

@@ -14,7 +14,7 @@ DmiaParams DmiaRepairPlanner::hybrid(DmiaParams params) {
   return params;
 }
 
-// The stream of the pre-issue-10 `dmia`, so the hybrid reproduces its results draw for draw.
+// The stream of the hybrid from when it was named `dmia`, so the hybrid reproduces its results draw for draw.
 DmiaRepairPlanner::DmiaRepairPlanner(const DmiaParams& params, std::uint64_t seed)
     : params_(hybrid(params)), seed_(seed), rng_(seed, "planner.dmia") {}
 

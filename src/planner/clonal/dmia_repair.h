@@ -9,7 +9,7 @@
 //   so no early stop);
 // - an event with no feasible antibody is answered by the global exact search (a counted
 //   PlanResult::global_fallback).
-// It draws from the stream of the pre-issue-10 `dmia` ("planner.dmia").
+// It draws from the stream the hybrid had when it was still called `dmia` ("planner.dmia").
 #pragma once
 
 #include <cstdint>

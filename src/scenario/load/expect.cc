@@ -17,7 +17,7 @@ void Loader::read_expect(const YAML::Node& n, ExpectSpec& e) {
   if (auto v = f.get("replans_max")) e.replans_max = static_cast<long>(read_int(r_, *v, "expect.replans_max", 0, big));
   if (auto v = f.get("f_max")) e.f_max = read_number(r_, *v, "expect.f_max", kNonNegative);
   if (auto v = f.get("steps_max")) e.steps_max = static_cast<long>(read_int(r_, *v, "expect.steps_max", 0, big));
-  // Issue 10: counted fallbacks, infeasible events and danger replans.
+  // The counted fallbacks, infeasible events and danger replans.
   if (auto v = f.get("fallbacks_max")) e.fallbacks_max = static_cast<long>(read_int(r_, *v, "expect.fallbacks_max", 0, big));
   if (auto v = f.get("infeasible_max")) e.infeasible_max = static_cast<long>(read_int(r_, *v, "expect.infeasible_max", 0, big));
   if (auto v = f.get("danger_replans_min")) {

@@ -1,4 +1,4 @@
-// Tests that fail when the immune part is removed (issue 10, item 7): at equal affinity
+// Tests that fail when the immune part is removed: at equal affinity
 // evaluations, DMIA-PP with its population (Q = N = 50, 10 selected, crossover 0.2) against the
 // population-1 ablation (Q = N = 1, 1 selected, no crossover: a (1+1) hill climber with the same
 // stochastic danger mutation), over 20 seeds, by a one-sided exact Wilcoxon signed-rank test at

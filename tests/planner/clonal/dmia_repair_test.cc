@@ -171,7 +171,7 @@ TEST(DmiaRepair, BeatsAisOnTheSameGenerationBudget) {
       ASSERT_TRUE(has_path(d.status));
       PlanRequest req = testing_maps::request_for(p);
       req.termination.max_iterations = std::max(1, d.generations);
-      // The pre-issue-10 AIS-PP configuration (repair operator, feasibility widening, exact
+      // The earlier AIS-PP configuration (repair operator, feasibility widening, exact
       // fallback): the hybrid against the same hybrid operator anchored anywhere.
       AisParams ap;
       ap.mutation = MutationOperator::Repair;
