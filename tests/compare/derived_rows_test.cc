@@ -54,7 +54,10 @@ TEST_F(CompareDerived, EveryRowIsItsRunsRecomputed) {
   ASSERT_EQ(runs.size(), 3u);
   const auto csv = rec::read_csv(dir_ / "out" / "compare.csv");
   ASSERT_EQ(csv.size(), 3u);
-  for (const auto& [planner, list] : runs) {
+  for (const auto& entry : runs) {
+    // Named copies, not structured bindings: clang 14 cannot capture a binding in a lambda.
+    const std::string planner = entry.first;
+    const auto& list = entry.second;
     const json& row = j["rows"][planner];
     const std::string p = planner + ": ";
     // Per run: the run's own counters are its event arrays' counts and sums.

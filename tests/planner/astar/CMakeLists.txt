@@ -1,5 +1,6 @@
 dmiasim_test(astar_test SOURCES astar_test.cc DEPS dmiasim::planner_astar dmiasim::core)
 dmiasim_test(astar_heuristic_test SOURCES heuristic_test.cc DEPS dmiasim::planner_astar dmiasim::core)
+dmiasim_test(astar_min_turns_test SOURCES min_turns_test.cc DEPS dmiasim::planner_astar dmiasim::core)
 # nav2's inflation band through the real binary (forked and exec'd; tests/app/subprocess.h).
 if(TARGET dmiasim)
   dmiasim_test(inflation_band_run_test SOURCES inflation_band_run_test.cc DEPS dmiasim::scenario nlohmann_json::nlohmann_json)
