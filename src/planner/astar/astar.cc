@@ -1,6 +1,7 @@
 #include "planner/astar/astar.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
@@ -155,12 +156,20 @@ struct LevelQueue {
   double per_quantum;                             // quanta per unit of f
   std::int64_t cur_q = 0;                         // the quantum being drained
   std::size_t count = 0;
+  // Where in band(cur_q) the level of quantum cur_q was last found. No entry goes below cur_q,
+  // so while that level lasts it is the band's least and pop() takes it without a scan; the
+  // quantum is checked because a removal moves another level into a freed index.
+  std::size_t cur_index = 0;
+  // Where in its band the level of the last push was (the successors of one expansion often
+  // share a level), checked the same way.
+  std::size_t push_index = 0;
   std::vector<Level>& band(std::int64_t q) {
     return ring[static_cast<std::size_t>(q >> kQuantumBits) & (ring.size() - 1)];
   }
   bool empty() const { return count == 0; }
   void start(double f0) {
     cur_q = static_cast<std::int64_t>(f0 * per_quantum);
+    cur_index = push_index = 0;
     for (auto& b : ring) b.clear();
     free_chunks.clear();
     for (std::size_t c = chunks.size(); c-- > 0;) free_chunks.push_back(static_cast<std::int32_t>(c));
@@ -181,13 +190,19 @@ struct LevelQueue {
     assert((q >> kQuantumBits) - (cur_q >> kQuantumBits) < static_cast<std::int64_t>(ring.size()));
     std::vector<Level>& b = band(q);
     Level* l = nullptr;
-    for (Level& x : b) {
-      if (x.quantum == q) {
-        l = &x;
-        break;
+    if (push_index < b.size() && b[push_index].quantum == q) {
+      l = &b[push_index];
+    } else {
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        if (b[i].quantum == q) {
+          l = &b[i];
+          push_index = i;
+          break;
+        }
       }
     }
     if (!l) {
+      push_index = b.size();
       b.push_back({q, new_chunk(-1), 0});
       l = &b.back();
     } else if (l->fill == kChunkItems) {
@@ -202,10 +217,14 @@ struct LevelQueue {
       std::vector<Level>& b = band(cur_q);
       const std::int64_t this_band = cur_q >> kQuantumBits;
       std::size_t best = b.size();
-      for (std::size_t i = 0; i < b.size(); ++i) {
-        // The ring spans a move's largest f increase, so a slot holds one band's levels only.
-        assert((b[i].quantum >> kQuantumBits) == this_band);
-        if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
+      if (cur_index < b.size() && b[cur_index].quantum == cur_q) {
+        best = cur_index;
+      } else {
+        for (std::size_t i = 0; i < b.size(); ++i) {
+          // The ring spans a move's largest f increase, so a slot holds one band's levels only.
+          assert((b[i].quantum >> kQuantumBits) == this_band);
+          if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
+        }
       }
       if (best == b.size()) {
         cur_q = (this_band + 1) << kQuantumBits;  // the next band's first quantum
@@ -213,6 +232,7 @@ struct LevelQueue {
       }
       Level& l = b[best];
       cur_q = l.quantum;
+      cur_index = best;
       Chunk& c = *chunks[static_cast<std::size_t>(l.top)];
       const AStarPlanner::LevelItem it = c.items[--l.fill];
       if (l.fill == 0) {
@@ -269,6 +289,23 @@ double integral_scale(const CostModel& m, bool turns_on, bool clearance_on) {
   }
   return 0.0;
 }
+
+// Per pattern of blocked neighbours (bit d: the cell one move in direction d is blocked), the
+// moves move_allowed() permits: bit d when that neighbour is free and, for a diagonal, both
+// orthogonal neighbours beside it (directions d - 1 and d + 1) are free too (no corner cut).
+constexpr auto kOpenMoves = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (unsigned nb = 0; nb < 256; ++nb) {
+    unsigned m = 0;
+    for (unsigned d = 0; d < 8; ++d) {
+      const bool free = !(nb >> d & 1);
+      const bool corners = (d & 1) == 0 || (!(nb >> ((d + 7) & 7) & 1) && !(nb >> ((d + 1) & 7) & 1));
+      if (free && corners) m |= 1u << d;
+    }
+    t[nb] = static_cast<std::uint8_t>(m);
+  }
+  return t;
+}();
 
 // The fewest direction changes of any path from a state at offset (dx, dy) from the goal cell
 // (goal minus cell) whose incoming direction is d, on an empty unbounded lattice: 0 if the goal
@@ -327,6 +364,30 @@ struct Search {
   // Dial's buckets already make those searches cheap, and their tie order (hence the paths the
   // simulations and their pinned outputs follow) stays what it was.
   bool turn_term = false;
+  // min_turns() depends only on the signs of dx, dy, dx - dy and dx + dy (its tests compare
+  // those with 0, and a rotation by 90 degrees permutes them up to sign). A cell whose offset
+  // to the goal keeps |dx|, |dy| >= 2 and |dx - dy|, |dx + dy| >= 3 gives every neighbour the
+  // same signs, so its successors' turn terms come from this table, per sign class and move
+  // direction: turn_cost * min_turns(), the same products. Filled by fill_turn_table().
+  double turn_table[81][8] = {};
+
+  static int sign_class(int dx, int dy) {
+    auto s = [](int v) { return v < 0 ? 0 : (v == 0 ? 1 : 2); };
+    return 27 * s(dx) + 9 * s(dy) + 3 * s(dx - dy) + s(dx + dy);
+  }
+  void fill_turn_table() {
+    // Every sign class is met by an offset within [-2, 2]^2 (the origin, 8 rays, 8 sectors).
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        for (int d = 0; d < 8; ++d) turn_table[sign_class(dx, dy)][d] = turn_cost * min_turns(dx, dy, d, diagonals);
+      }
+    }
+  }
+  // The table row for a cell at goal offset (dx, dy), or null near the goal's rays.
+  const double* turn_row(int dx, int dy) const {
+    const bool far = std::abs(dx) >= 2 && std::abs(dy) >= 2 && std::abs(dx - dy) >= 3 && std::abs(dx + dy) >= 3;
+    return far ? turn_table[sign_class(dx, dy)] : nullptr;
+  }
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
@@ -336,6 +397,16 @@ struct Search {
   }
 
   static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
+
+  // The moves move_allowed() permits out of padded cell p, bit d for direction d (only the four
+  // orthogonal ones when the lattice is 4-connected). The move a -> b in direction d passes the
+  // same three cells as b -> a in the opposite direction (d + 4), so the moves into p are this
+  // mask rotated by four.
+  unsigned open_moves(std::size_t p) const {
+    unsigned nb = 0;
+    for (int d = 0; d < 8; ++d) nb |= static_cast<unsigned>(grid[p + offset[d]] & kBlocked) << d;
+    return kOpenMoves[nb] & (diagonals ? 0xFFu : 0x55u);
+  }
 
   // The clearance term of entering padded cell p whose grid code is `code`: step_cost()'s
   // w_clearance * clearance_of() (the full weight next to an obstacle, else the band's share).
@@ -364,7 +435,6 @@ struct Search {
   // Returns false when the budget ran out.
   template <class Queue>
   bool reverse(Queue& q, double* out, std::size_t goal_p) {
-    const int dir_step = diagonals ? 1 : 2;
     out[goal_p] = 0.0;
     q.push({0.0, 0.0, static_cast<std::uint32_t>(goal_p)});
     while (!q.empty()) {
@@ -374,12 +444,10 @@ struct Search {
       if (out_of_budget()) return false;
       ++expansions;
       const double enter = e.g + enter_charge(b, grid[b]);
-      for (int d = 0; d < 8; d += dir_step) {
+      const unsigned out_moves = open_moves(b);
+      for (unsigned in_moves = ((out_moves >> 4) | (out_moves << 4)) & 0xFFu; in_moves != 0; in_moves &= in_moves - 1) {
+        const int d = std::countr_zero(in_moves);
         const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
-        if (grid[a] & kBlocked) continue;
-        if ((d & 1) && ((grid[a + kDirX[d]] | grid[a + static_cast<std::ptrdiff_t>(kDirY[d]) * pw]) & kBlocked)) {
-          continue;
-        }
         const double nd = enter + move_cost[d];
         if (nd < out[a]) {
           out[a] = nd;
@@ -394,7 +462,6 @@ struct Search {
   template <class Queue>
   std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
     q.push({h(start_p), 0.0, start_s});
-    const int dir_step = diagonals ? 1 : 2;
     while (!q.empty()) {
       const Entry e = q.pop();
       const bool at_start = kTurns && e.state == kStartState;
@@ -411,18 +478,17 @@ struct Search {
       ++expansions;
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
+      const double* turns_row = nullptr;
       if (kTurns && turn_term) {
         gdx = goal.x + 1 - static_cast<int>(p % pw);
         gdy = goal.y + 1 - static_cast<int>(p / pw);
+        turns_row = turn_row(gdx, gdy);
       }
-      for (int d = 0; d < 8; d += dir_step) {
+      // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
+      for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+        const int d = std::countr_zero(moves);
         const std::size_t nq = p + offset[d];
         const std::uint8_t code = grid[nq];
-        if (code & kBlocked) continue;
-        // move_allowed(): a diagonal move needs both orthogonal neighbours free (no corner cut).
-        if ((d & 1) && ((grid[p + kDirX[d]] | grid[p + static_cast<std::ptrdiff_t>(kDirY[d]) * pw]) & kBlocked)) {
-          continue;
-        }
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
         if (kTurns && in_slot != kNoDir && in_slot != d) ng += turn_cost;
@@ -446,7 +512,7 @@ struct Search {
         }
         double f = ng + h(nq);
         if constexpr (kTurns) {
-          if (turn_term) f += turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+          if (turn_term) f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
         }
         q.push({f, ng, s});
       }
@@ -683,6 +749,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       hcell_.assign(cells, kInf);
       s.hcell = hcell_.data();
       s.turn_term = !bucketed;
+      if (s.turn_term) s.fill_turn_table();
     }
     std::int64_t found = -1;
     auto search = [&](auto make_queue, auto make_forward_queue) {

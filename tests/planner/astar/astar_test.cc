@@ -269,6 +269,47 @@ TEST(AStar, TurnFreeTieOrderPinned) {
   EXPECT_EQ(hash, 0x395c94fc47c49ba5ull);
 }
 
+// The turn-weighted queues' order pinned the same way: turn weight on, integral weights (Dial's
+// buckets) and not (the level queue, both phases), with and without the clearance term. The value
+// is the one the level queue gave before its pops and pushes were cached, so a change of which
+// level an entry joins or of the order within a level (another path of the same F, other
+// expansion counts) shows here.
+TEST(AStar, TurnWeightedTieOrderPinned) {
+  Rng rng(91, "eq");
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  AStarPlanner planner;
+  long n = 0;
+  for (int t = 0; t < 1500; ++t) {
+    const int w = rng.uniform_int(5, 60), h = rng.uniform_int(5, 60);
+    Lattice lat(w, h, 1.0);
+    const double density = 0.3 * rng.uniform();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (rng.bernoulli(density)) lat.set_static({x, y}, true);
+      }
+    }
+    CostModel m;
+    m.connectivity = t % 5 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = t % 3 == 0 ? Metric::Unit : Metric::Octile;
+    m.weights = {1.0, 1.0, t % 2 ? 0.0 : 1.0};
+    if (t % 4 == 1) m.weights = {0.3 + rng.uniform(), 0.1 + 2 * rng.uniform(), t % 2 ? 0.0 : 0.1 + 2 * rng.uniform()};
+    const Cell s{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell g{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(g)) continue;
+    PlanRequest r;
+    r.lattice = &lat;
+    r.cost = &m;
+    r.start = s;
+    r.goal = g;
+    const PlanResult res = planner.solve(r);
+    for (const Cell c : res.path) hash = (hash ^ static_cast<std::uint64_t>(c.x * 131 + c.y)) * 1099511628211ull;
+    hash = (hash ^ static_cast<std::uint64_t>(res.iterations)) * 1099511628211ull;
+    ++n;
+  }
+  EXPECT_EQ(n, 1284);
+  EXPECT_EQ(hash, 0x34fc72183dbcd818ull);
+}
+
 TEST(AStar, IntegralWeightsMatchBruteForce) {
   // Weights that are whole multiples of a quantum (1, 1/2, 1/4) on moves of length 1 take the
   // bucket-queue path; it must give the same optimum as the heap.
