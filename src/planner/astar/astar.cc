@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <span>
@@ -307,6 +308,22 @@ constexpr auto kOpenMoves = [] {
   return t;
 }();
 
+// The same indexed by the 3x3 block around the cell, row by row from the row above (y - 1),
+// each row's bits from x - 1 to x + 1 (the centre's bit, 4, ignored).
+constexpr auto kOpenMoves3x3 = [] {
+  // Bit i of the block is the neighbour in direction kBlockDir[i] (8: the centre).
+  constexpr int kBlockDir[9] = {5, 6, 7, 4, 8, 0, 3, 2, 1};
+  std::array<std::uint8_t, 512> t{};
+  for (unsigned block = 0; block < 512; ++block) {
+    unsigned nb = 0;
+    for (int i = 0; i < 9; ++i) {
+      if (kBlockDir[i] < 8 && (block >> i & 1)) nb |= 1u << kBlockDir[i];
+    }
+    t[block] = kOpenMoves[nb];
+  }
+  return t;
+}();
+
 // The fewest direction changes of any path from a state at offset (dx, dy) from the goal cell
 // (goal minus cell) whose incoming direction is d, on an empty unbounded lattice: 0 if the goal
 // lies on the ray ahead, 1 if some point of that ray (the cell itself included) sees the goal
@@ -349,6 +366,7 @@ struct Search {
   int offset[8];
   double move_cost[8];
   double turn_cost, clear_cost;
+  double near_charge[2] = {0.0, 0.0};  // the clearance charge of a cell away from / next to an obstacle
   double scale;  // quanta per unit of cost in bucket mode, else 1
   bool round_h;
   const CostModel* model;
@@ -402,18 +420,31 @@ struct Search {
   // orthogonal ones when the lattice is 4-connected). The move a -> b in direction d passes the
   // same three cells as b -> a in the opposite direction (d + 4), so the moves into p are this
   // mask rotated by four.
+  // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
+  // early, so that no load passes the padded grid's last cell).
   unsigned open_moves(std::size_t p) const {
-    unsigned nb = 0;
-    for (int d = 0; d < 8; ++d) nb |= static_cast<unsigned>(grid[p + offset[d]] & kBlocked) << d;
-    return kOpenMoves[nb] & (diagonals ? 0xFFu : 0x55u);
+    static_assert(kBlocked == 1);
+    auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
+      std::uint32_t v;
+      std::memcpy(&v, at, sizeof v);
+      if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
+      return v;
+    };
+    // Bits 0, 1, 2: the blocked bits of the three low bytes (the multiply gathers them at 16-18).
+    auto row = [](std::uint32_t v) { return ((v & 0x010101u) * 0x010204u) >> 16 & 7u; };
+    const std::uint8_t* c = grid + p;
+    const unsigned up = row(load(c - pw - 1)), mid = row(load(c - 1)), down = row(load(c + pw - 2) >> 8);
+    // up: directions 5, 6, 7; mid: 4 and 0; down: 3, 2, 1.
+    return kOpenMoves3x3[up | mid << 3 | down << 6] & (diagonals ? 0xFFu : 0x55u);
   }
 
   // The clearance term of entering padded cell p whose grid code is `code`: step_cost()'s
   // w_clearance * clearance_of() (the full weight next to an obstacle, else the band's share).
+  // Without clearance clear_cost is 0, so a stale near bit (the grid keeps one from an earlier
+  // solve) charges 0 too, and the band is only set with clearance on.
   double enter_charge(std::size_t p, std::uint8_t code) const {
-    if (!clearance_on) return 0.0;
-    if (code & kNear) return clear_cost;
-    return band ? band_charge[band[p]] : 0.0;
+    if (band && !(code & kNear)) return band_charge[band[p]];
+    return near_charge[(code & kNear) != 0];
   }
 
   // The interrupt is polled from the first expansion on (a signal that came before the solve
@@ -467,8 +498,10 @@ struct Search {
       const bool at_start = kTurns && e.state == kStartState;
       const std::size_t p = at_start ? start_p : cell_of(e.state);
       int in_slot = 0;  // the incoming direction when turns are weighted (kNoDir at the start)
+      double turn_from = 0.0;  // a turn's cost out of this state (none out of the start's)
       if constexpr (kTurns) {
         in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
+        turn_from = at_start ? 0.0 : turn_cost;
         if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
       } else {
         if (e.g > blocks[p].g) continue;
@@ -491,9 +524,12 @@ struct Search {
         const std::uint8_t code = grid[nq];
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
-        if (kTurns && in_slot != kNoDir && in_slot != d) ng += turn_cost;
+        if (kTurns) ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
         ng += enter_charge(nq, code);
-        if (hcell && hcell[nq] == kInf) continue;  // the goal cannot be reached from there
+        // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
+        // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
+        // reaches the goal whenever p does, and every cell this search enters does.
+        assert(!hcell || hcell[nq] != kInf);
         Block& n = blocks[nq];
         std::uint32_t s;
         if constexpr (kTurns) {
@@ -720,6 +756,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
     s.turn_cost = quant(m.weights.turn);
     s.clear_cost = quant(m.weights.clearance);
+    s.near_charge[1] = clearance_on ? s.clear_cost : 0.0;
     if (banded) {
       // step_cost()'s charge, w_clearance * (band cost / kBandCostFull), once per band cost.
       for (int b = 0; b < 256; ++b) band_charge_[b] = m.weights.clearance * (b / kBandCostFull);
