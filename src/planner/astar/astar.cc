@@ -387,23 +387,27 @@ struct Search {
   // to the goal keeps |dx|, |dy| >= 2 and |dx - dy|, |dx + dy| >= 3 gives every neighbour the
   // same signs, so its successors' turn terms come from this table, per sign class and move
   // direction: turn_cost * min_turns(), the same products. Filled by fill_turn_table().
-  double turn_table[81][8] = {};
+  // Away from the rays none of the four is 0, so a class is their four sign bits.
+  double turn_table[16][8] = {};
 
-  static int sign_class(int dx, int dy) {
-    auto s = [](int v) { return v < 0 ? 0 : (v == 0 ? 1 : 2); };
-    return 27 * s(dx) + 9 * s(dy) + 3 * s(dx - dy) + s(dx + dy);
+  static unsigned sign_class(int dx, int dy) {
+    auto neg = [](int v) { return static_cast<unsigned>(v) >> 31; };
+    return neg(dx) | neg(dy) << 1 | neg(dx - dy) << 2 | neg(dx + dy) << 3;
   }
   void fill_turn_table() {
-    // Every sign class is met by an offset within [-2, 2]^2 (the origin, 8 rays, 8 sectors).
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dx = -2; dx <= 2; ++dx) {
+    // Every class off the rays is met by an offset within [-3, 3]^2 (the 8 open sectors).
+    for (int dy = -3; dy <= 3; ++dy) {
+      for (int dx = -3; dx <= 3; ++dx) {
+        if (dx == 0 || dy == 0 || dx == dy || dx == -dy) continue;
         for (int d = 0; d < 8; ++d) turn_table[sign_class(dx, dy)][d] = turn_cost * min_turns(dx, dy, d, diagonals);
       }
     }
   }
-  // The table row for a cell at goal offset (dx, dy), or null near the goal's rays.
+  // The table row for a cell at goal offset (dx, dy), or null near the goal's rays:
+  // |dx|, |dy| >= 2 and |dx - dy|, |dx + dy| >= 3, as unsigned range tests.
   const double* turn_row(int dx, int dy) const {
-    const bool far = std::abs(dx) >= 2 && std::abs(dy) >= 2 && std::abs(dx - dy) >= 3 && std::abs(dx + dy) >= 3;
+    auto at_least = [](int v, unsigned k) { return static_cast<unsigned>(v) + (k - 1) > 2 * (k - 1); };
+    const bool far = at_least(dx, 2) && at_least(dy, 2) && at_least(dx - dy, 3) && at_least(dx + dy, 3);
     return far ? turn_table[sign_class(dx, dy)] : nullptr;
   }
 
