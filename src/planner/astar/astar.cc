@@ -155,6 +155,9 @@ struct LevelQueue {
   std::vector<std::unique_ptr<Chunk>>& chunks;
   std::vector<std::int32_t>& free_chunks;
   double per_quantum;                             // quanta per unit of f
+  // A ring slot holds 2^slot_bits quanta, a band's (kQuantumBits) or a finer part of one: slots
+  // only group levels for finding them, pops follow the quanta whatever the grouping.
+  int slot_bits = kQuantumBits;
   std::int64_t cur_q = 0;                         // the quantum being drained
   std::size_t count = 0;
   // Where in band(cur_q) the level of quantum cur_q was last found. No entry goes below cur_q,
@@ -165,7 +168,7 @@ struct LevelQueue {
   // share a level), checked the same way.
   std::size_t push_index = 0;
   std::vector<Level>& band(std::int64_t q) {
-    return ring[static_cast<std::size_t>(q >> kQuantumBits) & (ring.size() - 1)];
+    return ring[static_cast<std::size_t>(q >> slot_bits) & (ring.size() - 1)];
   }
   bool empty() const { return count == 0; }
   void start(double f0) {
@@ -188,7 +191,7 @@ struct LevelQueue {
   void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the level being drained.
     const std::int64_t q = std::max(cur_q, static_cast<std::int64_t>(e.f * per_quantum));
-    assert((q >> kQuantumBits) - (cur_q >> kQuantumBits) < static_cast<std::int64_t>(ring.size()));
+    assert((q >> slot_bits) - (cur_q >> slot_bits) < static_cast<std::int64_t>(ring.size()));
     std::vector<Level>& b = band(q);
     Level* l = nullptr;
     if (push_index < b.size() && b[push_index].quantum == q) {
@@ -216,19 +219,19 @@ struct LevelQueue {
   Entry pop() {
     for (;;) {
       std::vector<Level>& b = band(cur_q);
-      const std::int64_t this_band = cur_q >> kQuantumBits;
+      const std::int64_t this_band = cur_q >> slot_bits;
       std::size_t best = b.size();
       if (cur_index < b.size() && b[cur_index].quantum == cur_q) {
         best = cur_index;
       } else {
         for (std::size_t i = 0; i < b.size(); ++i) {
           // The ring spans a move's largest f increase, so a slot holds one band's levels only.
-          assert((b[i].quantum >> kQuantumBits) == this_band);
+          assert((b[i].quantum >> slot_bits) == this_band);
           if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
         }
       }
       if (best == b.size()) {
-        cur_q = (this_band + 1) << kQuantumBits;  // the next band's first quantum
+        cur_q = (this_band + 1) << slot_bits;  // the next slot's first quantum
         continue;
       }
       Level& l = b[best];
@@ -846,13 +849,21 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       bool levels = false;
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) levels = quanta_fit;
       if (levels) {
-        if (level_ring_.size() < ring) level_ring_.resize(ring);
-        auto make_levels = [&](double f0) {
-          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
-          q.start(f0);
-          return q;
+        // The backward phase's f is g, so its bands hold many levels (a few dozen distinct sums
+        // of moves on warehouse) that every push and pop would scan: it gets slots of a quarter
+        // of a band, in a ring four times as long (finer slots cost more in empty slots passed
+        // than they save; measured). The forward phase's levels are few and large: whole bands.
+        constexpr int kReverseSplit = 2;
+        if (level_ring_.size() < ring << kReverseSplit) level_ring_.resize(ring << kReverseSplit);
+        auto make_levels = [&](int slot_bits) {
+          return [&, slot_bits](double f0) {
+            LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
+            q.slot_bits = slot_bits;
+            q.start(f0);
+            return q;
+          };
         };
-        search(make_levels, make_levels);
+        search(make_levels(kQuantumBits - kReverseSplit), make_levels(kQuantumBits));
       } else {
         search(make, make);
       }
