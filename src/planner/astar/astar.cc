@@ -1,11 +1,13 @@
 #include "planner/astar/astar.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <span>
@@ -153,14 +155,25 @@ struct LevelQueue {
   std::vector<std::unique_ptr<Chunk>>& chunks;
   std::vector<std::int32_t>& free_chunks;
   double per_quantum;                             // quanta per unit of f
+  // A ring slot holds 2^slot_bits quanta, a band's (kQuantumBits) or a finer part of one: slots
+  // only group levels for finding them, pops follow the quanta whatever the grouping.
+  int slot_bits = kQuantumBits;
   std::int64_t cur_q = 0;                         // the quantum being drained
   std::size_t count = 0;
+  // Where in band(cur_q) the level of quantum cur_q was last found. No entry goes below cur_q,
+  // so while that level lasts it is the band's least and pop() takes it without a scan; the
+  // quantum is checked because a removal moves another level into a freed index.
+  std::size_t cur_index = 0;
+  // Where in its band the level of the last push was (the successors of one expansion often
+  // share a level), checked the same way.
+  std::size_t push_index = 0;
   std::vector<Level>& band(std::int64_t q) {
-    return ring[static_cast<std::size_t>(q >> kQuantumBits) & (ring.size() - 1)];
+    return ring[static_cast<std::size_t>(q >> slot_bits) & (ring.size() - 1)];
   }
   bool empty() const { return count == 0; }
   void start(double f0) {
     cur_q = static_cast<std::int64_t>(f0 * per_quantum);
+    cur_index = push_index = 0;
     for (auto& b : ring) b.clear();
     free_chunks.clear();
     for (std::size_t c = chunks.size(); c-- > 0;) free_chunks.push_back(static_cast<std::int32_t>(c));
@@ -178,16 +191,22 @@ struct LevelQueue {
   void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the level being drained.
     const std::int64_t q = std::max(cur_q, static_cast<std::int64_t>(e.f * per_quantum));
-    assert((q >> kQuantumBits) - (cur_q >> kQuantumBits) < static_cast<std::int64_t>(ring.size()));
+    assert((q >> slot_bits) - (cur_q >> slot_bits) < static_cast<std::int64_t>(ring.size()));
     std::vector<Level>& b = band(q);
     Level* l = nullptr;
-    for (Level& x : b) {
-      if (x.quantum == q) {
-        l = &x;
-        break;
+    if (push_index < b.size() && b[push_index].quantum == q) {
+      l = &b[push_index];
+    } else {
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        if (b[i].quantum == q) {
+          l = &b[i];
+          push_index = i;
+          break;
+        }
       }
     }
     if (!l) {
+      push_index = b.size();
       b.push_back({q, new_chunk(-1), 0});
       l = &b.back();
     } else if (l->fill == kChunkItems) {
@@ -200,19 +219,24 @@ struct LevelQueue {
   Entry pop() {
     for (;;) {
       std::vector<Level>& b = band(cur_q);
-      const std::int64_t this_band = cur_q >> kQuantumBits;
+      const std::int64_t this_band = cur_q >> slot_bits;
       std::size_t best = b.size();
-      for (std::size_t i = 0; i < b.size(); ++i) {
-        // The ring spans a move's largest f increase, so a slot holds one band's levels only.
-        assert((b[i].quantum >> kQuantumBits) == this_band);
-        if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
+      if (cur_index < b.size() && b[cur_index].quantum == cur_q) {
+        best = cur_index;
+      } else {
+        for (std::size_t i = 0; i < b.size(); ++i) {
+          // The ring spans a move's largest f increase, so a slot holds one band's levels only.
+          assert((b[i].quantum >> slot_bits) == this_band);
+          if (best == b.size() || b[i].quantum < b[best].quantum) best = i;
+        }
       }
       if (best == b.size()) {
-        cur_q = (this_band + 1) << kQuantumBits;  // the next band's first quantum
+        cur_q = (this_band + 1) << slot_bits;  // the next slot's first quantum
         continue;
       }
       Level& l = b[best];
       cur_q = l.quantum;
+      cur_index = best;
       Chunk& c = *chunks[static_cast<std::size_t>(l.top)];
       const AStarPlanner::LevelItem it = c.items[--l.fill];
       if (l.fill == 0) {
@@ -270,6 +294,39 @@ double integral_scale(const CostModel& m, bool turns_on, bool clearance_on) {
   return 0.0;
 }
 
+// Per pattern of blocked neighbours (bit d: the cell one move in direction d is blocked), the
+// moves move_allowed() permits: bit d when that neighbour is free and, for a diagonal, both
+// orthogonal neighbours beside it (directions d - 1 and d + 1) are free too (no corner cut).
+constexpr auto kOpenMoves = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (unsigned nb = 0; nb < 256; ++nb) {
+    unsigned m = 0;
+    for (unsigned d = 0; d < 8; ++d) {
+      const bool free = !(nb >> d & 1);
+      const bool corners = (d & 1) == 0 || (!(nb >> ((d + 7) & 7) & 1) && !(nb >> ((d + 1) & 7) & 1));
+      if (free && corners) m |= 1u << d;
+    }
+    t[nb] = static_cast<std::uint8_t>(m);
+  }
+  return t;
+}();
+
+// The same indexed by the 3x3 block around the cell, row by row from the row above (y - 1),
+// each row's bits from x - 1 to x + 1 (the centre's bit, 4, ignored).
+constexpr auto kOpenMoves3x3 = [] {
+  // Bit i of the block is the neighbour in direction kBlockDir[i] (8: the centre).
+  constexpr int kBlockDir[9] = {5, 6, 7, 4, 8, 0, 3, 2, 1};
+  std::array<std::uint8_t, 512> t{};
+  for (unsigned block = 0; block < 512; ++block) {
+    unsigned nb = 0;
+    for (int i = 0; i < 9; ++i) {
+      if (kBlockDir[i] < 8 && (block >> i & 1)) nb |= 1u << kBlockDir[i];
+    }
+    t[block] = kOpenMoves[nb];
+  }
+  return t;
+}();
+
 // The fewest direction changes of any path from a state at offset (dx, dy) from the goal cell
 // (goal minus cell) whose incoming direction is d, on an empty unbounded lattice: 0 if the goal
 // lies on the ray ahead, 1 if some point of that ray (the cell itself included) sees the goal
@@ -312,6 +369,7 @@ struct Search {
   int offset[8];
   double move_cost[8];
   double turn_cost, clear_cost;
+  double near_charge[2] = {0.0, 0.0};  // the clearance charge of a cell away from / next to an obstacle
   double scale;  // quanta per unit of cost in bucket mode, else 1
   bool round_h;
   const CostModel* model;
@@ -327,6 +385,34 @@ struct Search {
   // Dial's buckets already make those searches cheap, and their tie order (hence the paths the
   // simulations and their pinned outputs follow) stays what it was.
   bool turn_term = false;
+  // min_turns() depends only on the signs of dx, dy, dx - dy and dx + dy (its tests compare
+  // those with 0, and a rotation by 90 degrees permutes them up to sign). A cell whose offset
+  // to the goal keeps |dx|, |dy| >= 2 and |dx - dy|, |dx + dy| >= 3 gives every neighbour the
+  // same signs, so its successors' turn terms come from this table, per sign class and move
+  // direction: turn_cost * min_turns(), the same products. Filled by fill_turn_table().
+  // Away from the rays none of the four is 0, so a class is their four sign bits.
+  double turn_table[16][8] = {};
+
+  static unsigned sign_class(int dx, int dy) {
+    auto neg = [](int v) { return static_cast<unsigned>(v) >> 31; };
+    return neg(dx) | neg(dy) << 1 | neg(dx - dy) << 2 | neg(dx + dy) << 3;
+  }
+  void fill_turn_table() {
+    // Every class off the rays is met by an offset within [-3, 3]^2 (the 8 open sectors).
+    for (int dy = -3; dy <= 3; ++dy) {
+      for (int dx = -3; dx <= 3; ++dx) {
+        if (dx == 0 || dy == 0 || dx == dy || dx == -dy) continue;
+        for (int d = 0; d < 8; ++d) turn_table[sign_class(dx, dy)][d] = turn_cost * min_turns(dx, dy, d, diagonals);
+      }
+    }
+  }
+  // The table row for a cell at goal offset (dx, dy), or null near the goal's rays:
+  // |dx|, |dy| >= 2 and |dx - dy|, |dx + dy| >= 3, as unsigned range tests.
+  const double* turn_row(int dx, int dy) const {
+    auto at_least = [](int v, unsigned k) { return static_cast<unsigned>(v) + (k - 1) > 2 * (k - 1); };
+    const bool far = at_least(dx, 2) && at_least(dy, 2) && at_least(dx - dy, 3) && at_least(dx + dy, 3);
+    return far ? turn_table[sign_class(dx, dy)] : nullptr;
+  }
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
@@ -337,12 +423,35 @@ struct Search {
 
   static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
 
+  // The moves move_allowed() permits out of padded cell p, bit d for direction d (only the four
+  // orthogonal ones when the lattice is 4-connected). The move a -> b in direction d passes the
+  // same three cells as b -> a in the opposite direction (d + 4), so the moves into p are this
+  // mask rotated by four.
+  // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
+  // early, so that no load passes the padded grid's last cell).
+  unsigned open_moves(std::size_t p) const {
+    static_assert(kBlocked == 1);
+    auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
+      std::uint32_t v;
+      std::memcpy(&v, at, sizeof v);
+      if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
+      return v;
+    };
+    // Bits 0, 1, 2: the blocked bits of the three low bytes (the multiply gathers them at 16-18).
+    auto row = [](std::uint32_t v) { return ((v & 0x010101u) * 0x010204u) >> 16 & 7u; };
+    const std::uint8_t* c = grid + p;
+    const unsigned up = row(load(c - pw - 1)), mid = row(load(c - 1)), down = row(load(c + pw - 2) >> 8);
+    // up: directions 5, 6, 7; mid: 4 and 0; down: 3, 2, 1.
+    return kOpenMoves3x3[up | mid << 3 | down << 6] & (diagonals ? 0xFFu : 0x55u);
+  }
+
   // The clearance term of entering padded cell p whose grid code is `code`: step_cost()'s
   // w_clearance * clearance_of() (the full weight next to an obstacle, else the band's share).
+  // Without clearance clear_cost is 0, so a stale near bit (the grid keeps one from an earlier
+  // solve) charges 0 too, and the band is only set with clearance on.
   double enter_charge(std::size_t p, std::uint8_t code) const {
-    if (!clearance_on) return 0.0;
-    if (code & kNear) return clear_cost;
-    return band ? band_charge[band[p]] : 0.0;
+    if (band && !(code & kNear)) return band_charge[band[p]];
+    return near_charge[(code & kNear) != 0];
   }
 
   // The interrupt is polled from the first expansion on (a signal that came before the solve
@@ -364,7 +473,6 @@ struct Search {
   // Returns false when the budget ran out.
   template <class Queue>
   bool reverse(Queue& q, double* out, std::size_t goal_p) {
-    const int dir_step = diagonals ? 1 : 2;
     out[goal_p] = 0.0;
     q.push({0.0, 0.0, static_cast<std::uint32_t>(goal_p)});
     while (!q.empty()) {
@@ -374,12 +482,10 @@ struct Search {
       if (out_of_budget()) return false;
       ++expansions;
       const double enter = e.g + enter_charge(b, grid[b]);
-      for (int d = 0; d < 8; d += dir_step) {
+      const unsigned out_moves = open_moves(b);
+      for (unsigned in_moves = ((out_moves >> 4) | (out_moves << 4)) & 0xFFu; in_moves != 0; in_moves &= in_moves - 1) {
+        const int d = std::countr_zero(in_moves);
         const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
-        if (grid[a] & kBlocked) continue;
-        if ((d & 1) && ((grid[a + kDirX[d]] | grid[a + static_cast<std::ptrdiff_t>(kDirY[d]) * pw]) & kBlocked)) {
-          continue;
-        }
         const double nd = enter + move_cost[d];
         if (nd < out[a]) {
           out[a] = nd;
@@ -394,14 +500,15 @@ struct Search {
   template <class Queue>
   std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
     q.push({h(start_p), 0.0, start_s});
-    const int dir_step = diagonals ? 1 : 2;
     while (!q.empty()) {
       const Entry e = q.pop();
       const bool at_start = kTurns && e.state == kStartState;
       const std::size_t p = at_start ? start_p : cell_of(e.state);
       int in_slot = 0;  // the incoming direction when turns are weighted (kNoDir at the start)
+      double turn_from = 0.0;  // a turn's cost out of this state (none out of the start's)
       if constexpr (kTurns) {
         in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
+        turn_from = at_start ? 0.0 : turn_cost;
         if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
       } else {
         if (e.g > blocks[p].g) continue;
@@ -411,23 +518,25 @@ struct Search {
       ++expansions;
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
+      const double* turns_row = nullptr;
       if (kTurns && turn_term) {
         gdx = goal.x + 1 - static_cast<int>(p % pw);
         gdy = goal.y + 1 - static_cast<int>(p / pw);
+        turns_row = turn_row(gdx, gdy);
       }
-      for (int d = 0; d < 8; d += dir_step) {
+      // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
+      for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+        const int d = std::countr_zero(moves);
         const std::size_t nq = p + offset[d];
         const std::uint8_t code = grid[nq];
-        if (code & kBlocked) continue;
-        // move_allowed(): a diagonal move needs both orthogonal neighbours free (no corner cut).
-        if ((d & 1) && ((grid[p + kDirX[d]] | grid[p + static_cast<std::ptrdiff_t>(kDirY[d]) * pw]) & kBlocked)) {
-          continue;
-        }
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
-        if (kTurns && in_slot != kNoDir && in_slot != d) ng += turn_cost;
+        if (kTurns) ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
         ng += enter_charge(nq, code);
-        if (hcell && hcell[nq] == kInf) continue;  // the goal cannot be reached from there
+        // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
+        // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
+        // reaches the goal whenever p does, and every cell this search enters does.
+        assert(!hcell || hcell[nq] != kInf);
         Block& n = blocks[nq];
         std::uint32_t s;
         if constexpr (kTurns) {
@@ -446,7 +555,7 @@ struct Search {
         }
         double f = ng + h(nq);
         if constexpr (kTurns) {
-          if (turn_term) f += turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+          if (turn_term) f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
         }
         q.push({f, ng, s});
       }
@@ -654,6 +763,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
     s.turn_cost = quant(m.weights.turn);
     s.clear_cost = quant(m.weights.clearance);
+    s.near_charge[1] = clearance_on ? s.clear_cost : 0.0;
     if (banded) {
       // step_cost()'s charge, w_clearance * (band cost / kBandCostFull), once per band cost.
       for (int b = 0; b < 256; ++b) band_charge_[b] = m.weights.clearance * (b / kBandCostFull);
@@ -683,6 +793,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       hcell_.assign(cells, kInf);
       s.hcell = hcell_.data();
       s.turn_term = !bucketed;
+      if (s.turn_term) s.fill_turn_table();
     }
     std::int64_t found = -1;
     auto search = [&](auto make_queue, auto make_forward_queue) {
@@ -738,13 +849,21 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       bool levels = false;
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) levels = quanta_fit;
       if (levels) {
-        if (level_ring_.size() < ring) level_ring_.resize(ring);
-        auto make_levels = [&](double f0) {
-          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
-          q.start(f0);
-          return q;
+        // The backward phase's f is g, so its bands hold many levels (a few dozen distinct sums
+        // of moves on warehouse) that every push and pop would scan: it gets slots of a quarter
+        // of a band, in a ring four times as long (finer slots cost more in empty slots passed
+        // than they save; measured). The forward phase's levels are few and large: whole bands.
+        constexpr int kReverseSplit = 2;
+        if (level_ring_.size() < ring << kReverseSplit) level_ring_.resize(ring << kReverseSplit);
+        auto make_levels = [&](int slot_bits) {
+          return [&, slot_bits](double f0) {
+            LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
+            q.slot_bits = slot_bits;
+            q.start(f0);
+            return q;
+          };
         };
-        search(make_levels, make_levels);
+        search(make_levels(kQuantumBits - kReverseSplit), make_levels(kQuantumBits));
       } else {
         search(make, make);
       }
