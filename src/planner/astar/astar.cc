@@ -16,6 +16,7 @@
 #include <sys/mman.h>
 
 #include "lattice/lattice.h"
+#include "planner/astar/min_turns.h"
 
 namespace dmiasim {
 namespace {
@@ -327,30 +328,8 @@ constexpr auto kOpenMoves3x3 = [] {
   return t;
 }();
 
-// The fewest direction changes of any path from a state at offset (dx, dy) from the goal cell
-// (goal minus cell) whose incoming direction is d, on an empty unbounded lattice: 0 if the goal
-// lies on the ray ahead, 1 if some point of that ray (the cell itself included) sees the goal
-// along one move direction, else 2 (two straight runs reach any offset, the first of them a
-// turn unless it is the ray). Exact on the unbounded empty lattice, so it satisfies
-// T(s) <= turns(s -> s') + T(s') on every edge of every real lattice (a subgraph): the Bellman
-// inequality that makes the turn term of the heuristic consistent.
-inline int min_turns(int dx, int dy, int d, bool diagonals) {
-  // Rotate by -90 degrees d / 2 times: d becomes 0 (+x) or 1 (+x+y).
-  for (int r = d >> 1; r > 0; --r) {
-    const int t = dx;
-    dx = dy;
-    dy = -t;
-  }
-  if ((d & 1) == 0) {
-    if (dy == 0) return dx > 0 ? 0 : 1;  // ahead, or behind (one reversal)
-    // From (k, 0), k >= 0: straight up/down needs dx >= 0; diagonally needs dx + |dy| >= 0.
-    return (diagonals ? dx + (dy > 0 ? dy : -dy) : dx) >= 0 ? 1 : 2;
-  }
-  if (dx == dy) return dx > 0 ? 0 : 1;  // ahead, or behind
-  // From (k, k), k >= 0: along x needs dy >= 0, along y dx >= 0, the other diagonal
-  // dx + dy >= 0 and even (implied by one of the first two when it is >= 0).
-  return (dx >= 0 || dy >= 0) ? 1 : 2;
-}
+// min_turns(): the turn term, exact on the empty unbounded lattice (planner/astar/min_turns.h).
+using astar_detail::min_turns;
 
 // The search over one kind of record: CellOne (one state per cell, state = padded cell) or
 // CellEight (state = padded cell * 8 + incoming direction, the start's state kStartState).

@@ -307,7 +307,10 @@ TEST(AStar, TurnWeightedTieOrderPinned) {
     ++n;
   }
   EXPECT_EQ(n, 1284);
-  EXPECT_EQ(hash, 0x34fc72183dbcd818ull);
+  // Re-pinned when min_turns() learnt that nothing is left to turn at the goal (it answered 1
+  // there): over these queries the summed F is unchanged (34899.843842759), the expansions fell
+  // from 1,489,342 to 1,418,530, and some equal-cost paths are now others.
+  EXPECT_EQ(hash, 0x9196e4b22917a525ull);
 }
 
 TEST(AStar, IntegralWeightsMatchBruteForce) {
