@@ -142,9 +142,7 @@ Path remaining_memory(const SimState& s) {
 }
 
 FramesMode parse_frames(const std::string& f) {
-  if (f == "none") return FramesMode::None;
-  if (f == "events") return FramesMode::Events;
-  if (f == "every") return FramesMode::Every;
+  if (const std::optional<FramesMode> mode = frames_mode_named(f)) return *mode;
   bad_value("frames", "'" + f + "' is not allowed; use none, events or every");
 }
 
@@ -327,13 +325,11 @@ py::object run_impl(PySimulation& ps, const py::object& out, bool force, const s
     guarded(ps, [&] { sim.run(); });
     summary = summary_json(sim, DMIASIM_VERSION);
   } else {
-    OutputOptions oo;
     if (!py::isinstance<py::str>(out) && !py::hasattr(out, "__fspath__")) bad_type("out", "expected a folder name", out);
-    oo.dir = py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>();
-    oo.force = force;
-    oo.frames = frames_mode;
-    oo.dump_lattice = dump_lattice;
-    oo.version = DMIASIM_VERSION;
+    // Python's frames and dump_lattice arguments always decide; the scenario's output: section does not.
+    OutputOptions oo = output_options(ps.model().spec.output, {frames_mode, dump_lattice},
+                                      py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>(), force,
+                                      DMIASIM_VERSION);
 #ifdef DMIASIM_HAVE_RENDER
     std::unique_ptr<FrameRenderer> renderer;
     if (oo.frames != FramesMode::None) {
@@ -355,9 +351,10 @@ py::object run_impl(PySimulation& ps, const py::object& out, bool force, const s
     RunWriter writer(oo);
     struct Detach {
       Simulation& sim;
-      ~Detach() { sim.set_observer(nullptr); }
-    } detach{sim};
-    sim.set_observer(&writer);
+      SimObserver* observer;
+      ~Detach() { sim.remove_observer(observer); }
+    } detach{sim, &writer};
+    sim.add_observer(&writer);
     // The outputs of the steps so far are written before a planner's exception is raised again.
     guarded(ps, [&] {
       sim.run();

@@ -32,13 +32,6 @@
 namespace dmiasim {
 namespace {
 
-std::optional<FramesMode> parse_frames(const std::string& s) {
-  if (s == "none") return FramesMode::None;
-  if (s == "events") return FramesMode::Events;
-  if (s == "every") return FramesMode::Every;
-  return std::nullopt;
-}
-
 std::string joined_planners() {
   std::string s;
   for (const auto& n : planner_names()) s += (s.empty() ? "" : ", ") + n;
@@ -111,15 +104,16 @@ int run_scenario(const RunOptions& o) {
     for (const std::string& w : spec.warnings) std::cerr << "warning: " << w << "\n";
   }
 
-  FramesMode frames = spec.output.frames;
+  OutputChoices choices;
   if (!o.frames.empty()) {
-    const auto f = parse_frames(o.frames);
-    if (!f) {
+    choices.frames = frames_mode_named(o.frames);
+    if (!choices.frames) {
       std::cerr << "dmiasim run: --frames " << o.frames << ": expected none, events or every\n";
       return kExitBadInput;
     }
-    frames = *f;
   }
+  if (o.dump_lattice) choices.dump_lattice = true;
+  const FramesMode frames = choices.frames.value_or(spec.output.frames);
 #ifndef DMIASIM_HAVE_RENDER
   if (frames != FramesMode::None) {
     std::cerr << "dmiasim run: frames '" << (frames == FramesMode::Every ? "every" : "events")
@@ -147,12 +141,7 @@ int run_scenario(const RunOptions& o) {
   }
 
   try {
-    OutputOptions oo;
-    oo.dir = out_dir;
-    oo.force = o.force;
-    oo.frames = frames;
-    oo.dump_lattice = o.dump_lattice || spec.output.dump_lattice;
-    oo.version = DMIASIM_VERSION;
+    OutputOptions oo = output_options(spec.output, choices, out_dir, o.force, DMIASIM_VERSION);
     FrameProgress progress(frames != FramesMode::None && !o.quiet, spec.max_steps);
 #ifdef DMIASIM_HAVE_RENDER
     // None at all when frames are none. PNGs are encoded and written on a second thread.

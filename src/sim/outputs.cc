@@ -263,6 +263,24 @@ nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) 
   return j;
 }
 
+std::optional<FramesMode> frames_mode_named(std::string_view name) {
+  if (name == "none") return FramesMode::None;
+  if (name == "events") return FramesMode::Events;
+  if (name == "every") return FramesMode::Every;
+  return std::nullopt;
+}
+
+OutputOptions output_options(const OutputSpec& output, const OutputChoices& choices, std::string dir, bool force,
+                             std::string version) {
+  OutputOptions o;
+  o.dir = std::move(dir);
+  o.force = force;
+  o.frames = choices.frames.value_or(output.frames);
+  o.dump_lattice = choices.dump_lattice.value_or(output.dump_lattice);
+  o.version = std::move(version);
+  return o;
+}
+
 nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   const Model& m = sim.model();
   const SimState& s = sim.state();
@@ -417,9 +435,10 @@ nlohmann::json run_and_write(Simulation& sim, const OutputOptions& options) {
   RunWriter writer(options);
   struct Detach {
     Simulation& sim;
-    ~Detach() { sim.set_observer(nullptr); }
-  } detach{sim};
-  sim.set_observer(&writer);
+    SimObserver* observer;
+    ~Detach() { sim.remove_observer(observer); }
+  } detach{sim, &writer};
+  sim.add_observer(&writer);
   sim.keep_events(false);  // streamed to events.jsonl as they happen; memory stays bounded
   sim.run();
   return writer.finish(sim);

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -38,6 +39,22 @@ struct OutputOptions {
   /// the temporary folder is removed after a failure (then its exception is dropped).
   std::function<void()> frame_sync;
 };
+
+/// The frames mode a command's --frames value names ("none", "events", "every", as in
+/// output.frames); nullopt for any other text. The one parser behind every --frames.
+std::optional<FramesMode> frames_mode_named(std::string_view name);
+
+/// What a command puts on top of the scenario's output: section; unset keeps the scenario's value.
+struct OutputChoices {
+  std::optional<FramesMode> frames;  ///< run --frames; sweep always sets it (default none)
+  std::optional<bool> dump_lattice;  ///< run --dump-lattice sets true; sweep sets false
+};
+
+/// The one place a run's OutputOptions are filled (run, sweep, Python): the folder, force and
+/// version, the scenario's `output` section, and the command's choices on top. The frame writer
+/// and frame_sync stay the caller's (they are the renderer).
+OutputOptions output_options(const OutputSpec& output, const OutputChoices& choices, std::string dir, bool force,
+                             std::string version);
 
 /// "out/<slug of the scenario name>" (see name_slug).
 std::string default_output_dir(const ScenarioSpec& spec);

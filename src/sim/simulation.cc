@@ -74,6 +74,15 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
 
 Simulation::~Simulation() = default;
 
+void Simulation::add_observer(SimObserver* observer) {
+  if (observer == nullptr || std::find(observers_.begin(), observers_.end(), observer) != observers_.end()) return;
+  observers_.push_back(observer);
+}
+
+void Simulation::remove_observer(SimObserver* observer) {
+  observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+}
+
 const Lattice& Simulation::known() const {
   return model_.spec.robot.sensor_range_m > 0.0 ? state_.perceived : state_.lattice;
 }
@@ -264,7 +273,7 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   }
   if (keep_events_) events_.push_back(ev);
   last_event_ = std::move(ev);
-  if (observer_ != nullptr) observer_->on_event(*this, *last_event_);
+  for (SimObserver* o : observers_) o->on_event(*this, *last_event_);
 }
 
 bool Simulation::goal_reachable_for_good() {
@@ -469,7 +478,7 @@ void Simulation::start() {
     // Said before the first step; no planner is asked (it could only answer no path).
     s.outcome = Outcome::NoPath;
     s.last_status = PlanStatus::NoPath;
-    if (observer_ != nullptr) observer_->on_step(*this);
+    for (SimObserver* o : observers_) o->on_step(*this);
     return;
   }
   plan(Trigger::Initial, {});  // Step 0 / Step 1: the first memory cell
@@ -477,7 +486,7 @@ void Simulation::start() {
   // elsewhere with one cell.
   if (s.last_plan_ok && s.memory.size() == 1 && s.memory.front() == model_.spec.robot.goal) s.outcome = Outcome::Reached;
   if (s.outcome == Outcome::Running && model_.spec.max_steps <= 0) s.outcome = timeout_outcome();
-  if (observer_ != nullptr) observer_->on_step(*this);
+  for (SimObserver* o : observers_) o->on_step(*this);
 }
 
 bool Simulation::step() {
@@ -504,7 +513,7 @@ bool Simulation::step() {
     // Never rasterise a non-finite body (issue 11, class 1): end the run with what it has.
     s.outcome = Outcome::Error;
     s.outcome_reason = world_->fault();
-    if (observer_ != nullptr) observer_->on_step(*this);
+    for (SimObserver* o : observers_) o->on_step(*this);
     return false;
   }
   rasterise(false);
@@ -531,7 +540,7 @@ bool Simulation::step() {
     s.outcome = Outcome::Reached;
   }
   if (s.outcome == Outcome::Running && k >= model_.spec.max_steps) s.outcome = timeout_outcome();
-  if (observer_ != nullptr) observer_->on_step(*this);
+  for (SimObserver* o : observers_) o->on_step(*this);
   return !done();
 }
 
@@ -547,7 +556,7 @@ void Simulation::run() {
       step();
     }
   } catch (const PlannerError& e) {
-    fail(e.what());  // the observer has seen every whole step and event so far
+    fail(e.what());  // the observers have seen every whole step and event so far
   }
 }
 

@@ -193,7 +193,11 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  void set_observer(SimObserver* observer) { observer_ = observer; }
+  /// Adds an observer after those already added; each sees every event and step, in the order
+  /// they were added. Null or one already added: ignored. The observer must outlive its use.
+  void add_observer(SimObserver* observer);
+  /// Removes an observer added before (the others keep their order); one not added: ignored.
+  void remove_observer(SimObserver* observer);
 
   /// Step 0: the initial plan (trigger "initial"). Called once, before step().
   void start();
@@ -272,7 +276,7 @@ class Simulation {
   std::vector<std::uint8_t> nopath_occupancy_;
   std::uint64_t nopath_revision_ = 0;
   Cell nopath_start_;
-  SimObserver* observer_ = nullptr;
+  std::vector<SimObserver*> observers_;
   std::vector<int> scratch_cells_;
 };
 

@@ -179,9 +179,9 @@ CompareRun run_one(const CompareOptions& o, std::uint64_t seed, const std::strin
   run.seed = seed;
   Simulation sim(model, std::move(planner));
   CompareObserver obs(run);
-  sim.set_observer(&obs);
+  sim.add_observer(&obs);
   sim.run();
-  sim.set_observer(nullptr);
+  sim.remove_observer(&obs);
 
   const SimState& s = sim.state();
   run.outcome = std::string(to_string(s.outcome));

@@ -39,13 +39,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::optional<FramesMode> parse_frames(const std::string& s) {
-  if (s.empty() || s == "none") return FramesMode::None;
-  if (s == "events") return FramesMode::Events;
-  if (s == "every") return FramesMode::Every;
-  return std::nullopt;
-}
-
 Overrides overrides_of(const Params& params, std::uint64_t seed) {
   Overrides o(params.begin(), params.end());
   o.emplace_back("seed", std::to_string(seed));
@@ -233,7 +226,9 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
   Shard shard;
-  const std::optional<FramesMode> frames = parse_frames(o.frames);
+  // The scenario's output.frames and output.dump_lattice are not used: frames only with --frames.
+  const std::optional<FramesMode> frames =
+      o.frames.empty() ? std::optional<FramesMode>(FramesMode::None) : frames_mode_named(o.frames);
   try {
     for (const std::string& s : o.sets) axes.push_back(parse_axis(s));
     check_axes(axes);
@@ -436,12 +431,9 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     Simulation sim(model, std::move(planner));
     json summary;
     if (per_run_files) {
-      OutputOptions oo;
-      oo.dir = (fs::path(o.out_dir) / "runs" / r.id).string();
-      oo.force = true;  // a folder left by a run whose line never made it is replaced
-      oo.frames = frames_mode;
-      oo.dump_lattice = false;
-      oo.version = o.version;
+      // force: a folder left by a run whose line never made it is replaced.
+      OutputOptions oo = output_options(model.spec.output, {frames_mode, false},
+                                        (fs::path(o.out_dir) / "runs" / r.id).string(), true, o.version);
       if (frames_mode != FramesMode::None) oo.frame_writer = o.make_frame_writer(model);
       summary = run_and_write(sim, oo);
     } else {

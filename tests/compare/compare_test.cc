@@ -180,7 +180,7 @@ TEST_F(CompareTest, AstarIsExactlyOptimalAtEveryEvent) {
     const Model model = compile(load_scenario_file(file_, {{"seed", std::to_string(r.seed)}, {"planner.algorithm", "astar"}}));
     Simulation sim(model, make_scenario_planner(model));
     EventRecorder rec;
-    sim.set_observer(&rec);
+    sim.add_observer(&rec);
     sim.run();
     ASSERT_EQ(rec.results.size(), r.events.size()) << "seed " << r.seed;
     for (std::size_t i = 0; i < r.events.size(); ++i) {

@@ -115,9 +115,9 @@ TEST_P(RenderScenarioGolden, FrameMatchesGolden) {
   const auto backend = make_osmesa_backend();
   FrameGrabber grab(event, shape.steps / 2, *backend, size);
   Simulation sim(*model, make_scenario_planner(*model));
-  sim.set_observer(&grab);
+  sim.add_observer(&grab);
   sim.run();
-  sim.set_observer(nullptr);
+  sim.remove_observer(&grab);
   ASSERT_TRUE(grab.grabbed);
 
   // What the frame must show, by layer (the golden pins how it looks).

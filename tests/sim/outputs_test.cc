@@ -65,6 +65,33 @@ nlohmann::json run_into(const Model& m, const fs::path& dir, bool dump_lattice, 
   return summary;
 }
 
+TEST(Outputs, FramesModeNamesAreTheScenarioKeysNames) {
+  EXPECT_EQ(frames_mode_named("none"), FramesMode::None);
+  EXPECT_EQ(frames_mode_named("events"), FramesMode::Events);
+  EXPECT_EQ(frames_mode_named("every"), FramesMode::Every);
+  for (const char* bad : {"", "Every", "sometimes", "none ", "events\n"}) EXPECT_FALSE(frames_mode_named(bad)) << bad;
+}
+
+TEST(Outputs, OutputOptionsAreTheScenariosOutputSectionWithTheCommandsChoicesOnTop) {
+  OutputSpec file;
+  file.frames = FramesMode::Events;
+  file.dump_lattice = true;
+  const OutputOptions kept = output_options(file, {}, "out/x", true, "1.2.3");
+  EXPECT_EQ(kept.dir, "out/x");
+  EXPECT_TRUE(kept.force);
+  EXPECT_EQ(kept.version, "1.2.3");
+  EXPECT_EQ(kept.frames, FramesMode::Events);
+  EXPECT_TRUE(kept.dump_lattice);
+  EXPECT_FALSE(kept.frame_writer);
+  const OutputOptions chosen = output_options(file, {FramesMode::Every, false}, "o", false, "v");
+  EXPECT_FALSE(chosen.force);
+  EXPECT_EQ(chosen.frames, FramesMode::Every);
+  EXPECT_FALSE(chosen.dump_lattice);
+  file.dump_lattice = false;
+  EXPECT_TRUE(output_options(file, {std::nullopt, true}, "o", false, "v").dump_lattice);
+  EXPECT_EQ(output_options(file, {std::nullopt, true}, "o", false, "v").frames, FramesMode::Events);
+}
+
 TEST(Outputs, WallStats) {
   const WallStats w = wall_stats({5.0, 1.0, 3.0, 2.0, 4.0});
   EXPECT_DOUBLE_EQ(w.total_ms, 15.0);

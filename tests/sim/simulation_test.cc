@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <initializer_list>
 #include <memory>
 #include <string>
 
@@ -18,9 +19,9 @@ namespace {
 
 Model compiled(ScenarioSpec spec) { return compile(std::move(spec)); }
 
-std::unique_ptr<Simulation> run(const Model& m, SimObserver* obs = nullptr) {
+std::unique_ptr<Simulation> run(const Model& m, std::initializer_list<SimObserver*> observers = {}) {
   auto sim = std::make_unique<Simulation>(m, make_scenario_planner(m));
-  sim->set_observer(obs);
+  for (SimObserver* o : observers) sim->add_observer(o);
   sim->run();
   return sim;
 }
@@ -153,7 +154,7 @@ TEST(Simulation, DangerPointsAreOccupiedCellsOfTheRemainingMemoryCell) {
   spec.obstacles.push_back(crossing_mover(40.5, 2.0, "c2"));
   const Model m = compiled(spec);
   EntryChecker entries;
-  auto sim = run(m, &entries);
+  auto sim = run(m, {&entries});
   const SimState& s = sim->state();
   EXPECT_EQ(s.outcome, Outcome::Reached);
   EXPECT_GE(s.danger_signals, 1);
@@ -498,7 +499,7 @@ TEST(Simulation, CrawlerRunsEndCleanlyOverManySeeds) {
     spec.obstacles.push_back(o);
     const Model m = compiled(spec);
     EntryChecker entries;
-    auto sim = run(m, &entries);
+    auto sim = run(m, {&entries});
     EXPECT_NE(sim->state().outcome, Outcome::Running);
     EXPECT_LE(sim->state().step, 300);
     EXPECT_EQ(entries.violations, 0) << "seed " << seed;
@@ -567,15 +568,7 @@ TEST(Simulation, ReplansBetweenCentresGoOnIntoTheCellAhead) {
     const Model m = compiled(spec);
     ReversalChecker checker;
     EntryChecker entries;
-    struct Both final : SimObserver {
-      SimObserver* a;
-      SimObserver* b;
-      void on_event(const Simulation& s, const PlanEvent& e) override { a->on_event(s, e), b->on_event(s, e); }
-      void on_step(const Simulation& s) override { a->on_step(s), b->on_step(s); }
-    } both;
-    both.a = &checker;
-    both.b = &entries;
-    auto sim = run(m, &both);
+    auto sim = run(m, {&checker, &entries});
     EXPECT_EQ(checker.reversals, 0) << "seed " << seed;
     EXPECT_EQ(entries.violations, 0) << "seed " << seed;
     mid_cell_events += checker.mid_cell_events;
@@ -634,6 +627,71 @@ TEST(Simulation, SnapshotDescribesTheCurrentMoment) {
   EXPECT_EQ(snap.planner, "astar");
 }
 
+// Writes what it sees into a log shared with other observers: "<name> event <index> step <step>"
+// and "<name> step <step>", so the order across observers is on record too.
+class LoggingObserver final : public SimObserver {
+ public:
+  LoggingObserver(std::string name, std::vector<std::string>& log) : name_(std::move(name)), log_(log) {}
+  void on_event(const Simulation&, const PlanEvent& e) override {
+    log_.push_back(name_ + " event " + std::to_string(e.index) + " step " + std::to_string(e.step));
+  }
+  void on_step(const Simulation& sim) override { log_.push_back(name_ + " step " + std::to_string(sim.state().step)); }
+
+ private:
+  std::string name_;
+  std::vector<std::string>& log_;
+};
+
+TEST(Simulation, EveryObserverSeesEveryEventAndStepInTheOrderTheyWereAdded) {
+  ScenarioSpec spec = empty_scene();
+  spec.obstacles.push_back(crossing_mover(20.5, 3.0, "c1"));  // replans, so there are several events
+  const Model m = compiled(spec);
+  std::vector<std::string> log;
+  LoggingObserver first("first", log), second("second", log);
+  Simulation sim(m, make_scenario_planner(m));
+  sim.add_observer(&first);
+  sim.add_observer(&second);
+  sim.add_observer(&first);  // already there: still called once per callback
+  sim.add_observer(nullptr);
+  sim.run();
+  const SimState& s = sim.state();
+  ASSERT_EQ(s.outcome, Outcome::Reached);
+  ASSERT_GE(sim.events().size(), 2u);
+  // What one observer alone sees: step 0 .. the last step, each event before the step it happened in.
+  std::vector<std::string> expected;
+  std::size_t next_event = 0;
+  for (long step = 0; step <= s.step; ++step) {
+    for (; next_event < sim.events().size() && sim.events()[next_event].step == step; ++next_event) {
+      const PlanEvent& e = sim.events()[next_event];
+      expected.push_back("event " + std::to_string(e.index) + " step " + std::to_string(e.step));
+    }
+    expected.push_back("step " + std::to_string(step));
+  }
+  EXPECT_EQ(next_event, sim.events().size());
+  // Both saw all of it, each callback first by `first`, then by `second`.
+  ASSERT_EQ(log.size(), 2 * expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(log[2 * i], "first " + expected[i]) << i;
+    EXPECT_EQ(log[2 * i + 1], "second " + expected[i]) << i;
+  }
+}
+
+TEST(Simulation, ARemovedObserverSeesNothingMoreAndTheOthersKeepTheirOrder) {
+  const Model m = compiled(empty_scene());
+  std::vector<std::string> log;
+  LoggingObserver a("a", log), b("b", log), c("c", log);
+  Simulation sim(m, make_scenario_planner(m));
+  sim.add_observer(&a);
+  sim.add_observer(&b);
+  sim.add_observer(&c);
+  sim.start();  // the initial plan and step 0
+  sim.remove_observer(&b);
+  sim.step();
+  const std::vector<std::string> want = {"a event 0 step 0", "b event 0 step 0", "c event 0 step 0", "a step 0",
+                                         "b step 0",         "c step 0",         "a step 1",         "c step 1"};
+  EXPECT_EQ(log, want);
+}
+
 // Requests an interrupt once the given step has completed, as a signal handler would.
 class InterruptAt final : public SimObserver {
  public:
@@ -653,7 +711,7 @@ TEST(Simulation, InterruptEndsTheRunAfterTheCurrentStep) {
   clear_interrupt();
   const Model m = compiled(empty_scene());  // reached at step 61 when left alone
   InterruptAt obs(7);
-  auto sim = run(m, &obs);
+  auto sim = run(m, {&obs});
   clear_interrupt();
   EXPECT_EQ(sim->state().outcome, Outcome::Interrupted);
   EXPECT_EQ(to_string(sim->state().outcome), "interrupted");
