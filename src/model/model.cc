@@ -9,9 +9,9 @@
 #include <numbers>
 #include <string>
 
+#include "core/polygon.h"
 #include "lattice/footprint.h"
 #include "lattice/rasterise.h"
-#include "model/polygon.h"
 
 namespace dmiasim {
 namespace {

@@ -5,4 +5,4 @@ dmiasim_module(scenario SOURCES
   load/planner.cc load/output.cc load/expect.cc load/overrides.cc load/spec_json.cc
   movingai.cc gppc.cc rosmap.cc text_fields.cc
   DEPS dmiasim::core dmiasim::image dmiasim::cost nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp::yaml-cpp dmiasim::model_geometry)
+  PRIVATE_DEPS yaml-cpp::yaml-cpp)

@@ -42,8 +42,8 @@
 #include "planner/planner.h"
 #include "scenario/loader.h"
 #include "study/budget.h"
-#include "sweep/paired_stats.h"
-#include "sweep/stats.h"
+#include "study/paired_stats.h"
+#include "study/stats.h"
 
 namespace dmiasim {
 
@@ -175,7 +175,7 @@ struct CompareRow {
 struct ComparePair {
   std::string a, b;
   std::vector<std::uint64_t> seeds;  ///< the paired seeds, in run order
-  PairedComparison stats;            ///< executed F, d = F(a) - F(b); rules in sweep/paired_stats.h
+  PairedComparison stats;            ///< executed F, d = F(a) - F(b); rules in study/paired_stats.h
 };
 
 struct CompareResult {

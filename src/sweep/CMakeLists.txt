@@ -1,9 +1,8 @@
-# Parameter sweeps (dmiasim sweep) and merged reports (dmiasim report).
-# The pure pieces (grid, results file, statistics, report) need no simulation.
-dmiasim_module(sweep_core SOURCES grid.cc results.cc stats.cc paired_stats.cc report.cc
-  DEPS dmiasim::sim_checks dmiasim::core dmiasim::planners nlohmann_json::nlohmann_json)
-dmiasim_module(sweep SOURCES sweep.cc
-  DEPS dmiasim::sweep_core dmiasim::study dmiasim::sim dmiasim::scenario dmiasim::model dmiasim::planners Threads::Threads)
+# Parameter sweeps (dmiasim sweep) and merged reports (dmiasim report), above the study layer:
+# the grid, the results file, the report and the sweep engine.
+dmiasim_module(sweep SOURCES grid.cc results.cc report.cc sweep.cc
+  DEPS dmiasim::study dmiasim::sim dmiasim::scenario dmiasim::model dmiasim::planners dmiasim::core
+       nlohmann_json::nlohmann_json Threads::Threads)
 # The dmiasim executable (src/app) is defined after the modules; link this module into it once
 # the whole tree is read, so src/app/CMakeLists.txt needs no change.
 function(_dmiasim_link_sweep_into_app)

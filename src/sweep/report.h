@@ -1,6 +1,6 @@
 // `dmiasim report`: the results.jsonl of several sweep folders merged (one record per run id),
 // grouped by parameter combination, as a per-run CSV and a Markdown table of means with 95%
-// confidence intervals (sweep/stats.h). The files are read line by line and each run is kept as a
+// confidence intervals (study/stats.h). The files are read line by line and each run is kept as a
 // compact record (its id, parameters, seed and the numbers the tables show), so memory grows with
 // the number of runs, not with the size of the lines (the effective scenario each line carries is
 // skipped while parsing).
@@ -17,8 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sweep/paired_stats.h"
-#include "sweep/stats.h"
+#include "study/paired_stats.h"
+#include "study/stats.h"
 
 namespace dmiasim {
 

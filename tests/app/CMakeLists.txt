@@ -14,7 +14,7 @@ if(TARGET dmiasim)
   foreach(_t interrupt_test output_errors_test cli_corpus_test determinism_test paths_test robot_test hardening_test
           planning_interrupt_test progress_test)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.cc)
-      dmiasim_test(app_${_t} SOURCES ${_t}.cc DEPS nlohmann_json::nlohmann_json dmiasim::sim_checks)
+      dmiasim_test(app_${_t} SOURCES ${_t}.cc DEPS nlohmann_json::nlohmann_json dmiasim::sim)
       target_compile_definitions(app_${_t} PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
       add_dependencies(app_${_t} dmiasim)
     endif()

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "study/compare_report.h"
-#include "sweep/stats.h"
+#include "study/stats.h"
 
 namespace dmiasim {
 namespace {

@@ -185,7 +185,7 @@ TEST_F(EqualEvaluations, PerRunPoolArithmetic) {
 }
 
 // Brute force over all 2^n sign assignments of the mid-ranks: an implementation apart from
-// sweep/paired_stats.cc of the rule compare.json states.
+// study/paired_stats.cc of the rule compare.json states.
 double wilcoxon_brute(std::vector<double> d, double* w_plus) {
   d.erase(std::remove(d.begin(), d.end(), 0.0), d.end());
   const std::size_t n = d.size();

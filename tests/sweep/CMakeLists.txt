@@ -1,15 +1,13 @@
-# Mirrors src/sweep: the pure pieces (grid, stats, results file, report) and the sweep engine.
-dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep_core dmiasim::study dmiasim::sim)
-dmiasim_test(sweep_stats_test SOURCES stats_test.cc DEPS dmiasim::sweep_core)
-dmiasim_test(sweep_paired_stats_test SOURCES paired_stats_test.cc DEPS dmiasim::sweep_core)
-dmiasim_test(sweep_results_test SOURCES results_test.cc DEPS dmiasim::sweep_core)
-dmiasim_test(sweep_report_test SOURCES report_test.cc DEPS dmiasim::sweep_core)
-dmiasim_test(sweep_report_counts_test SOURCES report_counts_test.cc DEPS dmiasim::sweep_core)
+# Mirrors src/sweep: the grid, the results file, the report and the sweep engine.
+dmiasim_test(sweep_grid_test SOURCES grid_test.cc DEPS dmiasim::sweep)
+dmiasim_test(sweep_results_test SOURCES results_test.cc DEPS dmiasim::sweep)
+dmiasim_test(sweep_report_test SOURCES report_test.cc DEPS dmiasim::sweep)
+dmiasim_test(sweep_report_counts_test SOURCES report_counts_test.cc DEPS dmiasim::sweep)
 dmiasim_test(sweep_engine_test SOURCES sweep_test.cc DEPS dmiasim::sweep)
 
 if(TARGET dmiasim)
   # The dmiasim binary itself: SIGINT/SIGTERM sent to a running `dmiasim sweep`, then a resume.
-  dmiasim_test(sweep_interrupt_test SOURCES interrupt_test.cc DEPS dmiasim::sweep_core dmiasim::study dmiasim::sim)
+  dmiasim_test(sweep_interrupt_test SOURCES interrupt_test.cc DEPS dmiasim::sweep)
   target_compile_definitions(sweep_interrupt_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(sweep_interrupt_test dmiasim)
 
@@ -51,7 +49,7 @@ endif()
 
 # `dmiasim report` through run_report_command(); report_command.cc is linked in directly (no main()).
 dmiasim_test(sweep_report_command_test SOURCES report_command_test.cc ${PROJECT_SOURCE_DIR}/src/app/report_command.cc
-  DEPS dmiasim::sweep_core CLI11::CLI11)
+  DEPS dmiasim::sweep CLI11::CLI11)
 
 # Resume identity for every kind of input file a scenario or a --set value can name.
 if(TARGET dmiasim)

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <map>
 
-#include "model/polygon.h"
+#include "core/polygon.h"
 
 namespace dmiasim::load {
 

@@ -5,8 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(dmiasim 0.1 CONFIG REQUIRED)
 # Every module of the package is there as a namespaced imported target.
-foreach(m core image scenario model_geometry model lattice cost planner planner_astar planner_dstar_lite
-          planner_clonal planners physics sim_checks sim sweep_core sweep)
+foreach(m core image scenario model lattice cost planner planner_astar planner_dstar_lite
+          planner_clonal planners physics sim study sweep)
   if(NOT TARGET dmiasim::${m})
     message(FATAL_ERROR "find_package(dmiasim) gave no target dmiasim::${m}")
   endif()

@@ -8,8 +8,8 @@
 #include "model/model.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
+#include "study/stats.h"
 #include "sweep/grid.h"
-#include "sweep/stats.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

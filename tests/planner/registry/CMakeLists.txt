@@ -8,4 +8,4 @@ else()
   dmiasim_test(planner_registry_test SOURCES registry_test.cc DEPS dmiasim::study dmiasim::sim dmiasim::planners)
 endif()
 # What each planner's registry entry states, and the loop, the sweep grid and the loader reading it.
-dmiasim_test(planner_entries_test SOURCES entries_test.cc DEPS dmiasim::sweep dmiasim::sim dmiasim::sweep_core dmiasim::planners)
+dmiasim_test(planner_entries_test SOURCES entries_test.cc DEPS dmiasim::sweep dmiasim::sim dmiasim::planners)

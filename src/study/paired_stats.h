@@ -41,12 +41,12 @@ BinomialCi wilson_interval(int successes, int trials, double level = 0.95);
 
 /// Paired Student t on the differences d_i = a_i - b_i.
 struct PairedT {
-  std::size_t n = 0;         ///< pairs used
-  double mean_diff = 0.0;    ///< mean of a - b
-  double sd_diff = 0.0;      ///< sample standard deviation of a - b (n - 1); 0 for n < 2
-  double t = 0.0;            ///< mean_diff / (sd_diff / sqrt(n)); 0 without a test
-  double df = 0.0;           ///< n - 1
-  double p_two_sided = 1.0;  ///< 2 P(T_df >= |t|); 1 without a test
+  std::size_t n = 0;                       ///< pairs used
+  double mean_diff = 0.0;                  ///< mean of a - b
+  double sd_diff = 0.0;                    ///< sample standard deviation of a - b (n - 1); 0 for n < 2
+  double t = 0.0;                          ///< mean_diff / (sd_diff / sqrt(n)); 0 without a test
+  double df = 0.0;                         ///< n - 1
+  double p_two_sided = 1.0;                ///< 2 P(T_df >= |t|); 1 without a test
   double ci95_low = 0.0, ci95_high = 0.0;  ///< 95% interval of the mean difference (n >= 2)
   /// A test exists when n >= 2 and the differences are not all equal (sd_diff > 0).
   bool has_test() const { return n >= 2 && sd_diff > 0.0; }
@@ -88,8 +88,8 @@ struct PairedComparison {
   std::size_t neither_reached = 0;  ///< tied (a Wilcoxon zero)
   /// Pairs with at least one unreached side (only_a + only_b + neither).
   std::size_t with_unreached() const { return only_a_reached + only_b_reached + neither_reached; }
-  PairedT t;           ///< over the both_reached pairs
-  Wilcoxon wilcoxon;   ///< over all n_pairs, unreached ranked worst
+  PairedT t;          ///< over the both_reached pairs
+  Wilcoxon wilcoxon;  ///< over all n_pairs, unreached ranked worst
 };
 
 /// a and b must have the same length (asserted); reached values must be finite.

@@ -1,7 +1,7 @@
-// Paired tests and binomial intervals (sweep/paired_stats.h). Reference values were computed
+// Paired tests and binomial intervals (study/paired_stats.h). Reference values were computed
 // independently with SciPy 1.10 (stats.wilcoxon, stats.ttest_rel, stats.norm.ppf), by brute-force
 // enumeration of all 2^n sign assignments for tied samples, and from the Wilson formula.
-#include "sweep/paired_stats.h"
+#include "study/paired_stats.h"
 
 #include <gtest/gtest.h>
 
@@ -89,8 +89,8 @@ TEST(Wilcoxon, AllOneSignExact) {
 
 // SciPy ttest_rel on eight pairs.
 TEST(PairedT, MatchesSciPy) {
-  const PairedT t = paired_t_test({71.2, 68.4, 80.1, 66.0, 75.5, 69.9, 72.3, 70.0},
-                                  {69.0, 70.2, 74.3, 66.5, 70.1, 69.0, 71.8, 65.2});
+  const PairedT t =
+      paired_t_test({71.2, 68.4, 80.1, 66.0, 75.5, 69.9, 72.3, 70.0}, {69.0, 70.2, 74.3, 66.5, 70.1, 69.0, 71.8, 65.2});
   EXPECT_EQ(t.n, 8u);
   EXPECT_TRUE(t.has_test());
   EXPECT_DOUBLE_EQ(t.df, 7.0);

@@ -1,5 +1,5 @@
-// Student t and the 95% intervals of the sweep report (sweep/stats.h), against published values.
-#include "sweep/stats.h"
+// Student t and the 95% intervals of the sweep report (study/stats.h), against published values.
+#include "study/stats.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@ namespace {
 TEST(StudentT, QuantileMatchesTheTable) {
   const struct {
     double df, t;
-  } table[] = {{1, 12.706205}, {2, 4.302653}, {3, 3.182446}, {4, 2.776445}, {5, 2.570582},
-               {9, 2.262157},  {10, 2.228139}, {19, 2.093024}, {29, 2.045230}, {30, 2.042272},
+  } table[] = {{1, 12.706205}, {2, 4.302653},   {3, 3.182446},   {4, 2.776445},  {5, 2.570582},
+               {9, 2.262157},  {10, 2.228139},  {19, 2.093024},  {29, 2.045230}, {30, 2.042272},
                {60, 2.000298}, {100, 1.983972}, {1000, 1.962339}};
   for (const auto& row : table) EXPECT_NEAR(student_t_quantile(0.975, row.df), row.t, 1e-6) << "df = " << row.df;
 }

@@ -1,4 +1,4 @@
-#include "sweep/stats.h"
+#include "study/stats.h"
 
 #include <cassert>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Polygon validation and convex decomposition (ear clipping + Hertel-Mehlhorn merging).
-#include "model/polygon.h"
+#include "core/polygon.h"
 
 #include <algorithm>
 #include <cassert>
@@ -31,8 +31,8 @@ double off_line_m(const Vec2& a, const Vec2& b, const Vec2& c) {
 double collinear_tol_m(const Vec2& p) { return 1e-6 + 4e-7 * std::max(std::abs(p.x()), std::abs(p.y())); }
 
 bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+         p.y() <= std::max(a.y(), b.y());
 }
 
 // Closed segments a-b and c-d share at least one point.
@@ -86,8 +86,7 @@ bool make_box2d_safe(std::vector<Vec2>& piece) {
       const Vec2& a = piece[(i + n - 1) % n];
       const Vec2& c = piece[(i + 1) % n];
       const bool too_close = (piece[i] - c).norm() < kMinPieceVertexGap_m;
-      const bool flat =
-          orient(a, piece[i], c) <= 0 || off_line_m(a, piece[i], c) <= collinear_tol_m(piece[i]);
+      const bool flat = orient(a, piece[i], c) <= 0 || off_line_m(a, piece[i], c) <= collinear_tol_m(piece[i]);
       if (too_close || flat) {
         piece.erase(piece.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
@@ -189,15 +188,13 @@ std::optional<std::string> polygon_problem(std::span<const Vec2> poly, double mi
   // Vertex and edge numbers in messages are 1-based; edge i joins vertex i and vertex i+1.
   const int n = static_cast<int>(poly.size());
   if (n < 3) return "has " + std::to_string(n) + " vertices; a polygon needs at least 3";
-  if (n > max_vertices)
-    return "has " + std::to_string(n) + " vertices; at most " + std::to_string(max_vertices);
+  if (n > max_vertices) return "has " + std::to_string(n) + " vertices; at most " + std::to_string(max_vertices);
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(poly[i].x()) || !std::isfinite(poly[i].y()))
       return "vertex " + std::to_string(i + 1) + " is not finite";
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
-    if (poly[i] == poly[j])
-      return "vertices " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " coincide";
+    if (poly[i] == poly[j]) return "vertices " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " coincide";
   }
   for (int i = 0; i < n; ++i) {
     const double len_m = (poly[(i + 1) % n] - poly[i]).norm();
@@ -237,9 +234,8 @@ std::optional<std::string> polygon_problem(std::span<const Vec2> poly, double mi
       const double t = std::clamp((poly[i] - poly[j]).dot(e) / e.squaredNorm(), 0.0, 1.0);
       const double gap_m = (poly[j] + t * e - poly[i]).norm();
       if (gap_m < min_edge_m)
-        return "vertex " + std::to_string(i + 1) + " is " + fmt_m(gap_m) + " m from edge " +
-               std::to_string(j + 1) + "; keep vertices at least " + fmt_m(min_edge_m) +
-               " m from edges they are not on";
+        return "vertex " + std::to_string(i + 1) + " is " + fmt_m(gap_m) + " m from edge " + std::to_string(j + 1) +
+               "; keep vertices at least " + fmt_m(min_edge_m) + " m from edges they are not on";
     }
   }
   return std::nullopt;

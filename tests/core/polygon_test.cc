@@ -1,4 +1,4 @@
-#include "model/polygon.h"
+#include "core/polygon.h"
 
 #include <box2d/box2d.h>
 #include <gtest/gtest.h>
@@ -64,8 +64,7 @@ void check_pieces(const std::vector<Vec2>& poly, const std::vector<std::vector<V
     EXPECT_GT(a, 0.0);
     sum_m2 += a;
     b2Vec2 pts[b2_maxPolygonVertices];
-    for (std::size_t i = 0; i < n; ++i)
-      pts[i].Set(static_cast<float>(piece[i].x()), static_cast<float>(piece[i].y()));
+    for (std::size_t i = 0; i < n; ++i) pts[i].Set(static_cast<float>(piece[i].x()), static_cast<float>(piece[i].y()));
     b2PolygonShape shape;
     shape.Set(pts, static_cast<int32>(n));  // aborts the test binary on a bad piece
     EXPECT_EQ(shape.m_count, static_cast<int32>(n)) << "Box2D dropped a vertex";

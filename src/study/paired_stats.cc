@@ -1,4 +1,4 @@
-#include "sweep/paired_stats.h"
+#include "study/paired_stats.h"
 
 #include <algorithm>
 #include <cassert>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "sweep/stats.h"
+#include "study/stats.h"
 
 namespace dmiasim {
 
