@@ -138,7 +138,8 @@ Cell Simulation::replan_start() const {
   const SimState& s = state_;
   const Lattice& lat = known();
   const bool at_centre = (s.robot_m - lat.centre(s.robot_cell)).squaredNorm() < 1e-18;
-  // Between two centres: on into the cell ahead when it is free, never back (turning round mid-cell would undo a move already driven).
+  // Between two centres: on into the cell ahead when it is free, never back (turning round mid-cell would undo a move
+  // already driven).
   if (!at_centre && s.heading != s.robot_cell && lat.free(s.heading)) return s.heading;
   return s.robot_cell;
 }

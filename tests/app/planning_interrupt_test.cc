@@ -1,6 +1,6 @@
-// SIGINT/SIGTERM that arrive while a planner is inside one long planning event: the real binary must end promptly with 130/143 and keep its outputs, instead of finishing
-// an event that runs for minutes. These pass once the planners poll Termination::interrupted()
-// (src/planner/planner.h); until then they fail (they are not skipped).
+// SIGINT/SIGTERM that arrive while a planner is inside one long planning event: the real binary must end promptly with
+// 130/143 and keep its outputs, instead of finishing an event that runs for minutes. These pass once the planners poll
+// Termination::interrupted() (src/planner/planner.h); until then they fail (they are not skipped).
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -534,7 +534,8 @@ struct Search {
         }
         double f = ng + h(nq);
         if constexpr (kTurns) {
-          if (turn_term) f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+          if (turn_term)
+            f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
         }
         q.push({f, ng, s});
       }

@@ -15,8 +15,8 @@
 namespace dmiasim {
 namespace {
 
-constexpr int kReach = 9;            // offsets -kReach..kReach on each axis
-constexpr int kHalf = 3 * kReach;    // the BFS lattice: -kHalf..kHalf (room for any detour)
+constexpr int kReach = 9;          // offsets -kReach..kReach on each axis
+constexpr int kHalf = 3 * kReach;  // the BFS lattice: -kHalf..kHalf (room for any detour)
 constexpr int kSide = 2 * kHalf + 1;
 constexpr int kUnreached = std::numeric_limits<int>::max();
 
