@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenario/rosmap.h"
+#include "ros_map_runs.h"
 #include "subprocess.h"
 
 namespace dmiasim {
@@ -30,48 +31,15 @@ namespace sp = testing_subprocess;
 const fs::path kSource = DMIASIM_SOURCE_DIR;
 constexpr double kRadiusM = 0.25;
 
-fs::path maps_dir() {
-  const char* env = std::getenv("DMIASIM_ROS_MAPS_DIR");
-  return env != nullptr ? fs::path(env) : kSource / ".." / "shared" / "data" / "ros-maps";
-}
+using testing_ros_maps::maps_dir;
+using testing_ros_maps::Point;
+using testing_ros_maps::read_points;
 
-struct Point {
-  double x_m = 0, y_m = 0;
-};
-
-std::vector<Point> read_points(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);  // header: step,time_s,x_m,y_m,...
-  std::vector<Point> out;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string step, t, x, y;
-    std::getline(ss, step, ',');
-    std::getline(ss, t, ',');
-    std::getline(ss, x, ',');
-    std::getline(ss, y, ',');
-    out.push_back({std::stod(x), std::stod(y)});
-  }
-  return out;
-}
-
-// The smallest distance from any point to the square of any blocked cell (lattice metres, cell
-// (x, y) spans [x, x + 1] * cell_m), searched in a window a little wider than the radius.
+// The smallest distance from any point to the square of any blocked cell, searched within a
+// window of a metre (more than the radius: a larger distance passes whatever it is).
 double min_clearance_m(const GridMap& g, double cell_m, const std::vector<Point>& pts) {
-  double best = 1e300;
-  const int reach = static_cast<int>(std::ceil(kRadiusM / cell_m)) + 2;
-  for (const Point& p : pts) {
-    const int cx = static_cast<int>(std::floor(p.x_m / cell_m)), cy = static_cast<int>(std::floor(p.y_m / cell_m));
-    for (int y = std::max(0, cy - reach); y <= std::min(g.height - 1, cy + reach); ++y) {
-      for (int x = std::max(0, cx - reach); x <= std::min(g.width - 1, cx + reach); ++x) {
-        if (g.blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x)] == 0) continue;
-        const double dx = std::max({x * cell_m - p.x_m, 0.0, p.x_m - (x + 1) * cell_m});
-        const double dy = std::max({y * cell_m - p.y_m, 0.0, p.y_m - (y + 1) * cell_m});
-        best = std::min(best, std::hypot(dx, dy));
-      }
-    }
-  }
+  double best = 1.0;
+  for (const Point& p : pts) best = std::min(best, testing_ros_maps::distance_to_blocked_m(g, cell_m, p, 1.0));
   return best;
 }
 

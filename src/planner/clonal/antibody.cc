@@ -37,7 +37,7 @@ double ScoreContext::clearance(Cell c) {
     near_[i] = near_obstacle(*lat_, c) ? kNearCode : lat_->band_cost(i);
   }
   const std::uint8_t v = near_[i];
-  return v == kNearCode ? 1.0 : (v == 0 ? 0.0 : v / kBandCostFull);
+  return v == kNearCode ? 1.0 : v / kBandCostFull;
 }
 
 ScoreContext::MoveScore ScoreContext::move(std::span<const Cell> path, int k) {
