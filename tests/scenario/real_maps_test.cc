@@ -19,8 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scenario/rosmap.h"
 #include "ros_map_runs.h"
+#include "scenario/rosmap.h"
 #include "subprocess.h"
 
 namespace dmiasim {
