@@ -143,7 +143,8 @@ struct PyRequest {
 
   const PlanRequest& get() const;
   static std::shared_ptr<PyRequest> owned(Lattice lat, CostModel cost, Cell start, Cell goal, Path memory,
-                                          DangerInfo danger, Termination term, long step);
+                                          DangerInfo danger, Termination term, long step,
+                                          bool memory_infeasible = false);
   std::shared_ptr<PyRequest> copy() const;
 };
 

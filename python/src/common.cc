@@ -339,7 +339,7 @@ const PlanRequest& PyRequest::get() const {
 }
 
 std::shared_ptr<PyRequest> PyRequest::owned(Lattice lat, CostModel cost, Cell start, Cell goal, Path memory,
-                                            DangerInfo danger, Termination term, long step) {
+                                            DangerInfo danger, Termination term, long step, bool memory_infeasible) {
   auto r = std::make_shared<PyRequest>();
   r->lattice = std::make_shared<const Lattice>(std::move(lat));
   r->cost = std::make_shared<const CostModel>(cost);
@@ -347,6 +347,7 @@ std::shared_ptr<PyRequest> PyRequest::owned(Lattice lat, CostModel cost, Cell st
   r->req.lattice = r->lattice.get();
   r->req.cost = r->cost.get();
   r->req.memory = r->memory.get();
+  r->req.memory_infeasible = memory_infeasible;
   r->req.start = start;
   r->req.goal = goal;
   r->req.danger = std::move(danger);
@@ -358,7 +359,7 @@ std::shared_ptr<PyRequest> PyRequest::owned(Lattice lat, CostModel cost, Cell st
 std::shared_ptr<PyRequest> PyRequest::copy() const {
   const PlanRequest& q = get();
   return owned(*q.lattice, *q.cost, q.start, q.goal, q.memory != nullptr ? *q.memory : Path{}, q.danger, q.termination,
-               q.step);
+               q.step, q.memory_infeasible);
 }
 
 }  // namespace dmiasim::py_binding

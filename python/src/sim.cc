@@ -558,10 +558,11 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("executed", [](const PySimulation& ps) { ps.check_readable("executed"); return ps.sim().state().executed; })
       .def("request", [](const PySimulation& ps) {
         ps.check_readable("request()");
-        const SimState& s = ps.sim().state();
-        return PyRequest::owned(ps.known(), ps.model().spec.cost, s.robot_cell, ps.model().spec.robot.goal,
-                                remaining_memory(s), ps.sim().danger_now(), Termination{}, s.step);
-      }, "An owned PlanRequest for this moment, as the simulation would ask its planner")
+        Simulation::RequestParts r = ps.sim().request_now();
+        return PyRequest::owned(ps.known(), ps.model().spec.cost, r.start, ps.model().spec.robot.goal,
+                                std::move(r.memory), std::move(r.danger), r.termination, r.step, r.memory_infeasible);
+      }, "An owned PlanRequest for this moment, exactly as the simulation would ask its planner if it planned now "
+         "(start, remaining memory cell, danger points, R, termination)")
       .def("evaluate",
            [](const PySimulation& ps, const py::object& p) {
              ps.check_readable("evaluate()");

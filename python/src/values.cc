@@ -196,6 +196,8 @@ void bind_values(py::module_& m) {
       .def_property_readonly("height", [](const PyRequest& r) { return r.get().lattice->height(); })
       .def_property_readonly("memory", [](const PyRequest& r) { const auto* p = r.get().memory; return p ? *p : Path{}; },
                              "The current memory cell P^M from the start to the goal (empty at the first plan)")
+      .def_property_readonly("memory_infeasible", [](const PyRequest& r) { return r.get().memory_infeasible; },
+                             "True when memory is the last event's infeasible answer the robot held on (never driven)")
       .def_property_readonly("danger", [](const PyRequest& r) { return r.get().danger; })
       .def_property_readonly("termination", [](const PyRequest& r) { return r.get().termination; })
       .def_property_readonly("cost", [](const PyRequest& r) { return *r.get().cost; })

@@ -289,7 +289,11 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   j["version"] = version;
   j["scenario_file"] = m.spec.source_file;
   j["scenario"] = effective;
-  j["scenario_sha256"] = sha256_hex(effective.dump());
+  // The hash names what decides the results; the output section (frames, their size, lattice
+  // dumps) is left out, so runs that differ only in what they write carry the same hash.
+  nlohmann::json inputs = effective;
+  inputs.erase("output");
+  j["scenario_sha256"] = sha256_hex(inputs.dump());
   j["seed"] = m.spec.seed;
   j["planner"] = std::string(sim.planner().name());
   j["outcome"] = std::string(to_string(s.outcome));
@@ -413,6 +417,11 @@ void RunWriter::on_step(const Simulation& sim) {
 nlohmann::json RunWriter::finish(const Simulation& sim) {
   if (opt_.frame_sync) opt_.frame_sync();  // every frame on disk (or its error) before the summary
   nlohmann::json summary = summary_json(sim, opt_.version);
+  // The effective scenario says what this run wrote, whoever chose it (the file, an override or a
+  // caller such as Python's run(frames=...)); the hash does not cover the output section.
+  nlohmann::json& output = summary["scenario"]["output"];
+  output["frames"] = opt_.frames == FramesMode::None ? "none" : opt_.frames == FramesMode::Events ? "events" : "every";
+  output["dump_lattice"] = opt_.dump_lattice;
   const std::string path = tmp_dir_ + "/summary.json";
   std::FILE* f = open_or_throw(path);
   const std::string text = summary.dump(2) + "\n";

@@ -198,12 +198,29 @@ bool Simulation::blocked_unchanged(Cell start) const {
   return lat.revision() == nopath_revision_ || lat.occupancy() == nopath_occupancy_;
 }
 
+Simulation::RequestParts Simulation::request_parts(DangerInfo danger) const {
+  const SimState& s = state_;
+  RequestParts r;
+  r.start = replan_start();
+  if (!s.memory.empty()) {
+    r.memory = remaining_from(r.start);
+  } else if (!s.held.empty()) {
+    r.memory = s.held;  // Step 5: the last event's best antibody, though it was infeasible
+  }
+  r.memory_infeasible = s.memory.empty() && !s.held.empty();
+  danger.radius = reads_danger_radius_ ? model_.spec.planner.dmia.danger_radius : 0;  // Definition 3: R in cells
+  r.danger = std::move(danger);
+  r.termination = termination();
+  r.step = s.step;
+  return r;
+}
+
 void Simulation::plan(Trigger trigger, DangerInfo danger) {
   SimState& s = state_;
   const Lattice& lat = known();
-  danger.radius = model_.spec.planner.dmia.danger_radius;  // Definition 3: R in cells
+  RequestParts parts = request_parts(std::move(danger));
+  const Cell start = parts.start;
 
-  const Cell start = replan_start();
   PlanEvent ev;
   ev.index = static_cast<int>(s.events);
   ev.step = s.step;
@@ -211,14 +228,10 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   ev.trigger = trigger;
   ev.planner = std::string(planner_->name());
   ev.start = start;
-  if (!s.memory.empty()) {
-    ev.old_path = remaining_from(start);
-  } else if (!s.held.empty()) {
-    ev.old_path = s.held;  // Step 5: the last event's best antibody, though it was infeasible
-  }
-  const bool memory_infeasible = s.memory.empty() && !s.held.empty();
-  ev.memory_infeasible = memory_infeasible;
-  ev.danger = danger;
+  ev.old_path = std::move(parts.memory);
+  ev.memory_infeasible = parts.memory_infeasible;
+  ev.danger = parts.danger;
+  ev.danger.radius = model_.spec.planner.dmia.danger_radius;  // events record R whichever planner runs
 
   PlanRequest req;
   req.lattice = &lat;
@@ -226,11 +239,10 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   req.start = start;
   req.goal = model_.spec.robot.goal;
   req.memory = &ev.old_path;
-  req.memory_infeasible = memory_infeasible;
-  req.danger = std::move(danger);
-  if (!reads_danger_radius_) req.danger.radius = 0;  // R only to the planners that read it
-  req.termination = termination();
-  req.step = s.step;
+  req.memory_infeasible = parts.memory_infeasible;
+  req.danger = std::move(parts.danger);
+  req.termination = parts.termination;
+  req.step = parts.step;
   const Stopwatch watch;
   ev.result = planner_->solve(req);
   ev.result.wall_ms = watch.elapsed_ms();

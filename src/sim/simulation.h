@@ -230,6 +230,21 @@ class Simulation {
   /// cells of the remaining memory cell from where a replan would start, with R set. For callers
   /// that show the danger points between steps (the Python binding's observation).
   DangerInfo danger_now() const;
+  /// What the loop would hand its planner if it planned now, apart from the lattice and the cost
+  /// model: the start (the cell ahead when the robot is between two centres), the remaining memory
+  /// cell from there (or the last event's infeasible answer it holds on), the danger points with R
+  /// (R = 0 for a planner that does not read it), the planner's termination and the step. The
+  /// loop's own planning events are built from this, so a caller that asks for "the request now"
+  /// (the Python binding) gets exactly what the planner would get.
+  struct RequestParts {
+    Cell start;
+    Path memory;
+    bool memory_infeasible = false;
+    DangerInfo danger;
+    Termination termination;
+    long step = 0;
+  };
+  RequestParts request_now() const { return request_parts(danger_now()); }
   /// Drives the robot along `path` from now on, as if a planner had answered it, without a
   /// planning event: for callers that steer the robot one move at a time (the Python action
   /// mode). Precondition: the run is going, the robot stands at the centre of path.front() ==
@@ -252,6 +267,7 @@ class Simulation {
   /// Where a replan would start now (see the header comment) and the remaining memory cell
   /// from there.
   Cell replan_start() const;
+  RequestParts request_parts(DangerInfo danger) const;
   Path remaining_from(Cell start) const;
   DangerInfo detect_danger(const Path& remaining) const;
   /// True when the last plan proved NoPath and neither the known lattice nor the start changed.

@@ -174,5 +174,36 @@ planner: {algorithm: astar}
   check_run("scenarios/examples/crawler.yaml", {"--planner", "dstar-lite", "--seed", "2"}, "dstar-crawler");
 }
 
+// The output section of the effective scenario says what the run wrote: --frames and
+// --dump-lattice are ordinary overrides (and win over a --set of the same key), and
+// scenario_sha256 leaves the output section out, so runs that differ only in what they write
+// carry one hash while a changed input changes it. static-map.yaml says `frames: events`.
+TEST_F(SummaryFields, TheOutputSectionSaysWhatWasWrittenAndStaysOutOfTheHash) {
+  const std::string file = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/static-map.yaml";
+  auto run = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> args = {"run", file, "--quiet", "--out", (dir_ / name).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const sp::Result r = sp::run(args, dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return rec::read_json(dir_ / name / "summary.json");
+  };
+  const json plain = run({"--frames", "none"}, "plain");
+  const json set_lost = run({"--set", "output.frames=every", "--frames", "none"}, "set-lost");
+  const json dumps = run({"--frames", "none", "--dump-lattice"}, "dumps");
+  const json set_only = run({"--set", "output.frames=none"}, "set-only");
+  const json other_seed = run({"--frames", "none", "--seed", "77"}, "seed");
+  for (const json* s : {&plain, &set_lost, &dumps, &set_only, &other_seed}) {
+    EXPECT_EQ((*s)["scenario"]["output"]["frames"], "none");
+    EXPECT_EQ((*s)["scenario_sha256"].get<std::string>().size(), 64u);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "plain" / "frames"));
+  EXPECT_EQ(plain["scenario"]["output"]["dump_lattice"], false);
+  EXPECT_EQ(dumps["scenario"]["output"]["dump_lattice"], true);
+  EXPECT_EQ(plain["scenario_sha256"], set_lost["scenario_sha256"]);
+  EXPECT_EQ(plain["scenario_sha256"], dumps["scenario_sha256"]);
+  EXPECT_EQ(plain["scenario_sha256"], set_only["scenario_sha256"]);
+  EXPECT_NE(plain["scenario_sha256"], other_seed["scenario_sha256"]);
+}
+
 }  // namespace
 }  // namespace dmiasim

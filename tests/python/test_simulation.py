@@ -111,6 +111,28 @@ def test_request_and_evaluate_at_a_moment():
     assert f.total == pytest.approx(sim.events[0].result.cost.total)
 
 
+def test_request_starts_where_the_loop_would_replan_between_two_centres():
+    """Between two cell centres the loop replans from the cell ahead (it never turns back mid-cell):
+    request() must start there too, with the memory cell cut at that start, the loop's danger
+    points, and R only for a planner that reads it."""
+    for planner, reads_r in (("astar", False), ("dmia", True)):
+        sim = make(MOVERS, planner)
+        sim.start()
+        between = 0
+        while sim.advance() and between < 5:
+            req = sim.request()
+            cell = sim.robot["cell"]
+            assert req.memory and req.memory[0] == req.start and req.memory[-1] == req.goal
+            assert req.danger.points == sim.danger.points
+            assert req.danger.radius == (sim.danger_radius if reads_r else 0)
+            if req.start != cell:  # the robot is on its way into req.start
+                between += 1
+                assert max(abs(req.start[0] - cell[0]), abs(req.start[1] - cell[1])) == 1
+                assert sim.memory[0] == cell and sim.memory[1] == req.start
+            assert req.copy().memory_infeasible == req.memory_infeasible is False
+        assert between == 5, planner + ": the robot was never between two centres"
+
+
 def test_text_scenario_simulates():
     sim = dmiasim.Simulation(dmiasim.compile(dmiasim.load_scenario_text(ROOM_YAML)))
     assert sim.run()["outcome"] == "reached"
