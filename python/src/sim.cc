@@ -323,7 +323,8 @@ py::object run_impl(PySimulation& ps, const py::object& out, bool force, const s
   if (out.is_none()) {
     ps.started = true;
     guarded(ps, [&] { sim.run(); });
-    summary = summary_json(sim, DMIASIM_VERSION);
+    const OutputOptions nothing_written;  // out=None: frames none, no lattice dumps
+    summary = summary_json(sim, DMIASIM_VERSION, &nothing_written);
   } else {
     if (!py::isinstance<py::str>(out) && !py::hasattr(out, "__fspath__")) bad_type("out", "expected a folder name", out);
     // Python's frames and dump_lattice arguments always decide; the scenario's output: section does not.

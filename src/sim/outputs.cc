@@ -281,10 +281,18 @@ OutputOptions output_options(const OutputSpec& output, const OutputChoices& choi
   return o;
 }
 
-nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
+nlohmann::json summary_json(const Simulation& sim, const std::string& version, const OutputOptions* written) {
   const Model& m = sim.model();
   const SimState& s = sim.state();
-  const nlohmann::json effective = spec_to_json(m.spec);
+  nlohmann::json effective = spec_to_json(m.spec);
+  if (written != nullptr) {
+    // What this run wrote, whoever chose it: the file, run --frames / --dump-lattice, sweep's
+    // frames mode or Python's run(frames=...). The hash below does not cover it.
+    nlohmann::json& output = effective["output"];
+    const FramesMode f = written->frames;
+    output["frames"] = f == FramesMode::None ? "none" : f == FramesMode::Events ? "events" : "every";
+    output["dump_lattice"] = written->dump_lattice;
+  }
   nlohmann::json j;
   j["version"] = version;
   j["scenario_file"] = m.spec.source_file;
@@ -416,12 +424,7 @@ void RunWriter::on_step(const Simulation& sim) {
 
 nlohmann::json RunWriter::finish(const Simulation& sim) {
   if (opt_.frame_sync) opt_.frame_sync();  // every frame on disk (or its error) before the summary
-  nlohmann::json summary = summary_json(sim, opt_.version);
-  // The effective scenario says what this run wrote, whoever chose it (the file, an override or a
-  // caller such as Python's run(frames=...)); the hash does not cover the output section.
-  nlohmann::json& output = summary["scenario"]["output"];
-  output["frames"] = opt_.frames == FramesMode::None ? "none" : opt_.frames == FramesMode::Events ? "events" : "every";
-  output["dump_lattice"] = opt_.dump_lattice;
+  nlohmann::json summary = summary_json(sim, opt_.version, &opt_);
   const std::string path = tmp_dir_ + "/summary.json";
   std::FILE* f = open_or_throw(path);
   const std::string text = summary.dump(2) + "\n";

@@ -94,7 +94,10 @@ WallStats wall_stats(std::vector<double> wall_ms);
 nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file);
 
 /// The summary.json object (keys sorted; only the planner_wall_ms fields vary between runs).
-nlohmann::json summary_json(const Simulation& sim, const std::string& version);
+/// `written`: the options the run's outputs were written with (frames none for a run that wrote
+/// none); the effective scenario's output.frames and output.dump_lattice then say what was written.
+/// Null keeps the scenario's own values (a summary asked for between runs).
+nlohmann::json summary_json(const Simulation& sim, const std::string& version, const OutputOptions* written = nullptr);
 
 /// "event_0003_step_00016" / "step_00016".
 std::string event_stem(const PlanEvent& ev);

@@ -174,10 +174,10 @@ planner: {algorithm: astar}
   check_run("scenarios/examples/crawler.yaml", {"--planner", "dstar-lite", "--seed", "2"}, "dstar-crawler");
 }
 
-// The output section of the effective scenario says what the run wrote: --frames and
-// --dump-lattice are ordinary overrides (and win over a --set of the same key), and
-// scenario_sha256 leaves the output section out, so runs that differ only in what they write
-// carry one hash while a changed input changes it. static-map.yaml says `frames: events`.
+// The output section of the effective scenario says what the run wrote (--frames and
+// --dump-lattice win over the file and over a --set of the same key), and scenario_sha256 leaves
+// the output section out, so runs that differ only in what they write carry one hash while a
+// changed input changes it. static-map.yaml says `frames: events`.
 TEST_F(SummaryFields, TheOutputSectionSaysWhatWasWrittenAndStaysOutOfTheHash) {
   const std::string file = std::string(DMIASIM_SOURCE_DIR) + "/scenarios/examples/static-map.yaml";
   auto run = [&](std::vector<std::string> extra, const std::string& name) {

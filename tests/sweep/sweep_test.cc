@@ -101,6 +101,9 @@ TEST_F(SweepEngine, WritesOneLinePerRunWithParamsSeedAndSummary) {
     EXPECT_EQ(j["summary"]["seed"], j["seed"]);
     EXPECT_TRUE(j["summary"].contains("outcome"));
     EXPECT_EQ(j["summary"]["version"], "test");
+    // crawler.yaml says frames: events, but a sweep writes frames only with --frames: the line's
+    // effective scenario says what was written.
+    EXPECT_EQ(j["summary"]["scenario"]["output"]["frames"], "none");
   }
   EXPECT_EQ(ids.size(), 6u);
   EXPECT_TRUE(fs::exists(fs::path(o_.out_dir) / "sweep.json"));
@@ -275,6 +278,7 @@ TEST_F(SweepEngine, KeepRunsWritesEachRunsFolderWithTheSameSummary) {
     s.erase("planner_wall_ms");
     line_summary.erase("planner_wall_ms");
     EXPECT_EQ(s, line_summary);
+    EXPECT_EQ(s["scenario"]["output"]["frames"], "none");
   }
 }
 
