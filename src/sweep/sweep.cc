@@ -448,30 +448,47 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     check_run(r, summary, model.spec.expect);
     return true;
   };
-  auto worker = [&] {
+  // Workers numbered `allowed` and up stop before their next run: when the system refuses a
+  // thread, half of those made go on and the others leave (their stacks with them), so the runs
+  // are not left without memory by the threads that exhausted it.
+  std::atomic<unsigned> allowed{jobs};
+  auto worker = [&](unsigned k) {
     for (;;) {
       // After SIGINT/SIGTERM no new run starts; the running ones end at their next step.
-      if (io_failed || interrupt_requested()) break;
+      if (io_failed || interrupt_requested() || k >= allowed) break;
       const std::size_t i = next++;
       if (i >= todo.size()) break;
-      const SweepRun r = grid.run(todo[i]);
-      bool cut_short = false;
+      bool cut_short = false, counted = false;
+      // Nothing may leave a worker thread (std::terminate): when memory runs out even a handler's
+      // message can throw, so the run is then counted as failed with a message of no allocation.
       try {
-        cut_short = !execute(r);
-      } catch (const InputError& e) {
-        ++bad_combinations;
-        message("dmiasim sweep: " + std::string(e.what()) + " (combination " + describe(r.params) + ")");
-      } catch (const SweepIoError& e) {
-        io_failed = true;
-        ++errors;
-        message("dmiasim sweep: " + std::string(e.what()));
-      } catch (const OutputError& e) {
-        ++errors;
-        message("dmiasim sweep: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) + "): " + e.what());
-      } catch (const std::exception& e) {
-        ++errors;
-        message("dmiasim sweep: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) +
-                "): internal error: " + e.what());
+        const SweepRun r = grid.run(todo[i]);
+        try {
+          cut_short = !execute(r);
+        } catch (const InputError& e) {
+          ++bad_combinations;
+          counted = true;
+          message("dmiasim sweep: " + std::string(e.what()) + " (combination " + describe(r.params) + ")");
+        } catch (const SweepIoError& e) {
+          io_failed = true;
+          ++errors;
+          counted = true;
+          message("dmiasim sweep: " + std::string(e.what()));
+        } catch (const OutputError& e) {
+          ++errors;
+          counted = true;
+          message("dmiasim sweep: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) + "): " +
+                  e.what());
+        } catch (const std::exception& e) {
+          ++errors;
+          counted = true;
+          message("dmiasim sweep: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) +
+                  "): internal error: " + e.what());
+        }
+      } catch (...) {
+        if (!counted) ++errors;
+        static constexpr char kText[] = "dmiasim sweep: a run failed and memory ran out while reporting it\n";
+        std::fwrite(kText, 1, sizeof kText - 1, stderr);
       }
       ++finished;
       if (cut_short) ++interrupted_runs;  // after finished: a reader of both never sees more cut than finished
@@ -507,16 +524,29 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     return text;
   };
 
+  // From the first thread on, nothing may leave this function before every thread is joined (a
+  // joinable std::thread destroyed is std::terminate): the room for them is made first, and what
+  // the main thread prints while they run may fail without leaving.
   std::vector<std::thread> threads;
+  threads.reserve(jobs);
   active = todo.empty() ? 0u : jobs;
   for (unsigned t = 0; t < jobs && !todo.empty(); ++t) {
     try {
-      threads.emplace_back(worker);
-    } catch (const std::system_error& e) {
-      // The system refused another thread (ulimit -u, memory): go on with those that exist.
+      threads.emplace_back(worker, t);
+    } catch (const std::exception& e) {
+      // The system refused another thread (ulimit -u, memory: std::system_error, or bad_alloc for
+      // its state): go on with half of those that exist, the others end after their current run.
       active -= jobs - t;
-      message("dmiasim sweep: could create only " + std::to_string(t) + " of " + std::to_string(jobs) +
-              " worker threads (" + e.what() + ")" + (t > 0 ? "; going on with " + std::to_string(t) : ""));
+      const unsigned keep = std::max(1u, t / 2);
+      allowed = keep;
+      try {
+        message("dmiasim sweep: could create only " + std::to_string(t) + " of " + std::to_string(jobs) +
+                " worker threads (" + e.what() + ")" +
+                (t > 0 ? "; going on with " + std::to_string(std::min(keep, t)) + " to leave memory to the runs" : ""));
+      } catch (...) {
+      }
+      for (unsigned k = keep; k < t; ++k) threads[k].join();
+      if (keep < t) threads.resize(keep);
       break;
     }
   }
@@ -530,9 +560,7 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     const std::size_t line_every = std::max<std::size_t>(1, (todo.size() + 9) / 10);
     std::size_t last_line_runs = 0;
     auto last_line = Clock::now();
-    std::unique_lock<std::mutex> lock(done_mutex);
-    while (active > 0) {
-      done_cv.wait_for(lock, std::chrono::milliseconds(bar ? 200 : 100));
+    auto draw_progress = [&] {
       if (bar) {
         std::lock_guard<std::mutex> elock(err_mutex);
         err << "\r\033[K" << progress_text(true);
@@ -547,6 +575,14 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
           last_line = Clock::now();
           message(progress_text(false));
         }
+      }
+    };
+    std::unique_lock<std::mutex> lock(done_mutex);
+    while (active > 0) {
+      done_cv.wait_for(lock, std::chrono::milliseconds(bar ? 200 : 100));
+      try {
+        draw_progress();
+      } catch (...) {  // a progress line that cannot be built (memory ran out) is skipped
       }
     }
   }
