@@ -507,7 +507,14 @@ CompareResult run_compare(const CompareOptions& o) {
     std::vector<std::thread> threads;
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(o.jobs), o.seeds.size());
     threads.reserve(n);
-    for (std::size_t t = 0; t < n; ++t) threads.emplace_back(worker);
+    for (std::size_t t = 0; t < n; ++t) {
+      try {
+        threads.emplace_back(worker);
+      } catch (const std::exception&) {
+        break;  // the system refused a thread (ulimit -u, memory): the seeds go to those that exist
+      }
+    }
+    if (threads.empty()) worker();  // not even one: the seeds run on this thread, in order
     for (std::thread& t : threads) t.join();
     if (failure) std::rethrow_exception(failure);
     for (std::vector<CompareRun>& runs : by_seed) {

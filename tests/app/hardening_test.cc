@@ -379,6 +379,39 @@ TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
   EXPECT_NE(err.find("sweep: 50/50 runs done"), std::string::npos) << err;  // every run was tried
 }
 
+TEST_F(Hardening, CompareGoesOnWhenWorkerThreadsCannotBeCreated) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
+#endif
+#endif
+  // As for sweep: 300 MB of address space holds a few 8 MB thread stacks, not 200.
+  const std::string out = (dir_ / "stdout").string(), errf = (dir_ / "stderr").string();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir((dir_ / "work").c_str()) != 0) ::_exit(126);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(errf.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
+    rlimit rl{};
+    rl.rlim_cur = rl.rlim_max = 300u << 20;
+    if (::setrlimit(RLIMIT_AS, &rl) != 0) ::_exit(126);
+    ::execl(DMIASIM_BINARY, DMIASIM_BINARY, "compare", "small.yaml", "--planners", "astar,dstar-lite", "--out", "c",
+            "--seeds", "1-60", "-j", "200", "-q", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const int code = sp::wait_exit(pid);
+  const std::string err = sp::read_all(errf);
+  // Not std::terminate (a joinable thread destroyed while the exception of a refused one leaves).
+  // The threads that exist may use up the address space left: then a run fails with bad_alloc.
+  EXPECT_TRUE(code == 0 || code == 3) << code << "\n" << err;
+  if (code == 0) {
+    EXPECT_TRUE(fs::exists(dir_ / "work" / "c" / "compare.json"));
+  }
+}
+
 TEST_F(Hardening, AMillionCombinationsStartAtOnceAndStopOnASignal) {
   std::string a = "max_steps=", b = "cost.w_turn=";
   for (int i = 0; i < 1000; ++i) {
