@@ -508,8 +508,7 @@ void bind_sim(py::module_& m) {
           const BodySnapshot& b = snap.bodies[i];
           py::dict d;
           d["id"] = b.id;
-          static const char* kinds[] = {"static", "velocity", "waypoints", "dynamic", "crawler"};
-          d["motion"] = kinds[static_cast<int>(b.motion)];
+          d["motion"] = obstacle_kind(b.motion).name;  // the kind's name, as the scenario's type: spells it
           d["fixed"] = b.fixed;
           d["present"] = b.present;
           std::vector<Cell> cells;

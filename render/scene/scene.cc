@@ -20,14 +20,9 @@ int Scene::count(Layer layer) const {
 }
 
 Rgba body_colour(const Palette& pal, MotionKind kind) {
-  switch (kind) {
-    case MotionKind::Static: return pal.body_static;
-    case MotionKind::Velocity:
-    case MotionKind::Waypoints: return pal.body_moving;
-    case MotionKind::Dynamic: return pal.body_dynamic;
-    case MotionKind::Crawler: return pal.body_crawler;
-  }
-  return pal.body_static;
+  const ObstacleKind& k = obstacle_kind(kind);
+  if (const auto it = pal.body_kinds.find(k.name); it != pal.body_kinds.end()) return it->second;
+  return Rgba{k.colour[0], k.colour[1], k.colour[2], k.colour[3]};
 }
 
 std::string format_number(double v) {

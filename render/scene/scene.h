@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -84,10 +85,9 @@ struct Palette {
   Rgba body_unseen{135, 135, 145, 255};     ///< outline of a body the robot cannot see
   Rgba sensor{0, 150, 150, 150};            ///< the sensor range circle
   Rgba waiting{240, 160, 0, 255};           ///< ring around a waiting robot
-  Rgba body_static{110, 110, 110, 255};     ///< a scheduled (non-fixed) static body
-  Rgba body_moving{230, 100, 0, 255};       ///< Velocity and Waypoints
-  Rgba body_dynamic{150, 50, 200, 255};
-  Rgba body_crawler{140, 85, 30, 255};
+  /// A body's colour by its kind's name, over the kind's own (ObstacleKind::colour); empty: each
+  /// kind's own colour.
+  std::map<std::string, Rgba> body_kinds;
   std::uint8_t body_fill_alpha = 56;        ///< fill of a body outline, same hue as its stroke
   Rgba danger_area{230, 30, 30, 56};        ///< Definition 3's square, translucent
   Rgba danger_point{200, 0, 0, 255};
@@ -115,7 +115,8 @@ inline constexpr double kFadeFloor = 0.3;
 /// The alpha factor `event_age_steps` after an event.
 double fade_factor(long event_age_steps);
 
-/// The colour of a body outline by motion kind.
+/// The colour of a body outline by its kind: the palette's entry for the kind's name, else the
+/// kind's own colour (scenario/obstacle_kind.h).
 Rgba body_colour(const Palette& pal, MotionKind kind);
 
 /// Builds the shapes of one frame. The lattice is snap.lattice when set (its occupancy), else an

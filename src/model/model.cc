@@ -25,10 +25,10 @@ SourceLoc file_loc(const ScenarioSpec& spec) { return SourceLoc{spec.source_file
 
 bool is_blocked_char(char ch) { return ch == '#' || ch == '@' || ch == 'O' || ch == 'T' || ch == 'W'; }
 
-// The body-frame pieces of one obstacle (none for circles and crawlers).
-std::vector<std::vector<Vec2>> body_pieces(const ObstacleSpec& o, const std::string& key) {
+// The body-frame pieces of one obstacle (none for circles and cell bodies).
+std::vector<std::vector<Vec2>> body_pieces(const ObstacleSpec& o, const ObstacleKind& kind, const std::string& key) {
   std::vector<std::vector<Vec2>> pieces;
-  if (o.motion == MotionKind::Crawler) return pieces;
+  if (kind.body == BodyModel::Cells) return pieces;
   switch (o.shape.kind) {
     case ShapeKind::Polygon: {
       if (auto problem = polygon_problem(o.shape.vertices_m))
@@ -111,16 +111,12 @@ Model compile(ScenarioSpec spec) {
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     ObstacleSpec& o = spec.obstacles[i];
     const std::string key = "obstacles[" + std::to_string(i) + "]";
+    const ObstacleKind& kind = obstacle_kind(o.motion);
     ObstacleModel om;
     om.spec_index = static_cast<int>(i);
-    om.pieces_m = body_pieces(o, key);
-    if (o.motion == MotionKind::Waypoints) {
-      if (o.waypoints.points_m.empty())
-        throw InputError(o.loc, key + ".waypoints.points_m", "a waypoint mover needs at least one point",
-                         "list the points the body's origin passes through");
-      o.pose.position_m = o.waypoints.points_m.front();
-    }
-    om.fixed = o.motion == MotionKind::Static && o.present && o.schedule.empty();
+    om.pieces_m = body_pieces(o, kind, key);
+    if (kind.compile) kind.compile(o, key);
+    om.fixed = kind.body == BodyModel::Static && o.present && o.schedule.empty();
     if (om.fixed) {
       covered.clear();
       if (o.shape.kind == ShapeKind::Circle) {
@@ -199,35 +195,38 @@ Model compile(ScenarioSpec spec) {
   check_clearance(spec.robot.start, "robot.start");
   check_clearance(spec.robot.goal, "robot.goal");
 
-  auto check_crawler_cells = [&](const std::vector<Cell>& cells, const SourceLoc& loc,
-                                 const std::string& key) {
+  // A cell body (a crawler) is a chain of free cells inside the lattice, at the start and after
+  // every jump.
+  auto check_body_cells = [&](const std::string& kind, const std::vector<Cell>& cells, const SourceLoc& loc,
+                              const std::string& key) {
     if (cells.empty())
-      throw InputError(loc, key, "a crawler needs at least one cell", "list its cells, head first");
+      throw InputError(loc, key, "a " + kind + " needs at least one cell", "list its cells, head first");
     for (std::size_t j = 0; j < cells.size(); ++j) {
       const std::string k = key + "[" + std::to_string(j) + "]";
       if (j > 0 && std::abs(cells[j].x - cells[j - 1].x) + std::abs(cells[j].y - cells[j - 1].y) != 1)
         throw InputError(loc, k, "cell " + cell_str(cells[j]) + " is not a 4-neighbour of the cell before it",
-                         "list the crawler's cells as a chain, head first");
+                         "list the " + kind + "'s cells as a chain, head first");
       for (std::size_t q = 0; q < j; ++q)
         if (cells[q] == cells[j])
           throw InputError(loc, k, "cell " + cell_str(cells[j]) + " is listed twice", "list each cell once");
       if (!inside(cells[j]))
         throw InputError(loc, k, "cell " + cell_str(cells[j]) + " is outside the " + size + " lattice",
-                         "keep crawler cells inside the lattice");
+                         "keep " + kind + " cells inside the lattice");
       if (const std::string b = blocker(cells[j]); !b.empty())
         throw InputError(loc, k, "cell " + cell_str(cells[j]) + " is blocked by " + b,
-                         "start the crawler on free cells");
+                         "start the " + kind + " on free cells");
     }
   };
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     const ObstacleSpec& o = spec.obstacles[i];
-    if (o.motion != MotionKind::Crawler) continue;
+    const ObstacleKind& kind = obstacle_kind(o.motion);
+    if (kind.body != BodyModel::Cells) continue;
     const std::string key = "obstacles[" + std::to_string(i) + "]";
-    check_crawler_cells(o.crawler.cells, o.loc, key + ".crawler.cells");
+    check_body_cells(kind.name, kind.cells(o), o.loc, key + "." + kind.cells_key);
     for (std::size_t j = 0; j < o.schedule.size(); ++j)
       if (o.schedule[j].action == ScheduleAction::Jump)
-        check_crawler_cells(o.schedule[j].cells, o.schedule[j].loc,
-                            key + ".schedule[" + std::to_string(j) + "].cells");
+        check_body_cells(kind.name, o.schedule[j].cells, o.schedule[j].loc,
+                         key + ".schedule[" + std::to_string(j) + "].cells");
   }
 
   m.width = w;

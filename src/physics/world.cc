@@ -47,42 +47,19 @@ bool same_bits(const b2Transform& a, const b2Transform& b) {
   return std::memcmp(fa, fb, sizeof fa) == 0;
 }
 
-// Arc-length position along a waypoint polyline at distance s_m from the start.
-Vec2 along(const std::vector<Vec2>& pts, bool closed, double s_m) {
-  const std::size_t n = pts.size();
-  const std::size_t segments = closed ? n : n - 1;
-  for (std::size_t i = 0; i < segments; ++i) {
-    const Vec2& a = pts[i];
-    const Vec2& b = pts[(i + 1) % n];
-    const double len_m = (b - a).norm();
-    if (s_m <= len_m) return len_m > 0 ? Vec2(a + (b - a) * (s_m / len_m)) : a;
-    s_m -= len_m;
-  }
-  return closed ? pts.front() : pts.back();
-}
-
-double polyline_length_m(const std::vector<Vec2>& pts, bool closed) {
-  double len_m = 0;
-  const std::size_t n = pts.size();
-  for (std::size_t i = 0; i + 1 < n; ++i) len_m += (pts[i + 1] - pts[i]).norm();
-  if (closed && n > 1) len_m += (pts.front() - pts.back()).norm();
-  return len_m;
-}
-
 }  // namespace
 
 struct PhysicsWorld::Impl {
   struct Obstacle {
     const ObstacleSpec* spec = nullptr;
     const ObstacleModel* om = nullptr;
-    b2Body* body = nullptr;        // every kind but crawlers
-    std::vector<b2Body*> squares;  // crawlers: one kinematic body per cell, head first
+    const ObstacleKind* kind = nullptr;  // its entry in the kind registry (scenario/obstacle_kind.h)
+    BodyModel model = BodyModel::Static;  // kind->body, kept next to the state the step reads
+    b2Body* body = nullptr;        // every body model but Cells
+    std::vector<b2Body*> squares;  // Cells: one kinematic body per cell, head first
     BodyState state;
     // Kinematic laws run from an anchor pose at an anchor step (the start, or the last jump).
-    long anchor_step = 0;
-    Vec2 anchor_m = Vec2::Zero();
-    double anchor_rad = 0;
-    Vec2 waypoint_offset_m = Vec2::Zero();
+    KinematicAnchor anchor;
     // Targets of the current step for kinematic bodies.
     Vec2 target_m = Vec2::Zero();
     double target_rad = 0;
@@ -112,10 +89,7 @@ struct PhysicsWorld::Impl {
 
   double dt_s() const { return model.spec.dt_s; }
   Vec2 cell_centre(Cell c) const { return {(c.x + 0.5) * model.cell_m, (c.y + 0.5) * model.cell_m}; }
-  bool is_static_cell(Cell c) const {
-    return model.static_blocked[static_cast<std::size_t>(c.y) * model.width + c.x] != 0;
-  }
-  bool inside(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < model.width && c.y < model.height; }
+  CellGrid grid() const { return CellGrid{model.width, model.height, model.static_blocked.data()}; }
 
   void add_wall_box(double x0_m, double y0_m, double x1_m, double y1_m) {
     b2PolygonShape box;
@@ -181,46 +155,41 @@ struct PhysicsWorld::Impl {
     Obstacle& o = obs[i];
     const ObstacleSpec& s = *o.spec;
     o.state.present = s.present;
-    if (s.motion == MotionKind::Crawler) {
-      set_crawler_cells(i, s.crawler.cells);
+    if (o.model == BodyModel::Cells) {
+      set_crawler_cells(i, o.kind->cells(s));
       return;
     }
     b2BodyDef bd;
-    switch (s.motion) {
-      case MotionKind::Static:
-        bd.type = b2_staticBody;
-        break;
-      case MotionKind::Velocity:
-      case MotionKind::Waypoints:
-        bd.type = b2_kinematicBody;
-        break;
-      case MotionKind::Dynamic:
-        bd.type = b2_dynamicBody;
-        break;
-      case MotionKind::Crawler:
-        break;
+    switch (o.model) {
+      case BodyModel::Static: bd.type = b2_staticBody; break;
+      case BodyModel::Kinematic: bd.type = b2_kinematicBody; break;
+      case BodyModel::Dynamic: bd.type = b2_dynamicBody; break;
+      case BodyModel::Cells: break;
     }
-    o.anchor_m = s.motion == MotionKind::Waypoints ? s.waypoints.points_m.front() : s.pose.position_m;
-    o.anchor_rad = rad(s.pose.angle_deg);
-    o.state.position_m = o.anchor_m;
-    o.state.angle_rad = o.anchor_rad;
-    bd.position = to_b2(o.anchor_m);
-    bd.angle = static_cast<float>(std::remainder(o.anchor_rad, 2 * kPi));
+    // The model put a waypoint mover's pose on its first point (the kind's compile hook).
+    o.anchor.position_m = s.pose.position_m;
+    o.anchor.angle_rad = rad(s.pose.angle_deg);
+    o.state.position_m = o.anchor.position_m;
+    o.state.angle_rad = o.anchor.angle_rad;
+    bd.position = to_b2(o.anchor.position_m);
+    bd.angle = static_cast<float>(std::remainder(o.anchor.angle_rad, 2 * kPi));
     bd.enabled = s.present;
-    if (s.motion == MotionKind::Dynamic) {
+    BodyMaterial material;
+    if (o.model == BodyModel::Dynamic) {
+      material = o.kind->material(s);
       bd.bullet = true;
       bd.linearDamping = 0.0f;
       bd.angularDamping = 0.0f;
-      bd.linearVelocity = to_b2(s.dynamic.velocity_mps);
-      bd.angularVelocity = static_cast<float>(rad(s.dynamic.angular_velocity_dps));
+      bd.linearVelocity = to_b2(material.velocity_mps);
+      bd.angularVelocity = static_cast<float>(rad(material.angular_velocity_dps));
     }
     o.body = world.CreateBody(&bd);
     b2FixtureDef fd;
     fd.userData.pointer = obstacle_tag(i);
-    if (s.motion == MotionKind::Dynamic) {
-      fd.density = static_cast<float>(s.dynamic.density_kgpm2);
-      fd.friction = static_cast<float>(s.dynamic.friction);
-      fd.restitution = static_cast<float>(s.dynamic.restitution);
+    if (o.model == BodyModel::Dynamic) {
+      fd.density = static_cast<float>(material.density_kgpm2);
+      fd.friction = static_cast<float>(material.friction);
+      fd.restitution = static_cast<float>(material.restitution);
       // Bounce at any speed: the default threshold (1 m/s) makes slow impacts inelastic.
       fd.restitutionThreshold = 0.0f;
     }
@@ -271,71 +240,26 @@ struct PhysicsWorld::Impl {
 
   void jump(int i, const ScheduleSpec& e, long k) {
     Obstacle& o = obs[i];
-    if (o.spec->motion == MotionKind::Crawler) {
+    if (o.model == BodyModel::Cells) {
       set_crawler_cells(i, e.cells);
       return;
     }
     const Vec2 p = e.pose.position_m;
     const double a = rad(e.pose.angle_deg);
-    if (o.spec->motion == MotionKind::Waypoints) {
-      // The whole path moves with the body: it carries on along the shifted polyline.
-      o.waypoint_offset_m = p - waypoint_position(o, k);
-    }
-    o.anchor_step = k;
-    o.anchor_m = p;
-    o.anchor_rad = a;
+    o.anchor.step = k;
+    o.anchor.position_m = p;
+    o.anchor.angle_rad = a;
+    if (o.kind->jumped) o.kind->jumped(*o.spec, o.anchor, k, dt_s());
     o.state.position_m = p;
     o.state.angle_rad = a;
     o.body->SetTransform(to_b2(p), static_cast<float>(std::remainder(a, 2 * kPi)));
   }
 
-  // Without the jump offset.
-  Vec2 waypoint_position(const Obstacle& o, long k) const {
-    const WaypointsSpec& w = o.spec->waypoints;
-    const std::vector<Vec2>& pts = w.points_m;
-    if (pts.size() < 2 || w.speed_mps <= 0) return pts.front();
-    const double s_m = w.speed_mps * static_cast<double>(k) * dt_s();
-    switch (w.mode) {
-      case WaypointMode::Loop: {
-        const double len_m = polyline_length_m(pts, true);
-        return len_m > 0 ? along(pts, true, std::fmod(s_m, len_m)) : pts.front();
-      }
-      case WaypointMode::PingPong: {
-        const double len_m = polyline_length_m(pts, false);
-        if (len_m <= 0) return pts.front();
-        double t_m = std::fmod(s_m, 2 * len_m);
-        if (t_m > len_m) t_m = 2 * len_m - t_m;
-        return along(pts, false, t_m);
-      }
-      case WaypointMode::Once:
-        return along(pts, false, std::min(s_m, polyline_length_m(pts, false)));
-    }
-    return pts.front();
-  }
-
-  // The paper's crawling obstacle O1..O8 ("Algorithms comparison"): each step it crawls forward
-  // a square or stays. Draws come from the one "obstacles" stream, crawlers in file order, and
-  // only while present, so they never depend on the planner or the robot.
+  // One step of a cell body, by its kind's rule; only while present.
   void crawl(int i) {
     Obstacle& o = obs[i];
-    std::vector<Cell> cells = o.state.crawler_cells;
-    if (!o.state.present || cells.empty()) return;
-    if (!rng.bernoulli(o.spec->crawler.move_probability)) return;
-    const Cell head = cells.front();
-    Cell options[4];
-    int n_options = 0;
-    for (int d = 0; d < 8; d += 2) {  // +x, +y, -x, -y
-      const Cell c{head.x + kDirX[d], head.y + kDirY[d]};
-      if (!inside(c) || is_static_cell(c)) continue;
-      // The tail cell is being vacated this very step, so the head may enter it.
-      if (std::find(cells.begin(), cells.end() - 1, c) != cells.end() - 1) continue;
-      options[n_options++] = c;
-    }
-    if (n_options == 0) return;
-    const Cell next = options[rng.uniform_int(0, n_options - 1)];
-    cells.pop_back();
-    cells.insert(cells.begin(), next);
-    o.state.crawler_cells = std::move(cells);
+    if (!o.state.present || o.state.crawler_cells.empty()) return;
+    o.kind->crawl(*o.spec, o.state.crawler_cells, grid(), rng);
     o.state.position_m = cell_centre(o.state.crawler_cells.front());
   }
 
@@ -370,29 +294,25 @@ struct PhysicsWorld::Impl {
     }
 
     apply_schedule(k);
+    // Cell bodies draw from the one obstacle stream, in file order, only while present.
     for (int i = 0; i < static_cast<int>(obs.size()); ++i)
-      if (obs[i].spec->motion == MotionKind::Crawler) crawl(i);
+      if (obs[i].model == BodyModel::Cells) crawl(i);
 
     for (Obstacle& o : obs) {
-      switch (o.spec->motion) {
-        case MotionKind::Velocity: {
-          const double t_s = static_cast<double>(k - o.anchor_step) * dt_s();
-          o.target_m = o.anchor_m + o.spec->velocity_mps * t_s;
-          o.target_rad = o.anchor_rad + rad(o.spec->angular_velocity_dps) * t_s;
+      switch (o.model) {
+        case BodyModel::Kinematic: {
+          const KinematicPose pose = o.kind->law(*o.spec, o.anchor, k, dt_s());
+          o.target_m = pose.position_m;
+          o.target_rad = pose.angle_rad;
           drive(o.body, o.target_m, o.target_rad);
           break;
         }
-        case MotionKind::Waypoints:
-          o.target_m = waypoint_position(o, k) + o.waypoint_offset_m;
-          o.target_rad = o.anchor_rad;
-          drive(o.body, o.target_m, o.target_rad);
-          break;
-        case MotionKind::Crawler:
+        case BodyModel::Cells:
           for (std::size_t q = 0; q < o.squares.size(); ++q)
             drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
           break;
-        case MotionKind::Static:
-        case MotionKind::Dynamic:
+        case BodyModel::Static:
+        case BodyModel::Dynamic:
           break;
       }
     }
@@ -403,22 +323,21 @@ struct PhysicsWorld::Impl {
     // left them off target (a b2_maxTranslation / b2_maxRotation clamp). Re-placing every body
     // every step would shrink its predicted broad-phase box and re-insert it in the tree again.
     for (Obstacle& o : obs) {
-      switch (o.spec->motion) {
-        case MotionKind::Velocity:
-        case MotionKind::Waypoints:
+      switch (o.model) {
+        case BodyModel::Kinematic:
           settle(o.body, o.target_m, o.target_rad);
           o.state.position_m = o.target_m;
           o.state.angle_rad = o.target_rad;
           break;
-        case MotionKind::Crawler:
+        case BodyModel::Cells:
           for (std::size_t q = 0; q < o.squares.size(); ++q)
             settle(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
           break;
-        case MotionKind::Dynamic:
+        case BodyModel::Dynamic:
           o.state.position_m = from_b2(o.body->GetPosition());
           o.state.angle_rad = o.body->GetAngle();
           break;
-        case MotionKind::Static:
+        case BodyModel::Static:
           break;
       }
     }
@@ -431,9 +350,9 @@ struct PhysicsWorld::Impl {
       const Before& b = before[i];
       bool moved = b.present != o.state.present;
       if (o.state.present || b.present) {
-        if (o.spec->motion == MotionKind::Dynamic)
+        if (o.model == BodyModel::Dynamic)
           moved = moved || !same_bits(b.xf, o.body->GetTransform());
-        else if (o.spec->motion == MotionKind::Crawler)
+        else if (o.model == BodyModel::Cells)
           moved = moved || b.cells != o.state.crawler_cells;
         else
           moved = moved || b.p != o.state.position_m || b.a != o.state.angle_rad;
@@ -448,7 +367,7 @@ struct PhysicsWorld::Impl {
     out.circle_radii_m.clear();
     const Obstacle& o = obs[i];
     if (!o.state.present || !finite(o)) return;
-    if (o.spec->motion == MotionKind::Crawler) {
+    if (o.model == BodyModel::Cells) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
         const Vec2 m = cell_centre(c);
@@ -476,7 +395,7 @@ struct PhysicsWorld::Impl {
     const Obstacle& o = obs[i];
     if (!o.state.present || !finite(o)) return;
     const std::size_t first = out.size();
-    if (o.spec->motion == MotionKind::Crawler) {
+    if (o.model == BodyModel::Cells) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
         const Vec2 m = cell_centre(c);
@@ -575,6 +494,8 @@ PhysicsWorld::PhysicsWorld(const Model& model) : impl_(std::make_unique<Impl>(mo
   for (std::size_t i = 0; i < w.obs.size(); ++i) {
     w.obs[i].om = &w.model.obstacles[i];
     w.obs[i].spec = &w.model.spec.obstacles[w.model.obstacles[i].spec_index];
+    w.obs[i].kind = &obstacle_kind(w.obs[i].spec->motion);
+    w.obs[i].model = w.obs[i].kind->body;
   }
   for (int i = 0; i < static_cast<int>(w.obs.size()); ++i) w.build_obstacle(i);
 

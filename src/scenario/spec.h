@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "core/cell.h"
 #include "core/error.h"
 #include "cost/cost.h"
+#include "scenario/obstacle_kind.h"
 
 namespace dmiasim {
 
@@ -68,14 +70,6 @@ struct PoseSpec {
   double angle_deg = 0.0;
 };
 
-enum class MotionKind {
-  Static,     ///< never moves (but may be scheduled)
-  Velocity,   ///< kinematic, constant linear and angular velocity
-  Waypoints,  ///< kinematic, follows waypoints at a speed
-  Dynamic,    ///< a Box2D dynamic body: bounces off walls and other bodies
-  Crawler,    ///< a chain of lattice squares crawling a square per step or staying (paper O1..O8)
-};
-
 enum class WaypointMode { Loop, PingPong, Once };
 
 struct WaypointsSpec {
@@ -112,6 +106,9 @@ struct ScheduleSpec {
   SourceLoc loc;
 };
 
+/// One obstacle. Its kind (`type:`) is an entry of the kind registry (scenario/obstacle_kind.h);
+/// the built-in kinds keep their parameters in the named fields below, a registered kind in
+/// `params`.
 struct ObstacleSpec {
   std::string id;
   MotionKind motion = MotionKind::Static;
@@ -122,6 +119,7 @@ struct ObstacleSpec {
   WaypointsSpec waypoints;
   DynamicSpec dynamic;
   CrawlerSpec crawler;
+  std::shared_ptr<const KindParams> params;  ///< a registered kind's own parameters
   bool present = true;  ///< present at step 0 (false: appears later by schedule)
   std::vector<ScheduleSpec> schedule;
   SourceLoc loc;

@@ -54,7 +54,8 @@ TEST_P(RenderBackendTest, PixelsAtKnownPlaces) {
   EXPECT_TRUE(near(img.at(320, 120), pal.goal, 1)) << "goal cell (3,1), off the path";
   EXPECT_TRUE(near(img.at(150, 250), pal.robot, 1)) << "robot at the start";
   EXPECT_TRUE(near(img.at(120, 280), pal.start, 1)) << "start cell, outside the robot";
-  const Rgba body_fill{pal.body_moving.r, pal.body_moving.g, pal.body_moving.b, pal.body_fill_alpha};
+  const Rgba moving = body_colour(pal, MotionKind::Velocity);
+  const Rgba body_fill{moving.r, moving.g, moving.b, pal.body_fill_alpha};
   EXPECT_TRUE(near(img.at(250, 50), over(over(pal.background, pal.moving_cell), body_fill), 2))
       << "a moving body's cell under its translucent outline";
   EXPECT_TRUE(near(img.at(399, 321), pal.strip, 1)) << "text strip";

@@ -468,12 +468,12 @@ TEST(RenderScene, BodiesByMotionKindAndOnlyWhenShown) {
   // all (no inner edges); the absent body is not drawn.
   ASSERT_EQ(bodies.size(), 2u + 2u + 5u);
   EXPECT_EQ(bodies[0]->colour.a, pal.body_fill_alpha);
-  EXPECT_EQ(bodies[1]->colour, pal.body_moving);
+  EXPECT_EQ(bodies[1]->colour, body_colour(pal, MotionKind::Velocity));
   EXPECT_EQ(bodies[2]->kind, DrawKind::Circle);
   EXPECT_FLOAT_EQ(bodies[2]->radius_px, 0.55f * 40.0f);  // 40 px per metre
-  EXPECT_EQ(bodies[3]->colour, pal.body_dynamic);
+  EXPECT_EQ(bodies[3]->colour, body_colour(pal, MotionKind::Dynamic));
   EXPECT_TRUE(bodies[3]->closed);
-  EXPECT_EQ(bodies[8]->colour, pal.body_crawler);
+  EXPECT_EQ(bodies[8]->colour, body_colour(pal, MotionKind::Crawler));
   EXPECT_EQ(bodies[8]->kind, DrawKind::Polyline);
   EXPECT_TRUE(bodies[8]->closed);
   EXPECT_EQ(bodies[8]->points.size(), 10u);  // the L of 4 squares: 10 corners on its boundary
@@ -484,10 +484,17 @@ TEST(RenderScene, BodiesByMotionKindAndOnlyWhenShown) {
   EXPECT_EQ(stat.back()->colour, pal.static_outline);
   EXPECT_TRUE(stat.back()->closed);
   // The four motion colours differ from each other.
-  const Rgba kinds[] = {pal.body_static, pal.body_moving, pal.body_dynamic, pal.body_crawler};
+  const Rgba kinds[] = {body_colour(pal, MotionKind::Static), body_colour(pal, MotionKind::Velocity),
+                        body_colour(pal, MotionKind::Dynamic), body_colour(pal, MotionKind::Crawler)};
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) EXPECT_FALSE(kinds[i] == kinds[j]);
   EXPECT_EQ(body_colour(pal, MotionKind::Waypoints), body_colour(pal, MotionKind::Velocity));
+  // A palette entry for a kind's name wins over the kind's own colour.
+  Palette mine;
+  mine.body_kinds["dynamic"] = Rgba{1, 2, 3, 255};
+  EXPECT_EQ(body_colour(mine, MotionKind::Dynamic), (Rgba{1, 2, 3, 255}));
+  EXPECT_EQ(body_colour(mine, MotionKind::Crawler), body_colour(pal, MotionKind::Crawler));
+  EXPECT_EQ(body_colour(pal, MotionKind::Dynamic), (Rgba{150, 50, 200, 255}));
 }
 
 TEST(RenderScene, RobotTrailAndStrip) {

@@ -13,3 +13,9 @@ if(TARGET dmiasim)
   target_compile_definitions(scenario_real_maps_test PRIVATE DMIASIM_BINARY="$<TARGET_FILE:dmiasim>")
   add_dependencies(scenario_real_maps_test dmiasim)
 endif()
+# An obstacle kind registered from its test file alone, through the loader, model, physics, the
+# loop's lattice cells and the frame's scene.
+if(TARGET dmiasim_sim AND TARGET dmiasim_render_scene)
+  dmiasim_test(scenario_obstacle_kind_test SOURCES obstacle_kind_test.cc
+    DEPS dmiasim::sim dmiasim::render_scene dmiasim::scenario nlohmann_json::nlohmann_json)
+endif()

@@ -51,8 +51,6 @@ inline const std::vector<std::string> kTopKeys = {"name",  "description", "seed"
                                            "max_steps", "cost", "map", "obstacles", "robot",
                                            "planner", "output", "expect"};
 inline const std::vector<std::string> kPlannerNames = {"astar", "dstar-lite", "dmia", "dmia-repair", "ais"};
-inline const std::vector<std::string> kMotionNames = {"static", "velocity", "waypoints", "dynamic", "crawler"};
-inline const std::vector<std::string> kModeNames = {"loop", "pingpong", "once"};
 inline const std::vector<std::string> kActionNames = {"appear", "disappear", "jump"};
 inline const std::vector<std::string> kFramesNames = {"none", "events", "every"};
 inline const std::vector<std::string> kMetricNames = {"unit", "octile"};
@@ -351,11 +349,8 @@ class Loader {
   ObstacleSpec read_obstacle(const YAML::Node& n, const std::string& p, const ScenarioSpec& s);
   void read_shape(const YAML::Node& n, const std::string& p, ShapeSpec& sh);
   PoseSpec read_pose(const YAML::Node& n, const std::string& p, bool need_position);
-  void read_waypoints(const YAML::Node& n, const std::string& p, WaypointsSpec& w);
-  void read_dynamic(const YAML::Node& n, const std::string& p, DynamicSpec& d);
-  /// A crawler body: head first, each cell sharing a side with the previous, no repeats, all free.
+  /// A cell body (a crawler): head first, each cell sharing a side with the previous, no repeats, all free.
   std::vector<Cell> read_chain(const YAML::Node& n, const std::string& p, const ScenarioSpec& s);
-  void read_crawler(const YAML::Node& n, const std::string& p, const ScenarioSpec& s, CrawlerSpec& c);
   /// Step k has time k * dt_s; `at_s` is the first step whose time is >= at_s.
   long step_at(double at_s, double dt_s) const;
   void read_schedule(const YAML::Node& n, const std::string& p, const ScenarioSpec& s, ObstacleSpec& o);

@@ -1,15 +1,85 @@
-// The `obstacles` section: shapes, poses, the five motion types and schedules.
+// The `obstacles` section: ids, types, shapes, poses and schedules; each kind reads its own keys
+// (scenario/obstacle_kind.h) through FieldKeys below.
 #include "core/number_text.h"
 #include "scenario/load/internal.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
+#include <memory>
+#include <optional>
 
 #include "core/polygon.h"
 
 namespace dmiasim::load {
+
+namespace {
+
+NumRange num_range(const KeyRange& k) { return NumRange{k.lo, k.hi, k.lo_open, k.hi_open}; }
+KeyRange key_range_of(const NumRange& n) { return KeyRange{n.lo, n.hi, n.lo_open, n.hi_open}; }
+
+/// A kind's view of one YAML map of its keys (scenario/obstacle_kind.h): the loader's own
+/// readers, so a kind's key fails with the same file:line:col messages as every other key.
+class FieldKeys final : public KindKeys {
+ public:
+  using ChainReader = std::function<std::vector<Cell>(const YAML::Node&, const std::string&)>;
+
+  FieldKeys(const Reader& r, const Fields& f, const ScenarioSpec& s, ChainReader chain)
+      : r_(r), f_(f), s_(s), chain_(std::move(chain)) {}
+  FieldKeys(const Reader& r, const YAML::Node& n, const std::string& path, std::vector<std::string> allowed,
+            const ScenarioSpec& s, ChainReader chain)
+      : r_(r), own_(std::in_place, r, n, path, std::move(allowed)), f_(*own_), s_(s), chain_(std::move(chain)) {}
+
+  bool has(std::string_view key) const override { return f_.has(key); }
+  std::string path(std::string_view key) const override { return f_.path(key); }
+  void require(std::string_view key, const std::string& hint) const override { (void)f_.need(key, hint); }
+  double number(std::string_view key, const KeyRange& range) const override {
+    return read_number(r_, value(key, num_range(range).text()), f_.path(key), num_range(range));
+  }
+  bool flag(std::string_view key) const override { return read_bool(r_, value(key, "true or false"), f_.path(key)); }
+  Vec2 vec2(std::string_view key, const KeyRange& range) const override {
+    return read_vec2(r_, value(key, "[x, y]"), f_.path(key), num_range(range));
+  }
+  std::vector<Vec2> points(std::string_view key, const std::string& of_what, std::size_t min_n,
+                           const KeyRange& range) const override {
+    const YAML::Node n = value(key, "[[x, y], ...]");
+    const std::string p = f_.path(key);
+    need_list(r_, n, p, of_what, min_n, kMaxListEntries);
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(read_vec2(r_, n[i], index_path(p, i), num_range(range)));
+    return out;
+  }
+  std::size_t choice(std::string_view key, const std::vector<std::string>& names, const std::string& noun) const override {
+    return read_enum(r_, value(key, join_list(names, " | ")), f_.path(key), names, noun);
+  }
+  std::vector<Cell> chain(std::string_view key) const override {
+    return chain_(value(key, "[[x, y], ...] (head first)"), f_.path(key));
+  }
+  std::unique_ptr<KindKeys> map(std::string_view key, std::vector<std::string> allowed,
+                                const std::string& hint) const override {
+    return std::make_unique<FieldKeys>(r_, value(key, hint), f_.path(key), std::move(allowed), s_, chain_);
+  }
+  [[noreturn]] void fail_key(std::string_view key, const std::string& problem, const std::string& fix) const override {
+    r_.fail(f_.key_node(key), f_.path(key), problem, fix);
+  }
+  [[noreturn]] void fail_value(std::string_view key, const std::string& problem, const std::string& fix) const override {
+    r_.fail(f_.has(key) ? *f_.get(key) : f_.node(), f_.path(key), problem, fix);
+  }
+  const ScenarioSpec& scenario() const override { return s_; }
+
+ private:
+  YAML::Node value(std::string_view key, const std::string& hint) const { return f_.need(key, hint); }
+
+  const Reader& r_;
+  std::optional<Fields> own_;
+  const Fields& f_;
+  const ScenarioSpec& s_;
+  ChainReader chain_;
+};
+
+}  // namespace
 
 void Loader::read_obstacles(const YAML::Node& n, ScenarioSpec& s) {
   if (n.IsNull()) return;  // `obstacles:` with nothing after it
@@ -28,27 +98,27 @@ void Loader::read_obstacles(const YAML::Node& n, ScenarioSpec& s) {
 }
 
 ObstacleSpec Loader::read_obstacle(const YAML::Node& n, const std::string& p, const ScenarioSpec& s) {
-  static const std::vector<std::string> all = {"id",       "type",    "shape",    "pose",    "velocity_mps",
-                                               "angular_velocity_dps", "waypoints", "dynamic", "crawler",
-                                               "present",  "schedule"};
+  // Every kind's keys are known to the map check; a key of another kind is caught below.
+  const std::vector<std::string> kind_names = obstacle_kind_names();
+  std::vector<std::string> all = {"id", "type"};
+  for (std::size_t k = 0; k < kind_names.size(); ++k) {
+    for (const std::string& key : obstacle_kind(MotionKind{static_cast<std::uint16_t>(k)}).keys)
+      if (std::find(all.begin(), all.end(), key) == all.end()) all.push_back(key);
+  }
+  all.insert(all.end(), {"present", "schedule"});
   Fields f(r_, n, p, all);
   ObstacleSpec o;
   o.loc = r_.loc(n);
   const YAML::Node idn = f.need("id", "<a name>");
   o.id = read_string(r_, idn, p + ".id");
   if (o.id.empty()) r_.fail(idn, p + ".id", "empty id", "give the obstacle a name");
-  if (auto v = f.get("type")) o.motion = static_cast<MotionKind>(read_enum(r_, *v, p + ".type", kMotionNames, "type"));
-  const std::string type_name = kMotionNames[static_cast<std::size_t>(o.motion)];
+  if (auto v = f.get("type")) o.motion.index = static_cast<std::uint16_t>(read_enum(r_, *v, p + ".type", kind_names, "type"));
+  const ObstacleKind& kind = obstacle_kind(o.motion);
+  const std::string& type_name = kind.name;
 
   // Keys that belong to another motion type are mistakes, not silently ignored.
   std::vector<std::string> allowed = {"id", "type", "present", "schedule"};
-  switch (o.motion) {
-    case MotionKind::Static: allowed.insert(allowed.end(), {"shape", "pose"}); break;
-    case MotionKind::Velocity: allowed.insert(allowed.end(), {"shape", "pose", "velocity_mps", "angular_velocity_dps"}); break;
-    case MotionKind::Waypoints: allowed.insert(allowed.end(), {"shape", "pose", "waypoints"}); break;
-    case MotionKind::Dynamic: allowed.insert(allowed.end(), {"shape", "pose", "dynamic"}); break;
-    case MotionKind::Crawler: allowed.insert(allowed.end(), {"crawler"}); break;
-  }
+  allowed.insert(allowed.end(), kind.keys.begin(), kind.keys.end());
   for (const std::string& key : f.keys()) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       r_.fail(f.key_node(key), f.path(key), "not used by an obstacle of type " + type_name,
@@ -56,25 +126,16 @@ ObstacleSpec Loader::read_obstacle(const YAML::Node& n, const std::string& p, co
     }
   }
 
-  if (o.motion == MotionKind::Crawler) {
-    read_crawler(f.need("crawler", "{cells: [[x, y], ...]}"), p + ".crawler", s, o.crawler);
-  } else {
+  if (kind.body != BodyModel::Cells) {
     read_shape(f.need("shape", "{box: [width_m, height_m]}, {circle: radius_m} or {polygon: [[x, y], ...]}"),
                p + ".shape", o.shape);
     if (auto v = f.get("pose")) {
       o.pose = read_pose(*v, p + ".pose", false);
     }
   }
-  if (o.motion == MotionKind::Velocity) {
-    if (auto v = f.get("velocity_mps")) o.velocity_mps = read_vec2(r_, *v, p + ".velocity_mps", kVelocityRange);
-    if (auto v = f.get("angular_velocity_dps")) o.angular_velocity_dps = read_number(r_, *v, p + ".angular_velocity_dps", kAngleRange);
-  }
-  if (o.motion == MotionKind::Waypoints) {
-    read_waypoints(f.need("waypoints", "{points_m: [[x, y], ...], speed_mps: 1}"), p + ".waypoints", o.waypoints);
-    if (!f.has("pose")) o.pose.position_m = o.waypoints.points_m.front();
-  }
-  if (o.motion == MotionKind::Dynamic) {
-    if (auto v = f.get("dynamic")) read_dynamic(*v, p + ".dynamic", o.dynamic);
+  if (kind.read) {
+    const FieldKeys keys(r_, f, s, [&](const YAML::Node& cells, const std::string& path) { return read_chain(cells, path, s); });
+    kind.read(keys, o);
   }
   if (auto v = f.get("present")) o.present = read_bool(r_, *v, p + ".present");
   if (auto v = f.get("schedule")) read_schedule(*v, p + ".schedule", s, o);
@@ -119,24 +180,6 @@ PoseSpec Loader::read_pose(const YAML::Node& n, const std::string& p, bool need_
   return pose;
 }
 
-void Loader::read_waypoints(const YAML::Node& n, const std::string& p, WaypointsSpec& w) {
-  Fields f(r_, n, p, {"points_m", "speed_mps", "mode"});
-  const YAML::Node pts = f.need("points_m", "[[x, y], ...]");
-  need_list(r_, pts, p + ".points_m", "points", 1, kMaxListEntries);
-  for (std::size_t i = 0; i < pts.size(); ++i) w.points_m.push_back(read_vec2(r_, pts[i], index_path(p + ".points_m", i), kPositionRange));
-  if (auto v = f.get("speed_mps")) w.speed_mps = read_number(r_, *v, p + ".speed_mps", kSpeedRange);
-  if (auto v = f.get("mode")) w.mode = static_cast<WaypointMode>(read_enum(r_, *v, p + ".mode", kModeNames, "mode"));
-}
-
-void Loader::read_dynamic(const YAML::Node& n, const std::string& p, DynamicSpec& d) {
-  Fields f(r_, n, p, {"velocity_mps", "angular_velocity_dps", "restitution", "friction", "density_kgpm2"});
-  if (auto v = f.get("velocity_mps")) d.velocity_mps = read_vec2(r_, *v, p + ".velocity_mps", kVelocityRange);
-  if (auto v = f.get("angular_velocity_dps")) d.angular_velocity_dps = read_number(r_, *v, p + ".angular_velocity_dps", kAngleRange);
-  if (auto v = f.get("restitution")) d.restitution = read_number(r_, *v, p + ".restitution", kProbability);
-  if (auto v = f.get("friction")) d.friction = read_number(r_, *v, p + ".friction", kFrictionRange);
-  if (auto v = f.get("density_kgpm2")) d.density_kgpm2 = read_number(r_, *v, p + ".density_kgpm2", kDensityRange);
-}
-
 /// A crawler body: head first, each cell sharing a side with the previous, no repeats, all free.
 std::vector<Cell> Loader::read_chain(const YAML::Node& n, const std::string& p, const ScenarioSpec& s) {
   need_list(r_, n, p, "cells", 1, kMaxListEntries);
@@ -159,29 +202,6 @@ std::vector<Cell> Loader::read_chain(const YAML::Node& n, const std::string& p, 
   return cells;
 }
 
-void Loader::read_crawler(const YAML::Node& n, const std::string& p, const ScenarioSpec& s, CrawlerSpec& c) {
-  Fields f(r_, n, p, {"cells", "move_probability", "moves_per_s"});
-  c.cells = read_chain(f.need("cells", "[[x, y], ...] (head first)"), p + ".cells", s);
-  if (f.has("move_probability") && f.has("moves_per_s")) {
-    r_.fail(f.key_node("moves_per_s"), f.path("moves_per_s"), "is given next to move_probability",
-            "give one pace: move_probability (per step) or moves_per_s (per second)");
-  }
-  if (auto v = f.get("move_probability")) c.move_probability = read_number(r_, *v, p + ".move_probability", kProbability);
-  if (auto v = f.get("moves_per_s")) {
-    // The pace per second: the chance per step follows dt_s, so the speed does not.
-    const double max_per_s = 1.0 / s.dt_s;
-    c.moves_per_s = read_number(r_, *v, p + ".moves_per_s", kNonNegative);
-    if (c.moves_per_s * s.dt_s > 1.0 + 1e-9) {  // a rounding hair over one square per step is one
-      r_.fail(*v, p + ".moves_per_s",
-              fmt_double(c.moves_per_s) + " squares per second is more than one square per step of dt_s " +
-                  fmt_double(s.dt_s) + " s",
-              "a crawler moves at most one square per step: at most " + shortest_number(max_per_s) +
-                  " per second here (or a smaller dt_s)");
-    }
-    c.move_probability = std::min(1.0, c.moves_per_s * s.dt_s);
-  }
-}
-
 /// Step k has time k * dt_s; `at_s` is the first step whose time is >= at_s.
 long Loader::step_at(double at_s, double dt_s) const {
   double k = std::ceil(at_s / dt_s);
@@ -193,7 +213,10 @@ long Loader::step_at(double at_s, double dt_s) const {
 void Loader::read_schedule(const YAML::Node& n, const std::string& p, const ScenarioSpec& s, ObstacleSpec& o) {
   if (n.IsNull()) return;
   need_list(r_, n, p, "schedule entries", 0, kMaxListEntries);
-  const bool crawler = o.motion == MotionKind::Crawler;
+  // A cell body jumps to new cells, any other to a new pose.
+  const ObstacleKind& kind = obstacle_kind(o.motion);
+  const bool cell_body = kind.body == BodyModel::Cells;
+  const std::string a_kind = "a " + kind.name;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string ip = index_path(p, i);
     Fields f(r_, n[i], ip, {"at_step", "at_s", "action", "pose", "cells"});
@@ -210,22 +233,23 @@ void Loader::read_schedule(const YAML::Node& n, const std::string& p, const Scen
     }
     e.action = static_cast<ScheduleAction>(read_enum(r_, f.need("action", "appear, disappear or jump"), ip + ".action",
                                                      kActionNames, "action"));
-    const std::string used = crawler ? "cells" : "pose";
-    const std::string unused = crawler ? "pose" : "cells";
+    const std::string used = cell_body ? "cells" : "pose";
+    const std::string unused = cell_body ? "pose" : "cells";
     if (f.has(unused)) {
-      r_.fail(f.key_node(unused), f.path(unused), std::string("not used by ") + (crawler ? "a crawler" : "a non-crawler"),
-              crawler ? "a crawler jumps to new cells: write cells: [[x, y], ...]" : "write pose: {position_m: [x, y]}");
+      r_.fail(f.key_node(unused), f.path(unused), "not used by " + (cell_body ? a_kind : std::string("a non-crawler")),
+              cell_body ? a_kind + " jumps to new cells: write cells: [[x, y], ...]" : "write pose: {position_m: [x, y]}");
     }
     if (e.action != ScheduleAction::Jump) {
       if (f.has(used)) {
         r_.fail(f.key_node(used), f.path(used), "only a jump takes a " + used, "remove it or write action: jump");
       }
-    } else if (crawler) {
+    } else if (cell_body) {
       e.cells = read_chain(f.need("cells", "[[x, y], ...]"), ip + ".cells", s);
-      if (e.cells.size() != o.crawler.cells.size()) {
-        r_.fail(*f.get("cells"), ip + ".cells", "has " + std::to_string(e.cells.size()) + " cells, the crawler has " +
-                                                   std::to_string(o.crawler.cells.size()),
-                "a crawler keeps its length");
+      const std::size_t length = kind.cells(o).size();
+      if (e.cells.size() != length) {
+        r_.fail(*f.get("cells"), ip + ".cells", "has " + std::to_string(e.cells.size()) + " cells, the " + kind.name +
+                                                   " has " + std::to_string(length),
+                a_kind + " keeps its length");
       }
     } else {
       e.pose = read_pose(f.need("pose", "{position_m: [x, y]}"), ip + ".pose", true);
@@ -237,3 +261,21 @@ void Loader::read_schedule(const YAML::Node& n, const std::string& p, const Scen
 }
 
 }  // namespace dmiasim::load
+
+// The ranges a kind's keys use, from the loader's own limits (load/internal.h).
+namespace dmiasim {
+
+namespace key_range {
+KeyRange position_m() { return load::key_range_of(load::kPositionRange); }
+KeyRange velocity_mps() { return load::key_range_of(load::kVelocityRange); }
+KeyRange speed_mps() { return load::key_range_of(load::kSpeedRange); }
+KeyRange angle_deg() { return load::key_range_of(load::kAngleRange); }
+KeyRange probability() { return load::key_range_of(load::kProbability); }
+KeyRange non_negative() { return load::key_range_of(load::kNonNegative); }
+KeyRange friction() { return load::key_range_of(load::kFrictionRange); }
+KeyRange density_kgpm2() { return load::key_range_of(load::kDensityRange); }
+}  // namespace key_range
+
+std::string key_number_text(double v) { return load::fmt_double(v); }
+
+}  // namespace dmiasim

@@ -84,17 +84,11 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
   for (const ObstacleSpec& o : s.obstacles) {
     json jo;
     jo["id"] = o.id;
-    jo["type"] = kMotionNames[static_cast<std::size_t>(o.motion)];
+    const ObstacleKind& kind = obstacle_kind(o.motion);
+    jo["type"] = kind.name;
     jo["present"] = o.present;
-    const bool crawler = o.motion == MotionKind::Crawler;
-    if (crawler) {
-      // The pace as the scenario gave it: per second (moves_per_s) or per step (move_probability).
-      if (o.crawler.moves_per_s > 0.0) {
-        jo["crawler"] = {{"cells", cells_json(o.crawler.cells)}, {"moves_per_s", o.crawler.moves_per_s}};
-      } else {
-        jo["crawler"] = {{"cells", cells_json(o.crawler.cells)}, {"move_probability", o.crawler.move_probability}};
-      }
-    } else {
+    const bool cell_body = kind.body == BodyModel::Cells;
+    if (!cell_body) {
       json shape;
       switch (o.shape.kind) {
         case ShapeKind::Polygon: {
@@ -109,29 +103,12 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
       jo["shape"] = shape;
       jo["pose"] = pose_json(o.pose);
     }
-    if (o.motion == MotionKind::Velocity) {
-      jo["velocity_mps"] = vec_json(o.velocity_mps);
-      jo["angular_velocity_dps"] = o.angular_velocity_dps;
-    }
-    if (o.motion == MotionKind::Waypoints) {
-      json pts = json::array();
-      for (const Vec2& v : o.waypoints.points_m) pts.push_back(vec_json(v));
-      jo["waypoints"] = {{"points_m", pts},
-                         {"speed_mps", o.waypoints.speed_mps},
-                         {"mode", kModeNames[static_cast<std::size_t>(o.waypoints.mode)]}};
-    }
-    if (o.motion == MotionKind::Dynamic) {
-      jo["dynamic"] = {{"velocity_mps", vec_json(o.dynamic.velocity_mps)},
-                       {"angular_velocity_dps", o.dynamic.angular_velocity_dps},
-                       {"restitution", o.dynamic.restitution},
-                       {"friction", o.dynamic.friction},
-                       {"density_kgpm2", o.dynamic.density_kgpm2}};
-    }
+    if (kind.write) kind.write(o, jo);  // the kind's own keys
     json sched = json::array();
     for (const ScheduleSpec& e : o.schedule) {
       json je = {{"at_step", e.step}, {"action", kActionNames[static_cast<std::size_t>(e.action)]}};
       if (e.action == ScheduleAction::Jump) {
-        if (crawler) {
+        if (cell_body) {
           je["cells"] = cells_json(e.cells);
         } else {
           je["pose"] = pose_json(e.pose);
