@@ -53,10 +53,10 @@ struct PhysicsWorld::Impl {
   struct Obstacle {
     const ObstacleSpec* spec = nullptr;
     const ObstacleModel* om = nullptr;
-    const ObstacleKind* kind = nullptr;  // its entry in the kind registry (scenario/obstacle_kind.h)
+    const ObstacleKind* kind = nullptr;   // its entry in the kind registry (scenario/obstacle_kind.h)
     BodyModel model = BodyModel::Static;  // kind->body, kept next to the state the step reads
-    b2Body* body = nullptr;        // every body model but Cells
-    std::vector<b2Body*> squares;  // Cells: one kinematic body per cell, head first
+    b2Body* body = nullptr;               // every body model but Cells
+    std::vector<b2Body*> squares;         // Cells: one kinematic body per cell, head first
     BodyState state;
     // Kinematic laws run from an anchor pose at an anchor step (the start, or the last jump).
     KinematicAnchor anchor;
@@ -312,8 +312,7 @@ struct PhysicsWorld::Impl {
             drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
           break;
         case BodyModel::Static:
-        case BodyModel::Dynamic:
-          break;
+        case BodyModel::Dynamic: break;
       }
     }
 
@@ -337,8 +336,7 @@ struct PhysicsWorld::Impl {
           o.state.position_m = from_b2(o.body->GetPosition());
           o.state.angle_rad = o.body->GetAngle();
           break;
-        case BodyModel::Static:
-          break;
+        case BodyModel::Static: break;
       }
     }
     robot->SetTransform(to_b2(robot_target_m), 0.0f);

@@ -20,9 +20,7 @@ ObstacleKind crawler_kind();
 namespace {
 
 void check_entry(ObstacleKind& k, const std::deque<ObstacleKind>& taken) {
-  auto bad = [&](const std::string& why) {
-    throw std::invalid_argument("obstacle kind '" + k.name + "': " + why);
-  };
+  auto bad = [&](const std::string& why) { throw std::invalid_argument("obstacle kind '" + k.name + "': " + why); };
   if (k.name.empty()) bad("the name is empty");
   for (const ObstacleKind& t : taken)
     if (t.name == k.name) bad("the name is taken");
@@ -89,7 +87,8 @@ MotionKind register_obstacle_kind(ObstacleKind kind) {
   Registry& r = registry();
   std::lock_guard lock(r.mutex);
   check_entry(kind, r.kinds);
-  if (r.kinds.size() > std::numeric_limits<std::uint16_t>::max()) throw std::invalid_argument("too many obstacle kinds");
+  if (r.kinds.size() > std::numeric_limits<std::uint16_t>::max())
+    throw std::invalid_argument("too many obstacle kinds");
   r.kinds.push_back(std::move(kind));
   return MotionKind{static_cast<std::uint16_t>(r.kinds.size() - 1)};
 }

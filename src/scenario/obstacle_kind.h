@@ -100,7 +100,8 @@ class KindKeys {
   virtual std::unique_ptr<KindKeys> map(std::string_view key, std::vector<std::string> allowed,
                                         const std::string& hint) const = 0;
   /// Fails at the key itself (the key should not be there) or at its value (the value is wrong).
-  [[noreturn]] virtual void fail_key(std::string_view key, const std::string& problem, const std::string& fix) const = 0;
+  [[noreturn]] virtual void fail_key(std::string_view key, const std::string& problem,
+                                     const std::string& fix) const = 0;
   [[noreturn]] virtual void fail_value(std::string_view key, const std::string& problem,
                                        const std::string& fix) const = 0;
   /// The scenario read so far (dt_s, cell_m, the lattice size and map; obstacles before this one).
@@ -144,7 +145,8 @@ struct CellGrid {
   const std::uint8_t* static_blocked = nullptr;  ///< width * height, row-major from the bottom row
   bool open(Cell c) const {
     return c.x >= 0 && c.y >= 0 && c.x < width && c.y < height &&
-           static_blocked[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(c.x)] == 0;
+           static_blocked[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width) +
+                          static_cast<std::size_t>(c.x)] == 0;
   }
 };
 

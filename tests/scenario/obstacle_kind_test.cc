@@ -24,6 +24,7 @@ namespace {
 struct OrbitParams : KindParams {
   Vec2 centre_m = Vec2::Zero();
   double period_s = 1.0;
+  bool clockwise = false;
 };
 
 const OrbitParams& orbit_of(const ObstacleSpec& o) { return static_cast<const OrbitParams&>(*o.params); }
@@ -38,20 +39,23 @@ ObstacleKind orbit_kind() {
   k.read = [](const KindKeys& f, ObstacleSpec& o) {
     const std::string hint = "{centre_m: [x, y], period_s: 4}";
     f.require("orbit", hint);
-    const auto m = f.map("orbit", {"centre_m", "period_s"}, hint);
+    const auto m = f.map("orbit", {"centre_m", "period_s", "clockwise"}, hint);
     auto p = std::make_shared<OrbitParams>();
     p->centre_m = m->vec2("centre_m", key_range::position_m());
     if (m->has("period_s")) p->period_s = m->number("period_s", KeyRange{0.0, 1e6, true, false});
+    if (m->has("clockwise")) p->clockwise = m->flag("clockwise");
     o.params = std::move(p);
   };
   k.write = [](const ObstacleSpec& o, nlohmann::json& out) {
     const OrbitParams& p = orbit_of(o);
-    out["orbit"] = {{"centre_m", {p.centre_m.x(), p.centre_m.y()}}, {"period_s", p.period_s}};
+    out["orbit"] = {
+        {"centre_m", {p.centre_m.x(), p.centre_m.y()}}, {"period_s", p.period_s}, {"clockwise", p.clockwise}};
   };
-  // The body's origin circles the centre counter-clockwise; the body keeps its angle.
+  // The body's origin circles the centre (counter-clockwise unless asked); the body keeps its angle.
   k.law = [](const ObstacleSpec& o, const KinematicAnchor& a, long step, double dt_s) {
     const OrbitParams& p = orbit_of(o);
-    const double turn_rad = 2 * std::numbers::pi * static_cast<double>(step - a.step) * dt_s / p.period_s;
+    const double turn_rad =
+        (p.clockwise ? -2 : 2) * std::numbers::pi * static_cast<double>(step - a.step) * dt_s / p.period_s;
     const Vec2 r = a.position_m - p.centre_m;
     const double c = std::cos(turn_rad), s = std::sin(turn_rad);
     return KinematicPose{p.centre_m + Vec2(c * r.x() - s * r.y(), s * r.x() + c * r.y()), a.angle_rad};
@@ -135,6 +139,7 @@ TEST(ObstacleKind, RegisteredKindIsReadAndEchoed) {
   const nlohmann::json j = spec_to_json(s);
   EXPECT_EQ(j["obstacles"][0]["type"], "orbit");
   EXPECT_EQ(j["obstacles"][0]["orbit"]["period_s"], 4.0);
+  EXPECT_EQ(j["obstacles"][0]["orbit"]["clockwise"], false);
   EXPECT_EQ(j["obstacles"][0]["pose"]["position_m"][1], 14.5);
 }
 
@@ -152,6 +157,10 @@ TEST(ObstacleKind, RegisteredKindKeysFailWithFileLineColumn) {
   missing.erase(missing.find("    orbit:"));
   EXPECT_EQ(error_of(scenario(missing)),
             "orbit.yaml:9:5: obstacles[0].orbit: missing required key; add orbit: {centre_m: [x, y], period_s: 4}");
+  std::string not_flag = kOrbiter;
+  not_flag.replace(not_flag.find("period_s: 4"), 11, "clockwise: 3");
+  EXPECT_EQ(error_of(scenario(not_flag)).rfind("orbit.yaml:13:48: obstacles[0].orbit.clockwise: ", 0), 0u)
+      << error_of(scenario(not_flag));
   // Another kind's key, and this kind's key on another kind, are mistakes.
   EXPECT_EQ(error_of(scenario(kOrbiter + "    velocity_mps: [1, 0]\n")),
             "orbit.yaml:14:5: obstacles[0].velocity_mps: not used by an obstacle of type orbit; allowed for orbit: "
@@ -186,6 +195,16 @@ TEST(ObstacleKind, RegisteredKindMovesRasterisesAndIsDrawn) {
   cells.clear();
   world.cells(0, cells);
   EXPECT_EQ(cells, std::vector<int>{cell_index(6, 10)});
+  // Clockwise, the same quarter period ends right of the centre.
+  std::string cw = kOrbiter;
+  cw.replace(cw.find("period_s: 4"), 11, "period_s: 4, clockwise: true");
+  const Model cw_model = compile(load_scenario_text(scenario(cw), "orbit.yaml", ""));
+  PhysicsWorld cw_world(cw_model);
+  for (long k = 1; k <= 10; ++k) cw_world.step(k, Vec2(1.5, 1.5));
+  EXPECT_NEAR(cw_world.body(0).position_m.x(), 14.5, 1e-12);
+  cells.clear();
+  cw_world.cells(0, cells);
+  EXPECT_EQ(cells, std::vector<int>{cell_index(14, 10)});
 
   // The loop: the same cells in its lattice, and a snapshot the frames draw in the kind's colour.
   Simulation sim(model, make_scenario_planner(model));

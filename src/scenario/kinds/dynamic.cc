@@ -13,10 +13,12 @@ ObstacleKind dynamic_kind() {
   k.keys = {"shape", "pose", "dynamic"};
   k.read = [](const KindKeys& f, ObstacleSpec& o) {
     if (!f.has("dynamic")) return;
-    const auto d = f.map("dynamic", {"velocity_mps", "angular_velocity_dps", "restitution", "friction", "density_kgpm2"}, "");
+    const auto d =
+        f.map("dynamic", {"velocity_mps", "angular_velocity_dps", "restitution", "friction", "density_kgpm2"}, "");
     DynamicSpec& s = o.dynamic;
     if (d->has("velocity_mps")) s.velocity_mps = d->vec2("velocity_mps", key_range::velocity_mps());
-    if (d->has("angular_velocity_dps")) s.angular_velocity_dps = d->number("angular_velocity_dps", key_range::angle_deg());
+    if (d->has("angular_velocity_dps"))
+      s.angular_velocity_dps = d->number("angular_velocity_dps", key_range::angle_deg());
     if (d->has("restitution")) s.restitution = d->number("restitution", key_range::probability());
     if (d->has("friction")) s.friction = d->number("friction", key_range::friction());
     if (d->has("density_kgpm2")) s.density_kgpm2 = d->number("density_kgpm2", key_range::density_kgpm2());

@@ -15,7 +15,8 @@ ObstacleKind velocity_kind() {
   k.keys = {"shape", "pose", "velocity_mps", "angular_velocity_dps"};
   k.read = [](const KindKeys& f, ObstacleSpec& o) {
     if (f.has("velocity_mps")) o.velocity_mps = f.vec2("velocity_mps", key_range::velocity_mps());
-    if (f.has("angular_velocity_dps")) o.angular_velocity_dps = f.number("angular_velocity_dps", key_range::angle_deg());
+    if (f.has("angular_velocity_dps"))
+      o.angular_velocity_dps = f.number("angular_velocity_dps", key_range::angle_deg());
   };
   k.write = [](const ObstacleSpec& o, nlohmann::json& out) {
     out["velocity_mps"] = nlohmann::json::array({o.velocity_mps.x(), o.velocity_mps.y()});

@@ -53,8 +53,7 @@ Vec2 waypoint_position(const WaypointsSpec& w, long k, double dt_s) {
       if (t_m > len_m) t_m = 2 * len_m - t_m;
       return along(pts, false, t_m);
     }
-    case WaypointMode::Once:
-      return along(pts, false, std::min(s_m, polyline_length_m(pts, false)));
+    case WaypointMode::Once: return along(pts, false, std::min(s_m, polyline_length_m(pts, false)));
   }
   return pts.front();
 }

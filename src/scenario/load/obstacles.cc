@@ -51,7 +51,8 @@ class FieldKeys final : public KindKeys {
     for (std::size_t i = 0; i < n.size(); ++i) out.push_back(read_vec2(r_, n[i], index_path(p, i), num_range(range)));
     return out;
   }
-  std::size_t choice(std::string_view key, const std::vector<std::string>& names, const std::string& noun) const override {
+  std::size_t choice(std::string_view key, const std::vector<std::string>& names,
+                     const std::string& noun) const override {
     return read_enum(r_, value(key, join_list(names, " | ")), f_.path(key), names, noun);
   }
   std::vector<Cell> chain(std::string_view key) const override {
@@ -64,7 +65,8 @@ class FieldKeys final : public KindKeys {
   [[noreturn]] void fail_key(std::string_view key, const std::string& problem, const std::string& fix) const override {
     r_.fail(f_.key_node(key), f_.path(key), problem, fix);
   }
-  [[noreturn]] void fail_value(std::string_view key, const std::string& problem, const std::string& fix) const override {
+  [[noreturn]] void fail_value(std::string_view key, const std::string& problem,
+                               const std::string& fix) const override {
     r_.fail(f_.has(key) ? *f_.get(key) : f_.node(), f_.path(key), problem, fix);
   }
   const ScenarioSpec& scenario() const override { return s_; }
@@ -112,7 +114,8 @@ ObstacleSpec Loader::read_obstacle(const YAML::Node& n, const std::string& p, co
   const YAML::Node idn = f.need("id", "<a name>");
   o.id = read_string(r_, idn, p + ".id");
   if (o.id.empty()) r_.fail(idn, p + ".id", "empty id", "give the obstacle a name");
-  if (auto v = f.get("type")) o.motion.index = static_cast<std::uint16_t>(read_enum(r_, *v, p + ".type", kind_names, "type"));
+  if (auto v = f.get("type"))
+    o.motion.index = static_cast<std::uint16_t>(read_enum(r_, *v, p + ".type", kind_names, "type"));
   const ObstacleKind& kind = obstacle_kind(o.motion);
   const std::string& type_name = kind.name;
 
@@ -134,7 +137,8 @@ ObstacleSpec Loader::read_obstacle(const YAML::Node& n, const std::string& p, co
     }
   }
   if (kind.read) {
-    const FieldKeys keys(r_, f, s, [&](const YAML::Node& cells, const std::string& path) { return read_chain(cells, path, s); });
+    const FieldKeys keys(r_, f, s,
+                         [&](const YAML::Node& cells, const std::string& path) { return read_chain(cells, path, s); });
     kind.read(keys, o);
   }
   if (auto v = f.get("present")) o.present = read_bool(r_, *v, p + ".present");
@@ -236,8 +240,9 @@ void Loader::read_schedule(const YAML::Node& n, const std::string& p, const Scen
     const std::string used = cell_body ? "cells" : "pose";
     const std::string unused = cell_body ? "pose" : "cells";
     if (f.has(unused)) {
-      r_.fail(f.key_node(unused), f.path(unused), "not used by " + (cell_body ? a_kind : std::string("a non-crawler")),
-              cell_body ? a_kind + " jumps to new cells: write cells: [[x, y], ...]" : "write pose: {position_m: [x, y]}");
+      r_.fail(
+          f.key_node(unused), f.path(unused), "not used by " + (cell_body ? a_kind : std::string("a non-crawler")),
+          cell_body ? a_kind + " jumps to new cells: write cells: [[x, y], ...]" : "write pose: {position_m: [x, y]}");
     }
     if (e.action != ScheduleAction::Jump) {
       if (f.has(used)) {
@@ -247,8 +252,8 @@ void Loader::read_schedule(const YAML::Node& n, const std::string& p, const Scen
       e.cells = read_chain(f.need("cells", "[[x, y], ...]"), ip + ".cells", s);
       const std::size_t length = kind.cells(o).size();
       if (e.cells.size() != length) {
-        r_.fail(*f.get("cells"), ip + ".cells", "has " + std::to_string(e.cells.size()) + " cells, the " + kind.name +
-                                                   " has " + std::to_string(length),
+        r_.fail(*f.get("cells"), ip + ".cells",
+                "has " + std::to_string(e.cells.size()) + " cells, the " + kind.name + " has " + std::to_string(length),
                 a_kind + " keeps its length");
       }
     } else {
