@@ -312,8 +312,9 @@ fs::path dmiasim_binary() {
 }
 
 // One whole `dmiasim run` of the warehouse scenario as a child process: its peak resident set
-// (maxrss) per lattice cell, and its CPU time as the benchmark's (manual) time.
-void BM_Warehouse_RunPeakMemory(benchmark::State& state, const char* planner) {
+// (maxrss) per lattice cell, and its CPU time as the benchmark's (manual) time. `weights`: the
+// cost section's weight keys (empty: the defaults, the full cost F).
+void BM_Warehouse_RunPeakMemory(benchmark::State& state, const char* planner, const char* weights) {
   const fs::path yaml = warehouse_yaml();
   const fs::path bin = dmiasim_binary();
   if (!fs::exists(yaml)) {
@@ -333,7 +334,9 @@ void BM_Warehouse_RunPeakMemory(benchmark::State& state, const char* planner) {
   {
     std::ofstream f(dir / "warehouse.yaml");
     f << "name: warehouse-first-plan\nseed: 1\ndt_s: 0.1\nmax_steps: 20\n"
-         "cost: {connectivity: 8, metric: octile}\n"
+         "cost: {connectivity: 8, metric: octile"
+      << weights
+      << "}\n"
          "map: {ros: "
       << fs::absolute(yaml).string() << "}\n"
       << "robot: {start: [" << kWarehouseStart.x << ", " << kWarehouseStart.y << "], goal: [" << kWarehouseGoal.x
@@ -368,8 +371,19 @@ void BM_Warehouse_RunPeakMemory(benchmark::State& state, const char* planner) {
   state.counters["peak_rss_MiB"] = static_cast<double>(max_rss_kb) / 1024.0;
   state.counters["bytes_per_cell"] = static_cast<double>(max_rss_kb) * 1024.0 / cells;
 }
-BENCHMARK_CAPTURE(BM_Warehouse_RunPeakMemory, astar, "astar")->Unit(benchmark::kMillisecond)->Iterations(1)->UseManualTime();
-BENCHMARK_CAPTURE(BM_Warehouse_RunPeakMemory, dstar_lite, "dstar-lite")->Unit(benchmark::kMillisecond)->Iterations(1)->UseManualTime();
+BENCHMARK_CAPTURE(BM_Warehouse_RunPeakMemory, astar, "astar", "")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseManualTime();
+// Distance only (w_turn = w_clearance = 0): the turn-free search over cells.
+BENCHMARK_CAPTURE(BM_Warehouse_RunPeakMemory, astar_distance_only, "astar", ", w_turn: 0, w_clearance: 0")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseManualTime();
+BENCHMARK_CAPTURE(BM_Warehouse_RunPeakMemory, dstar_lite, "dstar-lite", "")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseManualTime();
 
 }  // namespace
 }  // namespace dmiasim

@@ -22,7 +22,6 @@ namespace dmiasim {
 namespace {
 
 using Entry = AStarPlanner::Entry;
-using CellOne = AStarPlanner::CellOne;
 using CellEight = AStarPlanner::CellEight;
 
 constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around the lattice
@@ -34,6 +33,11 @@ constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The start's own state when turns are weighted, (start, no direction): kept out of the records.
 constexpr std::uint32_t kStartState = std::numeric_limits<std::uint32_t>::max();
+
+// The turn-free records store g as its bits XOR those of +inf, so that zero bytes read as +inf.
+constexpr std::uint64_t kInfBits = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
+inline double load_g(std::uint64_t v) { return std::bit_cast<double>(v ^ kInfBits); }
+inline std::uint64_t store_g(double g) { return std::bit_cast<std::uint64_t>(g) ^ kInfBits; }
 
 // Heap order on f; among equal f the deeper entry (larger g) first, then the lower state, so
 // ties are broken the same way on every run.
@@ -63,30 +67,31 @@ struct BandQueue {
   std::size_t head = 0;  // the next entry of at(cur), sorted when the band was reached
   std::size_t count = 0;
   Later later;
-  // The search's records when they are one per cell (state = padded cell): entries whose state
-  // has a lower g by the time their band is reached are stale, and dropped before the sort (the
-  // search would skip them; g only falls, so they would still be stale when popped). Null: none
-  // dropped.
-  const CellOne* records = nullptr;
+  // The search's g per padded cell (store_g()) when states are cells: entries whose state has a
+  // lower g by the time their band is reached are stale, and dropped before the sort (the search
+  // would skip them; g only falls, so they would still be stale when popped). Null: none dropped.
+  const std::uint64_t* free_g = nullptr;
   std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
-  void push(const Entry& e) {
+  // push() and pop() inline (called once per successor and expansion), their rare parts not.
+  [[gnu::always_inline]] void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the band being drained.
     const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f * per_band));
     assert(b - cur < static_cast<std::int64_t>(ring.size()));
-    if (b == cur) {
-      if (stack.empty() || later(stack.back(), e)) {
-        stack.push_back(e);
-      } else {
-        side.push_back(e);
-        std::push_heap(side.begin(), side.end(), later);
-      }
-    } else {
-      at(b).push_back(e);
-    }
     ++count;
+    if (b != cur) {
+      at(b).push_back(e);
+    } else if (stack.empty() || later(stack.back(), e)) {
+      stack.push_back(e);
+    } else {
+      push_side(e);
+    }
   }
-  Entry pop() {
+  [[gnu::noinline]] void push_side(const Entry& e) {
+    side.push_back(e);
+    std::push_heap(side.begin(), side.end(), later);
+  }
+  [[gnu::always_inline]] Entry pop() {
     for (;;) {
       std::vector<Entry>& v = at(cur);
       const bool sorted_left = head < v.size();
@@ -97,36 +102,51 @@ struct BandQueue {
         --count;
         return e;
       }
-      if (!side.empty() && (!sorted_left || later(v[head], side.front()))) {
-        std::pop_heap(side.begin(), side.end(), later);
-        const Entry e = side.back();
-        side.pop_back();
-        --count;
-        return e;
-      }
+      if (!side.empty() && (!sorted_left || later(v[head], side.front()))) return pop_side();
       if (sorted_left) {
         --count;
         return v[head++];
       }
+      Entry last;
+      if (next_band(last)) return last;
+    }
+  }
+  [[gnu::noinline]] Entry pop_side() {
+    std::pop_heap(side.begin(), side.end(), later);
+    const Entry e = side.back();
+    side.pop_back();
+    --count;
+    return e;
+  }
+  // The band being drained is empty: on to the next, its stale entries dropped and the rest
+  // sorted. True (and `last` set) when that left the queue empty: `last` is a stale entry to
+  // hand back for the search to skip.
+  [[gnu::noinline]] bool next_band(Entry& last) {
+    {
+      std::vector<Entry>& v = at(cur);
       v.clear();  // the band is drained
       head = 0;
       ++cur;
       std::vector<Entry>& next = at(cur);
-      if (records != nullptr) {
+      if (free_g != nullptr) {
         const std::size_t before = next.size();
         Entry dropped{};
         std::erase_if(next, [this, &dropped](const Entry& e) {
-          if (e.g <= records[e.state].g) return false;
+          if (e.g <= load_g(free_g[e.state])) return false;
           dropped = e;
           return true;
         });
         count -= before - next.size();
         // Everything left was stale: hand one back for the search to skip, so that it then finds
         // the queue empty (pop() is only called on a non-empty queue).
-        if (count == 0) return dropped;
+        if (count == 0) {
+          last = dropped;
+          return true;
+        }
       }
       std::sort(next.begin(), next.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
     }
+    return false;
   }
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
@@ -331,9 +351,19 @@ constexpr auto kOpenMoves3x3 = [] {
 // min_turns(): the turn term, exact on the empty unbounded lattice (planner/astar/min_turns.h).
 using astar_detail::min_turns;
 
-// The search over one kind of record: CellOne (one state per cell, state = padded cell) or
-// CellEight (state = padded cell * 8 + incoming direction, the start's state kStartState).
-template <class Block>
+// The turn-free search's tag: one state per cell (state = padded cell), its records in
+// Search::free_g and Search::free_parent.
+struct CellStates {};
+
+// The turn-free heuristic's shape, known when the search is compiled (kAnyMetric: read from the
+// cost model at each call): heuristic()'s three cases.
+constexpr int kAnyMetric = -1, kFourSum = 0, kEightMax = 1, kOctile = 2;
+
+// The search over one kind of record: CellStates, or CellEight (state = padded cell * 8 +
+// incoming direction, the start's state kStartState). kClear: whether entering a cell can cost
+// clearance (without, the charge is 0.0 and adding it changes no sum, so it is left out); kMetric:
+// the heuristic's case.
+template <class Block, bool kClear = true, int kMetric = kAnyMetric>
 struct Search {
   static constexpr bool kTurns = std::is_same_v<Block, CellEight>;
   const std::uint8_t* grid;
@@ -341,7 +371,12 @@ struct Search {
   // clearance charge of entering a cell of each band cost; null without a band.
   const std::uint8_t* band = nullptr;
   const double* band_charge = nullptr;
-  Block* blocks;
+  Block* blocks = nullptr;  // turn-weighted records
+  // Turn-free records: g per padded cell (store_g()), the direction of the move into it, and the
+  // range of cells written [lo, hi) (the next solve resets it).
+  std::uint64_t* free_g = nullptr;
+  std::uint8_t* free_parent = nullptr;
+  std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
   std::uint32_t epoch;
   int pw;  // padded width
   bool clearance_on, diagonals;
@@ -395,10 +430,30 @@ struct Search {
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
-    const Cell c{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
-    const double v = heuristic(*model, c, goal) * scale;
+    return h_at(static_cast<int>(p % pw), static_cast<int>(p / pw));
+  }
+  // The heuristic of the cell at padded column px, row py (no division to find them). With the
+  // case known, heuristic()'s own expression without its tests of the model.
+  double h_at(int px, int py) const {
+    double v;
+    if constexpr (kMetric == kAnyMetric) {
+      v = heuristic(*model, Cell{px - 1, py - 1}, goal);
+    } else {
+      const int dx = std::abs(px - 1 - goal.x), dy = std::abs(py - 1 - goal.y);
+      double hd;
+      if constexpr (kMetric == kFourSum) {
+        hd = dx + dy;
+      } else if constexpr (kMetric == kEightMax) {
+        hd = dx > dy ? dx : dy;
+      } else {
+        hd = (dx > dy ? dx : dy) + (kSqrt2 - 1.0) * (dx < dy ? dx : dy);
+      }
+      v = w_distance * hd;
+    }
+    v *= scale;
     return round_h ? std::round(v) : v;
   }
+  double w_distance = 0.0;
 
   static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
 
@@ -478,7 +533,7 @@ struct Search {
   // Returns the goal's state, or -1 (no path, or stopped: see timed_out).
   template <class Queue>
   std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
-    q.push({h(start_p), 0.0, start_s});
+    q.push({h(start_p), 0.0, start_s, static_cast<std::uint32_t>(start_p / static_cast<std::size_t>(pw))});
     while (!q.empty()) {
       const Entry e = q.pop();
       const bool at_start = kTurns && e.state == kStartState;
@@ -490,7 +545,7 @@ struct Search {
         turn_from = at_start ? 0.0 : turn_cost;
         if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
       } else {
-        if (e.g > blocks[p].g) continue;
+        if (e.g > load_g(free_g[p])) continue;
       }
       if (p == goal_p) return e.state;
       if (out_of_budget()) return -1;
@@ -503,6 +558,13 @@ struct Search {
         gdy = goal.y + 1 - static_cast<int>(p / pw);
         turns_row = turn_row(gdx, gdy);
       }
+      // The padded column and row of this cell, for the turn-free heuristic of its successors;
+      // the cells a turn-free expansion may write lie within one row and column of it.
+      const int py = static_cast<int>(e.row), px = static_cast<int>(p) - py * pw;
+      if constexpr (!kTurns) {
+        lo = std::min(lo, p - static_cast<std::size_t>(pw) - 1);
+        hi = std::max(hi, p + static_cast<std::size_t>(pw) + 2);
+      }
       // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
       for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
         const int d = std::countr_zero(moves);
@@ -511,14 +573,14 @@ struct Search {
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
         if (kTurns) ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
-        ng += enter_charge(nq, code);
+        if constexpr (kClear) ng += enter_charge(nq, code);
         // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
         // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
         // reaches the goal whenever p does, and every cell this search enters does.
         assert(!hcell || hcell[nq] != kInf);
-        Block& n = blocks[nq];
         std::uint32_t s;
         if constexpr (kTurns) {
+          Block& n = blocks[nq];
           if (n.stamp != epoch) {  // first touch of this cell in this solve
             n.stamp = epoch;
             std::fill(n.g, n.g + 8, kInf);
@@ -528,16 +590,20 @@ struct Search {
           n.parent[d] = static_cast<std::uint8_t>(in_slot);
           s = static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d));
         } else {
-          if (n.stamp == epoch && n.g <= ng) continue;
-          n = {ng, epoch, static_cast<std::uint8_t>(d)};
+          if (load_g(free_g[nq]) <= ng) continue;  // +inf where not yet reached
+          free_g[nq] = store_g(ng);
+          free_parent[nq] = static_cast<std::uint8_t>(d);
           s = static_cast<std::uint32_t>(nq);
         }
-        double f = ng + h(nq);
         if constexpr (kTurns) {
+          double f = ng + h(nq);
           if (turn_term)
             f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+          q.push({f, ng, s});
+        } else {
+          const int ny = py + kDirY[d];
+          q.push({ng + h_at(px + kDirX[d], ny), ng, s, static_cast<std::uint32_t>(ny)});
         }
-        q.push({f, ng, s});
       }
     }
     return -1;
@@ -558,7 +624,7 @@ struct Search {
     } else {
       while (st != start_p) {
         path.push_back(cell(st));
-        st = static_cast<std::uint32_t>(st - offset[blocks[st].parent]);
+        st = static_cast<std::uint32_t>(st - offset[free_parent[st]]);
       }
     }
     path.push_back(start);
@@ -605,13 +671,9 @@ void AStarPlanner::ZeroedArray<T>::release() {
   size = 0;
 }
 
-template <class T>
-void AStarPlanner::ZeroedArray<T>::clear_stamps() {
-  for (std::size_t i = 0; i < size; ++i) data[i].stamp = 0;
-}
-
-// The destructor (inline in the header) needs release() for both record kinds.
-template struct AStarPlanner::ZeroedArray<AStarPlanner::CellOne>;
+// The destructor (inline in the header) needs release() for every record kind.
+template struct AStarPlanner::ZeroedArray<std::uint64_t>;
+template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
@@ -711,11 +773,14 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   if (turns_on) {
     eight_.ensure(cells, false);
   } else {
-    one_.ensure(cells, true);
+    // What the last turn-free solve wrote back to +inf (unless the arrays are replaced anyway).
+    if (free_g_.size >= cells && free_hi_ > free_lo_) std::fill(free_g_.get() + free_lo_, free_g_.get() + free_hi_, 0);
+    free_lo_ = free_hi_ = 0;
+    free_g_.ensure(cells, true);
+    free_parent_.ensure(cells, true);
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
-    one_.clear_stamps();
-    eight_.clear_stamps();
+    for (std::size_t i = 0; i < eight_.size; ++i) eight_.get()[i].stamp = 0;
     epoch_ = 1;
   }
 
@@ -753,6 +818,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     s.scale = scale;
     s.round_h = bucketed;
     s.model = &m;
+    s.w_distance = m.weights.distance;
     s.goal = goal;
     s.start_p = start_p;
     s.term = request.termination;
@@ -763,7 +829,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       start_s = kStartState;
     } else {
       start_s = static_cast<std::uint32_t>(start_p);
-      s.blocks[start_p] = {0.0, epoch_, 0};
+      s.free_g[start_p] = store_g(0.0);
+      s.lo = start_p;
+      s.hi = start_p + 1;
     }
 
     // Weighted turns make the distance-only heuristic weak (the clearance term is most of F on
@@ -818,7 +886,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (buckets_.size() < ring) buckets_.resize(ring);
       auto make = [&](double f0) {
         BandQueue q{buckets_, side_stack_, side_heap_, 1.0 / band, 0, 0, 0, Later{}};
-        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.records = s.blocks;
+        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.free_g = s.free_g;
         q.start(f0);
         return q;
       };
@@ -850,6 +918,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
 
     result.iterations = s.expansions;
+    if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) {
+      free_lo_ = s.lo;
+      free_hi_ = s.hi;
+    }
     if (found < 0) {
       result.status = s.timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
       return;
@@ -863,9 +935,26 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     s.blocks = eight_.get();
     run(s);
   } else {
-    Search<CellOne> s;
-    s.blocks = one_.get();
-    run(s);
+    auto run_free = [&](auto clear_tag, auto metric_tag) {
+      Search<CellStates, decltype(clear_tag)::value, decltype(metric_tag)::value> s;
+      s.free_g = free_g_.get();
+      s.free_parent = free_parent_.get();
+      run(s);
+    };
+    auto by_metric = [&](auto clear_tag) {
+      if (m.connectivity == Connectivity::Four) {
+        run_free(clear_tag, std::integral_constant<int, kFourSum>{});
+      } else if (m.metric == Metric::Unit) {
+        run_free(clear_tag, std::integral_constant<int, kEightMax>{});
+      } else {
+        run_free(clear_tag, std::integral_constant<int, kOctile>{});
+      }
+    };
+    if (clearance_on) {
+      by_metric(std::true_type{});
+    } else {
+      by_metric(std::false_type{});
+    }
   }
   return result;
 }

@@ -24,12 +24,7 @@ class AStarPlanner final : public Planner {
   struct Entry {
     double f, g;
     std::uint32_t state;
-  };
-  /// One padded cell's record when turns are free (one state per cell): 16 bytes.
-  struct CellOne {
-    double g;             ///< cost so far (in quanta when the bucket queue runs)
-    std::uint32_t stamp;  ///< g and parent are valid for this solve when == epoch_
-    std::uint8_t parent;  ///< the direction of the move into this cell
+    std::uint32_t row = 0;  ///< turn-free searches: the padded row of the state's cell (in the padding)
   };
   /// One padded cell's 8 states (cell, incoming direction d) when turns are weighted: 80 bytes,
   /// against 9 x 16 for one record per state. The start's (cell, no direction) state is kept
@@ -62,7 +57,7 @@ class AStarPlanner final : public Planner {
   /// (in time and resident memory) only for the parts of the map it reaches. With `huge`, a
   /// large one is an anonymous mapping that asks for transparent huge pages: one fault per 2 MiB
   /// instead of per 4 KiB (thousands fewer on a big map), at the price of whole 2 MiB pages
-  /// resident where the search reaches: worth it for the 16-byte turn-free records, not for the
+  /// resident where the search reaches: worth it for the turn-free g array, not for the
   /// 80-byte ones of the turn-weighted search (2.5x the resident memory of a warehouse run).
   template <class T>
   struct ZeroedArray {
@@ -72,7 +67,6 @@ class AStarPlanner final : public Planner {
     ~ZeroedArray() { release(); }
     T* get() const { return data; }
     void ensure(std::size_t n, bool huge);
-    void clear_stamps();
     void release();
     T* data = nullptr;
     void* map = nullptr;  // the mapping when it is one (else data is from calloc)
@@ -85,7 +79,13 @@ class AStarPlanner final : public Planner {
   /// building it again.
   void update_grid(const Lattice& lat, bool need_near);
 
-  ZeroedArray<CellOne> one_;      ///< records when turns are free
+  /// The records when turns are free (one state per cell), as two arrays over the padded cells:
+  /// g's bits XOR those of +inf (zero bytes, as a fresh mapping has them, mean +inf: no stamp,
+  /// no clearing before a first plan), and the direction of the move into the cell. 9 bytes a
+  /// cell; a solve resets the range of cells the previous one wrote.
+  ZeroedArray<std::uint64_t> free_g_;
+  ZeroedArray<std::uint8_t> free_parent_;
+  std::size_t free_lo_ = 0, free_hi_ = 0;  ///< the cells [lo, hi) the last turn-free solve wrote
   ZeroedArray<CellEight> eight_;  ///< records when turns are weighted
   std::uint32_t epoch_ = 0;
   std::vector<std::uint8_t> grid_;   ///< padded lattice: blocked / near-obstacle bits

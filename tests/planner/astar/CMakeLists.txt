@@ -1,4 +1,4 @@
-dmiasim_test(astar_test SOURCES astar_test.cc DEPS dmiasim::planner_astar dmiasim::core)
+dmiasim_test(astar_test SOURCES astar_test.cc DEPS dmiasim::planner_astar dmiasim::core dmiasim::scenario)
 dmiasim_test(astar_heuristic_test SOURCES heuristic_test.cc DEPS dmiasim::planner_astar dmiasim::core)
 dmiasim_test(astar_min_turns_test SOURCES min_turns_test.cc DEPS dmiasim::planner_astar dmiasim::core)
 # nav2's inflation band through the real binary (forked and exec'd; tests/app/subprocess.h).

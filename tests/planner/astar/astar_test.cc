@@ -1,10 +1,13 @@
 #include "planner/astar/astar.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
-#include <cstdint>
 #include <csignal>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -14,6 +17,7 @@
 #include "core/rng.h"
 #include "lattice/footprint.h"
 #include "lattice/lattice.h"
+#include "scenario/rosmap.h"
 
 namespace dmiasim {
 namespace {
@@ -207,6 +211,96 @@ TEST(AStar, InflationBandMatchesBruteForce) {
   }
   EXPECT_GT(with_path, 90);
   EXPECT_GT(band_mattered, 60);
+}
+
+// A nav2-style occupancy image (P5 PGM, map_server's trinary rule) with free (254), occupied (0)
+// and unknown (205) pixels, loaded as dmiasim loads a ROS map: unknown cells blocked.
+Lattice lattice_from_pgm(Rng& rng, int w, int h, const std::filesystem::path& file) {
+  {
+    std::ofstream f(file, std::ios::binary);
+    f << "P5\n" << w << " " << h << "\n255\n";
+    for (int i = 0; i < w * h; ++i) {
+      const double u = rng.uniform();
+      f.put(static_cast<char>(u < 0.12 ? 0 : u < 0.24 ? 205 : 254));
+    }
+  }
+  const GridMap g = load_occupancy_image(file.string(), file.string(), OccupancyRule{});
+  Lattice lat(g.width, g.height, 1.0);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if (g.blocked[static_cast<std::size_t>(y) * g.width + x]) lat.set_static({x, y}, true);
+    }
+  }
+  return lat;
+}
+
+// The turn-free search over cells keeps its records between solves (g stored so that zero bytes
+// mean +inf, only the range the last solve wrote reset): a planner reused over lattices that grow
+// and shrink, with and without nav2's inflation band, with unknown cells from an occupancy image,
+// moving bodies, and solves stopped part-way by an iteration cap, answers every query exactly as
+// a fresh planner does (the same path, the same expansions) and with the brute-force optimum.
+TEST(AStar, TurnFreeCellSearchForgetsTheLastSolveAndStaysExact) {
+  Rng rng(2412, "test.astar.cells");
+  const std::filesystem::path pgm =
+      std::filesystem::temp_directory_path() / ("dmiasim-astar-cells-" + std::to_string(::getpid()) + ".pgm");
+  AStarPlanner reused;
+  int with_path = 0, banded = 0, from_image = 0, capped = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const bool big = trial % 3 == 0;
+    const int w = big ? rng.uniform_int(40, 90) : rng.uniform_int(5, 24);
+    const int h = big ? rng.uniform_int(40, 90) : rng.uniform_int(5, 24);
+    Lattice lat = trial % 4 == 1 ? lattice_from_pgm(rng, w, h, pgm) : random_lattice(rng, w, h, 0.3 * rng.uniform());
+    from_image += trial % 4 == 1;
+    CostModel m;
+    m.connectivity = trial % 5 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = trial % 3 == 1 ? Metric::Unit : Metric::Octile;
+    m.weights = {0.2 + 1.8 * rng.uniform(), 0.0, trial % 2 == 0 ? 0.0 : 0.1 + 2.0 * rng.uniform()};
+    if (trial % 7 == 0) m.weights = {1.0, 0.0, trial % 2 == 0 ? 0.0 : 1.0};  // integral: Dial's buckets
+    if (trial % 2 == 1 && trial % 3 != 0) {
+      add_band(lat, 0.5 + 2.5 * rng.uniform());
+      ++banded;
+    }
+    if (trial % 6 == 5) {
+      std::vector<Cell> bodies;
+      for (int b = rng.uniform_int(1, 6); b > 0; --b)
+        bodies.push_back({rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)});
+      lat.set_dynamic_cells(bodies);
+    }
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal) || start == goal) continue;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    if (trial % 5 == 2) {  // a solve stopped part-way first: its records must not leak
+      req.termination.max_iterations = rng.uniform_int(1, 40);
+      const PlanResult stopped = reused.solve(req);
+      if (stopped.status == PlanStatus::Timeout) ++capped;
+      req.termination.max_iterations = std::numeric_limits<long>::max();
+    }
+    const PlanResult r = reused.solve(req);
+    AStarPlanner fresh;
+    const PlanResult f = fresh.solve(req);
+    ASSERT_EQ(r.status, f.status) << "trial " << trial;
+    EXPECT_EQ(r.path, f.path) << "trial " << trial;
+    EXPECT_EQ(r.iterations, f.iterations) << "trial " << trial;
+    const double want = dijkstra_f(lat, m, start, goal);
+    if (want == kInf) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+  }
+  std::filesystem::remove(pgm);
+  EXPECT_GT(with_path, 120);
+  EXPECT_GT(banded, 50);
+  EXPECT_GT(from_image, 50);
+  EXPECT_GT(capped, 15);
 }
 
 // A band-free cell costs what it did: on a lattice whose band is all zero, A* returns the paths
