@@ -59,19 +59,28 @@ struct Later {
 // on the same f: most of them where the heuristic is exact), else to a heap beside it; each pop
 // takes the least of the three heads.
 struct BandQueue {
-  std::vector<std::vector<Entry>>& ring;  // a power-of-two size, so a mask picks the slot
+  using BandChunk = AStarPlanner::BandChunk;
+  using BandSlot = AStarPlanner::BandSlot;
+  static constexpr std::uint32_t kItems = AStarPlanner::kBandChunkItems;
+  // The bands not yet reached: per ring slot (a power-of-two count, so a mask picks the slot) a
+  // stack of chunks from one pool, kept between solves; a band holds only what was pushed into
+  // it, in pieces of kItems, never copied as it grows.
+  std::vector<BandSlot>& ring;
+  std::vector<std::unique_ptr<BandChunk>>& chunks;
+  std::vector<std::int32_t>& free_chunks;
+  std::vector<Entry>& sorted;             // the band being drained, sorted when it was reached
   std::vector<Entry>& stack;              // entries pushed into band `cur`, the least on top
   std::vector<Entry>& side;               // heap of the other entries pushed into band `cur`
   double per_band;                        // 1 / band width (multiplying keeps the order of f)
   std::int64_t cur = 0;  // absolute index of the band being drained
-  std::size_t head = 0;  // the next entry of at(cur), sorted when the band was reached
+  std::size_t head = 0;  // the next entry of `sorted`
   std::size_t count = 0;
   Later later;
   // The search's g per padded cell (store_g()) when states are cells: entries whose state has a
   // lower g by the time their band is reached are stale, and dropped before the sort (the search
   // would skip them; g only falls, so they would still be stale when popped). Null: none dropped.
   const std::uint64_t* free_g = nullptr;
-  std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
+  BandSlot& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
   // push() and pop() inline (called once per successor and expansion), their rare parts not.
   [[gnu::always_inline]] void push(const Entry& e) {
@@ -80,12 +89,25 @@ struct BandQueue {
     assert(b - cur < static_cast<std::int64_t>(ring.size()));
     ++count;
     if (b != cur) {
-      at(b).push_back(e);
+      BandSlot& slot = at(b);
+      if (slot.fill == kItems) new_chunk(slot);  // a fresh slot reads as a full chunk
+      chunks[static_cast<std::size_t>(slot.top)]->items[slot.fill++] = e;
     } else if (stack.empty() || later(stack.back(), e)) {
       stack.push_back(e);
     } else {
       push_side(e);
     }
+  }
+  [[gnu::noinline]] void new_chunk(BandSlot& slot) {
+    if (free_chunks.empty()) {
+      chunks.push_back(std::make_unique_for_overwrite<BandChunk>());  // items are written before read
+      free_chunks.push_back(static_cast<std::int32_t>(chunks.size() - 1));
+    }
+    const std::int32_t c = free_chunks.back();
+    free_chunks.pop_back();
+    chunks[static_cast<std::size_t>(c)]->below = slot.top;
+    slot.top = c;
+    slot.fill = 0;
   }
   [[gnu::noinline]] void push_side(const Entry& e) {
     side.push_back(e);
@@ -93,19 +115,18 @@ struct BandQueue {
   }
   [[gnu::always_inline]] Entry pop() {
     for (;;) {
-      std::vector<Entry>& v = at(cur);
-      const bool sorted_left = head < v.size();
-      if (!stack.empty() && (!sorted_left || later(v[head], stack.back())) &&
+      const bool sorted_left = head < sorted.size();
+      if (!stack.empty() && (!sorted_left || later(sorted[head], stack.back())) &&
           (side.empty() || later(side.front(), stack.back()))) {
         const Entry e = stack.back();
         stack.pop_back();
         --count;
         return e;
       }
-      if (!side.empty() && (!sorted_left || later(v[head], side.front()))) return pop_side();
+      if (!side.empty() && (!sorted_left || later(sorted[head], side.front()))) return pop_side();
       if (sorted_left) {
         --count;
-        return v[head++];
+        return sorted[head++];
       }
       Entry last;
       if (next_band(last)) return last;
@@ -118,42 +139,57 @@ struct BandQueue {
     --count;
     return e;
   }
-  // The band being drained is empty: on to the next, its stale entries dropped and the rest
-  // sorted. True (and `last` set) when that left the queue empty: `last` is a stale entry to
-  // hand back for the search to skip.
+  // The band being drained is empty: on to the next, its chunks gathered into `sorted` (stale
+  // entries dropped) and handed back to the pool, then sorted. The order of the gathered entries
+  // does not matter: no two entries are equal in (f, g, state) (a state is pushed again only with
+  // a lower g), so the sort orders them one way. True (and `last` set) when that left the queue
+  // empty: `last` is a stale entry to hand back for the search to skip.
   [[gnu::noinline]] bool next_band(Entry& last) {
-    {
-      std::vector<Entry>& v = at(cur);
-      v.clear();  // the band is drained
-      head = 0;
-      ++cur;
-      std::vector<Entry>& next = at(cur);
+    ++cur;
+    sorted.clear();
+    head = 0;
+    BandSlot& slot = at(cur);
+    std::size_t gathered = 0;
+    Entry dropped{};
+    for (std::int32_t c = slot.top; c >= 0;) {
+      BandChunk& chunk = *chunks[static_cast<std::size_t>(c)];
+      const std::uint32_t n = c == slot.top ? slot.fill : kItems;
+      gathered += n;
       if (free_g != nullptr) {
-        const std::size_t before = next.size();
-        Entry dropped{};
-        std::erase_if(next, [this, &dropped](const Entry& e) {
-          if (e.g <= load_g(free_g[e.state])) return false;
-          dropped = e;
-          return true;
-        });
-        count -= before - next.size();
-        // Everything left was stale: hand one back for the search to skip, so that it then finds
-        // the queue empty (pop() is only called on a non-empty queue).
-        if (count == 0) {
-          last = dropped;
-          return true;
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const Entry& e = chunk.items[i];
+          if (e.g <= load_g(free_g[e.state])) {
+            sorted.push_back(e);
+          } else {
+            dropped = e;
+          }
         }
+      } else {
+        sorted.insert(sorted.end(), chunk.items, chunk.items + n);
       }
-      std::sort(next.begin(), next.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
+      free_chunks.push_back(c);
+      c = chunk.below;
     }
+    slot = BandSlot{};
+    count -= gathered - sorted.size();
+    // Everything left was stale: hand one back for the search to skip, so that it then finds the
+    // queue empty (pop() is only called on a non-empty queue).
+    if (count == 0) {
+      last = dropped;
+      return true;
+    }
+    std::sort(sorted.begin(), sorted.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
     return false;
   }
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
     head = 0;
+    sorted.clear();
     stack.clear();
     side.clear();
-    for (auto& v : ring) v.clear();
+    for (auto& slot : ring) slot = BandSlot{};
+    free_chunks.clear();
+    for (std::size_t c = chunks.size(); c-- > 0;) free_chunks.push_back(static_cast<std::int32_t>(c));
   }
 };
 
@@ -430,27 +466,7 @@ struct Search {
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
-    return h_at(static_cast<int>(p % pw), static_cast<int>(p / pw));
-  }
-  // The heuristic of the cell at padded column px, row py (no division to find them). With the
-  // case known, heuristic()'s own expression without its tests of the model.
-  double h_at(int px, int py) const {
-    double v;
-    if constexpr (kMetric == kAnyMetric) {
-      v = heuristic(*model, Cell{px - 1, py - 1}, goal);
-    } else {
-      const int dx = std::abs(px - 1 - goal.x), dy = std::abs(py - 1 - goal.y);
-      double hd;
-      if constexpr (kMetric == kFourSum) {
-        hd = dx + dy;
-      } else if constexpr (kMetric == kEightMax) {
-        hd = dx > dy ? dx : dy;
-      } else {
-        hd = (dx > dy ? dx : dy) + (kSqrt2 - 1.0) * (dx < dy ? dx : dy);
-      }
-      v = w_distance * hd;
-    }
-    v *= scale;
+    const double v = heuristic(*model, Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1}, goal) * scale;
     return round_h ? std::round(v) : v;
   }
   double w_distance = 0.0;
@@ -463,7 +479,8 @@ struct Search {
   // mask rotated by four.
   // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
   // early, so that no load passes the padded grid's last cell).
-  unsigned open_moves(std::size_t p) const {
+  unsigned open_moves(std::size_t p) const { return open_moves_at(grid, pw, diagonals, p); }
+  static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals, std::size_t p) {
     static_assert(kBlocked == 1);
     auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
       std::uint32_t v;
@@ -530,40 +547,31 @@ struct Search {
     return true;
   }
 
-  // Returns the goal's state, or -1 (no path, or stopped: see timed_out).
+  // The turn-weighted search: returns the goal's state, or -1 (no path, or stopped: see
+  // timed_out).
   template <class Queue>
   std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
-    q.push({h(start_p), 0.0, start_s, static_cast<std::uint32_t>(start_p / static_cast<std::size_t>(pw))});
+    static_assert(kTurns);
+    q.push({h(start_p), 0.0, start_s});
     while (!q.empty()) {
       const Entry e = q.pop();
-      const bool at_start = kTurns && e.state == kStartState;
+      const bool at_start = e.state == kStartState;
       const std::size_t p = at_start ? start_p : cell_of(e.state);
-      int in_slot = 0;  // the incoming direction when turns are weighted (kNoDir at the start)
-      double turn_from = 0.0;  // a turn's cost out of this state (none out of the start's)
-      if constexpr (kTurns) {
-        in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
-        turn_from = at_start ? 0.0 : turn_cost;
-        if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
-      } else {
-        if (e.g > load_g(free_g[p])) continue;
-      }
+      // The incoming direction (kNoDir at the start), and a turn's cost out of this state (none
+      // out of the start's).
+      const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
+      const double turn_from = at_start ? 0.0 : turn_cost;
+      if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
       if (p == goal_p) return e.state;
       if (out_of_budget()) return -1;
       ++expansions;
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
       const double* turns_row = nullptr;
-      if (kTurns && turn_term) {
+      if (turn_term) {
         gdx = goal.x + 1 - static_cast<int>(p % pw);
         gdy = goal.y + 1 - static_cast<int>(p / pw);
         turns_row = turn_row(gdx, gdy);
-      }
-      // The padded column and row of this cell, for the turn-free heuristic of its successors;
-      // the cells a turn-free expansion may write lie within one row and column of it.
-      const int py = static_cast<int>(e.row), px = static_cast<int>(p) - py * pw;
-      if constexpr (!kTurns) {
-        lo = std::min(lo, p - static_cast<std::size_t>(pw) - 1);
-        hi = std::max(hi, p + static_cast<std::size_t>(pw) + 2);
       }
       // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
       for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
@@ -572,41 +580,117 @@ struct Search {
         const std::uint8_t code = grid[nq];
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
-        if (kTurns) ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
-        if constexpr (kClear) ng += enter_charge(nq, code);
+        ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
+        ng += enter_charge(nq, code);
         // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
         // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
         // reaches the goal whenever p does, and every cell this search enters does.
         assert(!hcell || hcell[nq] != kInf);
-        std::uint32_t s;
-        if constexpr (kTurns) {
-          Block& n = blocks[nq];
-          if (n.stamp != epoch) {  // first touch of this cell in this solve
-            n.stamp = epoch;
-            std::fill(n.g, n.g + 8, kInf);
-          }
-          if (n.g[d] <= ng) continue;
-          n.g[d] = ng;
-          n.parent[d] = static_cast<std::uint8_t>(in_slot);
-          s = static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d));
-        } else {
-          if (load_g(free_g[nq]) <= ng) continue;  // +inf where not yet reached
-          free_g[nq] = store_g(ng);
-          free_parent[nq] = static_cast<std::uint8_t>(d);
-          s = static_cast<std::uint32_t>(nq);
+        Block& n = blocks[nq];
+        if (n.stamp != epoch) {  // first touch of this cell in this solve
+          n.stamp = epoch;
+          std::fill(n.g, n.g + 8, kInf);
         }
-        if constexpr (kTurns) {
-          double f = ng + h(nq);
-          if (turn_term)
-            f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
-          q.push({f, ng, s});
-        } else {
-          const int ny = py + kDirY[d];
-          q.push({ng + h_at(px + kDirX[d], ny), ng, s, static_cast<std::uint32_t>(ny)});
-        }
+        if (n.g[d] <= ng) continue;
+        n.g[d] = ng;
+        n.parent[d] = static_cast<std::uint8_t>(in_slot);
+        double f = ng + h(nq);
+        if (turn_term)
+          f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+        q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d))});
       }
     }
     return -1;
+  }
+
+  // The turn-free search over cells, from start_p (its g already 0): returns the goal's cell, or
+  // -1. Everything the loop reads is held in locals: its stores (a g, a move byte, a queue entry)
+  // would otherwise make the compiler read the search's fields again after each. An entry's aux
+  // is its cell's padded row * 16 + the move that reached it with that g (kNoMove at the start);
+  // the move back to where it came from is not tried: it leads to a cell whose g is already no
+  // more than the g it would give (the costs are not negative), so the test would reject it.
+  static constexpr unsigned kNoMove = 8;
+  template <class Queue>
+  std::int64_t run_cells(Queue& q, std::size_t goal_p) {
+    static_assert(!kTurns);
+    std::uint64_t* const gs = free_g;
+    std::uint8_t* const par = free_parent;
+    const std::uint8_t* const cells = grid;
+    const std::uint8_t* const band_cost = band;
+    const double* const band_price = band_charge;
+    const double near_price[2] = {near_charge[0], near_charge[1]};
+    const int w = pw;
+    const bool diag = diagonals;
+    const int gx = goal.x + 1, gy = goal.y + 1;  // padded
+    const double wd = w_distance, sc = scale;
+    const bool rh = round_h;
+    int off[8];
+    double mc[8];
+    std::copy_n(offset, 8, off);
+    std::copy_n(move_cost, 8, mc);
+    std::size_t written_lo = lo, written_hi = hi;
+    // h_at()'s value, from the locals.
+    auto hc = [&](int px, int py) {
+      double v;
+      if constexpr (kMetric == kAnyMetric) {
+        v = heuristic(*model, Cell{px - 1, py - 1}, goal);
+      } else {
+        const int dx = std::abs(px - gx), dy = std::abs(py - gy);
+        double hd;
+        if constexpr (kMetric == kFourSum) {
+          hd = dx + dy;
+        } else if constexpr (kMetric == kEightMax) {
+          hd = dx > dy ? dx : dy;
+        } else {
+          hd = (dx > dy ? dx : dy) + (kSqrt2 - 1.0) * (dx < dy ? dx : dy);
+        }
+        v = wd * hd;
+      }
+      v *= sc;
+      return rh ? std::round(v) : v;
+    };
+    const auto start_row = static_cast<std::uint32_t>(start_p / static_cast<std::size_t>(w));
+    q.push({hc(static_cast<int>(start_p - start_row * static_cast<std::size_t>(w)), static_cast<int>(start_row)), 0.0,
+            static_cast<std::uint32_t>(start_p), start_row * 16 + kNoMove});
+    std::int64_t found = -1;
+    while (!q.empty()) {
+      const Entry e = q.pop();
+      const std::size_t p = e.state;
+      if (e.g > load_g(gs[p])) continue;  // stale: a cheaper entry came later
+      if (p == goal_p) {
+        found = e.state;
+        break;
+      }
+      if (out_of_budget()) break;
+      ++expansions;
+      // The padded column and row of this cell, for the heuristic of its successors; the cells
+      // an expansion may write lie within one row and column of it.
+      const int py = static_cast<int>(e.aux >> 4), px = static_cast<int>(p) - py * w;
+      written_lo = std::min(written_lo, p - static_cast<std::size_t>(w) - 1);
+      written_hi = std::max(written_hi, p + static_cast<std::size_t>(w) + 2);
+      const unsigned in = e.aux & 15u;
+      const unsigned back = in == kNoMove ? 0u : 1u << ((in + 4) & 7u);
+      // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
+      for (unsigned moves = open_moves_at(cells, w, diag, p) & ~back; moves != 0; moves &= moves - 1) {
+        const int d = std::countr_zero(moves);
+        const std::size_t nq = p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));
+        // step_cost(): distance, and clearance if the cell is next to an obstacle or in the band.
+        double ng = e.g + mc[d];
+        if constexpr (kClear) {
+          const std::uint8_t code = cells[nq];
+          ng += band_cost && !(code & kNear) ? band_price[band_cost[nq]] : near_price[(code & kNear) != 0];
+        }
+        if (load_g(gs[nq]) <= ng) continue;  // +inf where not yet reached
+        gs[nq] = store_g(ng);
+        par[nq] = static_cast<std::uint8_t>(d);
+        const int ny = py + kDirY[d];
+        q.push({ng + hc(px + kDirX[d], ny), ng, static_cast<std::uint32_t>(nq),
+                static_cast<std::uint32_t>(ny) * 16 + static_cast<std::uint32_t>(d)});
+      }
+    }
+    lo = written_lo;
+    hi = written_hi;
+    return found;
   }
 
   // The parent links walked back from the goal's state to the start.
@@ -855,7 +939,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         if (hcell_[start_p] == kInf) return;  // no path
       }
       auto q = make_forward_queue(s.h(start_p));
-      found = s.run(q, start_s, goal_p);
+      if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
+        found = s.run(q, start_s, goal_p);
+      } else {
+        found = s.run_cells(q, goal_p);
+      }
     };
     if (bucketed) {
       // Ring: a move's largest f increase, its cost plus the heuristic's largest drop (at most
@@ -883,9 +971,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         span = kMaxBuckets;
       }
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
-      if (buckets_.size() < ring) buckets_.resize(ring);
+      if (band_ring_.size() < ring) band_ring_.resize(ring);
       auto make = [&](double f0) {
-        BandQueue q{buckets_, side_stack_, side_heap_, 1.0 / band, 0, 0, 0, Later{}};
+        BandQueue q{
+            band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
+            0,          Later{}};
         if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.free_g = s.free_g;
         q.start(f0);
         return q;

@@ -24,7 +24,7 @@ class AStarPlanner final : public Planner {
   struct Entry {
     double f, g;
     std::uint32_t state;
-    std::uint32_t row = 0;  ///< turn-free searches: the padded row of the state's cell (in the padding)
+    std::uint32_t aux = 0;  ///< turn-free searches: the cell's padded row * 16 + the move into it
   };
   /// One padded cell's 8 states (cell, incoming direction d) when turns are weighted: 80 bytes,
   /// against 9 x 16 for one record per state. The start's (cell, no direction) state is kept
@@ -33,6 +33,18 @@ class AStarPlanner final : public Planner {
     std::uint32_t stamp;        ///< every g and parent of the cell is valid when == epoch_
     std::uint8_t parent[8];     ///< per state: the parent's incoming direction (kNoDir: the start)
     double g[8];                ///< per state: cost so far
+  };
+
+  /// The banded queue's storage (non-integral weights): per band not yet reached a stack of
+  /// chunks of entries (a slot starts empty, read as a full chunk, so the first push takes one).
+  static constexpr std::uint32_t kBandChunkItems = 128;
+  struct BandChunk {
+    Entry items[kBandChunkItems];
+    std::int32_t below;  ///< the chunk under this one in its band's stack, or -1
+  };
+  struct BandSlot {
+    std::int32_t top = -1;                 ///< the chunk on top, or -1
+    std::uint32_t fill = kBandChunkItems;  ///< entries in the top chunk
   };
 
   /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
@@ -96,9 +108,15 @@ class AStarPlanner final : public Planner {
   double band_charge_[256] = {};         ///< clearance charge per band cost
   std::vector<std::uint8_t> row_or_;  ///< one row of scratch for the near-obstacle dilation
   std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
-  /// The queue's ring: Dial's buckets on integral f (integral weights), else bands of f.
+  /// Dial's buckets on integral f (integral weights).
   std::vector<std::vector<Entry>> buckets_;
-  /// The banded queue's entries pushed into the band being drained: a stack (least on top) and a heap.
+  /// The banded queue (non-integral weights): its ring of bands, their chunks (the free ones
+  /// listed), the band being drained sorted, and the entries pushed into that band: a stack
+  /// (least on top) and a heap.
+  std::vector<BandSlot> band_ring_;
+  std::vector<std::unique_ptr<BandChunk>> band_chunks_;
+  std::vector<std::int32_t> free_band_chunks_;
+  std::vector<Entry> band_sorted_;
   std::vector<Entry> side_stack_, side_heap_;
   /// The turn-weighted searches' queue (non-integral weights): per band of f, its levels of
   /// (quantised) equal f; their chunks, and the free ones among them, kept between solves.
