@@ -80,6 +80,8 @@ struct BandQueue {
   // lower g by the time their band is reached are stale, and dropped before the sort (the search
   // would skip them; g only falls, so they would still be stale when popped). Null: none dropped.
   const std::uint64_t* free_g = nullptr;
+  // The same for a search whose g per state is a plain array (the backward phase's cost to go).
+  const double* plain_g = nullptr;
   BandSlot& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
   // push() and pop() inline (called once per successor and expansion), their rare parts not.
@@ -159,6 +161,15 @@ struct BandQueue {
         for (std::uint32_t i = 0; i < n; ++i) {
           const Entry& e = chunk.items[i];
           if (e.g <= load_g(free_g[e.state])) {
+            sorted.push_back(e);
+          } else {
+            dropped = e;
+          }
+        }
+      } else if (plain_g != nullptr) {
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const Entry& e = chunk.items[i];
+          if (e.g <= plain_g[e.state]) {
             sorted.push_back(e);
           } else {
             dropped = e;
@@ -398,8 +409,9 @@ constexpr int kAnyMetric = -1, kFourSum = 0, kEightMax = 1, kOctile = 2;
 // The search over one kind of record: CellStates, or CellEight (state = padded cell * 8 +
 // incoming direction, the start's state kStartState). kClear: whether entering a cell can cost
 // clearance (without, the charge is 0.0 and adding it changes no sum, so it is left out); kMetric:
-// the heuristic's case.
-template <class Block, bool kClear = true, int kMetric = kAnyMetric>
+// the heuristic's case; kBand: whether the lattice may carry nav2's inflation band (without, the
+// clearance charge is the near-obstacle one alone).
+template <class Block, bool kClear = true, int kMetric = kAnyMetric, bool kBand = true>
 struct Search {
   static constexpr bool kTurns = std::is_same_v<Block, CellEight>;
   const std::uint8_t* grid;
@@ -501,7 +513,9 @@ struct Search {
   // Without clearance clear_cost is 0, so a stale near bit (the grid keeps one from an earlier
   // solve) charges 0 too, and the band is only set with clearance on.
   double enter_charge(std::size_t p, std::uint8_t code) const {
-    if (band && !(code & kNear)) return band_charge[band[p]];
+    if constexpr (kBand) {
+      if (band && !(code & kNear)) return band_charge[band[p]];
+    }
     return near_charge[(code & kNear) != 0];
   }
 
@@ -678,7 +692,11 @@ struct Search {
         double ng = e.g + mc[d];
         if constexpr (kClear) {
           const std::uint8_t code = cells[nq];
-          ng += band_cost && !(code & kNear) ? band_price[band_cost[nq]] : near_price[(code & kNear) != 0];
+          if constexpr (kBand) {
+            ng += band_cost && !(code & kNear) ? band_price[band_cost[nq]] : near_price[(code & kNear) != 0];
+          } else {
+            ng += near_price[(code & kNear) != 0];
+          }
         }
         if (load_g(gs[nq]) <= ng) continue;  // +inf where not yet reached
         gs[nq] = store_g(ng);
@@ -971,7 +989,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         span = kMaxBuckets;
       }
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
-      if (band_ring_.size() < ring) band_ring_.resize(ring);
+      if (band_ring_.size() < ring) band_ring_.resize(ring);  // a larger ring from an earlier solve serves too
       auto make = [&](double f0) {
         BandQueue q{
             band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
@@ -1001,7 +1019,15 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
             return q;
           };
         };
-        search(make_levels(kQuantumBits - kReverseSplit), make_levels(kQuantumBits));
+        auto make_reverse = [&](double f0) {
+          BandQueue q{
+              band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
+              0,          Later{}};
+          q.plain_g = hcell_.data();
+          q.start(f0);
+          return q;
+        };
+        search(make_reverse, make_levels(kQuantumBits));
       } else {
         search(make, make);
       }
@@ -1021,29 +1047,39 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     result.cost = evaluate(m, lat, result.path);
   };
   if (turns_on) {
-    Search<CellEight> s;
-    s.blocks = eight_.get();
-    run(s);
+    auto run_turns = [&](auto band_tag) {
+      Search<CellEight, true, kAnyMetric, decltype(band_tag)::value> s;
+      s.blocks = eight_.get();
+      run(s);
+    };
+    if (banded) {
+      run_turns(std::true_type{});
+    } else {
+      run_turns(std::false_type{});
+    }
   } else {
-    auto run_free = [&](auto clear_tag, auto metric_tag) {
-      Search<CellStates, decltype(clear_tag)::value, decltype(metric_tag)::value> s;
+    // Clearance off: no band either (the band is only read with clearance on).
+    auto run_free = [&](auto clear_tag, auto band_tag, auto metric_tag) {
+      Search<CellStates, decltype(clear_tag)::value, decltype(metric_tag)::value, decltype(band_tag)::value> s;
       s.free_g = free_g_.get();
       s.free_parent = free_parent_.get();
       run(s);
     };
-    auto by_metric = [&](auto clear_tag) {
+    auto by_metric = [&](auto clear_tag, auto band_tag) {
       if (m.connectivity == Connectivity::Four) {
-        run_free(clear_tag, std::integral_constant<int, kFourSum>{});
+        run_free(clear_tag, band_tag, std::integral_constant<int, kFourSum>{});
       } else if (m.metric == Metric::Unit) {
-        run_free(clear_tag, std::integral_constant<int, kEightMax>{});
+        run_free(clear_tag, band_tag, std::integral_constant<int, kEightMax>{});
       } else {
-        run_free(clear_tag, std::integral_constant<int, kOctile>{});
+        run_free(clear_tag, band_tag, std::integral_constant<int, kOctile>{});
       }
     };
-    if (clearance_on) {
-      by_metric(std::true_type{});
+    if (!clearance_on) {
+      by_metric(std::false_type{}, std::false_type{});
+    } else if (banded) {
+      by_metric(std::true_type{}, std::true_type{});
     } else {
-      by_metric(std::false_type{});
+      by_metric(std::true_type{}, std::false_type{});
     }
   }
   return result;
