@@ -223,9 +223,9 @@ struct LevelQueue {
   std::vector<std::unique_ptr<Chunk>>& chunks;
   std::vector<std::int32_t>& free_chunks;
   double per_quantum;                             // quanta per unit of f
-  // A ring slot holds 2^slot_bits quanta, a band's (kQuantumBits) or a finer part of one: slots
-  // only group levels for finding them, pops follow the quanta whatever the grouping.
-  int slot_bits = kQuantumBits;
+  // A ring slot holds a band's 2^slot_bits quanta: slots only group levels for finding them, pops
+  // follow the quanta.
+  static constexpr int slot_bits = kQuantumBits;
   std::int64_t cur_q = 0;                         // the quantum being drained
   std::size_t count = 0;
   // Where in band(cur_q) the level of quantum cur_q was last found. No entry goes below cur_q,
@@ -998,6 +998,17 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         q.start(f0);
         return q;
       };
+      // The backward phase (f = g) takes the banded queue in exact order, its stale entries
+      // dropped against the cost to go: its bands hold many distinct sums of moves, which the level
+      // queue would scan per push and pop (it did, at 1.1x these instructions on warehouse).
+      auto make_reverse = [&](double f0) {
+        BandQueue q{
+            band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
+            0,          Later{}};
+        q.plain_g = hcell_.data();
+        q.start(f0);
+        return q;
+      };
       // The level queue's quanta must fit an int64: f is at most twice the cost of a path through
       // every state by its dearest move (g plus an admissible h), far inside on real lattices.
       const double f_cap = 2.0 * static_cast<double>(cells) * 9.0 * (widest + s.turn_cost);
@@ -1005,31 +1016,16 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       bool levels = false;
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) levels = quanta_fit;
       if (levels) {
-        // The backward phase's f is g, so its bands hold many levels (a few dozen distinct sums
-        // of moves on warehouse) that every push and pop would scan: it gets slots of a quarter
-        // of a band, in a ring four times as long (finer slots cost more in empty slots passed
-        // than they save; measured). The forward phase's levels are few and large: whole bands.
-        constexpr int kReverseSplit = 2;
-        if (level_ring_.size() < ring << kReverseSplit) level_ring_.resize(ring << kReverseSplit);
-        auto make_levels = [&](int slot_bits) {
-          return [&, slot_bits](double f0) {
-            LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
-            q.slot_bits = slot_bits;
-            q.start(f0);
-            return q;
-          };
-        };
-        auto make_reverse = [&](double f0) {
-          BandQueue q{
-              band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
-              0,          Later{}};
-          q.plain_g = hcell_.data();
+        // The forward phase's levels are few and large: a ring slot per band.
+        if (level_ring_.size() < ring) level_ring_.resize(ring);
+        auto make_levels = [&](double f0) {
+          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
           q.start(f0);
           return q;
         };
-        search(make_reverse, make_levels(kQuantumBits));
+        search(make_reverse, make_levels);
       } else {
-        search(make, make);
+        search(make_reverse, make);
       }
     }
 
