@@ -821,17 +821,17 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
     // 3x3 dilation of the real occupancy (outside is not an obstacle): per row, the OR of the
     // column of three around each cell, then of three of those. Including the cell itself is
     // harmless: only free cells are ever entered.
+    // Both loops branch-free over whole rows (the compiler vectorises them).
     row_or_.assign(static_cast<std::size_t>(w) + 2, 0);
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        std::uint8_t v = occ[static_cast<std::size_t>(y) * w + x];
-        if (y > 0) v |= occ[static_cast<std::size_t>(y - 1) * w + x];
-        if (y + 1 < h) v |= occ[static_cast<std::size_t>(y + 1) * w + x];
-        row_or_[static_cast<std::size_t>(x) + 1] = v;
-      }
+      const std::uint8_t* mid = occ.data() + static_cast<std::size_t>(y) * w;
+      const std::uint8_t* below = y > 0 ? mid - w : mid;
+      const std::uint8_t* above = y + 1 < h ? mid + w : mid;
+      std::uint8_t* col = row_or_.data() + 1;
+      for (int x = 0; x < w; ++x) col[x] = static_cast<std::uint8_t>((below[x] | mid[x] | above[x]) != 0);
       std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
       for (int x = 0; x < w; ++x) {
-        if (row_or_[x] | row_or_[x + 1] | row_or_[x + 2]) dst[x] |= kNear;
+        dst[x] = static_cast<std::uint8_t>(dst[x] | ((row_or_[x] | row_or_[x + 1] | row_or_[x + 2]) * kNear));
       }
     }
   }
