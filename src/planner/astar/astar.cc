@@ -22,7 +22,6 @@ namespace dmiasim {
 namespace {
 
 using Entry = AStarPlanner::Entry;
-using CellOne = AStarPlanner::CellOne;
 using CellEight = AStarPlanner::CellEight;
 
 constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around the lattice
@@ -34,6 +33,11 @@ constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The start's own state when turns are weighted, (start, no direction): kept out of the records.
 constexpr std::uint32_t kStartState = std::numeric_limits<std::uint32_t>::max();
+
+// The turn-free records store g as its bits XOR those of +inf, so that zero bytes read as +inf.
+constexpr std::uint64_t kInfBits = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
+inline double load_g(std::uint64_t v) { return std::bit_cast<double>(v ^ kInfBits); }
+inline std::uint64_t store_g(double g) { return std::bit_cast<std::uint64_t>(g) ^ kInfBits; }
 
 // Heap order on f; among equal f the deeper entry (larger g) first, then the lower state, so
 // ties are broken the same way on every run.
@@ -55,85 +59,148 @@ struct Later {
 // on the same f: most of them where the heuristic is exact), else to a heap beside it; each pop
 // takes the least of the three heads.
 struct BandQueue {
-  std::vector<std::vector<Entry>>& ring;  // a power-of-two size, so a mask picks the slot
+  using BandChunk = AStarPlanner::BandChunk;
+  using BandSlot = AStarPlanner::BandSlot;
+  static constexpr std::uint32_t kItems = AStarPlanner::kBandChunkItems;
+  // The bands not yet reached: per ring slot (a power-of-two count, so a mask picks the slot) a
+  // stack of chunks from one pool, kept between solves; a band holds only what was pushed into
+  // it, in pieces of kItems, never copied as it grows.
+  std::vector<BandSlot>& ring;
+  std::vector<std::unique_ptr<BandChunk>>& chunks;
+  std::vector<std::int32_t>& free_chunks;
+  std::vector<Entry>& sorted;             // the band being drained, sorted when it was reached
   std::vector<Entry>& stack;              // entries pushed into band `cur`, the least on top
   std::vector<Entry>& side;               // heap of the other entries pushed into band `cur`
   double per_band;                        // 1 / band width (multiplying keeps the order of f)
   std::int64_t cur = 0;  // absolute index of the band being drained
-  std::size_t head = 0;  // the next entry of at(cur), sorted when the band was reached
+  std::size_t head = 0;  // the next entry of `sorted`
   std::size_t count = 0;
   Later later;
-  // The search's records when they are one per cell (state = padded cell): entries whose state
-  // has a lower g by the time their band is reached are stale, and dropped before the sort (the
-  // search would skip them; g only falls, so they would still be stale when popped). Null: none
-  // dropped.
-  const CellOne* records = nullptr;
-  std::vector<Entry>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
+  // The search's g per padded cell (store_g()) when states are cells: entries whose state has a
+  // lower g by the time their band is reached are stale, and dropped before the sort (the search
+  // would skip them; g only falls, so they would still be stale when popped). Null: none dropped.
+  const std::uint64_t* free_g = nullptr;
+  // The same for a search whose g per state is a plain array (the backward phase's cost to go).
+  const double* plain_g = nullptr;
+  BandSlot& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
-  void push(const Entry& e) {
+  // push() and pop() inline (called once per successor and expansion), their rare parts not.
+  [[gnu::always_inline]] void push(const Entry& e) {
     // max(): rounding may put a successor a hair below the band being drained.
     const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.f * per_band));
     assert(b - cur < static_cast<std::int64_t>(ring.size()));
-    if (b == cur) {
-      if (stack.empty() || later(stack.back(), e)) {
-        stack.push_back(e);
-      } else {
-        side.push_back(e);
-        std::push_heap(side.begin(), side.end(), later);
-      }
-    } else {
-      at(b).push_back(e);
-    }
     ++count;
+    if (b != cur) {
+      BandSlot& slot = at(b);
+      if (slot.fill == kItems) new_chunk(slot);  // a fresh slot reads as a full chunk
+      chunks[static_cast<std::size_t>(slot.top)]->items[slot.fill++] = e;
+    } else if (stack.empty() || later(stack.back(), e)) {
+      stack.push_back(e);
+    } else {
+      push_side(e);
+    }
   }
-  Entry pop() {
+  [[gnu::noinline]] void new_chunk(BandSlot& slot) {
+    if (free_chunks.empty()) {
+      chunks.push_back(std::make_unique_for_overwrite<BandChunk>());  // items are written before read
+      free_chunks.push_back(static_cast<std::int32_t>(chunks.size() - 1));
+    }
+    const std::int32_t c = free_chunks.back();
+    free_chunks.pop_back();
+    chunks[static_cast<std::size_t>(c)]->below = slot.top;
+    slot.top = c;
+    slot.fill = 0;
+  }
+  [[gnu::noinline]] void push_side(const Entry& e) {
+    side.push_back(e);
+    std::push_heap(side.begin(), side.end(), later);
+  }
+  [[gnu::always_inline]] Entry pop() {
     for (;;) {
-      std::vector<Entry>& v = at(cur);
-      const bool sorted_left = head < v.size();
-      if (!stack.empty() && (!sorted_left || later(v[head], stack.back())) &&
+      const bool sorted_left = head < sorted.size();
+      if (!stack.empty() && (!sorted_left || later(sorted[head], stack.back())) &&
           (side.empty() || later(side.front(), stack.back()))) {
         const Entry e = stack.back();
         stack.pop_back();
         --count;
         return e;
       }
-      if (!side.empty() && (!sorted_left || later(v[head], side.front()))) {
-        std::pop_heap(side.begin(), side.end(), later);
-        const Entry e = side.back();
-        side.pop_back();
-        --count;
-        return e;
-      }
+      if (!side.empty() && (!sorted_left || later(sorted[head], side.front()))) return pop_side();
       if (sorted_left) {
         --count;
-        return v[head++];
+        return sorted[head++];
       }
-      v.clear();  // the band is drained
-      head = 0;
-      ++cur;
-      std::vector<Entry>& next = at(cur);
-      if (records != nullptr) {
-        const std::size_t before = next.size();
-        Entry dropped{};
-        std::erase_if(next, [this, &dropped](const Entry& e) {
-          if (e.g <= records[e.state].g) return false;
-          dropped = e;
-          return true;
-        });
-        count -= before - next.size();
-        // Everything left was stale: hand one back for the search to skip, so that it then finds
-        // the queue empty (pop() is only called on a non-empty queue).
-        if (count == 0) return dropped;
-      }
-      std::sort(next.begin(), next.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
+      Entry last;
+      if (next_band(last)) return last;
     }
+  }
+  [[gnu::noinline]] Entry pop_side() {
+    std::pop_heap(side.begin(), side.end(), later);
+    const Entry e = side.back();
+    side.pop_back();
+    --count;
+    return e;
+  }
+  // The band being drained is empty: on to the next, its chunks gathered into `sorted` (stale
+  // entries dropped) and handed back to the pool, then sorted. The order of the gathered entries
+  // does not matter: no two entries are equal in (f, g, state) (a state is pushed again only with
+  // a lower g), so the sort orders them one way. True (and `last` set) when that left the queue
+  // empty: `last` is a stale entry to hand back for the search to skip.
+  [[gnu::noinline]] bool next_band(Entry& last) {
+    ++cur;
+    sorted.clear();
+    head = 0;
+    BandSlot& slot = at(cur);
+    std::size_t gathered = 0;
+    Entry dropped{};
+    for (std::int32_t c = slot.top; c >= 0;) {
+      BandChunk& chunk = *chunks[static_cast<std::size_t>(c)];
+      const std::uint32_t n = c == slot.top ? slot.fill : kItems;
+      gathered += n;
+      if (free_g != nullptr) {
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const Entry& e = chunk.items[i];
+          if (e.g <= load_g(free_g[e.state])) {
+            sorted.push_back(e);
+          } else {
+            dropped = e;
+          }
+        }
+      } else if (plain_g != nullptr) {
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const Entry& e = chunk.items[i];
+          if (e.g <= plain_g[e.state]) {
+            sorted.push_back(e);
+          } else {
+            dropped = e;
+          }
+        }
+      } else {
+        sorted.insert(sorted.end(), chunk.items, chunk.items + n);
+      }
+      free_chunks.push_back(c);
+      c = chunk.below;
+    }
+    slot = BandSlot{};
+    count -= gathered - sorted.size();
+    // Everything left was stale: hand one back for the search to skip, so that it then finds the
+    // queue empty (pop() is only called on a non-empty queue).
+    if (count == 0) {
+      last = dropped;
+      return true;
+    }
+    std::sort(sorted.begin(), sorted.end(), [this](const Entry& a, const Entry& b) { return later(b, a); });
+    return false;
   }
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
     head = 0;
+    sorted.clear();
     stack.clear();
     side.clear();
-    for (auto& v : ring) v.clear();
+    for (auto& slot : ring) slot = BandSlot{};
+    free_chunks.clear();
+    for (std::size_t c = chunks.size(); c-- > 0;) free_chunks.push_back(static_cast<std::int32_t>(c));
   }
 };
 
@@ -156,9 +223,9 @@ struct LevelQueue {
   std::vector<std::unique_ptr<Chunk>>& chunks;
   std::vector<std::int32_t>& free_chunks;
   double per_quantum;                             // quanta per unit of f
-  // A ring slot holds 2^slot_bits quanta, a band's (kQuantumBits) or a finer part of one: slots
-  // only group levels for finding them, pops follow the quanta whatever the grouping.
-  int slot_bits = kQuantumBits;
+  // A ring slot holds a band's 2^slot_bits quanta: slots only group levels for finding them, pops
+  // follow the quanta.
+  static constexpr int slot_bits = kQuantumBits;
   std::int64_t cur_q = 0;                         // the quantum being drained
   std::size_t count = 0;
   // Where in band(cur_q) the level of quantum cur_q was last found. No entry goes below cur_q,
@@ -331,9 +398,20 @@ constexpr auto kOpenMoves3x3 = [] {
 // min_turns(): the turn term, exact on the empty unbounded lattice (planner/astar/min_turns.h).
 using astar_detail::min_turns;
 
-// The search over one kind of record: CellOne (one state per cell, state = padded cell) or
-// CellEight (state = padded cell * 8 + incoming direction, the start's state kStartState).
-template <class Block>
+// The turn-free search's tag: one state per cell (state = padded cell), its records in
+// Search::free_g and Search::free_parent.
+struct CellStates {};
+
+// The turn-free heuristic's shape, known when the search is compiled (kAnyMetric: read from the
+// cost model at each call): heuristic()'s three cases.
+constexpr int kAnyMetric = -1, kFourSum = 0, kEightMax = 1, kOctile = 2;
+
+// The search over one kind of record: CellStates, or CellEight (state = padded cell * 8 +
+// incoming direction, the start's state kStartState). kClear: whether entering a cell can cost
+// clearance (without, the charge is 0.0 and adding it changes no sum, so it is left out); kMetric:
+// the heuristic's case; kBand: whether the lattice may carry nav2's inflation band (without, the
+// clearance charge is the near-obstacle one alone).
+template <class Block, bool kClear = true, int kMetric = kAnyMetric, bool kBand = true>
 struct Search {
   static constexpr bool kTurns = std::is_same_v<Block, CellEight>;
   const std::uint8_t* grid;
@@ -341,7 +419,12 @@ struct Search {
   // clearance charge of entering a cell of each band cost; null without a band.
   const std::uint8_t* band = nullptr;
   const double* band_charge = nullptr;
-  Block* blocks;
+  Block* blocks = nullptr;  // turn-weighted records
+  // Turn-free records: g per padded cell (store_g()), the direction of the move into it, and the
+  // range of cells written [lo, hi) (the next solve resets it).
+  std::uint64_t* free_g = nullptr;
+  std::uint8_t* free_parent = nullptr;
+  std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
   std::uint32_t epoch;
   int pw;  // padded width
   bool clearance_on, diagonals;
@@ -395,10 +478,10 @@ struct Search {
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
-    const Cell c{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
-    const double v = heuristic(*model, c, goal) * scale;
+    const double v = heuristic(*model, Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1}, goal) * scale;
     return round_h ? std::round(v) : v;
   }
+  double w_distance = 0.0;
 
   static std::size_t cell_of(std::uint32_t s) { return kTurns ? s >> 3 : s; }
 
@@ -408,7 +491,8 @@ struct Search {
   // mask rotated by four.
   // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
   // early, so that no load passes the padded grid's last cell).
-  unsigned open_moves(std::size_t p) const {
+  unsigned open_moves(std::size_t p) const { return open_moves_at(grid, pw, diagonals, p); }
+  static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals, std::size_t p) {
     static_assert(kBlocked == 1);
     auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
       std::uint32_t v;
@@ -429,7 +513,9 @@ struct Search {
   // Without clearance clear_cost is 0, so a stale near bit (the grid keeps one from an earlier
   // solve) charges 0 too, and the band is only set with clearance on.
   double enter_charge(std::size_t p, std::uint8_t code) const {
-    if (band && !(code & kNear)) return band_charge[band[p]];
+    if constexpr (kBand) {
+      if (band && !(code & kNear)) return band_charge[band[p]];
+    }
     return near_charge[(code & kNear) != 0];
   }
 
@@ -475,30 +561,28 @@ struct Search {
     return true;
   }
 
-  // Returns the goal's state, or -1 (no path, or stopped: see timed_out).
+  // The turn-weighted search: returns the goal's state, or -1 (no path, or stopped: see
+  // timed_out).
   template <class Queue>
   std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
+    static_assert(kTurns);
     q.push({h(start_p), 0.0, start_s});
     while (!q.empty()) {
       const Entry e = q.pop();
-      const bool at_start = kTurns && e.state == kStartState;
+      const bool at_start = e.state == kStartState;
       const std::size_t p = at_start ? start_p : cell_of(e.state);
-      int in_slot = 0;  // the incoming direction when turns are weighted (kNoDir at the start)
-      double turn_from = 0.0;  // a turn's cost out of this state (none out of the start's)
-      if constexpr (kTurns) {
-        in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
-        turn_from = at_start ? 0.0 : turn_cost;
-        if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
-      } else {
-        if (e.g > blocks[p].g) continue;
-      }
+      // The incoming direction (kNoDir at the start), and a turn's cost out of this state (none
+      // out of the start's).
+      const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
+      const double turn_from = at_start ? 0.0 : turn_cost;
+      if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
       if (p == goal_p) return e.state;
       if (out_of_budget()) return -1;
       ++expansions;
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
       const double* turns_row = nullptr;
-      if (kTurns && turn_term) {
+      if (turn_term) {
         gdx = goal.x + 1 - static_cast<int>(p % pw);
         gdy = goal.y + 1 - static_cast<int>(p / pw);
         turns_row = turn_row(gdx, gdy);
@@ -510,37 +594,121 @@ struct Search {
         const std::uint8_t code = grid[nq];
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
         double ng = e.g + move_cost[d];
-        if (kTurns) ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
+        ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
         ng += enter_charge(nq, code);
         // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
         // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
         // reaches the goal whenever p does, and every cell this search enters does.
         assert(!hcell || hcell[nq] != kInf);
         Block& n = blocks[nq];
-        std::uint32_t s;
-        if constexpr (kTurns) {
-          if (n.stamp != epoch) {  // first touch of this cell in this solve
-            n.stamp = epoch;
-            std::fill(n.g, n.g + 8, kInf);
-          }
-          if (n.g[d] <= ng) continue;
-          n.g[d] = ng;
-          n.parent[d] = static_cast<std::uint8_t>(in_slot);
-          s = static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d));
-        } else {
-          if (n.stamp == epoch && n.g <= ng) continue;
-          n = {ng, epoch, static_cast<std::uint8_t>(d)};
-          s = static_cast<std::uint32_t>(nq);
+        if (n.stamp != epoch) {  // first touch of this cell in this solve
+          n.stamp = epoch;
+          std::fill(n.g, n.g + 8, kInf);
         }
+        if (n.g[d] <= ng) continue;
+        n.g[d] = ng;
+        n.parent[d] = static_cast<std::uint8_t>(in_slot);
         double f = ng + h(nq);
-        if constexpr (kTurns) {
-          if (turn_term)
-            f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
-        }
-        q.push({f, ng, s});
+        if (turn_term)
+          f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+        q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d))});
       }
     }
     return -1;
+  }
+
+  // The turn-free search over cells, from start_p (its g already 0): returns the goal's cell, or
+  // -1. Everything the loop reads is held in locals: its stores (a g, a move byte, a queue entry)
+  // would otherwise make the compiler read the search's fields again after each. An entry's aux
+  // is its cell's padded row * 16 + the move that reached it with that g (kNoMove at the start);
+  // the move back to where it came from is not tried: it leads to a cell whose g is already no
+  // more than the g it would give (the costs are not negative), so the test would reject it.
+  static constexpr unsigned kNoMove = 8;
+  template <class Queue>
+  std::int64_t run_cells(Queue& q, std::size_t goal_p) {
+    static_assert(!kTurns);
+    std::uint64_t* const gs = free_g;
+    std::uint8_t* const par = free_parent;
+    const std::uint8_t* const cells = grid;
+    const std::uint8_t* const band_cost = band;
+    const double* const band_price = band_charge;
+    const double near_price[2] = {near_charge[0], near_charge[1]};
+    const int w = pw;
+    const bool diag = diagonals;
+    const int gx = goal.x + 1, gy = goal.y + 1;  // padded
+    const double wd = w_distance, sc = scale;
+    const bool rh = round_h;
+    int off[8];
+    double mc[8];
+    std::copy_n(offset, 8, off);
+    std::copy_n(move_cost, 8, mc);
+    std::size_t written_lo = lo, written_hi = hi;
+    // h_at()'s value, from the locals.
+    auto hc = [&](int px, int py) {
+      double v;
+      if constexpr (kMetric == kAnyMetric) {
+        v = heuristic(*model, Cell{px - 1, py - 1}, goal);
+      } else {
+        const int dx = std::abs(px - gx), dy = std::abs(py - gy);
+        double hd;
+        if constexpr (kMetric == kFourSum) {
+          hd = dx + dy;
+        } else if constexpr (kMetric == kEightMax) {
+          hd = dx > dy ? dx : dy;
+        } else {
+          hd = (dx > dy ? dx : dy) + (kSqrt2 - 1.0) * (dx < dy ? dx : dy);
+        }
+        v = wd * hd;
+      }
+      v *= sc;
+      return rh ? std::round(v) : v;
+    };
+    const auto start_row = static_cast<std::uint32_t>(start_p / static_cast<std::size_t>(w));
+    q.push({hc(static_cast<int>(start_p - start_row * static_cast<std::size_t>(w)), static_cast<int>(start_row)), 0.0,
+            static_cast<std::uint32_t>(start_p), start_row * 16 + kNoMove});
+    std::int64_t found = -1;
+    while (!q.empty()) {
+      const Entry e = q.pop();
+      const std::size_t p = e.state;
+      if (e.g > load_g(gs[p])) continue;  // stale: a cheaper entry came later
+      if (p == goal_p) {
+        found = e.state;
+        break;
+      }
+      if (out_of_budget()) break;
+      ++expansions;
+      // The padded column and row of this cell, for the heuristic of its successors; the cells
+      // an expansion may write lie within one row and column of it.
+      const int py = static_cast<int>(e.aux >> 4), px = static_cast<int>(p) - py * w;
+      written_lo = std::min(written_lo, p - static_cast<std::size_t>(w) - 1);
+      written_hi = std::max(written_hi, p + static_cast<std::size_t>(w) + 2);
+      const unsigned in = e.aux & 15u;
+      const unsigned back = in == kNoMove ? 0u : 1u << ((in + 4) & 7u);
+      // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
+      for (unsigned moves = open_moves_at(cells, w, diag, p) & ~back; moves != 0; moves &= moves - 1) {
+        const int d = std::countr_zero(moves);
+        const std::size_t nq = p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));
+        // step_cost(): distance, and clearance if the cell is next to an obstacle or in the band.
+        double ng = e.g + mc[d];
+        if constexpr (kClear) {
+          const std::uint8_t code = cells[nq];
+          if constexpr (kBand) {
+            ng += band_cost && !(code & kNear) ? band_price[band_cost[nq]] : near_price[(code & kNear) != 0];
+          } else {
+            ng += near_price[(code & kNear) != 0];
+          }
+        }
+        if (load_g(gs[nq]) <= ng) continue;  // +inf where not yet reached
+        gs[nq] = store_g(ng);
+        par[nq] = static_cast<std::uint8_t>(d);
+        const int ny = py + kDirY[d];
+        q.push({ng + hc(px + kDirX[d], ny), ng, static_cast<std::uint32_t>(nq),
+                static_cast<std::uint32_t>(ny) * 16 + static_cast<std::uint32_t>(d)});
+      }
+    }
+    lo = written_lo;
+    hi = written_hi;
+    return found;
   }
 
   // The parent links walked back from the goal's state to the start.
@@ -558,7 +726,7 @@ struct Search {
     } else {
       while (st != start_p) {
         path.push_back(cell(st));
-        st = static_cast<std::uint32_t>(st - offset[blocks[st].parent]);
+        st = static_cast<std::uint32_t>(st - offset[free_parent[st]]);
       }
     }
     path.push_back(start);
@@ -605,13 +773,9 @@ void AStarPlanner::ZeroedArray<T>::release() {
   size = 0;
 }
 
-template <class T>
-void AStarPlanner::ZeroedArray<T>::clear_stamps() {
-  for (std::size_t i = 0; i < size; ++i) data[i].stamp = 0;
-}
-
-// The destructor (inline in the header) needs release() for both record kinds.
-template struct AStarPlanner::ZeroedArray<AStarPlanner::CellOne>;
+// The destructor (inline in the header) needs release() for every record kind.
+template struct AStarPlanner::ZeroedArray<std::uint64_t>;
+template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
@@ -657,17 +821,17 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
     // 3x3 dilation of the real occupancy (outside is not an obstacle): per row, the OR of the
     // column of three around each cell, then of three of those. Including the cell itself is
     // harmless: only free cells are ever entered.
+    // Both loops branch-free over whole rows (the compiler vectorises them).
     row_or_.assign(static_cast<std::size_t>(w) + 2, 0);
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        std::uint8_t v = occ[static_cast<std::size_t>(y) * w + x];
-        if (y > 0) v |= occ[static_cast<std::size_t>(y - 1) * w + x];
-        if (y + 1 < h) v |= occ[static_cast<std::size_t>(y + 1) * w + x];
-        row_or_[static_cast<std::size_t>(x) + 1] = v;
-      }
+      const std::uint8_t* mid = occ.data() + static_cast<std::size_t>(y) * w;
+      const std::uint8_t* below = y > 0 ? mid - w : mid;
+      const std::uint8_t* above = y + 1 < h ? mid + w : mid;
+      std::uint8_t* col = row_or_.data() + 1;
+      for (int x = 0; x < w; ++x) col[x] = static_cast<std::uint8_t>((below[x] | mid[x] | above[x]) != 0);
       std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
       for (int x = 0; x < w; ++x) {
-        if (row_or_[x] | row_or_[x + 1] | row_or_[x + 2]) dst[x] |= kNear;
+        dst[x] = static_cast<std::uint8_t>(dst[x] | ((row_or_[x] | row_or_[x + 1] | row_or_[x + 2]) * kNear));
       }
     }
   }
@@ -711,11 +875,14 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   if (turns_on) {
     eight_.ensure(cells, false);
   } else {
-    one_.ensure(cells, true);
+    // What the last turn-free solve wrote back to +inf (unless the arrays are replaced anyway).
+    if (free_g_.size >= cells && free_hi_ > free_lo_) std::fill(free_g_.get() + free_lo_, free_g_.get() + free_hi_, 0);
+    free_lo_ = free_hi_ = 0;
+    free_g_.ensure(cells, true);
+    free_parent_.ensure(cells, true);
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
-    one_.clear_stamps();
-    eight_.clear_stamps();
+    for (std::size_t i = 0; i < eight_.size; ++i) eight_.get()[i].stamp = 0;
     epoch_ = 1;
   }
 
@@ -753,6 +920,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     s.scale = scale;
     s.round_h = bucketed;
     s.model = &m;
+    s.w_distance = m.weights.distance;
     s.goal = goal;
     s.start_p = start_p;
     s.term = request.termination;
@@ -763,7 +931,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       start_s = kStartState;
     } else {
       start_s = static_cast<std::uint32_t>(start_p);
-      s.blocks[start_p] = {0.0, epoch_, 0};
+      s.free_g[start_p] = store_g(0.0);
+      s.lo = start_p;
+      s.hi = start_p + 1;
     }
 
     // Weighted turns make the distance-only heuristic weak (the clearance term is most of F on
@@ -787,7 +957,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         if (hcell_[start_p] == kInf) return;  // no path
       }
       auto q = make_forward_queue(s.h(start_p));
-      found = s.run(q, start_s, goal_p);
+      if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
+        found = s.run(q, start_s, goal_p);
+      } else {
+        found = s.run_cells(q, goal_p);
+      }
     };
     if (bucketed) {
       // Ring: a move's largest f increase, its cost plus the heuristic's largest drop (at most
@@ -815,10 +989,23 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         span = kMaxBuckets;
       }
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
-      if (buckets_.size() < ring) buckets_.resize(ring);
+      if (band_ring_.size() < ring) band_ring_.resize(ring);  // a larger ring from an earlier solve serves too
       auto make = [&](double f0) {
-        BandQueue q{buckets_, side_stack_, side_heap_, 1.0 / band, 0, 0, 0, Later{}};
-        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.records = s.blocks;
+        BandQueue q{
+            band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
+            0,          Later{}};
+        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.free_g = s.free_g;
+        q.start(f0);
+        return q;
+      };
+      // The backward phase (f = g) takes the banded queue in exact order, its stale entries
+      // dropped against the cost to go: its bands hold many distinct sums of moves, which the level
+      // queue would scan per push and pop (it did, at 1.1x these instructions on warehouse).
+      auto make_reverse = [&](double f0) {
+        BandQueue q{
+            band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
+            0,          Later{}};
+        q.plain_g = hcell_.data();
         q.start(f0);
         return q;
       };
@@ -829,27 +1016,24 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       bool levels = false;
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) levels = quanta_fit;
       if (levels) {
-        // The backward phase's f is g, so its bands hold many levels (a few dozen distinct sums
-        // of moves on warehouse) that every push and pop would scan: it gets slots of a quarter
-        // of a band, in a ring four times as long (finer slots cost more in empty slots passed
-        // than they save; measured). The forward phase's levels are few and large: whole bands.
-        constexpr int kReverseSplit = 2;
-        if (level_ring_.size() < ring << kReverseSplit) level_ring_.resize(ring << kReverseSplit);
-        auto make_levels = [&](int slot_bits) {
-          return [&, slot_bits](double f0) {
-            LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
-            q.slot_bits = slot_bits;
-            q.start(f0);
-            return q;
-          };
+        // The forward phase's levels are few and large: a ring slot per band.
+        if (level_ring_.size() < ring) level_ring_.resize(ring);
+        auto make_levels = [&](double f0) {
+          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
+          q.start(f0);
+          return q;
         };
-        search(make_levels(kQuantumBits - kReverseSplit), make_levels(kQuantumBits));
+        search(make_reverse, make_levels);
       } else {
-        search(make, make);
+        search(make_reverse, make);
       }
     }
 
     result.iterations = s.expansions;
+    if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) {
+      free_lo_ = s.lo;
+      free_hi_ = s.hi;
+    }
     if (found < 0) {
       result.status = s.timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
       return;
@@ -859,13 +1043,40 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     result.cost = evaluate(m, lat, result.path);
   };
   if (turns_on) {
-    Search<CellEight> s;
-    s.blocks = eight_.get();
-    run(s);
+    auto run_turns = [&](auto band_tag) {
+      Search<CellEight, true, kAnyMetric, decltype(band_tag)::value> s;
+      s.blocks = eight_.get();
+      run(s);
+    };
+    if (banded) {
+      run_turns(std::true_type{});
+    } else {
+      run_turns(std::false_type{});
+    }
   } else {
-    Search<CellOne> s;
-    s.blocks = one_.get();
-    run(s);
+    // Clearance off: no band either (the band is only read with clearance on).
+    auto run_free = [&](auto clear_tag, auto band_tag, auto metric_tag) {
+      Search<CellStates, decltype(clear_tag)::value, decltype(metric_tag)::value, decltype(band_tag)::value> s;
+      s.free_g = free_g_.get();
+      s.free_parent = free_parent_.get();
+      run(s);
+    };
+    auto by_metric = [&](auto clear_tag, auto band_tag) {
+      if (m.connectivity == Connectivity::Four) {
+        run_free(clear_tag, band_tag, std::integral_constant<int, kFourSum>{});
+      } else if (m.metric == Metric::Unit) {
+        run_free(clear_tag, band_tag, std::integral_constant<int, kEightMax>{});
+      } else {
+        run_free(clear_tag, band_tag, std::integral_constant<int, kOctile>{});
+      }
+    };
+    if (!clearance_on) {
+      by_metric(std::false_type{}, std::false_type{});
+    } else if (banded) {
+      by_metric(std::true_type{}, std::true_type{});
+    } else {
+      by_metric(std::true_type{}, std::false_type{});
+    }
   }
   return result;
 }
