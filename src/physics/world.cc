@@ -106,7 +106,8 @@ struct PhysicsWorld::Impl {
     std::vector<Cell> cells;
   };
   std::vector<Before> before;
-  mutable std::vector<Vec2> piece_m;  // one convex piece in world metres, for cells()
+  mutable std::vector<Vec2> piece_m;          // one convex piece in world metres, for spans()
+  mutable std::vector<CellSpan> piece_spans;  // for cells()
 
   explicit Impl(const Model& m) : model(m), rng(m.spec.seed, "obstacles") {}
 
@@ -366,7 +367,8 @@ struct PhysicsWorld::Impl {
       b.p = o.state.position_m;
       b.a = o.state.angle_rad;
       b.xf = o.body ? o.body->GetTransform() : b2Transform();
-      b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
+      if (o.spec->motion == MotionKind::Crawler)
+        b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
     }
 
     apply_schedule(k);
@@ -424,11 +426,12 @@ struct PhysicsWorld::Impl {
     }
     robot->SetTransform(to_b2(robot_target_m), 0.0f);
     robot_m = robot_target_m;
-    check_finite(k);
 
+    // One pass: which bodies moved, and the first non-finite one (in obstacle order).
     for (std::size_t i = 0; i < obs.size(); ++i) {
       Obstacle& o = obs[i];
       const Before& b = before[i];
+      if (fault.empty() && !finite(o)) set_fault(o, k);
       bool moved = b.present != o.state.present;
       if (o.state.present || b.present) {
         if (o.spec->motion == MotionKind::Dynamic)
@@ -470,58 +473,62 @@ struct PhysicsWorld::Impl {
     }
   }
 
-  // The cells of obstacle i, rasterised from the same outline as outline() gives, without
-  // building it (no allocation once piece_m has grown to the largest piece).
-  void cells(int i, std::vector<int>& out) const {
+  // The cells of obstacle i as row spans, rasterised from the same outline as outline() gives,
+  // without building it (no allocation once piece_m and the caller's buffer have grown). The
+  // rotation's cosine and sine are taken once per body: the same values rotate() computes for
+  // every vertex, so the vertices are bit for bit those of outline().
+  void spans(int i, std::vector<CellSpan>& out) const {
     const Obstacle& o = obs[i];
     if (!o.state.present || !finite(o)) return;
-    const std::size_t first = out.size();
     if (o.spec->motion == MotionKind::Crawler) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
         const Vec2 m = cell_centre(c);
         const Vec2 square[4] = {m + Vec2(-half_m, -half_m), m + Vec2(half_m, -half_m), m + Vec2(half_m, half_m),
                                 m + Vec2(-half_m, half_m)};
-        rasterise_convex(square, model.width, model.height, model.cell_m, out);
+        rasterise_convex_spans(square, model.width, model.height, model.cell_m, out);
       }
     } else if (o.spec->shape.kind == ShapeKind::Circle) {
-      rasterise_circle(o.state.position_m, o.spec->shape.radius_m, model.width, model.height, model.cell_m, out);
+      rasterise_circle_spans(o.state.position_m, o.spec->shape.radius_m, model.width, model.height, model.cell_m, out);
     } else {
+      const double c = std::cos(o.state.angle_rad), s = std::sin(o.state.angle_rad);
+      const Vec2& p = o.state.position_m;
       for (const auto& piece : o.om->pieces_m) {
         piece_m.resize(piece.size());
-        for (std::size_t v = 0; v < piece.size(); ++v) piece_m[v] = o.state.position_m + rotate(piece[v], o.state.angle_rad);
-        rasterise_convex(piece_m, model.width, model.height, model.cell_m, out);
+        for (std::size_t v = 0; v < piece.size(); ++v) {
+          const Vec2& l = piece[v];
+          piece_m[v] = p + Vec2(c * l.x() - s * l.y(), s * l.x() + c * l.y());
+        }
+        rasterise_convex_spans(piece_m, model.width, model.height, model.cell_m, out);
       }
     }
-    // Pieces of one body may share cells: each cell once, in increasing order. One piece's cells
-    // already are (rasterise_*() go row by row, left to right), so most bodies skip the sort.
-    const auto from = out.begin() + static_cast<std::ptrdiff_t>(first);
-    if (!std::is_sorted(from, out.end())) std::sort(from, out.end());
-    out.erase(std::unique(from, out.end()), out.end());
   }
 
-  // A body whose state left float range or became NaN is never drawn or rasterised.
+  // Pieces of one body may share cells: span_cells() lists each cell once, in increasing order.
+  void cells(int i, std::vector<int>& out) const {
+    piece_spans.clear();
+    spans(i, piece_spans);
+    span_cells(piece_spans, model.width, out);
+  }
+
+  // A body whose state left float range or became NaN is never drawn or rasterised. A value
+  // times zero is zero exactly when it is finite (inf * 0 and NaN * 0 are NaN), and a sum of
+  // zeros is zero: one comparison for the six values.
   bool finite(const Obstacle& o) const {
-    if (!std::isfinite(o.state.position_m.x()) || !std::isfinite(o.state.position_m.y()) ||
-        !std::isfinite(o.state.angle_rad))
-      return false;
+    double zero = o.state.position_m.x() * 0.0 + o.state.position_m.y() * 0.0 + o.state.angle_rad * 0.0;
     if (o.body != nullptr) {
       const b2Vec2 v = o.body->GetLinearVelocity();
-      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(o.body->GetAngularVelocity())) return false;
+      zero += static_cast<double>(v.x) * 0.0 + static_cast<double>(v.y) * 0.0 +
+              static_cast<double>(o.body->GetAngularVelocity()) * 0.0;
     }
-    return true;
+    return zero == 0.0;
   }
 
-  void check_finite(long k) {
-    if (!fault.empty()) return;
-    for (const Obstacle& o : obs) {
-      if (finite(o)) continue;
-      fault = "obstacle '" + o.spec->id + "': its state became non-finite in step " + std::to_string(k) +
-              " (position [" + std::to_string(o.state.position_m.x()) + ", " + std::to_string(o.state.position_m.y()) +
-              "] m, angle " + std::to_string(o.state.angle_rad) +
-              " rad); the physics cannot go on (values such as friction, density or speed past what Box2D's floats hold)";
-      return;
-    }
+  void set_fault(const Obstacle& o, long k) {
+    fault = "obstacle '" + o.spec->id + "': its state became non-finite in step " + std::to_string(k) + " (position [" +
+            std::to_string(o.state.position_m.x()) + ", " + std::to_string(o.state.position_m.y()) + "] m, angle " +
+            std::to_string(o.state.angle_rad) +
+            " rad); the physics cannot go on (values such as friction, density or speed past what Box2D's floats hold)";
   }
 
   std::vector<int> overlaps_at(const Vec2& disc_m) const {
@@ -609,6 +616,8 @@ const BodyState& PhysicsWorld::body(int i) const { return impl_->obs.at(i).state
 void PhysicsWorld::outline(int i, BodyOutline& out) const { impl_->outline(i, out); }
 
 void PhysicsWorld::cells(int i, std::vector<int>& out) const { impl_->cells(i, out); }
+
+void PhysicsWorld::spans(int i, std::vector<CellSpan>& out) const { impl_->spans(i, out); }
 
 Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
 

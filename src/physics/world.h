@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/cell.h"
+#include "lattice/rasterise.h"
 #include "model/model.h"
 
 namespace dmiasim {
@@ -49,6 +50,9 @@ class PhysicsWorld {
   void outline(int i, BodyOutline& out) const;
   /// Lattice cell indices obstacle i overlaps now (exact, positive area), appended to out.
   void cells(int i, std::vector<int>& out) const;
+  /// The same cells as row spans, appended to out, piece after piece (pieces may share cells):
+  /// cells() is span_cells() of them, so equal spans mean equal cells.
+  void spans(int i, std::vector<CellSpan>& out) const;
 
   Vec2 robot_position() const;
   /// Indices of the obstacles whose bodies overlap the robot's disc now; -1 stands for the

@@ -65,6 +65,7 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   if (!model_.inflation.empty()) state_.lattice.set_clearance_band(model_.inflation);
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
+  body_spans_.resize(state_.body_cells.size());
   state_.robot_cell = model_.spec.robot.start;
   state_.heading = state_.robot_cell;
   state_.robot_m = state_.lattice.centre(state_.robot_cell);
@@ -88,13 +89,21 @@ const Lattice& Simulation::known() const {
 }
 
 void Simulation::rasterise(bool all) {
+  const int width = state_.lattice.width();
   for (int i = 0; i < world_->body_count(); ++i) {
     if (model_.obstacles[static_cast<std::size_t>(i)].fixed) continue;  // already static cells
     const BodyState& b = world_->body(i);
     if (!all && !b.moved) continue;
+    // A body that moved within its cells (most steps of most bodies) has the same row spans:
+    // equal spans are equal cells, so the lattice and body_cells stay as they are.
+    auto& spans = body_spans_[static_cast<std::size_t>(i)];
+    scratch_spans_.clear();
+    if (b.present) world_->spans(i, scratch_spans_);
+    if (scratch_spans_ == spans) continue;
+    spans.swap(scratch_spans_);
     auto& cells = state_.body_cells[static_cast<std::size_t>(i)];
     scratch_cells_.clear();
-    if (b.present) world_->cells(i, scratch_cells_);
+    span_cells(spans, width, scratch_cells_);  // == world_->cells(i)
     // Old and new cells are both sorted: only the cells the body entered or left touch the
     // lattice. The entered ones go first, so that with a footprint no disc counter the body
     // keeps drops to zero in between; the lattice ends as removing all and adding all would
@@ -169,6 +178,18 @@ DangerInfo Simulation::detect_danger(const Path& remaining) const {
     }
   }
   return d;
+}
+
+bool Simulation::memory_may_be_occupied() const {
+  // remaining_from() keeps cells of the memory from path_index on, with the robot's cell in
+  // front at most: when none of them is occupied, detect_danger() finds no danger point.
+  const SimState& s = state_;
+  const Lattice& lat = known();
+  if (lat.occupied(s.robot_cell)) return true;
+  for (std::size_t i = s.path_index; i < s.memory.size(); ++i) {
+    if (lat.occupied(s.memory[i])) return true;
+  }
+  return false;
 }
 
 DangerInfo Simulation::danger_now() const {
@@ -529,7 +550,7 @@ bool Simulation::step() {
   } else if (!s.last_plan_ok) {
     // Blocked: ask again, unless the last answer proved there is no path and nothing changed.
     if (!blocked_unchanged(replan_start())) plan(Trigger::Blocked, {});
-  } else {
+  } else if (memory_may_be_occupied()) {
     const Path remaining = remaining_from(replan_start());
     DangerInfo danger = detect_danger(remaining);  // Step 0: detect the change
     if (!danger.points.empty()) {

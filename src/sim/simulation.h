@@ -254,6 +254,9 @@ class Simulation {
   Cell replan_start() const;
   Path remaining_from(Cell start) const;
   DangerInfo detect_danger(const Path& remaining) const;
+  /// False when no cell the remaining memory cell can hold is occupied (then there is no danger
+  /// point, and the remaining memory cell need not be built).
+  bool memory_may_be_occupied() const;
   /// True when the last plan proved NoPath and neither the known lattice nor the start changed.
   bool blocked_unchanged(Cell start) const;
   /// False (outcome_reason set) when start and goal can never be connected.
@@ -278,6 +281,9 @@ class Simulation {
   Cell nopath_start_;
   std::vector<SimObserver*> observers_;
   std::vector<int> scratch_cells_;
+  /// Per obstacle: the row spans (PhysicsWorld::spans) whose cells are state_.body_cells.
+  std::vector<std::vector<CellSpan>> body_spans_;
+  std::vector<CellSpan> scratch_spans_;
 };
 
 /// The planner the scenario asks for (planner.algorithm); null for an unknown name.
