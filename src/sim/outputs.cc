@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -403,10 +404,41 @@ void RunWriter::on_event(const Simulation& sim, const PlanEvent& ev) {
 
 void RunWriter::on_step(const Simulation& sim) {
   const SimState& s = sim.state();
-  char line[200];
-  std::snprintf(line, sizeof line, "%ld,%.6f,%.6f,%.6f,%d,%d,%s", s.step, s.time_s, s.robot_m.x(), s.robot_m.y(),
-                s.robot_cell.x, s.robot_cell.y, std::string(to_string(s.waiting)).c_str());
-  write_line(trajectory_, line, "trajectory.csv");
+  // One row per step, so it is kept cheap: std::to_chars writes the characters printf's %ld, %.6f
+  // and %d would, and the row stays in the stream's buffer (a flush per row was a write() system
+  // call per step). A failed write shows when the buffer is written out, here or at the checked
+  // fclose in finish().
+  char line[201];
+  char* p = line;
+  char* const end = line + 200;  // room for the '\n'
+  bool fits = true;
+  auto put = [&](auto value, auto... format) {
+    const auto r = std::to_chars(p, end, value, format...);
+    fits = fits && r.ec == std::errc{} && r.ptr != end;
+    if (fits) {
+      p = r.ptr;
+      *p++ = ',';
+    }
+  };
+  put(s.step);
+  put(s.time_s, std::chars_format::fixed, 6);
+  put(s.robot_m.x(), std::chars_format::fixed, 6);
+  put(s.robot_m.y(), std::chars_format::fixed, 6);
+  put(s.robot_cell.x);
+  put(s.robot_cell.y);
+  const std::string_view wait = to_string(s.waiting);
+  if (fits && wait.size() <= static_cast<std::size_t>(end - p)) {
+    p = std::copy(wait.begin(), wait.end(), p);
+  } else {  // numbers far past a lattice's range: printf's row, as it always was
+    std::snprintf(line, 200, "%ld,%.6f,%.6f,%.6f,%d,%d,%s", s.step, s.time_s, s.robot_m.x(), s.robot_m.y(),
+                  s.robot_cell.x, s.robot_cell.y, std::string(wait).c_str());
+    p = line + std::strlen(line);
+  }
+  *p++ = '\n';
+  const auto n = static_cast<std::size_t>(p - line);
+  if (std::fwrite(line, 1, n, trajectory_) != n) {
+    throw OutputError(std::string("cannot write trajectory.csv: ") + std::strerror(errno));
+  }
   if (opt_.frames == FramesMode::Every) write_frame(sim.snapshot(), step_stem(s.step));
 }
 
