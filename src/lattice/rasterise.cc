@@ -7,31 +7,62 @@
 #include <cstdint>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace dmiasim {
 namespace {
 
 // The rasteriser's small helpers are inlined into its loops (GCC would call them).
 #define DMIASIM_INLINE [[gnu::always_inline]] inline
 
-// c ? x : y without a branch: which side a body's edge falls for a given cell row changes with
-// every pose, so a branch on it is mispredicted often (GCC compiles a double ?: to a branch).
-DMIASIM_INLINE double select(bool c, double x, double y) {
-  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(c);
+// Branch-free double arithmetic for the loops below: which side of a cell row a body's edge falls
+// changes with every pose, so a branch on it is mispredicted often, and GCC compiles a double ?:
+// (and a clamp) to a branch. Each helper gives exactly the value of the expression it names.
+#if defined(__SSE2__)
+struct Mask {
+  __m128d m;
+};
+DMIASIM_INLINE __m128d sd(double v) { return _mm_set_sd(v); }
+DMIASIM_INLINE Mask ge(double a, double b) { return {_mm_cmpge_sd(sd(a), sd(b))}; }  // a >= b
+DMIASIM_INLINE Mask le(double a, double b) { return {_mm_cmple_sd(sd(a), sd(b))}; }  // a <= b
+DMIASIM_INLINE Mask gt(double a, double b) { return {_mm_cmpgt_sd(sd(a), sd(b))}; }  // a > b
+DMIASIM_INLINE Mask operator&(Mask a, Mask b) { return {_mm_and_pd(a.m, b.m)}; }
+DMIASIM_INLINE double select(Mask c, double x, double y) {  // c ? x : y
+  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(c.m, sd(x)), _mm_andnot_pd(c.m, sd(y))));
+}
+// std::min(a, b) is (b < a) ? b : a, which MINSD computes with b first; std::max likewise.
+DMIASIM_INLINE double min_of(double a, double b) { return _mm_cvtsd_f64(_mm_min_sd(sd(b), sd(a))); }
+DMIASIM_INLINE double max_of(double a, double b) { return _mm_cvtsd_f64(_mm_max_sd(sd(b), sd(a))); }
+#else
+struct Mask {
+  bool m;
+};
+DMIASIM_INLINE Mask ge(double a, double b) { return {a >= b}; }
+DMIASIM_INLINE Mask le(double a, double b) { return {a <= b}; }
+DMIASIM_INLINE Mask gt(double a, double b) { return {a > b}; }
+DMIASIM_INLINE Mask operator&(Mask a, Mask b) { return {a.m && b.m}; }
+DMIASIM_INLINE double select(Mask c, double x, double y) {
+  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(c.m);
   return std::bit_cast<double>((std::bit_cast<std::uint64_t>(x) & mask) | (std::bit_cast<std::uint64_t>(y) & ~mask));
 }
+DMIASIM_INLINE double min_of(double a, double b) { return std::min(a, b); }
+DMIASIM_INLINE double max_of(double a, double b) { return std::max(a, b); }
+#endif
 
 // floor(v) and ceil(v) - 1 of v clamped to [lo, hi] (small integers, so that the conversion to
 // int is exact and defined): the same integers std::floor and std::ceil give there, without a
 // call into libm (x86-64's baseline has no rounding instruction). A NaN v counts as lo.
 DMIASIM_INLINE int floor_in(double v, int lo, int hi) {
-  const double c = std::max(static_cast<double>(lo), std::min(v, static_cast<double>(hi)));
+  const double c = max_of(static_cast<double>(lo), min_of(v, static_cast<double>(hi)));
   const int t = static_cast<int>(c);  // towards zero
-  return c < static_cast<double>(t) ? t - 1 : t;
+  return t - static_cast<int>(c < static_cast<double>(t));
 }
 DMIASIM_INLINE int ceil_minus_one_in(double v, int lo, int hi) {
-  const double c = std::max(static_cast<double>(lo), std::min(v, static_cast<double>(hi)));
+  const double c = max_of(static_cast<double>(lo), min_of(v, static_cast<double>(hi)));
   const int t = static_cast<int>(c);
-  return c > static_cast<double>(t) ? t : t - 1;
+  return t - static_cast<int>(!(c > static_cast<double>(t)));
 }
 
 // Calls emit(y, x_lo, x_hi) for the cells of row y that overlap the open interval (a, b) (cell
@@ -84,7 +115,7 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
       ymax = std::max(ymax, qy);
     }
     Edge& e = edges[i];
-    const bool down = py > qy;
+    const Mask down = gt(py, qy);
     e.px = select(down, qx, px);
     e.py = select(down, qy, py);
     e.qx = select(down, px, qx);
@@ -102,17 +133,40 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
     constexpr double kInf = std::numeric_limits<double>::infinity();
     double a = kInf, b = -kInf;
     // Selects rather than branches (which edges meet which strip is different for every pose, so
-    // a branch here would be mispredicted often).
+    // a branch here would be mispredicted often). For each edge: the part inside the closed
+    // strip, each end clipped to [s0, s1] (a horizontal edge inside the strip keeps both ends, its
+    // slope unused); an edge outside the strip adds nothing.
+#if defined(__SSE2__)
+    // The same expressions in SSE2 registers (scalar lanes), so no value leaves them per edge.
+    const __m128d v_s0 = _mm_set_sd(s0), v_s1 = _mm_set_sd(s1);
+    const __m128d v_inf = _mm_set_sd(kInf), v_ninf = _mm_set_sd(-kInf);
+    __m128d va = v_inf, vb = v_ninf;
+    auto pick = [](__m128d mask, __m128d x, __m128d y) {
+      return _mm_or_pd(_mm_and_pd(mask, x), _mm_andnot_pd(mask, y));
+    };
     for (std::size_t i = 0; i < n; ++i) {
       const Edge& e = edges[i];
-      // The part of the edge inside the closed strip: each end clipped to [s0, s1]. A horizontal
-      // edge inside the strip keeps both its ends (slope unused).
-      const double xa = select(e.py >= s0, e.px, e.px + (s0 - e.py) * e.slope);
-      const double xb = select(e.qy <= s1, e.qx, e.px + (s1 - e.py) * e.slope);
-      const bool meets = (e.qy >= s0) & (e.py <= s1);  // else the edge lies outside the strip
-      a = std::min(a, select(meets, std::min(xa, xb), kInf));
-      b = std::max(b, select(meets, std::max(xa, xb), -kInf));
+      const __m128d epx = _mm_load_sd(&e.px), epy = _mm_load_sd(&e.py), eqx = _mm_load_sd(&e.qx);
+      const __m128d eqy = _mm_load_sd(&e.qy), slope = _mm_load_sd(&e.slope);
+      const __m128d xa = pick(_mm_cmpge_sd(epy, v_s0), epx, _mm_add_sd(epx, _mm_mul_sd(_mm_sub_sd(v_s0, epy), slope)));
+      const __m128d xb = pick(_mm_cmple_sd(eqy, v_s1), eqx, _mm_add_sd(epx, _mm_mul_sd(_mm_sub_sd(v_s1, epy), slope)));
+      const __m128d meets = _mm_and_pd(_mm_cmpge_sd(eqy, v_s0), _mm_cmple_sd(epy, v_s1));
+      // std::min(x, y) is (y < x) ? y : x, which MINSD computes with y first; std::max likewise.
+      va = _mm_min_sd(pick(meets, _mm_min_sd(xb, xa), v_inf), va);
+      vb = _mm_max_sd(pick(meets, _mm_max_sd(xb, xa), v_ninf), vb);
     }
+    a = _mm_cvtsd_f64(va);
+    b = _mm_cvtsd_f64(vb);
+#else
+    for (std::size_t i = 0; i < n; ++i) {
+      const Edge& e = edges[i];
+      const double xa = select(ge(e.py, s0), e.px, e.px + (s0 - e.py) * e.slope);
+      const double xb = select(le(e.qy, s1), e.qx, e.px + (s1 - e.py) * e.slope);
+      const Mask meets = ge(e.qy, s0) & le(e.py, s1);
+      a = min_of(a, select(meets, min_of(xa, xb), kInf));
+      b = max_of(b, select(meets, max_of(xa, xb), -kInf));
+    }
+#endif
     if (b > a) row_span(r, a, b, width, emit);
   }
 }
@@ -129,8 +183,8 @@ void scan_circle(const Vec2& centre_m, double radius_m, int width, int height, d
   for (int row = r_lo; row <= r_hi; ++row) {
     const double y0 = row, y1 = row + 1.0;
     // The distance from cy to [y0, y1]: at most one of the two differences is positive.
-    const double d = std::max(y0 - cy, cy - y1);
-    const double dy = select(d > 0.0, d, 0.0);
+    const double d = max_of(y0 - cy, cy - y1);
+    const double dy = select(gt(d, 0.0), d, 0.0);
     const double rest = r2 - dy * dy;
     if (!(rest > 0.0)) continue;
     const double h = std::sqrt(rest);

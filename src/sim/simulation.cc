@@ -90,7 +90,8 @@ const Lattice& Simulation::known() const {
 
 void Simulation::rasterise(bool all) {
   const int width = state_.lattice.width();
-  for (int i = 0; i < world_->body_count(); ++i) {
+  const int bodies = world_->body_count();
+  for (int i = 0; i < bodies; ++i) {
     if (model_.obstacles[static_cast<std::size_t>(i)].fixed) continue;  // already static cells
     const BodyState& b = world_->body(i);
     if (!all && !b.moved) continue;

@@ -263,5 +263,97 @@ TEST(Rasterise, RandomCirclesMatchBruteForce) {
   }
 }
 
+// The row spans of a shape are its cells: one span per covered row, rows increasing, each span
+// inside the lattice and non-empty, and span_cells() of them the very list rasterise_*() gives
+// (so two equal span lists are two equal cell lists, the rule the simulation's loop relies on to
+// leave a body that stayed on its cells alone).
+void expect_spans_are_cells(const std::vector<CellSpan>& spans, const std::vector<int>& cells, int w, int h) {
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    EXPECT_GE(spans[i].row, 0);
+    EXPECT_LT(spans[i].row, h);
+    EXPECT_GE(spans[i].x_lo, 0);
+    EXPECT_LE(spans[i].x_lo, spans[i].x_hi);
+    EXPECT_LT(spans[i].x_hi, w);
+    if (i > 0) {
+      EXPECT_GT(spans[i].row, spans[i - 1].row);
+    }
+  }
+  std::vector<int> from_spans{-5};  // span_cells() appends
+  span_cells(spans, w, from_spans);
+  std::vector<int> want{-5};
+  want.insert(want.end(), cells.begin(), cells.end());
+  EXPECT_EQ(from_spans, want);
+}
+
+TEST(RasteriseSpans, PolygonAndCircleSpansAreTheirCells) {
+  Rng rng(13, "test.rasterise.spans");
+  const int w = 14, h = 11;
+  int rows = 0;
+  for (double cell_m : {1.0, 0.5, 0.37, 0.1}) {
+    for (int trial = 0; trial < 300; ++trial) {
+      const double size_m = cell_m * (0.2 + 4.0 * rng.uniform());
+      const Poly local = trial % 2 == 0 ? box(size_m * (0.2 + rng.uniform()), size_m * (0.2 + rng.uniform()))
+                                        : regular(rng.uniform_int(3, 20), size_m);
+      const Vec2 pos{(-3 + (w + 6) * rng.uniform()) * cell_m, (-3 + (h + 6) * rng.uniform()) * cell_m};
+      const Poly p = posed(local, pos, 2 * std::numbers::pi * rng.uniform());
+      std::vector<CellSpan> spans;
+      std::vector<int> cells;
+      rasterise_convex_spans(p, w, h, cell_m, spans);
+      rasterise_convex(p, w, h, cell_m, cells);
+      expect_spans_are_cells(spans, cells, w, h);
+      rows += static_cast<int>(spans.size());
+
+      spans.clear();
+      cells.clear();
+      rasterise_circle_spans(pos, size_m, w, h, cell_m, spans);
+      rasterise_circle(pos, size_m, w, h, cell_m, cells);
+      expect_spans_are_cells(spans, cells, w, h);
+      ASSERT_FALSE(HasFailure()) << "cell_m " << cell_m << " trial " << trial;
+    }
+  }
+  EXPECT_GT(rows, 1000);
+}
+
+// The row and column ends are rounded by integer conversion after clamping, not by std::floor and
+// std::ceil: shapes far outside the lattice (past int's range once in cell units), on exact cell
+// edges, at negative coordinates and across one or both sides cover what the brute force says.
+TEST(RasteriseSpans, FarAwayAndEdgeAlignedShapesAreClippedExactly) {
+  const int w = 6, h = 5;
+  for (const double far_m : {-1e15, -3e9, -7.5, 9.0, 4e9, 1e15}) {
+    for (const Vec2& pos : {Vec2(far_m, 2.5), Vec2(2.5, far_m), Vec2(far_m, far_m)}) {
+      std::vector<int> cells;
+      rasterise_convex(posed(box(1.3, 0.7), pos, 0.4), w, h, 1.0, cells);
+      rasterise_circle(pos, 1.7, w, h, 1.0, cells);
+      EXPECT_TRUE(cells.empty()) << pos.transpose();
+    }
+  }
+  // A box wider than the lattice, far beyond both sides: every cell of the rows it covers.
+  const Poly wide = {{-1e12, 1.0}, {1e12, 1.0}, {1e12, 3.0}, {-1e12, 3.0}};
+  EXPECT_EQ(fast_polygon(wide, w, h, 1.0), brute_polygon(wide, w, h, 1.0));
+  EXPECT_EQ(fast_polygon(wide, w, h, 1.0).size(), 12u);
+  // Edges on integer and negative integer coordinates, and a circle centred on a lattice corner.
+  for (int x0 = -3; x0 <= 5; ++x0) {
+    for (int y0 = -3; y0 <= 4; ++y0) {
+      const Poly p = {{double(x0), double(y0)}, {x0 + 2.0, double(y0)}, {x0 + 2.0, y0 + 1.0}, {double(x0), y0 + 1.0}};
+      ASSERT_EQ(fast_polygon(p, w, h, 1.0), brute_polygon(p, w, h, 1.0)) << x0 << " " << y0;
+      ASSERT_EQ(fast_circle({double(x0), double(y0)}, 1.0, w, h, 1.0),
+                brute_circle({double(x0), double(y0)}, 1.0, w, h, 1.0))
+          << x0 << " " << y0;
+    }
+  }
+}
+
+TEST(RasteriseSpans, OverlappingSpansGiveEachCellOnceInOrder) {
+  // Two pieces of one body: spans that overlap, come out of row order and repeat a row.
+  const std::vector<CellSpan> spans{{2, 1, 4}, {1, 0, 0}, {2, 3, 6}, {0, 5, 5}, {2, 0, 1}};
+  std::vector<int> out{99};
+  span_cells(spans, 10, out);
+  EXPECT_EQ(out, (std::vector<int>{99, 5, 10, 20, 21, 22, 23, 24, 25, 26}));
+  // Sorted, disjoint spans are appended as they are.
+  out.clear();
+  span_cells(std::vector<CellSpan>{{0, 1, 2}, {0, 4, 4}, {3, 0, 1}}, 10, out);
+  EXPECT_EQ(out, (std::vector<int>{1, 2, 4, 30, 31}));
+}
+
 }  // namespace
 }  // namespace dmiasim

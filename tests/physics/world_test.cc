@@ -355,6 +355,12 @@ TEST(PhysicsWorld, CellsAreTheRasterisedOutline) {
       const std::vector<int> o = from_outline(i);
       want.insert(want.end(), o.begin(), o.end());
       ASSERT_EQ(cells, want) << "step " << k << " body " << i;
+      // spans() describes the same cells (several pieces may give overlapping spans).
+      std::vector<CellSpan> spans;
+      w.spans(i, spans);
+      std::vector<int> from_spans;
+      span_cells(spans, m.width, from_spans);
+      ASSERT_EQ(from_spans, o) << "step " << k << " body " << i;
       if (!o.empty()) ++nonempty;
     }
   }
