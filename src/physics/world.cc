@@ -75,6 +75,11 @@ struct PhysicsWorld::Impl {
   struct Obstacle {
     const ObstacleSpec* spec = nullptr;
     const ObstacleModel* om = nullptr;
+    // Copies of the spec fields every step reads, next to the state (see cache_step_fields()).
+    MotionKind motion = MotionKind::Static;
+    bool scheduled = false;  // has schedule entries
+    bool circle = false;
+    double radius_m = 0.0;
     b2Body* body = nullptr;        // every kind but crawlers
     std::vector<b2Body*> squares;  // crawlers: one kinematic body per cell, head first
     BodyState state;
@@ -243,9 +248,21 @@ struct PhysicsWorld::Impl {
     }
   }
 
+  // The spec fields step() and spans() read for every body every step, copied into Obstacle:
+  // reading them from the specs (large, far apart) cost a cache miss per body and pass.
+  void cache_step_fields() {
+    for (Obstacle& o : obs) {
+      o.motion = o.spec->motion;
+      o.scheduled = !o.spec->schedule.empty();
+      o.circle = o.spec->shape.kind == ShapeKind::Circle;
+      o.radius_m = o.spec->shape.radius_m;
+    }
+  }
+
   void apply_schedule(long k) {
     for (int i = 0; i < static_cast<int>(obs.size()); ++i) {
       Obstacle& o = obs[i];
+      if (!o.scheduled) continue;
       for (const ScheduleSpec& e : o.spec->schedule) {
         if (e.step != k) continue;
         switch (e.action) {
@@ -367,16 +384,15 @@ struct PhysicsWorld::Impl {
       b.p = o.state.position_m;
       b.a = o.state.angle_rad;
       b.xf = o.body ? o.body->GetTransform() : b2Transform();
-      if (o.spec->motion == MotionKind::Crawler)
-        b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
+      if (o.motion == MotionKind::Crawler) b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
     }
 
     apply_schedule(k);
     for (int i = 0; i < static_cast<int>(obs.size()); ++i)
-      if (obs[i].spec->motion == MotionKind::Crawler) crawl(i);
+      if (obs[i].motion == MotionKind::Crawler) crawl(i);
 
     for (Obstacle& o : obs) {
-      switch (o.spec->motion) {
+      switch (o.motion) {
         case MotionKind::Velocity: {
           const double t_s = static_cast<double>(k - o.anchor_step) * dt_s();
           o.target_m = o.anchor_m + o.spec->velocity_mps * t_s;
@@ -405,7 +421,7 @@ struct PhysicsWorld::Impl {
     // left them off target (a b2_maxTranslation / b2_maxRotation clamp). Re-placing every body
     // every step would shrink its predicted broad-phase box and re-insert it in the tree again.
     for (Obstacle& o : obs) {
-      switch (o.spec->motion) {
+      switch (o.motion) {
         case MotionKind::Velocity:
         case MotionKind::Waypoints:
           settle(o.body, o.target_m, o.target_rad);
@@ -434,9 +450,9 @@ struct PhysicsWorld::Impl {
       if (fault.empty() && !finite(o)) set_fault(o, k);
       bool moved = b.present != o.state.present;
       if (o.state.present || b.present) {
-        if (o.spec->motion == MotionKind::Dynamic)
+        if (o.motion == MotionKind::Dynamic)
           moved = moved || !same_bits(b.xf, o.body->GetTransform());
-        else if (o.spec->motion == MotionKind::Crawler)
+        else if (o.motion == MotionKind::Crawler)
           moved = moved || b.cells != o.state.crawler_cells;
         else
           moved = moved || b.p != o.state.position_m || b.a != o.state.angle_rad;
@@ -480,7 +496,7 @@ struct PhysicsWorld::Impl {
   void spans(int i, std::vector<CellSpan>& out) const {
     const Obstacle& o = obs[i];
     if (!o.state.present || !finite(o)) return;
-    if (o.spec->motion == MotionKind::Crawler) {
+    if (o.motion == MotionKind::Crawler) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
         const Vec2 m = cell_centre(c);
@@ -488,8 +504,8 @@ struct PhysicsWorld::Impl {
                                 m + Vec2(-half_m, half_m)};
         rasterise_convex_spans(square, model.width, model.height, model.cell_m, out);
       }
-    } else if (o.spec->shape.kind == ShapeKind::Circle) {
-      rasterise_circle_spans(o.state.position_m, o.spec->shape.radius_m, model.width, model.height, model.cell_m, out);
+    } else if (o.circle) {
+      rasterise_circle_spans(o.state.position_m, o.radius_m, model.width, model.height, model.cell_m, out);
     } else {
       const double c = std::cos(o.state.angle_rad), s = std::sin(o.state.angle_rad);
       const Vec2& p = o.state.position_m;
@@ -584,6 +600,7 @@ PhysicsWorld::PhysicsWorld(const Model& model) : impl_(std::make_unique<Impl>(mo
     w.obs[i].spec = &w.model.spec.obstacles[w.model.obstacles[i].spec_index];
   }
   for (int i = 0; i < static_cast<int>(w.obs.size()); ++i) w.build_obstacle(i);
+  w.cache_step_fields();
 
   b2BodyDef bd;
   bd.type = b2_kinematicBody;

@@ -66,6 +66,7 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
   body_spans_.resize(state_.body_cells.size());
+  for (const ObstacleModel& om : model_.obstacles) fixed_.push_back(om.fixed ? 1 : 0);
   state_.robot_cell = model_.spec.robot.start;
   state_.heading = state_.robot_cell;
   state_.robot_m = state_.lattice.centre(state_.robot_cell);
@@ -92,19 +93,19 @@ void Simulation::rasterise(bool all) {
   const int width = state_.lattice.width();
   const int bodies = world_->body_count();
   for (int i = 0; i < bodies; ++i) {
-    if (model_.obstacles[static_cast<std::size_t>(i)].fixed) continue;  // already static cells
+    if (fixed_[static_cast<std::size_t>(i)] != 0) continue;  // already static cells
     const BodyState& b = world_->body(i);
     if (!all && !b.moved) continue;
     // A body that moved within its cells (most steps of most bodies) has the same row spans:
     // equal spans are equal cells, so the lattice and body_cells stay as they are.
-    auto& spans = body_spans_[static_cast<std::size_t>(i)];
+    SpanList& spans = body_spans_[static_cast<std::size_t>(i)];
     scratch_spans_.clear();
     if (b.present) world_->spans(i, scratch_spans_);
-    if (scratch_spans_ == spans) continue;
-    spans.swap(scratch_spans_);
+    if (spans.equals(scratch_spans_)) continue;
+    spans.assign(scratch_spans_);
     auto& cells = state_.body_cells[static_cast<std::size_t>(i)];
     scratch_cells_.clear();
-    span_cells(spans, width, scratch_cells_);  // == world_->cells(i)
+    span_cells(scratch_spans_, width, scratch_cells_);  // == world_->cells(i)
     // Old and new cells are both sorted: only the cells the body entered or left touch the
     // lattice. The entered ones go first, so that with a footprint no disc counter the body
     // keeps drops to zero in between; the lattice ends as removing all and adding all would
@@ -121,6 +122,22 @@ void Simulation::rasterise(bool all) {
     }
     cells.swap(scratch_cells_);  // both buffers keep their capacity for the next steps
   }
+}
+
+bool Simulation::SpanList::equals(const std::vector<CellSpan>& spans) const {
+  if (spans.size() != size) return false;
+  const std::size_t in_place = std::min(size, kInline);
+  for (std::size_t k = 0; k < in_place; ++k) {
+    if (!(head[k] == spans[k])) return false;
+  }
+  return std::equal(rest.begin(), rest.end(), spans.begin() + static_cast<std::ptrdiff_t>(in_place));
+}
+
+void Simulation::SpanList::assign(const std::vector<CellSpan>& spans) {
+  size = spans.size();
+  const std::size_t in_place = std::min(size, kInline);
+  std::copy(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(in_place), head.begin());
+  rest.assign(spans.begin() + static_cast<std::ptrdiff_t>(in_place), spans.end());  // keeps its capacity
 }
 
 bool Simulation::perceivable(int cell_index) const {

@@ -40,6 +40,7 @@
 // Per event the planner wall time is kept (8 bytes), for the summary's median and p95.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <set>
@@ -281,9 +282,22 @@ class Simulation {
   Cell nopath_start_;
   std::vector<SimObserver*> observers_;
   std::vector<int> scratch_cells_;
+  /// A body's row spans, the first kInline of them in place: the loop compares every moving body's
+  /// spans each step, and spans behind a pointer per body cost a cache miss each.
+  struct SpanList {
+    static constexpr std::size_t kInline = 6;
+    std::size_t size = 0;
+    std::array<CellSpan, kInline> head{};
+    std::vector<CellSpan> rest;  ///< the spans after the first kInline
+    bool equals(const std::vector<CellSpan>& spans) const;
+    void assign(const std::vector<CellSpan>& spans);
+  };
   /// Per obstacle: the row spans (PhysicsWorld::spans) whose cells are state_.body_cells.
-  std::vector<std::vector<CellSpan>> body_spans_;
+  std::vector<SpanList> body_spans_;
   std::vector<CellSpan> scratch_spans_;
+  /// Per obstacle: 1 when it is fixed (part of the static map, never rasterised by the loop);
+  /// kept here, beside the loop, rather than read from the model's large ObstacleModel per step.
+  std::vector<std::uint8_t> fixed_;
 };
 
 /// The planner the scenario asks for (planner.algorithm); null for an unknown name.
