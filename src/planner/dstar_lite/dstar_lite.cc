@@ -393,6 +393,7 @@ void DStarLitePlanner::reset() {
 // Initialize() of the paper, plus our own padded copy of the lattice.
 void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal,
                                   const Termination& term) {
+  ++fresh_searches_;
   model_ = m;
   width_ = lat.width();
   height_ = lat.height();
@@ -676,9 +677,16 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const double stop_at = k_start.k1 + slack;
     // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
     const bool start_settled = node_[start].rhs == node_[start].g;
-    if (first && rekey_pending_) {  // a new h: every key recomputed
-      rekey_all();
-      rekey_pending_ = false;
+    if (first) {
+      if (rekey_pending_) {  // a new h: every key recomputed
+        rekey_all();
+        rekey_pending_ = false;
+      }
+      // The changes and the moved start queued their keys below the radix heap's last minimum:
+      // one radix heap again, so that the repair's keys rise through it (a repair through the
+      // binary heap of the low part cost a quarter of its instructions in the scaling study).
+      low_at_start_ = queue_.low_size();
+      queue_.merge_low();
     }
     first = false;
     const Queue::Entry* top_entry = queue_.top();
@@ -761,10 +769,23 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       const double g_old = node_[u].g;
       node_[u].g = kInf;
       queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
-      for_each_pred([&](std::uint32_t s, int in, int d) {
-        if (is_goal(s) || !has_out_edges(s)) return;
-        if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
-      });
+      if (slots_ == 1) {
+        for_each_pred([&](std::uint32_t s, int in, int d) {
+          if (is_goal(s) || !has_out_edges(s)) return;
+          if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
+        });
+      } else {
+        // All the predecessors lie in one cell p: if any of them took its rhs through u, the
+        // whole cell is recomputed in one pass over its moves (recompute_cell(); for the others
+        // it finds the rhs and best move they have).
+        bool depends = false;
+        std::size_t p = 0;
+        for_each_pred([&](std::uint32_t s, int in, int d) {
+          p = cell_index(s);
+          depends = depends || node_[s].rhs == cost(in, d, q) + g_old;
+        });
+        if (depends) recompute_cell(p);
+      }
       if (!is_goal(u)) {
         std::uint8_t dir;
         node_[u].rhs = compute_rhs(u, dir);

@@ -39,9 +39,10 @@ class DStarLitePlanner final : public Planner {
   /// every step) and throws std::logic_error if it differs from the fast one.
   void set_check_extraction(bool on) { check_extraction_ = on; }
 
-  /// Queue entries held in its low part, keys that came below its last minimum (diagnostics;
-  /// see key_queue.h): the repairs of a replan mostly go there.
-  std::size_t low_queue_size() const { return queue_.low_size(); }
+  /// Queue entries its low part held when the last search began, keys that came below its last
+  /// minimum (diagnostics; see key_queue.h): the changes and the moved start of a replan queue
+  /// them; the search merges them into the radix heap before it expands anything.
+  std::size_t low_queue_size() const { return low_at_start_; }
 
   /// Whether the keys use the static-map potential (see the .cc): false once a cell that was
   /// static when the search began has become free, until the search is started afresh.
@@ -54,6 +55,10 @@ class DStarLitePlanner final : public Planner {
 
   /// Vertex expansions since the last reset (diagnostics).
   long total_expansions() const { return total_expansions_; }
+
+  /// Searches started from scratch since construction (a new problem, or the restart rule of
+  /// solve()); every one is D* Lite's own search, its expansions counted in iterations.
+  long fresh_searches() const { return fresh_searches_; }
 
  private:
   using Key = QueueKey;
@@ -166,6 +171,8 @@ class DStarLitePlanner final : public Planner {
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
   int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
   long total_expansions_ = 0;
+  long fresh_searches_ = 0;
+  std::size_t low_at_start_ = 0;
   /// Doubles in memory of their own that asks for transparent huge pages: every page of it is
   /// written (the potential covers the map), so 2 MiB pages cost no extra memory and save the
   /// page faults of 4 KiB ones (thousands per first plan on a big map).

@@ -14,7 +14,10 @@
 // A key below `last` (rounding puts a few there during a search; a repair after the map changed
 // or the robot moved puts many) goes to a small binary heap instead, the low part; the queue's
 // minimum is the lesser of the two parts' minima, so the order stays exact. When the low part
-// grows to a good share of the queue, both parts are merged into a fresh radix heap.
+// grows to a good share of the queue, both parts are merged into a fresh radix heap; merge_low()
+// does so on demand (D* Lite calls it when a search begins: the keys the changes and the moved
+// start queued lie below `last`, and those the repair queues after them rise from there, so
+// without the merge the whole repair would go through the binary heap).
 //
 // Entries are not moved when a key changes: set() appends a new entry and the old one is left to
 // be recognised as stale by the caller's predicate Live (an entry is live iff live(entry)), and
@@ -111,6 +114,14 @@ class KeyQueue {
     if (drop) clean_size_ = size();
   }
 
+  /// The low part merged into the radix heap, from the least key; stale entries are dropped as in
+  /// rekey(). Nothing to do when the low part is empty.
+  void merge_low() {
+    if (low_.empty()) return;
+    const bool drop = size() > 2 * clean_size_ + kRebuildLowMin;
+    rebuild([&](Entry& e) { return !drop || live_(e); });
+    if (drop) clean_size_ = size();
+  }
   /// Entries held, stale ones included.
   std::size_t size() const { return radix_count_ + low_.size(); }
   /// Entries held in the low part (keys that were below `last` when they came).
