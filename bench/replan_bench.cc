@@ -7,7 +7,8 @@
 // (iterations: expansions for the exact planners) and, for D* Lite, its fresh searches; then the
 // same over all seeds pooled. The load average is printed before and after.
 //
-// Usage: replan_bench SCENARIO [SEEDS (1-3 or 1,4,7)] [PLANNERS (dstar-lite,dmia-repair)]
+// Usage: replan_bench SCENARIO [SEEDS (1-3 or 1,4,7)] [PLANNERS (dstar-lite,dmia-repair)] [KEY=VALUE,...]
+// (the last: scenario overrides, as `dmiasim compare --set` takes them)
 // Under callgrind, only the planner's own replans are instrumented (first plans and the paired
 // A* are not), so `valgrind --tool=callgrind --instr-atstart=no build/release/bench/replan_bench
 // ...` counts the instructions of the replans alone; REPLAN_BENCH_INSTRUMENT=astar instruments
@@ -62,6 +63,7 @@ struct EventRecord {
   double cpu_ms = 0.0, astar_cpu_ms = 0.0;
   long iterations = 0, astar_iterations = 0;
   long exact_searches = 0;
+  long local_searches = 0;
   long fresh_searches = 0;  // D* Lite: searches started afresh during this event
 };
 
@@ -87,6 +89,7 @@ class PairedPlanner final : public Planner {
     if (mine) CALLGRIND_STOP_INSTRUMENTATION;
     e.iterations = r.iterations;
     e.exact_searches = r.exact_searches;
+    e.local_searches = r.local_searches;
     e.fresh_searches = dstar ? dstar->fresh_searches() - fresh_before : 0;
     if (replan && what_ == Instrument::AStar) CALLGRIND_START_INSTRUMENTATION;
     t0 = thread_cpu_ms();
@@ -138,14 +141,15 @@ int main(int argc, char** argv) {
   const std::string scenario = argv[1];
   const std::vector<std::uint64_t> seeds = parse_seeds(argc > 2 ? argv[2] : "1-3");
   const std::vector<std::string> planners = split(argc > 3 ? argv[3] : "dstar-lite,dmia-repair");
+  const std::vector<std::string> sets = argc > 4 ? split(argv[4]) : std::vector<std::string>{};
   const char* inst = std::getenv("REPLAN_BENCH_INSTRUMENT");
   const std::string inst_s = inst ? inst : "";
   const Instrument what = inst_s == "astar"   ? Instrument::AStar
                           : inst_s == "first" ? Instrument::First
                                               : Instrument::Planner;
   std::printf("replan_bench %s, load average %s\n", scenario.c_str(), load_average().c_str());
-  std::printf("%-12s %5s %7s %12s %12s %7s %10s %10s %6s %6s\n", "planner", "seed", "replans", "replan ms",
-              "A* fresh ms", "ratio", "iters", "A* iters", "fresh", "exact");
+  std::printf("%-12s %5s %7s %12s %12s %7s %10s %10s %6s %6s %7s\n", "planner", "seed", "replans", "replan ms",
+              "A* fresh ms", "ratio", "iters", "A* iters", "fresh", "exact", "local");
   std::map<std::string, std::vector<EventRecord>> pooled;
   try {
     for (const std::string& name : planners) {
@@ -153,6 +157,11 @@ int main(int argc, char** argv) {
         Overrides ov;
         ov.emplace_back("seed", std::to_string(seed));
         ov.emplace_back("planner.algorithm", name);
+        for (const std::string& kv : sets) {
+          const auto eq = kv.find('=');
+          if (eq == std::string::npos) throw std::runtime_error("override without '=': " + kv);
+          ov.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+        }
         ScenarioSpec spec = load_scenario_file(scenario, ov);
         spec.output.frames = FramesMode::None;
         spec.output.dump_lattice = false;
@@ -164,6 +173,7 @@ int main(int argc, char** argv) {
         sim.run();
         std::vector<double> ms, ams, it, ait;
         long fresh = 0, exact = 0;
+        std::vector<double> loc;
         for (std::size_t k = 1; k < events.size(); ++k) {
           const EventRecord& e = events[k];
           ms.push_back(e.cpu_ms);
@@ -172,12 +182,13 @@ int main(int argc, char** argv) {
           ait.push_back(static_cast<double>(e.astar_iterations));
           fresh += e.fresh_searches;
           exact += e.exact_searches;
+          loc.push_back(static_cast<double>(e.local_searches));
           pooled[name].push_back(e);
         }
         const double m = median(ms), am = median(ams);
-        std::printf("%-12s %5llu %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld\n", name.c_str(),
+        std::printf("%-12s %5llu %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", name.c_str(),
                     static_cast<unsigned long long>(seed), ms.size(), m, am, am > 0 ? m / am : 0.0, median(it),
-                    median(ait), fresh, exact);
+                    median(ait), fresh, exact, median(loc));
       }
     }
   } catch (const std::exception& e) {
@@ -187,6 +198,7 @@ int main(int argc, char** argv) {
   for (const auto& [name, events] : pooled) {
     std::vector<double> ms, ams, it, ait;
     long fresh = 0, exact = 0;
+    std::vector<double> loc;
     for (const EventRecord& e : events) {
       ms.push_back(e.cpu_ms);
       ams.push_back(e.astar_cpu_ms);
@@ -194,10 +206,11 @@ int main(int argc, char** argv) {
       ait.push_back(static_cast<double>(e.astar_iterations));
       fresh += e.fresh_searches;
       exact += e.exact_searches;
+      loc.push_back(static_cast<double>(e.local_searches));
     }
     const double m = median(ms), am = median(ams);
-    std::printf("%-12s %5s %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld\n", name.c_str(), "all", ms.size(), m, am,
-                am > 0 ? m / am : 0.0, median(it), median(ait), fresh, exact);
+    std::printf("%-12s %5s %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", name.c_str(), "all", ms.size(),
+                m, am, am > 0 ? m / am : 0.0, median(it), median(ait), fresh, exact, median(loc));
   }
   std::printf("load average %s\n", load_average().c_str());
   return 0;

@@ -410,6 +410,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     for (int d = 0; d < 8; ++d) {
       cost_[in][d][0] = step_cost(m, clear_probe, in, d, Cell{1, 1});
       cost_[in][d][1] = step_cost(m, near_probe, in, d, Cell{1, 1});
+      cost_by_dir_[d][0][in] = cost_[in][d][0];
+      cost_by_dir_[d][1][in] = cost_[in][d][1];
     }
   }
 
@@ -598,9 +600,10 @@ void DStarLitePlanner::recompute_cell(std::size_t p) {
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
       const double g = node_[state(q, d)].g;
       const int near = (grid_[q] & kNear) ? 1 : 0;
-      const bool banded = !near && !band_.empty();
+      const double add = (!near && !band_.empty()) ? band_charge_[band_[q]] : 0.0;  // + 0.0 changes nothing
+      const double* c = cost_by_dir_[d][near];
       for (int in = 0; in < kSlots; ++in) {
-        const double v = (banded ? cost_[in][d][0] + band_charge_[band_[q]] : cost_[in][d][near]) + g;
+        const double v = (c[in] + add) + g;
         if (v < best[in]) {  // ascending d: the lowest move wins ties, as in compute_rhs()
           best[in] = v;
           move[in] = static_cast<std::uint8_t>(d);
@@ -651,6 +654,77 @@ void DStarLitePlanner::move_start(Cell start) {
   node_[start_state_].rhs = compute_rhs(start_state_, dir);
   best_move_[start_state_] = dir;
   update_vertex(start_state_);
+}
+
+// One expansion of compute_shortest_path() when the states carry their incoming direction
+// (slots_ == kSlots), for the top state u of padded cell q, already checked to be live and due.
+// The predecessors of u = (q, d) are the states of the one cell p = q - dir(d) (none for the
+// start's own state, or when the move p -> q is shut), so what they share is read once: whether p
+// is occupied or the goal cell, the start's place, and the clearance charge of entering q.
+// The same updates, in the same order, as the general loop gives them.
+void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
+  const int du = dir_of(u);
+  std::size_t p = 0;
+  bool preds = false;
+  if (du != kNoDir && !(grid_[q] & kBlocked)) {
+    p = q - static_cast<std::size_t>(offset_[du]);
+    preds = !(grid_[p] & kPad) && move_open(p, du);
+  }
+  const std::size_t first = p * kSlots;
+  const bool start_in_p = preds && start_state_ == first + kNoDir;
+  // The direction states of p have out edges unless p is occupied; those of the goal cell are goals.
+  const bool dir_preds = preds && !(grid_[p] & kOcc) && p != goal_p_;
+  const int near = (grid_[q] & kNear) ? 1 : 0;
+  // cost(in, du, q) = cost_[in][du][near] + add (adding 0.0 changes no cost).
+  const double add = (!near && !band_.empty()) ? band_charge_[band_[q]] : 0.0;
+  if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
+    const double gu = node_[u].rhs;
+    node_[u].g = gu;
+    queue_.pop();
+    if (!dir_preds && !start_in_p) return;
+    double h_val = -1.0;  // h(start, p), once for the cell's states
+    auto relax = [&](int in) {
+      const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(in));
+      const double v = (cost_[in][du][near] + add) + gu;
+      if (v < node_[s].rhs) {
+        node_[s].rhs = v;
+        best_move_[s] = static_cast<std::uint8_t>(du);
+        // update_vertex(s) only if min(g, rhs) changed, i.e. v < g (g <= v: consistent now, or
+        // min(g, rhs) = g before and after, see set_rhs()).
+        if (v < node_[s].g) {
+          if (h_val < 0.0) h_val = h_to(start_, p);
+          queue_.set(s, {v + h_val + km_, v});
+        }
+      } else if (v == node_[s].rhs && du < best_move_[s]) {
+        best_move_[s] = static_cast<std::uint8_t>(du);  // a tie: the lower move, as compute_rhs()
+      }
+    };
+    if (dir_preds) {
+      for (int in = 0; in < 8; in += dir_step_) relax(in);
+    }
+    if (start_in_p) relax(kNoDir);
+    return;
+  }
+  // Underconsistent: raise it to inf; if any predecessor took its rhs through u, the whole cell p
+  // is recomputed in one pass over its moves (recompute_cell() finds the others' rhs and best
+  // moves as they are).
+  const double g_old = node_[u].g;
+  node_[u].g = kInf;
+  queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
+  bool depends = false;
+  if (dir_preds) {
+    for (int in = 0; in < 8; in += dir_step_) {
+      depends = depends || node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old;
+    }
+  }
+  if (start_in_p) depends = depends || node_[first + kNoDir].rhs == (cost_[kNoDir][du][near] + add) + g_old;
+  if (depends) recompute_cell(p);
+  if (!is_goal(u)) {
+    std::uint8_t dir;
+    node_[u].rhs = compute_rhs(u, dir);
+    best_move_[u] = dir;
+  }
+  update_vertex(u);
 }
 
 // ComputeShortestPath of the optimised D* Lite (Koenig & Likhachev 2002, Fig. 4).
@@ -716,6 +790,10 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     }
     ++expansions;
     const std::size_t q = cell_index(u);
+    if (slots_ != 1) {
+      expand_direction_state(u, q);
+      continue;
+    }
     // The predecessors of u = (q, d) are the states of cell p = q - dir(d), if the move p -> q is
     // open; with one slot per cell, the states of every open neighbour p = q - dir(d).
     auto for_each_pred = [&](auto&& fn) {

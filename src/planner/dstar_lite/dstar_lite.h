@@ -70,6 +70,7 @@ class DStarLitePlanner final : public Planner {
   /// Returns false if the termination condition stopped it before the start was consistent.
   bool compute_shortest_path(const Termination& term, long& expansions);
   bool extract_path(Path& path) const;
+  void expand_direction_state(std::uint32_t u, std::size_t q);
 
   double compute_rhs(std::uint32_t s, std::uint8_t& dir) const;
   double best_successor(std::uint32_t s, std::uint8_t& dir) const;
@@ -162,6 +163,7 @@ class DStarLitePlanner final : public Planner {
   ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)
+  double cost_by_dir_[8][2][9] = {};    // the same by (dir, near, in_dir): one move's costs side by side
   /// nav2's inflation band (clearance on): per padded cell its cost 0..252, empty without one;
   /// a cell not next to an obstacle adds band_charge_[cost] to column 0 of cost_.
   std::vector<std::uint8_t> band_;
