@@ -539,11 +539,21 @@ TEST(DStarLite, NewGoalOrSizeOrModelResets) {
   Lattice small(20, 20, 1.0);
   const Cell g3{19, 19};
   expect_matches_exact(planner.solve(request(small, m, start, g3)), small, m, start, g3, "size");
+  // Searches from scratch: the first plan, the new goal, the new model twice, the new size (the
+  // planner never searched afresh otherwise: the repairs are counted apart).
+  EXPECT_EQ(planner.fresh_searches(), 5);
   planner.reset();
   EXPECT_EQ(planner.total_expansions(), 0);
   const long again = planner.solve(request(small, m, start, g3)).iterations;
+  EXPECT_EQ(planner.fresh_searches(), 6);  // reset() forgot the search: the next one is fresh
   DStarLitePlanner fresh;
   EXPECT_EQ(fresh.solve(request(small, m, start, g3)).iterations, again);
+  EXPECT_EQ(fresh.fresh_searches(), 1);
+  // A repair (a changed cell, a moved start) is not a fresh search.
+  small.set_static(Cell{10, 10}, true);
+  const Cell moved{1, 1};
+  expect_matches_exact(fresh.solve(request(small, m, moved, g3)), small, m, moved, g3, "repair");
+  EXPECT_EQ(fresh.fresh_searches(), 1);
 }
 
 // The planner reads changes from the lattice's history when it reaches back to the last call,

@@ -239,5 +239,39 @@ TEST(KeyQueue, ManyKeysBelowAreMergedBack) {
   expect_drains_in_order(q, ref);
 }
 
+// merge_low() folds the low part into the radix heap: afterwards the low part is empty, the entries
+// are all still there (stale ones too, the queue not having grown since the last clean-up), the
+// order is the same, and keys at or above the new minimum go to the radix heap again.
+TEST(KeyQueue, MergeLowEmptiesTheLowPartAndKeepsTheOrder) {
+  Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
+  for (std::uint32_t s = 0; s < 300; ++s) {
+    q.set(s, {200.0 + 0.5 * s, 3.0});
+    ref.set(s, 200.0 + 0.5 * s, 3.0);
+  }
+  ASSERT_EQ(q.top()->k1, 200.0);  // last is now 200
+  for (std::uint32_t s = 300; s < 600; ++s) {  // a repair's keys: below last
+    const double k1 = 120.0 + 0.25 * static_cast<double>(s % 97), k2 = 1.0 + static_cast<double>(s % 5);
+    q.set(s, {k1, k2});
+    ref.set(s, k1, k2);
+  }
+  ref.remove(17);  // one entry goes stale
+  ASSERT_EQ(q.low_size(), 300u);
+  const std::size_t before = q.size();
+  q.merge_low();
+  EXPECT_EQ(q.low_size(), 0u);
+  EXPECT_EQ(q.size(), before);
+  q.merge_low();  // nothing left to merge: no change
+  EXPECT_EQ(q.size(), before);
+  // Keys above the merged minimum (120) go to the radix heap, not to the low part.
+  for (std::uint32_t s = 600; s < 650; ++s) {
+    q.set(s, {121.0 + s % 7, 2.0});
+    ref.set(s, 121.0 + s % 7, 2.0);
+  }
+  EXPECT_EQ(q.low_size(), 0u);
+  expect_drains_in_order(q, ref);
+}
+
 }  // namespace
 }  // namespace dmiasim
