@@ -91,6 +91,7 @@ constexpr std::uint8_t kStatic0 = 8;   // static on the lattice when the search 
 constexpr std::uint8_t kBlocked = kOcc | kPad;
 constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
 constexpr std::uint8_t kNoMove = 0xFF;  // best_move_ of a state with no finite successor
+constexpr int kSingleRecomputeMax = 2;  // dependent states recomputed one by one, more: the cell at once
 constexpr long kRekeyAllAfter = 256;   // stale keys in one call before the whole queue is re-keyed
 
 bool same_model(const CostModel& a, const CostModel& b) {
@@ -705,20 +706,26 @@ void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
     if (start_in_p) relax(kNoDir);
     return;
   }
-  // Underconsistent: raise it to inf; if any predecessor took its rhs through u, the whole cell p
-  // is recomputed in one pass over its moves (recompute_cell() finds the others' rhs and best
-  // moves as they are).
+  // Underconsistent: raise it to inf and recompute the rhs of the predecessors that took theirs
+  // through u: one at a time when they are few, else the whole cell p in one pass over its moves
+  // (recompute_cell() finds the others' rhs and best moves as they are; it costs about as much as
+  // two or three single recomputations).
   const double g_old = node_[u].g;
   node_[u].g = kInf;
   queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
-  bool depends = false;
+  int dependents[kSlots];
+  int count = 0;
   if (dir_preds) {
     for (int in = 0; in < 8; in += dir_step_) {
-      depends = depends || node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old;
+      if (node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old) dependents[count++] = in;
     }
   }
-  if (start_in_p) depends = depends || node_[first + kNoDir].rhs == (cost_[kNoDir][du][near] + add) + g_old;
-  if (depends) recompute_cell(p);
+  if (start_in_p && node_[first + kNoDir].rhs == (cost_[kNoDir][du][near] + add) + g_old) dependents[count++] = kNoDir;
+  if (count > kSingleRecomputeMax) {
+    recompute_cell(p);
+  } else {
+    for (int k = 0; k < count; ++k) refresh_rhs(static_cast<std::uint32_t>(first + static_cast<std::size_t>(dependents[k])));
+  }
   if (!is_goal(u)) {
     std::uint8_t dir;
     node_[u].rhs = compute_rhs(u, dir);
