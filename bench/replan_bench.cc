@@ -14,7 +14,12 @@
 // ...` counts the instructions of the replans alone; REPLAN_BENCH_INSTRUMENT=astar instruments
 // the paired A* searches of the replans instead, REPLAN_BENCH_INSTRUMENT=first the planner's
 // first plan alone.
+#if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
+#else  // no valgrind headers: nothing to instrument
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 
 #include <algorithm>
 #include <cstdio>
@@ -139,9 +144,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string scenario = argv[1];
-  const std::vector<std::uint64_t> seeds = parse_seeds(argc > 2 ? argv[2] : "1-3");
-  const std::vector<std::string> planners = split(argc > 3 ? argv[3] : "dstar-lite,dmia-repair");
-  const std::vector<std::string> sets = argc > 4 ? split(argv[4]) : std::vector<std::string>{};
   const char* inst = std::getenv("REPLAN_BENCH_INSTRUMENT");
   const std::string inst_s = inst ? inst : "";
   const Instrument what = inst_s == "astar"   ? Instrument::AStar
@@ -152,6 +154,9 @@ int main(int argc, char** argv) {
               "A* fresh ms", "ratio", "iters", "A* iters", "fresh", "exact", "local");
   std::map<std::string, std::vector<EventRecord>> pooled;
   try {
+    const std::vector<std::uint64_t> seeds = parse_seeds(argc > 2 ? argv[2] : "1-3");
+    const std::vector<std::string> planners = split(argc > 3 ? argv[3] : "dstar-lite,dmia-repair");
+    const std::vector<std::string> sets = argc > 4 ? split(argv[4]) : std::vector<std::string>{};
     for (const std::string& name : planners) {
       for (const std::uint64_t seed : seeds) {
         Overrides ov;
