@@ -214,8 +214,8 @@ int main(int argc, char** argv) {
       loc.push_back(static_cast<double>(e.local_searches));
     }
     const double m = median(ms), am = median(ams);
-    std::printf("%-12s %5s %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", name.c_str(), "all", ms.size(),
-                m, am, am > 0 ? m / am : 0.0, median(it), median(ait), fresh, exact, median(loc));
+    std::printf("%-12s %5s %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", name.c_str(), "all", ms.size(), m,
+                am, am > 0 ? m / am : 0.0, median(it), median(ait), fresh, exact, median(loc));
   }
   std::printf("load average %s\n", load_average().c_str());
   return 0;

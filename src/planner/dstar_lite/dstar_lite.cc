@@ -717,14 +717,16 @@ void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
   int count = 0;
   if (dir_preds) {
     for (int in = 0; in < 8; in += dir_step_) {
-      if (node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old) dependents[count++] = in;
+      if (node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old)
+        dependents[count++] = in;
     }
   }
   if (start_in_p && node_[first + kNoDir].rhs == (cost_[kNoDir][du][near] + add) + g_old) dependents[count++] = kNoDir;
   if (count > kSingleRecomputeMax) {
     recompute_cell(p);
   } else {
-    for (int k = 0; k < count; ++k) refresh_rhs(static_cast<std::uint32_t>(first + static_cast<std::size_t>(dependents[k])));
+    for (int k = 0; k < count; ++k)
+      refresh_rhs(static_cast<std::uint32_t>(first + static_cast<std::size_t>(dependents[k])));
   }
   if (!is_goal(u)) {
     std::uint8_t dir;

@@ -250,7 +250,7 @@ TEST(KeyQueue, MergeLowEmptiesTheLowPartAndKeepsTheOrder) {
     q.set(s, {200.0 + 0.5 * s, 3.0});
     ref.set(s, 200.0 + 0.5 * s, 3.0);
   }
-  ASSERT_EQ(q.top()->k1, 200.0);  // last is now 200
+  ASSERT_EQ(q.top()->k1, 200.0);               // last is now 200
   for (std::uint32_t s = 300; s < 600; ++s) {  // a repair's keys: below last
     const double k1 = 120.0 + 0.25 * static_cast<double>(s % 97), k2 = 1.0 + static_cast<double>(s % 5);
     q.set(s, {k1, k2});
