@@ -187,6 +187,20 @@ inline bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
   return true;
 }
 
+// move_open() for every direction at once, bit d for direction d (the orthogonal ones only when
+// 4-connected): the 8 neighbours' blocked bits, and a diagonal needs its two sides, directions
+// d - 1 and d + 1, open as well. Without a branch per direction.
+inline unsigned DStarLitePlanner::open_moves(std::size_t from) const {
+  unsigned open = 0;
+  for (int d = 0; d < 8; ++d) {
+    open |= static_cast<unsigned>((grid_[from + static_cast<std::size_t>(offset_[d])] & kBlocked) == 0) << d;
+  }
+  const unsigned left = ((open << 1) | (open >> 7)) & 0xFFu;   // bit d: direction d - 1 open
+  const unsigned right = ((open >> 1) | (open << 7)) & 0xFFu;  // bit d: direction d + 1 open
+  const unsigned mask = (open & 0x55u) | (open & left & right & 0xAAu);
+  return dir_step_ == 1 ? mask : mask & 0x55u;
+}
+
 inline double DStarLitePlanner::cost(int in_dir, int dir, std::size_t to) const {
   if (grid_[to] & kNear) return cost_[in_dir][dir][1];
   return band_.empty() ? cost_[in_dir][dir][0] : cost_[in_dir][dir][0] + band_charge_[band_[to]];
@@ -217,8 +231,8 @@ double DStarLitePlanner::best_successor(std::uint32_t s, std::uint8_t& dir) cons
   const std::size_t p = cell_index(s);
   const int in_dir = dir_of(s);
   double best = kInf;
-  for (int d = 0; d < 8; d += dir_step_) {
-    if (!move_open(p, d)) continue;
+  for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {  // ascending d
+    const int d = std::countr_zero(moves);
     const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
     const double v = cost(in_dir, d, q) + node_[state(q, d)].g;
     if (v < best) {
@@ -596,8 +610,8 @@ void DStarLitePlanner::recompute_cell(std::size_t p) {
   std::fill(best, best + kSlots, kInf);
   std::fill(move, move + kSlots, kNoMove);
   if (!blocked || start_here) {
-    for (int d = 0; d < 8; d += dir_step_) {
-      if (!move_open(p, d)) continue;
+    for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {  // ascending d
+      const int d = std::countr_zero(moves);
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
       const double g = node_[state(q, d)].g;
       const int near = (grid_[q] & kNear) ? 1 : 0;

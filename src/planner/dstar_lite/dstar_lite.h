@@ -80,6 +80,7 @@ class DStarLitePlanner final : public Planner {
   bool is_goal(std::uint32_t s) const;
   bool has_out_edges(std::uint32_t s) const;
   bool move_open(std::size_t from, int dir) const;
+  unsigned open_moves(std::size_t from) const;
   /// The heuristic h(a, b) from the start a to padded cell b (see the .cc, "The heuristic").
   double h_to(Cell a, std::size_t b) const;
   /// False (and no potential) when an interrupt or the wall budget stopped it.
