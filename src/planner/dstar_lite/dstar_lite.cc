@@ -91,6 +91,7 @@ constexpr std::uint8_t kStatic0 = 8;   // static on the lattice when the search 
 constexpr std::uint8_t kBlocked = kOcc | kPad;
 constexpr long kCheckEvery = 1024;     // expansions between wall-clock checks
 constexpr std::uint8_t kNoMove = 0xFF;  // best_move_ of a state with no finite successor
+constexpr int kSingleRecomputeMax = 2;  // dependent states recomputed one by one, more: the cell at once
 constexpr long kRekeyAllAfter = 256;   // stale keys in one call before the whole queue is re-keyed
 
 bool same_model(const CostModel& a, const CostModel& b) {
@@ -186,6 +187,20 @@ inline bool DStarLitePlanner::move_open(std::size_t from, int dir) const {
   return true;
 }
 
+// move_open() for every direction at once, bit d for direction d (the orthogonal ones only when
+// 4-connected): the 8 neighbours' blocked bits, and a diagonal needs its two sides, directions
+// d - 1 and d + 1, open as well. Without a branch per direction.
+inline unsigned DStarLitePlanner::open_moves(std::size_t from) const {
+  unsigned open = 0;
+  for (int d = 0; d < 8; ++d) {
+    open |= static_cast<unsigned>((grid_[from + static_cast<std::size_t>(offset_[d])] & kBlocked) == 0) << d;
+  }
+  const unsigned left = ((open << 1) | (open >> 7)) & 0xFFu;   // bit d: direction d - 1 open
+  const unsigned right = ((open >> 1) | (open << 7)) & 0xFFu;  // bit d: direction d + 1 open
+  const unsigned mask = (open & 0x55u) | (open & left & right & 0xAAu);
+  return dir_step_ == 1 ? mask : mask & 0x55u;
+}
+
 inline double DStarLitePlanner::cost(int in_dir, int dir, std::size_t to) const {
   if (grid_[to] & kNear) return cost_[in_dir][dir][1];
   return band_.empty() ? cost_[in_dir][dir][0] : cost_[in_dir][dir][0] + band_charge_[band_[to]];
@@ -216,8 +231,8 @@ double DStarLitePlanner::best_successor(std::uint32_t s, std::uint8_t& dir) cons
   const std::size_t p = cell_index(s);
   const int in_dir = dir_of(s);
   double best = kInf;
-  for (int d = 0; d < 8; d += dir_step_) {
-    if (!move_open(p, d)) continue;
+  for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {  // ascending d
+    const int d = std::countr_zero(moves);
     const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
     const double v = cost(in_dir, d, q) + node_[state(q, d)].g;
     if (v < best) {
@@ -393,6 +408,7 @@ void DStarLitePlanner::reset() {
 // Initialize() of the paper, plus our own padded copy of the lattice.
 void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell start, Cell goal,
                                   const Termination& term) {
+  ++fresh_searches_;
   model_ = m;
   width_ = lat.width();
   height_ = lat.height();
@@ -409,6 +425,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
     for (int d = 0; d < 8; ++d) {
       cost_[in][d][0] = step_cost(m, clear_probe, in, d, Cell{1, 1});
       cost_[in][d][1] = step_cost(m, near_probe, in, d, Cell{1, 1});
+      cost_by_dir_[d][0][in] = cost_[in][d][0];
+      cost_by_dir_[d][1][in] = cost_[in][d][1];
     }
   }
 
@@ -592,14 +610,15 @@ void DStarLitePlanner::recompute_cell(std::size_t p) {
   std::fill(best, best + kSlots, kInf);
   std::fill(move, move + kSlots, kNoMove);
   if (!blocked || start_here) {
-    for (int d = 0; d < 8; d += dir_step_) {
-      if (!move_open(p, d)) continue;
+    for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {  // ascending d
+      const int d = std::countr_zero(moves);
       const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
       const double g = node_[state(q, d)].g;
       const int near = (grid_[q] & kNear) ? 1 : 0;
-      const bool banded = !near && !band_.empty();
+      const double add = (!near && !band_.empty()) ? band_charge_[band_[q]] : 0.0;  // + 0.0 changes nothing
+      const double* c = cost_by_dir_[d][near];
       for (int in = 0; in < kSlots; ++in) {
-        const double v = (banded ? cost_[in][d][0] + band_charge_[band_[q]] : cost_[in][d][near]) + g;
+        const double v = (c[in] + add) + g;
         if (v < best[in]) {  // ascending d: the lowest move wins ties, as in compute_rhs()
           best[in] = v;
           move[in] = static_cast<std::uint8_t>(d);
@@ -652,6 +671,85 @@ void DStarLitePlanner::move_start(Cell start) {
   update_vertex(start_state_);
 }
 
+// One expansion of compute_shortest_path() when the states carry their incoming direction
+// (slots_ == kSlots), for the top state u of padded cell q, already checked to be live and due.
+// The predecessors of u = (q, d) are the states of the one cell p = q - dir(d) (none for the
+// start's own state, or when the move p -> q is shut), so what they share is read once: whether p
+// is occupied or the goal cell, the start's place, and the clearance charge of entering q.
+// The same updates, in the same order, as the general loop gives them.
+void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
+  const int du = dir_of(u);
+  std::size_t p = 0;
+  bool preds = false;
+  if (du != kNoDir && !(grid_[q] & kBlocked)) {
+    p = q - static_cast<std::size_t>(offset_[du]);
+    preds = !(grid_[p] & kPad) && move_open(p, du);
+  }
+  const std::size_t first = p * kSlots;
+  const bool start_in_p = preds && start_state_ == first + kNoDir;
+  // The direction states of p have out edges unless p is occupied; those of the goal cell are goals.
+  const bool dir_preds = preds && !(grid_[p] & kOcc) && p != goal_p_;
+  const int near = (grid_[q] & kNear) ? 1 : 0;
+  // cost(in, du, q) = cost_[in][du][near] + add (adding 0.0 changes no cost).
+  const double add = (!near && !band_.empty()) ? band_charge_[band_[q]] : 0.0;
+  if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
+    const double gu = node_[u].rhs;
+    node_[u].g = gu;
+    queue_.pop();
+    if (!dir_preds && !start_in_p) return;
+    double h_val = -1.0;  // h(start, p), once for the cell's states
+    auto relax = [&](int in) {
+      const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(in));
+      const double v = (cost_[in][du][near] + add) + gu;
+      if (v < node_[s].rhs) {
+        node_[s].rhs = v;
+        best_move_[s] = static_cast<std::uint8_t>(du);
+        // update_vertex(s) only if min(g, rhs) changed, i.e. v < g (g <= v: consistent now, or
+        // min(g, rhs) = g before and after, see set_rhs()).
+        if (v < node_[s].g) {
+          if (h_val < 0.0) h_val = h_to(start_, p);
+          queue_.set(s, {v + h_val + km_, v});
+        }
+      } else if (v == node_[s].rhs && du < best_move_[s]) {
+        best_move_[s] = static_cast<std::uint8_t>(du);  // a tie: the lower move, as compute_rhs()
+      }
+    };
+    if (dir_preds) {
+      for (int in = 0; in < 8; in += dir_step_) relax(in);
+    }
+    if (start_in_p) relax(kNoDir);
+    return;
+  }
+  // Underconsistent: raise it to inf and recompute the rhs of the predecessors that took theirs
+  // through u: one at a time when they are few, else the whole cell p in one pass over its moves
+  // (recompute_cell() finds the others' rhs and best moves as they are; it costs about as much as
+  // two or three single recomputations).
+  const double g_old = node_[u].g;
+  node_[u].g = kInf;
+  queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
+  int dependents[kSlots];
+  int count = 0;
+  if (dir_preds) {
+    for (int in = 0; in < 8; in += dir_step_) {
+      if (node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old)
+        dependents[count++] = in;
+    }
+  }
+  if (start_in_p && node_[first + kNoDir].rhs == (cost_[kNoDir][du][near] + add) + g_old) dependents[count++] = kNoDir;
+  if (count > kSingleRecomputeMax) {
+    recompute_cell(p);
+  } else {
+    for (int k = 0; k < count; ++k)
+      refresh_rhs(static_cast<std::uint32_t>(first + static_cast<std::size_t>(dependents[k])));
+  }
+  if (!is_goal(u)) {
+    std::uint8_t dir;
+    node_[u].rhs = compute_rhs(u, dir);
+    best_move_[u] = dir;
+  }
+  update_vertex(u);
+}
+
 // ComputeShortestPath of the optimised D* Lite (Koenig & Likhachev 2002, Fig. 4).
 bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expansions) {
   const Stopwatch clock;
@@ -676,9 +774,16 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     const double stop_at = k_start.k1 + slack;
     // Fig. 4 stops on rhs(start) <= g(start); waiting for equality also settles g(start) itself.
     const bool start_settled = node_[start].rhs == node_[start].g;
-    if (first && rekey_pending_) {  // a new h: every key recomputed
-      rekey_all();
-      rekey_pending_ = false;
+    if (first) {
+      if (rekey_pending_) {  // a new h: every key recomputed
+        rekey_all();
+        rekey_pending_ = false;
+      }
+      // The changes and the moved start queued their keys below the radix heap's last minimum:
+      // one radix heap again, so that the repair's keys rise through it (a repair through the
+      // binary heap of the low part cost a quarter of its instructions in the scaling study).
+      low_at_start_ = queue_.low_size();
+      queue_.merge_low();
     }
     first = false;
     const Queue::Entry* top_entry = queue_.top();
@@ -708,6 +813,10 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     }
     ++expansions;
     const std::size_t q = cell_index(u);
+    if (slots_ != 1) {
+      expand_direction_state(u, q);
+      continue;
+    }
     // The predecessors of u = (q, d) are the states of cell p = q - dir(d), if the move p -> q is
     // open; with one slot per cell, the states of every open neighbour p = q - dir(d).
     auto for_each_pred = [&](auto&& fn) {
@@ -761,10 +870,23 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       const double g_old = node_[u].g;
       node_[u].g = kInf;
       queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
-      for_each_pred([&](std::uint32_t s, int in, int d) {
-        if (is_goal(s) || !has_out_edges(s)) return;
-        if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
-      });
+      if (slots_ == 1) {
+        for_each_pred([&](std::uint32_t s, int in, int d) {
+          if (is_goal(s) || !has_out_edges(s)) return;
+          if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
+        });
+      } else {
+        // All the predecessors lie in one cell p: if any of them took its rhs through u, the
+        // whole cell is recomputed in one pass over its moves (recompute_cell(); for the others
+        // it finds the rhs and best move they have).
+        bool depends = false;
+        std::size_t p = 0;
+        for_each_pred([&](std::uint32_t s, int in, int d) {
+          p = cell_index(s);
+          depends = depends || node_[s].rhs == cost(in, d, q) + g_old;
+        });
+        if (depends) recompute_cell(p);
+      }
       if (!is_goal(u)) {
         std::uint8_t dir;
         node_[u].rhs = compute_rhs(u, dir);

@@ -39,9 +39,10 @@ class DStarLitePlanner final : public Planner {
   /// every step) and throws std::logic_error if it differs from the fast one.
   void set_check_extraction(bool on) { check_extraction_ = on; }
 
-  /// Queue entries held in its low part, keys that came below its last minimum (diagnostics;
-  /// see key_queue.h): the repairs of a replan mostly go there.
-  std::size_t low_queue_size() const { return queue_.low_size(); }
+  /// Queue entries its low part held when the last search began, keys that came below its last
+  /// minimum (diagnostics; see key_queue.h): the changes and the moved start of a replan queue
+  /// them; the search merges them into the radix heap before it expands anything.
+  std::size_t low_queue_size() const { return low_at_start_; }
 
   /// Whether the keys use the static-map potential (see the .cc): false once a cell that was
   /// static when the search began has become free, until the search is started afresh.
@@ -55,6 +56,10 @@ class DStarLitePlanner final : public Planner {
   /// Vertex expansions since the last reset (diagnostics).
   long total_expansions() const { return total_expansions_; }
 
+  /// Searches started from scratch since construction (a new problem, or the restart rule of
+  /// solve()); every one is D* Lite's own search, its expansions counted in iterations.
+  long fresh_searches() const { return fresh_searches_; }
+
  private:
   using Key = QueueKey;
 
@@ -65,6 +70,7 @@ class DStarLitePlanner final : public Planner {
   /// Returns false if the termination condition stopped it before the start was consistent.
   bool compute_shortest_path(const Termination& term, long& expansions);
   bool extract_path(Path& path) const;
+  void expand_direction_state(std::uint32_t u, std::size_t q);
 
   double compute_rhs(std::uint32_t s, std::uint8_t& dir) const;
   double best_successor(std::uint32_t s, std::uint8_t& dir) const;
@@ -74,6 +80,7 @@ class DStarLitePlanner final : public Planner {
   bool is_goal(std::uint32_t s) const;
   bool has_out_edges(std::uint32_t s) const;
   bool move_open(std::size_t from, int dir) const;
+  unsigned open_moves(std::size_t from) const;
   /// The heuristic h(a, b) from the start a to padded cell b (see the .cc, "The heuristic").
   double h_to(Cell a, std::size_t b) const;
   /// False (and no potential) when an interrupt or the wall budget stopped it.
@@ -157,6 +164,7 @@ class DStarLitePlanner final : public Planner {
   ZeroedArray<std::uint32_t> mark_;     // per padded cell, dedupes the cells to update
   std::uint32_t mark_epoch_ = 0;
   double cost_[9][8][2] = {};           // step_cost by (in_dir, dir, entered cell near an obstacle)
+  double cost_by_dir_[8][2][9] = {};    // the same by (dir, near, in_dir): one move's costs side by side
   /// nav2's inflation band (clearance on): per padded cell its cost 0..252, empty without one;
   /// a cell not next to an obstacle adds band_charge_[cost] to column 0 of cost_.
   std::vector<std::uint8_t> band_;
@@ -166,6 +174,8 @@ class DStarLitePlanner final : public Planner {
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
   int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
   long total_expansions_ = 0;
+  long fresh_searches_ = 0;
+  std::size_t low_at_start_ = 0;
   /// Doubles in memory of their own that asks for transparent huge pages: every page of it is
   /// written (the potential covers the map), so 2 MiB pages cost no extra memory and save the
   /// page faults of 4 KiB ones (thousands per first plan on a big map).
