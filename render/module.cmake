@@ -3,11 +3,12 @@
 #   render_image  PNG write/read (wrapping dmiasim::image, the only libpng user) and golden compares
 #   render_gl     the OSMesa backend (the only includer of GL/OSMesa headers; never libGL)
 #   render        make_frame_renderer, the glue the simulation links
-# Only headers of model/sim/physics/planner are used, so the scene links just lattice and core.
+# Only headers of model/sim/physics are used; the planner registry answers which planners get the
+# danger area's R label (planner_draws_danger_area).
 dmiasim_module(render_scene
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/scene/font.cc ${CMAKE_CURRENT_LIST_DIR}/scene/layout.cc
           ${CMAKE_CURRENT_LIST_DIR}/scene/scene.cc ${CMAKE_CURRENT_LIST_DIR}/scene/tessellate.cc
-  DEPS dmiasim::lattice dmiasim::image dmiasim::core)
+  DEPS dmiasim::lattice dmiasim::image dmiasim::core dmiasim::planners)
 # FreeType: render/scene/font.cc is its only includer; without it the bitmap font draws the text.
 if(Freetype_FOUND)
   target_link_libraries(dmiasim_render_scene PRIVATE Freetype::Freetype)

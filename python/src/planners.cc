@@ -2,6 +2,8 @@
 // loop (PyPlanner, behind the same checking adapter every registered planner gets), and the
 // registry (register_planner refuses a taken name, as compare() does).
 #include <limits>
+#include <optional>
+#include <variant>
 
 #include "binding.h"
 #include "model/model.h"
@@ -205,6 +207,33 @@ void bind_planners(py::module_& m) {
            py::arg("request"), "Plans for the request (GIL released)")
       .def("reset", &Planner::reset, "Forget incremental state");
   m.def("planner_names", &planner_names, "Built-in and registered planner names");
+  m.def(
+      "planner_parameters",
+      [](const std::string& name) -> py::object {
+        const std::optional<SectionSchema> s = planner_section(name);
+        if (!s) return py::none();
+        py::list keys;
+        for (const ParamKey& k : s->keys) {
+          py::dict d;
+          d["name"] = k.name;
+          d["type"] = k.type == ParamType::Int ? "integer"
+                      : k.type == ParamType::Number ? "number"
+                      : k.type == ParamType::Name ? "name"
+                                                  : "auto or integer";
+          std::visit([&](const auto& v) { d["default"] = v; }, k.default_value);
+          if (k.type == ParamType::Int || k.type == ParamType::IntOrAuto) d["range"] = py::make_tuple(k.int_lo, k.int_hi);
+          if (k.type == ParamType::Number) d["range"] = py::make_tuple(k.lo, k.hi);
+          if (k.type == ParamType::Name) d["names"] = k.names;
+          if (!k.at_least.empty()) d["at_least"] = k.at_least;
+          d["unit"] = k.unit;
+          d["help"] = k.help;
+          keys.append(d);
+        }
+        return std::move(keys);
+      },
+      py::arg("name"),
+      "The keys of a planner's own scenario section planner.<section> as its registry entry states them "
+      "(name, type, default, range or names, unit, help); None for a planner without one");
   m.def("parse_seeds", &parse_seeds, py::arg("text"), "'1-20', '1,3,5' or mixes, as --seeds takes them");
   m.def("make_planner",
         [](const std::string& name, const py::object& scenario, const py::object& seed) {

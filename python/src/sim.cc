@@ -540,7 +540,7 @@ void bind_sim(py::module_& m) {
       }, "The memory cell P^M from the robot's current cell to the goal")
       .def_property_readonly("danger", [](const PySimulation& ps) { ps.check_readable("danger"); return ps.sim().danger_now(); },
                              "The danger points on the memory cell now (Definitions 2-3, the loop's own check) and R")
-      .def_property_readonly("danger_radius", [](const PySimulation& ps) { return ps.model().spec.planner.dmia.danger_radius; },
+      .def_property_readonly("danger_radius", [](const PySimulation& ps) { return scenario_danger_radius(ps.model().spec.planner); },
                              "R in cells (planner.dmia.danger_radius)")
       .def_property_readonly("events", [](const PySimulation& ps) { ps.check_readable("events"); return ps.sim().events(); },
                              "Every planning event of the run so far (after step(), run() and run(out=...))")

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "lattice/lattice.h"
+#include "planner/factory.h"
 #include "render/scene/font.h"
 
 namespace dmiasim {
@@ -46,7 +47,7 @@ double fade_factor(long event_age_steps) {
 }
 
 std::string radius_label(const Snapshot& snap) {
-  if (snap.planner.rfind("dmia", 0) == 0 || snap.planner == "ais") {
+  if (planner_draws_danger_area(snap.planner)) {
     // Definition 3's R (the danger area drawn); the planner may have widened it to find a path.
     const int r = snap.danger.radius > 0 ? snap.danger.radius : snap.radius_used;
     std::string s = "R = " + std::to_string(r);

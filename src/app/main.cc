@@ -11,6 +11,7 @@
 #include "app/run_command.h"
 #include "app/sweep_command.h"
 #include "core/error.h"
+#include "planner/tables.h"
 #if __has_include("app/scen_command.h")
 #include "app/scen_command.h"
 #define DMIASIM_HAVE_SCEN_COMMAND 1
@@ -48,6 +49,44 @@ void add_scen_command(CLI::App& app, std::function<int()>& action) {
 }
 #endif
 
+// `dmiasim planners [--markdown [--table NAME]]`: what the planner registry holds, as the docs
+// tables print it (scenarios/README.md, README.md hold copies a test keeps equal to this).
+void add_planners_command(CLI::App& app, std::function<int()>& action) {
+  struct Args {
+    bool markdown = false;
+    std::string table;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("planners", "List the planners, or print their docs tables from the registry");
+  cmd->add_flag("--markdown", args->markdown, "Print the Markdown tables of the docs (all, or the one --table names)");
+  std::string names;
+  for (const std::string& n : dmiasim::planner_table_names()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--table", args->table, "With --markdown: one table (" + names + ")")
+      ->check(CLI::IsMember(dmiasim::planner_table_names()));
+  cmd->callback([args, &action] {
+    action = [args] {
+      if (!args->markdown) {
+        if (!args->table.empty()) {
+          std::cerr << "dmiasim planners: --table needs --markdown\n";
+          return dmiasim::kExitBadInput;
+        }
+        std::cout << dmiasim::planner_list_text();
+        return dmiasim::kExitOk;
+      }
+      bool first = true;
+      for (const std::string& t : dmiasim::planner_table_names()) {
+        if (!args->table.empty() && t != args->table) continue;
+        if (!first) std::cout << "\n";
+        if (args->table.empty()) std::cout << "<!-- planners:" << t << " -->\n";
+        std::cout << dmiasim::planner_table_markdown(t);
+        if (args->table.empty()) std::cout << "<!-- planners:end -->\n";
+        first = false;
+      }
+      return dmiasim::kExitOk;
+    };
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -64,6 +103,7 @@ int main(int argc, char** argv) {
 #ifdef DMIASIM_HAVE_SCEN_COMMAND
   add_scen_command(app, action);
 #endif
+  add_planners_command(app, action);
 
   // An unknown first word is named (CLI11 would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {

@@ -15,8 +15,7 @@
 
 #include "core/error.h"
 #include "lattice/lattice.h"
-#include "planner/astar/astar.h"
-#include "planner/dstar_lite/dstar_lite.h"
+#include "planner/factory.h"
 #include "planner/planner.h"
 #include "scenario/gppc.h"
 #include "scenario/movingai.h"
@@ -83,18 +82,42 @@ struct Runner {
   int mismatches = 0;
   double wall_ms = 0.0;
   long expansions = 0;
-  long kept = 0;  // D* Lite: queries whose goal was the previous query's (its search survives)
+  bool incremental = false;  // the registry's: it keeps its search across queries (D* Lite)
+  long kept = 0;  // incremental: queries whose goal was the previous query's (its search survives)
   bool have_goal = false;
   Cell last_goal;
 };
 
+/// The planners `dmiasim scen` checks against the stored optima: the registry's exact ones, in its order.
+std::vector<PlannerInfo> exact_planners() {
+  std::vector<PlannerInfo> out;
+  for (const std::string& name : planner_names()) {
+    if (std::optional<PlannerInfo> info = planner_info(name); info && info->exact) out.push_back(std::move(*info));
+  }
+  return out;
+}
+
+/// The exact planner a version-1 file runs by default (the first), and the choice of all of them.
+std::string default_exact_planner() {
+  const std::vector<PlannerInfo> exact = exact_planners();
+  return exact.empty() ? std::string("both") : exact.front().name;
+}
+
 std::vector<Runner> make_runners(const std::string& which, const std::string& scen_path) {
   std::vector<Runner> rs;
-  if (which == "astar" || which == "both") rs.emplace_back().planner = std::make_unique<AStarPlanner>();
-  if (which == "dstar-lite" || which == "both") rs.emplace_back().planner = std::make_unique<DStarLitePlanner>();
+  std::vector<std::string> allowed;
+  for (const PlannerInfo& info : exact_planners()) {
+    allowed.push_back(info.name);
+    if (which != info.name && which != "both") continue;
+    Runner& r = rs.emplace_back();
+    r.planner = info.make(PlannerSpec{}, 0);
+    r.incremental = info.incremental;
+  }
   if (rs.empty()) {
+    std::string list;
+    for (const std::string& a : allowed) list += a + ", ";
     throw InputError(SourceLoc{}, "--planner", "unknown planner '" + which + "' for " + scen_path,
-                     "allowed: astar, dstar-lite, both");
+                     "allowed: " + list + "both");
   }
   return rs;
 }
@@ -102,7 +125,7 @@ std::vector<Runner> make_runners(const std::string& which, const std::string& sc
 // Solves one query with `r` and tallies it; expected < 0 means the file says there is no path.
 void run_query(Runner& r, const PlanRequest& req, double expected, const std::string& where, bool name_planner,
                std::ostream& out) {
-  if (r.planner->name() == "dstar-lite") {
+  if (r.incremental) {
     if (r.have_goal && r.last_goal == req.goal) ++r.kept;
     r.have_goal = true;
     r.last_goal = req.goal;
@@ -166,13 +189,15 @@ void run_all(std::vector<Runner>& rs, const PlanRequest& req, double expected, c
 
 void print_totals(const std::string& scen_name, const std::vector<Runner>& rs, bool name_planner, double total_ms,
                   std::ostream& out) {
-  const long astar_expansions = rs.front().planner->name() == "astar" ? rs.front().expansions : -1;
+  // An incremental planner's expansions are shown against the first runner's when that one searches
+  // from scratch per query (A*'s).
+  const long astar_expansions = !rs.front().incremental ? rs.front().expansions : -1;
   for (const Runner& r : rs) {
     out << scen_name << ": " << r.queries << " queries, " << r.mismatches << " mismatches, "
         << seconds(name_planner ? r.wall_ms : total_ms) << " s";
     if (name_planner) {
       out << " with " << r.planner->name() << ", " << r.expansions << " expansions";
-      if (r.planner->name() == "dstar-lite") {
+      if (r.incremental) {
         if (astar_expansions > 0) {
           char pct[32];
           std::snprintf(pct, sizeof pct, "%.1f", 100.0 * static_cast<double>(r.expansions) / static_cast<double>(astar_expansions));
@@ -201,7 +226,7 @@ int run_version1(const std::string& scen_path, const std::string& map_override, 
   std::map<std::string, LoadedMap> maps;  // by resolved path: most files name one map
   const CostModel cost = scen_cost();
   std::vector<Runner> runners = make_runners(which, scen_path);
-  const bool name_planner = which != "astar";
+  const bool name_planner = which != default_exact_planner();
   for (const ScenQuery& q : scen.queries) {
     const std::string map_path = map_override.empty() ? resolve_map(scen_path, q) : map_override;
     auto it = maps.find(map_path);
@@ -304,7 +329,7 @@ int run_scen_command(const std::string& scen_path, const std::string& map_overri
       }
     }
     if (is_gppc_version2(text)) return run_version2(scen_path, text, planner.empty() ? "both" : planner, out);
-    return run_version1(scen_path, map_override, planner.empty() ? "astar" : planner, out);
+    return run_version1(scen_path, map_override, planner.empty() ? default_exact_planner() : planner, out);
   } catch (const InputError& e) {
     err << "error: " << e.what() << "\n";
     return kExitBadInput;

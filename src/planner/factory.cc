@@ -28,19 +28,32 @@ Termination clonal_termination(const ClonalParams& c) {
   return t;
 }
 
+/// A checked section of the spec, null when it is not there (a spec built in code).
+const ParamSection* section_of(const PlannerSpec& s, const std::string& name) {
+  const auto it = s.params.find(name);
+  return it == s.params.end() ? nullptr : &it->second;
+}
+
 /// The built-in planners, in the order the CLI lists them: one entry each, the only place in
-/// dmiasim outside a planner's own folder that names it.
+/// dmiasim outside a planner's own folder that names it. The first is the default planner.
 const std::vector<PlannerInfo>& builtin_entries() {
   static const std::vector<PlannerInfo> entries = [] {
     std::vector<PlannerInfo> e;
 #ifdef DMIASIM_HAVE_CLONAL
+    const auto dmia = [](const PlannerSpec& s) { return dmia_params(section_of(s, "dmia")); };
+    const auto ais = [](const PlannerSpec& s) { return ais_params(section_of(s, "ais")); };
     e.push_back({.name = "dmia",
                  .reads = {"planner.dmia"},
                  .ignores = {"planner.dmia.splice_radius"},  // the hybrid's alone
-                 .termination = [](const PlannerSpec& s) { return clonal_termination(s.dmia); },
-                 .make = [](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
-                   return std::make_unique<DmiaPlanner>(s.dmia, seed);
-                 }});
+                 .termination = [dmia](const PlannerSpec& s) { return clonal_termination(dmia(s)); },
+                 .make = [dmia](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
+                   return std::make_unique<DmiaPlanner>(dmia(s), seed);
+                 },
+                 .section = dmia_schema(),
+                 // R lives in planner.dmia; the loop's danger check reads it for every planner.
+                 .danger_radius = [dmia](const PlannerSpec& s) { return dmia(s).danger_radius; },
+                 .draws_danger_area = true,
+                 .message_rank = 2});
     // The hybrid reads planner.dmia (R, population, ...) with its own operator, widening, fallback.
     e.push_back({.name = "dmia-repair",
                  .reads = {"planner.dmia"},
@@ -49,43 +62,59 @@ const std::vector<PlannerInfo>& builtin_entries() {
                          "splices the best detour through danger areas of 2R, 4R, ... up to splice_radius (auto: a "
                          "quarter of the lattice, at least max_radius) by one local A* each, and it may fall back to "
                          "a global search",
-                 .termination = [](const PlannerSpec& s) { return clonal_termination(s.dmia); },
-                 .make = [](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
-                   return std::make_unique<DmiaRepairPlanner>(s.dmia, seed);
-                 }});
-    // AIS-PP's R is DMIA-PP's (planner.dmia.danger_radius): the same operator, the same reach.
+                 .termination = [dmia](const PlannerSpec& s) { return clonal_termination(dmia(s)); },
+                 .make = [dmia](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
+                   return std::make_unique<DmiaRepairPlanner>(dmia(s), seed);
+                 },
+                 .draws_danger_area = true,
+                 .message_rank = 3});
+    // AIS-PP's R is DMIA-PP's (planner.dmia.danger_radius): the same operator, the same reach. Under
+    // equal budgets it gets what DMIA-PP used, never less than one generation.
     e.push_back({.name = "ais",
                  .reads = {"planner.ais", "planner.dmia.danger_radius", "planner.dmia.max_radius"},
-                 .termination = [](const PlannerSpec& s) { return clonal_termination(s.ais); },
-                 .make = [](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
-                   return std::make_unique<AisPlanner>(s.ais, seed, s.dmia.danger_radius, s.dmia.max_radius);
-                 }});
+                 .termination = [ais](const PlannerSpec& s) { return clonal_termination(ais(s)); },
+                 .make = [dmia, ais](const PlannerSpec& s, std::uint64_t seed) -> std::unique_ptr<Planner> {
+                   const DmiaParams d = dmia(s);
+                   return std::make_unique<AisPlanner>(ais(s), seed, d.danger_radius, d.max_radius);
+                 },
+                 .section = ais_schema(),
+                 .budget_reference = "dmia",
+                 .evaluation_floor = [ais](const PlannerSpec& s) { return evaluations_per_generation(ais(s)); },
+                 .draws_danger_area = true,
+                 .message_rank = 4});
 #endif
     e.push_back({.name = "astar",
                  .reads_danger_radius = false,
                  .make = [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> {
                    return std::make_unique<AStarPlanner>();
-                 }});
+                 },
+                 .exact = true,
+                 .message_rank = 0});
 #ifdef DMIASIM_HAVE_DSTAR
     e.push_back({.name = "dstar-lite",
                  .reads_danger_radius = false,
                  .make = [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> {
                    return std::make_unique<DStarLitePlanner>();
-                 }});
+                 },
+                 .exact = true,
+                 .incremental = true,
+                 .message_rank = 1});
 #endif
     return e;
   }();
   return entries;
 }
 
+/// An empty name is the default planner's (PlannerSpec::algorithm of a spec built in code).
 const PlannerInfo* find_builtin(const std::string& name) {
+  if (name.empty()) return builtin_entries().empty() ? nullptr : &builtin_entries().front();
   for (const PlannerInfo& e : builtin_entries()) {
     if (e.name == name) return &e;
   }
   return nullptr;
 }
 
-bool is_builtin(const std::string& name) { return find_builtin(name) != nullptr; }
+bool is_builtin(const std::string& name) { return !name.empty() && find_builtin(name) != nullptr; }
 
 /// The run-time registry. Never destroyed: a factory may hold objects of an embedding runtime
 /// (a Python planner) that must not be released after that runtime has shut down; the Python
@@ -184,6 +213,65 @@ Termination planner_termination(const std::string& algorithm, const PlannerSpec&
   return Termination{};
 }
 
+std::string default_planner_name() { return builtin_entries().empty() ? std::string() : builtin_entries().front().name; }
+
+std::vector<std::string> exact_planner_names() {
+  std::vector<std::string> out;
+  for (const std::string& name : planner_names()) {
+    if (const std::optional<PlannerInfo> info = planner_info(name); info && info->exact) out.push_back(name);
+  }
+  return out;
+}
+
+PlannerSpec complete_planner_spec(PlannerSpec spec) {
+  if (spec.algorithm.empty()) spec.algorithm = default_planner_name();
+  for (const PlannerInfo& e : builtin_entries()) {
+    if (!e.section) continue;
+    ParamSection& have = spec.params[e.section->name];
+    ParamSection full = e.section->defaults(have.loc);
+    for (auto& [key, value] : have.values) full.values[key] = std::move(value);
+    full.given = std::move(have.given);
+    have = std::move(full);
+  }
+  return spec;
+}
+
+ScenarioSpec complete_planner_spec(ScenarioSpec spec) {
+  spec.planner = complete_planner_spec(std::move(spec.planner));
+  return spec;
+}
+
+int scenario_danger_radius(const PlannerSpec& spec) {
+  for (const PlannerInfo& e : builtin_entries()) {
+    if (e.danger_radius) return e.danger_radius(spec);
+  }
+  return 0;
+}
+
+std::vector<std::pair<std::string, std::string>> budget_pairs() {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const std::string& name : planner_names()) {
+    const std::optional<PlannerInfo> info = planner_info(name);
+    if (info && !info->budget_reference.empty()) pairs.emplace_back(info->budget_reference, name);
+  }
+  return pairs;
+}
+
+long planner_evaluation_floor(const std::string& follower, const PlannerSpec& spec) {
+  const std::optional<PlannerInfo> info = planner_info(follower);
+  return info && info->evaluation_floor ? info->evaluation_floor(spec) : 1;
+}
+
+bool planner_draws_danger_area(const std::string& name) {
+  const std::optional<PlannerInfo> info = planner_info(name);
+  return info && info->draws_danger_area;
+}
+
+std::optional<SectionSchema> planner_section(const std::string& name) {
+  const std::optional<PlannerInfo> info = planner_info(name);
+  return info ? info->section : std::nullopt;
+}
+
 bool planner_reads_danger_radius(const std::string& name) {
   const std::optional<PlannerInfo> info = planner_info(name);
   return !info || info->reads_danger_radius;
@@ -264,13 +352,37 @@ std::vector<std::string> registered_names() {
 
 }  // namespace
 
+PlannerCatalog planner_catalog() {
+  PlannerCatalog c;
+  std::vector<const PlannerInfo*> ranked;
+  for (const PlannerInfo& e : builtin_entries()) ranked.push_back(&e);
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const PlannerInfo* a, const PlannerInfo* b) { return a->message_rank < b->message_rank; });
+  for (const PlannerInfo* e : ranked) c.names.push_back(e->name);
+  for (const PlannerInfo& e : builtin_entries()) {
+    if (e.section) c.sections.push_back(*e.section);
+  }
+  c.default_name = default_planner_name();
+  c.raw = registered_names();
+  return c;
+}
+
 ScenarioSpec load_scenario_file_with_planners(const std::string& path, const Overrides& overrides) {
-  return load_scenario_file(path, overrides, registered_names());
+  return load_scenario_file(path, overrides, planner_catalog());
 }
 
 ScenarioSpec load_scenario_text_with_planners(std::string_view yaml, const std::string& file_name,
                                               const std::string& base_dir, const Overrides& overrides) {
-  return load_scenario_text(yaml, file_name, base_dir, overrides, registered_names());
+  return load_scenario_text(yaml, file_name, base_dir, overrides, planner_catalog());
+}
+
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides) {
+  return load_scenario_file(path, overrides, planner_catalog());
+}
+
+ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
+                                const Overrides& overrides) {
+  return load_scenario_text(yaml, file_name, base_dir, overrides, planner_catalog());
 }
 
 }  // namespace dmiasim

@@ -9,8 +9,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "core/params.h"
 #include "planner/planner.h"
 #include "scenario/loader.h"
 #include "scenario/spec.h"
@@ -41,6 +43,31 @@ struct PlannerInfo {
   /// the interrupt.
   std::function<Termination(const PlannerSpec&)> termination;
   PlannerFactory make;
+  /// Its own scenario section `planner.<name>` (keys, types, ranges, defaults, help): the loader
+  /// reads and checks it by this schema into PlannerSpec::params[name], the effective scenario
+  /// writes it back, `dmiasim planners` and the docs tables print it. None: no section of its own
+  /// (a registered planner's section, if the scenario gives one, reaches it raw).
+  std::optional<SectionSchema> section;
+  /// The scenario's danger radius R (Definition 3) from its section: the loop's danger check uses
+  /// it whatever the algorithm. Stated by the one entry whose section holds R.
+  std::function<int(const PlannerSpec&)> danger_radius;
+  /// Under compare's --equal-time / --equal-evaluations, this planner's budget per event is what
+  /// the planner named here used in the same seed's run (AIS-PP's is DMIA-PP's); empty: none.
+  std::string budget_reference;
+  /// With a budget_reference: the fewest evaluations an event gets under --equal-evaluations (one
+  /// generation's worth).
+  std::function<long(const PlannerSpec&)> evaluation_floor;
+  /// Frames label the danger area's R under this planner's name (it searches in that area).
+  bool draws_danger_area = false;
+  /// It returns least-F paths (status exact): `dmiasim scen` checks its costs against the stored
+  /// optima of a MovingAI or GPPC file.
+  bool exact = false;
+  /// It keeps its search across requests (D* Lite): `dmiasim scen` keeps one instance for a whole
+  /// file and counts the queries whose goal was the previous one's.
+  bool incremental = false;
+  /// Where the name stands in the loader's list of allowed names (`planner.algorithm`'s
+  /// messages list the exact planners first); registered planners follow, in registration order.
+  int message_rank = 0;
 };
 
 /// The planner names, in the order the CLI lists them: the built-in ones, then the registered
@@ -62,6 +89,39 @@ bool planner_reads_key(const std::string& algorithm, const std::string& key);
 
 /// The caps the loop puts on the requests of `algorithm`'s runs (see PlannerInfo::termination).
 Termination planner_termination(const std::string& algorithm, const PlannerSpec& spec);
+
+/// The planner a scenario runs when it names none (the first built-in entry, DMIA-PP).
+std::string default_planner_name();
+
+/// The planners that state `exact` (least-F paths), in registry order: the built-in A* first.
+std::vector<std::string> exact_planner_names();
+
+/// What the scenario loader needs from the registry (scenario/loader.h): the allowed names, the
+/// default, the built-in sections' schemas and the registered names.
+PlannerCatalog planner_catalog();
+
+/// `spec` with what a scenario file always has: the default algorithm if none is named, and every
+/// built-in section at its defaults where it is missing (a spec built in code). The effective
+/// scenario is written from this.
+PlannerSpec complete_planner_spec(PlannerSpec spec);
+ScenarioSpec complete_planner_spec(ScenarioSpec spec);
+
+/// R of Definition 3 in cells, as the scenario's sections give it (PlannerInfo::danger_radius).
+int scenario_danger_radius(const PlannerSpec& spec);
+
+/// The budget pairs of compare's --equal-time / --equal-evaluations: {reference, follower}, in
+/// registry order (PlannerInfo::budget_reference).
+std::vector<std::pair<std::string, std::string>> budget_pairs();
+
+/// The evaluation floor of `follower` under --equal-evaluations (PlannerInfo::evaluation_floor);
+/// 1 when it states none.
+long planner_evaluation_floor(const std::string& follower, const PlannerSpec& spec);
+
+/// Whether frames label the danger area's R under `name` (PlannerInfo::draws_danger_area).
+bool planner_draws_danger_area(const std::string& name);
+
+/// The schema of `name`'s own section; nullopt for a planner without one or an unknown name.
+std::optional<SectionSchema> planner_section(const std::string& name);
 
 /// Whether the loop passes R in the requests of the planner named `name`; true for a name the
 /// registry does not know (an unregistered planner object handed to a simulation directly).
@@ -104,8 +164,15 @@ bool is_registered_planner(const std::string& name);
 /// load_scenario_file() / load_scenario_text() for callers that let `planner.algorithm` (in the
 /// file or in an override) name a registered planner, and let a registered planner have its own
 /// section `planner.<name>` (kept raw in PlannerSpec::sections and handed to its factory).
-ScenarioSpec load_scenario_file_with_planners(const std::string& path, const Overrides& overrides);
+/// The plain forms load_scenario_file(path, overrides) and load_scenario_text(yaml, file, dir,
+/// overrides) below are the same.
+ScenarioSpec load_scenario_file_with_planners(const std::string& path, const Overrides& overrides = {});
 ScenarioSpec load_scenario_text_with_planners(std::string_view yaml, const std::string& file_name,
-                                              const std::string& base_dir, const Overrides& overrides);
+                                              const std::string& base_dir, const Overrides& overrides = {});
+
+/// load_scenario_file() and load_scenario_text() with what the registry knows (planner_catalog()).
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides = {});
+ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
+                                const Overrides& overrides = {});
 
 }  // namespace dmiasim

@@ -18,17 +18,29 @@ namespace dmiasim {
 /// The value is parsed as a YAML scalar or flow sequence.
 using Overrides = std::vector<std::pair<std::string, std::string>>;
 
+/// What the planner registry tells the loader (planner/factory.h, planner_catalog()): the loader
+/// itself knows no planner.
+struct PlannerCatalog {
+  /// The names `planner.algorithm` may take, in the order messages list them.
+  std::vector<std::string> names;
+  /// The algorithm of a scenario that names none.
+  std::string default_name;
+  /// The planners' own sections `planner.<name>`, read and checked by these schemas, in the order
+  /// messages list them after `algorithm`; each is in PlannerSpec::params, given or defaulted.
+  std::vector<SectionSchema> sections;
+  /// Registered planners: `planner.algorithm` may name them too, and a section `planner.<name>`
+  /// of one is kept raw (PlannerSpec::sections).
+  std::vector<std::string> raw;
+};
+
 /// Loads and validates a scenario file. Relative paths in it resolve against its folder.
-/// `registered_planners`: names, besides the built-in planners, that `planner.algorithm` may
-/// name, each allowed a section `planner.<name>` of its own that is kept raw
-/// (PlannerSpec::sections); the planner registry passes its names (planner/factory.h).
-ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides = {},
-                                const std::vector<std::string>& registered_planners = {});
+/// `planners` is what the planner registry knows (callers above it use
+/// load_scenario_file_with_planners() in planner/factory.h).
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides, const PlannerCatalog& planners);
 
 /// The same from text; `file_name` is used in messages, `base_dir` resolves relative paths.
 ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
-                                const Overrides& overrides = {},
-                                const std::vector<std::string>& registered_planners = {});
+                                const Overrides& overrides, const PlannerCatalog& planners);
 
 /// The effective scenario: every key with defaults filled in, in the file's own key names,
 /// such that writing it back as YAML and loading it gives the same spec.

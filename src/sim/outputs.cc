@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "lattice/pgm.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/sha256.h"
 
@@ -284,7 +285,7 @@ OutputOptions output_options(const OutputSpec& output, const OutputChoices& choi
 nlohmann::json summary_json(const Simulation& sim, const std::string& version) {
   const Model& m = sim.model();
   const SimState& s = sim.state();
-  const nlohmann::json effective = spec_to_json(m.spec);
+  const nlohmann::json effective = spec_to_json(complete_planner_spec(m.spec));  // a spec built in code too
   nlohmann::json j;
   j["version"] = version;
   j["scenario_file"] = m.spec.source_file;

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "planner/factory.h"
+
 namespace dmiasim {
 
 ScenarioSpec movers_scene(const MoversSceneDef& def) {
@@ -38,7 +40,7 @@ ScenarioSpec movers_scene(const MoversSceneDef& def) {
   s.robot.goal = Cell{def.width - 2, 1};
   s.robot.speed_mps = def.robot_speed_mps;
   s.robot.radius_m = 0.3;
-  s.planner.algorithm = "astar";
+  s.planner.algorithm = exact_planner_names().front();  // the registry's first exact planner (A*): no draws
   s.output.frames = FramesMode::None;
   s.source_file = "<movers_scene>";
   return s;

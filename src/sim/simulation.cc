@@ -54,6 +54,7 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
     : model_(model), planner_(std::move(planner)) {
   assert(planner_ != nullptr);
   reads_danger_radius_ = planner_reads_danger_radius(std::string(planner_->name()));
+  danger_radius_ = scenario_danger_radius(model_.spec.planner);
   world_ = std::make_unique<PhysicsWorld>(model_);
   state_.lattice = Lattice(model_.width, model_.height, model_.cell_m);
   for (int i = 0; i < state_.lattice.size(); ++i) {
@@ -174,7 +175,7 @@ DangerInfo Simulation::detect_danger(const Path& remaining) const {
 DangerInfo Simulation::danger_now() const {
   DangerInfo d;
   if (state_.last_plan_ok) d = detect_danger(remaining_from(replan_start()));
-  d.radius = model_.spec.planner.dmia.danger_radius;
+  d.radius = danger_radius_;
   return d;
 }
 
@@ -201,7 +202,7 @@ bool Simulation::blocked_unchanged(Cell start) const {
 void Simulation::plan(Trigger trigger, DangerInfo danger) {
   SimState& s = state_;
   const Lattice& lat = known();
-  danger.radius = model_.spec.planner.dmia.danger_radius;  // Definition 3: R in cells
+  danger.radius = danger_radius_;  // Definition 3: R in cells
 
   const Cell start = replan_start();
   PlanEvent ev;

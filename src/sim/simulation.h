@@ -267,6 +267,7 @@ class Simulation {
   const Model& model_;
   std::unique_ptr<Planner> planner_;
   bool reads_danger_radius_ = true;  ///< the planner's registry entry: pass R in its requests
+  int danger_radius_ = 0;            ///< R in cells, from the scenario's planner sections (the registry)
   std::unique_ptr<PhysicsWorld> world_;
   SimState state_;
   std::vector<PlanEvent> events_;

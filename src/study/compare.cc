@@ -259,7 +259,7 @@ std::vector<std::string> parse_planner_list(const std::string& text) {
   return out;
 }
 
-long evaluation_floor(const ClonalParams& ais) { return static_cast<long>(std::max(1, ais.clones)) + 1; }
+long evaluation_floor(const ClonalParams& ais) { return evaluations_per_generation(ais); }
 
 std::string_view to_string(EvaluationAxis a) { return a == EvaluationAxis::PerRun ? "per-run" : "per-event"; }
 
@@ -413,11 +413,17 @@ CompareResult run_compare(const CompareOptions& o) {
     throw InputError({}, "--equal-evaluations", "cannot be combined with --equal-time",
                      "give one of --equal-evaluations (the primary axis) or --equal-time");
   }
+  // The budget pair (the registry's: ais takes what dmia used) must both be among the planners.
+  const std::vector<std::pair<std::string, std::string>> pairs = budget_pairs();
+  const auto both = std::find_if(pairs.begin(), pairs.end(),
+                                 [&](const auto& pr) { return has(pr.first.c_str()) && has(pr.second.c_str()); });
+  const std::string reference = both != pairs.end() ? both->first : pairs.empty() ? "" : pairs.front().first;
+  const std::string follower = both != pairs.end() ? both->second : pairs.empty() ? "" : pairs.front().second;
   for (const auto& [flag, on] : {std::pair<const char*, bool>{"--equal-time", o.equal_time},
                                  {"--equal-evaluations", o.equal_evaluations}}) {
-    if (on && (!has("dmia") || !has("ais"))) {
-      throw InputError({}, flag, "needs both dmia and ais in --planners",
-                       std::string("add dmia,ais to --planners or drop ") + flag);
+    if (on && both == pairs.end()) {
+      throw InputError({}, flag, "needs both " + reference + " and " + follower + " in --planners",
+                       "add " + reference + "," + follower + " to --planners or drop " + flag);
     }
   }
   const bool paired = o.equal_time || o.equal_evaluations;
@@ -428,13 +434,13 @@ CompareResult run_compare(const CompareOptions& o) {
   const ScenarioSpec probe = load_scenario_file_with_planners(o.scenario, o.sets);
   res.scenario_name = probe.name;
   res.scenario_file = o.scenario;
-  if (o.equal_evaluations) res.evaluation_floor = evaluation_floor(probe.planner.ais);
+  if (o.equal_evaluations) res.evaluation_floor = planner_evaluation_floor(follower, probe.planner);
 
   // With equal time or evaluations DMIA-PP runs first: what it used is AIS-PP's budget.
   std::vector<std::string> order;
-  if (paired) order.push_back("dmia");
+  if (paired) order.push_back(reference);
   for (const auto& p : o.planners) {
-    if (!(paired && p == "dmia")) order.push_back(p);
+    if (!(paired && p == reference)) order.push_back(p);
   }
   res.planned_runs = order.size() * o.seeds.size();
   // One seed's runs in order (dmia before ais: its use is ais's budget). A run a signal cut short
@@ -446,16 +452,16 @@ CompareResult run_compare(const CompareOptions& o) {
     for (const std::string& p : order) {
       if (interrupt_requested()) return;
       Budgets budgets;
-      if (p == "ais" && paired && !dmia_done) return;  // no budget without dmia's run
-      if (p == "ais" && o.equal_time) budgets.wall_ms = &dmia_ms;
-      if (p == "ais" && o.equal_evaluations) {
+      if (p == follower && paired && !dmia_done) return;  // no budget without dmia's run
+      if (p == follower && o.equal_time) budgets.wall_ms = &dmia_ms;
+      if (p == follower && o.equal_evaluations) {
         budgets.evaluations = &dmia_evaluations;
         budgets.per_run = o.evaluation_axis == EvaluationAxis::PerRun;
         budgets.floor_evaluations = res.evaluation_floor;
       }
       CompareRun run = run_one(o, seed, p, budgets);
       if (run.outcome == "interrupted") return;
-      if (paired && p == "dmia") {
+      if (paired && p == reference) {
         dmia_done = true;
         for (const CompareEvent& e : run.events) {
           dmia_ms.push_back(e.wall_ms);

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "cost/cost.h"
+#include "planner/clonal/params.h"
 #include "planner/factory.h"
 #include "planner/planner.h"
 #include "scenario/loader.h"

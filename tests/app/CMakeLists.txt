@@ -1,6 +1,6 @@
 # The MovingAI loaders and `dmiasim scen`; scen_command.cc is linked in directly (no main()).
 dmiasim_test(scen_test SOURCES scen_test.cc ${PROJECT_SOURCE_DIR}/src/app/scen_command.cc
-  DEPS dmiasim::scenario dmiasim::planner_astar dmiasim::planner_dstar_lite dmiasim::lattice)
+  DEPS dmiasim::scenario dmiasim::planners dmiasim::lattice)
 # `dmiasim run` through run_scenario(); run_command.cc is linked in directly (no main()).
 dmiasim_test(app_run_test SOURCES run_test.cc ${PROJECT_SOURCE_DIR}/src/app/run_command.cc
   DEPS dmiasim::sim dmiasim::scenario CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "corpus.h"
 

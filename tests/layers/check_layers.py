@@ -15,23 +15,36 @@ LAYER = {
     "image": 1,
     "lattice": 1,
     "cost": 2,
-    "scenario": 3,
-    "model": 4,
-    "planner": 5,
-    "physics": 6,
-    "sim": 7,
-    "render": 8,
-    "study": 8,
-    "sweep": 9,
-    "app": 10,
-    "python": 10,
+    "planner": 3,  # the interface and the planner libraries (astar/, dstar_lite/, clonal/)
+    "scenario": 4,
+    "model": 5,
+    "planners": 6,  # the registry: src/planner/factory.* and tables.*, above every planner
+    "physics": 7,
+    "sim": 8,
+    "render": 9,
+    "study": 9,
+    "sweep": 10,
+    "app": 11,
+    "python": 11,
 }
-INCLUDE = re.compile(r'^\s*#\s*include\s+"([a-z_]+)/')
+# The registry's files: they sit in src/planner/ but form the layer above the scenario loader.
+REGISTRY = {"factory", "tables"}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([a-z_]+)/([a-z_]+)')
+
+
+def include_module(first: str, second: str) -> str:
+    if first == "planner" and second in REGISTRY:
+        return "planners"
+    return first
+
+
 
 
 def module_of(root: pathlib.Path, path: pathlib.Path) -> str:
     parts = path.relative_to(root).parts
     if parts[0] == "src":
+        if parts[1] == "planner" and len(parts) == 3 and path.stem in REGISTRY:
+            return "planners"
         return parts[1]
     return parts[0]  # render/, python/
 
@@ -53,10 +66,13 @@ def main() -> int:
             continue
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             m = INCLUDE.match(line)
-            if not m or m.group(1) not in LAYER or m.group(1) == mine:
+            if not m:
                 continue
-            if LAYER[m.group(1)] >= LAYER[mine]:
-                print(f"{path.relative_to(root)}:{n}: {mine} -> {m.group(1)} runs up or across the layers")
+            theirs = include_module(m.group(1), m.group(2))
+            if theirs not in LAYER or theirs == mine:
+                continue
+            if LAYER[theirs] >= LAYER[mine]:
+                print(f"{path.relative_to(root)}:{n}: {mine} -> {theirs} runs up or across the layers")
                 bad += 1
     print(f"{len(files)} files checked, {bad} include{'s' if bad != 1 else ''} the wrong way")
     return 1 if bad else 0

@@ -8,6 +8,7 @@
 
 #include "model/model.h"
 #include "physics/world.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 namespace dmiasim {

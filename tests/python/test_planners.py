@@ -166,3 +166,21 @@ def test_registered_python_planner_by_name():
     assert "py-astar-reg" not in dmiasim.planner_names()
     with pytest.raises(dmiasim.InputError):  # the loader knows only the built-in names
         dmiasim.load_scenario_file(str(FIG7), {"planner.algorithm": "py-astar-reg"})
+
+
+def test_planner_parameters_are_the_registry_schemas():
+    # The keys of planner.dmia and planner.ais as their registry entries state them; the defaults
+    # are what the effective scenario writes for a file that leaves the sections out.
+    yaml = "lattice: {width: 6, height: 4}\nrobot: {start: [0, 0], goal: [5, 3]}\n"
+    effective = dmiasim.load_scenario_text(yaml, file_name="p.yaml").to_dict()["planner"]
+    for section in ("dmia", "ais"):
+        keys = dmiasim.planner_parameters(section)
+        assert keys, section
+        assert sorted(k["name"] for k in keys) == sorted(effective[section]), section
+        for k in keys:
+            assert effective[section][k["name"]] == k["default"], (section, k["name"])
+            assert k["help"], (section, k["name"])
+    radius = next(k for k in dmiasim.planner_parameters("dmia") if k["name"] == "danger_radius")
+    assert radius["type"] == "integer" and radius["range"][0] == 1 and radius["unit"] == "cells"
+    assert dmiasim.planner_parameters("astar") is None
+    assert dmiasim.planner_parameters("no-such-planner") is None

@@ -23,6 +23,7 @@
 #include "render/image/png.h"
 #include "render/offscreen.h"
 #include "render/scene/scene.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/outputs.h"
 #include "sim/simulation.h"

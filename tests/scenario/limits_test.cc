@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/rng.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 namespace dmiasim {

@@ -1,5 +1,7 @@
 // Scenario loader: a full scenario, every default, each kind of error with its exact message,
 // and the spec_to_json round trip.
+#include "../planner/clonal/spec_params.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 #include <gtest/gtest.h>
@@ -159,29 +161,29 @@ TEST(ScenarioLoader, FullScenarioFillsEveryField) {
   EXPECT_EQ(s.robot.sensor_range_m, 3.0);
 
   EXPECT_EQ(s.planner.algorithm, "ais");
-  EXPECT_EQ(s.planner.dmia.clones, 40);
-  EXPECT_EQ(s.planner.dmia.population, 30);
-  EXPECT_EQ(s.planner.dmia.selected, 5);
-  EXPECT_EQ(s.planner.dmia.clonal_rate, 0.8);
-  EXPECT_EQ(s.planner.dmia.mutation_rate, 0.3);
-  EXPECT_EQ(s.planner.dmia.crossover_rate, 0.1);
-  EXPECT_EQ(s.planner.dmia.stall_generations, 12);
-  EXPECT_EQ(s.planner.dmia.max_generations, 200);
-  EXPECT_EQ(s.planner.dmia.budget_ms, 50.0);
-  EXPECT_EQ(s.planner.dmia.infeasible_penalty, 500.0);
-  EXPECT_EQ(s.planner.dmia.danger_radius, 3);
-  EXPECT_EQ(s.planner.dmia.max_radius, 20);
-  EXPECT_EQ(s.planner.dmia.splice_radius, 90);
-  EXPECT_EQ(s.planner.ais.clones, 41);
-  EXPECT_EQ(s.planner.ais.population, 31);
-  EXPECT_EQ(s.planner.ais.selected, 6);
-  EXPECT_EQ(s.planner.ais.clonal_rate, 0.7);
-  EXPECT_EQ(s.planner.ais.mutation_rate, 0.4);
-  EXPECT_EQ(s.planner.ais.crossover_rate, 0.15);
-  EXPECT_EQ(s.planner.ais.stall_generations, 13);
-  EXPECT_EQ(s.planner.ais.max_generations, 201);
-  EXPECT_EQ(s.planner.ais.budget_ms, 51.0);
-  EXPECT_EQ(s.planner.ais.infeasible_penalty, 501.0);
+  EXPECT_EQ(dmia_of(s.planner).clones, 40);
+  EXPECT_EQ(dmia_of(s.planner).population, 30);
+  EXPECT_EQ(dmia_of(s.planner).selected, 5);
+  EXPECT_EQ(dmia_of(s.planner).clonal_rate, 0.8);
+  EXPECT_EQ(dmia_of(s.planner).mutation_rate, 0.3);
+  EXPECT_EQ(dmia_of(s.planner).crossover_rate, 0.1);
+  EXPECT_EQ(dmia_of(s.planner).stall_generations, 12);
+  EXPECT_EQ(dmia_of(s.planner).max_generations, 200);
+  EXPECT_EQ(dmia_of(s.planner).budget_ms, 50.0);
+  EXPECT_EQ(dmia_of(s.planner).infeasible_penalty, 500.0);
+  EXPECT_EQ(dmia_of(s.planner).danger_radius, 3);
+  EXPECT_EQ(dmia_of(s.planner).max_radius, 20);
+  EXPECT_EQ(dmia_of(s.planner).splice_radius, 90);
+  EXPECT_EQ(ais_of(s.planner).clones, 41);
+  EXPECT_EQ(ais_of(s.planner).population, 31);
+  EXPECT_EQ(ais_of(s.planner).selected, 6);
+  EXPECT_EQ(ais_of(s.planner).clonal_rate, 0.7);
+  EXPECT_EQ(ais_of(s.planner).mutation_rate, 0.4);
+  EXPECT_EQ(ais_of(s.planner).crossover_rate, 0.15);
+  EXPECT_EQ(ais_of(s.planner).stall_generations, 13);
+  EXPECT_EQ(ais_of(s.planner).max_generations, 201);
+  EXPECT_EQ(ais_of(s.planner).budget_ms, 51.0);
+  EXPECT_EQ(ais_of(s.planner).infeasible_penalty, 501.0);
 
   EXPECT_EQ(s.output.frames, FramesMode::Every);
   EXPECT_EQ(s.output.frame_width_px, 640);
@@ -226,20 +228,20 @@ TEST(ScenarioLoader, EveryDefault) {
   EXPECT_EQ(s.robot.loc.line, 2);
   EXPECT_EQ(s.planner.algorithm, "dmia");
   const DmiaParams d;
-  EXPECT_EQ(s.planner.dmia.clones, d.clones);
-  EXPECT_EQ(s.planner.dmia.population, 50);
-  EXPECT_EQ(s.planner.dmia.selected, 10);
-  EXPECT_EQ(s.planner.dmia.clonal_rate, 0.9);
-  EXPECT_EQ(s.planner.dmia.mutation_rate, 0.2);
-  EXPECT_EQ(s.planner.dmia.crossover_rate, 0.2);
-  EXPECT_EQ(s.planner.dmia.stall_generations, 10);
-  EXPECT_EQ(s.planner.dmia.max_generations, 300);
-  EXPECT_EQ(s.planner.dmia.budget_ms, 0.0);
-  EXPECT_EQ(s.planner.dmia.infeasible_penalty, 1000.0);
-  EXPECT_EQ(s.planner.dmia.danger_radius, 4);
-  EXPECT_EQ(s.planner.dmia.max_radius, 64);
-  EXPECT_EQ(s.planner.dmia.splice_radius, 0);  // auto
-  EXPECT_EQ(s.planner.ais.clones, 50);
+  EXPECT_EQ(dmia_of(s.planner).clones, d.clones);
+  EXPECT_EQ(dmia_of(s.planner).population, 50);
+  EXPECT_EQ(dmia_of(s.planner).selected, 10);
+  EXPECT_EQ(dmia_of(s.planner).clonal_rate, 0.9);
+  EXPECT_EQ(dmia_of(s.planner).mutation_rate, 0.2);
+  EXPECT_EQ(dmia_of(s.planner).crossover_rate, 0.2);
+  EXPECT_EQ(dmia_of(s.planner).stall_generations, 10);
+  EXPECT_EQ(dmia_of(s.planner).max_generations, 300);
+  EXPECT_EQ(dmia_of(s.planner).budget_ms, 0.0);
+  EXPECT_EQ(dmia_of(s.planner).infeasible_penalty, 1000.0);
+  EXPECT_EQ(dmia_of(s.planner).danger_radius, 4);
+  EXPECT_EQ(dmia_of(s.planner).max_radius, 64);
+  EXPECT_EQ(dmia_of(s.planner).splice_radius, 0);  // auto
+  EXPECT_EQ(ais_of(s.planner).clones, 50);
   EXPECT_EQ(s.output.frames, FramesMode::Events);
   EXPECT_EQ(s.output.frame_width_px, 800);
   EXPECT_EQ(s.output.pixels_per_cell, 0);
@@ -315,7 +317,7 @@ TEST(ScenarioLoader, SpecToJsonRoundTrips) {
   EXPECT_EQ(b.map.blocked, a.map.blocked);
   EXPECT_EQ(b.robot.speed_mps, 4.0);
   EXPECT_EQ(b.expect.f_max, 80.0);
-  EXPECT_EQ(b.planner.ais.crossover_rate, 0.15);
+  EXPECT_EQ(ais_of(b.planner).crossover_rate, 0.15);
   EXPECT_EQ(ja["map"]["rows"][1], "..##........");
   EXPECT_EQ(ja["obstacles"][1]["shape"]["box"], nlohmann::json::array({2.0, 1.0}));
   EXPECT_EQ(ja["obstacles"][6]["schedule"][1]["at_step"], 20);
@@ -409,8 +411,8 @@ TEST(ScenarioLoaderErrors, NonFiniteAndRanges) {
             "t.yaml:3:33: planner.dmia.splice_radius: got 99999999999999999999 (too large)" + splice_allowed);
   EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: 0}}\n")),
             "t.yaml:3:33: planner.dmia.splice_radius: splice_radius 0 is below danger_radius 4" + splice_allowed);
-  EXPECT_EQ(load_scenario_text(with("planner: {dmia: {splice_radius: +90}}\n"), "t.yaml", "").planner.dmia.splice_radius, 90);
-  EXPECT_EQ(load_scenario_text(with("planner: {dmia: {splice_radius: \"auto\"}}\n"), "t.yaml", "").planner.dmia.splice_radius, 0);
+  EXPECT_EQ(dmia_of(load_scenario_text(with("planner: {dmia: {splice_radius: +90}}\n"), "t.yaml", "").planner).splice_radius, 90);
+  EXPECT_EQ(load_scenario_text(with("planner: {dmia: {splice_radius: \"auto\"}}\n"), "t.yaml", "").planner).splice_radius, 0);
 }
 
 TEST(ScenarioLoaderErrors, EnumsAndPlanner) {

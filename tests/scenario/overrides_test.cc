@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "../planner/clonal/spec_params.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 namespace dmiasim {
@@ -38,7 +40,7 @@ TEST(ScenarioOverrides, SetScalarsListsAndNames) {
                                {"obstacles[2].crawler.move_probability", "0.75"},
                                {"obstacles[1].shape", "{box: [2, 4]}"},
                                {"max_steps", "77"}});
-  EXPECT_EQ(s.planner.dmia.danger_radius, 8);
+  EXPECT_EQ(dmia_of(s.planner).danger_radius, 8);
   EXPECT_EQ(s.seed, 3u);
   EXPECT_EQ(s.planner.algorithm, "ais");
   EXPECT_EQ(s.robot.goal, (Cell{5, 6}));

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 namespace dmiasim {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "image/png.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 namespace dmiasim {

@@ -12,6 +12,7 @@
 
 #include "model/model.h"
 #include "planner/planner.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
 
@@ -151,7 +152,7 @@ TEST(Danger, DangerNowIsTheLoopsOwnCheck) {
   sim.step();
   sim.step();
   EXPECT_TRUE(sim.danger_now().points.empty());  // the boxes appear at step 3
-  EXPECT_EQ(sim.danger_now().radius, model.spec.planner.dmia.danger_radius);
+  EXPECT_EQ(sim.danger_now().radius, scenario_danger_radius(model.spec.planner));
   sim.step();
   ASSERT_EQ(p->calls, 2);
   EXPECT_EQ(p->seen.points, (std::vector<Cell>{Cell{6, 1}, Cell{9, 1}}));

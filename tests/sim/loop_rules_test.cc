@@ -11,6 +11,7 @@
 
 #include "model/model.h"
 #include "planner/planner.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
 

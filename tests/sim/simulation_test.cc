@@ -165,7 +165,7 @@ TEST(Simulation, DangerPointsAreOccupiedCellsOfTheRemainingMemoryCell) {
     ++danger_events;
     ASSERT_FALSE(ev.danger.points.empty());
     ASSERT_EQ(ev.danger.points.size(), ev.danger.path_indices.size());
-    EXPECT_EQ(ev.danger.radius, m.spec.planner.dmia.danger_radius);
+    EXPECT_EQ(ev.danger.radius, scenario_danger_radius(m.spec.planner));
     for (std::size_t i = 0; i < ev.danger.points.size(); ++i) {
       const int j = ev.danger.path_indices[i];
       ASSERT_GE(j, 1);

@@ -10,7 +10,7 @@
 #include "planner/clonal/antibody.h"
 #include "planner/clonal/operators.h"
 #include "planner/planner.h"
-#include "scenario/spec.h"
+#include "planner/clonal/params.h"
 
 namespace dmiasim {
 

@@ -8,7 +8,7 @@
 #include "core/rng.h"
 #include "planner/clonal/clonal_search.h"
 #include "planner/planner.h"
-#include "scenario/spec.h"
+#include "planner/clonal/params.h"
 
 namespace dmiasim {
 

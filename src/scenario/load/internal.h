@@ -38,8 +38,6 @@ inline constexpr std::size_t kMaxListEntries = 100'000;  // waypoints, crawler c
 inline constexpr long long kMaxSteps = 10'000'000;
 inline constexpr std::uintmax_t kMaxScenarioBytes = 16u << 20;  // 16 MiB
 inline constexpr std::uintmax_t kMaxMapBytes = 64u << 20;       // 64 MiB
-inline constexpr long long kMaxPopulation = 100'000;
-inline constexpr long long kMaxGenerations = 10'000'000;
 
 inline constexpr const char* kSetFile = "--set";
 
@@ -50,7 +48,6 @@ inline constexpr const char* kSetFile = "--set";
 inline const std::vector<std::string> kTopKeys = {"name",  "description", "seed",      "lattice", "dt_s",
                                            "max_steps", "cost", "map", "obstacles", "robot",
                                            "planner", "output", "expect"};
-inline const std::vector<std::string> kPlannerNames = {"astar", "dstar-lite", "dmia", "dmia-repair", "ais"};
 inline const std::vector<std::string> kMotionNames = {"static", "velocity", "waypoints", "dynamic", "crawler"};
 inline const std::vector<std::string> kModeNames = {"loop", "pingpong", "once"};
 inline const std::vector<std::string> kActionNames = {"appear", "disappear", "jump"};
@@ -61,21 +58,6 @@ inline const std::vector<std::string> kMapKeys = {"rows", "file", "ros", "image"
 inline const std::vector<std::string> kUnknownNames = {"blocked", "free"};
 inline const std::vector<std::string> kRosModeNames = {"trinary", "scale", "raw"};
 inline const std::vector<std::string> kOutcomeNames = {"reached", "timeout", "no_path", "infeasible"};
-inline const std::vector<std::string> kClonalKeys = {"clones",          "population",        "selected",
-                                              "clonal_rate",     "mutation_rate",     "crossover_rate",
-                                              "stall_generations", "max_generations", "budget_ms",
-                                              "infeasible_penalty", "mutation", "fallback", "widen",
-                                              "stretch", "initial", "memory"};
-// planner.<dmia|ais>.mutation / fallback / widen (MutationOperator, ClonalFallback, RadiusWidening).
-inline const std::vector<std::string> kMutationNames = {"stochastic", "repair"};
-inline const std::vector<std::string> kFallbackNames = {"none", "exact"};
-inline const std::vector<std::string> kWidenNames = {"none", "feasibility", "quality"};
-// planner.<dmia|ais>.stretch / initial / memory and planner.dmia.confine (StretchRule, InitialPath,
-// MemoryRule, DangerConfinement), in enum order.
-inline const std::vector<std::string> kStretchNames = {"walk", "line"};
-inline const std::vector<std::string> kInitialNames = {"line", "random"};
-inline const std::vector<std::string> kMemoryNames = {"keep", "reset"};
-inline const std::vector<std::string> kConfineNames = {"cut", "area"};
 
 // ---------------------------------------------------------------------------------------------
 // Small string helpers (reader.cc).
@@ -261,7 +243,6 @@ inline constexpr double kMinSpeedMps = 1e-6, kMaxSpeedMps = 1e6;  ///< also each
 inline constexpr double kMaxAngleDeg = 1e6;      ///< |angle_deg|, |angular_velocity_dps|, |yaw| (rad)
 inline constexpr double kMinDensity = 1e-6, kMaxDensity = 1e6;  ///< kg/m^2
 inline constexpr double kMaxFriction = 10.0;     ///< 1e20 between two dynamic bodies gives NaN poses
-inline constexpr double kMaxBudgetMs = 1e9;      ///< a planner's wall-time budget (about 11.6 days)
 inline constexpr double kMaxF = 1e30;            ///< upper bound of F over any run (see top.cc)
 
 inline const NumRange kCellRange{kMinCellM, kMaxLengthM, false, false};
@@ -275,7 +256,6 @@ inline const NumRange kVelocityRange{-kMaxSpeedMps, kMaxSpeedMps, false, false};
 inline const NumRange kAngleRange{-kMaxAngleDeg, kMaxAngleDeg, false, false};
 inline const NumRange kDensityRange{kMinDensity, kMaxDensity, false, false};
 inline const NumRange kFrictionRange{0.0, kMaxFriction, false, false};
-inline const NumRange kBudgetRange{0.0, kMaxBudgetMs, false, false};
 inline const NumRange kFRange{0.0, kMaxF, false, false};
 
 double read_number(const Reader& r, const YAML::Node& n, const std::string& path, const NumRange& range);
@@ -308,8 +288,8 @@ void apply_override(YAML::Node& root, Reader& r, const std::string& key_path, co
 
 class Loader {
  public:
-  Loader(Reader& r, std::string base_dir, std::vector<std::string> registered_planners = {})
-      : r_(r), base_dir_(std::move(base_dir)), registered_planners_(std::move(registered_planners)) {}
+  Loader(Reader& r, std::string base_dir, PlannerCatalog planners)
+      : r_(r), base_dir_(std::move(base_dir)), planners_(std::move(planners)) {}
 
   ScenarioSpec load(const YAML::Node& root);  // top.cc
 
@@ -361,8 +341,10 @@ class Loader {
   void read_schedule(const YAML::Node& n, const std::string& p, const ScenarioSpec& s, ObstacleSpec& o);
 
   // planner.cc
-  void read_clonal(const Fields& f, const std::string& p, ClonalParams& c);
-  void read_planner(const YAML::Node& n, PlannerSpec& pl);
+  /// A section read and checked by its schema: every key of it in the result, given or defaulted.
+  ParamSection read_params(const SectionSchema& schema, const YAML::Node& n, const std::string& p);
+  /// `planner:` (or, left out, the defaults: the catalogue's default algorithm, every section).
+  void read_planner(const std::optional<YAML::Node>& n, PlannerSpec& pl);
 
   // output.cc
   void read_output(const YAML::Node& n, OutputSpec& o);
@@ -372,7 +354,7 @@ class Loader {
 
   Reader& r_;
   std::string base_dir_;
-  std::vector<std::string> registered_planners_;  ///< planner.algorithm may name these too
+  PlannerCatalog planners_;  ///< the names planner.algorithm may take, and the planners' sections
 };
 
 }  // namespace dmiasim::load

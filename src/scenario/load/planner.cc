@@ -1,5 +1,6 @@
-// The `planner` section: the algorithm and the clonal planners' parameters (dmia-repair, the
-// hybrid, reads planner.dmia with its own operator, widening and fallback).
+// The `planner` section: the algorithm, the built-in planners' own sections (each read and checked
+// by the schema its registry entry states, core/params.h) and the registered planners' sections
+// (kept raw). The loader knows no planner by name: the registry hands it a PlannerCatalog.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -42,48 +43,80 @@ nlohmann::json raw_json(const YAML::Node& n) {
 
 }  // namespace
 
-void Loader::read_clonal(const Fields& f, const std::string& p, ClonalParams& c) {
-  auto i32 = [&](const char* key, int& field, long long lo, long long hi) {
-    if (auto v = f.get(key)) field = read_int32(r_, *v, join_path(p, key), lo, hi);
-  };
-  auto num = [&](const char* key, double& field, const NumRange& range) {
-    if (auto v = f.get(key)) field = read_number(r_, *v, join_path(p, key), range);
-  };
-  i32("clones", c.clones, 1, kMaxPopulation);
-  i32("population", c.population, 1, kMaxPopulation);
-  i32("selected", c.selected, 1, kMaxPopulation);
-  num("clonal_rate", c.clonal_rate, kProbability);
-  num("mutation_rate", c.mutation_rate, kProbability);
-  num("crossover_rate", c.crossover_rate, kProbability);
-  i32("stall_generations", c.stall_generations, 1, kMaxGenerations);
-  i32("max_generations", c.max_generations, 1, kMaxGenerations);
-  num("budget_ms", c.budget_ms, kBudgetRange);
-  num("infeasible_penalty", c.infeasible_penalty, kFRange);
-  // The named parts (src/planner/clonal/README.md): the operator, the fallback, the widening.
-  if (auto v = f.get("mutation")) {
-    c.mutation = static_cast<MutationOperator>(read_enum(r_, *v, join_path(p, "mutation"), kMutationNames, "mutation operator"));
+ParamSection Loader::read_params(const SectionSchema& schema, const YAML::Node& n, const std::string& p) {
+  const Fields f(r_, n, p, schema.allowed_keys());
+  ParamSection out = schema.defaults(r_.loc(n));
+  std::map<std::string, YAML::Node> nodes;  // the given keys' values, for messages about two keys
+  for (const ParamKey& k : schema.keys) {
+    const std::string path = join_path(p, k.name);
+    const std::optional<YAML::Node> v = f.get(k.name);
+    if (v) {
+      nodes[k.name] = *v;
+      out.given[k.name] = r_.loc(*v);
+      switch (k.type) {
+        case ParamType::Int: out.values[k.name] = static_cast<long long>(read_int32(r_, *v, path, k.int_lo, k.int_hi)); break;
+        case ParamType::Number:
+          out.values[k.name] = read_number(r_, *v, path, NumRange{k.lo, k.hi, false, false});
+          break;
+        case ParamType::Name: out.values[k.name] = k.names[read_enum(r_, *v, path, k.names, k.noun)]; break;
+        case ParamType::IntOrAuto: {
+          // `auto` (kept as the name) or an integer; one message names both forms, whatever was wrong.
+          const long long lo = k.at_least.empty() ? k.int_lo : out.integer(k.at_least);
+          const std::string allowed = "allowed: auto, or an integer from " +
+                                      (k.at_least.empty() ? std::string() : k.at_least + " (") + std::to_string(lo) +
+                                      (k.at_least.empty() ? "" : ")") + " to " + std::to_string(k.int_hi);
+          if (!v->IsScalar()) r_.fail(*v, path, "expected auto or an integer, got " + describe(*v), allowed);
+          const std::string& t = v->Scalar();
+          if (t == "auto") {  // quoted or not, as names are
+            out.values[k.name] = std::string("auto");
+            break;
+          }
+          long long value = 0;
+          const char* first = t.data() + (!t.empty() && t[0] == '+' ? 1 : 0);  // +8 reads as 8, as elsewhere
+          const auto res = std::from_chars(first, t.data() + t.size(), value);
+          if (is_quoted(*v) || t.empty() || res.ec == std::errc::invalid_argument || res.ptr != t.data() + t.size()) {
+            r_.fail(*v, path, "expected auto or an integer, got " + describe(*v), allowed);
+          }
+          if (res.ec == std::errc::result_out_of_range || value > k.int_hi) r_.fail(*v, path, "got " + t + " (too large)", allowed);
+          if (value < lo) {
+            r_.fail(*v, path,
+                    k.name + " " + t + " is below " + (k.at_least.empty() ? std::string("the minimum") : k.at_least) +
+                        " " + std::to_string(lo),
+                    allowed);
+          }
+          out.values[k.name] = value;
+          break;
+        }
+      }
+    }
+    // An integer that may not be below another key of the section (read before it): checked
+    // whether or not either was written, at this key if it was, else at the other.
+    if (k.type == ParamType::Int && !k.at_least.empty()) {
+      const long long mine = out.integer(k.name), floor = out.integer(k.at_least);
+      if (mine < floor) {
+        const auto at = v ? nodes.find(k.name) : nodes.find(k.at_least);
+        const std::string at_path = join_path(p, v ? k.name : k.at_least);
+        const std::string problem = k.name + " " + std::to_string(mine) + " is below " + k.at_least + " " + std::to_string(floor);
+        const std::string fix = "allowed: " + k.name + " >= " + k.at_least;
+        if (at == nodes.end()) r_.fail_at(out.loc, at_path, problem, fix);
+        r_.fail(at->second, at_path, problem, fix);
+      }
+    }
   }
-  if (auto v = f.get("fallback")) {
-    c.fallback = static_cast<ClonalFallback>(read_enum(r_, *v, join_path(p, "fallback"), kFallbackNames, "fallback"));
-  }
-  if (auto v = f.get("widen")) {
-    c.widen = static_cast<RadiusWidening>(read_enum(r_, *v, join_path(p, "widen"), kWidenNames, "widening rule"));
-  }
-  if (auto v = f.get("stretch")) {
-    c.stretch = static_cast<StretchRule>(read_enum(r_, *v, join_path(p, "stretch"), kStretchNames, "stretch rule"));
-  }
-  if (auto v = f.get("initial")) {
-    c.initial = static_cast<InitialPath>(read_enum(r_, *v, join_path(p, "initial"), kInitialNames, "initial path"));
-  }
-  if (auto v = f.get("memory")) {
-    c.memory = static_cast<MemoryRule>(read_enum(r_, *v, join_path(p, "memory"), kMemoryNames, "memory rule"));
-  }
+  return out;
 }
 
-void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
-  std::vector<std::string> keys = {"algorithm", "dmia", "ais"};
-  std::vector<std::string> names = kPlannerNames;
-  for (const std::string& name : registered_planners_) {
+void Loader::read_planner(const std::optional<YAML::Node>& node, PlannerSpec& pl) {
+  pl.algorithm = planners_.default_name;
+  if (!node) {
+    for (const SectionSchema& s : planners_.sections) pl.params[s.name] = s.defaults({r_.file(), 0, 0});
+    return;
+  }
+  const YAML::Node& n = *node;
+  std::vector<std::string> keys = {"algorithm"};
+  for (const SectionSchema& s : planners_.sections) keys.push_back(s.name);
+  std::vector<std::string> names = planners_.names;
+  for (const std::string& name : planners_.raw) {
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
     names.push_back(name);
     if (std::find(keys.begin(), keys.end(), name) == keys.end()) keys.push_back(name);
@@ -91,57 +124,18 @@ void Loader::read_planner(const YAML::Node& n, PlannerSpec& pl) {
   Fields f(r_, n, "planner", keys);
   pl.loc = r_.loc(n);
   if (auto v = f.get("algorithm")) pl.algorithm = names[read_enum(r_, *v, "planner.algorithm", names, "planner")];
-  for (const std::string& name : registered_planners_) {
-    if (name == "algorithm" || name == "dmia" || name == "ais") continue;
+  for (const std::string& name : planners_.raw) {
+    const bool checked = std::any_of(planners_.sections.begin(), planners_.sections.end(),
+                                     [&](const SectionSchema& s) { return s.name == name; });
+    if (name == "algorithm" || checked) continue;
     if (auto v = f.get(name)) pl.sections[name] = PlannerSection{raw_json(*v).dump(), r_.loc(*v)};
   }
-  if (auto v = f.get("dmia")) {
-    std::vector<std::string> dmia_keys = kClonalKeys;
-    dmia_keys.insert(dmia_keys.end(), {"danger_radius", "max_radius", "splice_radius", "confine"});
-    Fields d(r_, *v, "planner.dmia", dmia_keys);
-    read_clonal(d, "planner.dmia", pl.dmia);
-    if (auto x = d.get("confine")) {
-      pl.dmia.confine = static_cast<DangerConfinement>(
-          read_enum(r_, *x, "planner.dmia.confine", kConfineNames, "danger confinement"));
+  for (const SectionSchema& s : planners_.sections) {
+    if (auto v = f.get(s.name)) {
+      pl.params[s.name] = read_params(s, *v, join_path("planner", s.name));
+    } else {
+      pl.params[s.name] = s.defaults({r_.file(), 0, 0});
     }
-    if (auto x = d.get("danger_radius")) pl.dmia.danger_radius = read_int32(r_, *x, "planner.dmia.danger_radius", 1, kMaxSide);
-    if (auto x = d.get("max_radius")) pl.dmia.max_radius = read_int32(r_, *x, "planner.dmia.max_radius", 1, kMaxSide);
-    if (pl.dmia.max_radius < pl.dmia.danger_radius) {
-      const YAML::Node at = d.get("max_radius") ? *d.get("max_radius") : *d.get("danger_radius");
-      r_.fail(at, d.get("max_radius") ? "planner.dmia.max_radius" : "planner.dmia.danger_radius",
-              "max_radius " + std::to_string(pl.dmia.max_radius) + " is below danger_radius " +
-                  std::to_string(pl.dmia.danger_radius),
-              "allowed: max_radius >= danger_radius");
-    }
-    // The hybrid's widening ceiling: `auto` (kept as 0) or a radius no smaller than R. One
-    // message names both forms, whatever was wrong.
-    if (auto x = d.get("splice_radius")) {
-      const std::string path = "planner.dmia.splice_radius";
-      const std::string allowed = "allowed: auto, or an integer from danger_radius (" +
-                                  std::to_string(pl.dmia.danger_radius) + ") to " + std::to_string(kMaxSide);
-      if (!x->IsScalar()) r_.fail(*x, path, "expected auto or an integer, got " + describe(*x), allowed);
-      const std::string& t = x->Scalar();
-      if (t == "auto") {  // quoted or not, as names are
-        pl.dmia.splice_radius = 0;
-      } else {
-        long long value = 0;
-        const char* first = t.data() + (!t.empty() && t[0] == '+' ? 1 : 0);  // +8 reads as 8, as elsewhere
-        const auto res = std::from_chars(first, t.data() + t.size(), value);
-        if (is_quoted(*x) || t.empty() || res.ec == std::errc::invalid_argument || res.ptr != t.data() + t.size()) {
-          r_.fail(*x, path, "expected auto or an integer, got " + describe(*x), allowed);
-        }
-        if (res.ec == std::errc::result_out_of_range || value > kMaxSide) r_.fail(*x, path, "got " + t + " (too large)", allowed);
-        if (value < pl.dmia.danger_radius) {
-          r_.fail(*x, path, "splice_radius " + t + " is below danger_radius " + std::to_string(pl.dmia.danger_radius),
-                  allowed);
-        }
-        pl.dmia.splice_radius = static_cast<int>(value);
-      }
-    }
-  }
-  if (auto v = f.get("ais")) {
-    Fields a(r_, *v, "planner.ais", kClonalKeys);
-    read_clonal(a, "planner.ais", pl.ais);
   }
 }
 

@@ -2,6 +2,7 @@
 #include "scenario/load/internal.h"
 
 #include <algorithm>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
@@ -20,23 +21,11 @@ nlohmann::json cells_json(const std::vector<Cell>& cells) {
 }
 nlohmann::json pose_json(const PoseSpec& p) { return {{"position_m", vec_json(p.position_m)}, {"angle_deg", p.angle_deg}}; }
 
-nlohmann::json clonal_json(const ClonalParams& c) {
-  return {{"clones", c.clones},
-          {"population", c.population},
-          {"selected", c.selected},
-          {"clonal_rate", c.clonal_rate},
-          {"mutation_rate", c.mutation_rate},
-          {"crossover_rate", c.crossover_rate},
-          {"stall_generations", c.stall_generations},
-          {"max_generations", c.max_generations},
-          {"budget_ms", c.budget_ms},
-          {"infeasible_penalty", c.infeasible_penalty},
-          {"mutation", to_name(c.mutation)},
-          {"fallback", to_name(c.fallback)},
-          {"widen", to_name(c.widen)},
-          {"stretch", to_name(c.stretch)},
-          {"initial", to_name(c.initial)},
-          {"memory", to_name(c.memory)}};
+/// A checked planner section as the file would write it: each value in its own type.
+nlohmann::json params_json(const ParamSection& p) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [key, value] : p.values) std::visit([&, &k = key](const auto& v) { out[k] = v; }, value);
+  return out;
 }
 
 }  // namespace
@@ -154,19 +143,9 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
     j["robot"]["cost_scaling_factor"] = s.robot.cost_scaling_factor;
   }
   if (s.map.unknown_free && (s.map.format == "ros" || s.map.format == "image")) j["map"]["unknown"] = "free";
-  json dmia = clonal_json(s.planner.dmia);
-  dmia["danger_radius"] = s.planner.dmia.danger_radius;
-  dmia["max_radius"] = s.planner.dmia.max_radius;
-  dmia["confine"] = to_name(s.planner.dmia.confine);
-  if (s.planner.dmia.splice_radius > 0) {
-    dmia["splice_radius"] = s.planner.dmia.splice_radius;
-  } else {
-    dmia["splice_radius"] = "auto";
-  }
-  j["planner"] = {{"algorithm", s.planner.algorithm}, {"dmia", dmia}, {"ais", clonal_json(s.planner.ais)}};
+  j["planner"] = {{"algorithm", s.planner.algorithm}};
+  for (const auto& [name, section] : s.planner.params) j["planner"][name] = params_json(section);
   for (const auto& [name, section] : s.planner.sections) j["planner"][name] = json::parse(section.json);
-  // (dmia-repair reads planner.dmia and fixes mutation/widen/fallback itself, planner/clonal/
-  // dmia_repair.h; nothing extra here, so this JSON stays a loadable scenario.)
   j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},
                  {"frame_width_px", s.output.frame_width_px},
                  {"pixels_per_cell", s.output.pixels_per_cell},

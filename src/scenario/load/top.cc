@@ -37,7 +37,7 @@ ScenarioSpec Loader::load(const YAML::Node& root) {
 
   read_robot(top.need("robot", "{start: [x, y], goal: [x, y]}"), s);
   if (auto n = top.get("obstacles")) read_obstacles(*n, s);
-  if (auto n = top.get("planner")) read_planner(*n, s.planner);
+  read_planner(top.get("planner"), s.planner);  // also when left out: the defaults
   if (auto n = top.get("output")) read_output(*n, s.output);
   if (auto n = top.get("expect")) read_expect(*n, s.expect);
   check_derived(top, lattice, s);
@@ -127,7 +127,7 @@ Cell Loader::read_free_cell(const YAML::Node& n, const std::string& path, const 
 // -------------------------------------------------------------------------------------------------
 
 ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_name, const std::string& base_dir,
-                                const Overrides& overrides, const std::vector<std::string>& registered_planners) {
+                                const Overrides& overrides, const PlannerCatalog& planners) {
   if (yaml.size() > kMaxScenarioBytes) {
     throw InputError({file_name, 0, 0}, "", "scenario is " + std::to_string(yaml.size()) + " bytes",
                      "allowed: at most 16 MiB (16777216 bytes)");
@@ -157,7 +157,7 @@ ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_n
     throw InputError(reader.loc(root), "", "expected a map of keys at the top level, got " + describe(root),
                      "start the file with keys such as lattice:, map:, robot:");
   }
-  Loader loader(reader, base_dir, registered_planners);
+  Loader loader(reader, base_dir, planners);
   ScenarioSpec spec = loader.load(root);
   spec.source_file = file_name;
   spec.source_text = std::string(yaml);
@@ -165,7 +165,7 @@ ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_n
 }
 
 ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides,
-                                const std::vector<std::string>& registered_planners) {
+                                const PlannerCatalog& planners) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw InputError({path, 0, 0}, "", "cannot open the scenario: file not found", "check the path");
@@ -180,7 +180,7 @@ ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overri
   std::ostringstream buf;
   buf << in.rdbuf();
   const std::string base_dir = fs::path(path).parent_path().string();
-  return load_scenario_text(buf.str(), path, base_dir, overrides, registered_planners);
+  return load_scenario_text(buf.str(), path, base_dir, overrides, planners);
 }
 
 }  // namespace dmiasim

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "cost/cost.h"
 #include "model/model.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
 #include "study/stats.h"

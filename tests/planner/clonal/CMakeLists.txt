@@ -2,7 +2,7 @@ dmiasim_test(clonal_test SOURCES antibody_test.cc walk_test.cc operators_test.cc
   DEPS dmiasim::planner_clonal dmiasim::planner_astar dmiasim::lattice dmiasim::cost dmiasim::core)
 # Eq. 4's clone counts pinned without ties, and the crossover and Step 6 parameters acting on the
 # search (tests/mutants: a bug in either is caught here).
-dmiasim_test(clonal_steps_test SOURCES clone_counts_test.cc parameters_test.cc
+dmiasim_test(clonal_steps_test SOURCES clone_counts_test.cc parameters_test.cc params_test.cc
   DEPS dmiasim::planner_clonal dmiasim::planner_astar dmiasim::lattice dmiasim::cost dmiasim::core)
 # The rules through the real binary (forked and exec'd; tests/app/subprocess.h).
 if(TARGET dmiasim)

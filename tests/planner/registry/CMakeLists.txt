@@ -9,3 +9,5 @@ else()
 endif()
 # What each planner's registry entry states, and the loop, the sweep grid and the loader reading it.
 dmiasim_test(planner_entries_test SOURCES entries_test.cc DEPS dmiasim::sweep dmiasim::sim dmiasim::planners)
+# The docs tables of the planners (scenarios/README.md, README.md) against the registry's.
+dmiasim_test(planner_tables_test SOURCES tables_test.cc DEPS dmiasim::planners)

@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "model/model.h"
 #include "planner/astar/astar.h"
+#include "../clonal/spec_params.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
@@ -174,7 +175,7 @@ TEST(PlannerEntries, TheLoopTakesEachRequestsCapsFromTheEntry) {
   i.termination = [](const PlannerSpec& s) {
     Termination t;
     t.budget_ms = 250.0;
-    t.max_iterations = s.dmia.max_generations + 1;
+    t.max_iterations = dmia_of(s).max_generations + 1;
     return t;
   };
   Registration reg(std::move(i), seen);
@@ -187,9 +188,9 @@ TEST(PlannerEntries, TheLoopTakesEachRequestsCapsFromTheEntry) {
   EXPECT_EQ(seen->requests.front().termination.max_iterations, 42);
   // The built-in entries: the clonal planners' caps from their own section, none for A*.
   PlannerSpec ps;
-  ps.dmia.max_generations = 17;
-  ps.dmia.budget_ms = 5.0;
-  ps.ais.max_generations = 23;
+  ps.params["dmia"].set("max_generations", 17);
+  ps.params["dmia"].set("budget_ms", 5.0);
+  ps.params["ais"].set("max_generations", 23);
   EXPECT_EQ(planner_termination("dmia", ps).max_iterations, 17);
   EXPECT_EQ(planner_termination("dmia-repair", ps).max_iterations, 17);
   EXPECT_DOUBLE_EQ(planner_termination("dmia", ps).budget_ms, 5.0);
@@ -290,6 +291,64 @@ TEST(PlannerEntries, ASweepRunsARegisteredPlannerAndDropsRunsThatDifferOnlyInIts
   EXPECT_EQ(planners_depths, (std::set<std::string>{"rec:\"1\"", "rec:\"2\"", "astar:-"}));
   EXPECT_EQ(seen->sections.count("rec"), 1u);
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dmiasim
+
+namespace dmiasim {
+namespace {
+
+TEST(PlannerEntries, TheLoaderReadsTheSectionsTheEntriesState) {
+  const PlannerCatalog c = planner_catalog();
+  EXPECT_EQ(c.default_name, planner_names().front());
+  EXPECT_EQ(c.names.size(), planner_names().size());  // no planner registered here
+  // Each checked section is one entry's own, and a loaded scenario holds each, defaulted.
+  const ScenarioSpec s = load_scenario_text(kRoom, "room.yaml", ".", {{"planner.ais.clones", "9"}});
+  ASSERT_FALSE(c.sections.empty());
+  for (const SectionSchema& schema : c.sections) {
+    ASSERT_TRUE(planner_section(schema.name).has_value()) << schema.name;
+    ASSERT_EQ(s.planner.params.count(schema.name), 1u) << schema.name;
+    EXPECT_EQ(s.planner.params.at(schema.name).values.size(), schema.keys.size()) << schema.name;
+  }
+  EXPECT_EQ(ais_of(s.planner).clones, 9);
+  EXPECT_EQ(s.planner.params.at("ais").given.count("clones"), 1u);
+  EXPECT_EQ(s.planner.params.at("ais").given.at("clones").file, "--set");
+}
+
+TEST(PlannerEntries, ASpecBuiltInCodeIsWrittenAsItsLoadedTwin) {
+  // complete_planner_spec() gives a spec built in code what the loader gives a file that leaves
+  // the planner out: the default algorithm and every section at its defaults.
+  const ScenarioSpec loaded = load_scenario_text(kRoom, "room.yaml", ".");
+  ScenarioSpec built = loaded;
+  built.planner = PlannerSpec{};
+  const nlohmann::json a = spec_to_json(loaded), b = spec_to_json(complete_planner_spec(built));
+  for (const SectionSchema& schema : planner_catalog().sections) {
+    EXPECT_EQ(a["planner"][schema.name], b["planner"][schema.name]) << schema.name;
+  }
+  EXPECT_EQ(a["planner"]["algorithm"], "astar");  // kRoom names it
+  EXPECT_EQ(b["planner"]["algorithm"], default_planner_name());
+  EXPECT_EQ(scenario_danger_radius(built.planner), scenario_danger_radius(loaded.planner));
+}
+
+TEST(PlannerEntries, ThePropertiesOthersUsedToTestNamesFor) {
+  const std::vector<std::pair<std::string, std::string>> pairs = budget_pairs();
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs.front(), std::make_pair(std::string("dmia"), std::string("ais")));
+  PlannerSpec ps;
+  ps.params["ais"].set("clones", 20);
+  EXPECT_EQ(planner_evaluation_floor("ais", ps), 21);
+  EXPECT_EQ(planner_evaluation_floor("astar", ps), 1);
+  for (const char* name : {"dmia", "dmia-repair", "ais"}) EXPECT_TRUE(planner_draws_danger_area(name)) << name;
+  for (const char* name : {"astar", "dstar-lite", "nope"}) EXPECT_FALSE(planner_draws_danger_area(name)) << name;
+  EXPECT_EQ(exact_planner_names(), (std::vector<std::string>{"astar", "dstar-lite"}));
+  EXPECT_TRUE(planner_info("dstar-lite")->incremental);
+  EXPECT_FALSE(planner_info("astar")->incremental);
+  ps.params["dmia"].set("danger_radius", 6);
+  EXPECT_EQ(scenario_danger_radius(ps), 6);
+  EXPECT_EQ(scenario_danger_radius(PlannerSpec{}), 4);
+  // An empty algorithm is the default planner's.
+  EXPECT_EQ(planner_info("")->name, default_planner_name());
 }
 
 }  // namespace
