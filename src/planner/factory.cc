@@ -263,8 +263,9 @@ long planner_evaluation_floor(const std::string& follower, const PlannerSpec& sp
 }
 
 bool planner_draws_danger_area(const std::string& name) {
-  const std::optional<PlannerInfo> info = planner_info(name);
-  return info && info->draws_danger_area;
+  if (const PlannerInfo* b = find_builtin(name)) return !name.empty() && b->draws_danger_area;  // asked per frame: no copy
+  const auto e = find_registered(name);
+  return e != nullptr && e->draws_danger_area;
 }
 
 std::optional<SectionSchema> planner_section(const std::string& name) {

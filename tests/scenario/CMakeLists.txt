@@ -1,11 +1,11 @@
 dmiasim_test(scenario_loader_test SOURCES loader_test.cc overrides_test.cc limits_test.cc readme_test.cc
-  DEPS dmiasim::scenario nlohmann_json::nlohmann_json)
+  DEPS dmiasim::scenario dmiasim::planners nlohmann_json::nlohmann_json)
 # GPPC dynamic track parsers and `dmiasim scen` on version-2 files; scen_command.cc is linked in directly.
 dmiasim_test(scenario_gppc_test SOURCES gppc_test.cc ${PROJECT_SOURCE_DIR}/src/app/scen_command.cc
-  DEPS dmiasim::scenario dmiasim::planner_astar dmiasim::planner_dstar_lite dmiasim::lattice)
+  DEPS dmiasim::scenario dmiasim::planners dmiasim::lattice)
 # ROS map_server maps and occupancy images as scenario maps.
 dmiasim_test(scenario_rosmap_test SOURCES rosmap_test.cc
-  DEPS dmiasim::scenario dmiasim::image nlohmann_json::nlohmann_json)
+  DEPS dmiasim::scenario dmiasim::planners dmiasim::image nlohmann_json::nlohmann_json)
 # nav2's depot and warehouse maps through the real binary (skipped when the maps are absent).
 if(TARGET dmiasim)
   dmiasim_test(scenario_real_maps_test SOURCES real_maps_test.cc DEPS dmiasim::scenario nlohmann_json::nlohmann_json)

@@ -411,8 +411,10 @@ TEST(ScenarioLoaderErrors, NonFiniteAndRanges) {
             "t.yaml:3:33: planner.dmia.splice_radius: got 99999999999999999999 (too large)" + splice_allowed);
   EXPECT_EQ(error_of(with("planner: {dmia: {splice_radius: 0}}\n")),
             "t.yaml:3:33: planner.dmia.splice_radius: splice_radius 0 is below danger_radius 4" + splice_allowed);
-  EXPECT_EQ(dmia_of(load_scenario_text(with("planner: {dmia: {splice_radius: +90}}\n"), "t.yaml", "").planner).splice_radius, 90);
-  EXPECT_EQ(load_scenario_text(with("planner: {dmia: {splice_radius: \"auto\"}}\n"), "t.yaml", "").planner).splice_radius, 0);
+  const ScenarioSpec plus = load_scenario_text(with("planner: {dmia: {splice_radius: +90}}\n"), "t.yaml", "");
+  EXPECT_EQ(dmia_of(plus.planner).splice_radius, 90);
+  const ScenarioSpec quoted = load_scenario_text(with("planner: {dmia: {splice_radius: \"auto\"}}\n"), "t.yaml", "");
+  EXPECT_EQ(dmia_of(quoted.planner).splice_radius, 0);
 }
 
 TEST(ScenarioLoaderErrors, EnumsAndPlanner) {

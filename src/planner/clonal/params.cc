@@ -221,7 +221,8 @@ ParamSection complete(const SectionSchema& schema, const ParamSection& section) 
 DmiaParams dmia_params(const ParamSection* given) {
   DmiaParams p;
   if (given == nullptr) return p;
-  const ParamSection s = complete(dmia_schema(), *given);
+  static const SectionSchema schema = dmia_schema();  // built once: it is asked per planning event
+  const ParamSection s = complete(schema, *given);
   const ParamSection* section = &s;
   take_clonal(*section, p);
   p.danger_radius = static_cast<int>(section->integer("danger_radius"));
@@ -233,7 +234,8 @@ DmiaParams dmia_params(const ParamSection* given) {
 
 AisParams ais_params(const ParamSection* given) {
   AisParams p;
-  if (given != nullptr) take_clonal(complete(ais_schema(), *given), p);
+  static const SectionSchema schema = ais_schema();
+  if (given != nullptr) take_clonal(complete(schema, *given), p);
   return p;
 }
 
