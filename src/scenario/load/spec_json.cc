@@ -143,7 +143,10 @@ nlohmann::json spec_to_json(const ScenarioSpec& s) {
     j["robot"]["cost_scaling_factor"] = s.robot.cost_scaling_factor;
   }
   if (s.map.unknown_free && (s.map.format == "ros" || s.map.format == "image")) j["map"]["unknown"] = "free";
-  j["planner"] = {{"algorithm", s.planner.algorithm}};
+  // A spec built in code may name no algorithm (the registry's default): the key is left out, so the
+  // written file loads with that default.
+  j["planner"] = json::object();
+  if (!s.planner.algorithm.empty()) j["planner"]["algorithm"] = s.planner.algorithm;
   for (const auto& [name, section] : s.planner.params) j["planner"][name] = params_json(section);
   for (const auto& [name, section] : s.planner.sections) j["planner"][name] = json::parse(section.json);
   j["output"] = {{"frames", kFramesNames[static_cast<std::size_t>(s.output.frames)]},

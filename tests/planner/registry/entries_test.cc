@@ -256,8 +256,10 @@ TEST(PlannerEntries, ARegisteredPlannerIsNamedInTheFileAndGetsItsOwnSection) {
   // A section no planner owns is still an unknown key.
   EXPECT_THROW((void)load_scenario_text_with_planners(kRoom, "room.yaml", ".", {{"planner.recx.depth", "1"}}),
                InputError);
-  // Without the registry's names the plain loader refuses the section, as it always did.
-  EXPECT_THROW((void)load_scenario_text(kOwnSection, "own.yaml", "."), InputError);
+  // Without the registered names (a catalogue that leaves them out) the loader refuses the section.
+  PlannerCatalog builtin_only = planner_catalog();
+  builtin_only.raw.clear();
+  EXPECT_THROW((void)load_scenario_text(kOwnSection, "own.yaml", ".", {}, builtin_only), InputError);
 }
 
 TEST(PlannerEntries, ASweepRunsARegisteredPlannerAndDropsRunsThatDifferOnlyInItsSection) {
