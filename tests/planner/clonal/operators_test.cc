@@ -1,4 +1,5 @@
 #include "planner/clonal/operators.h"
+#include "planner/clonal/params.h"
 
 #include <gtest/gtest.h>
 
