@@ -13,6 +13,7 @@
 
 #include "lattice/lattice.h"
 #include "model/model.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "scenario/rosmap.h"
 #include "sim/simulation.h"

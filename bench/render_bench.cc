@@ -26,6 +26,7 @@
 #include "render/samples/samples.h"
 #include "render/scene/scene.h"
 #include "render/scene/tessellate.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/outputs.h"
 #include "sim/simulation.h"

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "fuzz_common.h"
 #include "model/model.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -8,3 +8,5 @@ foreach(f ${_fuzz_sources})
   set(DMIASIM_FUZZ_DEPS_${_t} dmiasim::scenario dmiasim::model dmiasim::image)
 endforeach()
 set(DMIASIM_FUZZ_DEPS_simulate dmiasim::sim dmiasim::planners dmiasim::scenario dmiasim::model)
+# The scenario loader takes its planner names and sections from the registry.
+set(DMIASIM_FUZZ_DEPS_scenario dmiasim::planners dmiasim::scenario dmiasim::model dmiasim::image)
