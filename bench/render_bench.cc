@@ -21,12 +21,12 @@
 #include <vector>
 
 #include "model/model.h"
+#include "planner/factory.h"
 #include "render/image/png.h"
 #include "render/offscreen.h"
 #include "render/samples/samples.h"
 #include "render/scene/scene.h"
 #include "render/scene/tessellate.h"
-#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/outputs.h"
 #include "sim/simulation.h"

@@ -216,12 +216,13 @@ void bind_planners(py::module_& m) {
         for (const ParamKey& k : s->keys) {
           py::dict d;
           d["name"] = k.name;
-          d["type"] = k.type == ParamType::Int ? "integer"
+          d["type"] = k.type == ParamType::Int      ? "integer"
                       : k.type == ParamType::Number ? "number"
-                      : k.type == ParamType::Name ? "name"
-                                                  : "auto or integer";
+                      : k.type == ParamType::Name   ? "name"
+                                                    : "auto or integer";
           std::visit([&](const auto& v) { d["default"] = v; }, k.default_value);
-          if (k.type == ParamType::Int || k.type == ParamType::IntOrAuto) d["range"] = py::make_tuple(k.int_lo, k.int_hi);
+          if (k.type == ParamType::Int || k.type == ParamType::IntOrAuto)
+            d["range"] = py::make_tuple(k.int_lo, k.int_hi);
           if (k.type == ParamType::Number) d["range"] = py::make_tuple(k.lo, k.hi);
           if (k.type == ParamType::Name) d["names"] = k.names;
           if (!k.at_least.empty()) d["at_least"] = k.at_least;

@@ -60,8 +60,9 @@ void bind_values(py::module_& m) {
       .def_property_readonly("danger_radius", [](const ScenarioSpec& s) { return scenario_danger_radius(s.planner); })
       .def_property_readonly("start", [](const ScenarioSpec& s) { return s.robot.start; })
       .def_property_readonly("goal", [](const ScenarioSpec& s) { return s.robot.goal; })
-      .def("to_dict", [](const ScenarioSpec& s) { return json_to_py(spec_to_json(complete_planner_spec(s))); },
-           "The effective scenario (spec_to_json): every key with defaults filled in")
+      .def(
+          "to_dict", [](const ScenarioSpec& s) { return json_to_py(spec_to_json(complete_planner_spec(s))); },
+          "The effective scenario (spec_to_json): every key with defaults filled in")
       .def("__repr__", [](const ScenarioSpec& s) { return "<ScenarioSpec " + s.name + ">"; });
 
   m.def("load_scenario_file",

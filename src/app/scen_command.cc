@@ -83,7 +83,7 @@ struct Runner {
   double wall_ms = 0.0;
   long expansions = 0;
   bool incremental = false;  // the registry's: it keeps its search across queries (D* Lite)
-  long kept = 0;  // incremental: queries whose goal was the previous query's (its search survives)
+  long kept = 0;             // incremental: queries whose goal was the previous query's (its search survives)
   bool have_goal = false;
   Cell last_goal;
 };

@@ -33,9 +33,9 @@ struct ParamKey {
   std::string name;
   ParamType type = ParamType::Int;
   ParamValue default_value;
-  std::string help;   ///< what the key does, for the docs tables and `dmiasim planners`
-  std::string paper;  ///< the paper's symbol or place for it ("N", "Definition 4"); may be empty
-  std::string unit;   ///< of a number or integer ("cells", "ms"); may be empty
+  std::string help;                  ///< what the key does, for the docs tables and `dmiasim planners`
+  std::string paper;                 ///< the paper's symbol or place for it ("N", "Definition 4"); may be empty
+  std::string unit;                  ///< of a number or integer ("cells", "ms"); may be empty
   long long int_lo = 0, int_hi = 0;  ///< Int, IntOrAuto: the closed range
   double lo = 0.0, hi = 0.0;         ///< Number: the closed range
   std::vector<std::string> names;    ///< Name: the allowed names, in the enumeration's order
@@ -89,8 +89,8 @@ struct ParamSection {
 
 /// What a planner states about its section `planner.<name>`.
 struct SectionSchema {
-  std::string name;  ///< the section's key under `planner:` (the planner's name)
-  std::string help;  ///< one line on what the section is for
+  std::string name;            ///< the section's key under `planner:` (the planner's name)
+  std::string help;            ///< one line on what the section is for
   std::vector<ParamKey> keys;  ///< in the order they are read and checked
   /// The order messages list the allowed keys in ("allowed keys: ..."); empty: the order of `keys`.
   std::vector<std::string> listed;

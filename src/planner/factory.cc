@@ -213,7 +213,9 @@ Termination planner_termination(const std::string& algorithm, const PlannerSpec&
   return Termination{};
 }
 
-std::string default_planner_name() { return builtin_entries().empty() ? std::string() : builtin_entries().front().name; }
+std::string default_planner_name() {
+  return builtin_entries().empty() ? std::string() : builtin_entries().front().name;
+}
 
 std::vector<std::string> exact_planner_names() {
   std::vector<std::string> out;
@@ -263,7 +265,8 @@ long planner_evaluation_floor(const std::string& follower, const PlannerSpec& sp
 }
 
 bool planner_draws_danger_area(const std::string& name) {
-  if (const PlannerInfo* b = find_builtin(name)) return !name.empty() && b->draws_danger_area;  // asked per frame: no copy
+  if (const PlannerInfo* b = find_builtin(name))
+    return !name.empty() && b->draws_danger_area;  // asked per frame: no copy
   const auto e = find_registered(name);
   return e != nullptr && e->draws_danger_area;
 }

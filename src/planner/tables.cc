@@ -87,8 +87,9 @@ std::string cell(const std::string& s) {
 }
 
 std::string planners_table() {
-  std::string t = "| planner | own section | scenario keys it reads | reads R | exact | note |\n"
-                  "|---|---|---|---|---|---|\n";
+  std::string t =
+      "| planner | own section | scenario keys it reads | reads R | exact | note |\n"
+      "|---|---|---|---|---|---|\n";
   for (const std::string& name : planner_names()) {
     const std::optional<PlannerInfo> info = planner_info(name);
     if (!info) continue;

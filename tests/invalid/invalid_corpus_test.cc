@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "corpus.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
-#include "corpus.h"
 
 namespace dmiasim {
 namespace {

@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "model/model.h"
+#include "planner/factory.h"
 #include "render/image/compare.h"
 #include "render/image/png.h"
 #include "render/offscreen.h"
 #include "render/scene/scene.h"
-#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/outputs.h"
 #include "sim/simulation.h"

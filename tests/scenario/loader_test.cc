@@ -1,8 +1,8 @@
 // Scenario loader: a full scenario, every default, each kind of error with its exact message,
 // and the spec_to_json round trip.
+#include "scenario/loader.h"
 #include "../planner/clonal/spec_params.h"
 #include "planner/factory.h"
-#include "scenario/loader.h"
 
 #include <gtest/gtest.h>
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "model/model.h"
-#include "planner/planner.h"
 #include "planner/factory.h"
+#include "planner/planner.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
 

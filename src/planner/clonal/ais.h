@@ -8,8 +8,8 @@
 
 #include "core/rng.h"
 #include "planner/clonal/clonal_search.h"
-#include "planner/planner.h"
 #include "planner/clonal/params.h"
+#include "planner/planner.h"
 
 namespace dmiasim {
 

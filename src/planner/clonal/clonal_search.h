@@ -9,8 +9,8 @@
 #include "core/rng.h"
 #include "planner/clonal/antibody.h"
 #include "planner/clonal/operators.h"
-#include "planner/planner.h"
 #include "planner/clonal/params.h"
+#include "planner/planner.h"
 
 namespace dmiasim {
 

@@ -73,13 +73,15 @@ std::vector<ParamKey> clonal_keys() {
       int_key("stall_generations", d.stall_generations, 1, kMaxGenerations, "g*", "",
               "stop when the best antibody is unchanged for this many generations (Step 5)"),
       int_key("max_generations", d.max_generations, 1, kMaxGenerations, "", "", "hard cap on generations"),
-      number_key("budget_ms", d.budget_ms, 0.0, kMaxBudgetMs, "", "ms", "wall-time budget per planning event; 0 = none"),
+      number_key("budget_ms", d.budget_ms, 0.0, kMaxBudgetMs, "", "ms",
+                 "wall-time budget per planning event; 0 = none"),
       number_key("infeasible_penalty", d.infeasible_penalty, 0.0, kMaxPenalty, "", "",
                  "added to F per occupied cell on a path (the affinity of eq. 3 for infeasible antibodies)"),
-      name_key("mutation", mutation_names(), static_cast<std::size_t>(d.mutation), "mutation operator", "T_m's operator",
-               "Step 4's operator. `stochastic`: the paper's danger mutation, no search in it (cut points within R path "
-               "indices of a danger index, a random free via cell within R, a new stretch between them by `stretch`). "
-               "`repair`: the hybrid's least-affinity local A* between the cut points"),
+      name_key(
+          "mutation", mutation_names(), static_cast<std::size_t>(d.mutation), "mutation operator", "T_m's operator",
+          "Step 4's operator. `stochastic`: the paper's danger mutation, no search in it (cut points within R path "
+          "indices of a danger index, a random free via cell within R, a new stretch between them by `stretch`). "
+          "`repair`: the hybrid's least-affinity local A* between the cut points"),
       name_key("fallback", fallback_names(), static_cast<std::size_t>(d.fallback), "fallback", "",
                "no feasible antibody at the end of an event: `none` returns the best antibody with status "
                "`infeasible` (the robot holds its cell and asks again at the next step); `exact` runs the global "
@@ -174,8 +176,8 @@ SectionSchema dmia_schema() {
   s.keys.push_back(int_key("danger_radius", d.danger_radius, 1, kMaxRadius, "R of Definition 3", "cells",
                            "half-size of the danger area around an occupied path point: cells with \\|x-x0\\| < R and "
                            "\\|y-y0\\| < R; also the index range [j-R, j+R] of Definition 4, and AIS-PP's R"));
-  ParamKey max_radius = int_key("max_radius", d.max_radius, 1, kMaxRadius, "", "cells",
-                                "widening (if `widen` asks for it) stops here");
+  ParamKey max_radius =
+      int_key("max_radius", d.max_radius, 1, kMaxRadius, "", "cells", "widening (if `widen` asks for it) stops here");
   max_radius.at_least = "danger_radius";
   s.keys.push_back(max_radius);
   ParamKey splice;

@@ -63,15 +63,15 @@ enum class MemoryRule {
 
 /// Parameters shared by the clonal planners (DMIA-PP, AIS-PP and the dmia-repair hybrid).
 struct ClonalParams {
-  int clones = 50;              ///< N: clones of the memory cell (Step 3)
-  int population = 50;          ///< Q: population size of eq. 4 (Step 7)
-  int selected = 10;            ///< Step 6: how many of the best are kept
-  double clonal_rate = 0.9;     ///< T_c: probability a selected antibody is cloned
-  double mutation_rate = 0.2;   ///< T_m: probability a clone is mutated
-  double crossover_rate = 0.2;  ///< probability of a crossover per pair
-  int stall_generations = 10;   ///< g*: stop when the best is unchanged this many generations
-  int max_generations = 300;    ///< generation cap
-  double budget_ms = 0.0;       ///< wall-time budget per event; 0 = none
+  int clones = 50;                     ///< N: clones of the memory cell (Step 3)
+  int population = 50;                 ///< Q: population size of eq. 4 (Step 7)
+  int selected = 10;                   ///< Step 6: how many of the best are kept
+  double clonal_rate = 0.9;            ///< T_c: probability a selected antibody is cloned
+  double mutation_rate = 0.2;          ///< T_m: probability a clone is mutated
+  double crossover_rate = 0.2;         ///< probability of a crossover per pair
+  int stall_generations = 10;          ///< g*: stop when the best is unchanged this many generations
+  int max_generations = 300;           ///< generation cap
+  double budget_ms = 0.0;              ///< wall-time budget per event; 0 = none
   double infeasible_penalty = 1000.0;  ///< added to F per occupied cell (eq. 3 affinity)
   MutationOperator mutation = MutationOperator::Stochastic;  ///< Step 4's operator
   ClonalFallback fallback = ClonalFallback::None;            ///< no feasible antibody: what then
@@ -104,7 +104,6 @@ inline const char* to_name(RadiusWidening w) {
   return w == RadiusWidening::Quality ? "quality" : w == RadiusWidening::Feasibility ? "feasibility" : "none";
 }
 
-
 /// The names of the enums above as the scenario file spells them, in enum order.
 const std::vector<std::string>& mutation_names();
 const std::vector<std::string>& fallback_names();
@@ -125,6 +124,8 @@ AisParams ais_params(const ParamSection* section);
 
 /// The evaluations of one generation: P^M once and one per clone. Compare's equal-evaluations
 /// budget never gives an event fewer (study/compare.h).
-inline long evaluations_per_generation(const ClonalParams& c) { return static_cast<long>(c.clones < 1 ? 1 : c.clones) + 1; }
+inline long evaluations_per_generation(const ClonalParams& c) {
+  return static_cast<long>(c.clones < 1 ? 1 : c.clones) + 1;
+}
 
 }  // namespace dmiasim

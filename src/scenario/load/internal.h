@@ -44,10 +44,9 @@ inline constexpr const char* kSetFile = "--set";
 // ---------------------------------------------------------------------------------------------
 // Names of the enumerations, in the order of their C++ enums.
 
-
-inline const std::vector<std::string> kTopKeys = {"name",  "description", "seed",      "lattice", "dt_s",
-                                           "max_steps", "cost", "map", "obstacles", "robot",
-                                           "planner", "output", "expect"};
+inline const std::vector<std::string> kTopKeys = {"name",      "description", "seed",  "lattice",   "dt_s",
+                                                  "max_steps", "cost",        "map",   "obstacles", "robot",
+                                                  "planner",   "output",      "expect"};
 inline const std::vector<std::string> kMotionNames = {"static", "velocity", "waypoints", "dynamic", "crawler"};
 inline const std::vector<std::string> kModeNames = {"loop", "pingpong", "once"};
 inline const std::vector<std::string> kActionNames = {"appear", "disappear", "jump"};
@@ -242,7 +241,7 @@ inline constexpr double kMinDtS = 1e-6, kMaxDtS = 1e3;
 inline constexpr double kMinSpeedMps = 1e-6, kMaxSpeedMps = 1e6;  ///< also each velocity component
 inline constexpr double kMaxAngleDeg = 1e6;      ///< |angle_deg|, |angular_velocity_dps|, |yaw| (rad)
 inline constexpr double kMinDensity = 1e-6, kMaxDensity = 1e6;  ///< kg/m^2
-inline constexpr double kMaxFriction = 10.0;     ///< 1e20 between two dynamic bodies gives NaN poses
+inline constexpr double kMaxFriction = 10.0;                    ///< 1e20 between two dynamic bodies gives NaN poses
 inline constexpr double kMaxF = 1e30;            ///< upper bound of F over any run (see top.cc)
 
 inline const NumRange kCellRange{kMinCellM, kMaxLengthM, false, false};

@@ -54,7 +54,9 @@ ParamSection Loader::read_params(const SectionSchema& schema, const YAML::Node& 
       nodes[k.name] = *v;
       out.given[k.name] = r_.loc(*v);
       switch (k.type) {
-        case ParamType::Int: out.values[k.name] = static_cast<long long>(read_int32(r_, *v, path, k.int_lo, k.int_hi)); break;
+        case ParamType::Int:
+          out.values[k.name] = static_cast<long long>(read_int32(r_, *v, path, k.int_lo, k.int_hi));
+          break;
         case ParamType::Number:
           out.values[k.name] = read_number(r_, *v, path, NumRange{k.lo, k.hi, false, false});
           break;
@@ -77,7 +79,8 @@ ParamSection Loader::read_params(const SectionSchema& schema, const YAML::Node& 
           if (is_quoted(*v) || t.empty() || res.ec == std::errc::invalid_argument || res.ptr != t.data() + t.size()) {
             r_.fail(*v, path, "expected auto or an integer, got " + describe(*v), allowed);
           }
-          if (res.ec == std::errc::result_out_of_range || value > k.int_hi) r_.fail(*v, path, "got " + t + " (too large)", allowed);
+          if (res.ec == std::errc::result_out_of_range || value > k.int_hi)
+            r_.fail(*v, path, "got " + t + " (too large)", allowed);
           if (value < lo) {
             r_.fail(*v, path,
                     k.name + " " + t + " is below " + (k.at_least.empty() ? std::string("the minimum") : k.at_least) +
@@ -96,7 +99,8 @@ ParamSection Loader::read_params(const SectionSchema& schema, const YAML::Node& 
       if (mine < floor) {
         const auto at = v ? nodes.find(k.name) : nodes.find(k.at_least);
         const std::string at_path = join_path(p, v ? k.name : k.at_least);
-        const std::string problem = k.name + " " + std::to_string(mine) + " is below " + k.at_least + " " + std::to_string(floor);
+        const std::string problem =
+            k.name + " " + std::to_string(mine) + " is below " + k.at_least + " " + std::to_string(floor);
         const std::string fix = "allowed: " + k.name + " >= " + k.at_least;
         if (at == nodes.end()) r_.fail_at(out.loc, at_path, problem, fix);
         r_.fail(at->second, at_path, problem, fix);

@@ -164,8 +164,7 @@ ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_n
   return spec;
 }
 
-ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides,
-                                const PlannerCatalog& planners) {
+ScenarioSpec load_scenario_file(const std::string& path, const Overrides& overrides, const PlannerCatalog& planners) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw InputError({path, 0, 0}, "", "cannot open the scenario: file not found", "check the path");

@@ -17,10 +17,10 @@
 
 #include <unistd.h>
 
+#include "../clonal/spec_params.h"
 #include "core/error.h"
 #include "model/model.h"
 #include "planner/astar/astar.h"
-#include "../clonal/spec_params.h"
 #include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"

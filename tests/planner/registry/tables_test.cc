@@ -72,7 +72,8 @@ TEST(PlannerTables, AKeyOrPlannerChangeShowsInTheTables) {
     }
   }
   EXPECT_EQ(planner_table_markdown("planners").find("`tables-probe`"), std::string::npos);
-  register_planner("tables-probe", [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> { return nullptr; });
+  register_planner("tables-probe",
+                   [](const PlannerSpec&, std::uint64_t) -> std::unique_ptr<Planner> { return nullptr; });
   EXPECT_NE(planner_table_markdown("planners").find("| `tables-probe` | none | `planner.tables-probe` |"),
             std::string::npos);
   EXPECT_TRUE(unregister_planner("tables-probe"));
