@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "planner/factory.h"
 #include "render/image/png.h"
 #include "render/offscreen.h"
 #include "render/samples/samples.h"

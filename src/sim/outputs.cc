@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "lattice/pgm.h"
+#include "planner/factory.h"
 #include "scenario/loader.h"
 #include "sim/sha256.h"
 
@@ -285,7 +286,7 @@ OutputOptions output_options(const OutputSpec& output, const OutputChoices& choi
 nlohmann::json summary_json(const Simulation& sim, const std::string& version, const OutputOptions* written) {
   const Model& m = sim.model();
   const SimState& s = sim.state();
-  nlohmann::json effective = spec_to_json(m.spec);
+  nlohmann::json effective = spec_to_json(complete_planner_spec(m.spec));  // a spec built in code too
   if (written != nullptr) {
     // What this run wrote, whoever chose it: the file, run --frames / --dump-lattice, sweep's
     // frames mode or Python's run(frames=...). The hash below does not cover it.

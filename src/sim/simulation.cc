@@ -54,6 +54,7 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
     : model_(model), planner_(std::move(planner)) {
   assert(planner_ != nullptr);
   reads_danger_radius_ = planner_reads_danger_radius(std::string(planner_->name()));
+  danger_radius_ = scenario_danger_radius(model_.spec.planner);
   world_ = std::make_unique<PhysicsWorld>(model_);
   state_.lattice = Lattice(model_.width, model_.height, model_.cell_m);
   for (int i = 0; i < state_.lattice.size(); ++i) {
@@ -213,7 +214,7 @@ bool Simulation::memory_may_be_occupied() const {
 DangerInfo Simulation::danger_now() const {
   DangerInfo d;
   if (state_.last_plan_ok) d = detect_danger(remaining_from(replan_start()));
-  d.radius = model_.spec.planner.dmia.danger_radius;
+  d.radius = danger_radius_;
   return d;
 }
 
@@ -247,7 +248,7 @@ Simulation::RequestParts Simulation::request_parts(DangerInfo danger) const {
     r.memory = s.held;  // Step 5: the last event's best antibody, though it was infeasible
   }
   r.memory_infeasible = s.memory.empty() && !s.held.empty();
-  danger.radius = reads_danger_radius_ ? model_.spec.planner.dmia.danger_radius : 0;  // Definition 3: R in cells
+  danger.radius = reads_danger_radius_ ? danger_radius_ : 0;  // Definition 3: R in cells
   r.danger = std::move(danger);
   r.termination = termination();
   r.step = s.step;
@@ -270,7 +271,7 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
   ev.old_path = std::move(parts.memory);
   ev.memory_infeasible = parts.memory_infeasible;
   ev.danger = parts.danger;
-  ev.danger.radius = model_.spec.planner.dmia.danger_radius;  // events record R whichever planner runs
+  ev.danger.radius = danger_radius_;  // events record R whichever planner runs
 
   PlanRequest req;
   req.lattice = &lat;

@@ -10,8 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "scenario/loader.h"
 #include "corpus.h"
+#include "planner/factory.h"
+#include "scenario/loader.h"
 
 namespace dmiasim {
 namespace {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "planner/factory.h"
 #include "render/image/compare.h"
 #include "render/image/png.h"
 #include "render/offscreen.h"

@@ -13,6 +13,7 @@
 
 #include "model/model.h"
 #include "physics/world.h"
+#include "planner/factory.h"
 #include "render/scene/scene.h"
 #include "scenario/loader.h"
 #include "scenario/obstacle_kind.h"

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "planner/factory.h"
 #include "planner/planner.h"
 #include "scenario/loader.h"
 #include "sim/simulation.h"
