@@ -393,66 +393,74 @@ void bind_sim(py::module_& m) {
                            "info). planner: None (the scenario's), a name, or a Python object with solve(request). "
                            "actions=True: no planner, step(action) drives the robot one move at a time.")
       .def(py::init(&make_simulation), py::arg("scenario"), py::arg("planner") = py::none(), py::arg("actions") = false)
-      .def("reset",
-           [](PySimulation& ps, const py::object& seed, const py::object& options) {
-             InUse use(ps, "reset()");
-             if (!options.is_none() && !(py::isinstance<py::dict>(options) && py::len(options) == 0)) {
-               bad_value("options", "no reset options exist; pass None (set scenario keys with load_scenario_file's overrides)");
-             }
-             std::optional<std::uint64_t> s;
-             if (!seed.is_none()) s = static_cast<std::uint64_t>(to_int(seed, "seed", 0, std::numeric_limits<long long>::max()));
-             // The model the simulation was made from, with the new seed: reset(seed=k) runs the
-             // scenario as --set seed=k would.
-             std::shared_ptr<const Model> base = ps.core->model;
-             if (!s) s = base->spec.seed;
-             drop_views(ps);
-             ps.renderer = py::object();
-             ps.renderer_model = nullptr;
-             ps.core = make_core(base, ps.planner_source, ps.action_mode, s);
-             ps.started = false;
-             start_locked(ps);
-             return py::make_tuple(observation(ps), info(ps, 0));
-           },
-           py::arg("seed") = py::none(), py::arg("options") = py::none(),
-           "Starts the run again (step 0: the initial plan) and returns (observation, info). seed: the scenario's "
-           "seed for this run (obstacle motion and the planner's stream); None keeps the current one.")
-      .def("step",
-           [](PySimulation& ps, const py::object& action) {
-             InUse use(ps, "step()");
-             if (!ps.started) start_locked(ps);
-             Simulation& sim = ps.sim();
-             if (sim.done()) {
-               throw std::runtime_error("step(): the run is over (outcome " + std::string(to_string(sim.state().outcome)) +
-                                        "); call reset() to run again");
-             }
-             if (ps.action_mode) return step_action(ps, action);
-             if (!action.is_none()) bad_value("action", "only with Simulation(..., actions=True); a planner drives this robot");
-             guarded(ps, [&] { sim.step(); });
-             return transition(ps, 1);
-           },
-           py::arg("action") = py::none(),
-           "One step: (observation, reward, terminated, truncated, info). reward = minus the increase of the "
-           "executed F. With actions=True, action is None (stay one step), a direction 0..7 or a neighbouring "
-           "cell, and one call is one move (sim steps until the robot stands at a cell centre).")
-      .def("start",
-           [](PySimulation& ps) {
-             InUse use(ps, "start()");
-             if (ps.started) throw std::runtime_error("start(): the simulation has started already; call reset() to run again");
-             start_locked(ps);
-           },
-           "Step 0: the initial plan (also done by reset() and the first step()/advance())")
-      .def("advance",
-           [](PySimulation& ps) {
-             InUse use(ps, "advance()");
-             if (!ps.started) start_locked(ps);
-             Simulation& sim = ps.sim();
-             if (sim.done()) return false;
-             if (ps.action_mode) throw std::runtime_error("advance() needs a planner; in action mode use step(action)");
-             bool more = false;
-             guarded(ps, [&] { more = sim.step(); });
-             return more;
-           },
-           "One step without an observation: False once the run is over (the cheapest loop)")
+      .def(
+          "reset",
+          [](PySimulation& ps, const py::object& seed, const py::object& options) {
+            InUse use(ps, "reset()");
+            if (!options.is_none() && !(py::isinstance<py::dict>(options) && py::len(options) == 0)) {
+              bad_value("options",
+                        "no reset options exist; pass None (set scenario keys with load_scenario_file's overrides)");
+            }
+            std::optional<std::uint64_t> s;
+            if (!seed.is_none())
+              s = static_cast<std::uint64_t>(to_int(seed, "seed", 0, std::numeric_limits<long long>::max()));
+            // The model the simulation was made from, with the new seed: reset(seed=k) runs the
+            // scenario as --set seed=k would.
+            std::shared_ptr<const Model> base = ps.core->model;
+            if (!s) s = base->spec.seed;
+            drop_views(ps);
+            ps.renderer = py::object();
+            ps.renderer_model = nullptr;
+            ps.core = make_core(base, ps.planner_source, ps.action_mode, s);
+            ps.started = false;
+            start_locked(ps);
+            return py::make_tuple(observation(ps), info(ps, 0));
+          },
+          py::arg("seed") = py::none(), py::arg("options") = py::none(),
+          "Starts the run again (step 0: the initial plan) and returns (observation, info). seed: the scenario's "
+          "seed for this run (obstacle motion and the planner's stream); None keeps the current one.")
+      .def(
+          "step",
+          [](PySimulation& ps, const py::object& action) {
+            InUse use(ps, "step()");
+            if (!ps.started) start_locked(ps);
+            Simulation& sim = ps.sim();
+            if (sim.done()) {
+              throw std::runtime_error("step(): the run is over (outcome " +
+                                       std::string(to_string(sim.state().outcome)) + "); call reset() to run again");
+            }
+            if (ps.action_mode) return step_action(ps, action);
+            if (!action.is_none())
+              bad_value("action", "only with Simulation(..., actions=True); a planner drives this robot");
+            guarded(ps, [&] { sim.step(); });
+            return transition(ps, 1);
+          },
+          py::arg("action") = py::none(),
+          "One step: (observation, reward, terminated, truncated, info). reward = minus the increase of the "
+          "executed F. With actions=True, action is None (stay one step), a direction 0..7 or a neighbouring "
+          "cell, and one call is one move (sim steps until the robot stands at a cell centre).")
+      .def(
+          "start",
+          [](PySimulation& ps) {
+            InUse use(ps, "start()");
+            if (ps.started)
+              throw std::runtime_error("start(): the simulation has started already; call reset() to run again");
+            start_locked(ps);
+          },
+          "Step 0: the initial plan (also done by reset() and the first step()/advance())")
+      .def(
+          "advance",
+          [](PySimulation& ps) {
+            InUse use(ps, "advance()");
+            if (!ps.started) start_locked(ps);
+            Simulation& sim = ps.sim();
+            if (sim.done()) return false;
+            if (ps.action_mode) throw std::runtime_error("advance() needs a planner; in action mode use step(action)");
+            bool more = false;
+            guarded(ps, [&] { more = sim.step(); });
+            return more;
+          },
+          "One step without an observation: False once the run is over (the cheapest loop)")
       .def("run", &run_impl, py::arg("out") = py::none(), py::arg("force") = false, py::arg("frames") = "none",
            py::arg("dump_lattice") = false, py::arg("width_px") = py::none(),
            "Runs to the end (GIL released) and returns the summary (summary.json's object). With out, writes "
@@ -461,114 +469,178 @@ void bind_sim(py::module_& m) {
            "Python planner's exception ends the run with outcome planner_error, the outputs so far written, and is "
            "raised again.")
       .def_property_readonly("action_mode", [](const PySimulation& ps) { return ps.action_mode; })
-      .def_property_readonly("done", [](const PySimulation& ps) { ps.check_readable("done"); return ps.sim().done(); })
-      .def_property_readonly("outcome", [](const PySimulation& ps) {
-        ps.check_readable("outcome");
-        return std::string(to_string(ps.sim().state().outcome));
-      })
-      .def_property_readonly("error", [](const PySimulation& ps) { ps.check_readable("error"); return ps.sim().state().error; })
-      .def_property_readonly("step_index", [](const PySimulation& ps) { ps.check_readable("step_index"); return ps.sim().state().step; },
-                             "The last step done")
-      .def_property_readonly("time_s", [](const PySimulation& ps) { ps.check_readable("time_s"); return ps.sim().state().time_s; })
-      .def_property_readonly("model", [](const PySimulation& ps) { return std::const_pointer_cast<Model>(ps.core->model); })
-      .def_property_readonly("planner_name", [](const PySimulation& ps) { return std::string(ps.sim().planner().name()); })
-      .def_property_readonly("lattice", [](PySimulation& ps) {
-        ps.check_readable("lattice");
-        refresh_views(ps);
-        return ps.lattice_view;
-      }, "The true occupancy, a read-only view without copy (shape (height, width), row 0 the bottom row), live "
-         "as the simulation steps; it keeps the simulation's state alive")
-      .def_property_readonly("known_lattice", [](PySimulation& ps) {
-        ps.check_readable("known_lattice");
-        refresh_views(ps);
-        return ps.known_view;
-      }, "What the robot knows (the perceived lattice with robot.sensor_range_m > 0), a view like lattice")
-      .def_property_readonly("robot", [](const PySimulation& ps) {
-        ps.check_readable("robot");
-        const SimState& s = ps.sim().state();
-        const RobotSpec& r = ps.model().spec.robot;
-        py::dict d;
-        d["position_m"] = py::make_tuple(s.robot_m.x(), s.robot_m.y());
-        d["cell"] = s.robot_cell;
-        d["radius_m"] = r.radius_m;
-        d["speed_mps"] = r.speed_mps;
-        d["start"] = r.start;
-        d["goal"] = r.goal;
-        d["cells_entered"] = s.cells_entered;  // the executed cells are streamed, not kept
-        d["waiting"] = std::string(to_string(s.waiting));
-        d["wait_steps"] = s.wait_steps;
-        d["executed"] = s.executed;
-        return d;
-      }, "The robot: position_m, cell, radius_m, speed_mps, start, goal, cells_entered (count), waiting, wait_steps, executed F")
-      .def_property_readonly("bodies", [](const PySimulation& ps) {
-        ps.check_readable("bodies");
-        const Snapshot snap = ps.sim().snapshot();
-        const SimState& s = ps.sim().state();
-        py::list out;
-        for (std::size_t i = 0; i < snap.bodies.size(); ++i) {
-          const BodySnapshot& b = snap.bodies[i];
-          py::dict d;
-          d["id"] = b.id;
-          d["motion"] = obstacle_kind(b.motion).name;  // the kind's name, as the scenario's type: spells it
-          d["fixed"] = b.fixed;
-          d["present"] = b.present;
-          std::vector<Cell> cells;
-          if (i < s.body_cells.size()) {
-            for (int c : s.body_cells[i]) cells.push_back(s.lattice.cell(c));
-          }
-          d["cells"] = cells;
-          py::list polys;
-          for (const auto& poly : b.outline.polygons_m) {
-            py::list pl;
-            for (const Vec2& v : poly) pl.append(py::make_tuple(v.x(), v.y()));
-            polys.append(pl);
-          }
-          d["polygons_m"] = polys;
-          py::list circles;
-          for (std::size_t k = 0; k < b.outline.circle_centres_m.size(); ++k) {
-            const Vec2& c = b.outline.circle_centres_m[k];
-            circles.append(py::make_tuple(py::make_tuple(c.x(), c.y()), b.outline.circle_radii_m[k]));
-          }
-          d["circles_m"] = circles;
-          out.append(d);
-        }
-        return out;
-      }, "Every obstacle: id, motion, fixed, present, the lattice cells it overlaps, its outline")
-      .def_property_readonly("memory", [](const PySimulation& ps) {
-        ps.check_readable("memory");
-        return remaining_memory(ps.sim().state());
-      }, "The memory cell P^M from the robot's current cell to the goal")
-      .def_property_readonly("danger", [](const PySimulation& ps) { ps.check_readable("danger"); return ps.sim().danger_now(); },
-                             "The danger points on the memory cell now (Definitions 2-3, the loop's own check) and R")
-      .def_property_readonly("danger_radius", [](const PySimulation& ps) { return scenario_danger_radius(ps.model().spec.planner); },
-                             "R in cells (planner.dmia.danger_radius)")
-      .def_property_readonly("events", [](const PySimulation& ps) { ps.check_readable("events"); return ps.sim().events(); },
-                             "Every planning event of the run so far (after step(), run() and run(out=...))")
-      .def_property_readonly("collisions", [](const PySimulation& ps) {
-        ps.check_readable("collisions");
-        py::list out;
-        for (const Collision& c : ps.sim().state().collisions) out.append(py::make_tuple(c.step, c.id));
-        return out;
-      }, "(step, obstacle id) of every collision")
-      .def_property_readonly("replans", [](const PySimulation& ps) { ps.check_readable("replans"); return ps.sim().state().replans; })
-      .def_property_readonly("danger_signals", [](const PySimulation& ps) {
-        ps.check_readable("danger_signals");
-        return ps.sim().state().danger_signals;
-      })
-      .def_property_readonly("executed", [](const PySimulation& ps) { ps.check_readable("executed"); return ps.sim().state().executed; })
-      .def("request", [](const PySimulation& ps) {
-        ps.check_readable("request()");
-        Simulation::RequestParts r = ps.sim().request_now();
-        return PyRequest::owned(ps.known(), ps.model().spec.cost, r.start, ps.model().spec.robot.goal,
-                                std::move(r.memory), std::move(r.danger), r.termination, r.step, r.memory_infeasible);
-      }, "An owned PlanRequest for this moment, exactly as the simulation would ask its planner if it planned now "
-         "(start, remaining memory cell, danger points, R, termination)")
-      .def("evaluate",
-           [](const PySimulation& ps, const py::object& p) {
-             ps.check_readable("evaluate()");
-             return evaluate(ps.model().spec.cost, ps.known(), to_path(p, "path"));
-           },
-           py::arg("path"), "F(P) on the lattice the robot knows now")
+      .def_property_readonly("done",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("done");
+                               return ps.sim().done();
+                             })
+      .def_property_readonly("outcome",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("outcome");
+                               return std::string(to_string(ps.sim().state().outcome));
+                             })
+      .def_property_readonly("error",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("error");
+                               return ps.sim().state().error;
+                             })
+      .def_property_readonly(
+          "step_index",
+          [](const PySimulation& ps) {
+            ps.check_readable("step_index");
+            return ps.sim().state().step;
+          },
+          "The last step done")
+      .def_property_readonly("time_s",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("time_s");
+                               return ps.sim().state().time_s;
+                             })
+      .def_property_readonly("model",
+                             [](const PySimulation& ps) { return std::const_pointer_cast<Model>(ps.core->model); })
+      .def_property_readonly("planner_name",
+                             [](const PySimulation& ps) { return std::string(ps.sim().planner().name()); })
+      .def_property_readonly(
+          "lattice",
+          [](PySimulation& ps) {
+            ps.check_readable("lattice");
+            refresh_views(ps);
+            return ps.lattice_view;
+          },
+          "The true occupancy, a read-only view without copy (shape (height, width), row 0 the bottom row), live "
+          "as the simulation steps; it keeps the simulation's state alive")
+      .def_property_readonly(
+          "known_lattice",
+          [](PySimulation& ps) {
+            ps.check_readable("known_lattice");
+            refresh_views(ps);
+            return ps.known_view;
+          },
+          "What the robot knows (the perceived lattice with robot.sensor_range_m > 0), a view like lattice")
+      .def_property_readonly(
+          "robot",
+          [](const PySimulation& ps) {
+            ps.check_readable("robot");
+            const SimState& s = ps.sim().state();
+            const RobotSpec& r = ps.model().spec.robot;
+            py::dict d;
+            d["position_m"] = py::make_tuple(s.robot_m.x(), s.robot_m.y());
+            d["cell"] = s.robot_cell;
+            d["radius_m"] = r.radius_m;
+            d["speed_mps"] = r.speed_mps;
+            d["start"] = r.start;
+            d["goal"] = r.goal;
+            d["cells_entered"] = s.cells_entered;  // the executed cells are streamed, not kept
+            d["waiting"] = std::string(to_string(s.waiting));
+            d["wait_steps"] = s.wait_steps;
+            d["executed"] = s.executed;
+            return d;
+          },
+          "The robot: position_m, cell, radius_m, speed_mps, start, goal, cells_entered (count), waiting, wait_steps, "
+          "executed F")
+      .def_property_readonly(
+          "bodies",
+          [](const PySimulation& ps) {
+            ps.check_readable("bodies");
+            const Snapshot snap = ps.sim().snapshot();
+            const SimState& s = ps.sim().state();
+            py::list out;
+            for (std::size_t i = 0; i < snap.bodies.size(); ++i) {
+              const BodySnapshot& b = snap.bodies[i];
+              py::dict d;
+              d["id"] = b.id;
+              d["motion"] = obstacle_kind(b.motion).name;  // the kind's name, as the scenario's type: spells it
+              d["fixed"] = b.fixed;
+              d["present"] = b.present;
+              std::vector<Cell> cells;
+              if (i < s.body_cells.size()) {
+                for (int c : s.body_cells[i]) cells.push_back(s.lattice.cell(c));
+              }
+              d["cells"] = cells;
+              py::list polys;
+              for (const auto& poly : b.outline.polygons_m) {
+                py::list pl;
+                for (const Vec2& v : poly) pl.append(py::make_tuple(v.x(), v.y()));
+                polys.append(pl);
+              }
+              d["polygons_m"] = polys;
+              py::list circles;
+              for (std::size_t k = 0; k < b.outline.circle_centres_m.size(); ++k) {
+                const Vec2& c = b.outline.circle_centres_m[k];
+                circles.append(py::make_tuple(py::make_tuple(c.x(), c.y()), b.outline.circle_radii_m[k]));
+              }
+              d["circles_m"] = circles;
+              out.append(d);
+            }
+            return out;
+          },
+          "Every obstacle: id, motion, fixed, present, the lattice cells it overlaps, its outline")
+      .def_property_readonly(
+          "memory",
+          [](const PySimulation& ps) {
+            ps.check_readable("memory");
+            return remaining_memory(ps.sim().state());
+          },
+          "The memory cell P^M from the robot's current cell to the goal")
+      .def_property_readonly(
+          "danger",
+          [](const PySimulation& ps) {
+            ps.check_readable("danger");
+            return ps.sim().danger_now();
+          },
+          "The danger points on the memory cell now (Definitions 2-3, the loop's own check) and R")
+      .def_property_readonly(
+          "danger_radius", [](const PySimulation& ps) { return scenario_danger_radius(ps.model().spec.planner); },
+          "R in cells (planner.dmia.danger_radius)")
+      .def_property_readonly(
+          "events",
+          [](const PySimulation& ps) {
+            ps.check_readable("events");
+            return ps.sim().events();
+          },
+          "Every planning event of the run so far (after step(), run() and run(out=...))")
+      .def_property_readonly(
+          "collisions",
+          [](const PySimulation& ps) {
+            ps.check_readable("collisions");
+            py::list out;
+            for (const Collision& c : ps.sim().state().collisions) out.append(py::make_tuple(c.step, c.id));
+            return out;
+          },
+          "(step, obstacle id) of every collision")
+      .def_property_readonly("replans",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("replans");
+                               return ps.sim().state().replans;
+                             })
+      .def_property_readonly("danger_signals",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("danger_signals");
+                               return ps.sim().state().danger_signals;
+                             })
+      .def_property_readonly("executed",
+                             [](const PySimulation& ps) {
+                               ps.check_readable("executed");
+                               return ps.sim().state().executed;
+                             })
+      .def(
+          "request",
+          [](const PySimulation& ps) {
+            ps.check_readable("request()");
+            Simulation::RequestParts r = ps.sim().request_now();
+            return PyRequest::owned(ps.known(), ps.model().spec.cost, r.start, ps.model().spec.robot.goal,
+                                    std::move(r.memory), std::move(r.danger), r.termination, r.step,
+                                    r.memory_infeasible);
+          },
+          "An owned PlanRequest for this moment, exactly as the simulation would ask its planner if it planned now "
+          "(start, remaining memory cell, danger points, R, termination)")
+      .def(
+          "evaluate",
+          [](const PySimulation& ps, const py::object& p) {
+            ps.check_readable("evaluate()");
+            return evaluate(ps.model().spec.cost, ps.known(), to_path(p, "path"));
+          },
+          py::arg("path"), "F(P) on the lattice the robot knows now")
       .def("summary", [](const PySimulation& ps) {
         ps.check_readable("summary()");
         return json_to_py(summary_json(ps.sim(), DMIASIM_VERSION));

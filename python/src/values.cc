@@ -195,30 +195,51 @@ void bind_values(py::module_& m) {
       .def_property_readonly("step", [](const PyRequest& r) { return r.get().step; })
       .def_property_readonly("width", [](const PyRequest& r) { return r.get().lattice->width(); })
       .def_property_readonly("height", [](const PyRequest& r) { return r.get().lattice->height(); })
-      .def_property_readonly("memory", [](const PyRequest& r) { const auto* p = r.get().memory; return p ? *p : Path{}; },
-                             "The current memory cell P^M from the start to the goal (empty at the first plan)")
-      .def_property_readonly("memory_infeasible", [](const PyRequest& r) { return r.get().memory_infeasible; },
-                             "True when memory is the last event's infeasible answer the robot held on (never driven)")
+      .def_property_readonly(
+          "memory",
+          [](const PyRequest& r) {
+            const auto* p = r.get().memory;
+            return p ? *p : Path{};
+          },
+          "The current memory cell P^M from the start to the goal (empty at the first plan)")
+      .def_property_readonly(
+          "memory_infeasible", [](const PyRequest& r) { return r.get().memory_infeasible; },
+          "True when memory is the last event's infeasible answer the robot held on (never driven)")
       .def_property_readonly("danger", [](const PyRequest& r) { return r.get().danger; })
       .def_property_readonly("termination", [](const PyRequest& r) { return r.get().termination; })
       .def_property_readonly("cost", [](const PyRequest& r) { return *r.get().cost; })
-      .def_property_readonly("occupancy", [](const PyRequest& r) {
-        const Lattice& l = *r.get().lattice;
-        return byte_copy(l.occupancy(), l.width(), l.height());
-      }, "A copy of the occupancy, shape (height, width), row 0 the bottom row")
-      .def("occupied", [](const PyRequest& r, const py::object& c) { return r.get().lattice->occupied(to_cell(c, "cell")); },
-           py::arg("cell"))
-      .def("free", [](const PyRequest& r, const py::object& c) { return r.get().lattice->free(to_cell(c, "cell")); },
-           py::arg("cell"))
-      .def("move_allowed",
-           [](const PyRequest& r, const py::object& a, const py::object& b) {
-             return move_allowed(*r.get().cost, *r.get().lattice, to_cell(a, "a"), to_cell(b, "b"));
-           },
-           py::arg("a"), py::arg("b"), "The single move a->b: adjacency per connectivity, b free, no corner cut")
-      .def("evaluate", [](const PyRequest& r, const py::object& p) { return evaluate(*r.get().cost, *r.get().lattice, to_path(p, "path")); },
-           py::arg("path"), "F(P) and its breakdown on this request's lattice")
-      .def("check", [](const PyRequest& r, const py::object& p) { return check_text(check_path(*r.get().cost, *r.get().lattice, to_path(p, "path"))); },
-           py::arg("path"), "'ok' or why the path is not valid (cost/cost.h check_path)")
+      .def_property_readonly(
+          "occupancy",
+          [](const PyRequest& r) {
+            const Lattice& l = *r.get().lattice;
+            return byte_copy(l.occupancy(), l.width(), l.height());
+          },
+          "A copy of the occupancy, shape (height, width), row 0 the bottom row")
+      .def(
+          "occupied",
+          [](const PyRequest& r, const py::object& c) { return r.get().lattice->occupied(to_cell(c, "cell")); },
+          py::arg("cell"))
+      .def(
+          "free", [](const PyRequest& r, const py::object& c) { return r.get().lattice->free(to_cell(c, "cell")); },
+          py::arg("cell"))
+      .def(
+          "move_allowed",
+          [](const PyRequest& r, const py::object& a, const py::object& b) {
+            return move_allowed(*r.get().cost, *r.get().lattice, to_cell(a, "a"), to_cell(b, "b"));
+          },
+          py::arg("a"), py::arg("b"), "The single move a->b: adjacency per connectivity, b free, no corner cut")
+      .def(
+          "evaluate",
+          [](const PyRequest& r, const py::object& p) {
+            return evaluate(*r.get().cost, *r.get().lattice, to_path(p, "path"));
+          },
+          py::arg("path"), "F(P) and its breakdown on this request's lattice")
+      .def(
+          "check",
+          [](const PyRequest& r, const py::object& p) {
+            return check_text(check_path(*r.get().cost, *r.get().lattice, to_path(p, "path")));
+          },
+          py::arg("path"), "'ok' or why the path is not valid (cost/cost.h check_path)")
       .def("copy", &PyRequest::copy, "An owned copy that stays valid after the planning event");
 
   py::class_<PlanResult>(m, "PlanResult", "A planner's answer (planner/planner.h)")

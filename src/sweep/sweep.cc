@@ -477,8 +477,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
         } catch (const OutputError& e) {
           ++errors;
           counted = true;
-          message("dmiasim sweep: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) + "): " +
-                  e.what());
+          message("dmiasim sweep: run " + r.id + " (" + describe(r.params) + ", seed " + std::to_string(r.seed) +
+                  "): " + e.what());
         } catch (const std::exception& e) {
           ++errors;
           counted = true;

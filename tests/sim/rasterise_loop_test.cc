@@ -60,7 +60,8 @@ TEST(RasteriseLoop, IncrementalCellsAndLatticeEqualAFreshRasterisation) {
   std::vector<std::vector<int>> before(static_cast<std::size_t>(n));
   long changed = 0, kept = 0;
   for (long k = 1; k <= 400 && !sim.done(); ++k) {
-    for (int i = 0; i < n; ++i) before[static_cast<std::size_t>(i)] = sim.state().body_cells[static_cast<std::size_t>(i)];
+    for (int i = 0; i < n; ++i)
+      before[static_cast<std::size_t>(i)] = sim.state().body_cells[static_cast<std::size_t>(i)];
     sim.step();
     Lattice fresh(m.width, m.height, m.cell_m);
     for (int c = 0; c < fresh.size(); ++c) {
