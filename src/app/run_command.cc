@@ -90,6 +90,11 @@ int run_scenario(const RunOptions& o) {
     }
     overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
+  // --frames and --dump-lattice are ordinary overrides of the output section, so the effective
+  // scenario in summary.json says what the run wrote. They come after the --set list and so win
+  // over a --set of the same key.
+  if (!o.frames.empty()) overrides.emplace_back("output.frames", o.frames);
+  if (o.dump_lattice) overrides.emplace_back("output.dump_lattice", "true");
 
   std::unique_ptr<Model> model;
   try {
@@ -104,16 +109,7 @@ int run_scenario(const RunOptions& o) {
     for (const std::string& w : spec.warnings) std::cerr << "warning: " << w << "\n";
   }
 
-  OutputChoices choices;
-  if (!o.frames.empty()) {
-    choices.frames = frames_mode_named(o.frames);
-    if (!choices.frames) {
-      std::cerr << "dmiasim run: --frames " << o.frames << ": expected none, events or every\n";
-      return kExitBadInput;
-    }
-  }
-  if (o.dump_lattice) choices.dump_lattice = true;
-  const FramesMode frames = choices.frames.value_or(spec.output.frames);
+  const FramesMode frames = spec.output.frames;
 #ifndef DMIASIM_HAVE_RENDER
   if (frames != FramesMode::None) {
     std::cerr << "dmiasim run: frames '" << (frames == FramesMode::Every ? "every" : "events")
@@ -141,7 +137,7 @@ int run_scenario(const RunOptions& o) {
   }
 
   try {
-    OutputOptions oo = output_options(spec.output, choices, out_dir, o.force, DMIASIM_VERSION);
+    OutputOptions oo = output_options(spec.output, {}, out_dir, o.force, DMIASIM_VERSION);
     FrameProgress progress(frames != FramesMode::None && !o.quiet, spec.max_steps);
 #ifdef DMIASIM_HAVE_RENDER
     // None at all when frames are none. PNGs are encoded and written on a second thread.

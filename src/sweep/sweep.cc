@@ -39,9 +39,14 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-Overrides overrides_of(const Params& params, std::uint64_t seed) {
+/// A run's overrides: the swept values, its seed and the sweep's frames mode (the file's
+/// output.frames and output.dump_lattice are not used: frames only with --frames), as ordinary
+/// overrides so each run's effective scenario says what it wrote.
+Overrides overrides_of(const Params& params, std::uint64_t seed, const std::string& frames) {
   Overrides o(params.begin(), params.end());
   o.emplace_back("seed", std::to_string(seed));
+  o.emplace_back("output.frames", frames);
+  o.emplace_back("output.dump_lattice", "false");
   return o;
 }
 
@@ -226,9 +231,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
   Shard shard;
-  // The scenario's output.frames and output.dump_lattice are not used: frames only with --frames.
-  const std::optional<FramesMode> frames =
-      o.frames.empty() ? std::optional<FramesMode>(FramesMode::None) : frames_mode_named(o.frames);
+  const std::string frames_name = o.frames.empty() ? "none" : o.frames;
+  const std::optional<FramesMode> frames = frames_mode_named(frames_name);
   try {
     for (const std::string& s : o.sets) axes.push_back(parse_axis(s));
     check_axes(axes);
@@ -285,8 +289,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     if (interrupt_requested()) return stopped_early(planned);
     try {
       // The first seed stands for all: a seed is a plain integer and cannot make a spec invalid.
-      const Model model =
-          compile(load_scenario_file_with_planners(o.scenario, overrides_of(p, seeds.empty() ? 0 : seeds.front())));
+      const Model model = compile(load_scenario_file_with_planners(
+          o.scenario, overrides_of(p, seeds.empty() ? 0 : seeds.front(), frames_name)));
       if (seeds.empty()) seeds.push_back(model.spec.seed);
       if (base_algorithm.empty()) base_algorithm = model.spec.planner.algorithm;
       if (!model.spec.map.file_resolved.empty()) input_files.insert(model.spec.map.file_resolved);
@@ -395,7 +399,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     // A resumed run is checked from its stored summary.
     if (o.check && it->second->contains("summary")) {
       try {
-        const ScenarioSpec spec = load_scenario_file_with_planners(o.scenario, overrides_of(r.params, r.seed));
+        const ScenarioSpec spec =
+            load_scenario_file_with_planners(o.scenario, overrides_of(r.params, r.seed, frames_name));
         check_run(r, (*it->second)["summary"], spec.expect);
       } catch (const InputError& e) {
         message("dmiasim sweep: " + std::string(e.what()) + " (combination " + describe(r.params) + ")");
@@ -425,15 +430,15 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
 
   // Returns false for a run cut short by SIGINT/SIGTERM.
   auto execute = [&](const SweepRun& r) -> bool {
-    const Model model = compile(
-        load_scenario_file_with_planners(o.scenario, overrides_of(r.params, r.seed)));  // InputError: a bad combination
+    const Model model = compile(load_scenario_file_with_planners(
+        o.scenario, overrides_of(r.params, r.seed, frames_name)));  // InputError: a bad combination
     std::unique_ptr<Planner> planner = make_scenario_planner(model);
     Simulation sim(model, std::move(planner));
     json summary;
     if (per_run_files) {
       // force: a folder left by a run whose line never made it is replaced.
-      OutputOptions oo = output_options(model.spec.output, {frames_mode, false},
-                                        (fs::path(o.out_dir) / "runs" / r.id).string(), true, o.version);
+      OutputOptions oo =
+          output_options(model.spec.output, {}, (fs::path(o.out_dir) / "runs" / r.id).string(), true, o.version);
       if (frames_mode != FramesMode::None) oo.frame_writer = o.make_frame_writer(model);
       summary = run_and_write(sim, oo);
     } else {

@@ -39,7 +39,7 @@ TEST_P(CliCorpus, ExitsTwoWithTheMessageAndWritesNothing) {
   const std::string expected = first_line(sp::read_all((corpus_dir() / (name + ".expected")).string()));
   const fs::path out = dir_ / "out";
   const sp::Result r =
-      sp::run({"run", name + ".yaml", "--out", out.string(), "--frames", "none", "-q"}, dir_ / "scratch", corpus_dir().string());
+      sp::run({"run", name + ".yaml", "--out", out.string(), "-q"}, dir_ / "scratch", corpus_dir().string());
   if (expected == "OK") {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(fs::is_directory(out));

@@ -345,6 +345,11 @@ TEST(ScenarioLoaderErrors, YamlSyntax) {
 
 TEST(ScenarioLoaderErrors, TopLevel) {
   EXPECT_EQ(error_of(""), "t.yaml: the scenario is empty; write at least lattice (or map) and robot");
+  // An override (run --set, --frames, sweep's frames mode) does not make an empty file a scenario.
+  EXPECT_EQ(error_of("", {{"output.frames", "none"}}),
+            "t.yaml: the scenario is empty; write at least lattice (or map) and robot");
+  EXPECT_EQ(error_of("# only a comment\n", {{"seed", "3"}, {"lattice.width", "8"}}),
+            "t.yaml: the scenario is empty; write at least lattice (or map) and robot");
   EXPECT_EQ(error_of("- 1\n- 2\n"),
             "t.yaml:1:1: expected a map of keys at the top level, got a list; start the file with keys such as lattice:, map:, robot:");
   EXPECT_EQ(error_of("lattice: {width: 8, height: 8}\n"),

@@ -145,8 +145,12 @@ ScenarioSpec load_scenario_text(std::string_view yaml, const std::string& file_n
 
   Reader reader(file_name);
   YAML::Node root = parse_yaml(lf, file_name, "");
+  // An empty file is reported as such, overrides or not (a --set or --frames cannot make it a
+  // scenario).
+  if (!root.IsDefined() || root.IsNull()) {
+    reader.fail_at({file_name, 0, 0}, "", "the scenario is empty", "write at least lattice (or map) and robot");
+  }
   if (!overrides.empty()) {
-    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
     if (!root.IsMap()) {
       throw InputError(reader.loc(root), "", "expected a map of keys at the top level, got " + describe(root),
                        "start the file with keys such as lattice:, map:, robot:");
