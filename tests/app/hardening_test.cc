@@ -18,6 +18,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -343,31 +344,44 @@ TEST_F(Hardening, SweepDoesNotRepeatRunsWhosePlannerIgnoresAKey) {
   EXPECT_NE(r3.err.find("sweep: 3 runs (1 duplicate not run"), std::string::npos) << r3.err;
 }
 
-TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
-#endif
-#endif
-  // 300 MB of address space holds a few 8 MB thread stacks, not 200: pthread_create fails.
-  const std::string out = (dir_ / "stdout").string(), errf = (dir_ / "stderr").string();
+// The binary with `args` in dir_/work under a 300 MB address-space limit, which holds a few
+// 8 MB thread stacks, not 200: pthread_create fails. Returns the exit code and stderr.
+std::pair<int, std::string> run_with_little_address_space(const fs::path& dir, std::vector<std::string> args) {
+  const std::string out = (dir / "stdout").string(), errf = (dir / "stderr").string();
+  args.insert(args.begin(), DMIASIM_BINARY);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
-    if (::chdir((dir_ / "work").c_str()) != 0) ::_exit(126);
+    if (::chdir((dir / "work").c_str()) != 0) ::_exit(126);
     const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = ::open(errf.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
     rlimit rl{};
     rl.rlim_cur = rl.rlim_max = 300u << 20;
     if (::setrlimit(RLIMIT_AS, &rl) != 0) ::_exit(126);
-    ::execl(DMIASIM_BINARY, DMIASIM_BINARY, "sweep", "small.yaml", "--out", "s", "--seeds", "1-50", "-j", "200",
-            static_cast<char*>(nullptr));
+    ::execv(DMIASIM_BINARY, argv.data());
     ::_exit(127);
   }
   const int code = sp::wait_exit(pid);
-  const std::string err = sp::read_all(errf);
+  return {code, sp::read_all(errf)};
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define DMIASIM_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DMIASIM_UNDER_ASAN 1
+#endif
+#endif
+
+TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
+#ifdef DMIASIM_UNDER_ASAN
+  GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
+#endif
+  const auto [code, err] =
+      run_with_little_address_space(dir_, {"sweep", "small.yaml", "--out", "s", "--seeds", "1-50", "-j", "200"});
   // Not "terminate called without an active exception" (134). The threads that exist may use
   // up the little address space left, so a run can fail with bad_alloc (exit 3, counted).
   EXPECT_TRUE(code == 0 || code == 3) << code << "\n" << err;
@@ -380,30 +394,12 @@ TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
 }
 
 TEST_F(Hardening, CompareGoesOnWhenWorkerThreadsCannotBeCreated) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#ifdef DMIASIM_UNDER_ASAN
   GTEST_SKIP() << "needs an address-space limit, which AddressSanitizer's shadow memory cannot run under";
 #endif
-#endif
-  // As for sweep: 300 MB of address space holds a few 8 MB thread stacks, not 200.
-  const std::string out = (dir_ / "stdout").string(), errf = (dir_ / "stderr").string();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir((dir_ / "work").c_str()) != 0) ::_exit(126);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(errf.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
-    rlimit rl{};
-    rl.rlim_cur = rl.rlim_max = 300u << 20;
-    if (::setrlimit(RLIMIT_AS, &rl) != 0) ::_exit(126);
-    ::execl(DMIASIM_BINARY, DMIASIM_BINARY, "compare", "small.yaml", "--planners", "astar,dstar-lite", "--out", "c",
-            "--seeds", "1-60", "-j", "200", "-q", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const int code = sp::wait_exit(pid);
-  const std::string err = sp::read_all(errf);
+  const auto [code, err] = run_with_little_address_space(
+      dir_,
+      {"compare", "small.yaml", "--planners", "astar,dstar-lite", "--out", "c", "--seeds", "1-60", "-j", "200", "-q"});
   // Not std::terminate (a joinable thread destroyed while the exception of a refused one leaves).
   // The threads that exist may use up the address space left: then a run fails with bad_alloc.
   EXPECT_TRUE(code == 0 || code == 3) << code << "\n" << err;
