@@ -112,7 +112,7 @@ int run_scenario(const RunOptions& o) {
   const FramesMode frames = spec.output.frames;
 #ifndef DMIASIM_HAVE_RENDER
   if (frames != FramesMode::None) {
-    std::cerr << "dmiasim run: frames '" << (frames == FramesMode::Every ? "every" : "events")
+    std::cerr << "dmiasim run: frames '" << frames_mode_name(frames)
               << "' need the renderer, which this build lacks (configure with DMIASIM_WITH_RENDER=ON and "
                  "OSMesa installed); use --frames none\n";
     return kExitBadInput;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -265,10 +266,17 @@ nlohmann::json event_json(const PlanEvent& ev, const std::string& lattice_file) 
   return j;
 }
 
+namespace {
+// In the order of FramesMode, as output.frames spells them.
+constexpr std::array<std::string_view, 3> kFramesModeNames = {"none", "events", "every"};
+}  // namespace
+
+std::string_view frames_mode_name(FramesMode mode) { return kFramesModeNames[static_cast<std::size_t>(mode)]; }
+
 std::optional<FramesMode> frames_mode_named(std::string_view name) {
-  if (name == "none") return FramesMode::None;
-  if (name == "events") return FramesMode::Events;
-  if (name == "every") return FramesMode::Every;
+  for (std::size_t i = 0; i < kFramesModeNames.size(); ++i) {
+    if (name == kFramesModeNames[i]) return static_cast<FramesMode>(i);
+  }
   return std::nullopt;
 }
 
@@ -291,8 +299,7 @@ nlohmann::json summary_json(const Simulation& sim, const std::string& version, c
     // What this run wrote, whoever chose it: the file, run --frames / --dump-lattice, sweep's
     // frames mode or Python's run(frames=...). The hash below does not cover it.
     nlohmann::json& output = effective["output"];
-    const FramesMode f = written->frames;
-    output["frames"] = f == FramesMode::None ? "none" : f == FramesMode::Events ? "events" : "every";
+    output["frames"] = frames_mode_name(written->frames);
     output["dump_lattice"] = written->dump_lattice;
   }
   nlohmann::json j;

@@ -43,6 +43,8 @@ struct OutputOptions {
 /// The frames mode a command's --frames value names ("none", "events", "every", as in
 /// output.frames); nullopt for any other text. The one parser behind every --frames.
 std::optional<FramesMode> frames_mode_named(std::string_view name);
+/// The name of a frames mode, as output.frames and --frames spell it.
+std::string_view frames_mode_name(FramesMode mode);
 
 /// What a command puts on top of the scenario's output: section; unset keeps the scenario's value.
 struct OutputChoices {
