@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,31 @@ INSTANTIATE_TEST_SUITE_P(Corpus, CliCorpus, ::testing::ValuesIn(corpus_cases()),
                            }
                            return id;
                          });
+
+// A flag that overrides a key (run --frames sets output.frames) on a file whose section has the
+// wrong shape: the error points at the file's line and column, not at a --set the user never
+// typed, and nothing is written.
+TEST(CliFlags, FramesFlagOnAnOutputListPointsAtTheFile) {
+  const fs::path dir = fs::temp_directory_path() / ("dmiasim_cli_flags_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scratch");
+  const fs::path scen = dir / "scratch" / "list-output.yaml";
+  {
+    std::ofstream f(scen);
+    f << "lattice: {width: 10, height: 10}\nrobot: {start: [0, 0], goal: [9, 9]}\noutput: [events]\n";
+  }
+  const fs::path out = dir / "out";
+  for (const char* mode : {"none", "events"}) {
+    const sp::Result r = sp::run({"run", scen.string(), "--out", out.string(), "-q", "--frames", mode}, dir / "scratch");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(first_line(r.err), scen.string() +
+                                     ":3:9: output: output is a list, not a map, so the override of output.frames "
+                                     "cannot set a key inside it; write output as a map in the file, or leave that "
+                                     "override out");
+    EXPECT_FALSE(fs::exists(out));
+  }
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace dmiasim

@@ -32,6 +32,15 @@ std::string error_of(const Overrides& o) {
   return "(loaded)";
 }
 
+std::string load_error(const char* text, const Overrides& o) {
+  try {
+    load_scenario_text(text, "s.yaml", "", o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
 TEST(ScenarioOverrides, SetScalarsListsAndNames) {
   const ScenarioSpec s = load({{"planner.dmia.danger_radius", "8"},
                                {"seed", "3"},
@@ -76,7 +85,6 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
   EXPECT_EQ(error_of({{"obstacles[5].id", "x"}}), "--set: obstacles[5]: index 5 is out of range; the list has 3 entries");
   EXPECT_EQ(error_of({{"planner.dmia.clones[0]", "1"}}),
             "--set: planner.dmia.clones: no such list in the scenario; an index needs a list that exists");
-  EXPECT_EQ(error_of({{"robot.start.x", "1"}}), "--set: robot.start.x: robot.start is a list, not a map; set keys only inside maps");
   EXPECT_EQ(error_of({{"robot..goal", "1"}}),
             "--set: robot..goal: bad key path; write keys separated by dots and list entries as [index], e.g. "
             "obstacles[2].crawler.move_probability");
@@ -87,6 +95,25 @@ TEST(ScenarioOverrides, ErrorsNameTheCommandLine) {
   EXPECT_EQ(error_of({{"expect.bogus", "1"}}), "--set: expect.bogus: unknown key; allowed keys: outcome, collisions_max, "
                                                "replans_min, replans_max, f_max, steps_max, fallbacks_max, "
                                                "infeasible_max, danger_replans_min");
+}
+
+TEST(ScenarioOverrides, AnOverrideThatClashesWithTheFilesShapePointsAtTheFile) {
+  // The file wrote robot.start as a list: a key inside it cannot be set. The file's node is
+  // where the shape was chosen, so the error points there and names the override by its key
+  // (it may come from a flag such as --frames, not only from --set).
+  EXPECT_EQ(error_of({{"robot.start.x", "1"}}),
+            "s.yaml:2:16: robot.start: robot.start is a list, not a map, so the override of robot.start.x cannot "
+            "set a key inside it; write robot.start as a map in the file, or leave that override out");
+  EXPECT_EQ(error_of({{"lattice[0]", "1"}}),
+            "s.yaml:1:10: lattice: lattice is a map, not a list, so the override of lattice[0] cannot index into "
+            "it; write lattice as a list in the file, or leave that override out");
+  EXPECT_EQ(load_error("lattice: {width: 10, height: 10}\nrobot: {start: [0, 0], goal: [9, 9]}\noutput: [1, 2]\n",
+                       {{"output.frames", "none"}}),
+            "s.yaml:3:9: output: output is a list, not a map, so the override of output.frames cannot set a key "
+            "inside it; write output as a map in the file, or leave that override out");
+  // A clash with a node the overrides made themselves is still the command line's.
+  EXPECT_EQ(error_of({{"seed", "[1, 2]"}, {"seed.x", "1"}}),
+            "--set: seed.x: seed is a list, not a map; set keys only inside maps");
 }
 
 TEST(ScenarioOverrides, FileErrorsStillPointAtTheFile) {

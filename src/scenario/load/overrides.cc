@@ -71,6 +71,16 @@ void mark_key(Reader& r, const YAML::Node& m, const std::string& key) {
   }
 }
 
+/// The file's node `n` (at `path`, empty for the top level) cannot take the override `key_path`:
+/// the error points at the file, where the shape is written, and names the override (which may
+/// come from --set or from a flag such as --frames, so it is named by its key).
+[[noreturn]] void clash_with_file(const Reader& r, const YAML::Node& n, const std::string& path,
+                                  const std::string& key_path, const char* wanted, const char* action) {
+  const std::string what = path.empty() ? "the scenario" : path;
+  r.fail(n, path, what + " is " + describe(n) + ", not " + wanted + ", so the override of " + key_path + " cannot " + action,
+         "write " + what + " as " + wanted + " in the file, or leave that override out");
+}
+
 }  // namespace
 
 void apply_override(YAML::Node& root, Reader& r, const std::string& key_path, const std::string& value_text) {
@@ -85,6 +95,7 @@ void apply_override(YAML::Node& root, Reader& r, const std::string& key_path, co
     if (step.is_index) {
       const std::string here = index_path(done, step.index);
       if (!cur.IsSequence()) {
+        if (!r.from_override(cur)) clash_with_file(r, cur, done, key_path, "a list", "index into it");
         throw InputError({kSetFile, 0, 0}, here, done + " is " + describe(cur) + ", not a list",
                          "index only into lists");
       }
@@ -107,6 +118,7 @@ void apply_override(YAML::Node& root, Reader& r, const std::string& key_path, co
       r.mark_override(cur);
     }
     if (!cur.IsMap()) {
+      if (!r.from_override(cur)) clash_with_file(r, cur, done, key_path, "a map", "set a key inside it");
       throw InputError({kSetFile, 0, 0}, here, (done.empty() ? "the scenario" : done) + " is " + describe(cur) + ", not a map",
                        "set keys only inside maps");
     }
