@@ -1,7 +1,9 @@
 #include "planner/factory.h"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
+#include <stdexcept>
 #include <utility>
 
 #include "cost/cost.h"
@@ -225,12 +227,74 @@ std::vector<std::string> exact_planner_names() {
   return out;
 }
 
+namespace {
+
+/// The sections the loader checks by schema: the built-in ones, then the registered planners'
+/// that state one, in registration order.
+std::vector<SectionSchema> all_sections() {
+  std::vector<SectionSchema> out;
+  for (const PlannerInfo& e : builtin_entries()) {
+    if (e.section) out.push_back(*e.section);
+  }
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  for (const auto& e : r.entries) {
+    if (e->section) out.push_back(*e->section);
+  }
+  return out;
+}
+
+/// A registered planner's schema must be one the loader can apply: the section is named after the
+/// planner, its keys are distinct and not empty, each default is of the key's type and in its range.
+void check_registered_schema(const std::string& name, const SectionSchema& schema) {
+  const std::string who = "planner '" + name + "': its section schema";
+  if (schema.name != name) {
+    throw std::invalid_argument(who + " is named '" + schema.name + "'; a planner's section is planner." + name);
+  }
+  std::vector<std::string> seen;
+  for (const ParamKey& k : schema.keys) {
+    const std::string key = who + ": key '" + k.name + "'";
+    if (k.name.empty() || k.name.find_first_of(".[] ") != std::string::npos) {
+      throw std::invalid_argument(who + ": a key name must be a plain, non-empty name (got '" + k.name + "')");
+    }
+    if (std::find(seen.begin(), seen.end(), k.name) != seen.end()) throw std::invalid_argument(key + " is repeated");
+    seen.push_back(k.name);
+    const ParamValue& d = k.default_value;
+    bool ok = false;
+    switch (k.type) {
+      case ParamType::Int:
+        ok = k.int_lo <= k.int_hi && std::holds_alternative<long long>(d) && std::get<long long>(d) >= k.int_lo &&
+             std::get<long long>(d) <= k.int_hi;
+        break;
+      case ParamType::IntOrAuto:
+        ok = k.int_lo <= k.int_hi &&
+             ((std::holds_alternative<std::string>(d) && std::get<std::string>(d) == "auto") ||
+              (std::holds_alternative<long long>(d) && std::get<long long>(d) >= k.int_lo &&
+               std::get<long long>(d) <= k.int_hi));
+        break;
+      case ParamType::Number:
+        ok = std::isfinite(k.lo) && std::isfinite(k.hi) && k.lo <= k.hi && std::holds_alternative<double>(d) &&
+             std::get<double>(d) >= k.lo && std::get<double>(d) <= k.hi;
+        break;
+      case ParamType::Name:
+        ok = !k.names.empty() && std::holds_alternative<std::string>(d) &&
+             std::find(k.names.begin(), k.names.end(), std::get<std::string>(d)) != k.names.end();
+        break;
+    }
+    if (!ok) throw std::invalid_argument(key + ": its default is not of its type or not in its range");
+    if (!k.at_least.empty() && std::find(seen.begin(), seen.end(), k.at_least) == seen.end()) {
+      throw std::invalid_argument(key + ": at_least names '" + k.at_least + "', which is not a key read before it");
+    }
+  }
+}
+
+}  // namespace
+
 PlannerSpec complete_planner_spec(PlannerSpec spec) {
   if (spec.algorithm.empty()) spec.algorithm = default_planner_name();
-  for (const PlannerInfo& e : builtin_entries()) {
-    if (!e.section) continue;
-    ParamSection& have = spec.params[e.section->name];
-    ParamSection full = e.section->defaults(have.loc);
+  for (const SectionSchema& schema : all_sections()) {
+    ParamSection& have = spec.params[schema.name];
+    ParamSection full = schema.defaults(have.loc);
     for (auto& [key, value] : have.values) full.values[key] = std::move(value);
     full.given = std::move(have.given);
     have = std::move(full);
@@ -311,6 +375,7 @@ void register_planner(PlannerInfo info) {
   }
   if (is_builtin(name)) throw std::invalid_argument("planner name '" + name + "' is a built-in planner's");
   if (!info.make) throw std::invalid_argument("planner '" + name + "': the factory is empty");
+  if (info.section) check_registered_schema(name, *info.section);
   if (info.reads.empty()) info.reads.push_back("planner." + name);
   auto entry = std::make_shared<const PlannerInfo>(std::move(info));
   Registry& r = registry();
@@ -363,9 +428,7 @@ PlannerCatalog planner_catalog() {
   std::stable_sort(ranked.begin(), ranked.end(),
                    [](const PlannerInfo* a, const PlannerInfo* b) { return a->message_rank < b->message_rank; });
   for (const PlannerInfo* e : ranked) c.names.push_back(e->name);
-  for (const PlannerInfo& e : builtin_entries()) {
-    if (e.section) c.sections.push_back(*e.section);
-  }
+  c.sections = all_sections();
   c.default_name = default_planner_name();
   c.raw = registered_names();
   return c;

@@ -45,8 +45,10 @@ struct PlannerInfo {
   PlannerFactory make;
   /// Its own scenario section `planner.<name>` (keys, types, ranges, defaults, help): the loader
   /// reads and checks it by this schema into PlannerSpec::params[name], the effective scenario
-  /// writes it back, `dmiasim planners` and the docs tables print it. None: no section of its own
-  /// (a registered planner's section, if the scenario gives one, reaches it raw).
+  /// writes it back, `dmiasim planners` and the docs tables print it. A registered planner may
+  /// state one too (named after it; register_planner checks that the loader can apply it), and
+  /// its section is then checked like a built-in one. None: no schema (a registered planner's
+  /// section, if the scenario gives one, reaches it raw in PlannerSpec::sections).
   std::optional<SectionSchema> section;
   /// The scenario's danger radius R (Definition 3) from its section: the loop's danger check uses
   /// it whatever the algorithm. Stated by the one entry whose section holds R.
@@ -151,8 +153,11 @@ class PlannerError : public std::runtime_error {
 /// Thread-safe; planners made before a replacement keep working.
 void register_planner(const std::string& name, PlannerFactory factory);
 
-/// The same with the whole entry (a plugin that states which keys it reads, its caps, its note).
-/// An empty `reads` becomes {"planner.<name>"}.
+/// The same with the whole entry (a plugin that states which keys it reads, its caps, its note,
+/// its section's schema). An empty `reads` becomes {"planner.<name>"}. Throws
+/// std::invalid_argument, besides the cases above, for a schema the loader could not apply: not
+/// named after the planner, a key name that is empty, dotted or repeated, a default outside its
+/// key's type or range, or an `at_least` naming no earlier key.
 void register_planner(PlannerInfo info);
 
 /// Removes a registered name; false when it was not registered. Built-in names are never removed.
@@ -163,7 +168,8 @@ bool is_registered_planner(const std::string& name);
 
 /// load_scenario_file() / load_scenario_text() for callers that let `planner.algorithm` (in the
 /// file or in an override) name a registered planner, and let a registered planner have its own
-/// section `planner.<name>` (kept raw in PlannerSpec::sections and handed to its factory).
+/// section `planner.<name>` (checked by its schema into PlannerSpec::params when the entry states
+/// one, else kept raw in PlannerSpec::sections, and handed to its factory).
 /// The plain forms load_scenario_file(path, overrides) and load_scenario_text(yaml, file, dir,
 /// overrides) below are the same.
 ScenarioSpec load_scenario_file_with_planners(const std::string& path, const Overrides& overrides = {});

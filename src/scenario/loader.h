@@ -29,7 +29,7 @@ struct PlannerCatalog {
   /// messages list them after `algorithm`; each is in PlannerSpec::params, given or defaulted.
   std::vector<SectionSchema> sections;
   /// Registered planners: `planner.algorithm` may name them too, and a section `planner.<name>`
-  /// of one is kept raw (PlannerSpec::sections).
+  /// of one is kept raw (PlannerSpec::sections) unless `sections` holds its schema.
   std::vector<std::string> raw;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <sstream>
@@ -139,6 +140,115 @@ TEST(PlannerRegistry, LoaderHelpersSetARegisteredNameAfterLoading) {
   // A later built-in override wins, as overrides do.
   const ScenarioSpec t = load_scenario_text_with_planners(kRoom, "room.yaml", ".", {{"planner.algorithm", "lying"}, {"planner.algorithm", "ais"}});
   EXPECT_EQ(t.planner.algorithm, "ais");
+}
+
+/// A plugin's section: `planner.tuned` with an integer depth in [1, 10] (default 3) and a mode name.
+SectionSchema tuned_schema() {
+  SectionSchema s;
+  s.name = "tuned";
+  s.help = "a test planner's own section";
+  ParamKey depth;
+  depth.name = "depth";
+  depth.type = ParamType::Int;
+  depth.default_value = 3LL;
+  depth.int_lo = 1;
+  depth.int_hi = 10;
+  depth.help = "how deep";
+  ParamKey mode;
+  mode.name = "mode";
+  mode.type = ParamType::Name;
+  mode.default_value = std::string("fast");
+  mode.names = {"fast", "careful"};
+  mode.noun = "mode";
+  mode.help = "how";
+  s.keys = {depth, mode};
+  return s;
+}
+
+TEST(PlannerRegistry, ARegisteredSchemaChecksTheSectionLikeABuiltInOne) {
+  long long seen_depth = -1;
+  std::string seen_mode;
+  PlannerInfo info;
+  info.name = "tuned";
+  info.section = tuned_schema();
+  info.make = [&](const PlannerSpec& spec, std::uint64_t) {
+    const ParamSection& p = spec.params.at("tuned");
+    seen_depth = p.integer("depth");
+    seen_mode = p.name("mode");
+    return std::make_unique<TestPlanner>(TestPlanner::Mode::LyingCost);
+  };
+  register_planner(info);
+  struct Unregister {
+    ~Unregister() { unregister_planner("tuned"); }
+  } unregister;
+
+  const auto with_section = [&](const std::string& section) {
+    std::string text = kRoom;
+    const std::string from = "planner: {algorithm: astar}";
+    text.replace(text.find(from), from.size(), "planner:\n  algorithm: tuned\n" + section);
+    return text;
+  };
+  // Out of range: the file's line and column, the key path and the range, as for a built-in key.
+  try {
+    load_scenario_text_with_planners(with_section("  tuned: {depth: 20}"), "room.yaml", ".");
+    FAIL() << "depth 20 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.loc().file, "room.yaml");
+    EXPECT_EQ(e.loc().line, 9);
+    EXPECT_NE(std::string(e.what()).find("planner.tuned.depth"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[1, 10]"), std::string::npos) << e.what();
+  }
+  // An unknown key and a name outside the list are refused too, the override path included.
+  EXPECT_THROW(load_scenario_text_with_planners(with_section("  tuned: {dept: 2}"), "room.yaml", "."), InputError);
+  try {
+    load_scenario_text_with_planners(with_section(""), "room.yaml", ".", {{"planner.tuned.mode", "slow"}});
+    FAIL() << "mode slow was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.loc().file, "--set");
+    EXPECT_NE(std::string(e.what()).find("careful"), std::string::npos) << e.what();
+  }
+  // Given values reach the factory; missing ones take the schema's defaults; the section is not raw.
+  const ScenarioSpec given = load_scenario_text_with_planners(with_section("  tuned: {depth: 7, mode: careful}"), "room.yaml", ".");
+  EXPECT_EQ(given.planner.sections.count("tuned"), 0u);
+  EXPECT_EQ(given.planner.params.at("tuned").integer("depth"), 7);
+  const ScenarioSpec defaulted = load_scenario_text_with_planners(with_section(""), "room.yaml", ".");
+  EXPECT_EQ(defaulted.planner.params.at("tuned").integer("depth"), 3);
+  EXPECT_EQ(defaulted.planner.params.at("tuned").name("mode"), "fast");
+  // The effective scenario echoes it, and reading the echo back gives the same values.
+  const nlohmann::json echo = spec_to_json(given);
+  EXPECT_EQ(echo["planner"]["tuned"]["depth"], 7) << echo.dump();
+  EXPECT_EQ(echo["planner"]["tuned"]["mode"], "careful") << echo.dump();
+  const ScenarioSpec again = load_scenario_text_with_planners(echo.dump(), "echo.json", ".");
+  EXPECT_EQ(again.planner.params.at("tuned").integer("depth"), 7);
+  const Model m = compile(given);
+  Simulation sim(m, make_scenario_planner(m));
+  EXPECT_EQ(seen_depth, 7);
+  EXPECT_EQ(seen_mode, "careful");
+}
+
+TEST(PlannerRegistry, RefusesASchemaTheLoaderCouldNotApply) {
+  const auto refused = [](const std::function<void(SectionSchema&)>& spoil) {
+    PlannerInfo info;
+    info.name = "tuned";
+    info.section = tuned_schema();
+    spoil(*info.section);
+    info.make = [](const PlannerSpec&, std::uint64_t) { return std::make_unique<TestPlanner>(TestPlanner::Mode::LyingCost); };
+    try {
+      register_planner(info);
+    } catch (const std::invalid_argument&) {
+      return !is_registered_planner("tuned");
+    }
+    unregister_planner("tuned");
+    return false;
+  };
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.name = "other"; }));
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.keys[1].name = "depth"; }));
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.keys[0].name = "a.b"; }));
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.keys[0].default_value = 11LL; }));
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.keys[0].default_value = 2.5; }));
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.keys[1].default_value = std::string("slow"); }));
+  EXPECT_TRUE(refused([](SectionSchema& s) { s.keys[0].at_least = "mode"; }));
+  EXPECT_FALSE(refused([](SectionSchema&) {}));
 }
 
 TEST(PlannerRegistry, RegisteredPlannerRunsInTheLoopUnderItsName) {
