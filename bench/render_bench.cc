@@ -45,6 +45,18 @@ FrameSize size_for(int width_px) {
   return frame_size(frame().model, out);
 }
 
+/// Minor page faults of the process so far (memory the system hands out afresh, e.g. after a
+/// buffer was returned to it and allocated again).
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+double per_frame(long faults, const benchmark::State& state) {
+  return state.iterations() > 0 ? static_cast<double>(faults) / static_cast<double>(state.iterations()) : 0.0;
+}
+
 AntiAlias aa_of(std::int64_t i) { return static_cast<AntiAlias>(i); }
 
 void label(benchmark::State& state, FrameSize size, AntiAlias aa) {
@@ -59,11 +71,13 @@ void BM_Frame(benchmark::State& state) {
   const auto backend = make_osmesa_backend(opt);
   Image img;
   std::size_t bytes = 0;
+  const long faults_before = minor_faults();
   for (auto _ : state) {
     render_frame(frame().model, frame().snap, size, *backend, img);
     bytes = encode_png(img).size();
     benchmark::DoNotOptimize(bytes);
   }
+  state.counters["faults_per_frame"] = per_frame(minor_faults() - faults_before, state);
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["png_kB"] = static_cast<double>(bytes) / 1024.0;
   label(state, size, opt.antialias);
@@ -75,7 +89,9 @@ void BM_FrameToFile(benchmark::State& state) {
   const FrameSize size = size_for(static_cast<int>(state.range(0)));
   const auto renderer = make_frame_renderer(frame().model, size);
   const std::string path = (std::filesystem::temp_directory_path() / "dmiasim_render_bench.png").string();
+  const long faults_before = minor_faults();
   for (auto _ : state) renderer->write_png(frame().snap, path);
+  state.counters["faults_per_frame"] = per_frame(minor_faults() - faults_before, state);
   std::remove(path.c_str());
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   label(state, size, kDefaultAntiAlias);
