@@ -549,7 +549,14 @@ void bind_sim(py::module_& m) {
               const BodySnapshot& b = snap.bodies[i];
               py::dict d;
               d["id"] = b.id;
-              d["motion"] = obstacle_kind(b.motion).name;  // the kind's name, as the scenario's type: spells it
+              const ObstacleKind& kind = obstacle_kind(b.motion);
+              d["motion"] = kind.name;  // the kind's name, as the scenario's type: spells it
+              // The kind's own keys as the effective scenario writes them (a registered kind's too).
+              nlohmann::json own = nlohmann::json::object();
+              const ScenarioSpec& spec = ps.model().spec;
+              const std::size_t spec_index = static_cast<std::size_t>(ps.model().obstacles[i].spec_index);
+              if (kind.write && spec_index < spec.obstacles.size()) kind.write(spec.obstacles[spec_index], own);
+              d["params"] = json_to_py(own);
               d["fixed"] = b.fixed;
               d["present"] = b.present;
               std::vector<Cell> cells;
@@ -574,7 +581,8 @@ void bind_sim(py::module_& m) {
             }
             return out;
           },
-          "Every obstacle: id, motion, fixed, present, the lattice cells it overlaps, its outline")
+          "Every obstacle: id, motion (its kind), params (the kind's own keys, as the effective scenario writes "
+          "them), fixed, present, the lattice cells it overlaps, its outline")
       .def_property_readonly(
           "memory",
           [](const PySimulation& ps) {

@@ -57,6 +57,13 @@ def test_robot_bodies_memory_danger_and_R():
     bodies = sim.bodies
     assert [b["id"] for b in bodies] == ["sweeper-a", "sweeper-b", "slider"]
     assert all(b["motion"] in ("waypoints", "velocity") for b in bodies)
+    # Each body's own keys, as the effective scenario writes them under its obstacle.
+    effective = sim.model.spec.to_dict()["obstacles"]
+    for b, o in zip(bodies, effective):
+        assert b["params"], b
+        assert not {"id", "type", "shape", "pose", "schedule"} & set(b["params"])
+        assert all(b["params"][k] == o[k] for k in b["params"])
+    assert bodies[0]["params"]["waypoints"]["points_m"] == effective[0]["waypoints"]["points_m"]
     occ = sim.lattice
     for b in bodies:
         for (x, y) in b["cells"]:
