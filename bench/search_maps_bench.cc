@@ -3,10 +3,12 @@
 //
 // 1. MovingAI lak303d (194 x 194), its 300 .scen queries, octile distance only (w_turn =
 //    w_clearance = 0): our AStarPlanner against a textbook A* written here for the benchmark
-//    only (one std::priority_queue, an unpadded g array filled per query, bounds checks). Both
-//    order the open list by (f, larger g first, lower state) and relax with a strict <, so they
-//    expand the same states in the same order: the expansion counts must match and every path
-//    must be the same, or the benchmark fails. One iteration = all 300 queries. The full cost
+//    only (one std::priority_queue, an unpadded array of move counts filled per query, bounds
+//    checks). Both measure a length as a + b * sqrt 2 from its a straight and b diagonal moves
+//    (so that equal lengths compare equal whatever the order of the moves), order the open list
+//    by (f, larger g first, lower state) and relax with a strict <, so they expand the same
+//    states in the same order: the expansion counts must match and every path must be the same,
+//    or the benchmark fails. One iteration = all 300 queries. The full cost
 //    (F = distance + turns + clearance over (cell, direction) states) runs too, for reference;
 //    it has no textbook twin (it searches 9 states per cell and a backward pass first).
 // 2. nav2's warehouse ROS map (1006 x 1674 cells), full cost, the first plan from near the
@@ -72,22 +74,22 @@ class TextbookAStar {
  public:
   explicit TextbookAStar(const Lattice& lat)
       : w_(lat.width()), h_(lat.height()), blocked_(lat.occupancy()),
-        g_(static_cast<std::size_t>(w_) * h_), parent_(g_.size()) {}
+        counts_(static_cast<std::size_t>(w_) * h_), parent_(counts_.size()) {}
 
   long expansions = 0;
 
   /// The optimal octile length from s to t (inf when unreachable); the path in `path`.
   double solve(Cell s, Cell t, Path& path) {
     path.clear();
-    std::fill(g_.begin(), g_.end(), kInf);
+    std::fill(counts_.begin(), counts_.end(), Counts{-1, -1});
     std::priority_queue<Entry, std::vector<Entry>, Later> open;
     const std::uint32_t src = index(s), dst = index(t);
-    g_[src] = 0.0;
-    open.push({octile(s, t), 0.0, src});
+    counts_[src] = {0, 0};
+    open.push({length(octile(s, t)), 0.0, src});
     while (!open.empty()) {
       const Entry e = open.top();
       open.pop();
-      if (e.g > g_[e.state]) continue;  // stale
+      if (e.g > g(e.state)) continue;  // stale
       if (e.state == dst) {
         for (std::uint32_t c = dst; c != src; c = parent_[c]) path.push_back(cell(c));
         path.push_back(s);
@@ -100,12 +102,15 @@ class TextbookAStar {
         const Cell n{c.x + kDirX[d], c.y + kDirY[d]};
         if (!free(n)) continue;
         if ((d & 1) && (!free({n.x, c.y}) || !free({c.x, n.y}))) continue;  // no corner cutting
-        const double ng = e.g + ((d & 1) ? kSqrt2 : 1.0);
+        Counts nc = counts_[e.state];
+        ((d & 1) ? nc.diagonal : nc.straight) += 1;
+        const double ng = length(nc);
         const std::uint32_t ni = index(n);
-        if (ng < g_[ni]) {
-          g_[ni] = ng;
+        if (ng < g(ni)) {
+          counts_[ni] = nc;
           parent_[ni] = e.state;
-          open.push({ng + octile(n, t), ng, ni});
+          const Counts h = octile(n, t);
+          open.push({length({nc.straight + h.straight, nc.diagonal + h.diagonal}), ng, ni});
         }
       }
     }
@@ -125,11 +130,16 @@ class TextbookAStar {
       return a.state > b.state;
     }
   };
-  // The octile distance, computed as cost/cost.h's heuristic() computes it (same rounding).
-  static double octile(Cell a, Cell b) {
-    CostModel m;
-    m.metric = Metric::Octile;
-    return heuristic(m, a, b);
+  // A length as its numbers of straight and diagonal moves (-1: not reached).
+  struct Counts {
+    int straight, diagonal;
+  };
+  static double length(Counts c) { return c.straight + c.diagonal * kSqrt2; }
+  double g(std::uint32_t i) const { return counts_[i].straight < 0 ? kInf : length(counts_[i]); }
+  // The octile distance's moves: min(dx, dy) diagonal ones and |dx - dy| straight ones.
+  static Counts octile(Cell a, Cell b) {
+    const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
+    return {std::abs(dx - dy), std::min(dx, dy)};
   }
   bool free(Cell c) const {
     return c.x >= 0 && c.y >= 0 && c.x < w_ && c.y < h_ && blocked_[static_cast<std::size_t>(c.y) * w_ + c.x] == 0;
@@ -139,7 +149,7 @@ class TextbookAStar {
 
   int w_, h_;
   std::vector<std::uint8_t> blocked_;
-  std::vector<double> g_;
+  std::vector<Counts> counts_;
   std::vector<std::uint32_t> parent_;
 };
 

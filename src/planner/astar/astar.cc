@@ -39,6 +39,19 @@ constexpr std::uint64_t kInfBits = std::bit_cast<std::uint64_t>(std::numeric_lim
 inline double load_g(std::uint64_t v) { return std::bit_cast<double>(v ^ kInfBits); }
 inline std::uint64_t store_g(double g) { return std::bit_cast<std::uint64_t>(g) ^ kInfBits; }
 
+// Octile distance only, unit moves: a path's length is a + b * sqrt 2 for its a straight and b
+// diagonal moves, so a cell's record is the pair (a, b) in 4 bytes, stored inverted so that zero
+// bytes read as (0xFFFF, 0xFFFF): longer than any pair stored (each count is kept <= kMaxCount).
+// Its length as a double is a + b * sqrt 2 with one rounding of each operation, so equal pairs
+// give equal lengths whatever the order of the moves, and distinct ones keep their order (their
+// exact lengths differ by far more than the rounding for counts below 2^16).
+constexpr std::uint32_t kMaxCount = 0xFFFE;
+inline std::uint32_t store_counts(std::uint32_t a, std::uint32_t b) { return ~(b << 16 | a); }
+inline double counts_length(std::uint32_t a, std::uint32_t b) {
+  return static_cast<double>(a) + static_cast<double>(b) * kSqrt2;
+}
+inline double load_counts_length(std::uint32_t rec) { return counts_length(~rec & 0xFFFFu, ~rec >> 16); }
+
 // Heap order on f; among equal f the deeper entry (larger g) first, then the lower state, so
 // ties are broken the same way on every run.
 struct Later {
@@ -82,6 +95,8 @@ struct BandQueue {
   const std::uint64_t* free_g = nullptr;
   // The same for a search whose g per state is a plain array (the backward phase's cost to go).
   const double* plain_g = nullptr;
+  // The same for the search over move counts (store_counts()).
+  const std::uint32_t* count_g = nullptr;
   BandSlot& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
   bool empty() const { return count == 0; }
   // push() and pop() inline (called once per successor and expansion), their rare parts not.
@@ -161,6 +176,15 @@ struct BandQueue {
         for (std::uint32_t i = 0; i < n; ++i) {
           const Entry& e = chunk.items[i];
           if (e.g <= load_g(free_g[e.state])) {
+            sorted.push_back(e);
+          } else {
+            dropped = e;
+          }
+        }
+      } else if (count_g != nullptr) {
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const Entry& e = chunk.items[i];
+          if (e.g <= load_counts_length(count_g[e.state])) {
             sorted.push_back(e);
           } else {
             dropped = e;
@@ -404,7 +428,8 @@ struct CellStates {};
 
 // The turn-free heuristic's shape, known when the search is compiled (kAnyMetric: read from the
 // cost model at each call): heuristic()'s three cases.
-constexpr int kAnyMetric = -1, kFourSum = 0, kEightMax = 1, kOctile = 2;
+// kOctileCounts: octile, unit moves, distance only, the records move counts (store_counts()).
+constexpr int kAnyMetric = -1, kFourSum = 0, kEightMax = 1, kOctile = 2, kOctileCounts = 3;
 
 // The search over one kind of record: CellStates, or CellEight (state = padded cell * 8 +
 // incoming direction, the start's state kStartState). kClear: whether entering a cell can cost
@@ -424,6 +449,12 @@ struct Search {
   // range of cells written [lo, hi) (the next solve resets it).
   std::uint64_t* free_g = nullptr;
   std::uint8_t* free_parent = nullptr;
+  // kOctileCounts: the records are move counts (store_counts()) instead of free_g, and g is the
+  // length a + b * sqrt 2 (w_distance left out: a positive factor common to every cost changes
+  // no comparison). `overflow`: a count would pass kMaxCount; the search stopped unfinished.
+  static constexpr bool kCounts = kMetric == kOctileCounts;
+  std::uint32_t* count_g = nullptr;
+  bool overflow = false;
   std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
   std::uint32_t epoch;
   int pw;  // padded width
@@ -478,6 +509,10 @@ struct Search {
 
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
+    if constexpr (kCounts) {  // in moves, as the search's f: the octile distance's counts
+      const int dx = std::abs(static_cast<int>(p % pw) - 1 - goal.x), dy = std::abs(static_cast<int>(p / pw) - 1 - goal.y);
+      return counts_length(static_cast<std::uint32_t>(std::abs(dx - dy)), static_cast<std::uint32_t>(std::min(dx, dy)));
+    }
     const double v = heuristic(*model, Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1}, goal) * scale;
     return round_h ? std::round(v) : v;
   }
@@ -628,6 +663,7 @@ struct Search {
   std::int64_t run_cells(Queue& q, std::size_t goal_p) {
     static_assert(!kTurns);
     std::uint64_t* const gs = free_g;
+    std::uint32_t* const cs = count_g;
     std::uint8_t* const par = free_parent;
     const std::uint8_t* const cells = grid;
     const std::uint8_t* const band_cost = band;
@@ -648,6 +684,9 @@ struct Search {
       double v;
       if constexpr (kMetric == kAnyMetric) {
         v = heuristic(*model, Cell{px - 1, py - 1}, goal);
+      } else if constexpr (kCounts) {
+        const int dx = std::abs(px - gx), dy = std::abs(py - gy);
+        v = counts_length(static_cast<std::uint32_t>(std::abs(dx - dy)), static_cast<std::uint32_t>(std::min(dx, dy)));
       } else {
         const int dx = std::abs(px - gx), dy = std::abs(py - gy);
         double hd;
@@ -670,10 +709,25 @@ struct Search {
     while (!q.empty()) {
       const Entry e = q.pop();
       const std::size_t p = e.state;
-      if (e.g > load_g(gs[p])) continue;  // stale: a cheaper entry came later
+      // The counts of this cell's path (when e is not stale, its g is theirs).
+      std::uint32_t ca = 0, cb = 0;
+      if constexpr (kCounts) {
+        const std::uint32_t rec = ~cs[p];
+        ca = rec & 0xFFFFu;
+        cb = rec >> 16;
+        if (e.g > counts_length(ca, cb)) continue;  // stale: a cheaper entry came later
+      } else {
+        if (e.g > load_g(gs[p])) continue;  // stale: a cheaper entry came later
+      }
       if (p == goal_p) {
         found = e.state;
         break;
+      }
+      if constexpr (kCounts) {
+        if (ca >= kMaxCount || cb >= kMaxCount) [[unlikely]] {
+          overflow = true;
+          break;
+        }
       }
       if (out_of_budget()) break;
       ++expansions;
@@ -688,6 +742,22 @@ struct Search {
       for (unsigned moves = open_moves_at(cells, w, diag, p) & ~back; moves != 0; moves &= moves - 1) {
         const int d = std::countr_zero(moves);
         const std::size_t nq = p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));
+        const int ny = py + kDirY[d];
+        if constexpr (kCounts) {
+          // step_cost() is w_distance times the move's length: one more straight or diagonal move.
+          const std::uint32_t na = ca + (~d & 1), nb = cb + (d & 1);
+          const double ng = counts_length(na, nb);
+          if (load_counts_length(cs[nq]) <= ng) continue;  // (0xFFFF, 0xFFFF) where not yet reached
+          cs[nq] = store_counts(na, nb);
+          par[nq] = static_cast<std::uint8_t>(d);
+          // f = the counts of the path plus those of the octile distance to the goal.
+          const int dx = std::abs(px + kDirX[d] - gx), dy = std::abs(ny - gy);
+          const double f = counts_length(na + static_cast<std::uint32_t>(std::abs(dx - dy)),
+                                         nb + static_cast<std::uint32_t>(std::min(dx, dy)));
+          q.push({f, ng, static_cast<std::uint32_t>(nq),
+                  static_cast<std::uint32_t>(ny) * 16 + static_cast<std::uint32_t>(d)});
+          continue;
+        }
         // step_cost(): distance, and clearance if the cell is next to an obstacle or in the band.
         double ng = e.g + mc[d];
         if constexpr (kClear) {
@@ -701,7 +771,6 @@ struct Search {
         if (load_g(gs[nq]) <= ng) continue;  // +inf where not yet reached
         gs[nq] = store_g(ng);
         par[nq] = static_cast<std::uint8_t>(d);
-        const int ny = py + kDirY[d];
         q.push({ng + hc(px + kDirX[d], ny), ng, static_cast<std::uint32_t>(nq),
                 static_cast<std::uint32_t>(ny) * 16 + static_cast<std::uint32_t>(d)});
       }
@@ -743,7 +812,7 @@ void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
   release();
   constexpr std::size_t kHuge = std::size_t{2} << 20;
   const std::size_t bytes = n * sizeof(T);
-  if (huge && bytes >= 4 * kHuge) {
+  if (huge && bytes >= kHuge) {
     // Zero pages from the kernel (all stamps 0: never current), the array on a 2 MiB boundary.
     map_bytes = bytes + kHuge;
     void* m = mmap(nullptr, map_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -775,6 +844,7 @@ void AStarPlanner::ZeroedArray<T>::release() {
 
 // The destructor (inline in the header) needs release() for every record kind.
 template struct AStarPlanner::ZeroedArray<std::uint64_t>;
+template struct AStarPlanner::ZeroedArray<std::uint32_t>;
 template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 
@@ -789,7 +859,7 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
     // block around each (a cell's near bit is the OR of the occupancy around it, itself included).
     for (const int i : flips) {
       const int x = i % w, y = i / w;
-      std::uint8_t& c = grid_[static_cast<std::size_t>(y + 1) * pw + (x + 1)];
+      std::uint8_t& c = grid_.get()[static_cast<std::size_t>(y + 1) * pw + (x + 1)];
       c = static_cast<std::uint8_t>((c & ~kBlocked) | (occ[static_cast<std::size_t>(i)] ? kBlocked : 0));
       if (!grid_near_) continue;
       for (int ny = std::max(0, y - 1); ny <= std::min(h - 1, y + 1); ++ny) {
@@ -800,7 +870,7 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
               if (occ[static_cast<std::size_t>(ay) * w + ax]) near = true;
             }
           }
-          std::uint8_t& n = grid_[static_cast<std::size_t>(ny + 1) * pw + (nx + 1)];
+          std::uint8_t& n = grid_.get()[static_cast<std::size_t>(ny + 1) * pw + (nx + 1)];
           n = static_cast<std::uint8_t>((n & ~kNear) | (near ? kNear : 0));
         }
       }
@@ -811,10 +881,12 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
   // Built afresh: the lattice padded with one blocked ring, so neighbour lookups need no bounds
   // checks.
   const std::size_t cells = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
-  grid_.assign(cells, kBlocked);
+  grid_.ensure(cells, true);  // on huge pages when large: a first plan faults it in at once
+  grid_cells_ = cells;
+  std::fill(grid_.get(), grid_.get() + cells, kBlocked);
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* src = occ.data() + static_cast<std::size_t>(y) * w;
-    std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
+    std::uint8_t* dst = grid_.get() + static_cast<std::size_t>(y + 1) * pw + 1;
     for (int x = 0; x < w; ++x) dst[x] = src[x] ? kBlocked : 0;
   }
   if (need_near) {
@@ -829,7 +901,7 @@ void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
       const std::uint8_t* above = y + 1 < h ? mid + w : mid;
       std::uint8_t* col = row_or_.data() + 1;
       for (int x = 0; x < w; ++x) col[x] = static_cast<std::uint8_t>((below[x] | mid[x] | above[x]) != 0);
-      std::uint8_t* dst = grid_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
+      std::uint8_t* dst = grid_.get() + static_cast<std::size_t>(y + 1) * pw + 1;
       for (int x = 0; x < w; ++x) {
         dst[x] = static_cast<std::uint8_t>(dst[x] | ((row_or_[x] | row_or_[x + 1] | row_or_[x + 2]) * kNear));
       }
@@ -867,7 +939,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool clearance_on = m.weights.clearance != 0.0;
   update_grid(lat, clearance_on);
   const int pw = lat.width() + 2;
-  const std::size_t cells = grid_.size();
+  const std::size_t cells = grid_cells_;
 
   // With no turn weight the incoming direction never matters: search cells, not (cell, dir).
   const bool turns_on = m.weights.turn != 0.0;
@@ -875,10 +947,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   if (turns_on) {
     eight_.ensure(cells, false);
   } else {
-    // What the last turn-free solve wrote back to +inf (unless the arrays are replaced anyway).
-    if (free_g_.size >= cells && free_hi_ > free_lo_) std::fill(free_g_.get() + free_lo_, free_g_.get() + free_hi_, 0);
-    free_lo_ = free_hi_ = 0;
-    free_g_.ensure(cells, true);
+    // What the last turn-free solves wrote back to +inf (the ranges lie inside the arrays they
+    // were written in; an array replaced by ensure() comes zeroed anyway).
+    if (free_hi_ > free_lo_) std::fill(free_g_.get() + free_lo_, free_g_.get() + free_hi_, 0);
+    if (count_hi_ > count_lo_) std::fill(count_g_.get() + count_lo_, count_g_.get() + count_hi_, 0);
+    free_lo_ = free_hi_ = count_lo_ = count_hi_ = 0;
     free_parent_.ensure(cells, true);
   }
   if (++epoch_ == 0) {  // wrapped: every stamp could look current
@@ -899,7 +972,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const std::size_t start_p = padded(start), goal_p = padded(goal);
 
   auto run = [&](auto& s) {
-    s.grid = grid_.data();
+    s.grid = grid_.get();
     s.epoch = epoch_;
     s.pw = pw;
     s.clearance_on = clearance_on;
@@ -931,7 +1004,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       start_s = kStartState;
     } else {
       start_s = static_cast<std::uint32_t>(start_p);
-      s.free_g[start_p] = store_g(0.0);
+      if constexpr (std::remove_reference_t<decltype(s)>::kCounts) {
+        s.count_g[start_p] = store_counts(0, 0);
+      } else {
+        s.free_g[start_p] = store_g(0.0);
+      }
       s.lo = start_p;
       s.hi = start_p + 1;
     }
@@ -949,10 +1026,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     auto search = [&](auto make_queue, auto make_forward_queue) {
       if (two_phase) {
         auto rq = make_queue(0.0);
-        const std::uint8_t start_code = grid_[start_p];
-        grid_[start_p] = static_cast<std::uint8_t>(start_code & ~kBlocked);
+        const std::uint8_t start_code = grid_.get()[start_p];
+        grid_.get()[start_p] = static_cast<std::uint8_t>(start_code & ~kBlocked);
         const bool done = s.reverse(rq, hcell_.data(), goal_p);
-        grid_[start_p] = start_code;
+        grid_.get()[start_p] = start_code;
         if (!done) return;
         if (hcell_[start_p] == kInf) return;  // no path
       }
@@ -994,7 +1071,13 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         BandQueue q{
             band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
             0,          Later{}};
-        if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) q.free_g = s.free_g;
+        if constexpr (std::remove_reference_t<decltype(s)>::kCounts) {
+          // Lengths in moves (the cheapest is 1), not in cost: the same bands in those units.
+          q.count_g = s.count_g;
+          q.per_band = kBandsPerMove;
+        } else if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) {
+          q.free_g = s.free_g;
+        }
         q.start(f0);
         return q;
       };
@@ -1030,7 +1113,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
 
     result.iterations = s.expansions;
-    if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) {
+    if constexpr (std::remove_reference_t<decltype(s)>::kCounts) {
+      count_lo_ = s.lo;
+      count_hi_ = s.hi;
+      if (s.overflow) return;  // the caller searches again with free_g
+    } else if constexpr (!std::remove_reference_t<decltype(s)>::kTurns) {
       free_lo_ = s.lo;
       free_hi_ = s.hi;
     }
@@ -1055,17 +1142,36 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     }
   } else {
     // Clearance off: no band either (the band is only read with clearance on).
+    bool overflowed = false;
+    long carried = 0;  // expansions of a search over counts that overflowed
     auto run_free = [&](auto clear_tag, auto band_tag, auto metric_tag) {
       Search<CellStates, decltype(clear_tag)::value, decltype(metric_tag)::value, decltype(band_tag)::value> s;
-      s.free_g = free_g_.get();
+      if constexpr (decltype(s)::kCounts) {
+        count_g_.ensure(cells, true);
+        s.count_g = count_g_.get();
+      } else {
+        free_g_.ensure(cells, true);
+        s.free_g = free_g_.get();
+      }
       s.free_parent = free_parent_.get();
+      s.expansions = carried;
       run(s);
+      if constexpr (decltype(s)::kCounts) {
+        overflowed = s.overflow;
+        carried = s.expansions;
+      }
     };
     auto by_metric = [&](auto clear_tag, auto band_tag) {
       if (m.connectivity == Connectivity::Four) {
         run_free(clear_tag, band_tag, std::integral_constant<int, kFourSum>{});
       } else if (m.metric == Metric::Unit) {
         run_free(clear_tag, band_tag, std::integral_constant<int, kEightMax>{});
+      } else if (!decltype(clear_tag)::value && m.weights.distance > 0.0) {
+        // Distance only: the records are move counts (4 bytes a cell instead of 8), unless a
+        // count would pass kMaxCount (paths of over 65,534 straight or diagonal moves, in a
+        // maze): then the search runs again on doubles, its budget counting both.
+        run_free(clear_tag, band_tag, std::integral_constant<int, kOctileCounts>{});
+        if (overflowed) run_free(clear_tag, band_tag, std::integral_constant<int, kOctile>{});
       } else {
         run_free(clear_tag, band_tag, std::integral_constant<int, kOctile>{});
       }

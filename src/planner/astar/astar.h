@@ -67,10 +67,11 @@ class AStarPlanner final : public Planner {
  private:
   /// A zero-filled array: pages no search touches are never faulted in, so a first plan pays
   /// (in time and resident memory) only for the parts of the map it reaches. With `huge`, a
-  /// large one is an anonymous mapping that asks for transparent huge pages: one fault per 2 MiB
-  /// instead of per 4 KiB (thousands fewer on a big map), at the price of whole 2 MiB pages
-  /// resident where the search reaches: worth it for the turn-free g array, not for the
-  /// 80-byte ones of the turn-weighted search (2.5x the resident memory of a warehouse run).
+  /// large one (2 MiB or more) is an anonymous mapping that asks for transparent huge pages: one
+  /// fault per 2 MiB instead of per 4 KiB (thousands fewer on a big map), at the price of whole
+  /// 2 MiB pages resident where the search reaches: worth it for the turn-free records and the
+  /// padded grid, not for the 80-byte ones of the turn-weighted search (2.5x the resident memory
+  /// of a warehouse run).
   template <class T>
   struct ZeroedArray {
     ZeroedArray() = default;
@@ -98,9 +99,14 @@ class AStarPlanner final : public Planner {
   ZeroedArray<std::uint64_t> free_g_;
   ZeroedArray<std::uint8_t> free_parent_;
   std::size_t free_lo_ = 0, free_hi_ = 0;  ///< the cells [lo, hi) the last turn-free solve wrote
+  /// Octile distance-only searches: per padded cell the straight and diagonal move counts of its
+  /// path (4 bytes; zero bytes mean not reached), and the range the last one wrote.
+  ZeroedArray<std::uint32_t> count_g_;
+  std::size_t count_lo_ = 0, count_hi_ = 0;
   ZeroedArray<CellEight> eight_;  ///< records when turns are weighted
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint8_t> grid_;   ///< padded lattice: blocked / near-obstacle bits
+  ZeroedArray<std::uint8_t> grid_;   ///< padded lattice: blocked / near-obstacle bits
+  std::size_t grid_cells_ = 0;       ///< its cells (the array may be larger, from a larger lattice)
   bool grid_valid_ = false, grid_near_ = false;
   int grid_w_ = 0, grid_h_ = 0;
   std::uint64_t grid_lineage_ = 0, grid_revision_ = 0;

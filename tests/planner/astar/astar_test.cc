@@ -326,7 +326,11 @@ TEST(AStar, ZeroBandGivesTheBarePaths) {
 // The turn-free queue's order pinned: the paths and expansion counts of 2526 random turn-free
 // queries (integral and non-integral weights, 4- and 8-connected, unit and octile), hashed. The
 // value is the one the binary-heap-per-band queue gave before the bands were sorted instead, so a
-// change of tie order (a different path of the same F, other expansions) shows here.
+// change of tie order (a different path of the same F, other expansions) shows here. It moved
+// once, when the octile distance-only search began to measure lengths by their move counts
+// (a + b * sqrt 2, so that two paths of the same counts tie exactly instead of by the rounding of
+// their sums): the 1844 other queries hash as before; of the 682 octile distance-only ones, 336
+// return another path of the same F and 429 other expansion counts (55,490 -> 47,375 in all).
 TEST(AStar, TurnFreeTieOrderPinned) {
   Rng rng(77, "eq");
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
@@ -360,7 +364,7 @@ TEST(AStar, TurnFreeTieOrderPinned) {
     ++n;
   }
   EXPECT_EQ(n, 2526);
-  EXPECT_EQ(hash, 0x395c94fc47c49ba5ull);
+  EXPECT_EQ(hash, 0x8b1f360c66cc44caull);
 }
 
 // The turn-weighted queues' order pinned the same way: turn weight on, integral weights (Dial's
@@ -606,8 +610,136 @@ TEST(AStar, InterruptGivesTimeoutAtOnce) {
     clear_interrupt();
     const PlanResult r = planner.solve(req);
     EXPECT_EQ(r.status, PlanStatus::Exact);
-    EXPECT_DOUBLE_EQ(r.cost.total, dijkstra_f(lat, m, req.start, req.goal));
+    // Near, not to the last bits: with distance only the path is one of several of 23 straight
+    // and 40 diagonal moves, whose sums round differently (exactness in counts is tested below).
+    EXPECT_NEAR(r.cost.total, dijkstra_f(lat, m, req.start, req.goal), 1e-9);
   }
+}
+
+// Octile distance only: the search measures a path by its numbers of straight and diagonal moves.
+// Checked against a brute force in exact arithmetic (no floating point): Dijkstra over cells whose
+// lengths a + b * sqrt 2 are compared by integers alone, on random lattices and weights. The path
+// A* returns has the least length, and so exactly the optimum's counts.
+TEST(AStar, OctileDistanceOnlyIsExactInMoveCounts) {
+  struct Len {
+    long a, b;  // a straight moves, b diagonal ones
+  };
+  // a1 + b1 sqrt2 < a2 + b2 sqrt2 exactly: da < db sqrt2 with da = a1 - a2, db = b2 - b1.
+  auto less = [](Len x, Len y) {
+    const long da = x.a - y.a, db = y.b - x.b;
+    if (da == 0 || db == 0) return da < 0 || (da == 0 && db > 0);
+    if (da < 0 && db > 0) return true;
+    if (da > 0 && db < 0) return false;
+    if (da > 0) return da * da < 2 * db * db;  // both positive
+    return da * da > 2 * db * db;              // both negative
+  };
+  Rng rng(4242, "test.astar.counts");
+  AStarPlanner reused;
+  int with_path = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = rng.uniform_int(5, 60), h = rng.uniform_int(5, 60);
+    Lattice lat = random_lattice(rng, w, h, 0.35 * rng.uniform());
+    CostModel m;
+    m.metric = Metric::Octile;
+    m.weights = {0.1 + 3.0 * rng.uniform(), 0.0, 0.0};
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal) || start == goal) continue;
+    // The exact brute force: a plain O(n^2) Dijkstra (no heap, no rounding).
+    const int n = lat.size();
+    std::vector<Len> dist(static_cast<std::size_t>(n), Len{-1, -1});
+    std::vector<char> done(static_cast<std::size_t>(n), 0);
+    dist[static_cast<std::size_t>(lat.index(start))] = {0, 0};
+    for (;;) {
+      int best = -1;
+      for (int i = 0; i < n; ++i) {
+        if (done[static_cast<std::size_t>(i)] || dist[static_cast<std::size_t>(i)].a < 0) continue;
+        if (best < 0 || less(dist[static_cast<std::size_t>(i)], dist[static_cast<std::size_t>(best)])) best = i;
+      }
+      if (best < 0) break;
+      done[static_cast<std::size_t>(best)] = 1;
+      const Cell c = lat.cell(best);
+      for (int d = 0; d < 8; ++d) {
+        const Cell nb{c.x + kDirX[d], c.y + kDirY[d]};
+        if (!move_allowed(m, lat, c, nb)) continue;
+        Len l = dist[static_cast<std::size_t>(best)];
+        ((d & 1) ? l.b : l.a) += 1;
+        Len& t = dist[static_cast<std::size_t>(lat.index(nb))];
+        if (t.a < 0 || less(l, t)) t = l;
+      }
+    }
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    const PlanResult r = reused.solve(req);
+    const Len want = dist[static_cast<std::size_t>(lat.index(goal))];
+    if (want.a < 0) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    ASSERT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+    Len got{0, 0};
+    for (std::size_t i = 1; i < r.path.size(); ++i) {
+      const bool diagonal = r.path[i].x != r.path[i - 1].x && r.path[i].y != r.path[i - 1].y;
+      (diagonal ? got.b : got.a) += 1;
+    }
+    EXPECT_EQ(got.a, want.a) << "trial " << trial;
+    EXPECT_EQ(got.b, want.b) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, dijkstra_f(lat, m, start, goal), 1e-9) << "trial " << trial;
+  }
+  EXPECT_GT(with_path, 120);
+}
+
+// The move counts are 16 bits each: a path of more than 65,534 straight moves (a serpentine
+// corridor of 256 rows of 260 cells) makes the search start again on doubles. The answer is
+// still the optimum, its expansions count both searches, and the planner stays reusable.
+TEST(AStar, OctileDistanceOnlyPastTheCountsFallsBackExactly) {
+  const int w = 260, rows = 256, h = 2 * rows - 1;
+  Lattice lat(w, h, 1.0);
+  for (int y = 1; y < h; y += 2) {
+    for (int x = 0; x < w; ++x) {
+      const bool gap = (y / 2) % 2 == 0 ? x == w - 1 : x == 0;  // the way on, at alternate ends
+      if (!gap) lat.set_static({x, y}, true);
+    }
+  }
+  CostModel m;
+  m.metric = Metric::Octile;
+  m.weights = {1.0, 0.0, 0.0};
+  PlanRequest req;
+  req.lattice = &lat;
+  req.cost = &m;
+  req.start = {0, 0};
+  req.goal = {rows % 2 == 0 ? 0 : w - 1, h - 1};  // the far end of the last corridor
+  AStarPlanner planner;
+  const PlanResult r = planner.solve(req);
+  ASSERT_EQ(r.status, PlanStatus::Exact);
+  EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
+  // Every corridor end to end, and one step through each gap: all straight (a diagonal through a
+  // gap would cut a corner).
+  const double moves = static_cast<double>(rows) * (w - 1) + (rows - 1) * 2;
+  EXPECT_GT(moves, 65534.0);
+  EXPECT_DOUBLE_EQ(r.cost.total, moves);
+  EXPECT_EQ(r.path.size(), static_cast<std::size_t>(moves) + 1);
+  // Both searches expand nearly the whole corridor (more than 2 x 65,534 cells in all), and a
+  // budget one short of their sum stops the second.
+  EXPECT_GT(r.iterations, 2 * 65534);
+  req.termination.max_iterations = r.iterations - 1;
+  AStarPlanner capped;
+  EXPECT_EQ(capped.solve(req).status, PlanStatus::Timeout);
+  // A reused planner answers a small query afterwards as a fresh one does.
+  Lattice small(20, 20, 1.0);
+  req.lattice = &small;
+  req.goal = {19, 13};
+  req.termination.max_iterations = std::numeric_limits<long>::max();
+  const PlanResult again = planner.solve(req);
+  AStarPlanner fresh;
+  const PlanResult f = fresh.solve(req);
+  EXPECT_EQ(again.path, f.path);
+  EXPECT_EQ(again.iterations, f.iterations);
 }
 
 // The planner keeps its padded copy of the lattice between solves and patches it from the
