@@ -845,6 +845,7 @@ void AStarPlanner::ZeroedArray<T>::release() {
 // The destructor (inline in the header) needs release() for every record kind.
 template struct AStarPlanner::ZeroedArray<std::uint64_t>;
 template struct AStarPlanner::ZeroedArray<std::uint32_t>;
+template struct AStarPlanner::ZeroedArray<double>;
 template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 
@@ -1017,8 +1018,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     // a cluttered map): search backwards over cells first for an exact turn-free cost-to-go.
     const bool two_phase = turns_on;
     if (two_phase) {
-      hcell_.assign(cells, kInf);
-      s.hcell = hcell_.data();
+      // Every cell is written, so huge pages cost no extra memory and save the faults.
+      hcell_.ensure(cells, true);
+      std::fill(hcell_.get(), hcell_.get() + cells, kInf);
+      s.hcell = hcell_.get();
       s.turn_term = !bucketed;
       if (s.turn_term) s.fill_turn_table();
     }
@@ -1028,10 +1031,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         auto rq = make_queue(0.0);
         const std::uint8_t start_code = grid_.get()[start_p];
         grid_.get()[start_p] = static_cast<std::uint8_t>(start_code & ~kBlocked);
-        const bool done = s.reverse(rq, hcell_.data(), goal_p);
+        const bool done = s.reverse(rq, hcell_.get(), goal_p);
         grid_.get()[start_p] = start_code;
         if (!done) return;
-        if (hcell_[start_p] == kInf) return;  // no path
+        if (hcell_.get()[start_p] == kInf) return;  // no path
       }
       auto q = make_forward_queue(s.h(start_p));
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
@@ -1088,7 +1091,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         BandQueue q{
             band_ring_, band_chunks_, free_band_chunks_, band_sorted_, side_stack_, side_heap_, 1.0 / band, 0, 0,
             0,          Later{}};
-        q.plain_g = hcell_.data();
+        q.plain_g = hcell_.get();
         q.start(f0);
         return q;
       };

@@ -113,7 +113,7 @@ class AStarPlanner final : public Planner {
   std::vector<std::uint8_t> band_grid_;  ///< padded inflation band (0..252), empty without one
   double band_charge_[256] = {};         ///< clearance charge per band cost
   std::vector<std::uint8_t> row_or_;  ///< one row of scratch for the near-obstacle dilation
-  std::vector<double> hcell_;         ///< per padded cell: turn-free cost to the goal
+  ZeroedArray<double> hcell_;         ///< per padded cell: turn-free cost to the goal
   /// Dial's buckets on integral f (integral weights).
   std::vector<std::vector<Entry>> buckets_;
   /// The banded queue (non-integral weights): its ring of bands, their chunks (the free ones
