@@ -156,6 +156,24 @@ struct BandQueue {
     --count;
     return e;
   }
+  // Appends the entries of items[0, n) that are not stale to `sorted`, without a branch per
+  // entry (about half are stale, in no pattern a predictor could follow); `dropped` is set to a
+  // stale one when there is one.
+  template <class Fresh>
+  [[gnu::always_inline]] void keep_fresh(const Entry* items, std::uint32_t n, Entry& dropped, Fresh fresh) {
+    const std::size_t base = sorted.size();
+    sorted.resize(base + n);
+    Entry* out = sorted.data() + base;
+    std::size_t kept = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Entry& e = items[i];
+      const bool keep = fresh(e);
+      out[kept] = e;
+      kept += keep;
+      if (!keep) dropped = e;
+    }
+    sorted.resize(base + kept);
+  }
   // The band being drained is empty: on to the next, its chunks gathered into `sorted` (stale
   // entries dropped) and handed back to the pool, then sorted. The order of the gathered entries
   // does not matter: no two entries are equal in (f, g, state) (a state is pushed again only with
@@ -173,32 +191,12 @@ struct BandQueue {
       const std::uint32_t n = c == slot.top ? slot.fill : kItems;
       gathered += n;
       if (free_g != nullptr) {
-        for (std::uint32_t i = 0; i < n; ++i) {
-          const Entry& e = chunk.items[i];
-          if (e.g <= load_g(free_g[e.state])) {
-            sorted.push_back(e);
-          } else {
-            dropped = e;
-          }
-        }
+        keep_fresh(chunk.items, n, dropped, [this](const Entry& e) { return e.g <= load_g(free_g[e.state]); });
       } else if (count_g != nullptr) {
-        for (std::uint32_t i = 0; i < n; ++i) {
-          const Entry& e = chunk.items[i];
-          if (e.g <= load_counts_length(count_g[e.state])) {
-            sorted.push_back(e);
-          } else {
-            dropped = e;
-          }
-        }
+        keep_fresh(chunk.items, n, dropped,
+                   [this](const Entry& e) { return e.g <= load_counts_length(count_g[e.state]); });
       } else if (plain_g != nullptr) {
-        for (std::uint32_t i = 0; i < n; ++i) {
-          const Entry& e = chunk.items[i];
-          if (e.g <= plain_g[e.state]) {
-            sorted.push_back(e);
-          } else {
-            dropped = e;
-          }
-        }
+        keep_fresh(chunk.items, n, dropped, [this](const Entry& e) { return e.g <= plain_g[e.state]; });
       } else {
         sorted.insert(sorted.end(), chunk.items, chunk.items + n);
       }
