@@ -73,8 +73,11 @@ Lattice to_lattice_grid(const GridMap& g) {
 class TextbookAStar {
  public:
   explicit TextbookAStar(const Lattice& lat)
-      : w_(lat.width()), h_(lat.height()), blocked_(lat.occupancy()),
-        counts_(static_cast<std::size_t>(w_) * h_), parent_(counts_.size()) {}
+      : w_(lat.width()),
+        h_(lat.height()),
+        blocked_(lat.occupancy()),
+        counts_(static_cast<std::size_t>(w_) * h_),
+        parent_(counts_.size()) {}
 
   long expansions = 0;
 

@@ -508,7 +508,8 @@ struct Search {
   double h(std::size_t p) const {
     if (hcell) return hcell[p];
     if constexpr (kCounts) {  // in moves, as the search's f: the octile distance's counts
-      const int dx = std::abs(static_cast<int>(p % pw) - 1 - goal.x), dy = std::abs(static_cast<int>(p / pw) - 1 - goal.y);
+      const int dx = std::abs(static_cast<int>(p % pw) - 1 - goal.x),
+                dy = std::abs(static_cast<int>(p / pw) - 1 - goal.y);
       return counts_length(static_cast<std::uint32_t>(std::abs(dx - dy)), static_cast<std::uint32_t>(std::min(dx, dy)));
     }
     const double v = heuristic(*model, Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1}, goal) * scale;

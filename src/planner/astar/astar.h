@@ -105,8 +105,8 @@ class AStarPlanner final : public Planner {
   std::size_t count_lo_ = 0, count_hi_ = 0;
   ZeroedArray<CellEight> eight_;  ///< records when turns are weighted
   std::uint32_t epoch_ = 0;
-  ZeroedArray<std::uint8_t> grid_;   ///< padded lattice: blocked / near-obstacle bits
-  std::size_t grid_cells_ = 0;       ///< its cells (the array may be larger, from a larger lattice)
+  ZeroedArray<std::uint8_t> grid_;  ///< padded lattice: blocked / near-obstacle bits
+  std::size_t grid_cells_ = 0;      ///< its cells (the array may be larger, from a larger lattice)
   bool grid_valid_ = false, grid_near_ = false;
   int grid_w_ = 0, grid_h_ = 0;
   std::uint64_t grid_lineage_ = 0, grid_revision_ = 0;
