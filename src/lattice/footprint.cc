@@ -31,6 +31,41 @@ std::vector<CellOffset> footprint_offsets(double radius_m, double cell_m) {
   return out;
 }
 
+void mark_footprint_occupancy(std::span<std::uint8_t> cells, int width, int height, double cell_m, double radius_m,
+                              std::uint8_t obstacle_bit, std::uint8_t occupied_bit) {
+  assert(cells.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  assert(obstacle_bit != 0 && occupied_bit != 0 && (obstacle_bit & occupied_bit) == 0);
+  const std::vector<CellOffset> disc = footprint_offsets(radius_m, cell_m);
+  auto at = [&](int x, int y) -> std::uint8_t& { return cells[static_cast<std::size_t>(y) * width + x]; };
+  auto st = [&](int x, int y) { return (at(x, y) & obstacle_bit) != 0; };
+  if (disc.size() <= 1) {
+    for (std::uint8_t& c : cells) {
+      if ((c & obstacle_bit) != 0) c = static_cast<std::uint8_t>(c | occupied_bit);
+    }
+    return;
+  }
+  // The lattice's edge is a wall (the physics puts one there): centres closer than the radius to it.
+  const double r = radius_m / cell_m;
+  // Only obstacle cells with a 4-neighbour outside the obstacle can be the nearest obstacle of a
+  // cell outside it, so only they stamp their disc.
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const bool border_wall = x + 0.5 < r || width - (x + 0.5) < r || y + 0.5 < r || height - (y + 0.5) < r;
+      if (border_wall) at(x, y) = static_cast<std::uint8_t>(at(x, y) | occupied_bit);
+      if (!st(x, y)) continue;
+      at(x, y) = static_cast<std::uint8_t>(at(x, y) | occupied_bit);
+      const bool edge = (x > 0 && !st(x - 1, y)) || (x + 1 < width && !st(x + 1, y)) || (y > 0 && !st(x, y - 1)) ||
+                        (y + 1 < height && !st(x, y + 1));
+      if (!edge) continue;
+      for (const CellOffset& o : disc) {
+        const int qx = x + o.dx, qy = y + o.dy;
+        if (qx < 0 || qy < 0 || qx >= width || qy >= height) continue;
+        at(qx, qy) = static_cast<std::uint8_t>(at(qx, qy) | occupied_bit);
+      }
+    }
+  }
+}
+
 std::uint8_t inflation_cost(double distance_m, double inscribed_m, double inflation_m, double cost_scaling_factor) {
   if (distance_m < inscribed_m || distance_m > inflation_m) return 0;
   const double c = 252.0 * std::exp(-cost_scaling_factor * (distance_m - inscribed_m));

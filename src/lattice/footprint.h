@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace dmiasim {
@@ -28,6 +29,16 @@ double centre_to_cell_m(int dx, int dy, double cell_m);
 /// cell itself first. A radius of at most half a cell gives the cell alone: the footprint then
 /// changes nothing. Symmetric: (dx, dy) is listed iff (-dx, -dy) is.
 std::vector<CellOffset> footprint_offsets(double radius_m, double cell_m);
+
+/// Marks, in the cells of `cells` (width * height, row-major from the bottom row), the robot's
+/// configuration-space obstacles of the cells that carry `obstacle_bit`: `occupied_bit` is set on
+/// every cell whose centre lies closer than radius_m to such a cell (by centre_to_cell_m) or, when
+/// the footprint covers more than the cell itself, to the lattice's edge; `obstacle_bit` is left
+/// as it was. Without a footprint (radius_m at most half a cell) that is the obstacle cells alone.
+/// This is the occupancy a Lattice with these static cells and set_footprint(radius_m) has while
+/// no moving body is on it, for callers that need it without a whole Lattice (one byte a cell).
+void mark_footprint_occupancy(std::span<std::uint8_t> cells, int width, int height, double cell_m, double radius_m,
+                              std::uint8_t obstacle_bit, std::uint8_t occupied_bit);
 
 /// nav2's inflation cost (costmap_2d InflationLayer::computeCost) on its 0..252 scale for a cell
 /// whose centre is distance_m from the nearest obstacle cell, for a robot of radius

@@ -21,7 +21,6 @@ Lattice::Lattice() : lineage_(next_lineage()) {}
 Lattice::Lattice(int width, int height, double cell_m)
     : width_(width), height_(height), cell_m_(cell_m),
       static_(static_cast<std::size_t>(width) * height, 0),
-      count_(static_cast<std::size_t>(width) * height, 0),
       occ_(static_cast<std::size_t>(width) * height, 0),
       lineage_(next_lineage()) {
   assert(width > 0 && height > 0 && cell_m > 0);
@@ -112,9 +111,16 @@ bool Lattice::changes_since(std::uint64_t r, std::span<const int>& flips) const 
   return true;
 }
 
+void Lattice::allocate_dynamic() {
+  const auto n = static_cast<std::size_t>(size());
+  count_.assign(n, 0);
+  if (dilated()) dyn_near_.assign(n, 0);
+}
+
 void Lattice::refresh(int i) {
-  const std::uint8_t v = dilated() ? ((static_near_[i] != 0 || dyn_near_[i] != 0) ? 1 : 0)
-                                   : ((static_[i] != 0 || count_[i] != 0) ? 1 : 0);
+  // dyn_near_ is allocated together with count_: empty, no moving body has come yet.
+  const bool dynamic = dilated() ? !dyn_near_.empty() && dyn_near_[i] != 0 : dynamic_count(i) != 0;
+  const std::uint8_t v = dilated() ? ((static_near_[i] != 0 || dynamic) ? 1 : 0) : ((static_[i] != 0 || dynamic) ? 1 : 0);
   if (v != occ_[i]) {
     occ_[i] = v;
     record_flip(i);
@@ -136,6 +142,7 @@ void Lattice::set_static(Cell c, bool blocked) {
 
 void Lattice::add_dynamic(int i) {
   assert(i >= 0 && i < size());
+  if (count_.empty()) allocate_dynamic();
   ++count_[i];
   if (dilated()) {
     if (count_[i] == 1) stamp_dynamic(i, +1);
@@ -145,7 +152,7 @@ void Lattice::add_dynamic(int i) {
 }
 
 void Lattice::remove_dynamic(int i) {
-  assert(i >= 0 && i < size() && count_[i] > 0);
+  assert(i >= 0 && i < size() && dynamic_count(i) > 0);
   --count_[i];
   if (dilated()) {
     if (count_[i] == 0) stamp_dynamic(i, -1);
@@ -160,7 +167,7 @@ void Lattice::stamp_dynamic(int i, int delta) {
     const int qx = x + o.dx, qy = y + o.dy;
     if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
     const int q = qy * width_ + qx;
-    dyn_near_[static_cast<std::size_t>(q)] = static_cast<std::uint32_t>(static_cast<long long>(dyn_near_[static_cast<std::size_t>(q)]) + delta);
+    dyn_near_[static_cast<std::size_t>(q)] = static_cast<std::uint16_t>(dyn_near_[static_cast<std::size_t>(q)] + delta);
     refresh(q);
   }
 }
@@ -195,6 +202,7 @@ void Lattice::set_footprint(double radius_m) {
   assert(radius_m >= 0 && radius_m / cell_m_ <= kMaxFootprintRadiusCells);
   footprint_radius_m_ = radius_m;
   disc_ = footprint_offsets(radius_m, cell_m_);
+  assert(disc_.size() <= 0xFFFF);  // dyn_near_ counts at most the disc's cells
   const auto n = static_cast<std::size_t>(size());
   if (!dilated()) {
     static_near_.clear();
@@ -202,33 +210,21 @@ void Lattice::set_footprint(double radius_m) {
     for (int i = 0; i < size(); ++i) refresh(i);
     return;
   }
-  // Static part in one pass: only static cells with a non-static 4-neighbour can be the nearest
-  // obstacle of a cell outside the static cells, so only they stamp their disc.
-  static_near_.assign(n, 0);
-  dyn_near_.assign(n, 0);
-  auto st = [&](int x, int y) { return static_[static_cast<std::size_t>(y * width_ + x)] != 0; };
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
-      if (near_border(x, y)) static_near_[static_cast<std::size_t>(y * width_ + x)] = 1;
-      if (!st(x, y)) continue;
-      static_near_[static_cast<std::size_t>(y * width_ + x)] = 1;
-      const bool border = (x > 0 && !st(x - 1, y)) || (x + 1 < width_ && !st(x + 1, y)) ||
-                          (y > 0 && !st(x, y - 1)) || (y + 1 < height_ && !st(x, y + 1));
-      if (!border) continue;
+  // The static part: the static cells (bit 1) marked with their footprint (bit 2), then 0/1.
+  static_near_ = static_;
+  mark_footprint_occupancy(static_near_, width_, height_, cell_m_, radius_m, 1, 2);
+  for (std::uint8_t& v : static_near_) v = (v & 2) != 0 ? 1 : 0;
+  dyn_near_.clear();
+  if (!count_.empty()) {
+    dyn_near_.assign(n, 0);
+    for (int i = 0; i < size(); ++i) {
+      if (count_[static_cast<std::size_t>(i)] == 0) continue;
+      const int x = i % width_, y = i / width_;
       for (const CellOffset& o : disc_) {
         const int qx = x + o.dx, qy = y + o.dy;
         if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
-        static_near_[static_cast<std::size_t>(qy * width_ + qx)] = 1;
+        ++dyn_near_[static_cast<std::size_t>(qy * width_ + qx)];
       }
-    }
-  }
-  for (int i = 0; i < size(); ++i) {
-    if (count_[static_cast<std::size_t>(i)] == 0) continue;
-    const int x = i % width_, y = i / width_;
-    for (const CellOffset& o : disc_) {
-      const int qx = x + o.dx, qy = y + o.dy;
-      if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
-      ++dyn_near_[static_cast<std::size_t>(qy * width_ + qx)];
     }
   }
   for (int i = 0; i < size(); ++i) refresh(i);
@@ -239,11 +235,12 @@ void Lattice::set_dynamic_cells(std::span<const Cell> cells) {
   for (Cell c : cells) {
     if (!inside(c)) continue;
     const int i = index(c);
-    if (count_[i] == 0) add_dynamic(i);
+    if (dynamic_count(i) == 0) add_dynamic(i);
   }
 }
 
 void Lattice::clear_dynamic() {
+  if (count_.empty()) return;
   for (int i = 0; i < size(); ++i) {
     if (count_[i] != 0) {
       count_[i] = 0;

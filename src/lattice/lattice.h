@@ -44,7 +44,7 @@ class Lattice {
   bool occupied(int index) const { return occ_[index] != 0; }
   /// An obstacle cell as rasterised: static, or overlapped by a moving body (no footprint).
   bool obstacle(Cell c) const { return inside(c) && obstacle(index(c)); }
-  bool obstacle(int index) const { return static_[index] != 0 || count_[index] != 0; }
+  bool obstacle(int index) const { return static_[index] != 0 || dynamic_count(index) != 0; }
   /// Occupied only because an obstacle cell lies within the footprint radius (the inflated band).
   bool inflated(int index) const { return occ_[index] != 0 && !obstacle(index); }
   bool is_static(Cell c) const { return inside(c) && static_[index(c)] != 0; }
@@ -103,6 +103,10 @@ class Lattice {
 
  private:
   void refresh(int index);
+  /// Moving bodies overlapping the cell (count_ stays unallocated until the first body comes).
+  std::uint16_t dynamic_count(int index) const { return count_.empty() ? 0 : count_[static_cast<std::size_t>(index)]; }
+  /// Allocates count_ (and, with a footprint, dyn_near_) on the first moving body.
+  void allocate_dynamic();
   void record_flip(int index);
   bool dilated() const { return disc_.size() > 1; }
   /// Adds `delta` to the dynamic footprint count of every cell in the disc around `index`.
@@ -115,12 +119,16 @@ class Lattice {
   int width_ = 0, height_ = 0;
   double cell_m_ = 1.0;
   std::vector<std::uint8_t> static_;   // 1 = static obstacle
-  std::vector<std::uint16_t> count_;   // moving bodies overlapping the cell
+  // Moving bodies overlapping the cell; empty until the first one is added (a lattice that never
+  // sees one, e.g. a reachability copy or a map without obstacles, keeps 2 bytes a cell fewer).
+  std::vector<std::uint16_t> count_;
   std::vector<std::uint8_t> occ_;      // static_near_ || dyn_near_ > 0 (no footprint: static_ || count_ > 0)
   double footprint_radius_m_ = 0.0;
   std::vector<CellOffset> disc_{CellOffset{}};  // the footprint's cells; {(0, 0)}: none
   std::vector<std::uint8_t> static_near_;  // a static cell within the footprint (with a footprint only)
-  std::vector<std::uint32_t> dyn_near_;    // cells with moving bodies within the footprint (idem)
+  // Cells with moving bodies within the footprint (with a footprint, once count_ is allocated). At
+  // most the disc's size (about 52,000 at kMaxFootprintRadiusCells), so 16 bits hold it.
+  std::vector<std::uint16_t> dyn_near_;
   std::vector<std::uint8_t> band_;         // nav2 inflation cost per cell, or empty
   std::uint64_t revision_ = 0;
   std::uint64_t lineage_ = 0;

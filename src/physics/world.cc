@@ -69,7 +69,7 @@ struct PhysicsWorld::Impl {
     double target_rad = 0;
   };
 
-  Model model;
+  const Model& model;  // outlives the world (PhysicsWorld's constructor says so)
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* walls = nullptr;
   b2Body* robot = nullptr;

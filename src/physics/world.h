@@ -34,7 +34,9 @@ class PhysicsWorld {
   /// Builds the Box2D world: static map cells and the lattice border as static walls, one body
   /// per obstacle, the robot as a kinematic circle at the start cell's centre. The obstacle
   /// random stream is Rng(model.spec.seed, "obstacles"), independent of the planner.
+  /// `model` must outlive the world (it is read, not copied: a map's model is megabytes).
   explicit PhysicsWorld(const Model& model);
+  PhysicsWorld(Model&&) = delete;
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;

@@ -116,6 +116,10 @@ enum class BodyModel {
   Cells,      ///< one lattice square per cell (no shape, no pose), moved by ObstacleKind::crawl
 };
 
+/// Whether a body of this model can ever move by itself: every model but Static (which moves only
+/// by a scheduled jump). The reachability test at step 0 counts a body that cannot as blocking.
+constexpr bool body_can_move(BodyModel m) { return m != BodyModel::Static; }
+
 /// Where a kinematic law starts from: the initial pose at step 0, or the last scheduled jump.
 struct KinematicAnchor {
   long step = 0;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/interrupt.h"
+#include "lattice/footprint.h"
 #include "planner/factory.h"
 
 namespace dmiasim {
@@ -330,31 +331,40 @@ void Simulation::plan(Trigger trigger, DangerInfo danger) {
 }
 
 bool Simulation::goal_reachable_for_good() {
-  // Cells blocked for good: static map cells, fixed obstacles, and static obstacles present now
-  // that no schedule entry removes or moves. Everything else (movers, bouncing bodies, crawlers,
-  // scheduled bodies) may move away, so it never makes a goal unreachable for good.
-  Lattice permanent(model_.width, model_.height, model_.cell_m);
-  for (int i = 0; i < permanent.size(); ++i) {
-    if (model_.static_blocked[static_cast<std::size_t>(i)] != 0) permanent.set_static(permanent.cell(i), true);
-  }
+  // Cells blocked for good: static map cells, fixed obstacles, and obstacles present now whose
+  // kind's body can never move (BodyModel::Static) and that no schedule entry removes or moves.
+  // Everything else (movers, bouncing bodies, crawlers, scheduled bodies) may move away, so it never
+  // makes a goal unreachable for good. One byte a cell holds it all (no Lattice copy): bit
+  // kObstacle, bit kOccupied (the robot's configuration space, as a Lattice with these static cells
+  // and the robot's footprint has it) and bit kSeen of the flood fill.
+  constexpr std::uint8_t kObstacle = 1, kOccupied = 2, kSeen = 4;
+  const int width = model_.width, height = model_.height;
+  std::vector<std::uint8_t> cells(model_.static_blocked.size(), 0);
+  for (std::size_t i = 0; i < cells.size(); ++i) cells[i] = model_.static_blocked[i] != 0 ? kObstacle : 0;
   for (int i = 0; i < world_->body_count(); ++i) {
     const ObstacleModel& om = model_.obstacles[static_cast<std::size_t>(i)];
     const ObstacleSpec& os = model_.spec.obstacles[static_cast<std::size_t>(om.spec_index)];
-    if (om.fixed || os.motion != MotionKind::Static || !world_->body(i).present) continue;
+    if (om.fixed || body_can_move(obstacle_kind(os.motion).body) || !world_->body(i).present) continue;
     const bool stays = std::none_of(os.schedule.begin(), os.schedule.end(), [](const ScheduleSpec& e) {
       return e.action == ScheduleAction::Disappear || e.action == ScheduleAction::Jump;
     });
     if (!stays) continue;
-    for (int c : state_.body_cells[static_cast<std::size_t>(i)]) permanent.set_static(permanent.cell(c), true);
+    for (int c : state_.body_cells[static_cast<std::size_t>(i)]) cells[static_cast<std::size_t>(c)] |= kObstacle;
   }
-  permanent.set_footprint(model_.spec.robot.radius_m);  // the robot's centre keeps its radius from them
+  // The robot's centre keeps its radius from them.
+  mark_footprint_occupancy(cells, width, height, model_.cell_m, model_.spec.robot.radius_m, kObstacle, kOccupied);
+  auto at = [&](Cell c) -> std::uint8_t& { return cells[static_cast<std::size_t>(c.y) * width + c.x]; };
+  auto open = [&](Cell c) { return (at(c) & kOccupied) == 0; };  // c inside
   const Cell start = model_.spec.robot.start, goal = model_.spec.robot.goal;
   const CostModel& cost = model_.spec.cost;
-  // Flood fill by the planners' own move rule (connectivity, no corner cutting).
+  const int dirs = cost.connectivity == Connectivity::Four ? 4 : 8;
+  std::vector<int> stack;
+  // Flood fill by the planners' own move rule (move_allowed(): connectivity, no corner cutting),
+  // until `target` is reached; the count is of the whole region when it is not.
   auto region = [&](Cell from, Cell target, bool& found) {
-    std::vector<std::uint8_t> seen(static_cast<std::size_t>(permanent.size()), 0);
-    std::vector<Cell> stack{from};
-    seen[static_cast<std::size_t>(permanent.index(from))] = 1;
+    for (std::uint8_t& c : cells) c = static_cast<std::uint8_t>(c & ~kSeen);
+    stack.assign(1, from.y * width + from.x);
+    at(from) |= kSeen;
     long count = 0;
     found = false;
     while (!stack.empty()) {
@@ -364,26 +374,32 @@ bool Simulation::goal_reachable_for_good() {
         found = true;
         return count;
       }
-      const Cell c = stack.back();
+      const int i = stack.back();
       stack.pop_back();
+      const Cell c{i % width, i / width};
       ++count;
-      if (c == target) found = true;
-      for (int d = 0; d < 8; ++d) {
+      if (c == target) {
+        found = true;
+        return count;
+      }
+      for (int k = 0; k < dirs; ++k) {
+        // Four-connected: the even directions only (the odd ones are diagonal).
+        const int d = dirs == 4 ? 2 * k : k;
         const Cell n{c.x + kDirX[d], c.y + kDirY[d]};
-        if (!permanent.inside(n) || seen[static_cast<std::size_t>(permanent.index(n))] != 0) continue;
-        if (!move_allowed(cost, permanent, c, n)) continue;
-        seen[static_cast<std::size_t>(permanent.index(n))] = 1;
-        stack.push_back(n);
+        if (n.x < 0 || n.y < 0 || n.x >= width || n.y >= height || (at(n) & kSeen) != 0 || !open(n)) continue;
+        if ((d & 1) != 0 && (!open(Cell{n.x, c.y}) || !open(Cell{c.x, n.y}))) continue;
+        at(n) |= kSeen;
+        stack.push_back(n.y * width + n.x);
       }
     }
     return count;
   };
-  if (permanent.occupied(start) || permanent.occupied(goal)) {
-    const bool at_start = permanent.occupied(start);
+  if (!open(start) || !open(goal)) {
+    const bool at_start = !open(start);
     const Cell c = at_start ? start : goal;
     state_.outcome_reason = std::string(at_start ? "the start" : "the goal") + " (" + std::to_string(c.x) + ", " +
                             std::to_string(c.y) + ") lies " +
-                            (permanent.is_static(c) ? "under" : "within the robot's radius of") +
+                            ((at(c) & kObstacle) != 0 ? "under" : "within the robot's radius of") +
                             " a static obstacle that never leaves";
     return false;
   }

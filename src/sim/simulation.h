@@ -22,7 +22,8 @@
 //   standing still, e.g. while it waits). A contact present at step 0 is `obstacle`.
 // - Unreachable goals: before the initial plan the start and goal are checked for a connection
 //   through cells that can never be blocked for good (everything but the static map, fixed
-//   obstacles and static obstacles present at step 0 that no schedule removes or moves). When
+//   obstacles and obstacles present at step 0 whose kind's body model cannot move, body_can_move()
+//   in scenario/obstacle_kind.h, and that no schedule removes or moves). When
 //   there is none the run ends at step 0 with outcome no_path and SimState::outcome_reason says
 //   why; the planner is not asked. While the robot is blocked, a proven NoPath answer is not asked
 //   again until the known lattice (or the robot's start) changes: the waiting steps make no event.
@@ -34,7 +35,8 @@
 //   perceived lattice drives the danger check, the planner and the "next cell occupied" stop;
 //   the executed cost is scored on the true lattice.
 //
-// Memory: a SimState holds counters, the current memory cell, two lattices and a trail of at
+// Memory: a SimState holds counters, the current memory cell, one lattice (two with a sensor
+// range; the step-0 reachability test adds one byte a cell while it runs) and a trail of at
 // most kTrailMaxPoints positions; events are handed to the observer and forgotten unless
 // keep_events(true) (the default, for tests and small embeddings; run_and_write turns it off).
 // Per event the planner wall time is kept (8 bytes), for the summary's median and p95.

@@ -132,6 +132,71 @@ TEST(Footprint, RandomStaticAndMovingCellsMatchTheDefinitionAndTheHistory) {
   }
 }
 
+TEST(Footprint, MarkedOccupancyIsTheLatticesWithNoMovingBody) {
+  // mark_footprint_occupancy() over one byte a cell gives what a whole Lattice with the same static
+  // cells and footprint has, leaves the obstacle bit and every other bit as they were.
+  std::mt19937 rng(11);
+  for (double radius_m : {0.0, 0.25, 0.3, 0.6, 1.1, 1.9, 3.2}) {
+    for (double density : {0.02, 0.1, 0.4}) {
+      Lattice lat(23, 17, 0.5);
+      std::bernoulli_distribution wall(density), stray(0.3);
+      std::vector<std::uint8_t> cells(static_cast<std::size_t>(lat.size()), 0);
+      for (int i = 0; i < lat.size(); ++i) {
+        if (wall(rng)) {
+          lat.set_static(lat.cell(i), true);
+          cells[static_cast<std::size_t>(i)] = 4;
+        }
+        if (stray(rng)) cells[static_cast<std::size_t>(i)] |= 1;  // a bit the marking must not touch
+      }
+      lat.set_footprint(radius_m);
+      const std::vector<std::uint8_t> before = cells;
+      mark_footprint_occupancy(cells, lat.width(), lat.height(), lat.cell_m(), radius_m, 4, 16);
+      for (int i = 0; i < lat.size(); ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        ASSERT_EQ((cells[k] & 16) != 0, lat.occupied(i)) << radius_m << " " << density << " cell " << i;
+        ASSERT_EQ(cells[k] & ~16, before[k]) << radius_m << " " << density << " cell " << i;
+      }
+    }
+  }
+}
+
+TEST(Footprint, MovingCellsAddedBeforeTheFootprintAreDilatedByIt) {
+  // The per-cell counters are made on the first moving body; a footprint set afterwards counts
+  // the bodies already there.
+  std::mt19937 rng(5);
+  Lattice lat(15, 11, 0.5);
+  EXPECT_EQ(lat.occupancy(), std::vector<std::uint8_t>(static_cast<std::size_t>(lat.size()), 0));
+  lat.clear_dynamic();  // nothing to clear yet
+  lat.set_static({7, 5}, true);
+  std::uniform_int_distribution<int> cell(0, lat.size() - 1);
+  std::vector<int> added;
+  for (int k = 0; k < 6; ++k) {
+    added.push_back(cell(rng));
+    lat.add_dynamic(added.back());
+  }
+  lat.set_footprint(1.1);
+  EXPECT_EQ(lat.occupancy(), brute_force(lat, 1.1));
+  for (int c : added) lat.remove_dynamic(c);
+  EXPECT_EQ(lat.occupancy(), brute_force(lat, 1.1));
+  // A whole disc of moving cells: the centre's counter reaches the disc's size and back to zero.
+  const Cell centre{7, 2};
+  std::vector<Cell> disc;
+  for (const CellOffset& o : lat.footprint()) {
+    const Cell c{centre.x + o.dx, centre.y + o.dy};
+    if (lat.inside(c)) disc.push_back(c);
+  }
+  lat.set_dynamic_cells(disc);
+  EXPECT_EQ(lat.occupancy(), brute_force(lat, 1.1));
+  lat.clear_dynamic();
+  EXPECT_EQ(lat.occupancy(), brute_force(lat, 1.1));
+}
+
+TEST(Footprint, TheLargestDiscFitsTheSixteenBitCounters) {
+  // A cell's counter of moving cells within the footprint is at most the disc's size.
+  EXPECT_LT(footprint_offsets(kMaxFootprintRadiusCells, 1.0).size(), 0xFFFFu);
+  EXPECT_LT(footprint_offsets(kMaxFootprintRadiusCells * 0.05, 0.05).size(), 0xFFFFu);
+}
+
 TEST(Footprint, WithoutAFootprintOccupancyIsTheObstacleCells) {
   Lattice lat(5, 5, 1.0);
   lat.set_static({2, 2}, true);

@@ -12,6 +12,7 @@
 #include "cost/cost.h"
 #include "model/model.h"
 #include "planner/factory.h"
+#include "scenario/obstacle_kind.h"
 #include "sim/scenes.h"
 
 namespace dmiasim {
@@ -227,6 +228,74 @@ TEST(Simulation, GoalWalledInByTheStaticMapEndsAtStepZeroWithTheReason) {
   EXPECT_NE(s.outcome_reason.find("the goal's 1"), std::string::npos) << s.outcome_reason;
   EXPECT_NE(s.outcome_reason.find("the start's region has " + std::to_string(16 * 8 - 9) + " cells"), std::string::npos)
       << s.outcome_reason;
+}
+
+// A kind registered at run time whose body model is `body`; its law (when kinematic) holds the
+// body where it stands. Only the body model tells the two kinds below apart.
+MotionKind registered_kind(const std::string& name, BodyModel body) {
+  ObstacleKind k;
+  k.name = name;
+  k.body = body;
+  k.keys = {"shape", "pose"};
+  if (body == BodyModel::Kinematic) {
+    k.law = [](const ObstacleSpec&, const KinematicAnchor& a, long, double) {
+      return KinematicPose{a.position_m, a.angle_rad};
+    };
+  }
+  return register_obstacle_kind(std::move(k));
+}
+
+// A wall across the lattice whose one gap an obstacle of `kind` plugs. A schedule entry that
+// changes nothing (appear while present) keeps it out of the static map (it is not fixed).
+ScenarioSpec plugged_gap(MotionKind kind) {
+  MoversSceneDef d;
+  d.movers = 0;
+  d.width = 16;
+  d.height = 8;
+  d.max_steps = 20;
+  ScenarioSpec spec = movers_scene(d);
+  spec.robot.goal = Cell{12, 1};
+  for (int y = 0; y < spec.height; ++y) {
+    if (y != 4) block(spec, Cell{8, y});
+  }
+  ObstacleSpec plug;
+  plug.id = "plug";
+  plug.motion = kind;
+  plug.shape.kind = ShapeKind::Box;
+  plug.shape.half_width_m = 0.4;
+  plug.shape.half_height_m = 0.4;
+  plug.pose.position_m = Vec2(8.5, 4.5);
+  ScheduleSpec noop;
+  noop.step = 5;
+  noop.action = ScheduleAction::Appear;
+  plug.schedule.push_back(noop);
+  spec.obstacles.push_back(plug);
+  return spec;
+}
+
+TEST(Simulation, ARegisteredKindWithAStaticBodyBlocksForGoodLikeTheBuiltInStaticKind) {
+  static const MotionKind plinth = registered_kind("test-plinth", BodyModel::Static);
+  static const MotionKind hover = registered_kind("test-hover", BodyModel::Kinematic);
+  for (const MotionKind kind : {MotionKind::Static, plinth}) {
+    const Model m = compiled(plugged_gap(kind));
+    ASSERT_FALSE(m.obstacles.front().fixed);
+    auto sim = run(m);
+    const SimState& s = sim->state();
+    EXPECT_EQ(s.outcome, Outcome::NoPath) << kind.index;
+    EXPECT_EQ(s.step, 0) << kind.index;
+    EXPECT_EQ(s.events, 0) << kind.index;  // said at step 0, the planner not asked
+    EXPECT_NE(s.outcome_reason.find("the goal (12, 1) can never be reached from the start (1, 1)"), std::string::npos)
+        << kind.index << ": " << s.outcome_reason;
+  }
+  // A body that can move (here a kinematic one that happens to stand still) may leave the gap:
+  // the planner is asked, finds no path now, and the robot waits for one.
+  const Model m = compiled(plugged_gap(hover));
+  auto sim = run(m);
+  const SimState& s = sim->state();
+  EXPECT_TRUE(s.outcome_reason.empty()) << s.outcome_reason;
+  EXPECT_GE(s.events, 1);
+  EXPECT_EQ(s.step, 20);
+  EXPECT_EQ(s.last_status, PlanStatus::NoPath);
 }
 
 TEST(Simulation, DiagonalGapIsNoPassageWithoutCornerCutting) {
