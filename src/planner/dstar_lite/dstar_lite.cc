@@ -546,6 +546,7 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
                                       kStatic0)) {
       use_potential_ = false;  // a cell of the potential's map is free: see "The heuristic"
       rekey_pending_ = true;
+      queue_.next_epoch();
     }
     const Cell c{static_cast<int>(i % static_cast<std::size_t>(width_)),
                  static_cast<int>(i / static_cast<std::size_t>(width_))};
@@ -648,6 +649,7 @@ void DStarLitePlanner::move_start(Cell start) {
     rekey_pending_ = true;
   }
   km_ += use_potential_ ? step : heuristic(model_, start_, start);
+  queue_.next_epoch();  // every key queued so far may now be stale
   if (slots_ == 1) {
     // One state per cell: the old and new start states are ordinary vertices, so they stay in
     // the graph; only their out edges change if their cell is occupied (the start may leave it).
@@ -669,6 +671,26 @@ void DStarLitePlanner::move_start(Cell start) {
   node_[start_state_].rhs = compute_rhs(start_state_, dir);
   best_move_[start_state_] = dir;
   update_vertex(start_state_);
+}
+
+// Prefetches what expanding s reads first: its own record and those of its predecessors (with
+// directions, the states of the one cell p = q - dir(d); else the three rows around q).
+inline void DStarLitePlanner::prefetch_expansion(std::uint32_t s) const {
+  const std::size_t q = cell_index(s);
+  __builtin_prefetch(&node_[s]);
+  if (slots_ == 1) {
+    __builtin_prefetch(&node_[q - static_cast<std::size_t>(pw_)]);
+    __builtin_prefetch(&node_[q + static_cast<std::size_t>(pw_)]);
+    return;
+  }
+  const int d = dir_of(s);
+  if (d == kNoDir) return;
+  const std::size_t first = (q - static_cast<std::size_t>(offset_[d])) * kSlots;
+  const char* n = reinterpret_cast<const char*>(&node_[first]);
+  __builtin_prefetch(n);
+  __builtin_prefetch(n + 64);
+  __builtin_prefetch(n + 128);
+  __builtin_prefetch(&best_move_[first]);
 }
 
 // One expansion of compute_shortest_path() when the states carry their incoming direction
@@ -763,7 +785,9 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
   bool first = true;
   for (;;) {
     const std::uint32_t start = start_state_;
-    const Key k_start = key_of(start);
+    // CalculateKey(s_start): h(s_start, s_start) = 0 (octile 0, pi(s) - pi(s) = 0).
+    const double m_start = std::min(node_[start].g, node_[start].rhs);
+    const Key k_start{m_start + km_, m_start};
     // The paper's TopKey < CalculateKey(s_start), made safe against rounding: sums of
     // non-integer weights along different routes make exact k1 ties come out a few ulps apart,
     // and stopping on the wrong side of a tie leaves stale g ahead of the robot. So every state
@@ -800,7 +824,8 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
     }
     const std::uint32_t u = top.state;
     assert(top.k2 == std::min(node_[u].g, node_[u].rhs));
-    const Key k_new = key_with(u, top.k2);
+    // An entry of the current epoch has its key; an older one may have gone stale as k_m grew.
+    const Key k_new = queue_.current(top) ? Key{top.k1, top.k2} : key_with(u, top.k2);
     if (top.k1 < k_new.k1) {  // its key went stale as k_m grew
       if (!rekeyed && ++stale > kRekeyAllAfter && stale * 16 > static_cast<long>(queue_.size())) {
         rekey_all();
@@ -812,6 +837,9 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       continue;
     }
     ++expansions;
+    // The next expansion's records are most likely cold: ask for them now, so that the misses
+    // overlap with this expansion (a hint: it changes nothing if another state comes next).
+    if (const Queue::Entry* next = queue_.next_hint()) prefetch_expansion(next->state);
     const std::size_t q = cell_index(u);
     if (slots_ != 1) {
       expand_direction_state(u, q);

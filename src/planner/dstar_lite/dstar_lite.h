@@ -71,6 +71,7 @@ class DStarLitePlanner final : public Planner {
   bool compute_shortest_path(const Termination& term, long& expansions);
   bool extract_path(Path& path) const;
   void expand_direction_state(std::uint32_t u, std::size_t q);
+  void prefetch_expansion(std::uint32_t s) const;
 
   double compute_rhs(std::uint32_t s, std::uint8_t& dir) const;
   double best_successor(std::uint32_t s, std::uint8_t& dir) const;

@@ -7,9 +7,10 @@
 // values, so it orders exactly as (k1, k2) do, with no quantum. Bucket b > 0 holds the entries
 // whose highest bit differing from `last` (the last minimum it produced) is bit b - 1; bucket 0
 // those equal to `last`, kept sorted by state so that equal keys leave lowest state first. When
-// bucket 0 runs dry, the lowest non-empty bucket is scanned for its minimum, which becomes `last`,
-// and its entries fall into lower buckets: each entry moves only downwards, a few times in all,
-// through memory read in order (no sift through a large heap, no positions to write back).
+// bucket 0 runs dry, the lowest non-empty bucket's minimum (each bucket keeps the least key pushed
+// into it, so no scan finds it) becomes `last`, and its entries fall into lower buckets: each entry
+// moves only downwards, a few times in all, through memory read once and in order (no sift through
+// a large heap, no positions to write back).
 //
 // A key below `last` (rounding puts a few there during a search; a repair after the map changed
 // or the robot moved puts many) goes to a small binary heap instead, the low part; the queue's
@@ -50,6 +51,7 @@ class KeyQueue {
   struct Entry {
     double k1, k2;
     std::uint32_t state;
+    std::uint32_t epoch;  // the queue's epoch when the key was computed (in what was padding)
   };
 
   /// Starts empty; live(entry) tells the live entries from the stale ones from now on.
@@ -66,6 +68,7 @@ class KeyQueue {
     }
     low_.clear();
     mask_lo_ = mask_hi_ = 0;
+    min_.fill(kNoKey);
     radix_count_ = 0;
     last_ = 0;
     clean_size_ = 0;
@@ -75,8 +78,14 @@ class KeyQueue {
   /// entries are live. Keys must be >= 0 (not NaN).
   void set(std::uint32_t s, Key k) {
     assert(k.k1 >= 0.0 && k.k2 >= 0.0);
-    insert({k.k1 + 0.0, k.k2 + 0.0, s});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
+    insert({k.k1 + 0.0, k.k2 + 0.0, s, epoch_});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
   }
+
+  /// The caller's keys change from now on (D* Lite: the start moved, k_m grew): entries queued
+  /// before are of an older epoch, and only those can carry an out-of-date key.
+  void next_epoch() { ++epoch_; }
+  /// Whether e's key was computed in the current epoch (after the last next_epoch() or rekey()).
+  bool current(const Entry& e) const { return e.epoch == epoch_; }
 
   /// The least live entry by (k1, k2, state), nullptr when none is queued. Valid until the next
   /// call that changes the queue.
@@ -96,6 +105,14 @@ class KeyQueue {
   /// Removes the entry top() returned.
   void pop() { drop_top(); }
 
+  /// After top(): an entry that is likely to come next (the next of bucket 0, which holds the
+  /// radix part's least keys), nullptr when none is at hand. A hint for prefetching only: it may
+  /// be stale, or overtaken by a key queued meanwhile.
+  const Entry* next_hint() const {
+    if (top_low_) return zero_.empty() ? nullptr : &zero_.back();
+    return zero_.size() >= 2 ? &zero_[zero_.size() - 2] : nullptr;
+  }
+
   /// Every entry's key replaced by key_of(state, k2) (a Key) and the radix heap rebuilt from the
   /// least key. A stale entry stays stale, so telling them apart (a look at every entry's state,
   /// a cache miss each) is left to top(), except when the queue has doubled since the last time
@@ -109,6 +126,7 @@ class KeyQueue {
       const Key k = key_of(e.state, e.k2);
       e.k1 = k.k1 + 0.0;
       e.k2 = k.k2 + 0.0;
+      e.epoch = epoch_;
       return true;
     });
     if (drop) clean_size_ = size();
@@ -154,7 +172,10 @@ class KeyQueue {
     fill_[b] = kChunk;  // every chunk below the head is full (or, with none, the next push takes one)
     free_.push_back(c);
   }
-  void push_bucket(std::size_t b, const Entry& e) {
+  // Entry e with key x into bucket b > 0, its minimum kept.
+  void push_bucket(std::size_t b, const Entry& e, U128 x) {
+    min_[b] = std::min(min_[b], x);
+    mark(b);
     if (fill_[b] == kChunk) {
       const std::uint32_t c = new_chunk();
       next_[c] = head_[b];
@@ -176,6 +197,12 @@ class KeyQueue {
   static constexpr std::array<std::uint32_t, kBuckets> filled(std::uint32_t v) {
     std::array<std::uint32_t, kBuckets> a{};
     a.fill(v);
+    return a;
+  }
+  static constexpr U128 kNoKey = ~U128{0};
+  static constexpr std::array<U128, kBuckets> filled_keys() {
+    std::array<U128, kBuckets> a{};
+    a.fill(kNoKey);
     return a;
   }
   static U128 key128(const Entry& e) {
@@ -237,8 +264,7 @@ class KeyQueue {
       insert_zero(e);
       return;
     }
-    push_bucket(b, e);
-    mark(b);
+    push_bucket(b, e, x);
   }
 
   // Bucket 0 is empty and the radix part is not: the lowest non-empty bucket gives the new last_.
@@ -246,9 +272,8 @@ class KeyQueue {
     const std::size_t b = mask_lo_ ? static_cast<std::size_t>(std::countr_zero(mask_lo_))
                                    : 64 + static_cast<std::size_t>(std::countr_zero(mask_hi_));
     assert(b > 0 && b < kBuckets && head_[b] != kNone);
-    U128 least = std::numeric_limits<U128>::max();
-    for_each_in(b, [&](const Entry& e) { least = std::min(least, key128(e)); });
-    last_ = least;
+    last_ = min_[b];
+    min_[b] = kNoKey;
     if (b < 64) {
       mask_lo_ &= ~(std::uint64_t{1} << b);
     } else {
@@ -262,12 +287,12 @@ class KeyQueue {
       head_[b] = next_[c];
       const Entry* e = chunks_[c].get();
       for (std::uint32_t i = 0; i < n; ++i) {
-        const std::size_t to = bucket_of(key128(e[i]));
+        const U128 x = key128(e[i]);
+        const std::size_t to = bucket_of(x);
         if (to == 0) {
           zero_.push_back(e[i]);
         } else {
-          push_bucket(to, e[i]);
-          mark(to);
+          push_bucket(to, e[i], x);
         }
       }
       free_.push_back(c);  // only now: a push above may take a chunk from the pool
@@ -321,9 +346,11 @@ class KeyQueue {
   std::vector<std::uint32_t> free_;  // chunks in no bucket
   std::vector<Entry> low_;  // a binary heap (std::push_heap order "later"): keys that came below last_
   std::uint64_t mask_lo_ = 0, mask_hi_ = 0;  // non-empty buckets 1..128 (bit b of the pair)
+  std::array<U128, kBuckets> min_ = filled_keys();  // per bucket b > 0: its least key (kNoKey: empty)
   std::size_t radix_count_ = 0;              // entries in bucket_
   U128 last_ = 0;
   bool top_low_ = false;  // where top()'s entry is
+  std::uint32_t epoch_ = 0;  // see next_epoch()
   std::vector<Entry> scratch_;  // rebuild()'s copy of the entries
   std::size_t clean_size_ = 0;  // size() after the last rekey() that dropped the stale entries
 };
