@@ -216,6 +216,68 @@ TEST(KeyQueue, RekeyDropsStaleEntriesOnlyOnceTheQueueHasGrown) {
 // A repair's pattern: the radix part's minimum has risen far, then thousands of keys come below
 // it. The low part takes them and, grown to a good share of the queue, is merged into a fresh
 // radix heap; the order stays exact throughout.
+// An entry is current while no next_epoch() came after it was queued (or re-keyed); a merge of
+// the low part moves entries but keeps their epochs.
+TEST(KeyQueue, EntriesAreCurrentUntilTheNextEpochAndAgainAfterARekey) {
+  Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
+  q.set(1, {5.0, 5.0});
+  ref.set(1, 5.0, 5.0);
+  ASSERT_NE(q.top(), nullptr);
+  EXPECT_TRUE(q.current(*q.top()));
+  q.next_epoch();
+  EXPECT_FALSE(q.current(*q.top())) << "queued before the epoch changed";
+  q.set(2, {1.0, 1.0});  // below the last minimum: into the low part
+  ref.set(2, 1.0, 1.0);
+  ASSERT_EQ(q.top()->state, 2u);
+  EXPECT_TRUE(q.current(*q.top()));
+  q.merge_low();
+  ASSERT_EQ(q.top()->state, 2u);
+  EXPECT_TRUE(q.current(*q.top())) << "the merge keeps the epoch";
+  q.pop();
+  ref.remove(2);
+  ASSERT_EQ(q.top()->state, 1u);
+  EXPECT_FALSE(q.current(*q.top()));
+  q.rekey([](std::uint32_t, double k2) { return QueueKey{k2 + 1.0, k2}; });
+  ref.set(1, 6.0, 5.0);
+  ASSERT_NE(q.top(), nullptr);
+  EXPECT_TRUE(q.current(*q.top())) << "a re-keyed entry has the current key";
+  EXPECT_EQ(q.top()->k1, 6.0);
+  expect_drains_in_order(q, ref);
+}
+
+// next_hint() names the entry that pops next when nothing is queued in between: the next of a
+// run of equal keys, or nothing when the top is the only least key.
+TEST(KeyQueue, NextHintIsTheEntryThatFollowsTheTop) {
+  Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
+  for (std::uint32_t s : {7u, 3u, 5u}) {
+    q.set(s, {2.0, 1.0});
+    ref.set(s, 2.0, 1.0);
+  }
+  q.set(9, {4.0, 1.0});
+  ref.set(9, 4.0, 1.0);
+  std::vector<std::uint32_t> order;
+  while (const auto* top = q.top()) {
+    const auto* hint = q.next_hint();
+    const std::uint32_t s = top->state;
+    order.push_back(s);
+    q.pop();
+    ref.remove(s);
+    const auto* next = q.top();
+    if (hint) {
+      ASSERT_NE(next, nullptr);
+      EXPECT_EQ(hint->state, next->state);
+    }
+    if (s == 7u) {
+      EXPECT_EQ(hint, nullptr) << "the last of the tied keys: the next one is not at hand";
+    }
+  }
+  EXPECT_EQ(order, (std::vector<std::uint32_t>{3, 5, 7, 9}));
+}
+
 TEST(KeyQueue, ManyKeysBelowAreMergedBack) {
   constexpr std::uint32_t kStates = 20000;
   Reference ref;
