@@ -4,9 +4,13 @@
 //
 // The main part is a radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) on the 128-bit number
 // bits(k1) : bits(k2); for non-negative doubles the order of the bit patterns is the order of the
-// values, so it orders exactly as (k1, k2) do, with no quantum. Bucket b > 0 holds the entries
-// whose highest bit differing from `last` (the last minimum it produced) is bit b - 1; bucket 0
-// those equal to `last`, kept sorted by state so that equal keys leave lowest state first. When
+// values, so it orders exactly as (k1, k2) do, with no quantum. Its digits are 4 bits wide (32
+// levels of 16 buckets) rather than one: an entry whose highest digit differing from `last` (the
+// last minimum it produced) is digit L, and whose digit L is v, sits in bucket (L, v); bucket 0
+// holds those equal to `last`, kept sorted by state so that equal keys leave lowest state first.
+// Buckets in the order (L, v) hold ever larger keys, and an entry moves at most once per level: on
+// D* Lite's keys (doubles that differ far down their mantissas) about 40% fewer moves than the
+// binary radix heap made in the closed loop's repairs (callgrind, the 256 scene). When
 // bucket 0 runs dry, the lowest non-empty bucket's minimum (each bucket keeps the least key pushed
 // into it, so no scan finds it) becomes `last`, and its entries fall into lower buckets: each entry
 // moves only downwards, a few times in all, through memory read once and in order (no sift through
@@ -67,7 +71,7 @@ class KeyQueue {
       while (head_[b] != kNone) free_chunk(b);
     }
     low_.clear();
-    mask_lo_ = mask_hi_ = 0;
+    mask_.fill(0);
     min_.fill(kNoKey);
     radix_count_ = 0;
     last_ = 0;
@@ -148,8 +152,11 @@ class KeyQueue {
  private:
   __extension__ typedef unsigned __int128 U128;
   static constexpr std::size_t kRebuildLowMin = 4096;  // low part sizes never merged
-  static constexpr std::size_t kBuckets = 129;
-  // Buckets 1..128 are stacks of fixed chunks from one pool: a bucket that is emptied gives its
+  static constexpr int kDigitBits = 4;
+  static constexpr std::size_t kDigits = std::size_t{1} << kDigitBits;  // buckets per level
+  static constexpr std::size_t kBuckets = 1 + 128 / kDigitBits * kDigits;  // bucket 0 and (L, v) at 1 + L * 16 + v
+  static constexpr std::size_t kMaskWords = (kBuckets + 63) / 64;
+  // Buckets 1.. are stacks of fixed chunks from one pool: a bucket that is emptied gives its
   // chunks back as it is read, and the next pushes reuse them while they are in cache (no vector
   // growth copying entries, no fresh pages).
   static constexpr std::uint32_t kChunk = 512;  // entries per chunk
@@ -222,18 +229,22 @@ class KeyQueue {
   std::size_t bucket_of(U128 x) const {
     const U128 d = x ^ last_;
     const auto hi = static_cast<std::uint64_t>(d >> 64), lo = static_cast<std::uint64_t>(d);
-    if (hi) return 128 - static_cast<std::size_t>(std::countl_zero(hi));
-    if (lo) return 64 - static_cast<std::size_t>(std::countl_zero(lo));
-    return 0;
+    int bit;  // the highest bit where x and last_ differ
+    if (hi) {
+      bit = 127 - std::countl_zero(hi);
+    } else if (lo) {
+      bit = 63 - std::countl_zero(lo);
+    } else {
+      return 0;
+    }
+    const int level = bit / kDigitBits;
+    const int shift = level * kDigitBits;
+    const std::uint64_t word = shift >= 64 ? static_cast<std::uint64_t>(x >> 64) : static_cast<std::uint64_t>(x);
+    const auto digit = static_cast<std::size_t>((word >> (shift & 63)) & (kDigits - 1));
+    return 1 + static_cast<std::size_t>(level) * kDigits + digit;
   }
 
-  void mark(std::size_t b) {
-    if (b < 64) {
-      mask_lo_ |= std::uint64_t{1} << b;
-    } else {
-      mask_hi_ |= std::uint64_t{1} << (b - 64);
-    }
-  }
+  void mark(std::size_t b) { mask_[b / 64] |= std::uint64_t{1} << (b % 64); }
 
   // Bucket 0 is sorted by state, lowest last (it is popped from the back). Equal keys are rare
   // beyond a handful (mirror-image turns into one cell), so insertion is a short shift.
@@ -269,18 +280,17 @@ class KeyQueue {
 
   // Bucket 0 is empty and the radix part is not: the lowest non-empty bucket gives the new last_.
   void redistribute() {
-    const std::size_t b = mask_lo_ ? static_cast<std::size_t>(std::countr_zero(mask_lo_))
-                                   : 64 + static_cast<std::size_t>(std::countr_zero(mask_hi_));
+    std::size_t w = 0;
+    while (mask_[w] == 0) ++w;
+    const std::size_t b = w * 64 + static_cast<std::size_t>(std::countr_zero(mask_[w]));
     assert(b > 0 && b < kBuckets && head_[b] != kNone);
     last_ = min_[b];
     min_[b] = kNoKey;
-    if (b < 64) {
-      mask_lo_ &= ~(std::uint64_t{1} << b);
-    } else {
-      mask_hi_ &= ~(std::uint64_t{1} << (b - 64));
-    }
-    // Chunk by chunk, each given back once read: the entries go to buckets below b (they agree
-    // with last_ above bit b - 1), which may take the chunks freed before.
+    mask_[w] &= ~(std::uint64_t{1} << (b % 64));
+    // Chunk by chunk, each given back once read: the entries go to buckets of lower levels (they
+    // agree with the new last_ on bucket b's digit and all above it), which may take the chunks
+    // freed before. The other buckets keep their meaning: the new last_ agrees with the old one
+    // above b's level, and buckets (L, v') of b's level L with a digit v' below b's are empty.
     std::uint32_t n = fill_[b];
     while (head_[b] != kNone) {
       const std::uint32_t c = head_[b];
@@ -345,7 +355,7 @@ class KeyQueue {
   std::vector<std::uint32_t> next_;  // per chunk: the next (older, full) chunk of its bucket
   std::vector<std::uint32_t> free_;  // chunks in no bucket
   std::vector<Entry> low_;  // a binary heap (std::push_heap order "later"): keys that came below last_
-  std::uint64_t mask_lo_ = 0, mask_hi_ = 0;  // non-empty buckets 1..128 (bit b of the pair)
+  std::array<std::uint64_t, kMaskWords> mask_{};  // bit b: bucket b > 0 is not empty
   std::array<U128, kBuckets> min_ = filled_keys();  // per bucket b > 0: its least key (kNoKey: empty)
   std::size_t radix_count_ = 0;              // entries in bucket_
   U128 last_ = 0;
