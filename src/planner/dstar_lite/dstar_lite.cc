@@ -73,11 +73,14 @@
 // between), so the work is arranged to touch little of it: the queue (key_queue.h) is a radix
 // heap on the exact (k1, k2) that appends and never sifts, with a small binary heap for the keys
 // that come below its minimum (a repair's), and no per-state queue position: an entry is told
-// stale from the state's own g and rhs (LiveEntry); stale keys are refreshed all at once when
-// many surface (compute_shortest_path()); rhs updates that change nothing, or leave min(g, rhs)
-// as it was, do not touch the queue (set_rhs()); and the path is read from a per-state best move
-// instead of re-examining every successor (extract_path()). None of this changes which states are
-// expanded, or in what order: the queue gives the least (k1, k2, state) as an indexed heap would.
+// stale from the state's own g and rhs (LiveEntry); an entry queued since the start last moved
+// carries the current key (its epoch says so) and is not re-keyed when it surfaces, and stale keys
+// are refreshed all at once when many surface (compute_shortest_path()); while one state is
+// expanded, the records of the next tied one are prefetched; rhs updates that change nothing, or
+// leave min(g, rhs) as it was, do not touch the queue (set_rhs()); and the path is read from a
+// per-state best move instead of re-examining every successor (extract_path()). None of this
+// changes which states are expanded, or in what order: the queue gives the least (k1, k2, state)
+// as an indexed heap would.
 
 namespace dmiasim {
 namespace {
