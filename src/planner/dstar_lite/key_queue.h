@@ -153,7 +153,7 @@ class KeyQueue {
   __extension__ typedef unsigned __int128 U128;
   static constexpr std::size_t kRebuildLowMin = 4096;  // low part sizes never merged
   static constexpr int kDigitBits = 4;
-  static constexpr std::size_t kDigits = std::size_t{1} << kDigitBits;  // buckets per level
+  static constexpr std::size_t kDigits = std::size_t{1} << kDigitBits;     // buckets per level
   static constexpr std::size_t kBuckets = 1 + 128 / kDigitBits * kDigits;  // bucket 0 and (L, v) at 1 + L * 16 + v
   static constexpr std::size_t kMaskWords = (kBuckets + 63) / 64;
   // Buckets 1.. are stacks of fixed chunks from one pool: a bucket that is emptied gives its
@@ -355,12 +355,12 @@ class KeyQueue {
   std::vector<std::uint32_t> next_;  // per chunk: the next (older, full) chunk of its bucket
   std::vector<std::uint32_t> free_;  // chunks in no bucket
   std::vector<Entry> low_;  // a binary heap (std::push_heap order "later"): keys that came below last_
-  std::array<std::uint64_t, kMaskWords> mask_{};  // bit b: bucket b > 0 is not empty
+  std::array<std::uint64_t, kMaskWords> mask_{};    // bit b: bucket b > 0 is not empty
   std::array<U128, kBuckets> min_ = filled_keys();  // per bucket b > 0: its least key (kNoKey: empty)
   std::size_t radix_count_ = 0;              // entries in bucket_
   U128 last_ = 0;
   bool top_low_ = false;  // where top()'s entry is
-  std::uint32_t epoch_ = 0;  // see next_epoch()
+  std::uint32_t epoch_ = 0;     // see next_epoch()
   std::vector<Entry> scratch_;  // rebuild()'s copy of the entries
   std::size_t clean_size_ = 0;  // size() after the last rekey() that dropped the stale entries
 };
