@@ -4,12 +4,17 @@
 //
 // The main part is a radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) on the 128-bit number
 // bits(k1) : bits(k2); for non-negative doubles the order of the bit patterns is the order of the
-// values, so it orders exactly as (k1, k2) do, with no quantum. Bucket b > 0 holds the entries
-// whose highest bit differing from `last` (the last minimum it produced) is bit b - 1; bucket 0
-// those equal to `last`, kept sorted by state so that equal keys leave lowest state first. When
-// bucket 0 runs dry, the lowest non-empty bucket is scanned for its minimum, which becomes `last`,
-// and its entries fall into lower buckets: each entry moves only downwards, a few times in all,
-// through memory read in order (no sift through a large heap, no positions to write back).
+// values, so it orders exactly as (k1, k2) do, with no quantum. Its digits are 4 bits wide (32
+// levels of 16 buckets) rather than one: an entry whose highest digit differing from `last` (the
+// last minimum it produced) is digit L, and whose digit L is v, sits in bucket (L, v); bucket 0
+// holds those equal to `last`, kept sorted by state so that equal keys leave lowest state first.
+// Buckets in the order (L, v) hold ever larger keys, and an entry moves at most once per level: on
+// D* Lite's keys (doubles that differ far down their mantissas) about 40% fewer moves than the
+// binary radix heap made in the closed loop's repairs (callgrind, the 256 scene). When
+// bucket 0 runs dry, the lowest non-empty bucket's minimum (each bucket keeps the least key pushed
+// into it, so no scan finds it) becomes `last`, and its entries fall into lower buckets: each entry
+// moves only downwards, a few times in all, through memory read once and in order (no sift through
+// a large heap, no positions to write back).
 //
 // A key below `last` (rounding puts a few there during a search; a repair after the map changed
 // or the robot moved puts many) goes to a small binary heap instead, the low part; the queue's
@@ -50,6 +55,7 @@ class KeyQueue {
   struct Entry {
     double k1, k2;
     std::uint32_t state;
+    std::uint32_t epoch;  // the queue's epoch when the key was computed (in what was padding)
   };
 
   /// Starts empty; live(entry) tells the live entries from the stale ones from now on.
@@ -65,7 +71,8 @@ class KeyQueue {
       while (head_[b] != kNone) free_chunk(b);
     }
     low_.clear();
-    mask_lo_ = mask_hi_ = 0;
+    mask_.fill(0);
+    min_.fill(kNoKey);
     radix_count_ = 0;
     last_ = 0;
     clean_size_ = 0;
@@ -75,8 +82,14 @@ class KeyQueue {
   /// entries are live. Keys must be >= 0 (not NaN).
   void set(std::uint32_t s, Key k) {
     assert(k.k1 >= 0.0 && k.k2 >= 0.0);
-    insert({k.k1 + 0.0, k.k2 + 0.0, s});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
+    insert({k.k1 + 0.0, k.k2 + 0.0, s, epoch_});  // + 0.0: a -0.0 becomes +0.0 (its bits would sort last)
   }
+
+  /// The caller's keys change from now on (D* Lite: the start moved, k_m grew): entries queued
+  /// before are of an older epoch, and only those can carry an out-of-date key.
+  void next_epoch() { ++epoch_; }
+  /// Whether e's key was computed in the current epoch (after the last next_epoch() or rekey()).
+  bool current(const Entry& e) const { return e.epoch == epoch_; }
 
   /// The least live entry by (k1, k2, state), nullptr when none is queued. Valid until the next
   /// call that changes the queue.
@@ -96,6 +109,14 @@ class KeyQueue {
   /// Removes the entry top() returned.
   void pop() { drop_top(); }
 
+  /// After top(): an entry that is likely to come next (the next of bucket 0, which holds the
+  /// radix part's least keys), nullptr when none is at hand. A hint for prefetching only: it may
+  /// be stale, or overtaken by a key queued meanwhile.
+  const Entry* next_hint() const {
+    if (top_low_) return zero_.empty() ? nullptr : &zero_.back();
+    return zero_.size() >= 2 ? &zero_[zero_.size() - 2] : nullptr;
+  }
+
   /// Every entry's key replaced by key_of(state, k2) (a Key) and the radix heap rebuilt from the
   /// least key. A stale entry stays stale, so telling them apart (a look at every entry's state,
   /// a cache miss each) is left to top(), except when the queue has doubled since the last time
@@ -109,6 +130,7 @@ class KeyQueue {
       const Key k = key_of(e.state, e.k2);
       e.k1 = k.k1 + 0.0;
       e.k2 = k.k2 + 0.0;
+      e.epoch = epoch_;
       return true;
     });
     if (drop) clean_size_ = size();
@@ -130,8 +152,11 @@ class KeyQueue {
  private:
   __extension__ typedef unsigned __int128 U128;
   static constexpr std::size_t kRebuildLowMin = 4096;  // low part sizes never merged
-  static constexpr std::size_t kBuckets = 129;
-  // Buckets 1..128 are stacks of fixed chunks from one pool: a bucket that is emptied gives its
+  static constexpr int kDigitBits = 4;
+  static constexpr std::size_t kDigits = std::size_t{1} << kDigitBits;     // buckets per level
+  static constexpr std::size_t kBuckets = 1 + 128 / kDigitBits * kDigits;  // bucket 0 and (L, v) at 1 + L * 16 + v
+  static constexpr std::size_t kMaskWords = (kBuckets + 63) / 64;
+  // Buckets 1.. are stacks of fixed chunks from one pool: a bucket that is emptied gives its
   // chunks back as it is read, and the next pushes reuse them while they are in cache (no vector
   // growth copying entries, no fresh pages).
   static constexpr std::uint32_t kChunk = 512;  // entries per chunk
@@ -154,7 +179,10 @@ class KeyQueue {
     fill_[b] = kChunk;  // every chunk below the head is full (or, with none, the next push takes one)
     free_.push_back(c);
   }
-  void push_bucket(std::size_t b, const Entry& e) {
+  // Entry e with key x into bucket b > 0, its minimum kept.
+  void push_bucket(std::size_t b, const Entry& e, U128 x) {
+    min_[b] = std::min(min_[b], x);
+    mark(b);
     if (fill_[b] == kChunk) {
       const std::uint32_t c = new_chunk();
       next_[c] = head_[b];
@@ -178,6 +206,12 @@ class KeyQueue {
     a.fill(v);
     return a;
   }
+  static constexpr U128 kNoKey = ~U128{0};
+  static constexpr std::array<U128, kBuckets> filled_keys() {
+    std::array<U128, kBuckets> a{};
+    a.fill(kNoKey);
+    return a;
+  }
   static U128 key128(const Entry& e) {
     return (static_cast<U128>(std::bit_cast<std::uint64_t>(e.k1)) << 64) | std::bit_cast<std::uint64_t>(e.k2);
   }
@@ -195,18 +229,22 @@ class KeyQueue {
   std::size_t bucket_of(U128 x) const {
     const U128 d = x ^ last_;
     const auto hi = static_cast<std::uint64_t>(d >> 64), lo = static_cast<std::uint64_t>(d);
-    if (hi) return 128 - static_cast<std::size_t>(std::countl_zero(hi));
-    if (lo) return 64 - static_cast<std::size_t>(std::countl_zero(lo));
-    return 0;
+    int bit;  // the highest bit where x and last_ differ
+    if (hi) {
+      bit = 127 - std::countl_zero(hi);
+    } else if (lo) {
+      bit = 63 - std::countl_zero(lo);
+    } else {
+      return 0;
+    }
+    const int level = bit / kDigitBits;
+    const int shift = level * kDigitBits;
+    const std::uint64_t word = shift >= 64 ? static_cast<std::uint64_t>(x >> 64) : static_cast<std::uint64_t>(x);
+    const auto digit = static_cast<std::size_t>((word >> (shift & 63)) & (kDigits - 1));
+    return 1 + static_cast<std::size_t>(level) * kDigits + digit;
   }
 
-  void mark(std::size_t b) {
-    if (b < 64) {
-      mask_lo_ |= std::uint64_t{1} << b;
-    } else {
-      mask_hi_ |= std::uint64_t{1} << (b - 64);
-    }
-  }
+  void mark(std::size_t b) { mask_[b / 64] |= std::uint64_t{1} << (b % 64); }
 
   // Bucket 0 is sorted by state, lowest last (it is popped from the back). Equal keys are rare
   // beyond a handful (mirror-image turns into one cell), so insertion is a short shift.
@@ -237,37 +275,34 @@ class KeyQueue {
       insert_zero(e);
       return;
     }
-    push_bucket(b, e);
-    mark(b);
+    push_bucket(b, e, x);
   }
 
   // Bucket 0 is empty and the radix part is not: the lowest non-empty bucket gives the new last_.
   void redistribute() {
-    const std::size_t b = mask_lo_ ? static_cast<std::size_t>(std::countr_zero(mask_lo_))
-                                   : 64 + static_cast<std::size_t>(std::countr_zero(mask_hi_));
+    std::size_t w = 0;
+    while (mask_[w] == 0) ++w;
+    const std::size_t b = w * 64 + static_cast<std::size_t>(std::countr_zero(mask_[w]));
     assert(b > 0 && b < kBuckets && head_[b] != kNone);
-    U128 least = std::numeric_limits<U128>::max();
-    for_each_in(b, [&](const Entry& e) { least = std::min(least, key128(e)); });
-    last_ = least;
-    if (b < 64) {
-      mask_lo_ &= ~(std::uint64_t{1} << b);
-    } else {
-      mask_hi_ &= ~(std::uint64_t{1} << (b - 64));
-    }
-    // Chunk by chunk, each given back once read: the entries go to buckets below b (they agree
-    // with last_ above bit b - 1), which may take the chunks freed before.
+    last_ = min_[b];
+    min_[b] = kNoKey;
+    mask_[w] &= ~(std::uint64_t{1} << (b % 64));
+    // Chunk by chunk, each given back once read: the entries go to buckets of lower levels (they
+    // agree with the new last_ on bucket b's digit and all above it), which may take the chunks
+    // freed before. The other buckets keep their meaning: the new last_ agrees with the old one
+    // above b's level, and buckets (L, v') of b's level L with a digit v' below b's are empty.
     std::uint32_t n = fill_[b];
     while (head_[b] != kNone) {
       const std::uint32_t c = head_[b];
       head_[b] = next_[c];
       const Entry* e = chunks_[c].get();
       for (std::uint32_t i = 0; i < n; ++i) {
-        const std::size_t to = bucket_of(key128(e[i]));
+        const U128 x = key128(e[i]);
+        const std::size_t to = bucket_of(x);
         if (to == 0) {
           zero_.push_back(e[i]);
         } else {
-          push_bucket(to, e[i]);
-          mark(to);
+          push_bucket(to, e[i], x);
         }
       }
       free_.push_back(c);  // only now: a push above may take a chunk from the pool
@@ -320,10 +355,12 @@ class KeyQueue {
   std::vector<std::uint32_t> next_;  // per chunk: the next (older, full) chunk of its bucket
   std::vector<std::uint32_t> free_;  // chunks in no bucket
   std::vector<Entry> low_;  // a binary heap (std::push_heap order "later"): keys that came below last_
-  std::uint64_t mask_lo_ = 0, mask_hi_ = 0;  // non-empty buckets 1..128 (bit b of the pair)
+  std::array<std::uint64_t, kMaskWords> mask_{};    // bit b: bucket b > 0 is not empty
+  std::array<U128, kBuckets> min_ = filled_keys();  // per bucket b > 0: its least key (kNoKey: empty)
   std::size_t radix_count_ = 0;              // entries in bucket_
   U128 last_ = 0;
   bool top_low_ = false;  // where top()'s entry is
+  std::uint32_t epoch_ = 0;     // see next_epoch()
   std::vector<Entry> scratch_;  // rebuild()'s copy of the entries
   std::size_t clean_size_ = 0;  // size() after the last rekey() that dropped the stale entries
 };
