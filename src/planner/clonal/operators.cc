@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include "lattice/lattice.h"
 
@@ -112,109 +113,318 @@ bool Operators::free_route(int from, int to, bool eight, int pw) {
   return false;
 }
 
+std::int64_t Operators::OpenList::band_of(double f) const {
+  const double x = f * per_band_;  // a product by a positive number keeps the order of f
+  return x >= 0.0 ? static_cast<std::int64_t>(x) : static_cast<std::int64_t>(std::floor(x));
+}
+
+void Operators::OpenList::start(double per_band, const Entry& first) {
+  if (ring_.size() != static_cast<std::size_t>(kRing)) ring_.resize(static_cast<std::size_t>(kRing));
+  if (in_ring_ > 0) {  // what the last search left when it reached its target
+    for (std::vector<Entry>& slot : ring_) slot.clear();
+    in_ring_ = 0;
+  }
+  far_.clear();
+  heap_.clear();
+  per_band_ = per_band;
+  cur_ = band_of(first.f);
+  heap_.push_back(first);
+}
+
+void Operators::OpenList::push(const Entry& e) {
+  // max(): an entry below the band being drained (rounding, or a heuristic that is not
+  // consistent) joins that band, whose heap still gives it its place in the total order.
+  const std::int64_t b = std::max(cur_, band_of(e.f));
+  if (b == cur_) {
+    heap_.push_back(e);
+    std::push_heap(heap_.begin(), heap_.end(), Later{});
+  } else if (b - cur_ < kRing) {
+    ring_[static_cast<std::size_t>(b & (kRing - 1))].push_back(e);
+    ++in_ring_;
+  } else {
+    if (far_.empty() || b < far_min_) far_min_ = b;
+    far_.push_back(e);
+  }
+}
+
+bool Operators::OpenList::advance() {
+  std::int64_t next = -1;
+  if (in_ring_ > 0) {
+    for (std::int64_t b = cur_ + 1; b < cur_ + kRing; ++b) {
+      if (!ring_[static_cast<std::size_t>(b & (kRing - 1))].empty()) {
+        next = b;
+        break;
+      }
+    }
+  }
+  if (!far_.empty() && (next < 0 || far_min_ <= next)) {
+    // The far entries' least band comes first: the ring moves there and takes in what it now spans.
+    cur_ = far_min_;
+    std::size_t kept = 0;
+    std::int64_t least = 0;
+    for (const Entry& e : far_) {
+      const std::int64_t b = std::max(cur_, band_of(e.f));
+      if (b - cur_ < kRing) {
+        ring_[static_cast<std::size_t>(b & (kRing - 1))].push_back(e);
+        ++in_ring_;
+      } else {
+        if (kept == 0 || b < least) least = b;
+        far_[kept++] = e;
+      }
+    }
+    far_.resize(kept);
+    far_min_ = least;
+  } else if (next < 0) {
+    return false;
+  } else {
+    cur_ = next;
+  }
+  std::vector<Entry>& slot = ring_[static_cast<std::size_t>(cur_ & (kRing - 1))];
+  in_ring_ -= slot.size();
+  heap_.swap(slot);  // heap_ was empty: the slot keeps its buffer for later bands
+  std::make_heap(heap_.begin(), heap_.end(), Later{});
+  return true;
+}
+
+bool Operators::OpenList::pop(Entry& out) {
+  while (heap_.empty()) {
+    if (!advance()) return false;
+  }
+  std::pop_heap(heap_.begin(), heap_.end(), Later{});
+  out = heap_.back();
+  heap_.pop_back();
+  return true;
+}
+
 bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out) {
   const CostModel& m = sc.cost();
-  const int pw = bw_ + 2, ph = bh_ + 2;  // the box with a ring that is never entered
+  const int pw = bw_ + 2;  // the box with a ring that is never entered
+  auto pidx = [&](Cell c) { return (c.y - by0_ + 1) * pw + (c.x - bx0_ + 1); };
+  const int p0 = pidx(from), target = pidx(to);
+  const bool eight = m.connectivity == Connectivity::Eight;
+  // Without a free route the result is infeasible anyway: search cells only (no turn states),
+  // which is 9 times smaller, for the fewest penalties. Turns that cost nothing (w_turn = 0) need
+  // no turn states either. Whether a free route exists is asked only when the route found with
+  // turn states breaks a rule: a route without violations is itself a free route.
+  bool turn_states = m.weights.turn != 0.0;
+  std::int64_t end = -1;
+  if (turn_states) {
+    end = search_states(p0, in_dir < 0 ? kNoDir : in_dir, target, out_dir, true, sc);
+    if (end < 0 || route_violations(end, pw) > 0) turn_states = free_route(p0, target, eight, pw);
+  }
+  if (!turn_states) end = search_states(p0, kNoDir, target, out_dir, false, sc);
+  if (end < 0) return false;
+  const std::size_t mark = out.size();
+  for (std::int64_t s = end; s >= 0; s = nodes_[static_cast<std::size_t>(s)].parent) {
+    const int p = static_cast<int>(s / 9);
+    out.push_back(Cell{bx0_ - 1 + p % pw, by0_ - 1 + p / pw});
+  }
+  std::reverse(out.begin() + static_cast<std::ptrdiff_t>(mark), out.end());
+  return true;
+}
+
+int Operators::route_violations(std::int64_t end_state, int pw) const {
+  int viol = 0;
+  const std::uint8_t* code = codes_.data();
+  for (std::int64_t s = end_state; nodes_[static_cast<std::size_t>(s)].parent >= 0;
+       s = nodes_[static_cast<std::size_t>(s)].parent) {
+    const int q = static_cast<int>(s / 9);
+    const int p = nodes_[static_cast<std::size_t>(s)].parent / 9;
+    if (code[q] & kOcc) ++viol;
+    const int dx = q % pw - p % pw, dy = q / pw - p / pw;
+    if (dx != 0 && dy != 0 && ((code[p + dx] | code[p + dy * pw]) & kOcc)) ++viol;  // corner cut
+  }
+  return viol;
+}
+
+Operators::SearchCosts Operators::search_costs(const ScoreContext& sc) const {
+  const CostModel& m = sc.cost();
+  SearchCosts c;
+  c.eight = m.connectivity == Connectivity::Eight;
+  c.distance = m.weights.distance;
+  c.turn = m.weights.turn;
+  c.clearance = m.weights.clearance;
+  c.penalty = sc.penalty();
+  c.diag_extra = (m.metric == Metric::Octile) ? (move_length(m, 1) - 1.0) : 0.0;
+  for (int d = 0; d < 8; ++d) c.move[d] = c.distance * move_length(m, d);
+  return c;
+}
+
+double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool turn_states, const SearchCosts& k) {
+  const int pw = bw_ + 2, ph = bh_ + 2;
+  const std::size_t cells = static_cast<std::size_t>(pw) * ph;
+  if (h_stamp_.size() < cells) {
+    h_.resize(cells);
+    toward_.resize(cells);
+    h_stamp_.assign(cells, 0);
+    h_epoch_ = 0;
+  }
+  // Two stamps per search: epoch (reached: h_ an upper bound) and epoch + 1 (settled: h_ exact).
+  h_epoch_ += 2;
+  if (h_epoch_ < 2) {
+    std::fill(h_stamp_.begin(), h_stamp_.end(), 0);
+    h_epoch_ = 2;
+  }
+  const std::uint32_t reached = h_epoch_, settled = h_epoch_ + 1;
+  const int dir_step = k.eight ? 1 : 2;
+  int offset[8];
+  for (int d = 0; d < 8; ++d) offset[d] = kDirY[d] * pw + kDirX[d];
+  const int sx = start % pw, sy = start / pw;
+  // Backward A* towards `start` over cells, its heuristic the distance part of F to the start
+  // (consistent), so every cell it settles has its exact cost to the target.
+  auto to_start = [&](int c) {
+    const int ax = std::abs(c % pw - sx), ay = std::abs(c / pw - sy);
+    return k.distance * (k.eight ? std::max(ax, ay) + k.diag_extra * std::min(ax, ay) : double(ax + ay));
+  };
+  const auto cell_later = [](const CellEntry& x, const CellEntry& y) {
+    return x.key != y.key ? x.key > y.key : x.cell > y.cell;
+  };
+  const std::uint8_t* code = codes_.data();
+  const double* clear = clear_.data();
+  cell_heap_.clear();
+  h_[static_cast<std::size_t>(target)] = 0.0;
+  h_stamp_[static_cast<std::size_t>(target)] = reached;
+  toward_[static_cast<std::size_t>(target)] = -1;
+  cell_heap_.push_back({to_start(target), target});
+  double bound = std::numeric_limits<double>::infinity(), stop_key = bound;
+  while (!cell_heap_.empty()) {
+    std::pop_heap(cell_heap_.begin(), cell_heap_.end(), cell_later);
+    const CellEntry e = cell_heap_.back();
+    cell_heap_.pop_back();
+    if (e.key > stop_key) break;
+    const auto q = static_cast<std::size_t>(e.cell);
+    if (h_stamp_[q] == settled) continue;
+    h_stamp_[q] = settled;
+    if (e.cell == start) {
+      bound = route_cost(start, d0, out_dir, turn_states, k);
+      // Every cell a route cheaper than `bound` passes has key <= bound (its cost from the start
+      // is at least the distance part of F), so the cells settled by then are all it needs.
+      stop_key = bound + kBoundSlack * std::max(1.0, bound);
+      continue;  // nothing moves into the start
+    }
+    const double hq = h_[q];
+    // Moves p -> q: q may be entered (or is the target), p is a cell the search may leave.
+    for (int d = 0; d < 8; d += dir_step) {
+      const int p = e.cell - offset[d];
+      if (p == target || (p != start && !(code[p] & kEnter))) continue;
+      const double ng = hq + k.enter(code, clear, p, e.cell, d, pw);
+      const auto pi = static_cast<std::size_t>(p);
+      if (h_stamp_[pi] == settled || (h_stamp_[pi] == reached && h_[pi] <= ng)) continue;
+      h_stamp_[pi] = reached;
+      h_[pi] = ng;
+      toward_[pi] = e.cell;
+      cell_heap_.push_back({ng + to_start(p), p});
+      std::push_heap(cell_heap_.begin(), cell_heap_.end(), cell_later);
+    }
+  }
+  return bound;
+}
+
+double Operators::route_cost(int start, int d0, int out_dir, bool turn_states, const SearchCosts& k) const {
+  // From each cell, on to a neighbour that keeps the exact cost over cells (a cheapest route
+  // over cells), going straight on where one does: fewer turns, a tighter bound.
+  const int pw = bw_ + 2;
+  const int dir_step = k.eight ? 1 : 2;
+  const std::uint8_t* code = codes_.data();
+  const double* clear = clear_.data();
+  const std::uint32_t settled = h_epoch_ + 1;
+  double g = 0.0;
+  int d_in = d0;
+  for (int p = start; toward_[static_cast<std::size_t>(p)] >= 0;) {
+    int q = toward_[static_cast<std::size_t>(p)];
+    int d = direction_of(Cell{p % pw, p / pw}, Cell{q % pw, q / pw});
+    double step = k.enter(code, clear, p, q, d, pw);
+    if (d_in != kNoDir && d != d_in) {
+      const int ahead = p + kDirY[d_in] * pw + kDirX[d_in];
+      if (h_stamp_[static_cast<std::size_t>(ahead)] == settled && (code[ahead] & kEnter) &&
+          toward_[static_cast<std::size_t>(ahead)] >= 0 && (d_in % dir_step) == 0 &&
+          h_[static_cast<std::size_t>(ahead)] < h_[static_cast<std::size_t>(p)]) {  // no cycle
+        const double straight = k.enter(code, clear, p, ahead, d_in, pw);
+        if (straight + h_[static_cast<std::size_t>(ahead)] <= step + h_[static_cast<std::size_t>(q)]) {
+          q = ahead;
+          d = d_in;
+          step = straight;
+        }
+      }
+    }
+    g += step + (d_in != kNoDir && d_in != d ? k.turn : 0.0);
+    if (toward_[static_cast<std::size_t>(q)] < 0 && out_dir >= 0 && out_dir != d) g += k.turn;
+    d_in = turn_states ? d : kNoDir;
+    p = q;
+  }
+  return g;
+}
+
+std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, bool turn_states, ScoreContext& sc) {
+  const SearchCosts k = search_costs(sc);
+  // The exact cost over cells to the target (the heuristic), and the cost of the route it
+  // follows from p0 (a bound: no route the search returns costs more).
+  const double bound = cell_costs_to(p0, d0, target, out_dir, turn_states, k);
+  if (!(bound < std::numeric_limits<double>::infinity())) return -1;  // nothing connects
+  const double prune = bound + kBoundSlack * std::max(1.0, bound);
+  const int pw = bw_ + 2, ph = bh_ + 2;
   const std::size_t states = static_cast<std::size_t>(pw) * ph * 9;
-  if (stamp_.size() < states) {
-    g_.resize(states);
-    parent_.resize(states);
-    stamp_.assign(states, 0);
+  if (nodes_.size() < states) {
+    nodes_.resize(states);
+    for (Node& n : nodes_) n.stamp = 0;
     epoch_ = 0;
   }
   if (++epoch_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (Node& n : nodes_) n.stamp = 0;
     epoch_ = 1;
   }
-  auto pidx = [&](Cell c) { return (c.y - by0_ + 1) * pw + (c.x - bx0_ + 1); };
-  auto cell_of = [&](int p) { return Cell{bx0_ - 1 + p % pw, by0_ - 1 + p / pw}; };
-  // Ties: lower f first, then the deeper entry, then the lower state, for a fixed order.
-  const auto later = [](const Entry& x, const Entry& y) {
-    if (x.f != y.f) return x.f > y.f;
-    if (x.g != y.g) return x.g < y.g;
-    return x.state > y.state;
-  };
-  const bool eight = m.connectivity == Connectivity::Eight;
-  const int dir_step = eight ? 1 : 2;
-  const double wd = m.weights.distance, wt = m.weights.turn, wc = m.weights.clearance;
-  const double penalty = sc.penalty();
-  const double diag_extra = (m.metric == Metric::Octile) ? (move_length(m, 1) - 1.0) : 0.0;
+  const std::uint32_t epoch = epoch_;
+  Node* node = nodes_.data();
+  const int dir_step = k.eight ? 1 : 2;
+  const double wt = k.turn;
   int offset[8];
-  double move_cost[8];
-  for (int d = 0; d < 8; ++d) {
-    offset[d] = kDirY[d] * pw + kDirX[d];
-    move_cost[d] = wd * move_length(m, d);
-  }
-  const int target = pidx(to);
+  for (int d = 0; d < 8; ++d) offset[d] = kDirY[d] * pw + kDirX[d];
   const int tx = target % pw, ty = target / pw;
-  // Admissible and consistent: the distance part of F, plus one turn when the target is not
-  // straight ahead along the incoming direction.
-  auto h = [&](int p, int d) {
-    const int ddx = tx - p % pw, ddy = ty - p / pw;
-    const int ax = std::abs(ddx), ay = std::abs(ddy);
-    double v;
-    if (!eight) {
-      v = ax + ay;
-    } else {
-      v = std::max(ax, ay) + diag_extra * std::min(ax, ay);
-    }
-    v *= wd;
-    if (d != kNoDir && (ax | ay) != 0) {
-      const int k = std::max(ax, ay);
-      if (ddx != k * kDirX[d] || ddy != k * kDirY[d]) v += wt;
+  const std::uint32_t settled = h_epoch_ + 1;
+  const double* exact = h_.data();
+  const std::uint32_t* exact_stamp = h_stamp_.data();
+  // Admissible: the exact cost over cells, plus one turn when the target is not straight ahead
+  // along the incoming direction (a route that never turns cannot reach it).
+  auto h = [&](int c, int d) {
+    double v = exact[c];
+    if (d != kNoDir && c != target) {
+      const int ddx = tx - c % pw, ddy = ty - c / pw;
+      const int n = std::max(std::abs(ddx), std::abs(ddy));
+      if (ddx != n * kDirX[d] || ddy != n * kDirY[d]) v += wt;
     }
     return v;
   };
-
-  heap_.clear();
-  const int p0 = pidx(from);
-  // Without a free route the result is infeasible anyway: search cells only (no turn states),
-  // which is 9 times smaller, for the fewest penalties. Turns that cost nothing (w_turn = 0) need
-  // no turn states either.
-  const bool turn_states = wt != 0.0 && free_route(p0, target, eight, pw);
-  const int d0 = (in_dir < 0 || !turn_states) ? kNoDir : in_dir;
   const auto s0 = static_cast<std::uint32_t>(p0 * 9 + d0);
-  stamp_[s0] = epoch_;
-  g_[s0] = 0.0;
-  parent_[s0] = -1;
-  heap_.push_back({h(p0, d0), 0.0, s0});
+  node[s0] = {0.0, -1, epoch};
+  // Bands of 1/64 of the cheapest move (a unit move's distance term when it costs anything).
+  open_.start(64.0 / (k.distance > 0.0 ? k.distance : 1.0), {h(p0, d0), 0.0, s0});
   const std::uint8_t* code = codes_.data();
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), later);
-    const Entry e = heap_.back();
-    heap_.pop_back();
-    if (e.g > g_[e.state]) continue;  // stale entry
+  const double* clear = clear_.data();
+  Entry e;
+  while (open_.pop(e)) {
+    if (e.g > node[e.state].g) continue;  // stale entry
     const int p = static_cast<int>(e.state / 9);
-    if (p == target) {
-      const std::size_t mark = out.size();
-      for (std::int32_t s = static_cast<std::int32_t>(e.state); s >= 0; s = parent_[static_cast<std::size_t>(s)]) {
-        out.push_back(cell_of(s / 9));
-      }
-      std::reverse(out.begin() + static_cast<std::ptrdiff_t>(mark), out.end());
-      return true;
-    }
+    if (p == target) return e.state;
     const int d_in = static_cast<int>(e.state % 9);
     for (int d = 0; d < 8; d += dir_step) {
       const int q = p + offset[d];
-      const std::uint8_t cq = code[q];
-      if (q != target && !(cq & kEnter)) continue;
-      // The move's eq. 3 cost (as step_cost) plus the penalty for what makes it infeasible.
-      double cost = move_cost[d] + (d_in != kNoDir && d_in != d ? wt : 0.0) + wc * clear_[static_cast<std::size_t>(q)];
-      int viol = (cq & kOcc) ? 1 : 0;
-      if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & kOcc)) ++viol;  // corner cut
-      cost += penalty * viol;
+      // A cell the cell pass did not settle lies on no route cheaper than the bound.
+      if (exact_stamp[q] != settled) continue;
+      if (q != target && !(code[q] & kEnter)) continue;
+      double cost = k.enter(code, clear, p, q, d, pw) + (d_in != kNoDir && d_in != d ? wt : 0.0);
       if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
-      const auto ns = static_cast<std::uint32_t>(q * 9 + (turn_states ? d : kNoDir));
+      const int dq = turn_states ? d : kNoDir;
       const double ng = e.g + cost;
-      if (stamp_[ns] == epoch_ && g_[ns] <= ng) continue;
-      stamp_[ns] = epoch_;
-      g_[ns] = ng;
-      parent_[ns] = static_cast<std::int32_t>(e.state);
-      heap_.push_back({ng + h(q, turn_states ? d : kNoDir), ng, ns});
-      std::push_heap(heap_.begin(), heap_.end(), later);
+      const double f = ng + h(q, dq);
+      if (f > prune) continue;  // costs more than a route already known
+      const auto ns = static_cast<std::uint32_t>(q * 9 + dq);
+      Node& nq = node[ns];
+      if (nq.stamp == epoch && nq.g <= ng) continue;
+      nq = {ng, static_cast<std::int32_t>(e.state), epoch};
+      open_.push({f, ng, ns});
     }
   }
-  return false;
+  return -1;
 }
 
 bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor, Cell anchor2, int radius,

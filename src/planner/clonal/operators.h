@@ -137,7 +137,76 @@ class Operators {
     double f, g;
     std::uint32_t state;
   };
-  // Local A* over (cell, incoming direction) in the current box; appends from..to to `out`
+  // The local search's open list: pops entries in exactly the order one binary heap over all of
+  // them would (least f, then larger g, then lower state: a strict total order, since a state is
+  // never queued twice with the same g), but cuts f into bands (1/64 of the cheapest move) and
+  // keeps a small heap for the band being drained only. Bands not yet reached are
+  // unsorted lists in a ring; entries further out than the ring reaches (eq. 3 penalties) wait in
+  // a list of their own until the ring comes near them.
+  class OpenList {
+   public:
+    void start(double per_band, const Entry& first);
+    void push(const Entry& e);
+    bool pop(Entry& out);
+
+   private:
+    // x leaves after y: lower f first, then the deeper entry, then the lower state.
+    struct Later {
+      bool operator()(const Entry& x, const Entry& y) const {
+        if (x.f != y.f) return x.f > y.f;
+        if (x.g != y.g) return x.g < y.g;
+        return x.state > y.state;
+      }
+    };
+    static constexpr std::int64_t kRing = 1024;  // bands ahead of the current one, a power of 2
+    std::int64_t band_of(double f) const;
+    bool advance();
+    double per_band_ = 1.0;
+    std::int64_t cur_ = 0;  // the band being drained
+    std::vector<Entry> heap_;               // band cur_ (and anything rounded below it)
+    std::vector<std::vector<Entry>> ring_;  // band b in (cur_, cur_ + kRing) at slot b % kRing
+    std::vector<Entry> far_;                // bands at or past cur_ + kRing
+    std::int64_t far_min_ = 0;              // the least band in far_
+    std::size_t in_ring_ = 0;
+  };
+  // One (cell, incoming direction) state of the local search: its cost so far, its parent state
+  // and the search that last wrote it, side by side (one cache line holds four states).
+  struct Node {
+    double g;
+    std::int32_t parent;
+    std::uint32_t stamp;
+  };
+  // The weights of the local search's moves, read once per search.
+  struct SearchCosts {
+    bool eight = true;
+    double distance = 1.0, turn = 0.0, clearance = 0.0, penalty = 0.0, diag_extra = 0.0;
+    double move[8] = {};  // the distance term of a move in each direction
+    // The move p -> q in direction d (as step_cost, turns aside) with the eq. 3 penalty for what
+    // makes it infeasible: entering an occupied cell (code bit 2), cutting a corner.
+    double enter(const std::uint8_t* code, const double* clear, int p, int q, int d, int pw) const {
+      double cost = move[d] + clearance * clear[q] + ((code[q] & 2) ? penalty : 0.0);
+      if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & 2)) cost += penalty;
+      return cost;
+    }
+  };
+  SearchCosts search_costs(const ScoreContext& sc) const;
+  // The exact least cost from each box cell to `target` over cells (turns left out), by a
+  // backward A* towards `start` that goes on past the start until its key exceeds the cost of
+  // the start's own route there (route_cost(): a bound on the search's answer); the cells it
+  // settled are the only ones a cheaper route can pass. That cost, or infinity if the start is
+  // not reached.
+  double cell_costs_to(int start, int d0, int target, int out_dir, bool turn_states, const SearchCosts& k);
+  // The full cost (turns included when turn_states) of the route cell_costs_to() found from `start`.
+  double route_cost(int start, int d0, int out_dir, bool turn_states, const SearchCosts& k) const;
+  // The local A* with turn states (9 per cell) or cells only, its heuristic cell_costs_to()'s
+  // exact cost over cells (plus one turn when the target is not straight ahead), never entering
+  // a cell that pass did not settle nor queueing a state whose f exceeds its bound; the optimum
+  // either way. The index of the target state reached, or -1.
+  std::int64_t search_states(int p0, int d0, int target, int out_dir, bool turn_states, ScoreContext& sc);
+  // Violations (occupied cells entered, corner cuts) along the route search_states() found.
+  int route_violations(std::int64_t end_state, int pw) const;
+  // Local A* over (cell, incoming direction) in the current box, remembered per run (cache_);
+  // appends from..to to `out`
   // (without `from` if `skip_first`). out_dir: the fixed move after `to` (-1: none).
   bool search(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out, bool skip_first);
   bool search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out);
@@ -155,11 +224,20 @@ class Operators {
   int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;
   std::vector<std::uint8_t> codes_;
   std::vector<double> clear_;  // the clearance term B of each box cell (clearance_of), parallel to codes_
-  std::vector<double> g_;
-  std::vector<std::int32_t> parent_;
-  std::vector<std::uint32_t> stamp_;
+  std::vector<Node> nodes_;
+  std::vector<double> h_;             // cell_costs_to(): per box cell, exact where h_stamp_ == h_epoch_ + 1
+  std::vector<std::uint32_t> h_stamp_;
+  std::uint32_t h_epoch_ = 0;
+  std::vector<int> toward_;           // cell_costs_to(): the next cell of each cell's route to the target
+  struct CellEntry {
+    double key;
+    int cell;
+  };
+  std::vector<CellEntry> cell_heap_;
+  // Relative slack on the bound, far above the rounding of a sum of a few thousand moves.
+  static constexpr double kBoundSlack = 1e-9;
   std::uint32_t epoch_ = 0;
-  std::vector<Entry> heap_;
+  OpenList open_;
   std::vector<std::uint32_t> flood_stamp_;
   std::uint32_t flood_epoch_ = 0;
   std::vector<int> flood_;

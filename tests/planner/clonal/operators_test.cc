@@ -332,6 +332,78 @@ TEST(SpliceArea, TheHybridsSeedIsTheBestDetourInsideTheArea) {
   EXPECT_EQ(same.path, memory.path);
 }
 
+TEST(SpliceArea, AnAreaOverTheWholeMapGivesTheGlobalOptimum) {
+  // With the danger area and the box over the whole lattice, the splice of the straight line is
+  // one local search from the start to the goal: its F must be the exact planner's, for every
+  // weighting (turn states or cells only, octile or unit moves, 8- or 4-connected) and map.
+  struct Weights {
+    Connectivity conn;
+    Metric metric;
+    double distance, turn, clearance;
+  };
+  const Weights cases[] = {{Connectivity::Eight, Metric::Octile, 1.0, 1.0, 1.0},
+                           {Connectivity::Eight, Metric::Unit, 1.0, 2.5, 0.5},
+                           {Connectivity::Eight, Metric::Octile, 1.0, 0.0, 3.0},
+                           {Connectivity::Four, Metric::Unit, 1.0, 1.0, 1.0},
+                           {Connectivity::Eight, Metric::Octile, 0.5, 4.0, 0.0}};
+  int spliced_count = 0;
+  for (const Weights& w : cases) {
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const Cell start{0, 0}, goal{23, 17};
+      const Lattice lat = testing_maps::random_map(24, 18, 0.25, seed, start, goal);
+      CostModel m;
+      m.connectivity = w.conn;
+      m.metric = w.metric;
+      m.weights = {w.distance, w.turn, w.clearance};
+      const PlanResult exact = plan_exact(lat, m, start, goal);
+      if (!has_path(exact.status)) continue;
+      ScoreContext sc;
+      sc.reset(lat, m, 1000.0);
+      Antibody memory;
+      memory.path = straight_line(start, goal, w.conn);
+      sc.score(memory);
+      const std::vector<Cell> points = {memory.path[memory.path.size() / 2]};
+      DangerArea area;
+      area.build(lat, points, 64);
+      Operators ops;
+      Rng rng(seed, "test.splice");
+      Antibody spliced = memory;
+      if (ops.splice_area(spliced, 64, area, sc, rng)) ++spliced_count;
+      SCOPED_TRACE(testing::Message() << "seed " << seed << " turn " << w.turn << " clearance " << w.clearance);
+      EXPECT_TRUE(spliced.feasible());
+      EXPECT_TRUE(valid_shape(spliced.path, w.conn));
+      EXPECT_NEAR(spliced.f, exact.cost.total, 1e-9);
+      Antibody rescored = spliced;
+      sc.score(rescored);
+      EXPECT_NEAR(rescored.affinity, spliced.affinity, 1e-9);
+    }
+  }
+  EXPECT_GT(spliced_count, 40);  // the maps block the line: the search did the work
+}
+
+TEST(SpliceArea, NoFreeRouteGivesTheFewestViolations) {
+  // A wall across the whole room: every route enters one wall cell (the eq. 3 penalty), and the
+  // splice still finds one that enters exactly one, through the wall's cheapest gap.
+  Lattice lat(16, 9, 1.0);
+  for (int y = 0; y < 9; ++y) lat.set_static({8, y}, true);
+  CostModel m;
+  ScoreContext sc;
+  sc.reset(lat, m, 1000.0);
+  Antibody memory;
+  memory.path = straight_line({0, 0}, {15, 8}, Connectivity::Eight);
+  sc.score(memory);
+  DangerArea area;
+  const std::vector<Cell> points = {{8, 4}};
+  area.build(lat, points, 64);
+  Operators ops;
+  Rng rng(1, "test.splice");
+  Antibody spliced = memory;
+  ops.splice_area(spliced, 64, area, sc, rng);
+  EXPECT_EQ(spliced.violations, 1);
+  EXPECT_TRUE(valid_shape(spliced.path, Connectivity::Eight));
+  EXPECT_LE(spliced.affinity, memory.affinity);
+}
+
 TEST(Crossover, SwapsTailsAndStaysAPath) {
   const Lattice lat(12, 12, 1.0);
   CostModel m;
