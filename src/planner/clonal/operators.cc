@@ -121,14 +121,18 @@ std::int64_t Operators::OpenList::band_of(double f) const {
 void Operators::OpenList::start(double per_band, const Entry& first) {
   if (ring_.size() != static_cast<std::size_t>(kRing)) ring_.resize(static_cast<std::size_t>(kRing));
   if (in_ring_ > 0) {  // what the last search left when it reached its target
-    for (std::vector<Entry>& slot : ring_) slot.clear();
+    for (std::int64_t b = cur_ + 1; b <= std::min(top_, cur_ + kRing - 1); ++b) {
+      ring_[static_cast<std::size_t>(b & (kRing - 1))].clear();
+    }
     in_ring_ = 0;
   }
   far_.clear();
   heap_.clear();
+  stack_.clear();
   per_band_ = per_band;
   cur_ = band_of(first.f);
-  heap_.push_back(first);
+  top_ = cur_;
+  stack_.push_back(first);
 }
 
 void Operators::OpenList::push(const Entry& e) {
@@ -136,11 +140,18 @@ void Operators::OpenList::push(const Entry& e) {
   // consistent) joins that band, whose heap still gives it its place in the total order.
   const std::int64_t b = std::max(cur_, band_of(e.f));
   if (b == cur_) {
-    heap_.push_back(e);
-    std::push_heap(heap_.begin(), heap_.end(), Later{});
+    // An expansion's successors on the same f are deeper than what is queued there, so most go
+    // on top of the stack, which stays sorted; the others into the heap beside it.
+    if (stack_.empty() || Later{}(stack_.back(), e)) {
+      stack_.push_back(e);
+    } else {
+      heap_.push_back(e);
+      std::push_heap(heap_.begin(), heap_.end(), Later{});
+    }
   } else if (b - cur_ < kRing) {
     ring_[static_cast<std::size_t>(b & (kRing - 1))].push_back(e);
     ++in_ring_;
+    top_ = std::max(top_, b);
   } else {
     if (far_.empty() || b < far_min_) far_min_ = b;
     far_.push_back(e);
@@ -150,7 +161,7 @@ void Operators::OpenList::push(const Entry& e) {
 bool Operators::OpenList::advance() {
   std::int64_t next = -1;
   if (in_ring_ > 0) {
-    for (std::int64_t b = cur_ + 1; b < cur_ + kRing; ++b) {
+    for (std::int64_t b = cur_ + 1; b <= std::min(top_, cur_ + kRing - 1); ++b) {
       if (!ring_[static_cast<std::size_t>(b & (kRing - 1))].empty()) {
         next = b;
         break;
@@ -167,6 +178,7 @@ bool Operators::OpenList::advance() {
       if (b - cur_ < kRing) {
         ring_[static_cast<std::size_t>(b & (kRing - 1))].push_back(e);
         ++in_ring_;
+        top_ = std::max(top_, b);
       } else {
         if (kept == 0 || b < least) least = b;
         far_[kept++] = e;
@@ -181,14 +193,19 @@ bool Operators::OpenList::advance() {
   }
   std::vector<Entry>& slot = ring_[static_cast<std::size_t>(cur_ & (kRing - 1))];
   in_ring_ -= slot.size();
-  heap_.swap(slot);  // heap_ was empty: the slot keeps its buffer for later bands
-  std::make_heap(heap_.begin(), heap_.end(), Later{});
+  stack_.swap(slot);  // stack_ was empty: the slot keeps its buffer for later bands
+  std::sort(stack_.begin(), stack_.end(), Later{});  // the least last: one sort, no heap per entry
   return true;
 }
 
 bool Operators::OpenList::pop(Entry& out) {
-  while (heap_.empty()) {
+  while (heap_.empty() && stack_.empty()) {
     if (!advance()) return false;
+  }
+  if (heap_.empty() || (!stack_.empty() && Later{}(heap_.front(), stack_.back()))) {
+    out = stack_.back();
+    stack_.pop_back();
+    return true;
   }
   std::pop_heap(heap_.begin(), heap_.end(), Later{});
   out = heap_.back();
@@ -272,49 +289,46 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
   const int sx = start % pw, sy = start / pw;
   // Backward A* towards `start` over cells, its heuristic the distance part of F to the start
   // (consistent), so every cell it settles has its exact cost to the target.
-  auto to_start = [&](int c) {
-    const int ax = std::abs(c % pw - sx), ay = std::abs(c / pw - sy);
+  auto to_start = [&](int x, int y) {
+    const int ax = std::abs(x - sx), ay = std::abs(y - sy);
     return k.distance * (k.eight ? std::max(ax, ay) + k.diag_extra * std::min(ax, ay) : double(ax + ay));
-  };
-  const auto cell_later = [](const CellEntry& x, const CellEntry& y) {
-    return x.key != y.key ? x.key > y.key : x.cell > y.cell;
   };
   const std::uint8_t* code = codes_.data();
   const double* clear = clear_.data();
-  cell_heap_.clear();
   h_[static_cast<std::size_t>(target)] = 0.0;
   h_stamp_[static_cast<std::size_t>(target)] = reached;
   toward_[static_cast<std::size_t>(target)] = -1;
-  cell_heap_.push_back({to_start(target), target});
+  // The open list's order: least key, then the larger cost to the target (nearer the start).
+  cell_open_.start(1.0 / (k.distance > 0.0 ? k.distance : 1.0),
+                   {to_start(target % pw, target / pw), 0.0, static_cast<std::uint32_t>(target)});
   double bound = std::numeric_limits<double>::infinity(), stop_key = bound;
-  while (!cell_heap_.empty()) {
-    std::pop_heap(cell_heap_.begin(), cell_heap_.end(), cell_later);
-    const CellEntry e = cell_heap_.back();
-    cell_heap_.pop_back();
-    if (e.key > stop_key) break;
-    const auto q = static_cast<std::size_t>(e.cell);
-    if (h_stamp_[q] == settled) continue;
+  Entry e;
+  while (cell_open_.pop(e)) {
+    if (e.f > stop_key) break;
+    const int c = static_cast<int>(e.state);
+    const auto q = static_cast<std::size_t>(c);
+    if (h_stamp_[q] == settled || e.g > h_[q]) continue;  // settled already, or stale
     h_stamp_[q] = settled;
-    if (e.cell == start) {
+    if (c == start) {
       bound = route_cost(start, d0, out_dir, turn_states, k);
       // Every cell a route cheaper than `bound` passes has key <= bound (its cost from the start
       // is at least the distance part of F), so the cells settled by then are all it needs.
       stop_key = bound + kBoundSlack * std::max(1.0, bound);
       continue;  // nothing moves into the start
     }
-    const double hq = h_[q];
-    // Moves p -> q: q may be entered (or is the target), p is a cell the search may leave.
+    const double hq = e.g;
+    const int cx = c % pw, cy = c / pw;
+    // Moves p -> c: c may be entered (or is the target), p is a cell the search may leave.
     for (int d = 0; d < 8; d += dir_step) {
-      const int p = e.cell - offset[d];
+      const int p = c - offset[d];
       if (p == target || (p != start && !(code[p] & kEnter))) continue;
-      const double ng = hq + k.enter(code, clear, p, e.cell, d, pw);
+      const double ng = hq + k.enter(code, clear, p, c, d, pw);
       const auto pi = static_cast<std::size_t>(p);
       if (h_stamp_[pi] == settled || (h_stamp_[pi] == reached && h_[pi] <= ng)) continue;
       h_stamp_[pi] = reached;
       h_[pi] = ng;
-      toward_[pi] = e.cell;
-      cell_heap_.push_back({ng + to_start(p), p});
-      std::push_heap(cell_heap_.begin(), cell_heap_.end(), cell_later);
+      toward_[pi] = c;
+      cell_open_.push({ng + to_start(cx - kDirX[d], cy - kDirY[d]), ng, static_cast<std::uint32_t>(p)});
     }
   }
   return bound;
@@ -385,10 +399,10 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
   const std::uint32_t* exact_stamp = h_stamp_.data();
   // Admissible: the exact cost over cells, plus one turn when the target is not straight ahead
   // along the incoming direction (a route that never turns cannot reach it).
-  auto h = [&](int c, int d) {
+  auto h = [&](int c, int x, int y, int d) {
     double v = exact[c];
     if (d != kNoDir && c != target) {
-      const int ddx = tx - c % pw, ddy = ty - c / pw;
+      const int ddx = tx - x, ddy = ty - y;
       const int n = std::max(std::abs(ddx), std::abs(ddy));
       if (ddx != n * kDirX[d] || ddy != n * kDirY[d]) v += wt;
     }
@@ -396,8 +410,8 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
   };
   const auto s0 = static_cast<std::uint32_t>(p0 * 9 + d0);
   node[s0] = {0.0, -1, epoch};
-  // Bands of 1/64 of the cheapest move (a unit move's distance term when it costs anything).
-  open_.start(64.0 / (k.distance > 0.0 ? k.distance : 1.0), {h(p0, d0), 0.0, s0});
+  // Bands of one unit move's distance term (when it costs anything).
+  open_.start(1.0 / (k.distance > 0.0 ? k.distance : 1.0), {h(p0, p0 % pw, p0 / pw, d0), 0.0, s0});
   const std::uint8_t* code = codes_.data();
   const double* clear = clear_.data();
   Entry e;
@@ -406,6 +420,7 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
     const int p = static_cast<int>(e.state / 9);
     if (p == target) return e.state;
     const int d_in = static_cast<int>(e.state % 9);
+    const int px = p % pw, py = p / pw;
     for (int d = 0; d < 8; d += dir_step) {
       const int q = p + offset[d];
       // A cell the cell pass did not settle lies on no route cheaper than the bound.
@@ -415,7 +430,7 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
       if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
       const int dq = turn_states ? d : kNoDir;
       const double ng = e.g + cost;
-      const double f = ng + h(q, dq);
+      const double f = ng + h(q, px + kDirX[d], py + kDirY[d], dq);
       if (f > prune) continue;  // costs more than a route already known
       const auto ns = static_cast<std::uint32_t>(q * 9 + dq);
       Node& nq = node[ns];

@@ -139,8 +139,8 @@ class Operators {
   };
   // The local search's open list: pops entries in exactly the order one binary heap over all of
   // them would (least f, then larger g, then lower state: a strict total order, since a state is
-  // never queued twice with the same g), but cuts f into bands (1/64 of the cheapest move) and
-  // keeps a small heap for the band being drained only. Bands not yet reached are
+  // never queued twice with the same g), but cuts f into bands (a unit move's distance term) and
+  // orders the band being drained only: sorted once when it is reached, with a heap beside it. Bands not yet reached are
   // unsorted lists in a ring; entries further out than the ring reaches (eq. 3 penalties) wait in
   // a list of their own until the ring comes near them.
   class OpenList {
@@ -163,11 +163,13 @@ class Operators {
     bool advance();
     double per_band_ = 1.0;
     std::int64_t cur_ = 0;  // the band being drained
-    std::vector<Entry> heap_;               // band cur_ (and anything rounded below it)
+    // Band cur_ (and anything rounded below it): a stack sorted with the least on top, and a heap.
+    std::vector<Entry> stack_, heap_;
     std::vector<std::vector<Entry>> ring_;  // band b in (cur_, cur_ + kRing) at slot b % kRing
     std::vector<Entry> far_;                // bands at or past cur_ + kRing
     std::int64_t far_min_ = 0;              // the least band in far_
     std::size_t in_ring_ = 0;
+    std::int64_t top_ = 0;  // no ring entry lies past this band
   };
   // One (cell, incoming direction) state of the local search: its cost so far, its parent state
   // and the search that last wrote it, side by side (one cache line holds four states).
@@ -229,11 +231,7 @@ class Operators {
   std::vector<std::uint32_t> h_stamp_;
   std::uint32_t h_epoch_ = 0;
   std::vector<int> toward_;           // cell_costs_to(): the next cell of each cell's route to the target
-  struct CellEntry {
-    double key;
-    int cell;
-  };
-  std::vector<CellEntry> cell_heap_;
+  OpenList cell_open_;  // cell_costs_to()'s: f = key, g = cost to the target, state = cell
   // Relative slack on the bound, far above the rounding of a sum of a few thousand moves.
   static constexpr double kBoundSlack = 1e-9;
   std::uint32_t epoch_ = 0;
