@@ -37,6 +37,7 @@ void DangerArea::build(const Lattice& lat, std::span<const Cell> points, int rad
 namespace {
 constexpr std::uint8_t kEnter = 1;  // may be entered (the target is always enterable)
 constexpr std::uint8_t kOcc = 2;    // not free: occupied (or outside the lattice)
+constexpr std::uint8_t kClear = 4;  // its clearance term is in clear_ (filled when first settled)
 }  // namespace
 
 namespace {
@@ -267,7 +268,8 @@ Operators::SearchCosts Operators::search_costs(const ScoreContext& sc) const {
   return c;
 }
 
-double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool turn_states, const SearchCosts& k) {
+double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool turn_states, const SearchCosts& k,
+                                ScoreContext& sc) {
   const int pw = bw_ + 2, ph = bh_ + 2;
   const std::size_t cells = static_cast<std::size_t>(pw) * ph;
   if (h_stamp_.size() < cells) {
@@ -293,8 +295,8 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
     const int ax = std::abs(x - sx), ay = std::abs(y - sy);
     return k.distance * (k.eight ? std::max(ax, ay) + k.diag_extra * std::min(ax, ay) : double(ax + ay));
   };
-  const std::uint8_t* code = codes_.data();
-  const double* clear = clear_.data();
+  std::uint8_t* code = codes_.data();
+  double* clear = clear_.data();
   h_[static_cast<std::size_t>(target)] = 0.0;
   h_stamp_[static_cast<std::size_t>(target)] = reached;
   toward_[static_cast<std::size_t>(target)] = -1;
@@ -315,6 +317,12 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
       // is at least the distance part of F), so the cells settled by then are all it needs.
       stop_key = bound + kBoundSlack * std::max(1.0, bound);
       continue;  // nothing moves into the start
+    }
+    // Only settled cells are ever entered, by this pass and by the search: their clearance term
+    // is read here, once per box, not for every cell of the box.
+    if (!(code[c] & kClear)) {
+      clear[c] = sc.clearance(Cell{bx0_ - 1 + c % pw, by0_ - 1 + c / pw});
+      code[c] |= kClear;
     }
     const double hq = e.g;
     const int cx = c % pw, cy = c / pw;
@@ -373,7 +381,7 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
   const SearchCosts k = search_costs(sc);
   // The exact cost over cells to the target (the heuristic), and the cost of the route it
   // follows from p0 (a bound: no route the search returns costs more).
-  const double bound = cell_costs_to(p0, d0, target, out_dir, turn_states, k);
+  const double bound = cell_costs_to(p0, d0, target, out_dir, turn_states, k, sc);
   if (!(bound < std::numeric_limits<double>::infinity())) return -1;  // nothing connects
   const double prune = bound + kBoundSlack * std::max(1.0, bound);
   const int pw = bw_ + 2, ph = bh_ + 2;
@@ -469,16 +477,14 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   bh_ = y1 - y0 + 1;
   const int pw = bw_ + 2, ph = bh_ + 2;
   codes_.assign(static_cast<std::size_t>(pw) * ph, kOcc);  // the ring: never entered
-  clear_.assign(codes_.size(), 0.0);
+  if (clear_.size() < codes_.size()) clear_.resize(codes_.size());  // filled as cells are settled
   for (int y = y0; y <= y1; ++y) {
     std::uint8_t* row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
-    double* clear_row = clear_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
     for (int x = x0; x <= x1; ++x) {
       const Cell c{x, y};
       std::uint8_t v = 0;
       if (scope != MutationScope::DangerArea || area.contains(c)) v |= kEnter;
       if (!lat.free(c)) v |= kOcc;
-      clear_row[x - x0] = sc.clearance(c);
       row[x - x0] = v;
     }
   }

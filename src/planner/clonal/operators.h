@@ -197,7 +197,9 @@ class Operators {
   // the start's own route there (route_cost(): a bound on the search's answer); the cells it
   // settled are the only ones a cheaper route can pass. That cost, or infinity if the start is
   // not reached.
-  double cell_costs_to(int start, int d0, int target, int out_dir, bool turn_states, const SearchCosts& k);
+  // The clearance term of each cell it settles is read then (clear_; code bit 4 once known).
+  double cell_costs_to(int start, int d0, int target, int out_dir, bool turn_states, const SearchCosts& k,
+                       ScoreContext& sc);
   // The full cost (turns included when turn_states) of the route cell_costs_to() found from `start`.
   double route_cost(int start, int d0, int out_dir, bool turn_states, const SearchCosts& k) const;
   // The local A* with turn states (9 per cell) or cells only, its heuristic cell_costs_to()'s
@@ -225,7 +227,7 @@ class Operators {
   // The current box, and per cell of it (with a one-cell ring) what a move into it meets.
   int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;
   std::vector<std::uint8_t> codes_;
-  std::vector<double> clear_;  // the clearance term B of each box cell (clearance_of), parallel to codes_
+  std::vector<double> clear_;  // the clearance term B of the box cells settled so far, parallel to codes_
   std::vector<Node> nodes_;
   std::vector<double> h_;             // cell_costs_to(): per box cell, exact where h_stamp_ == h_epoch_ + 1
   std::vector<std::uint32_t> h_stamp_;
