@@ -431,9 +431,9 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
     const int px = p % pw, py = p / pw;
     for (int d = 0; d < 8; d += dir_step) {
       const int q = p + offset[d];
+      if (q != target && !(code[q] & kEnter)) continue;
       // A cell the cell pass did not settle lies on no route cheaper than the bound.
       if (exact_stamp[q] != settled) continue;
-      if (q != target && !(code[q] & kEnter)) continue;
       double cost = k.enter(code, clear, p, q, d, pw) + (d_in != kNoDir && d_in != d ? wt : 0.0);
       if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
       const int dq = turn_states ? d : kNoDir;

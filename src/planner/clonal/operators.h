@@ -158,7 +158,7 @@ class Operators {
         return x.state > y.state;
       }
     };
-    static constexpr std::int64_t kRing = 1024;  // bands ahead of the current one, a power of 2
+    static constexpr std::int64_t kRing = 64;  // bands ahead of the current one, a power of 2
     std::int64_t band_of(double f) const;
     bool advance();
     double per_band_ = 1.0;
