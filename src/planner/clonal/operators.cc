@@ -159,7 +159,8 @@ void Operators::OpenList::push(const Entry& e) {
   }
 }
 
-bool Operators::OpenList::advance() {
+template <class Stale>
+bool Operators::OpenList::advance(Stale stale) {
   std::int64_t next = -1;
   if (in_ring_ > 0) {
     for (std::int64_t b = cur_ + 1; b <= std::min(top_, cur_ + kRing - 1); ++b) {
@@ -195,23 +196,27 @@ bool Operators::OpenList::advance() {
   std::vector<Entry>& slot = ring_[static_cast<std::size_t>(cur_ & (kRing - 1))];
   in_ring_ -= slot.size();
   stack_.swap(slot);  // stack_ was empty: the slot keeps its buffer for later bands
+  stack_.erase(std::remove_if(stack_.begin(), stack_.end(), stale), stack_.end());
   std::sort(stack_.begin(), stack_.end(), Later{});  // the least last: one sort, no heap per entry
   return true;
 }
 
-bool Operators::OpenList::pop(Entry& out) {
-  while (heap_.empty() && stack_.empty()) {
-    if (!advance()) return false;
+template <class Stale>
+bool Operators::OpenList::pop(Entry& out, Stale stale) {
+  for (;;) {
+    while (heap_.empty() && stack_.empty()) {
+      if (!advance(stale)) return false;
+    }
+    if (heap_.empty() || (!stack_.empty() && Later{}(heap_.front(), stack_.back()))) {
+      out = stack_.back();
+      stack_.pop_back();
+    } else {
+      std::pop_heap(heap_.begin(), heap_.end(), Later{});
+      out = heap_.back();
+      heap_.pop_back();
+    }
+    if (!stale(out)) return true;
   }
-  if (heap_.empty() || (!stack_.empty() && Later{}(heap_.front(), stack_.back()))) {
-    out = stack_.back();
-    stack_.pop_back();
-    return true;
-  }
-  std::pop_heap(heap_.begin(), heap_.end(), Later{});
-  out = heap_.back();
-  heap_.pop_back();
-  return true;
 }
 
 bool Operators::search_uncached(Cell from, int in_dir, Cell to, int out_dir, ScoreContext& sc, Path& out) {
@@ -305,11 +310,13 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
                    {to_start(target % pw, target / pw), 0.0, static_cast<std::uint32_t>(target)});
   double bound = std::numeric_limits<double>::infinity(), stop_key = bound;
   Entry e;
-  while (cell_open_.pop(e)) {
+  const auto stale = [&](const Entry& x) {  // settled already, or reached again more cheaply
+    return h_stamp_[x.state] == settled || x.g > h_[x.state];
+  };
+  while (cell_open_.pop(e, stale)) {
     if (e.f > stop_key) break;
     const int c = static_cast<int>(e.state);
     const auto q = static_cast<std::size_t>(c);
-    if (h_stamp_[q] == settled || e.g > h_[q]) continue;  // settled already, or stale
     h_stamp_[q] = settled;
     if (c == start) {
       bound = route_cost(start, d0, out_dir, turn_states, k);
@@ -423,8 +430,8 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
   const std::uint8_t* code = codes_.data();
   const double* clear = clear_.data();
   Entry e;
-  while (open_.pop(e)) {
-    if (e.g > node[e.state].g) continue;  // stale entry
+  const auto stale = [&](const Entry& x) { return x.g > node[x.state].g; };  // reached again more cheaply
+  while (open_.pop(e, stale)) {
     const int p = static_cast<int>(e.state / 9);
     if (p == target) return e.state;
     const int d_in = static_cast<int>(e.state % 9);

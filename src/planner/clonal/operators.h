@@ -147,7 +147,10 @@ class Operators {
    public:
     void start(double per_band, const Entry& first);
     void push(const Entry& e);
-    bool pop(Entry& out);
+    // The next entry, skipping those `stale` says are (a band's stale entries are dropped before
+    // its sort); false when none is left.
+    template <class Stale>
+    bool pop(Entry& out, Stale stale);
 
    private:
     // x leaves after y: lower f first, then the deeper entry, then the lower state.
@@ -160,7 +163,8 @@ class Operators {
     };
     static constexpr std::int64_t kRing = 64;  // bands ahead of the current one, a power of 2
     std::int64_t band_of(double f) const;
-    bool advance();
+    template <class Stale>
+    bool advance(Stale stale);
     double per_band_ = 1.0;
     std::int64_t cur_ = 0;  // the band being drained
     // Band cur_ (and anything rounded below it): a stack sorted with the least on top, and a heap.
