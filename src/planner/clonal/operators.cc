@@ -385,6 +385,19 @@ double Operators::route_cost(int start, int d0, int out_dir, bool turn_states, c
 }
 
 std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, bool turn_states, ScoreContext& sc) {
+  // The inner loop compiled per connectivity and state space: the direction loop unrolls.
+  const bool eight = sc.cost().connectivity == Connectivity::Eight;
+  if (eight) {
+    return turn_states ? search_states_in<true, true>(p0, d0, target, out_dir, sc)
+                       : search_states_in<true, false>(p0, d0, target, out_dir, sc);
+  }
+  return turn_states ? search_states_in<false, true>(p0, d0, target, out_dir, sc)
+                     : search_states_in<false, false>(p0, d0, target, out_dir, sc);
+}
+
+template <bool kEight, bool kTurns>
+std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir, ScoreContext& sc) {
+  constexpr bool turn_states = kTurns;
   const SearchCosts k = search_costs(sc);
   // The exact cost over cells to the target (the heuristic), and the cost of the route it
   // follows from p0 (a bound: no route the search returns costs more).
@@ -404,7 +417,7 @@ std::int64_t Operators::search_states(int p0, int d0, int target, int out_dir, b
   }
   const std::uint32_t epoch = epoch_;
   Node* node = nodes_.data();
-  const int dir_step = k.eight ? 1 : 2;
+  constexpr int dir_step = kEight ? 1 : 2;
   const double wt = k.turn;
   int offset[8];
   for (int d = 0; d < 8; ++d) offset[d] = kDirY[d] * pw + kDirX[d];

@@ -211,6 +211,8 @@ class Operators {
   // a cell that pass did not settle nor queueing a state whose f exceeds its bound; the optimum
   // either way. The index of the target state reached, or -1.
   std::int64_t search_states(int p0, int d0, int target, int out_dir, bool turn_states, ScoreContext& sc);
+  template <bool kEight, bool kTurns>
+  std::int64_t search_states_in(int p0, int d0, int target, int out_dir, ScoreContext& sc);
   // Violations (occupied cells entered, corner cuts) along the route search_states() found.
   int route_violations(std::int64_t end_state, int pw) const;
   // Local A* over (cell, incoming direction) in the current box, remembered per run (cache_);
