@@ -498,13 +498,15 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   const int pw = bw_ + 2, ph = bh_ + 2;
   codes_.assign(static_cast<std::size_t>(pw) * ph, kOcc);  // the ring: never entered
   if (clear_.size() < codes_.size()) clear_.resize(codes_.size());  // filled as cells are settled
+  const bool whole = scope != MutationScope::DangerArea;
   for (int y = y0; y <= y1; ++y) {
     std::uint8_t* row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
+    const int row_index = lat.index({0, y});  // the box lies in the lattice: indices, no bounds tests
     for (int x = x0; x <= x1; ++x) {
-      const Cell c{x, y};
+      const int i = row_index + x;
       std::uint8_t v = 0;
-      if (scope != MutationScope::DangerArea || area.contains(c)) v |= kEnter;
-      if (!lat.free(c)) v |= kOcc;
+      if (whole || area.contains_index(i)) v |= kEnter;
+      if (lat.occupied(i)) v |= kOcc;
       row[x - x0] = v;
     }
   }

@@ -25,6 +25,8 @@ class DangerArea {
     return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_ &&
            stamp_[static_cast<std::size_t>(c.y) * width_ + c.x] == epoch_;
   }
+  /// contains() for a cell of the lattice the area was built on, by its lattice index.
+  bool contains_index(int index) const { return stamp_[static_cast<std::size_t>(index)] == epoch_; }
   int radius() const { return radius_; }
   const std::vector<Cell>& points() const { return points_; }
 
