@@ -1,10 +1,18 @@
 // dmiasim: the command line. Each subcommand lives in its own file and registers itself here.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "app/compare_command.h"
 #include "app/report_command.h"
@@ -89,7 +97,27 @@ void add_planners_command(CLI::App& app, std::function<int()>& action) {
 
 }  // namespace
 
+namespace {
+
+/// glibc gives each thread that allocates its own malloc arena, up to 8 per core, and each arena
+/// reserves 64 MiB of address space: a sweep or compare with many workers under an address-space
+/// limit (ulimit -v) then runs out of it long before it runs out of memory, and an allocation that
+/// fails inside a destructor (nlohmann::json's frees its nested values through a vector) ends the
+/// process. One arena per core keeps that reserve proportional to what can run at once. A user's
+/// own setting (MALLOC_ARENA_MAX, or arena_max in GLIBC_TUNABLES) is left as it is.
+void limit_malloc_arenas() {
+#if defined(__GLIBC__)
+  if (std::getenv("MALLOC_ARENA_MAX") != nullptr) return;
+  if (const char* t = std::getenv("GLIBC_TUNABLES"); t != nullptr && std::strstr(t, "arena_max") != nullptr) return;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  mallopt(M_ARENA_MAX, static_cast<int>(std::min(cores, 64u)));
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  limit_malloc_arenas();
   CLI::App app{"dmiasim: a 2D robot path-planning simulator for the Danger Model Immune Algorithm (DMIA-PP)"};
   app.set_version_flag("--version", "dmiasim " DMIASIM_VERSION);
   app.require_subcommand(1);

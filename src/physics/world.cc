@@ -14,13 +14,28 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <numbers>
 #include <utility>
 
 #include "core/rng.h"
 #include "lattice/rasterise.h"
 #include "physics/static_walls.h"
+
+// Box2D 2.4.1 takes all its memory through b2Alloc_Default (an exported function its library calls
+// through the PLT) and uses the pointer without a check: when malloc fails, a fixture, contact or
+// tree node is written through null and the process dies of SIGSEGV. This definition takes the
+// library's place in the binary (the executable's symbol is found first) and turns the failure into
+// std::bad_alloc, which unwinds through Box2D's C++ (each of its allocations comes before the state
+// it changes) to the run's own handler: one failed run, counted, instead of a crash of a sweep.
+B2_API void* b2Alloc_Default(int32 size) {
+  void* p = std::malloc(static_cast<std::size_t>(size > 0 ? size : 1));
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+B2_API void b2Free_Default(void* mem) { std::free(mem); }
 
 namespace dmiasim {
 namespace {

@@ -1,9 +1,15 @@
 #include "physics/world.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <box2d/box2d.h>
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <set>
 
 #include "core/rng.h"
@@ -690,6 +696,56 @@ TEST(PhysicsWorld, OverlapsAtTestsTheRobotDiscAnywhere) {
   EXPECT_EQ(w.overlaps_at({5.5, 5.5}), std::vector<int>{0});
   EXPECT_EQ(w.overlaps_at({4.75, 5.5}), std::vector<int>{0});  // 0.25 m from the box's side
   EXPECT_TRUE(w.overlaps_at({4.5, 5.5}).empty());            // 0.5 m away: no overlap
+}
+
+// Box2D's own allocator uses what malloc returns unchecked; ours (world.cc) throws bad_alloc
+// instead, so a run that runs out of memory fails as a run instead of dying of SIGSEGV. Checked
+// in a child under an address-space limit, through Box2D's own block allocator (a world asked for
+// more bodies than the space left can hold).
+#if defined(__SANITIZE_ADDRESS__)
+#define DMIASIM_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DMIASIM_UNDER_ASAN 1
+#endif
+#endif
+
+TEST(PhysicsWorldMemory, Box2DAllocationFailureIsBadAllocNotACrash) {
+#ifdef DMIASIM_UNDER_ASAN
+  GTEST_SKIP() << "AddressSanitizer's shadow memory cannot run under an address-space limit";
+#endif
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    rlimit rl{};
+    rl.rlim_cur = rl.rlim_max = 512u << 20;
+    if (::setrlimit(RLIMIT_AS, &rl) != 0) ::_exit(10);
+    int code = 11;  // no bad_alloc: the limit was never reached
+    try {
+      if (b2Alloc_Default(1 << 30) != nullptr) ::_exit(12);  // 1 GiB cannot fit under 512 MiB
+    } catch (const std::bad_alloc&) {
+      code = 0;
+    }
+    if (code != 0) ::_exit(code);
+    code = 13;
+    b2World world(b2Vec2(0.0f, 0.0f));
+    try {
+      b2BodyDef def;
+      b2CircleShape circle;
+      circle.m_radius = 0.5f;
+      for (int i = 0; i < 100000000; ++i) {
+        def.position.Set(static_cast<float>(i % 1000), static_cast<float>(i / 1000));
+        world.CreateBody(&def)->CreateFixture(&circle, 1.0f);
+      }
+    } catch (const std::bad_alloc&) {
+      code = 0;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child died of signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 }  // namespace
