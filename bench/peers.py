@@ -157,6 +157,10 @@ elif not os.path.exists(dmiasim):
     skip("Box2D loop", f"{dmiasim} not built")
 else:
     raw = build_peer("raw_box2d", [os.path.join(loop_dir, "raw_box2d.cc")], [], ["-lbox2d"], peer_bin)
+    # The same peer source linked with our shim that turns Box2D's profile timers off, as dmiasim
+    # turns them off (src/physics/world.cc): the like-for-like row.
+    raw_nt = build_peer("raw_box2d_no_timers", [os.path.join(loop_dir, "raw_box2d.cc"),
+                                                os.path.join(HERE, "shims", "box2d_no_timers.cc")], [], ["-lbox2d"], peer_bin)
     if raw:
         bodies = os.path.join(loop_dir, "physics60.bodies")
         scenario = os.path.join(loop_dir, "physics60.yaml")
@@ -168,17 +172,28 @@ else:
             def theirs(steps):
                 return [raw, bodies, str(steps)]
 
+            def theirs_nt(steps):
+                return [raw_nt, bodies, str(steps)]
+
             n0, n1 = a.short_steps, a.long_steps
             per = {}
-            for who, cmd in (("ours", ours), ("raw", theirs)):
+            runs = [("ours", ours), ("raw", theirs)] + ([("raw_nt", theirs_nt)] if raw_nt else [])
+            for who, cmd in runs:
                 per[who] = (child_cpu_s(cmd(n1))[0] - child_cpu_s(cmd(n0))[0]) / (n1 - n0) * 1e6
             print(f"\n60 bouncing bodies, frames off: CPU per step ({load()}), ({n1}-step run - {n0}-step run) / {n1 - n0}")
+            print("dmiasim turns Box2D's profile timers off (src/physics/world.cc); the first row is against Box2D as")
+            print("it ships (timers on), the second like for like (the peer linked with bench/shims/box2d_no_timers.cc)")
             print("| loop | ours | plain Box2D | ratio |\n|---|---|---|---|")
-            print(ratio_line("dmiasim run physics60.yaml", per["ours"], per["raw"], "us"))
+            print(ratio_line("dmiasim run physics60.yaml, against Box2D as shipped", per["ours"], per["raw"], "us"))
+            if "raw_nt" in per:
+                print(ratio_line("dmiasim run physics60.yaml, like for like", per["ours"], per["raw_nt"], "us"))
             if have_cg:
                 c0, c1 = 1000, 3000  # fewer steps: callgrind runs them about 50 times slower
                 ours_ir = (callgrind(ours(c1)) - callgrind(ours(c0))) / (c1 - c0)
                 raw_ir = (callgrind(theirs(c1)) - callgrind(theirs(c0))) / (c1 - c0)
                 print(f"\ninstructions per step (callgrind, ({c1} - {c0}) steps)")
                 print("| loop | ours | plain Box2D | ratio |\n|---|---|---|---|")
-                print(ratio_line("dmiasim run physics60.yaml", ours_ir, raw_ir, "Ir"))
+                print(ratio_line("dmiasim run physics60.yaml, against Box2D as shipped", ours_ir, raw_ir, "Ir"))
+                if raw_nt:
+                    nt_ir = (callgrind(theirs_nt(c1)) - callgrind(theirs_nt(c0))) / (c1 - c0)
+                    print(ratio_line("dmiasim run physics60.yaml, like for like", ours_ir, nt_ir, "Ir"))

@@ -37,6 +37,20 @@ B2_API void* b2Alloc_Default(int32 size) {
 }
 B2_API void b2Free_Default(void* mem) { std::free(mem); }
 
+// Box2D times the parts of every b2World::Step for b2World::GetProfile() (19 calls of its b2Timer,
+// each a gettimeofday), which nothing in this program reads; on a virtual machine whose clock is
+// kvm-clock those reads are about a quarter of a step's CPU. The timers are replaced the same way
+// as the allocator (exported, called through the PLT), so the profile reads 0. The physics is
+// untouched: no result depends on a timer.
+b2Timer::b2Timer() { Reset(); }
+void b2Timer::Reset() {
+#if defined(__linux__) || defined(__APPLE__)
+  m_start_sec = 0;
+  m_start_usec = 0;
+#endif
+}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 namespace dmiasim {
 namespace {
 

@@ -702,6 +702,34 @@ TEST(PhysicsWorld, OverlapsAtTestsTheRobotDiscAnywhere) {
 // instead, so a run that runs out of memory fails as a run instead of dying of SIGSEGV. Checked
 // in a child under an address-space limit, through Box2D's own block allocator (a world asked for
 // more bodies than the space left can hold).
+// Box2D's profile timers are replaced by no-ops (world.cc): stepping a busy world reads no clock,
+// and its profile says 0 for every part, where Box2D's own timers give the step a positive time.
+TEST(PhysicsWorldTimers, Box2DProfileTimersAreOff) {
+  b2World world(b2Vec2(0.0f, -10.0f));
+  b2BodyDef ground_def;
+  b2Body* ground = world.CreateBody(&ground_def);
+  b2PolygonShape floor;
+  floor.SetAsBox(50.0f, 0.5f);
+  ground->CreateFixture(&floor, 0.0f);
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  b2CircleShape circle;
+  circle.m_radius = 0.5f;
+  for (int i = 0; i < 200; ++i) {
+    def.position.Set(static_cast<float>(i % 20) - 10.0f, 1.0f + static_cast<float>(i / 20));
+    world.CreateBody(&def)->CreateFixture(&circle, 1.0f);
+  }
+  float total_ms = 0.0f;
+  for (int i = 0; i < 60; ++i) {
+    world.Step(1.0f / 60.0f, 8, 3);
+    const b2Profile& p = world.GetProfile();
+    total_ms += p.step + p.collide + p.solve + p.solveInit + p.solveVelocity + p.solvePosition + p.broadphase + p.solveTOI;
+  }
+  EXPECT_EQ(total_ms, 0.0f);
+  b2Timer t;
+  EXPECT_EQ(t.GetMilliseconds(), 0.0f);
+}
+
 #if defined(__SANITIZE_ADDRESS__)
 #define DMIASIM_UNDER_ASAN 1
 #elif defined(__has_feature)
