@@ -19,7 +19,9 @@ std::uint64_t next_lineage() {
 Lattice::Lattice() : lineage_(next_lineage()) {}
 
 Lattice::Lattice(int width, int height, double cell_m)
-    : width_(width), height_(height), cell_m_(cell_m),
+    : width_(width),
+      height_(height),
+      cell_m_(cell_m),
       static_(static_cast<std::size_t>(width) * height, 0),
       occ_(static_cast<std::size_t>(width) * height, 0),
       lineage_(next_lineage()) {
@@ -120,7 +122,8 @@ void Lattice::allocate_dynamic() {
 void Lattice::refresh(int i) {
   // dyn_near_ is allocated together with count_: empty, no moving body has come yet.
   const bool dynamic = dilated() ? !dyn_near_.empty() && dyn_near_[i] != 0 : dynamic_count(i) != 0;
-  const std::uint8_t v = dilated() ? ((static_near_[i] != 0 || dynamic) ? 1 : 0) : ((static_[i] != 0 || dynamic) ? 1 : 0);
+  const std::uint8_t v =
+      dilated() ? ((static_near_[i] != 0 || dynamic) ? 1 : 0) : ((static_[i] != 0 || dynamic) ? 1 : 0);
   if (v != occ_[i]) {
     occ_[i] = v;
     record_flip(i);

@@ -267,10 +267,9 @@ void check_registered_schema(const std::string& name, const SectionSchema& schem
              std::get<long long>(d) <= k.int_hi;
         break;
       case ParamType::IntOrAuto:
-        ok = k.int_lo <= k.int_hi &&
-             ((std::holds_alternative<std::string>(d) && std::get<std::string>(d) == "auto") ||
-              (std::holds_alternative<long long>(d) && std::get<long long>(d) >= k.int_lo &&
-               std::get<long long>(d) <= k.int_hi));
+        ok = k.int_lo <= k.int_hi && ((std::holds_alternative<std::string>(d) && std::get<std::string>(d) == "auto") ||
+                                      (std::holds_alternative<long long>(d) && std::get<long long>(d) >= k.int_lo &&
+                                       std::get<long long>(d) <= k.int_hi));
         break;
       case ParamType::Number:
         ok = std::isfinite(k.lo) && std::isfinite(k.hi) && k.lo <= k.hi && std::holds_alternative<double>(d) &&

@@ -77,7 +77,8 @@ TEST(CliFlags, FramesFlagOnAnOutputListPointsAtTheFile) {
   }
   const fs::path out = dir / "out";
   for (const char* mode : {"none", "events"}) {
-    const sp::Result r = sp::run({"run", scen.string(), "--out", out.string(), "-q", "--frames", mode}, dir / "scratch");
+    const sp::Result r =
+        sp::run({"run", scen.string(), "--out", out.string(), "-q", "--frames", mode}, dir / "scratch");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(first_line(r.err), scen.string() +
                                      ":3:9: output: output is a list, not a map, so the override of output.frames "

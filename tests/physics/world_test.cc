@@ -723,7 +723,8 @@ TEST(PhysicsWorldTimers, Box2DProfileTimersAreOff) {
   for (int i = 0; i < 60; ++i) {
     world.Step(1.0f / 60.0f, 8, 3);
     const b2Profile& p = world.GetProfile();
-    total_ms += p.step + p.collide + p.solve + p.solveInit + p.solveVelocity + p.solvePosition + p.broadphase + p.solveTOI;
+    total_ms +=
+        p.step + p.collide + p.solve + p.solveInit + p.solveVelocity + p.solvePosition + p.broadphase + p.solveTOI;
   }
   EXPECT_EQ(total_ms, 0.0f);
   b2Timer t;

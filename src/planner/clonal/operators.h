@@ -142,9 +142,9 @@ class Operators {
   // The local search's open list: pops entries in exactly the order one binary heap over all of
   // them would (least f, then larger g, then lower state: a strict total order, since a state is
   // never queued twice with the same g), but cuts f into bands (a unit move's distance term) and
-  // orders the band being drained only: sorted once when it is reached, with a heap beside it. Bands not yet reached are
-  // unsorted lists in a ring; entries further out than the ring reaches (eq. 3 penalties) wait in
-  // a list of their own until the ring comes near them.
+  // orders the band being drained only: sorted once when it is reached, with a heap beside it.
+  // Bands not yet reached are unsorted lists in a ring; entries further out than the ring reaches
+  // (eq. 3 penalties) wait in a list of their own until the ring comes near them.
   class OpenList {
    public:
     void start(double per_band, const Entry& first);
@@ -237,11 +237,11 @@ class Operators {
   std::vector<std::uint8_t> codes_;
   std::vector<double> clear_;  // the clearance term B of the box cells settled so far, parallel to codes_
   std::vector<Node> nodes_;
-  std::vector<double> h_;             // cell_costs_to(): per box cell, exact where h_stamp_ == h_epoch_ + 1
+  std::vector<double> h_;  // cell_costs_to(): per box cell, exact where h_stamp_ == h_epoch_ + 1
   std::vector<std::uint32_t> h_stamp_;
   std::uint32_t h_epoch_ = 0;
-  std::vector<int> toward_;           // cell_costs_to(): the next cell of each cell's route to the target
-  OpenList cell_open_;  // cell_costs_to()'s: f = key, g = cost to the target, state = cell
+  std::vector<int> toward_;  // cell_costs_to(): the next cell of each cell's route to the target
+  OpenList cell_open_;       // cell_costs_to()'s: f = key, g = cost to the target, state = cell
   // Relative slack on the bound, far above the rounding of a sum of a few thousand moves.
   static constexpr double kBoundSlack = 1e-9;
   std::uint32_t epoch_ = 0;

@@ -77,7 +77,8 @@ void mark_key(Reader& r, const YAML::Node& m, const std::string& key) {
 [[noreturn]] void clash_with_file(const Reader& r, const YAML::Node& n, const std::string& path,
                                   const std::string& key_path, const char* wanted, const char* action) {
   const std::string what = path.empty() ? "the scenario" : path;
-  r.fail(n, path, what + " is " + describe(n) + ", not " + wanted + ", so the override of " + key_path + " cannot " + action,
+  r.fail(n, path,
+         what + " is " + describe(n) + ", not " + wanted + ", so the override of " + key_path + " cannot " + action,
          "write " + what + " as " + wanted + " in the file, or leave that override out");
 }
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <functional>
 #include <memory>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <unistd.h>
@@ -208,7 +208,8 @@ TEST(PlannerRegistry, ARegisteredSchemaChecksTheSectionLikeABuiltInOne) {
     EXPECT_NE(std::string(e.what()).find("careful"), std::string::npos) << e.what();
   }
   // Given values reach the factory; missing ones take the schema's defaults; the section is not raw.
-  const ScenarioSpec given = load_scenario_text_with_planners(with_section("  tuned: {depth: 7, mode: careful}"), "room.yaml", ".");
+  const ScenarioSpec given =
+      load_scenario_text_with_planners(with_section("  tuned: {depth: 7, mode: careful}"), "room.yaml", ".");
   EXPECT_EQ(given.planner.sections.count("tuned"), 0u);
   EXPECT_EQ(given.planner.params.at("tuned").integer("depth"), 7);
   const ScenarioSpec defaulted = load_scenario_text_with_planners(with_section(""), "room.yaml", ".");
@@ -232,7 +233,9 @@ TEST(PlannerRegistry, RefusesASchemaTheLoaderCouldNotApply) {
     info.name = "tuned";
     info.section = tuned_schema();
     spoil(*info.section);
-    info.make = [](const PlannerSpec&, std::uint64_t) { return std::make_unique<TestPlanner>(TestPlanner::Mode::LyingCost); };
+    info.make = [](const PlannerSpec&, std::uint64_t) {
+      return std::make_unique<TestPlanner>(TestPlanner::Mode::LyingCost);
+    };
     try {
       register_planner(info);
     } catch (const std::invalid_argument&) {
