@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../sanitizer.h"
 #include "subprocess.h"
 
 namespace dmiasim {
@@ -367,14 +368,6 @@ std::pair<int, std::string> run_with_little_address_space(const fs::path& dir, s
   const int code = sp::wait_exit(pid);
   return {code, sp::read_all(errf)};
 }
-
-#if defined(__SANITIZE_ADDRESS__)
-#define DMIASIM_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DMIASIM_UNDER_ASAN 1
-#endif
-#endif
 
 TEST_F(Hardening, SweepGoesOnWhenWorkerThreadsCannotBeCreated) {
 #ifdef DMIASIM_UNDER_ASAN

@@ -12,6 +12,7 @@
 #include <new>
 #include <set>
 
+#include "../sanitizer.h"
 #include "core/rng.h"
 #include "lattice/rasterise.h"
 #include "physics/static_walls.h"
@@ -730,14 +731,6 @@ TEST(PhysicsWorldTimers, Box2DProfileTimersAreOff) {
   b2Timer t;
   EXPECT_EQ(t.GetMilliseconds(), 0.0f);
 }
-
-#if defined(__SANITIZE_ADDRESS__)
-#define DMIASIM_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DMIASIM_UNDER_ASAN 1
-#endif
-#endif
 
 TEST(PhysicsWorldMemory, Box2DAllocationFailureIsBadAllocNotACrash) {
 #ifdef DMIASIM_UNDER_ASAN
