@@ -136,6 +136,25 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+/// One table row: the replans' median CPU time against the paired A*'s, their median work, and
+/// D* Lite's fresh searches, the hybrid's exact ones and its median local searches.
+void print_row(const std::string& planner, const std::string& seed, const std::vector<EventRecord>& replans) {
+  std::vector<double> ms, ams, it, ait, loc;
+  long fresh = 0, exact = 0;
+  for (const EventRecord& e : replans) {
+    ms.push_back(e.cpu_ms);
+    ams.push_back(e.astar_cpu_ms);
+    it.push_back(static_cast<double>(e.iterations));
+    ait.push_back(static_cast<double>(e.astar_iterations));
+    fresh += e.fresh_searches;
+    exact += e.exact_searches;
+    loc.push_back(static_cast<double>(e.local_searches));
+  }
+  const double m = median(ms), am = median(ams);
+  std::printf("%-12s %5s %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", planner.c_str(), seed.c_str(),
+              ms.size(), m, am, am > 0 ? m / am : 0.0, median(it), median(ait), fresh, exact, median(loc));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -176,47 +195,17 @@ int main(int argc, char** argv) {
         std::vector<EventRecord> events;
         Simulation sim(model, std::make_unique<PairedPlanner>(std::move(inner), events, what));
         sim.run();
-        std::vector<double> ms, ams, it, ait;
-        long fresh = 0, exact = 0;
-        std::vector<double> loc;
-        for (std::size_t k = 1; k < events.size(); ++k) {
-          const EventRecord& e = events[k];
-          ms.push_back(e.cpu_ms);
-          ams.push_back(e.astar_cpu_ms);
-          it.push_back(static_cast<double>(e.iterations));
-          ait.push_back(static_cast<double>(e.astar_iterations));
-          fresh += e.fresh_searches;
-          exact += e.exact_searches;
-          loc.push_back(static_cast<double>(e.local_searches));
-          pooled[name].push_back(e);
-        }
-        const double m = median(ms), am = median(ams);
-        std::printf("%-12s %5llu %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", name.c_str(),
-                    static_cast<unsigned long long>(seed), ms.size(), m, am, am > 0 ? m / am : 0.0, median(it),
-                    median(ait), fresh, exact, median(loc));
+        // The first event is the first plan, not a replan.
+        const std::vector<EventRecord> replans(events.begin() + (events.empty() ? 0 : 1), events.end());
+        print_row(name, std::to_string(seed), replans);
+        pooled[name].insert(pooled[name].end(), replans.begin(), replans.end());
       }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "replan_bench: %s\n", e.what());
     return 2;
   }
-  for (const auto& [name, events] : pooled) {
-    std::vector<double> ms, ams, it, ait;
-    long fresh = 0, exact = 0;
-    std::vector<double> loc;
-    for (const EventRecord& e : events) {
-      ms.push_back(e.cpu_ms);
-      ams.push_back(e.astar_cpu_ms);
-      it.push_back(static_cast<double>(e.iterations));
-      ait.push_back(static_cast<double>(e.astar_iterations));
-      fresh += e.fresh_searches;
-      exact += e.exact_searches;
-      loc.push_back(static_cast<double>(e.local_searches));
-    }
-    const double m = median(ms), am = median(ams);
-    std::printf("%-12s %5s %7zu %12.3f %12.3f %7.2f %10.0f %10.0f %6ld %6ld %7.0f\n", name.c_str(), "all", ms.size(), m,
-                am, am > 0 ? m / am : 0.0, median(it), median(ait), fresh, exact, median(loc));
-  }
+  for (const auto& [name, events] : pooled) print_row(name, "all", events);
   std::printf("load average %s\n", load_average().c_str());
   return 0;
 }
