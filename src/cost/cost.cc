@@ -63,14 +63,8 @@ CostBreakdown evaluate(const CostModel& m, const Lattice& lat, std::span<const C
 }
 
 bool move_allowed(const CostModel& m, const Lattice& lat, Cell a, Cell b) {
-  const int d = direction_of(a, b);
-  if (d < 0) return false;
-  if ((d & 1) && m.connectivity == Connectivity::Four) return false;
-  if (!lat.free(b)) return false;
-  if (d & 1) {  // no corner cutting: both orthogonal neighbours free
-    if (!lat.free(Cell{b.x, a.y}) || !lat.free(Cell{a.x, b.y})) return false;
-  }
-  return true;
+  return move_allowed_on(
+      m, [&lat](Cell c) { return lat.free(c); }, a, b);
 }
 
 PathCheck check_path(const CostModel& m, const Lattice& lat, std::span<const Cell> path) {

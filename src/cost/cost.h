@@ -83,6 +83,20 @@ PathCheck check_path(const CostModel& m, const Lattice& lat, std::span<const Cel
 /// Whether the single move a->b is allowed (adjacency per connectivity, b free, no corner cut).
 bool move_allowed(const CostModel& m, const Lattice& lat, Cell a, Cell b);
 
+/// The same rule over any grid: `is_free(c)` says whether cell c is inside and free (the
+/// simulation's reachability test runs it over its own byte grid, without a Lattice).
+template <class IsFree>
+bool move_allowed_on(const CostModel& m, const IsFree& is_free, Cell a, Cell b) {
+  const int d = direction_of(a, b);
+  if (d < 0) return false;
+  if ((d & 1) && m.connectivity == Connectivity::Four) return false;
+  if (!is_free(b)) return false;
+  if (d & 1) {  // no corner cutting: both orthogonal neighbours free
+    if (!is_free(Cell{b.x, a.y}) || !is_free(Cell{a.x, b.y})) return false;
+  }
+  return true;
+}
+
 /// Admissible lower bound of F from a to b on an empty lattice (distance part only). Inline:
 /// the incremental planners call it for every key they compute.
 inline double heuristic(const CostModel& m, Cell a, Cell b) {

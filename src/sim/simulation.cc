@@ -355,6 +355,7 @@ bool Simulation::goal_reachable_for_good() {
   mark_footprint_occupancy(cells, width, height, model_.cell_m, model_.spec.robot.radius_m, kObstacle, kOccupied);
   auto at = [&](Cell c) -> std::uint8_t& { return cells[static_cast<std::size_t>(c.y) * width + c.x]; };
   auto open = [&](Cell c) { return (at(c) & kOccupied) == 0; };  // c inside
+  auto inside_and_open = [&](Cell c) { return c.x >= 0 && c.y >= 0 && c.x < width && c.y < height && open(c); };
   const Cell start = model_.spec.robot.start, goal = model_.spec.robot.goal;
   const CostModel& cost = model_.spec.cost;
   const int dirs = cost.connectivity == Connectivity::Four ? 4 : 8;
@@ -386,8 +387,7 @@ bool Simulation::goal_reachable_for_good() {
         // Four-connected: the even directions only (the odd ones are diagonal).
         const int d = dirs == 4 ? 2 * k : k;
         const Cell n{c.x + kDirX[d], c.y + kDirY[d]};
-        if (n.x < 0 || n.y < 0 || n.x >= width || n.y >= height || (at(n) & kSeen) != 0 || !open(n)) continue;
-        if ((d & 1) != 0 && (!open(Cell{n.x, c.y}) || !open(Cell{c.x, n.y}))) continue;
+        if (!move_allowed_on(cost, inside_and_open, c, n) || (at(n) & kSeen) != 0) continue;
         at(n) |= kSeen;
         stack.push_back(n.y * width + n.x);
       }
