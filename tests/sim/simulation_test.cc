@@ -230,6 +230,36 @@ TEST(Simulation, GoalWalledInByTheStaticMapEndsAtStepZeroWithTheReason) {
       << s.outcome_reason;
 }
 
+// The step-0 test moves like the planners: a goal sealed only at its diagonals (its four
+// orthogonal neighbours blocked, the diagonal cells free) cannot be entered without cutting a
+// corner, so it is unreachable for good on 8 neighbours; on the same map with one orthogonal
+// neighbour open it is planned.
+TEST(Simulation, AGoalSealedAtItsCornersIsUnreachableForGoodWithoutCornerCutting) {
+  MoversSceneDef d;
+  d.movers = 2;
+  d.width = 16;
+  d.height = 8;
+  d.max_steps = 10'000'000;
+  for (const bool sealed : {true, false}) {
+    ScenarioSpec spec = movers_scene(d);
+    spec.robot.goal = Cell{10, 4};
+    for (const Cell c : {Cell{9, 4}, Cell{11, 4}, Cell{10, 3}, Cell{10, 5}}) {
+      if (sealed || c != Cell{9, 4}) block(spec, c);
+    }
+    const Model m = compiled(spec);
+    auto sim = run(m);
+    const SimState& s = sim->state();
+    if (sealed) {
+      EXPECT_EQ(s.outcome, Outcome::NoPath);
+      EXPECT_EQ(s.step, 0);
+      EXPECT_TRUE(sim->events().empty());  // the planner is not asked
+      EXPECT_NE(s.outcome_reason.find("the goal's 1"), std::string::npos) << s.outcome_reason;
+    } else {
+      EXPECT_FALSE(sim->events().empty()) << s.outcome_reason;
+    }
+  }
+}
+
 // A kind registered at run time whose body model is `body`; its law (when kinematic) holds the
 // body where it stands. Only the body model tells the two kinds below apart.
 MotionKind registered_kind(const std::string& name, BodyModel body) {
