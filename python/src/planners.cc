@@ -230,7 +230,7 @@ void bind_planners(py::module_& m) {
           d["help"] = k.help;
           keys.append(d);
         }
-        return std::move(keys);
+        return keys;
       },
       py::arg("name"),
       "The keys of a planner's own scenario section planner.<section> as its registry entry states them "

@@ -26,39 +26,39 @@ using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlannerSpec&
 /// What a planner states about itself, once: the registry's entry. The loop, the sweep grid,
 /// the study tables, the CLI and the Python module read these instead of testing names.
 struct PlannerInfo {
-  std::string name;  ///< as the scenario (`planner.algorithm`), the CLI and the tables spell it
+  std::string name{};  ///< as the scenario (`planner.algorithm`), the CLI and the tables spell it
   /// The scenario keys (as --set spells them) that can change this planner's runs: a key under
   /// `planner.` changes a run only when it is or lies under one of `reads` and under none of
   /// `ignores` (`planner.algorithm` changes every run). A registered planner reads
   /// `planner.<name>`, its own section, which reaches it raw in PlannerSpec::sections.
-  std::vector<std::string> reads;
-  std::vector<std::string> ignores;
+  std::vector<std::string> reads{};
+  std::vector<std::string> ignores{};
   /// Whether the planner reads PlanRequest::danger.radius (R, planner.dmia.danger_radius); the
   /// loop leaves it 0 in the requests of a planner that does not.
   bool reads_danger_radius = true;
   /// The note every experiment table prints under a planner that is not the paper's algorithm
   /// under its own name (a hybrid); empty when none is needed.
-  std::string note;
+  std::string note{};
   /// The caps the loop puts on each request from the scenario's planner section; null: none but
   /// the interrupt.
-  std::function<Termination(const PlannerSpec&)> termination;
-  PlannerFactory make;
+  std::function<Termination(const PlannerSpec&)> termination{};
+  PlannerFactory make{};
   /// Its own scenario section `planner.<name>` (keys, types, ranges, defaults, help): the loader
   /// reads and checks it by this schema into PlannerSpec::params[name], the effective scenario
   /// writes it back, `dmiasim planners` and the docs tables print it. A registered planner may
   /// state one too (named after it; register_planner checks that the loader can apply it), and
   /// its section is then checked like a built-in one. None: no schema (a registered planner's
   /// section, if the scenario gives one, reaches it raw in PlannerSpec::sections).
-  std::optional<SectionSchema> section;
+  std::optional<SectionSchema> section{};
   /// The scenario's danger radius R (Definition 3) from its section: the loop's danger check uses
   /// it whatever the algorithm. Stated by the one entry whose section holds R.
-  std::function<int(const PlannerSpec&)> danger_radius;
+  std::function<int(const PlannerSpec&)> danger_radius{};
   /// Under compare's --equal-time / --equal-evaluations, this planner's budget per event is what
   /// the planner named here used in the same seed's run (AIS-PP's is DMIA-PP's); empty: none.
-  std::string budget_reference;
+  std::string budget_reference{};
   /// With a budget_reference: the fewest evaluations an event gets under --equal-evaluations (one
   /// generation's worth).
-  std::function<long(const PlannerSpec&)> evaluation_floor;
+  std::function<long(const PlannerSpec&)> evaluation_floor{};
   /// Frames label the danger area's R under this planner's name (it searches in that area).
   bool draws_danger_area = false;
   /// It returns least-F paths (status exact): `dmiasim scen` checks its costs against the stored
