@@ -28,6 +28,7 @@ constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around th
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
+constexpr double kMaxSettleBands = 4096.0;  // the backward phase's unsorted bands, at most
 constexpr double kBandsPerMove = 64.0;  // f-bands per cheapest move: small heaps per band
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -223,6 +224,43 @@ struct BandQueue {
     for (auto& slot : ring) slot = BandSlot{};
     free_chunks.clear();
     for (std::size_t c = chunks.size(); c-- > 0;) free_chunks.push_back(static_cast<std::int32_t>(c));
+  }
+};
+
+// The backward phase's queue (a Dijkstra over cells, f = g) when every move costs at least
+// `cheapest` > 0: a ring of unsorted bands of width cheapest / 2, drained in order, each band
+// last in, first out. Exact, though no band is sorted: an entry popped from the band being drained
+// is final, since every cell that could still lower it would have to lie at least one cheapest move
+// below it, in an earlier band (half a move wide, so that no rounding of g * per_band moves a
+// successor into the band it came from). The costs to go are then those a sorted Dijkstra gives,
+// to the bit: each is the least, over the cell's successors, of the successor's final cost plus
+// the same sums in the same order, and a minimum does not depend on the order it is taken in.
+struct SettleQueue {
+  using Item = AStarPlanner::SettleItem;
+  std::vector<std::vector<Item>>& ring;  // a power-of-two size, so a mask picks the slot
+  double per_band;
+  std::int64_t cur = 0;  // the band being drained
+  std::size_t count = 0;
+  std::vector<Item>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
+  bool empty() const { return count == 0; }
+  void start(double f0) {
+    cur = static_cast<std::int64_t>(f0 * per_band);
+    count = 0;
+    for (auto& b : ring) b.clear();
+  }
+  [[gnu::always_inline]] void push(const Entry& e) {
+    const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.g * per_band));
+    assert(b - cur < static_cast<std::int64_t>(ring.size()));
+    at(b).push_back({e.g, e.state});
+    ++count;
+  }
+  [[gnu::always_inline]] Entry pop() {
+    std::vector<Item>* b = &at(cur);
+    while (b->empty()) b = &at(++cur);
+    const Item it = b->back();
+    b->pop_back();
+    --count;
+    return {it.g, it.g, it.state};
   }
 };
 
@@ -1108,7 +1146,22 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
           q.start(f0);
           return q;
         };
-        search(make_reverse, make_levels);
+        // The backward phase in unsorted bands when every move costs something and a move's
+        // dearest step spans few of them (else the sorted bands above).
+        const double settle_width = cheapest / 2.0;
+        const double settle_span = settle_width > 0.0 ? (widest + s.clear_cost) / settle_width + 3.0 : kInf;
+        if (settle_span <= kMaxSettleBands) {
+          const std::size_t settle_ring = std::bit_ceil(static_cast<std::size_t>(settle_span));
+          if (settle_ring_.size() < settle_ring) settle_ring_.resize(settle_ring);
+          auto make_settle = [&](double f0) {
+            SettleQueue q{settle_ring_, 1.0 / settle_width};
+            q.start(f0);
+            return q;
+          };
+          search(make_settle, make_levels);
+        } else {
+          search(make_reverse, make_levels);
+        }
       } else {
         search(make_reverse, make);
       }

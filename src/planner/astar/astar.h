@@ -47,6 +47,12 @@ class AStarPlanner final : public Planner {
     std::uint32_t fill = kBandChunkItems;  ///< entries in the top chunk
   };
 
+  /// One entry of the backward phase's unsorted bands (astar.cc's SettleQueue).
+  struct SettleItem {
+    double g;
+    std::uint32_t state;
+  };
+
   /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
   /// (g, state) kept in fixed chunks (no reallocation, no copying as it grows).
   struct LevelItem {
@@ -127,6 +133,8 @@ class AStarPlanner final : public Planner {
   /// The turn-weighted searches' queue (non-integral weights): per band of f, its levels of
   /// (quantised) equal f; their chunks, and the free ones among them, kept between solves.
   std::vector<std::vector<Level>> level_ring_;
+  /// The backward phase's unsorted bands (every move costing more than nothing), kept between solves.
+  std::vector<std::vector<SettleItem>> settle_ring_;
   std::vector<std::unique_ptr<Chunk>> chunks_;
   std::vector<std::int32_t> free_chunks_;
 };
