@@ -341,7 +341,7 @@ struct LevelQueue {
       l->top = new_chunk(l->top);
       l->fill = 0;
     }
-    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.g, e.state};
+    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.g, e.state, e.aux};
     ++count;
   }
   Entry pop() {
@@ -377,7 +377,7 @@ struct LevelQueue {
         }
       }
       --count;
-      return {0.0, it.g, it.state};  // f unused by the searches once popped
+      return {0.0, it.g, it.state, it.aux};  // f unused by the searches once popped
     }
   }
 };
@@ -480,7 +480,12 @@ struct Search {
   // clearance charge of entering a cell of each band cost; null without a band.
   const std::uint8_t* band = nullptr;
   const double* band_charge = nullptr;
-  Block* blocks = nullptr;  // turn-weighted records
+  // Turn-weighted records: per padded cell its block's number (0: none), the pool of blocks and
+  // their links, and the blocks in use (block 0 is never handed out).
+  std::uint32_t* index = nullptr;
+  Block* blocks = nullptr;
+  AStarPlanner::EightLinks* links = nullptr;
+  std::uint32_t used = 0;
   // Turn-free records: g per padded cell (store_g()), the direction of the move into it, and the
   // range of cells written [lo, hi) (the next solve resets it).
   std::uint64_t* free_g = nullptr;
@@ -492,7 +497,6 @@ struct Search {
   std::uint32_t* count_g = nullptr;
   bool overflow = false;
   std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
-  std::uint32_t epoch;
   int pw;  // padded width
   bool clearance_on, diagonals;
   int offset[8];
@@ -647,7 +651,7 @@ struct Search {
       // out of the start's).
       const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
       const double turn_from = at_start ? 0.0 : turn_cost;
-      if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
+      if (!at_start && e.g > blocks[e.aux].g[in_slot]) continue;  // stale: a cheaper entry came later
       if (p == goal_p) return e.state;
       if (out_of_budget()) return -1;
       ++expansions;
@@ -672,18 +676,21 @@ struct Search {
         // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
         // reaches the goal whenever p does, and every cell this search enters does.
         assert(!hcell || hcell[nq] != kInf);
-        Block& n = blocks[nq];
-        if (n.stamp != epoch) {  // first touch of this cell in this solve
-          n.stamp = epoch;
-          std::fill(n.g, n.g + 8, kInf);
+        std::uint32_t& slot = index[nq];
+        if (slot == 0) {  // first touch of this cell in this solve: the pool's next block
+          slot = ++used;
+          std::fill(blocks[slot].g, blocks[slot].g + 8, kInf);
+          links[slot].cell = static_cast<std::uint32_t>(nq);
         }
+        const std::uint32_t block = slot;
+        Block& n = blocks[block];
         if (n.g[d] <= ng) continue;
         n.g[d] = ng;
-        n.parent[d] = static_cast<std::uint8_t>(in_slot);
+        links[block].parent[d] = static_cast<std::uint8_t>(in_slot);
         double f = ng + h(nq);
         if (turn_term)
           f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
-        q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d))});
+        q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d)), block});
       }
     }
     return -1;
@@ -826,7 +833,7 @@ struct Search {
         const std::size_t p = st >> 3;
         const int d = static_cast<int>(st & 7);
         path.push_back(cell(p));
-        const int in = blocks[p].parent[d];
+        const int in = links[index[p]].parent[d];
         st = in == kNoDir ? kStartState : static_cast<std::uint32_t>((p - offset[d]) * 8 + static_cast<std::size_t>(in));
       }
     } else {
@@ -850,7 +857,7 @@ void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
   constexpr std::size_t kHuge = std::size_t{2} << 20;
   const std::size_t bytes = n * sizeof(T);
   if (huge && bytes >= kHuge) {
-    // Zero pages from the kernel (all stamps 0: never current), the array on a 2 MiB boundary.
+    // Zero pages from the kernel, the array on a 2 MiB boundary.
     map_bytes = bytes + kHuge;
     void* m = mmap(nullptr, map_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (m == MAP_FAILED) throw std::bad_alloc();
@@ -860,8 +867,14 @@ void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
     madvise(reinterpret_cast<void*>(aligned), map_bytes - (aligned - a), MADV_HUGEPAGE);  // advice only
     data = reinterpret_cast<T*>(aligned);
   } else {
-    data = static_cast<T*>(std::calloc(n, sizeof(T)));  // all stamps 0: never current
-    if (!data) throw std::bad_alloc();
+    if constexpr (alignof(T) > alignof(std::max_align_t)) {  // the pool's cache-line blocks
+      data = static_cast<T*>(std::aligned_alloc(alignof(T), bytes));
+      if (!data) throw std::bad_alloc();
+      std::memset(static_cast<void*>(data), 0, bytes);
+    } else {
+      data = static_cast<T*>(std::calloc(n, sizeof(T)));
+      if (!data) throw std::bad_alloc();
+    }
   }
   size = n;
 }
@@ -885,6 +898,7 @@ template struct AStarPlanner::ZeroedArray<std::uint32_t>;
 template struct AStarPlanner::ZeroedArray<double>;
 template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
+template struct AStarPlanner::ZeroedArray<AStarPlanner::EightLinks>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
   const int w = lat.width(), h = lat.height();
@@ -983,7 +997,15 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool turns_on = m.weights.turn != 0.0;
   assert(cells * 8 < kStartState);
   if (turns_on) {
-    eight_.ensure(cells, false);
+    // The last solve's index entries back to none (before ensure(), which may replace the
+    // arrays by larger zeroed ones).
+    for (std::uint32_t b = 1; b <= eight_used_; ++b) eight_index_.get()[eight_links_.get()[b].cell] = 0;
+    eight_used_ = 0;
+    // The pool may need a block per cell (and block 0 is never used); on huge pages, as it is
+    // filled from the front: only the blocks in use are resident.
+    eight_index_.ensure(cells, true);
+    eight_.ensure(cells + 1, true);
+    eight_links_.ensure(cells + 1, true);
   } else {
     // What the last turn-free solves wrote back to +inf (the ranges lie inside the arrays they
     // were written in; an array replaced by ensure() comes zeroed anyway).
@@ -991,10 +1013,6 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     if (count_hi_ > count_lo_) std::fill(count_g_.get() + count_lo_, count_g_.get() + count_hi_, 0);
     free_lo_ = free_hi_ = count_lo_ = count_hi_ = 0;
     free_parent_.ensure(cells, true);
-  }
-  if (++epoch_ == 0) {  // wrapped: every stamp could look current
-    for (std::size_t i = 0; i < eight_.size; ++i) eight_.get()[i].stamp = 0;
-    epoch_ = 1;
   }
 
   // Integral weights (the paper's 1/1/1 on the unit metric) go through Dial's bucket queue in
@@ -1011,7 +1029,6 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
 
   auto run = [&](auto& s) {
     s.grid = grid_.get();
-    s.epoch = epoch_;
     s.pw = pw;
     s.clearance_on = clearance_on;
     s.diagonals = m.connectivity == Connectivity::Eight;
@@ -1187,8 +1204,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   if (turns_on) {
     auto run_turns = [&](auto band_tag) {
       Search<CellEight, true, kAnyMetric, decltype(band_tag)::value> s;
+      s.index = eight_index_.get();
       s.blocks = eight_.get();
+      s.links = eight_links_.get();
       run(s);
+      eight_used_ = s.used;
     };
     if (banded) {
       run_turns(std::true_type{});

@@ -24,15 +24,23 @@ class AStarPlanner final : public Planner {
   struct Entry {
     double f, g;
     std::uint32_t state;
-    std::uint32_t aux = 0;  ///< turn-free searches: the cell's padded row * 16 + the move into it
+    /// turn-free searches: the cell's padded row * 16 + the move into it; turn-weighted ones:
+    /// the number of the state's block in the pool of records (unused for the start's state)
+    std::uint32_t aux = 0;
   };
-  /// One padded cell's 8 states (cell, incoming direction d) when turns are weighted: 80 bytes,
-  /// against 9 x 16 for one record per state. The start's (cell, no direction) state is kept
-  /// apart: no move enters it.
-  struct CellEight {
-    std::uint32_t stamp;        ///< every g and parent of the cell is valid when == epoch_
-    std::uint8_t parent[8];     ///< per state: the parent's incoming direction (kNoDir: the start)
-    double g[8];                ///< per state: cost so far
+  /// One touched cell's 8 states (cell, incoming direction d) when turns are weighted: their g,
+  /// one cache line. Only the cells the search reaches get one, from a pool in the order they are
+  /// first reached (a compact block of memory, however the search wanders over a large map); an
+  /// index per padded cell names it. The start's (cell, no direction) state is kept apart: no move
+  /// enters it.
+  struct alignas(64) CellEight {
+    double g[8];  ///< per state: cost so far (+inf: not reached)
+  };
+  /// The rest of a pooled cell's record: read when the path is walked back, and when the index
+  /// is cleared for the next solve.
+  struct EightLinks {
+    std::uint8_t parent[8];  ///< per state: the parent's incoming direction (kNoDir: the start)
+    std::uint32_t cell;      ///< the padded cell the block belongs to
   };
 
   /// The banded queue's storage (non-integral weights): per band not yet reached a stack of
@@ -54,10 +62,11 @@ class AStarPlanner final : public Planner {
   };
 
   /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
-  /// (g, state) kept in fixed chunks (no reallocation, no copying as it grows).
+  /// (g, state, aux) kept in fixed chunks (no reallocation, no copying as it grows).
   struct LevelItem {
     double g;
     std::uint32_t state;
+    std::uint32_t aux;  ///< the entry's aux (the state's block in the pool)
   };
   static constexpr std::uint32_t kChunkItems = 1024;
   struct Chunk {
@@ -109,8 +118,13 @@ class AStarPlanner final : public Planner {
   /// path (4 bytes; zero bytes mean not reached), and the range the last one wrote.
   ZeroedArray<std::uint32_t> count_g_;
   std::size_t count_lo_ = 0, count_hi_ = 0;
-  ZeroedArray<CellEight> eight_;  ///< records when turns are weighted
-  std::uint32_t epoch_ = 0;
+  /// The records when turns are weighted: per padded cell the number of its block in the pool
+  /// (0: none yet; block 0 is never used), the pool of blocks and their links, and the blocks the
+  /// last solve used (their cells' index entries are cleared by the next).
+  ZeroedArray<std::uint32_t> eight_index_;
+  ZeroedArray<CellEight> eight_;
+  ZeroedArray<EightLinks> eight_links_;
+  std::uint32_t eight_used_ = 0;
   ZeroedArray<std::uint8_t> grid_;  ///< padded lattice: blocked / near-obstacle bits
   std::size_t grid_cells_ = 0;      ///< its cells (the array may be larger, from a larger lattice)
   bool grid_valid_ = false, grid_near_ = false;
