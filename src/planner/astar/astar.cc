@@ -639,10 +639,61 @@ struct Search {
 
   // The turn-weighted search: returns the goal's state, or -1 (no path, or stopped: see
   // timed_out).
+  // The cost of one path from the start to the goal by the forward search's own sums (ng below),
+  // an upper bound on the optimum it will find (+inf when none is found): from each cell a move
+  // to a neighbour whose cost to go, with the step, is the cell's own (the backward phase set it
+  // from that neighbour, so one always is), the incoming direction kept where it is one of them.
+  // No state of f above it is ever popped before the goal, so the forward search need not keep
+  // one (bound_slack() gives the margin that covers the queues' quanta and the rounding).
+  double path_bound(std::size_t goal_p) const {
+    double g = 0.0;
+    int in = kNoDir;
+    std::size_t p = start_p;
+    for (std::size_t steps = 0; p != goal_p; ++steps) {
+      if (steps > static_cast<std::size_t>(pw) * 1024u * 1024u) return kInf;  // a guard only
+      int pick = -1;
+      for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+        const int d = std::countr_zero(moves);
+        const std::size_t b = p + offset[d];
+        if (hcell[b] == kInf) continue;
+        // reverse()'s sum for the move p -> b, in its order.
+        const double via = hcell[b] + enter_charge(b, grid[b]) + move_cost[d];
+        if (via == hcell[p] && (pick < 0 || d == in)) pick = d;
+      }
+      if (pick < 0) return kInf;
+      const std::size_t b = p + offset[pick];
+      g += move_cost[pick];
+      g += pick != in && in != kNoDir ? turn_cost : 0.0;
+      g += enter_charge(b, grid[b]);
+      in = pick;
+      p = b;
+    }
+    return g;
+  }
+
+  // The turn-weighted search: returns the goal's state, or -1 (no path, or stopped: see
+  // timed_out). States whose f passes `bound` are not kept (neither recorded nor queued). The
+  // fields the loop reads are held in locals (its stores would make the compiler read them again).
   template <class Queue>
-  std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
+  std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p, double bound) {
     static_assert(kTurns);
+    std::uint32_t* const idx = index;
+    Block* const pool = blocks;
+    AStarPlanner::EightLinks* const link = links;
+    const double* const hc = hcell;
+    const std::uint8_t* const cells = grid;
+    const int w = pw;
+    const bool diag = diagonals;
+    const double turn = turn_cost;
+    const bool turn_on = turn_term;
+    const int gx = goal.x + 1, gy = goal.y + 1;  // padded
+    int off[8];
+    double mc[8];
+    std::copy_n(offset, 8, off);
+    std::copy_n(move_cost, 8, mc);
+    std::uint32_t next = used;
     q.push({h(start_p), 0.0, start_s});
+    std::int64_t found = -1;
     while (!q.empty()) {
       const Entry e = q.pop();
       const bool at_start = e.state == kStartState;
@@ -650,50 +701,54 @@ struct Search {
       // The incoming direction (kNoDir at the start), and a turn's cost out of this state (none
       // out of the start's).
       const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
-      const double turn_from = at_start ? 0.0 : turn_cost;
-      if (!at_start && e.g > blocks[e.aux].g[in_slot]) continue;  // stale: a cheaper entry came later
-      if (p == goal_p) return e.state;
-      if (out_of_budget()) return -1;
+      const double turn_from = at_start ? 0.0 : turn;
+      if (!at_start && e.g > pool[e.aux].g[in_slot]) continue;  // stale: a cheaper entry came later
+      if (p == goal_p) {
+        found = e.state;
+        break;
+      }
+      if (out_of_budget()) break;
       ++expansions;
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
       const double* turns_row = nullptr;
-      if (turn_term) {
-        gdx = goal.x + 1 - static_cast<int>(p % pw);
-        gdy = goal.y + 1 - static_cast<int>(p / pw);
+      if (turn_on) {
+        gdx = gx - static_cast<int>(p % static_cast<std::size_t>(w));
+        gdy = gy - static_cast<int>(p / static_cast<std::size_t>(w));
         turns_row = turn_row(gdx, gdy);
       }
       // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
-      for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+      for (unsigned moves = open_moves_at(cells, w, diag, p); moves != 0; moves &= moves - 1) {
         const int d = std::countr_zero(moves);
-        const std::size_t nq = p + offset[d];
-        const std::uint8_t code = grid[nq];
+        const std::size_t nq = p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));
+        const std::uint8_t code = cells[nq];
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
-        double ng = e.g + move_cost[d];
+        double ng = e.g + mc[d];
         ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
         ng += enter_charge(nq, code);
         // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
         // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
         // reaches the goal whenever p does, and every cell this search enters does.
-        assert(!hcell || hcell[nq] != kInf);
-        std::uint32_t& slot = index[nq];
+        assert(hc[nq] != kInf);
+        double f = ng + hc[nq];
+        if (turn_on) f += turns_row ? turns_row[d] : turn * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diag);
+        if (f > bound) continue;  // never popped before the goal
+        std::uint32_t& slot = idx[nq];
         if (slot == 0) {  // first touch of this cell in this solve: the pool's next block
-          slot = ++used;
-          std::fill(blocks[slot].g, blocks[slot].g + 8, kInf);
-          links[slot].cell = static_cast<std::uint32_t>(nq);
+          slot = ++next;
+          std::fill(pool[slot].g, pool[slot].g + 8, kInf);
+          link[slot].cell = static_cast<std::uint32_t>(nq);
         }
         const std::uint32_t block = slot;
-        Block& n = blocks[block];
+        Block& n = pool[block];
         if (n.g[d] <= ng) continue;
         n.g[d] = ng;
-        links[block].parent[d] = static_cast<std::uint8_t>(in_slot);
-        double f = ng + h(nq);
-        if (turn_term)
-          f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
+        link[block].parent[d] = static_cast<std::uint8_t>(in_slot);
         q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d)), block});
       }
     }
-    return -1;
+    used = next;
+    return found;
   }
 
   // The turn-free search over cells, from start_p (its g already 0): returns the goal's cell, or
@@ -1080,6 +1135,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (s.turn_term) s.fill_turn_table();
     }
     std::int64_t found = -1;
+    // What the forward queue's order may put ahead of an exact one: the width of its levels of
+    // equal f (Dial's buckets: 1 quantum; the level queue: 2^-kQuantumBits of a band), twice over.
+    double bound_slack = 0.0;
     auto search = [&](auto make_queue, auto make_forward_queue) {
       if (two_phase) {
         auto rq = make_queue(0.0);
@@ -1092,7 +1150,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       }
       auto q = make_forward_queue(s.h(start_p));
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
-        found = s.run(q, start_s, goal_p);
+        // No state above the bound by more than the queue's slack and the rounding of the sums
+        // (far below 1e-9 of them) is popped before the goal.
+        const double bound = s.path_bound(goal_p);
+        found = s.run(q, start_s, goal_p, bound + bound_slack + 1e-9 * bound);
       } else {
         found = s.run_cells(q, goal_p);
       }
@@ -1109,6 +1170,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         q.cur_f = f0;
         return q;
       };
+      bound_slack = 2.0;
       search(make, make);
     } else {
       // Band width: a fraction of the cheapest move; ring: a move's largest f increase (as
@@ -1158,6 +1220,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (levels) {
         // The forward phase's levels are few and large: a ring slot per band.
         if (level_ring_.size() < ring) level_ring_.resize(ring);
+        bound_slack = 2.0 * std::ldexp(band, -kQuantumBits);
         auto make_levels = [&](double f0) {
           LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
           q.start(f0);
