@@ -709,6 +709,23 @@ struct Search {
       }
       if (out_of_budget()) break;
       ++expansions;
+      if (!at_start) {
+        // A state of this cell expanded with a g below this one's by more than a turn has given
+        // every successor of this one a lower g already (the same move from it costs at most a
+        // turn more): none of the tests below would pass, so they are skipped (the expansion still
+        // counts, as it did when it was made in vain). The margin covers the rounding of the sums.
+        AStarPlanner::EightLinks& lk = link[e.aux];
+        const double* const gs = pool[e.aux].g;
+        bool dominated = false;
+        for (unsigned m = lk.expanded; m != 0; m &= m - 1) {
+          if (gs[std::countr_zero(m)] + turn + 1e-9 * (1.0 + e.g) < e.g) {
+            dominated = true;
+            break;
+          }
+        }
+        lk.expanded = static_cast<std::uint8_t>(lk.expanded | 1u << in_slot);
+        if (dominated) continue;
+      }
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
       const double* turns_row = nullptr;
@@ -738,12 +755,14 @@ struct Search {
           slot = ++next;
           std::fill(pool[slot].g, pool[slot].g + 8, kInf);
           link[slot].cell = static_cast<std::uint32_t>(nq);
+          link[slot].expanded = 0;
         }
         const std::uint32_t block = slot;
         Block& n = pool[block];
         if (n.g[d] <= ng) continue;
         n.g[d] = ng;
         link[block].parent[d] = static_cast<std::uint8_t>(in_slot);
+        link[block].expanded = static_cast<std::uint8_t>(link[block].expanded & ~(1u << d));
         q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d)), block});
       }
     }

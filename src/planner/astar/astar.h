@@ -41,6 +41,7 @@ class AStarPlanner final : public Planner {
   struct EightLinks {
     std::uint8_t parent[8];  ///< per state: the parent's incoming direction (kNoDir: the start)
     std::uint32_t cell;      ///< the padded cell the block belongs to
+    std::uint8_t expanded;   ///< bit d: state d was expanded with the g it still has
   };
 
   /// The banded queue's storage (non-integral weights): per band not yet reached a stack of
