@@ -702,7 +702,7 @@ struct Search {
       // out of the start's).
       const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
       const double turn_from = at_start ? 0.0 : turn;
-      if (!at_start && e.g > pool[e.aux].g[in_slot]) continue;  // stale: a cheaper entry came later
+      if (!at_start && e.g > std::fabs(pool[e.aux].g[in_slot])) continue;  // stale: a cheaper entry came later
       if (p == goal_p) {
         found = e.state;
         break;
@@ -714,16 +714,12 @@ struct Search {
         // every successor of this one a lower g already (the same move from it costs at most a
         // turn more): none of the tests below would pass, so they are skipped (the expansion still
         // counts, as it did when it was made in vain). The margin covers the rounding of the sums.
-        AStarPlanner::EightLinks& lk = link[e.aux];
-        const double* const gs = pool[e.aux].g;
+        // The expanded states are those whose g is negated (a new g is stored positive).
+        double* const gs = pool[e.aux].g;
+        const double above = e.g - turn - 1e-9 * (1.0 + e.g);
         bool dominated = false;
-        for (unsigned m = lk.expanded; m != 0; m &= m - 1) {
-          if (gs[std::countr_zero(m)] + turn + 1e-9 * (1.0 + e.g) < e.g) {
-            dominated = true;
-            break;
-          }
-        }
-        lk.expanded = static_cast<std::uint8_t>(lk.expanded | 1u << in_slot);
+        for (int k = 0; k < 8; ++k) dominated |= std::signbit(gs[k]) && -gs[k] < above;
+        gs[in_slot] = -e.g;
         if (dominated) continue;
       }
       // The goal's offset from this cell, for the turn term of the heuristic.
@@ -755,14 +751,12 @@ struct Search {
           slot = ++next;
           std::fill(pool[slot].g, pool[slot].g + 8, kInf);
           link[slot].cell = static_cast<std::uint32_t>(nq);
-          link[slot].expanded = 0;
         }
         const std::uint32_t block = slot;
         Block& n = pool[block];
-        if (n.g[d] <= ng) continue;
-        n.g[d] = ng;
+        if (std::fabs(n.g[d]) <= ng) continue;
+        n.g[d] = ng;  // positive: not expanded with this g
         link[block].parent[d] = static_cast<std::uint8_t>(in_slot);
-        link[block].expanded = static_cast<std::uint8_t>(link[block].expanded & ~(1u << d));
         q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d)), block});
       }
     }

@@ -34,14 +34,14 @@ class AStarPlanner final : public Planner {
   /// index per padded cell names it. The start's (cell, no direction) state is kept apart: no move
   /// enters it.
   struct alignas(64) CellEight {
-    double g[8];  ///< per state: cost so far (+inf: not reached)
+    /// per state: cost so far (+inf: not reached), negated once the state is expanded with it
+    double g[8];
   };
   /// The rest of a pooled cell's record: read when the path is walked back, and when the index
   /// is cleared for the next solve.
   struct EightLinks {
     std::uint8_t parent[8];  ///< per state: the parent's incoming direction (kNoDir: the start)
     std::uint32_t cell;      ///< the padded cell the block belongs to
-    std::uint8_t expanded;   ///< bit d: state d was expanded with the g it still has
   };
 
   /// The banded queue's storage (non-integral weights): per band not yet reached a stack of
