@@ -341,7 +341,7 @@ struct LevelQueue {
       l->top = new_chunk(l->top);
       l->fill = 0;
     }
-    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.g, e.state, e.aux};
+    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.state, e.aux};
     ++count;
   }
   Entry pop() {
@@ -377,7 +377,7 @@ struct LevelQueue {
         }
       }
       --count;
-      return {0.0, it.g, it.state, it.aux};  // f unused by the searches once popped
+      return {0.0, 0.0, it.state, it.aux};  // f and g unused by the search once popped
     }
   }
 };
@@ -702,7 +702,15 @@ struct Search {
       // out of the start's).
       const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
       const double turn_from = at_start ? 0.0 : turn;
-      if (!at_start && e.g > std::fabs(pool[e.aux].g[in_slot])) continue;  // stale: a cheaper entry came later
+      // The state's g, from its record. An entry whose state was expanded since its g last fell
+      // (the g negated) is stale: a cheaper entry for it came later, and left the queue first
+      // (its f is lower, or the same with the later entry on top of the same level: every queue
+      // here takes the last of equal entries first, or orders them by g).
+      double eg = 0.0;
+      if (!at_start) {
+        eg = pool[e.aux].g[in_slot];
+        if (std::signbit(eg)) continue;
+      }
       if (p == goal_p) {
         found = e.state;
         break;
@@ -716,10 +724,10 @@ struct Search {
         // counts, as it did when it was made in vain). The margin covers the rounding of the sums.
         // The expanded states are those whose g is negated (a new g is stored positive).
         double* const gs = pool[e.aux].g;
-        const double above = e.g - turn - 1e-9 * (1.0 + e.g);
+        const double above = eg - turn - 1e-9 * (1.0 + eg);
         bool dominated = false;
         for (int k = 0; k < 8; ++k) dominated |= std::signbit(gs[k]) && -gs[k] < above;
-        gs[in_slot] = -e.g;
+        gs[in_slot] = -eg;
         if (dominated) continue;
       }
       // The goal's offset from this cell, for the turn term of the heuristic.
@@ -736,7 +744,7 @@ struct Search {
         const std::size_t nq = p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));
         const std::uint8_t code = cells[nq];
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
-        double ng = e.g + mc[d];
+        double ng = eg + mc[d];
         ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
         ng += enter_charge(nq, code);
         // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells

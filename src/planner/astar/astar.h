@@ -63,9 +63,10 @@ class AStarPlanner final : public Planner {
   };
 
   /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
-  /// (g, state, aux) kept in fixed chunks (no reallocation, no copying as it grows).
+  /// (state, aux) kept in fixed chunks (no reallocation, no copying as it grows). No g: the
+  /// search reads it from the state's record (an entry left behind by a cheaper one is told by
+  /// its state having been expanded since).
   struct LevelItem {
-    double g;
     std::uint32_t state;
     std::uint32_t aux;  ///< the entry's aux (the state's block in the pool)
   };
