@@ -241,16 +241,20 @@ struct SettleQueue {
   double per_band;
   std::int64_t cur = 0;  // the band being drained
   std::size_t count = 0;
-  std::vector<Item>& at(std::int64_t b) { return ring[static_cast<std::size_t>(b) & (ring.size() - 1)]; }
+  std::vector<Item>* slots = nullptr;  // ring's, and its size - 1
+  std::size_t mask = 0;
+  std::vector<Item>& at(std::int64_t b) { return slots[static_cast<std::size_t>(b) & mask]; }
   bool empty() const { return count == 0; }
   void start(double f0) {
     cur = static_cast<std::int64_t>(f0 * per_band);
     count = 0;
     for (auto& b : ring) b.clear();
+    slots = ring.data();
+    mask = ring.size() - 1;
   }
   [[gnu::always_inline]] void push(const Entry& e) {
     const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.g * per_band));
-    assert(b - cur < static_cast<std::int64_t>(ring.size()));
+    assert(b - cur <= static_cast<std::int64_t>(mask));
     at(b).push_back({e.g, e.state});
     ++count;
   }
@@ -568,7 +572,7 @@ struct Search {
   // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
   // early, so that no load passes the padded grid's last cell).
   unsigned open_moves(std::size_t p) const { return open_moves_at(grid, pw, diagonals, p); }
-  static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals, std::size_t p) {
+  [[gnu::always_inline]] static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals, std::size_t p) {
     static_assert(kBlocked == 1);
     auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
       std::uint32_t v;
@@ -614,6 +618,14 @@ struct Search {
   // Returns false when the budget ran out.
   template <class Queue>
   bool reverse(Queue& q, double* out, std::size_t goal_p) {
+    // The loop's fields in locals (its stores would make the compiler read them again).
+    const std::uint8_t* const cells = grid;
+    const int w = pw;
+    const bool diag = diagonals;
+    int off[8];
+    double mc[8];
+    std::copy_n(offset, 8, off);
+    std::copy_n(move_cost, 8, mc);
     out[goal_p] = 0.0;
     q.push({0.0, 0.0, static_cast<std::uint32_t>(goal_p)});
     while (!q.empty()) {
@@ -622,12 +634,12 @@ struct Search {
       if (e.g > out[b]) continue;
       if (out_of_budget()) return false;
       ++expansions;
-      const double enter = e.g + enter_charge(b, grid[b]);
-      const unsigned out_moves = open_moves(b);
+      const double enter = e.g + enter_charge(b, cells[b]);
+      const unsigned out_moves = open_moves_at(cells, w, diag, b);
       for (unsigned in_moves = ((out_moves >> 4) | (out_moves << 4)) & 0xFFu; in_moves != 0; in_moves &= in_moves - 1) {
         const int d = std::countr_zero(in_moves);
-        const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
-        const double nd = enter + move_cost[d];
+        const std::size_t a = b - static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));  // a -> b goes in direction d
+        const double nd = enter + mc[d];
         if (nd < out[a]) {
           out[a] = nd;
           q.push({nd, nd, static_cast<std::uint32_t>(a)});
