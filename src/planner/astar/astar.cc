@@ -284,7 +284,9 @@ struct LevelQueue {
   using Chunk = AStarPlanner::Chunk;
   static constexpr std::uint32_t kChunkItems = AStarPlanner::kChunkItems;
   std::vector<std::vector<Level>>& ring;          // a power-of-two size, so a mask picks the slot
-  std::vector<std::unique_ptr<Chunk>>& chunks;
+  std::vector<Chunk*>& chunks;
+  std::vector<std::unique_ptr<AStarPlanner::ZeroedArray<Chunk>>>& slabs;
+  static constexpr std::size_t kSlabChunks = 511;  // just under 4 MiB: two huge pages
   std::vector<std::int32_t>& free_chunks;
   double per_quantum;                             // quanta per unit of f
   // A ring slot holds a band's 2^slot_bits quanta: slots only group levels for finding them, pops
@@ -312,7 +314,11 @@ struct LevelQueue {
   }
   std::int32_t new_chunk(std::int32_t below) {
     if (free_chunks.empty()) {
-      chunks.push_back(std::make_unique_for_overwrite<Chunk>());  // no zeroing: items are written before read
+      if (chunks.size() % kSlabChunks == 0) {
+        slabs.push_back(std::make_unique<AStarPlanner::ZeroedArray<Chunk>>());
+        slabs.back()->ensure(kSlabChunks, true);
+      }
+      chunks.push_back(slabs.back()->get() + chunks.size() % kSlabChunks);
       free_chunks.push_back(static_cast<std::int32_t>(chunks.size() - 1));
     }
     const std::int32_t c = free_chunks.back();
@@ -987,6 +993,7 @@ template struct AStarPlanner::ZeroedArray<double>;
 template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::EightLinks>;
+template struct AStarPlanner::ZeroedArray<AStarPlanner::Chunk>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
   const int w = lat.width(), h = lat.height();
@@ -1255,7 +1262,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         if (level_ring_.size() < ring) level_ring_.resize(ring);
         bound_slack = 2.0 * std::ldexp(band, -kQuantumBits);
         auto make_levels = [&](double f0) {
-          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
+          LevelQueue q{level_ring_, chunks_, chunk_slabs_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
           q.start(f0);
           return q;
         };

@@ -81,8 +81,7 @@ class AStarPlanner final : public Planner {
     std::uint32_t fill;   ///< items in the top chunk (1..kChunkItems)
   };
 
- private:
-  /// A zero-filled array: pages no search touches are never faulted in, so a first plan pays
+  /// A zero-filled array (public only so that astar.cc's queues can hold some): pages no search touches are never faulted in, so a first plan pays
   /// (in time and resident memory) only for the parts of the map it reaches. With `huge`, a
   /// large one (2 MiB or more) is an anonymous mapping that asks for transparent huge pages: one
   /// fault per 2 MiB instead of per 4 KiB (thousands fewer on a big map), at the price of whole
@@ -104,6 +103,7 @@ class AStarPlanner final : public Planner {
     std::size_t size = 0;
   };
 
+ private:
   /// The padded lattice (blocked / near-obstacle bits) for the lattice state it was built from;
   /// a later solve on the same lattice patches it from Lattice::changes_since() instead of
   /// building it again.
@@ -151,7 +151,9 @@ class AStarPlanner final : public Planner {
   std::vector<std::vector<Level>> level_ring_;
   /// The backward phase's unsorted bands (every move costing more than nothing), kept between solves.
   std::vector<std::vector<SettleItem>> settle_ring_;
-  std::vector<std::unique_ptr<Chunk>> chunks_;
+  std::vector<Chunk*> chunks_;
+  /// The chunks' storage, in slabs on huge pages (one fault per 2 MiB of queue, not per 4 KiB).
+  std::vector<std::unique_ptr<ZeroedArray<Chunk>>> chunk_slabs_;
   std::vector<std::int32_t> free_chunks_;
 };
 
