@@ -649,6 +649,10 @@ struct Search {
         if (nd < out[a]) {
           out[a] = nd;
           q.push({nd, nd, static_cast<std::uint32_t>(a)});
+          // The rows above and below a, which its expansion reads a few bands later: the
+          // wavefront reaches them first here, so they are not yet in cache.
+          __builtin_prefetch(out + a - w);
+          __builtin_prefetch(out + a + w);
         }
       }
     }
