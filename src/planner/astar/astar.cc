@@ -788,6 +788,11 @@ struct Search {
         n.g[d] = ng;  // positive: not expanded with this g
         link[block].parent[d] = static_cast<std::uint8_t>(in_slot);
         q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d)), block});
+        // The cost to go and the index of the rows above and below nq, which its expansion reads.
+        __builtin_prefetch(hc + nq - w);
+        __builtin_prefetch(hc + nq + w);
+        __builtin_prefetch(idx + nq - w);
+        __builtin_prefetch(idx + nq + w);
       }
     }
     used = next;
