@@ -667,12 +667,15 @@ struct Search {
   // from that neighbour, so one always is), the incoming direction kept where it is one of them.
   // No state of f above it is ever popped before the goal, so the forward search need not keep
   // one (bound_slack() gives the margin that covers the queues' quanta and the rounding).
-  double path_bound(std::size_t goal_p) const {
+  // Only when every move costs something: the cost to go then falls at each step, so the walk
+  // ends within `cells` steps (with free moves it could circle among cells of equal cost to go).
+  double path_bound(std::size_t goal_p, std::size_t cells) const {
+    if (!(std::min(move_cost[0], diagonals ? move_cost[1] : move_cost[0]) > 0.0)) return kInf;
     double g = 0.0;
     int in = kNoDir;
     std::size_t p = start_p;
     for (std::size_t steps = 0; p != goal_p; ++steps) {
-      if (steps > static_cast<std::size_t>(pw) * 1024u * 1024u) return kInf;  // a guard only
+      if (steps > cells) return kInf;  // a guard only
       int pick = -1;
       for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
         const int d = std::countr_zero(moves);
@@ -1201,7 +1204,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
         // No state above the bound by more than the queue's slack and the rounding of the sums
         // (far below 1e-9 of them) is popped before the goal.
-        const double bound = s.path_bound(goal_p);
+        const double bound = s.path_bound(goal_p, cells);
         found = s.run(q, start_s, goal_p, bound + bound_slack + 1e-9 * bound);
       } else {
         found = s.run_cells(q, goal_p);

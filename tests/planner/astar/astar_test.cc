@@ -151,6 +151,53 @@ TEST(AStar, TurnWeightedOctileMatchesBruteForceOnLargerLattices) {
   EXPECT_GT(with_path, 25);
 }
 
+// The turn-weighted backward pass takes unsorted bands half a cheapest move wide when every move
+// costs something and a move spans few bands, else the sorted bands; both must give the optimum,
+// and so must the forward search's pool of records, its bound and its skipped expansions, with one
+// planner reused over lattices that grow and shrink (the pool's index cleared between solves).
+// Weights: moves that cost nothing (w_distance = 0), a clearance weight that dwarfs the moves (a
+// move would span over 4096 unsorted bands), and ordinary fractional ones.
+TEST(AStar, TurnWeightedBackwardQueuesAndPooledRecordsMatchBruteForce) {
+  Rng rng(6113, "test.astar.turns.backward-queues");
+  AStarPlanner planner;
+  int with_path = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = rng.uniform_int(8, 40), h = rng.uniform_int(8, 40);
+    const Lattice lat = random_lattice(rng, w, h, 0.3 * rng.uniform());
+    CostModel m;
+    m.connectivity = trial % 4 == 0 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = trial % 5 == 0 ? Metric::Unit : Metric::Octile;
+    switch (trial % 3) {
+      case 0: m.weights = {0.0, 0.1 + rng.uniform(), 0.1 + 2.0 * rng.uniform()}; break;
+      case 1: m.weights = {1e-3 * (1.0 + rng.uniform()), 0.5 + rng.uniform(), 3.0 + rng.uniform()}; break;
+      default: m.weights = {0.3 + rng.uniform(), 0.1 + 2.0 * rng.uniform(), 0.1 + 2.0 * rng.uniform()}; break;
+    }
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal)) continue;
+    PlanRequest req;
+    req.lattice = &lat;
+    req.cost = &m;
+    req.start = start;
+    req.goal = goal;
+    const PlanResult r = planner.solve(req);
+    const double want = dijkstra_f(lat, m, start, goal);
+    if (want == kInf) {
+      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
+    EXPECT_NEAR(r.cost.total, want, 1e-9 * (1.0 + want)) << "trial " << trial;
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+    // A fresh planner gives the same path and expansions as the reused one.
+    const PlanResult fresh = AStarPlanner{}.solve(req);
+    EXPECT_EQ(fresh.path, r.path) << "trial " << trial;
+    EXPECT_EQ(fresh.iterations, r.iterations) << "trial " << trial;
+  }
+  EXPECT_GT(with_path, 35);
+}
+
 // nav2's inflation band on the static cells of `lat` (cells of 1 m, the robot's radius 0.4 m,
 // the band 3.5 m wide), set on the lattice: the clearance term then prices every entered cell.
 void add_band(Lattice& lat, double scaling) {
