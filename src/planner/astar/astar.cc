@@ -578,7 +578,8 @@ struct Search {
   // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
   // early, so that no load passes the padded grid's last cell).
   unsigned open_moves(std::size_t p) const { return open_moves_at(grid, pw, diagonals, p); }
-  [[gnu::always_inline]] static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals, std::size_t p) {
+  [[gnu::always_inline]] static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals,
+                                                       std::size_t p) {
     static_assert(kBlocked == 1);
     auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
       std::uint32_t v;
@@ -644,7 +645,8 @@ struct Search {
       const unsigned out_moves = open_moves_at(cells, w, diag, b);
       for (unsigned in_moves = ((out_moves >> 4) | (out_moves << 4)) & 0xFFu; in_moves != 0; in_moves &= in_moves - 1) {
         const int d = std::countr_zero(in_moves);
-        const std::size_t a = b - static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));  // a -> b goes in direction d
+        const std::size_t a =
+            b - static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));  // a -> b goes in direction d
         const double nd = enter + mc[d];
         if (nd < out[a]) {
           out[a] = nd;
@@ -666,7 +668,7 @@ struct Search {
   // to a neighbour whose cost to go, with the step, is the cell's own (the backward phase set it
   // from that neighbour, so one always is), the incoming direction kept where it is one of them.
   // No state of f above it is ever popped before the goal, so the forward search need not keep
-  // one (bound_slack() gives the margin that covers the queues' quanta and the rounding).
+  // one (solve() adds the margin that covers the queue's quanta and the rounding: bound_slack).
   // Only when every move costs something: the cost to go then falls at each step, so the walk
   // ends within `cells` steps (with free moves it could circle among cells of equal cost to go).
   double path_bound(std::size_t goal_p, std::size_t cells) const {

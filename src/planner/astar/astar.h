@@ -81,13 +81,13 @@ class AStarPlanner final : public Planner {
     std::uint32_t fill;   ///< items in the top chunk (1..kChunkItems)
   };
 
-  /// A zero-filled array (public only so that astar.cc's queues can hold some): pages no search touches are never faulted in, so a first plan pays
-  /// (in time and resident memory) only for the parts of the map it reaches. With `huge`, a
-  /// large one (2 MiB or more) is an anonymous mapping that asks for transparent huge pages: one
-  /// fault per 2 MiB instead of per 4 KiB (thousands fewer on a big map), at the price of whole
-  /// 2 MiB pages resident where the search reaches: worth it for the turn-free records and the
-  /// padded grid, not for the 80-byte ones of the turn-weighted search (2.5x the resident memory
-  /// of a warehouse run).
+  /// A zero-filled array (public so that astar.cc's queues can hold some): pages no search
+  /// touches are never faulted in, so a first plan pays (in time and resident memory) only for the
+  /// parts of the map it reaches. With `huge`, a large one (2 MiB or more) is an anonymous mapping
+  /// that asks for transparent huge pages: one fault per 2 MiB instead of per 4 KiB (thousands
+  /// fewer on a big map), at the price of whole 2 MiB pages resident where the search reaches:
+  /// worth it for arrays the search fills densely (the turn-free records, the padded grid, the cost
+  /// to go, the turn-weighted pool, filled from the front) and for the index of that pool.
   template <class T>
   struct ZeroedArray {
     ZeroedArray() = default;
