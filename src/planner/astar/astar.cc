@@ -28,6 +28,7 @@ constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around th
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
+constexpr double kMaxSettleBands = 4096.0;  // the backward phase's unsorted bands, at most
 constexpr double kBandsPerMove = 64.0;  // f-bands per cheapest move: small heaps per band
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -226,6 +227,47 @@ struct BandQueue {
   }
 };
 
+// The backward phase's queue (a Dijkstra over cells, f = g) when every move costs at least
+// `cheapest` > 0: a ring of unsorted bands of width cheapest / 2, drained in order, each band
+// last in, first out. Exact, though no band is sorted: an entry popped from the band being drained
+// is final, since every cell that could still lower it would have to lie at least one cheapest move
+// below it, in an earlier band (half a move wide, so that no rounding of g * per_band moves a
+// successor into the band it came from). The costs to go are then those a sorted Dijkstra gives,
+// to the bit: each is the least, over the cell's successors, of the successor's final cost plus
+// the same sums in the same order, and a minimum does not depend on the order it is taken in.
+struct SettleQueue {
+  using Item = AStarPlanner::SettleItem;
+  std::vector<std::vector<Item>>& ring;  // a power-of-two size, so a mask picks the slot
+  double per_band;
+  std::int64_t cur = 0;  // the band being drained
+  std::size_t count = 0;
+  std::vector<Item>* slots = nullptr;  // ring's, and its size - 1
+  std::size_t mask = 0;
+  std::vector<Item>& at(std::int64_t b) { return slots[static_cast<std::size_t>(b) & mask]; }
+  bool empty() const { return count == 0; }
+  void start(double f0) {
+    cur = static_cast<std::int64_t>(f0 * per_band);
+    count = 0;
+    for (auto& b : ring) b.clear();
+    slots = ring.data();
+    mask = ring.size() - 1;
+  }
+  [[gnu::always_inline]] void push(const Entry& e) {
+    const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.g * per_band));
+    assert(b - cur <= static_cast<std::int64_t>(mask));
+    at(b).push_back({e.g, e.state});
+    ++count;
+  }
+  [[gnu::always_inline]] Entry pop() {
+    std::vector<Item>* b = &at(cur);
+    while (b->empty()) b = &at(++cur);
+    const Item it = b->back();
+    b->pop_back();
+    --count;
+    return {it.g, it.g, it.state};
+  }
+};
+
 // The turn-weighted forward search's queue when the weights are not integral. f there is the
 // exact turn-free cost-to-go plus g and a few turns, so the open list piles up on a handful of
 // f levels (on nav2's warehouse map about 150 000 entries each, equal up to rounding), and a heap
@@ -242,7 +284,9 @@ struct LevelQueue {
   using Chunk = AStarPlanner::Chunk;
   static constexpr std::uint32_t kChunkItems = AStarPlanner::kChunkItems;
   std::vector<std::vector<Level>>& ring;          // a power-of-two size, so a mask picks the slot
-  std::vector<std::unique_ptr<Chunk>>& chunks;
+  std::vector<Chunk*>& chunks;
+  std::vector<std::unique_ptr<AStarPlanner::ZeroedArray<Chunk>>>& slabs;
+  static constexpr std::size_t kSlabChunks = 511;  // just under 4 MiB: two huge pages
   std::vector<std::int32_t>& free_chunks;
   double per_quantum;                             // quanta per unit of f
   // A ring slot holds a band's 2^slot_bits quanta: slots only group levels for finding them, pops
@@ -270,7 +314,11 @@ struct LevelQueue {
   }
   std::int32_t new_chunk(std::int32_t below) {
     if (free_chunks.empty()) {
-      chunks.push_back(std::make_unique_for_overwrite<Chunk>());  // no zeroing: items are written before read
+      if (chunks.size() % kSlabChunks == 0) {
+        slabs.push_back(std::make_unique<AStarPlanner::ZeroedArray<Chunk>>());
+        slabs.back()->ensure(kSlabChunks, true);
+      }
+      chunks.push_back(slabs.back()->get() + chunks.size() % kSlabChunks);
       free_chunks.push_back(static_cast<std::int32_t>(chunks.size() - 1));
     }
     const std::int32_t c = free_chunks.back();
@@ -303,7 +351,7 @@ struct LevelQueue {
       l->top = new_chunk(l->top);
       l->fill = 0;
     }
-    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.g, e.state};
+    chunks[static_cast<std::size_t>(l->top)]->items[l->fill++] = {e.state, e.aux};
     ++count;
   }
   Entry pop() {
@@ -339,7 +387,7 @@ struct LevelQueue {
         }
       }
       --count;
-      return {0.0, it.g, it.state};  // f unused by the searches once popped
+      return {0.0, 0.0, it.state, it.aux};  // f and g unused by the search once popped
     }
   }
 };
@@ -442,7 +490,12 @@ struct Search {
   // clearance charge of entering a cell of each band cost; null without a band.
   const std::uint8_t* band = nullptr;
   const double* band_charge = nullptr;
-  Block* blocks = nullptr;  // turn-weighted records
+  // Turn-weighted records: per padded cell its block's number (0: none), the pool of blocks and
+  // their links, and the blocks in use (block 0 is never handed out).
+  std::uint32_t* index = nullptr;
+  Block* blocks = nullptr;
+  AStarPlanner::EightLinks* links = nullptr;
+  std::uint32_t used = 0;
   // Turn-free records: g per padded cell (store_g()), the direction of the move into it, and the
   // range of cells written [lo, hi) (the next solve resets it).
   std::uint64_t* free_g = nullptr;
@@ -454,7 +507,6 @@ struct Search {
   std::uint32_t* count_g = nullptr;
   bool overflow = false;
   std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
-  std::uint32_t epoch;
   int pw;  // padded width
   bool clearance_on, diagonals;
   int offset[8];
@@ -526,7 +578,8 @@ struct Search {
   // The blocked bits of the 3x3 block come from three 4-byte loads (the row below read one byte
   // early, so that no load passes the padded grid's last cell).
   unsigned open_moves(std::size_t p) const { return open_moves_at(grid, pw, diagonals, p); }
-  static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals, std::size_t p) {
+  [[gnu::always_inline]] static unsigned open_moves_at(const std::uint8_t* grid, int pw, bool diagonals,
+                                                       std::size_t p) {
     static_assert(kBlocked == 1);
     auto load = [](const std::uint8_t* at) {  // at[0] in the low byte
       std::uint32_t v;
@@ -572,6 +625,14 @@ struct Search {
   // Returns false when the budget ran out.
   template <class Queue>
   bool reverse(Queue& q, double* out, std::size_t goal_p) {
+    // The loop's fields in locals (its stores would make the compiler read them again).
+    const std::uint8_t* const cells = grid;
+    const int w = pw;
+    const bool diag = diagonals;
+    int off[8];
+    double mc[8];
+    std::copy_n(offset, 8, off);
+    std::copy_n(move_cost, 8, mc);
     out[goal_p] = 0.0;
     q.push({0.0, 0.0, static_cast<std::uint32_t>(goal_p)});
     while (!q.empty()) {
@@ -580,15 +641,20 @@ struct Search {
       if (e.g > out[b]) continue;
       if (out_of_budget()) return false;
       ++expansions;
-      const double enter = e.g + enter_charge(b, grid[b]);
-      const unsigned out_moves = open_moves(b);
+      const double enter = e.g + enter_charge(b, cells[b]);
+      const unsigned out_moves = open_moves_at(cells, w, diag, b);
       for (unsigned in_moves = ((out_moves >> 4) | (out_moves << 4)) & 0xFFu; in_moves != 0; in_moves &= in_moves - 1) {
         const int d = std::countr_zero(in_moves);
-        const std::size_t a = b - offset[d];  // the move a -> b goes in direction d
-        const double nd = enter + move_cost[d];
+        const std::size_t a =
+            b - static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));  // a -> b goes in direction d
+        const double nd = enter + mc[d];
         if (nd < out[a]) {
           out[a] = nd;
           q.push({nd, nd, static_cast<std::uint32_t>(a)});
+          // The rows above and below a, which its expansion reads a few bands later: the
+          // wavefront reaches them first here, so they are not yet in cache.
+          __builtin_prefetch(out + a - w);
+          __builtin_prefetch(out + a + w);
         }
       }
     }
@@ -597,10 +663,64 @@ struct Search {
 
   // The turn-weighted search: returns the goal's state, or -1 (no path, or stopped: see
   // timed_out).
+  // The cost of one path from the start to the goal by the forward search's own sums (ng below),
+  // an upper bound on the optimum it will find (+inf when none is found): from each cell a move
+  // to a neighbour whose cost to go, with the step, is the cell's own (the backward phase set it
+  // from that neighbour, so one always is), the incoming direction kept where it is one of them.
+  // No state of f above it is ever popped before the goal, so the forward search need not keep
+  // one (solve() adds the margin that covers the queue's quanta and the rounding: bound_slack).
+  // Only when every move costs something: the cost to go then falls at each step, so the walk
+  // ends within `cells` steps (with free moves it could circle among cells of equal cost to go).
+  double path_bound(std::size_t goal_p, std::size_t cells) const {
+    if (!(std::min(move_cost[0], diagonals ? move_cost[1] : move_cost[0]) > 0.0)) return kInf;
+    double g = 0.0;
+    int in = kNoDir;
+    std::size_t p = start_p;
+    for (std::size_t steps = 0; p != goal_p; ++steps) {
+      if (steps > cells) return kInf;  // a guard only
+      int pick = -1;
+      for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+        const int d = std::countr_zero(moves);
+        const std::size_t b = p + offset[d];
+        if (hcell[b] == kInf) continue;
+        // reverse()'s sum for the move p -> b, in its order.
+        const double via = hcell[b] + enter_charge(b, grid[b]) + move_cost[d];
+        if (via == hcell[p] && (pick < 0 || d == in)) pick = d;
+      }
+      if (pick < 0) return kInf;
+      const std::size_t b = p + offset[pick];
+      g += move_cost[pick];
+      g += pick != in && in != kNoDir ? turn_cost : 0.0;
+      g += enter_charge(b, grid[b]);
+      in = pick;
+      p = b;
+    }
+    return g;
+  }
+
+  // The turn-weighted search: returns the goal's state, or -1 (no path, or stopped: see
+  // timed_out). States whose f passes `bound` are not kept (neither recorded nor queued). The
+  // fields the loop reads are held in locals (its stores would make the compiler read them again).
   template <class Queue>
-  std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p) {
+  std::int64_t run(Queue& q, std::uint32_t start_s, std::size_t goal_p, double bound) {
     static_assert(kTurns);
+    std::uint32_t* const idx = index;
+    Block* const pool = blocks;
+    AStarPlanner::EightLinks* const link = links;
+    const double* const hc = hcell;
+    const std::uint8_t* const cells = grid;
+    const int w = pw;
+    const bool diag = diagonals;
+    const double turn = turn_cost;
+    const bool turn_on = turn_term;
+    const int gx = goal.x + 1, gy = goal.y + 1;  // padded
+    int off[8];
+    double mc[8];
+    std::copy_n(offset, 8, off);
+    std::copy_n(move_cost, 8, mc);
+    std::uint32_t next = used;
     q.push({h(start_p), 0.0, start_s});
+    std::int64_t found = -1;
     while (!q.empty()) {
       const Entry e = q.pop();
       const bool at_start = e.state == kStartState;
@@ -608,47 +728,80 @@ struct Search {
       // The incoming direction (kNoDir at the start), and a turn's cost out of this state (none
       // out of the start's).
       const int in_slot = at_start ? kNoDir : static_cast<int>(e.state & 7);
-      const double turn_from = at_start ? 0.0 : turn_cost;
-      if (!at_start && e.g > blocks[p].g[in_slot]) continue;  // stale: a cheaper entry came later
-      if (p == goal_p) return e.state;
-      if (out_of_budget()) return -1;
+      const double turn_from = at_start ? 0.0 : turn;
+      // The state's g, from its record. An entry whose state was expanded since its g last fell
+      // (the g negated) is stale: a cheaper entry for it came later, and left the queue first
+      // (its f is lower, or the same with the later entry on top of the same level: every queue
+      // here takes the last of equal entries first, or orders them by g).
+      double eg = 0.0;
+      if (!at_start) {
+        eg = pool[e.aux].g[in_slot];
+        if (std::signbit(eg)) continue;
+      }
+      if (p == goal_p) {
+        found = e.state;
+        break;
+      }
+      if (out_of_budget()) break;
       ++expansions;
+      if (!at_start) {
+        // A state of this cell expanded with a g below this one's by more than a turn has given
+        // every successor of this one a lower g already (the same move from it costs at most a
+        // turn more): none of the tests below would pass, so they are skipped (the expansion still
+        // counts, as it did when it was made in vain). The margin covers the rounding of the sums.
+        // The expanded states are those whose g is negated (a new g is stored positive).
+        double* const gs = pool[e.aux].g;
+        const double above = eg - turn - 1e-9 * (1.0 + eg);
+        bool dominated = false;
+        for (int k = 0; k < 8; ++k) dominated |= std::signbit(gs[k]) && -gs[k] < above;
+        gs[in_slot] = -eg;
+        if (dominated) continue;
+      }
       // The goal's offset from this cell, for the turn term of the heuristic.
       int gdx = 0, gdy = 0;
       const double* turns_row = nullptr;
-      if (turn_term) {
-        gdx = goal.x + 1 - static_cast<int>(p % pw);
-        gdy = goal.y + 1 - static_cast<int>(p / pw);
+      if (turn_on) {
+        gdx = gx - static_cast<int>(p % static_cast<std::size_t>(w));
+        gdy = gy - static_cast<int>(p / static_cast<std::size_t>(w));
         turns_row = turn_row(gdx, gdy);
       }
       // move_allowed(): a free neighbour, and for a diagonal both orthogonal ones (no corner cut).
-      for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+      for (unsigned moves = open_moves_at(cells, w, diag, p); moves != 0; moves &= moves - 1) {
         const int d = std::countr_zero(moves);
-        const std::size_t nq = p + offset[d];
-        const std::uint8_t code = grid[nq];
+        const std::size_t nq = p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(off[d]));
+        const std::uint8_t code = cells[nq];
         // step_cost(): distance, a turn if the direction changes, clearance if next to an obstacle.
-        double ng = e.g + move_cost[d];
+        double ng = eg + mc[d];
         ng += d != in_slot ? turn_from : 0.0;  // + 0.0 leaves ng as it was
         ng += enter_charge(nq, code);
         // No test of hcell[nq] for +inf: the backward phase ran to the end over the same cells
         // (the start freed), and a permitted move p -> nq passes the cells nq -> p does, so nq
         // reaches the goal whenever p does, and every cell this search enters does.
-        assert(!hcell || hcell[nq] != kInf);
-        Block& n = blocks[nq];
-        if (n.stamp != epoch) {  // first touch of this cell in this solve
-          n.stamp = epoch;
-          std::fill(n.g, n.g + 8, kInf);
+        assert(hc[nq] != kInf);
+        double f = ng + hc[nq];
+        if (turn_on) f += turns_row ? turns_row[d] : turn * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diag);
+        if (f > bound) continue;  // never popped before the goal
+        std::uint32_t& slot = idx[nq];
+        if (slot == 0) {  // first touch of this cell in this solve: the pool's next block
+          slot = ++next;
+          std::fill(pool[slot].g, pool[slot].g + 8, kInf);
+          link[slot].cell = static_cast<std::uint32_t>(nq);
         }
-        if (n.g[d] <= ng) continue;
-        n.g[d] = ng;
-        n.parent[d] = static_cast<std::uint8_t>(in_slot);
-        double f = ng + h(nq);
-        if (turn_term)
-          f += turns_row ? turns_row[d] : turn_cost * min_turns(gdx - kDirX[d], gdy - kDirY[d], d, diagonals);
-        q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d))});
+        const std::uint32_t block = slot;
+        Block& n = pool[block];
+        if (std::fabs(n.g[d]) <= ng) continue;
+        n.g[d] = ng;  // positive: not expanded with this g
+        link[block].parent[d] = static_cast<std::uint8_t>(in_slot);
+        q.push({f, ng, static_cast<std::uint32_t>(nq * 8 + static_cast<std::size_t>(d)), block});
+        // The cost to go and the index of the rows above and below nq, which its expansion reads.
+        __builtin_prefetch(hc + nq - w);
+        __builtin_prefetch(hc + nq + w);
+        __builtin_prefetch(idx + nq - w);
+        __builtin_prefetch(idx + nq + w);
       }
     }
-    return -1;
+    used = next;
+    return found;
   }
 
   // The turn-free search over cells, from start_p (its g already 0): returns the goal's cell, or
@@ -788,7 +941,7 @@ struct Search {
         const std::size_t p = st >> 3;
         const int d = static_cast<int>(st & 7);
         path.push_back(cell(p));
-        const int in = blocks[p].parent[d];
+        const int in = links[index[p]].parent[d];
         st = in == kNoDir ? kStartState : static_cast<std::uint32_t>((p - offset[d]) * 8 + static_cast<std::size_t>(in));
       }
     } else {
@@ -812,7 +965,7 @@ void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
   constexpr std::size_t kHuge = std::size_t{2} << 20;
   const std::size_t bytes = n * sizeof(T);
   if (huge && bytes >= kHuge) {
-    // Zero pages from the kernel (all stamps 0: never current), the array on a 2 MiB boundary.
+    // Zero pages from the kernel, the array on a 2 MiB boundary.
     map_bytes = bytes + kHuge;
     void* m = mmap(nullptr, map_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (m == MAP_FAILED) throw std::bad_alloc();
@@ -822,8 +975,14 @@ void AStarPlanner::ZeroedArray<T>::ensure(std::size_t n, bool huge) {
     madvise(reinterpret_cast<void*>(aligned), map_bytes - (aligned - a), MADV_HUGEPAGE);  // advice only
     data = reinterpret_cast<T*>(aligned);
   } else {
-    data = static_cast<T*>(std::calloc(n, sizeof(T)));  // all stamps 0: never current
-    if (!data) throw std::bad_alloc();
+    if constexpr (alignof(T) > alignof(std::max_align_t)) {  // the pool's cache-line blocks
+      data = static_cast<T*>(std::aligned_alloc(alignof(T), bytes));
+      if (!data) throw std::bad_alloc();
+      std::memset(static_cast<void*>(data), 0, bytes);
+    } else {
+      data = static_cast<T*>(std::calloc(n, sizeof(T)));
+      if (!data) throw std::bad_alloc();
+    }
   }
   size = n;
 }
@@ -847,6 +1006,8 @@ template struct AStarPlanner::ZeroedArray<std::uint32_t>;
 template struct AStarPlanner::ZeroedArray<double>;
 template struct AStarPlanner::ZeroedArray<std::uint8_t>;
 template struct AStarPlanner::ZeroedArray<AStarPlanner::CellEight>;
+template struct AStarPlanner::ZeroedArray<AStarPlanner::EightLinks>;
+template struct AStarPlanner::ZeroedArray<AStarPlanner::Chunk>;
 
 void AStarPlanner::update_grid(const Lattice& lat, bool need_near) {
   const int w = lat.width(), h = lat.height();
@@ -945,7 +1106,15 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   const bool turns_on = m.weights.turn != 0.0;
   assert(cells * 8 < kStartState);
   if (turns_on) {
-    eight_.ensure(cells, false);
+    // The last solve's index entries back to none (before ensure(), which may replace the
+    // arrays by larger zeroed ones).
+    for (std::uint32_t b = 1; b <= eight_used_; ++b) eight_index_.get()[eight_links_.get()[b].cell] = 0;
+    eight_used_ = 0;
+    // The pool may need a block per cell (and block 0 is never used); on huge pages, as it is
+    // filled from the front: only the blocks in use are resident.
+    eight_index_.ensure(cells, true);
+    eight_.ensure(cells + 1, true);
+    eight_links_.ensure(cells + 1, true);
   } else {
     // What the last turn-free solves wrote back to +inf (the ranges lie inside the arrays they
     // were written in; an array replaced by ensure() comes zeroed anyway).
@@ -953,10 +1122,6 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
     if (count_hi_ > count_lo_) std::fill(count_g_.get() + count_lo_, count_g_.get() + count_hi_, 0);
     free_lo_ = free_hi_ = count_lo_ = count_hi_ = 0;
     free_parent_.ensure(cells, true);
-  }
-  if (++epoch_ == 0) {  // wrapped: every stamp could look current
-    for (std::size_t i = 0; i < eight_.size; ++i) eight_.get()[i].stamp = 0;
-    epoch_ = 1;
   }
 
   // Integral weights (the paper's 1/1/1 on the unit metric) go through Dial's bucket queue in
@@ -973,7 +1138,6 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
 
   auto run = [&](auto& s) {
     s.grid = grid_.get();
-    s.epoch = epoch_;
     s.pw = pw;
     s.clearance_on = clearance_on;
     s.diagonals = m.connectivity == Connectivity::Eight;
@@ -1025,6 +1189,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (s.turn_term) s.fill_turn_table();
     }
     std::int64_t found = -1;
+    // What the forward queue's order may put ahead of an exact one: the width of its levels of
+    // equal f (Dial's buckets: 1 quantum; the level queue: 2^-kQuantumBits of a band), twice over.
+    double bound_slack = 0.0;
     auto search = [&](auto make_queue, auto make_forward_queue) {
       if (two_phase) {
         auto rq = make_queue(0.0);
@@ -1037,7 +1204,10 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       }
       auto q = make_forward_queue(s.h(start_p));
       if constexpr (std::remove_reference_t<decltype(s)>::kTurns) {
-        found = s.run(q, start_s, goal_p);
+        // No state above the bound by more than the queue's slack and the rounding of the sums
+        // (far below 1e-9 of them) is popped before the goal.
+        const double bound = s.path_bound(goal_p, cells);
+        found = s.run(q, start_s, goal_p, bound + bound_slack + 1e-9 * bound);
       } else {
         found = s.run_cells(q, goal_p);
       }
@@ -1054,6 +1224,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         q.cur_f = f0;
         return q;
       };
+      bound_slack = 2.0;
       search(make, make);
     } else {
       // Band width: a fraction of the cheapest move; ring: a move's largest f increase (as
@@ -1103,12 +1274,28 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (levels) {
         // The forward phase's levels are few and large: a ring slot per band.
         if (level_ring_.size() < ring) level_ring_.resize(ring);
+        bound_slack = 2.0 * std::ldexp(band, -kQuantumBits);
         auto make_levels = [&](double f0) {
-          LevelQueue q{level_ring_, chunks_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
+          LevelQueue q{level_ring_, chunks_, chunk_slabs_, free_chunks_, std::ldexp(1.0 / band, kQuantumBits)};
           q.start(f0);
           return q;
         };
-        search(make_reverse, make_levels);
+        // The backward phase in unsorted bands when every move costs something and a move's
+        // dearest step spans few of them (else the sorted bands above).
+        const double settle_width = cheapest / 2.0;
+        const double settle_span = settle_width > 0.0 ? (widest + s.clear_cost) / settle_width + 3.0 : kInf;
+        if (settle_span <= kMaxSettleBands) {
+          const std::size_t settle_ring = std::bit_ceil(static_cast<std::size_t>(settle_span));
+          if (settle_ring_.size() < settle_ring) settle_ring_.resize(settle_ring);
+          auto make_settle = [&](double f0) {
+            SettleQueue q{settle_ring_, 1.0 / settle_width};
+            q.start(f0);
+            return q;
+          };
+          search(make_settle, make_levels);
+        } else {
+          search(make_reverse, make_levels);
+        }
       } else {
         search(make_reverse, make);
       }
@@ -1134,8 +1321,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
   if (turns_on) {
     auto run_turns = [&](auto band_tag) {
       Search<CellEight, true, kAnyMetric, decltype(band_tag)::value> s;
+      s.index = eight_index_.get();
       s.blocks = eight_.get();
+      s.links = eight_links_.get();
       run(s);
+      eight_used_ = s.used;
     };
     if (banded) {
       run_turns(std::true_type{});

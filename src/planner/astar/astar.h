@@ -24,15 +24,24 @@ class AStarPlanner final : public Planner {
   struct Entry {
     double f, g;
     std::uint32_t state;
-    std::uint32_t aux = 0;  ///< turn-free searches: the cell's padded row * 16 + the move into it
+    /// turn-free searches: the cell's padded row * 16 + the move into it; turn-weighted ones:
+    /// the number of the state's block in the pool of records (unused for the start's state)
+    std::uint32_t aux = 0;
   };
-  /// One padded cell's 8 states (cell, incoming direction d) when turns are weighted: 80 bytes,
-  /// against 9 x 16 for one record per state. The start's (cell, no direction) state is kept
-  /// apart: no move enters it.
-  struct CellEight {
-    std::uint32_t stamp;        ///< every g and parent of the cell is valid when == epoch_
-    std::uint8_t parent[8];     ///< per state: the parent's incoming direction (kNoDir: the start)
-    double g[8];                ///< per state: cost so far
+  /// One touched cell's 8 states (cell, incoming direction d) when turns are weighted: their g,
+  /// one cache line. Only the cells the search reaches get one, from a pool in the order they are
+  /// first reached (a compact block of memory, however the search wanders over a large map); an
+  /// index per padded cell names it. The start's (cell, no direction) state is kept apart: no move
+  /// enters it.
+  struct alignas(64) CellEight {
+    /// per state: cost so far (+inf: not reached), negated once the state is expanded with it
+    double g[8];
+  };
+  /// The rest of a pooled cell's record: read when the path is walked back, and when the index
+  /// is cleared for the next solve.
+  struct EightLinks {
+    std::uint8_t parent[8];  ///< per state: the parent's incoming direction (kNoDir: the start)
+    std::uint32_t cell;      ///< the padded cell the block belongs to
   };
 
   /// The banded queue's storage (non-integral weights): per band not yet reached a stack of
@@ -47,11 +56,19 @@ class AStarPlanner final : public Planner {
     std::uint32_t fill = kBandChunkItems;  ///< entries in the top chunk
   };
 
-  /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
-  /// (g, state) kept in fixed chunks (no reallocation, no copying as it grows).
-  struct LevelItem {
+  /// One entry of the backward phase's unsorted bands (astar.cc's SettleQueue).
+  struct SettleItem {
     double g;
     std::uint32_t state;
+  };
+
+  /// One level of equal (quantised) f in the turn-weighted forward search's queue: a stack of
+  /// (state, aux) kept in fixed chunks (no reallocation, no copying as it grows). No g: the
+  /// search reads it from the state's record (an entry left behind by a cheaper one is told by
+  /// its state having been expanded since).
+  struct LevelItem {
+    std::uint32_t state;
+    std::uint32_t aux;  ///< the entry's aux (the state's block in the pool)
   };
   static constexpr std::uint32_t kChunkItems = 1024;
   struct Chunk {
@@ -64,14 +81,13 @@ class AStarPlanner final : public Planner {
     std::uint32_t fill;   ///< items in the top chunk (1..kChunkItems)
   };
 
- private:
-  /// A zero-filled array: pages no search touches are never faulted in, so a first plan pays
-  /// (in time and resident memory) only for the parts of the map it reaches. With `huge`, a
-  /// large one (2 MiB or more) is an anonymous mapping that asks for transparent huge pages: one
-  /// fault per 2 MiB instead of per 4 KiB (thousands fewer on a big map), at the price of whole
-  /// 2 MiB pages resident where the search reaches: worth it for the turn-free records and the
-  /// padded grid, not for the 80-byte ones of the turn-weighted search (2.5x the resident memory
-  /// of a warehouse run).
+  /// A zero-filled array (public so that astar.cc's queues can hold some): pages no search
+  /// touches are never faulted in, so a first plan pays (in time and resident memory) only for the
+  /// parts of the map it reaches. With `huge`, a large one (2 MiB or more) is an anonymous mapping
+  /// that asks for transparent huge pages: one fault per 2 MiB instead of per 4 KiB (thousands
+  /// fewer on a big map), at the price of whole 2 MiB pages resident where the search reaches:
+  /// worth it for arrays the search fills densely (the turn-free records, the padded grid, the cost
+  /// to go, the turn-weighted pool, filled from the front) and for the index of that pool.
   template <class T>
   struct ZeroedArray {
     ZeroedArray() = default;
@@ -87,6 +103,7 @@ class AStarPlanner final : public Planner {
     std::size_t size = 0;
   };
 
+ private:
   /// The padded lattice (blocked / near-obstacle bits) for the lattice state it was built from;
   /// a later solve on the same lattice patches it from Lattice::changes_since() instead of
   /// building it again.
@@ -103,8 +120,13 @@ class AStarPlanner final : public Planner {
   /// path (4 bytes; zero bytes mean not reached), and the range the last one wrote.
   ZeroedArray<std::uint32_t> count_g_;
   std::size_t count_lo_ = 0, count_hi_ = 0;
-  ZeroedArray<CellEight> eight_;  ///< records when turns are weighted
-  std::uint32_t epoch_ = 0;
+  /// The records when turns are weighted: per padded cell the number of its block in the pool
+  /// (0: none yet; block 0 is never used), the pool of blocks and their links, and the blocks the
+  /// last solve used (their cells' index entries are cleared by the next).
+  ZeroedArray<std::uint32_t> eight_index_;
+  ZeroedArray<CellEight> eight_;
+  ZeroedArray<EightLinks> eight_links_;
+  std::uint32_t eight_used_ = 0;
   ZeroedArray<std::uint8_t> grid_;  ///< padded lattice: blocked / near-obstacle bits
   std::size_t grid_cells_ = 0;      ///< its cells (the array may be larger, from a larger lattice)
   bool grid_valid_ = false, grid_near_ = false;
@@ -127,7 +149,11 @@ class AStarPlanner final : public Planner {
   /// The turn-weighted searches' queue (non-integral weights): per band of f, its levels of
   /// (quantised) equal f; their chunks, and the free ones among them, kept between solves.
   std::vector<std::vector<Level>> level_ring_;
-  std::vector<std::unique_ptr<Chunk>> chunks_;
+  /// The backward phase's unsorted bands (every move costing more than nothing), kept between solves.
+  std::vector<std::vector<SettleItem>> settle_ring_;
+  std::vector<Chunk*> chunks_;
+  /// The chunks' storage, in slabs on huge pages (one fault per 2 MiB of queue, not per 4 KiB).
+  std::vector<std::unique_ptr<ZeroedArray<Chunk>>> chunk_slabs_;
   std::vector<std::int32_t> free_chunks_;
 };
 
