@@ -30,6 +30,14 @@
 // k_m grows by h(old start, new start) (the key modifier of the paper), the old start state is
 // dropped from the queue and the new one gets g = inf and a fresh rhs from its successors.
 //
+// Layout. A state's g and rhs are one 16-byte record; the 8 direction states of a cell are side
+// by side, cell after cell (state p * 8 + d of padded cell p), the array on a 64-byte boundary,
+// so the predecessors of a state, which all sit in one cell, are read from exactly two cache
+// lines (a ninth slot per cell for kNoDir made it 144 bytes, three lines most of the time). The
+// start's kNoDir state, the only one in the graph, is the record after all the cells'; when the
+// robot moves, the same record becomes the new start's state. With one state per cell (free
+// turns, below) the state is the cell.
+//
 // Occupied cells. No move enters one, so their states are unreachable; they are given no out
 // edges (rhs = inf) and never expanded, except the start state: the robot's own cell may be
 // occupied and it may still leave it.
@@ -87,6 +95,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSlots = 9;              // incoming directions 0..7 and kNoDir
+constexpr int kCellStates = 8;         // a cell's direction states, side by side (the start's kNoDir state lives apart)
 constexpr std::uint8_t kOcc = 1;       // occupied on the lattice
 constexpr std::uint8_t kPad = 2;       // the ring of padding around the lattice
 constexpr std::uint8_t kNear = 4;      // 8-adjacent to an occupied cell (clearance term B)
@@ -106,12 +115,17 @@ bool same_model(const CostModel& a, const CostModel& b) {
 
 template <class T>
 void DStarLitePlanner::ZeroedArray<T>::reset(std::size_t n) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  std::free(data_);
+  static_assert(std::is_trivially_copyable_v<T> && 64 % alignof(T) == 0);
+  constexpr std::size_t kLine = 64;
+  std::free(block_);
+  block_ = nullptr;
   data_ = nullptr;
   size_ = 0;
-  data_ = static_cast<T*>(std::calloc(n > 0 ? n : 1, sizeof(T)));
-  if (!data_) throw std::bad_alloc();
+  block_ = std::calloc(std::max<std::size_t>(n, 1) * sizeof(T) + kLine, 1);
+  if (!block_) throw std::bad_alloc();
+  // A cell's 8 direction records (128 bytes) then fill two cache lines, not three.
+  const auto a = reinterpret_cast<std::uintptr_t>(block_);
+  data_ = reinterpret_cast<T*>((a + kLine - 1) / kLine * kLine);
   size_ = n;
 }
 
@@ -159,19 +173,28 @@ inline std::size_t DStarLitePlanner::padded(Cell c) const {
   return static_cast<std::size_t>(c.y + 1) * static_cast<std::size_t>(pw_) + static_cast<std::size_t>(c.x + 1);
 }
 
-// slots_ is 1 or kSlots; the branch keeps the division by a constant.
-inline std::size_t DStarLitePlanner::cell_index(std::uint32_t s) const { return slots_ == 1 ? s : s / kSlots; }
+// slots_ is 1 or kCellStates; the branch keeps the division by a constant (a shift). With
+// directions, the start's kNoDir state is the one after every cell's (start_state_).
+inline std::size_t DStarLitePlanner::cell_index(std::uint32_t s) const {
+  if (slots_ == 1) return s;
+  return s == start_state_ ? start_p_ : s / kCellStates;
+}
 
 inline int DStarLitePlanner::dir_of(std::uint32_t s) const {
-  return slots_ == 1 ? kNoDir : static_cast<int>(s % kSlots);
+  if (slots_ == 1 || s == start_state_) return kNoDir;
+  return static_cast<int>(s % kCellStates);
 }
 
+// d = kNoDir: the start's own state (p its cell).
 inline std::uint32_t DStarLitePlanner::state(std::size_t p, int d) const {
-  return static_cast<std::uint32_t>(slots_ == 1 ? p : p * kSlots + static_cast<std::size_t>(d));
+  if (slots_ == 1) return static_cast<std::uint32_t>(p);
+  if (d == kNoDir) return start_state_;
+  return static_cast<std::uint32_t>(p * kCellStates + static_cast<std::size_t>(d));
 }
 
+// A goal state is a direction state of the goal cell (the start, not a goal, is never there).
 inline bool DStarLitePlanner::is_goal(std::uint32_t s) const {
-  return cell_index(s) == goal_p_ && (slots_ == 1 || dir_of(s) != kNoDir);
+  return cell_index(s) == goal_p_ && (slots_ == 1 || s != start_state_);
 }
 
 inline bool DStarLitePlanner::has_out_edges(std::uint32_t s) const {
@@ -472,8 +495,9 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   mark_.reset(cells);
   mark_epoch_ = 0;
 
-  slots_ = m.weights.turn == 0.0 ? 1 : kSlots;
-  const std::size_t states = cells * static_cast<std::size_t>(slots_);
+  slots_ = m.weights.turn == 0.0 ? 1 : kCellStates;
+  // With directions, one more state: the start's (kNoDir), after every cell's 8.
+  const std::size_t states = cells * static_cast<std::size_t>(slots_) + (slots_ == 1 ? 0 : 1);
   assert(states < std::numeric_limits<std::uint32_t>::max());
   node_.reset(states);       // g = rhs = inf
   best_move_.reset(states);  // kNoMove
@@ -485,7 +509,8 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   goal_ = goal;
   goal_p_ = padded(goal);
   start_ = start;
-  start_state_ = state(padded(start), kNoDir);
+  start_p_ = padded(start);
+  start_state_ = static_cast<std::uint32_t>(slots_ == 1 ? start_p_ : states - 1);
   for (int d = 0; d < (slots_ == 1 ? 1 : 8); d += dir_step_) {
     const std::uint32_t s = state(goal_p_, d);
     node_[s].rhs = 0.0;
@@ -604,8 +629,8 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
 // and its kNoDir state if it is the start) in one pass: they share the moves and the successors'
 // g, only the turn term differs.
 void DStarLitePlanner::recompute_cell(std::size_t p) {
-  const std::size_t first = p * kSlots;
-  const bool start_here = start_state_ == first + kNoDir;
+  const std::size_t first = p * kCellStates;
+  const bool start_here = p == start_p_;
   const bool goal = p == goal_p_;  // its direction states are goals: rhs stays 0
   const bool blocked = (grid_[p] & kOcc) != 0;  // no out edges, but for the start state
   if (goal && !start_here) return;
@@ -658,17 +683,18 @@ void DStarLitePlanner::move_start(Cell start) {
     // the graph; only their out edges change if their cell is occupied (the start may leave it).
     const std::uint32_t old = start_state_;
     start_ = start;
-    start_state_ = state(padded(start), kNoDir);
+    start_p_ = padded(start);
+    start_state_ = state(start_p_, kNoDir);
     refresh_rhs(old);
     refresh_rhs(start_state_);
     return;
   }
-  // The old start state leaves the graph (no state enters it): consistent at inf, so its entries
-  // are stale.
-  node_[start_state_].g = kInf;
-  node_[start_state_].rhs = kInf;
+  // The old start state leaves the graph (no state enters it) and the new one, stored in the same
+  // record, enters it with g = inf and the rhs of its new cell. An entry queued for the old one
+  // whose k2 is the new rhs reads as live: its k1 (old k_m, h = 0) is no higher than the new key,
+  // so it is re-keyed when it surfaces, as any entry from before k_m grew.
   start_ = start;
-  start_state_ = state(padded(start), kNoDir);
+  start_p_ = padded(start);
   node_[start_state_].g = kInf;
   std::uint8_t dir;
   node_[start_state_].rhs = compute_rhs(start_state_, dir);
@@ -688,16 +714,15 @@ inline void DStarLitePlanner::prefetch_expansion(std::uint32_t s) const {
   }
   const int d = dir_of(s);
   if (d == kNoDir) return;
-  const std::size_t first = (q - static_cast<std::size_t>(offset_[d])) * kSlots;
-  const char* n = reinterpret_cast<const char*>(&node_[first]);
+  const std::size_t first = (q - static_cast<std::size_t>(offset_[d])) * kCellStates;
+  const char* n = reinterpret_cast<const char*>(&node_[first]);  // 128 bytes on a 64-byte boundary
   __builtin_prefetch(n);
   __builtin_prefetch(n + 64);
-  __builtin_prefetch(n + 128);
   __builtin_prefetch(&best_move_[first]);
 }
 
 // One expansion of compute_shortest_path() when the states carry their incoming direction
-// (slots_ == kSlots), for the top state u of padded cell q, already checked to be live and due.
+// (slots_ == kCellStates), for the top state u of padded cell q, already checked to be live and due.
 // The predecessors of u = (q, d) are the states of the one cell p = q - dir(d) (none for the
 // start's own state, or when the move p -> q is shut), so what they share is read once: whether p
 // is occupied or the goal cell, the start's place, and the clearance charge of entering q.
@@ -710,8 +735,8 @@ void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
     p = q - static_cast<std::size_t>(offset_[du]);
     preds = !(grid_[p] & kPad) && move_open(p, du);
   }
-  const std::size_t first = p * kSlots;
-  const bool start_in_p = preds && start_state_ == first + kNoDir;
+  const std::size_t first = p * kCellStates;
+  const bool start_in_p = preds && p == start_p_;
   // The direction states of p have out edges unless p is occupied; those of the goal cell are goals.
   const bool dir_preds = preds && !(grid_[p] & kOcc) && p != goal_p_;
   const int near = (grid_[q] & kNear) ? 1 : 0;
@@ -724,7 +749,7 @@ void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
     if (!dir_preds && !start_in_p) return;
     double h_val = -1.0;  // h(start, p), once for the cell's states
     auto relax = [&](int in) {
-      const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(in));
+      const auto s = in == kNoDir ? start_state_ : static_cast<std::uint32_t>(first + static_cast<std::size_t>(in));
       const double v = (cost_[in][du][near] + add) + gu;
       if (v < node_[s].rhs) {
         node_[s].rhs = v;
@@ -749,29 +774,34 @@ void DStarLitePlanner::expand_direction_state(std::uint32_t u, std::size_t q) {
   // through u: one at a time when they are few, else the whole cell p in one pass over its moves
   // (recompute_cell() finds the others' rhs and best moves as they are; it costs about as much as
   // two or three single recomputations).
-  const double g_old = node_[u].g;
+  //
+  // The paper's test for a predecessor s, rhs(s) = c(s, u) + g_old, also holds for s whose rhs
+  // ties through another successor; best_move_[s] is the lowest minimising move, so the rhs of s
+  // can change only if that move is du (a tie keeps its value and its lower move: recomputing it
+  // would change nothing). The test reads one byte per state, not its record.
+  //
+  // Fig. 4 also recomputes rhs(u) itself (u is in Pred(u) u {u}); but rhs(u) depends only on the
+  // g of u's successors and the costs of its out edges, and every change of those has already
+  // updated it (relaxation, the dependents' recomputation, sync_occupancy()): it is left as it is.
   node_[u].g = kInf;
   queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
   int dependents[kSlots];
   int count = 0;
   if (dir_preds) {
     for (int in = 0; in < 8; in += dir_step_) {
-      if (node_[first + static_cast<std::size_t>(in)].rhs == (cost_[in][du][near] + add) + g_old)
-        dependents[count++] = in;
+      if (best_move_[first + static_cast<std::size_t>(in)] == du) dependents[count++] = in;
     }
   }
-  if (start_in_p && node_[first + kNoDir].rhs == (cost_[kNoDir][du][near] + add) + g_old) dependents[count++] = kNoDir;
+  if (start_in_p && best_move_[start_state_] == du) dependents[count++] = kNoDir;
   if (count > kSingleRecomputeMax) {
     recompute_cell(p);
   } else {
-    for (int k = 0; k < count; ++k)
-      refresh_rhs(static_cast<std::uint32_t>(first + static_cast<std::size_t>(dependents[k])));
+    for (int k = 0; k < count; ++k) refresh_rhs(state(p, dependents[k]));
   }
-  if (!is_goal(u)) {
+  assert(is_goal(u) || [&] {
     std::uint8_t dir;
-    node_[u].rhs = compute_rhs(u, dir);
-    best_move_[u] = dir;
-  }
+    return compute_rhs(u, dir) == node_[u].rhs;
+  }());
   update_vertex(u);
 }
 
@@ -848,81 +878,44 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
       expand_direction_state(u, q);
       continue;
     }
-    // The predecessors of u = (q, d) are the states of cell p = q - dir(d), if the move p -> q is
-    // open; with one slot per cell, the states of every open neighbour p = q - dir(d).
+    // One state per cell: the predecessors of u are the states of its open neighbours
+    // p = q - dir(d) (the move p -> q open).
     auto for_each_pred = [&](auto&& fn) {
       if ((grid_[q] & kBlocked) != 0) return;
-      auto via = [&](int d) {
+      for (int d = 0; d < 8; d += dir_step_) {
         const std::size_t p = q - static_cast<std::size_t>(offset_[d]);
-        if ((grid_[p] & kPad) != 0 || !move_open(p, d)) return;
-        if (slots_ == 1) {
-          fn(state(p, kNoDir), kNoDir, d);
-          return;
-        }
-        for (int in = 0; in <= kNoDir; ++in) {
-          if (in == kNoDir ? p * kSlots + kNoDir != start : (in % dir_step_) != 0) continue;
-          fn(static_cast<std::uint32_t>(p * kSlots + static_cast<std::size_t>(in)), in, d);
-        }
-      };
-      if (slots_ == 1) {
-        for (int d = 0; d < 8; d += dir_step_) via(d);
-      } else if (dir_of(u) != kNoDir) {
-        via(dir_of(u));
+        if ((grid_[p] & kPad) != 0 || !move_open(p, d)) continue;
+        fn(state(p, kNoDir), kNoDir, d);
       }
     };
     if (node_[u].g > node_[u].rhs) {  // overconsistent: settle it, relax the predecessors
       node_[u].g = node_[u].rhs;
       queue_.pop();
-      // h(start, cell) once per predecessor cell (the 8 or 9 states of one cell share it).
-      std::size_t h_cell = std::numeric_limits<std::size_t>::max();
-      double h_val = 0.0;
       for_each_pred([&](std::uint32_t s, int in, int d) {
         if (is_goal(s) || !has_out_edges(s)) return;
         const double v = cost(in, d, q) + node_[u].g;
         if (v < node_[s].rhs) {
           node_[s].rhs = v;
           best_move_[s] = static_cast<std::uint8_t>(d);
-          // update_vertex(s), with the key from the cell's h; only if min(g, rhs) changed, i.e.
-          // v < g (g <= v: consistent now, or min(g, rhs) = g before and after, see set_rhs()).
-          const double g = node_[s].g;
-          if (v < g) {
-            const std::size_t c = cell_index(s);
-            if (c != h_cell) {
-              h_cell = c;
-              h_val = h_to(start_, c);
-            }
-            queue_.set(s, {v + h_val + km_, v});
-          }
+          // update_vertex(s) only if min(g, rhs) changed, i.e. v < g (g <= v: consistent now, or
+          // min(g, rhs) = g before and after, see set_rhs()).
+          if (v < node_[s].g) queue_.set(s, {v + h_to(start_, cell_index(s)) + km_, v});
         } else if (v == node_[s].rhs && d < best_move_[s]) {
           best_move_[s] = static_cast<std::uint8_t>(d);  // a tie: the lower move, as compute_rhs()
         }
       });
     } else {  // underconsistent: raise it to inf, recompute whoever depended on it
-      const double g_old = node_[u].g;
+      // As in expand_direction_state(): a predecessor whose best move enters u, and not rhs(u).
       node_[u].g = kInf;
       queue_.pop();  // update_vertex(u) below queues it again if it stays inconsistent
-      if (slots_ == 1) {
-        for_each_pred([&](std::uint32_t s, int in, int d) {
-          if (is_goal(s) || !has_out_edges(s)) return;
-          if (node_[s].rhs == cost(in, d, q) + g_old) refresh_rhs(s);
-        });
-      } else {
-        // All the predecessors lie in one cell p: if any of them took its rhs through u, the
-        // whole cell is recomputed in one pass over its moves (recompute_cell(); for the others
-        // it finds the rhs and best move they have).
-        bool depends = false;
-        std::size_t p = 0;
-        for_each_pred([&](std::uint32_t s, int in, int d) {
-          p = cell_index(s);
-          depends = depends || node_[s].rhs == cost(in, d, q) + g_old;
-        });
-        if (depends) recompute_cell(p);
-      }
-      if (!is_goal(u)) {
+      for_each_pred([&](std::uint32_t s, int, int d) {
+        if (is_goal(s) || !has_out_edges(s)) return;
+        if (best_move_[s] == d) refresh_rhs(s);
+      });
+      assert(is_goal(u) || [&] {
         std::uint8_t dir;
-        node_[u].rhs = compute_rhs(u, dir);
-        best_move_[u] = dir;
-      }
+        return compute_rhs(u, dir) == node_[u].rhs;
+      }());
       update_vertex(u);
     }
   }

@@ -93,8 +93,8 @@ class DStarLitePlanner final : public Planner {
   Cell cell_of(std::size_t p) const;
   std::size_t padded(Cell c) const;
   std::size_t cell_index(std::uint32_t s) const;   // the padded cell of state s
-  int dir_of(std::uint32_t s) const;               // its incoming direction (kNoDir when slots_ == 1)
-  std::uint32_t state(std::size_t p, int d) const;  // the state of padded cell p entered by d
+  int dir_of(std::uint32_t s) const;               // its incoming direction (kNoDir when slots_ == 1 or the start's)
+  std::uint32_t state(std::size_t p, int d) const;  // the state of padded cell p entered by d (kNoDir: the start's)
 
   void rekey_all();
 
@@ -103,21 +103,22 @@ class DStarLitePlanner final : public Planner {
   int width_ = 0, height_ = 0, pw_ = 0;  // lattice size; pw_ = padded row length
   Cell goal_, start_;
   std::size_t goal_p_ = 0;
-  std::uint32_t start_state_ = 0;
+  std::size_t start_p_ = 0;       // the padded cell of start_
+  std::uint32_t start_state_ = 0;  // with directions, always the last state (see the .cc, "Layout")
   double km_ = 0.0;  // k_m: the sum of h(s_last, s_start) over the start's moves
   std::vector<std::uint8_t> occ_copy_;  // lattice occupancy at the last solve, row-major
   std::uint64_t seen_lineage_ = 0, seen_revision_ = 0;  // the lattice state occ_copy_ holds
   std::vector<std::uint8_t> grid_;      // padded cells: occupied / padding / near-obstacle bits
   /// The per-state arrays come from calloc: a first plan pays (in time and in resident memory)
   /// only for the pages its search touches. So each record is stored so that all-zero bytes
-  /// mean its initial value (g = rhs = inf, no move).
+  /// mean its initial value (g = rhs = inf, no move). Record 0 starts on a 64-byte boundary.
   template <class T>
   class ZeroedArray {
    public:
     ZeroedArray() = default;
     ZeroedArray(const ZeroedArray&) = delete;
     ZeroedArray& operator=(const ZeroedArray&) = delete;
-    ~ZeroedArray() { std::free(data_); }
+    ~ZeroedArray() { std::free(block_); }
     /// n records, every one initial (all bytes zero).
     void reset(std::size_t n);
     T& operator[](std::size_t i) { return data_[i]; }
@@ -125,6 +126,7 @@ class DStarLitePlanner final : public Planner {
     std::size_t size() const { return size_; }
 
    private:
+    void* block_ = nullptr;  // what calloc gave
     T* data_ = nullptr;
     std::size_t size_ = 0;
   };
@@ -147,7 +149,7 @@ class DStarLitePlanner final : public Planner {
   struct Node {
     Cost g, rhs;  // side by side: the search reads both of a state together
   };
-  ZeroedArray<Node> node_;              // per state = padded cell * 9 + incoming dir (or the cell)
+  ZeroedArray<Node> node_;              // per state = padded cell * 8 + incoming dir, the start's last (or the cell)
   ZeroedArray<Move> best_move_;         // per state: the move to its rhs-minimising successor
   /// A queue entry is live iff its state is inconsistent and the entry's k2 is its min(g, rhs):
   /// every change of that minimum queues a new entry, so each inconsistent state has a live one;
@@ -173,7 +175,7 @@ class DStarLitePlanner final : public Planner {
   double band_charge_[256] = {};
   int offset_[8] = {};                  // padded index step per direction
   int dir_step_ = 1;                    // 1: 8-connected, 2: 4-connected
-  int slots_ = 9;                       // states per cell: 9, or 1 when turns cost nothing
+  int slots_ = 8;                       // states per cell: 8 (and the start's apart), or 1 when turns cost nothing
   long total_expansions_ = 0;
   long fresh_searches_ = 0;
   std::size_t low_at_start_ = 0;
