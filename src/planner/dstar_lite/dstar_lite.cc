@@ -39,8 +39,9 @@
 // turns, below) the state is the cell.
 //
 // Occupied cells. No move enters one, so their states are unreachable; they are given no out
-// edges (rhs = inf) and never expanded, except the start state: the robot's own cell may be
-// occupied and it may still leave it.
+// edges (rhs = inf) and, when their cell becomes occupied, g = inf at once (no rhs reads it, see
+// recompute_cell()), so they are never expanded; except the start state: the robot's own cell
+// may be occupied and it may still leave it.
 //
 // Free turns. With w_turn = 0 no cost depends on the incoming direction, so the 8 direction
 // states of a cell would carry the same g: the search then has one state per cell (slots_ = 1,
@@ -618,6 +619,12 @@ void DStarLitePlanner::sync_occupancy(const Lattice& lat) {
     if (slots_ == 1) {
       const std::uint32_t s = state(q, kNoDir);
       if (is_goal(s)) continue;
+      if (!has_out_edges(s)) {  // occupied, not the start: consistent at inf, see recompute_cell()
+        best_move_[s] = kNoMove;
+        node_[s].g = kInf;
+        node_[s].rhs = kInf;
+        continue;
+      }
       refresh_rhs(s);
       continue;
     }
@@ -655,11 +662,22 @@ void DStarLitePlanner::recompute_cell(std::size_t p) {
       }
     }
   }
-  if (!goal) {
+  if (!goal && blocked) {
+    // No move enters an occupied cell, so no rhs reads the g of its states: they are made
+    // consistent at inf here, and any entry they have goes stale. Fig. 4 would instead queue each
+    // one whose g was finite and expand it as underconsistent, an expansion that finds no
+    // predecessor and changes nothing else; the values after the search are the same.
     for (int d = 0; d < 8; d += dir_step_) {
       const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(d));
-      best_move_[s] = blocked ? kNoMove : move[d];
-      set_rhs(s, blocked ? kInf : best[d]);
+      best_move_[s] = kNoMove;
+      node_[s].g = kInf;
+      node_[s].rhs = kInf;
+    }
+  } else if (!goal) {
+    for (int d = 0; d < 8; d += dir_step_) {
+      const auto s = static_cast<std::uint32_t>(first + static_cast<std::size_t>(d));
+      best_move_[s] = move[d];
+      set_rhs(s, best[d]);
     }
   }
   if (start_here) {

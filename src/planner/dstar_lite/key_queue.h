@@ -309,7 +309,9 @@ class KeyQueue {
       n = kChunk;
     }
     fill_[b] = kChunk;
-    std::sort(zero_.begin(), zero_.end(), [](const Entry& x, const Entry& y) { return x.state > y.state; });
+    if (zero_.size() > 1) {
+      std::sort(zero_.begin(), zero_.end(), [](const Entry& x, const Entry& y) { return x.state > y.state; });
+    }
   }
 
   void drop_top() {
