@@ -87,9 +87,12 @@
 // are refreshed all at once when many surface (compute_shortest_path()); while one state is
 // expanded, the records of the next tied one are prefetched; rhs updates that change nothing, or
 // leave min(g, rhs) as it was, do not touch the queue (set_rhs()); and the path is read from a
-// per-state best move instead of re-examining every successor (extract_path()). None of this
+// per-state best move instead of re-examining every successor (extract_path()), which also tells
+// an underconsistent expansion its dependents without reading their records. None of this
 // changes which states are expanded, or in what order: the queue gives the least (k1, k2, state)
-// as an indexed heap would.
+// as an indexed heap would. Two things do spare expansions, exactly: a cell that becomes occupied
+// has its states settled at inf at once (recompute_cell()), and an underconsistent state's own
+// rhs is not recomputed (expand_direction_state()).
 
 namespace dmiasim {
 namespace {
