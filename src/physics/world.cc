@@ -116,6 +116,7 @@ struct PhysicsWorld::Impl {
     std::vector<Cell> cells;
   };
   std::vector<Before> before;
+  std::vector<int> scheduled_ids, cell_ids, kinematic_ids;  // see index_bodies()
   mutable std::vector<Vec2> piece_m;          // one convex piece in world metres, for spans()
   mutable std::vector<CellSpan> piece_spans;  // for cells()
 
@@ -256,9 +257,8 @@ struct PhysicsWorld::Impl {
   }
 
   void apply_schedule(long k) {
-    for (int i = 0; i < static_cast<int>(obs.size()); ++i) {
-      Obstacle& o = obs[i];
-      if (!o.scheduled) continue;
+    for (const int i : scheduled_ids) {
+      const Obstacle& o = obs[static_cast<std::size_t>(i)];
       for (const ScheduleSpec& e : o.spec->schedule) {
         if (e.step != k) continue;
         switch (e.action) {
@@ -326,83 +326,88 @@ struct PhysicsWorld::Impl {
       b->SetTransform(to_b2(p), static_cast<float>(std::remainder(a, 2 * kPi)));
   }
 
-  void step(long k, const Vec2& robot_target_m) {
-    before.resize(obs.size());
-    for (std::size_t i = 0; i < obs.size(); ++i) {
-      const Obstacle& o = obs[i];
-      Before& b = before[i];
-      b.present = o.state.present;
-      b.p = o.state.position_m;
-      b.a = o.state.angle_rad;
-      b.xf = o.body ? o.body->GetTransform() : b2Transform();
-      if (o.model == BodyModel::Cells) b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
+  // The bodies each per-step pass needs, in obstacle order (most scenes have only one kind, so
+  // the other passes then look at no body at all).
+  void index_bodies() {
+    scheduled_ids.clear();
+    cell_ids.clear();
+    kinematic_ids.clear();
+    for (int i = 0; i < static_cast<int>(obs.size()); ++i) {
+      if (obs[i].scheduled) scheduled_ids.push_back(i);
+      if (obs[i].model == BodyModel::Cells) cell_ids.push_back(i);
+      if (obs[i].model == BodyModel::Kinematic) kinematic_ids.push_back(i);
     }
+  }
 
+  // What the next step compares each body with to tell whether it moved: its state now. Kept
+  // after each step (and after construction) instead of copied at the start of the next one, so
+  // that a step visits each body once after the Box2D step and not once more before it.
+  void remember(std::size_t i) {
+    const Obstacle& o = obs[i];
+    Before& b = before[i];
+    b.present = o.state.present;
+    b.p = o.state.position_m;
+    b.a = o.state.angle_rad;
+    if (o.model == BodyModel::Dynamic) b.xf = o.body->GetTransform();
+    if (o.model == BodyModel::Cells) b.cells.assign(o.state.crawler_cells.begin(), o.state.crawler_cells.end());
+  }
+
+  void step(long k, const Vec2& robot_target_m) {
     apply_schedule(k);
     // Cell bodies draw from the one obstacle stream, in file order, only while present.
-    for (int i = 0; i < static_cast<int>(obs.size()); ++i)
-      if (obs[i].model == BodyModel::Cells) crawl(i);
+    for (const int i : cell_ids) crawl(i);
 
-    for (Obstacle& o : obs) {
-      switch (o.model) {
-        case BodyModel::Kinematic: {
-          const KinematicPose pose = o.kind->law(*o.spec, o.anchor, k, dt_s());
-          o.target_m = pose.position_m;
-          o.target_rad = pose.angle_rad;
-          drive(o.body, o.target_m, o.target_rad);
-          break;
-        }
-        case BodyModel::Cells:
-          for (std::size_t q = 0; q < o.squares.size(); ++q)
-            drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
-          break;
-        case BodyModel::Static:
-        case BodyModel::Dynamic: break;
-      }
+    for (const int i : kinematic_ids) {
+      Obstacle& o = obs[static_cast<std::size_t>(i)];
+      const KinematicPose pose = o.kind->law(*o.spec, o.anchor, k, dt_s());
+      o.target_m = pose.position_m;
+      o.target_rad = pose.angle_rad;
+      drive(o.body, o.target_m, o.target_rad);
+    }
+    for (const int i : cell_ids) {
+      Obstacle& o = obs[static_cast<std::size_t>(i)];
+      for (std::size_t q = 0; q < o.squares.size(); ++q) drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
     }
 
     world.Step(static_cast<float>(dt_s()), 8, 3);
 
+    // One pass: the new state, which bodies moved, the first non-finite one (in obstacle order).
     // The state holds the laws' exact poses; the Box2D bodies are re-placed only when the solver
     // left them off target (a b2_maxTranslation / b2_maxRotation clamp). Re-placing every body
     // every step would shrink its predicted broad-phase box and re-insert it in the tree again.
-    for (Obstacle& o : obs) {
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      Obstacle& o = obs[i];
+      const Before& b = before[i];
+      bool moved = b.present != o.state.present;
       switch (o.model) {
         case BodyModel::Kinematic:
           settle(o.body, o.target_m, o.target_rad);
           o.state.position_m = o.target_m;
           o.state.angle_rad = o.target_rad;
+          moved = moved || ((o.state.present || b.present) && (b.p != o.state.position_m || b.a != o.state.angle_rad));
           break;
         case BodyModel::Cells:
           for (std::size_t q = 0; q < o.squares.size(); ++q)
             settle(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
+          moved = moved || ((o.state.present || b.present) && b.cells != o.state.crawler_cells);
           break;
-        case BodyModel::Dynamic:
-          o.state.position_m = from_b2(o.body->GetPosition());
+        case BodyModel::Dynamic: {
+          const b2Transform& xf = o.body->GetTransform();
+          o.state.position_m = from_b2(xf.p);
           o.state.angle_rad = o.body->GetAngle();
+          moved = moved || ((o.state.present || b.present) && !same_bits(b.xf, xf));
           break;
-        case BodyModel::Static: break;
+        }
+        case BodyModel::Static:
+          moved = moved || ((o.state.present || b.present) && (b.p != o.state.position_m || b.a != o.state.angle_rad));
+          break;
       }
+      if (fault.empty() && !finite(o)) set_fault(o, k);
+      o.state.moved = moved;
+      remember(i);
     }
     robot->SetTransform(to_b2(robot_target_m), 0.0f);
     robot_m = robot_target_m;
-
-    // One pass: which bodies moved, and the first non-finite one (in obstacle order).
-    for (std::size_t i = 0; i < obs.size(); ++i) {
-      Obstacle& o = obs[i];
-      const Before& b = before[i];
-      if (fault.empty() && !finite(o)) set_fault(o, k);
-      bool moved = b.present != o.state.present;
-      if (o.state.present || b.present) {
-        if (o.model == BodyModel::Dynamic)
-          moved = moved || !same_bits(b.xf, o.body->GetTransform());
-        else if (o.model == BodyModel::Cells)
-          moved = moved || b.cells != o.state.crawler_cells;
-        else
-          moved = moved || b.p != o.state.position_m || b.a != o.state.angle_rad;
-      }
-      o.state.moved = moved;
-    }
   }
 
   void outline(int i, BodyOutline& out) const {
@@ -547,6 +552,7 @@ PhysicsWorld::PhysicsWorld(const Model& model) : impl_(std::make_unique<Impl>(mo
   }
   for (int i = 0; i < static_cast<int>(w.obs.size()); ++i) w.build_obstacle(i);
   w.cache_step_fields();
+  w.index_bodies();
 
   b2BodyDef bd;
   bd.type = b2_kinematicBody;
@@ -564,6 +570,8 @@ PhysicsWorld::PhysicsWorld(const Model& model) : impl_(std::make_unique<Impl>(mo
 
   // Entries at step 0 hold for the initial state.
   w.apply_schedule(0);
+  w.before.resize(w.obs.size());
+  for (std::size_t i = 0; i < w.obs.size(); ++i) w.remember(i);
 }
 
 PhysicsWorld::~PhysicsWorld() = default;
