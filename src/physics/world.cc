@@ -91,6 +91,7 @@ struct PhysicsWorld::Impl {
     bool circle = false;
     double radius_m = 0.0;
     BodyState state;
+    bool finite = true;  // finite(*this), as of the last step (outline() and spans() read it)
     // Kinematic laws run from an anchor pose at an anchor step (the start, or the last jump).
     KinematicAnchor anchor;
     // Targets of the current step for kinematic bodies.
@@ -402,7 +403,8 @@ struct PhysicsWorld::Impl {
           moved = moved || ((o.state.present || b.present) && (b.p != o.state.position_m || b.a != o.state.angle_rad));
           break;
       }
-      if (fault.empty() && !finite(o)) set_fault(o, k);
+      o.finite = finite(o);
+      if (fault.empty() && !o.finite) set_fault(o, k);
       o.state.moved = moved;
       remember(i);
     }
@@ -415,7 +417,7 @@ struct PhysicsWorld::Impl {
     out.circle_centres_m.clear();
     out.circle_radii_m.clear();
     const Obstacle& o = obs[i];
-    if (!o.state.present || !finite(o)) return;
+    if (!o.state.present || !o.finite) return;
     if (o.model == BodyModel::Cells) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
@@ -444,7 +446,7 @@ struct PhysicsWorld::Impl {
   // every vertex, so the vertices are bit for bit those of outline().
   void spans(int i, std::vector<CellSpan>& out) const {
     const Obstacle& o = obs[i];
-    if (!o.state.present || !finite(o)) return;
+    if (!o.state.present || !o.finite) return;
     if (o.model == BodyModel::Cells) {
       const double half_m = model.cell_m / 2;
       for (Cell c : o.state.crawler_cells) {
@@ -571,7 +573,10 @@ PhysicsWorld::PhysicsWorld(const Model& model) : impl_(std::make_unique<Impl>(mo
   // Entries at step 0 hold for the initial state.
   w.apply_schedule(0);
   w.before.resize(w.obs.size());
-  for (std::size_t i = 0; i < w.obs.size(); ++i) w.remember(i);
+  for (std::size_t i = 0; i < w.obs.size(); ++i) {
+    w.obs[i].finite = w.finite(w.obs[i]);
+    w.remember(i);
+  }
 }
 
 PhysicsWorld::~PhysicsWorld() = default;
