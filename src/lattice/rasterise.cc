@@ -171,6 +171,14 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
   }
 }
 
+// The distance from cy to the row strip [row, row + 1] (cell units).
+DMIASIM_INLINE double row_gap(int row, double cy) {
+  const double y0 = row, y1 = row + 1.0;
+  // At most one of the two differences is positive.
+  const double d = max_of(y0 - cy, cy - y1);
+  return select(gt(d, 0.0), d, 0.0);
+}
+
 // A cell is covered iff the disc's centre is strictly closer than the radius to the closed
 // square; per row that is |x-distance| < sqrt(R^2 - dy^2), the same open-interval test.
 template <class Emit>
@@ -180,11 +188,23 @@ void scan_circle(const Vec2& centre_m, double radius_m, int width, int height, d
   const double r2 = r * r;
   int r_lo, r_hi;
   row_range(cy - r, cy + r, height, r_lo, r_hi);
+  if (cx - r >= 1.0 && cx + r <= width - 1.0) {
+    // The usual case, a disc a cell or more inside the lattice's columns: every chord end cx -+ h
+    // (h <= r but for a rounding) lies inside (0, width), where the clamps and clips of row_span()
+    // change nothing and truncation is floor, so the ends are the same with less work.
+    for (int row = r_lo; row <= r_hi; ++row) {
+      const double dy = row_gap(row, cy);
+      const double rest = r2 - dy * dy;
+      if (!(rest > 0.0)) continue;
+      const double h = std::sqrt(rest);
+      const double a = cx - h, b = cx + h;
+      const int ta = static_cast<int>(a), tb = static_cast<int>(b);  // floor(a), floor(b)
+      emit(row, ta, tb - static_cast<int>(!(b > static_cast<double>(tb))));
+    }
+    return;
+  }
   for (int row = r_lo; row <= r_hi; ++row) {
-    const double y0 = row, y1 = row + 1.0;
-    // The distance from cy to [y0, y1]: at most one of the two differences is positive.
-    const double d = max_of(y0 - cy, cy - y1);
-    const double dy = select(gt(d, 0.0), d, 0.0);
+    const double dy = row_gap(row, cy);
     const double rest = r2 - dy * dy;
     if (!(rest > 0.0)) continue;
     const double h = std::sqrt(rest);

@@ -47,6 +47,7 @@ class PhysicsWorld {
   void step(long step_index, const Vec2& robot_target_m);
 
   int body_count() const;
+  /// Obstacle i's state; the reference stays valid, and follows every step, for the world's lifetime.
   const BodyState& body(int i) const;
   /// The world-space outline of obstacle i (empty when not present).
   void outline(int i, BodyOutline& out) const;

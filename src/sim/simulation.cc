@@ -68,6 +68,7 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
   body_spans_.resize(state_.body_cells.size());
+  for (int i = 0; i < world_->body_count(); ++i) body_states_.push_back(&world_->body(i));
   for (const ObstacleModel& om : model_.obstacles) fixed_.push_back(om.fixed ? 1 : 0);
   state_.robot_cell = model_.spec.robot.start;
   state_.heading = state_.robot_cell;
@@ -96,7 +97,7 @@ void Simulation::rasterise(bool all) {
   const int bodies = world_->body_count();
   for (int i = 0; i < bodies; ++i) {
     if (fixed_[static_cast<std::size_t>(i)] != 0) continue;  // already static cells
-    const BodyState& b = world_->body(i);
+    const BodyState& b = *body_states_[static_cast<std::size_t>(i)];
     if (!all && !b.moved) continue;
     // A body that moved within its cells (most steps of most bodies) has the same row spans:
     // equal spans are equal cells, so the lattice and body_cells stay as they are.
@@ -124,15 +125,6 @@ void Simulation::rasterise(bool all) {
     }
     cells.swap(scratch_cells_);  // both buffers keep their capacity for the next steps
   }
-}
-
-bool Simulation::SpanList::equals(const std::vector<CellSpan>& spans) const {
-  if (spans.size() != size) return false;
-  const std::size_t in_place = std::min(size, kInline);
-  for (std::size_t k = 0; k < in_place; ++k) {
-    if (!(head[k] == spans[k])) return false;
-  }
-  return std::equal(rest.begin(), rest.end(), spans.begin() + static_cast<std::ptrdiff_t>(in_place));
 }
 
 void Simulation::SpanList::assign(const std::vector<CellSpan>& spans) {

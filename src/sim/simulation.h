@@ -42,6 +42,7 @@
 // Per event the planner wall time is kept (8 bytes), for the summary's median and p95.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <optional>
@@ -308,12 +309,22 @@ class Simulation {
     std::size_t size = 0;
     std::array<CellSpan, kInline> head{};
     std::vector<CellSpan> rest;  ///< the spans after the first kInline
-    bool equals(const std::vector<CellSpan>& spans) const;
+    bool equals(const std::vector<CellSpan>& spans) const {  // in the header: called per moved body per step
+      if (spans.size() != size) return false;
+      const std::size_t in_place = std::min(size, kInline);
+      for (std::size_t k = 0; k < in_place; ++k) {
+        if (!(head[k] == spans[k])) return false;
+      }
+      return std::equal(rest.begin(), rest.end(), spans.begin() + static_cast<std::ptrdiff_t>(in_place));
+    }
     void assign(const std::vector<CellSpan>& spans);
   };
   /// Per obstacle: the row spans (PhysicsWorld::spans) whose cells are state_.body_cells.
   std::vector<SpanList> body_spans_;
   std::vector<CellSpan> scratch_spans_;
+  /// Per obstacle: its state in the world (PhysicsWorld::body(), valid while world_ lives), read
+  /// by the loop without a call per body per step.
+  std::vector<const BodyState*> body_states_;
   /// Per obstacle: 1 when it is fixed (part of the static map, never rasterised by the loop);
   /// kept here, beside the loop, rather than read from the model's large ObstacleModel per step.
   std::vector<std::uint8_t> fixed_;

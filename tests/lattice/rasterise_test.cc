@@ -343,6 +343,41 @@ TEST(RasteriseSpans, FarAwayAndEdgeAlignedShapesAreClippedExactly) {
   }
 }
 
+// A disc a cell or more inside the lattice's columns is scanned without the clamps and clips;
+// one near or past a side is scanned with them. The two must agree: the same disc moved 16 cells
+// right (exact on a dyadic grid, so the chords are the same numbers) gives the same spans moved
+// 16 cells, once the clipping at column 0 is applied to them; and a disc whose right side lies in
+// the last column gives the spans of a wide lattice clipped to the narrow one.
+TEST(RasteriseSpans, DiscsInsideAndAtTheSidesAgree) {
+  Rng rng(19, "test.rasterise.disc-sides");
+  auto clip = [](std::vector<CellSpan> spans, int x_min, int x_max, int shift) {
+    std::vector<CellSpan> out;
+    for (CellSpan s : spans) {
+      s.x_lo = std::max(s.x_lo - shift, x_min);
+      s.x_hi = std::min(s.x_hi - shift, x_max);
+      if (s.x_lo <= s.x_hi) out.push_back(s);
+    }
+    return out;
+  };
+  int compared = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double r = rng.uniform_int(16, 2048) / 1024.0;
+    const double cy = rng.uniform_int(0, 16 * 1024) / 1024.0;
+    const double cx = (trial % 4 == 0 ? rng.uniform_int(-4, 8) / 2.0 : rng.uniform_int(-2048, 4096) / 1024.0);
+    std::vector<CellSpan> near_side, inside;
+    rasterise_circle_spans({cx, cy}, r, 40, 16, 1.0, near_side);
+    rasterise_circle_spans({cx + 16, cy}, r, 40, 16, 1.0, inside);
+    ASSERT_EQ(near_side, clip(inside, 0, 39, 16)) << cx << " " << cy << " " << r;
+    // The right side: in a lattice whose last column the disc reaches, and in a wide one.
+    const int narrow = std::max(1, static_cast<int>(std::floor(cx + 16 + r)));
+    std::vector<CellSpan> at_right;
+    rasterise_circle_spans({cx + 16, cy}, r, narrow, 16, 1.0, at_right);
+    ASSERT_EQ(at_right, clip(inside, 0, narrow - 1, 0)) << cx << " " << cy << " " << r;
+    compared += static_cast<int>(inside.size());
+  }
+  EXPECT_GT(compared, 20000);
+}
+
 TEST(RasteriseSpans, OverlappingSpansGiveEachCellOnceInOrder) {
   // Two pieces of one body: spans that overlap, come out of row order and repeat a row.
   const std::vector<CellSpan> spans{{2, 1, 4}, {1, 0, 0}, {2, 3, 6}, {0, 5, 5}, {2, 0, 1}};
