@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -128,6 +129,9 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
   if (!(ymax > ymin)) return;  // degenerate: no interior
   int r_lo, r_hi;
   row_range(ymin, ymax, height, r_lo, r_hi);
+  // The rows, for `count` edges: a compile-time 4 for the common box (the edge loop then unrolls
+  // and its values stay in registers), else n. The same operations either way.
+  auto scan_rows = [&](auto count) {
   for (int r = r_lo; r <= r_hi; ++r) {
     const double s0 = r, s1 = r + 1.0;
     constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -144,7 +148,7 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
     auto pick = [](__m128d mask, __m128d x, __m128d y) {
       return _mm_or_pd(_mm_and_pd(mask, x), _mm_andnot_pd(mask, y));
     };
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < count; ++i) {
       const Edge& e = edges[i];
       const __m128d epx = _mm_load_sd(&e.px), epy = _mm_load_sd(&e.py), eqx = _mm_load_sd(&e.qx);
       const __m128d eqy = _mm_load_sd(&e.qy), slope = _mm_load_sd(&e.slope);
@@ -158,7 +162,7 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
     a = _mm_cvtsd_f64(va);
     b = _mm_cvtsd_f64(vb);
 #else
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < count; ++i) {
       const Edge& e = edges[i];
       const double xa = select(ge(e.py, s0), e.px, e.px + (s0 - e.py) * e.slope);
       const double xb = select(le(e.qy, s1), e.qx, e.px + (s1 - e.py) * e.slope);
@@ -169,6 +173,11 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
 #endif
     if (b > a) row_span(r, a, b, width, emit);
   }
+  };
+  if (n == 4)
+    scan_rows(std::integral_constant<std::size_t, 4>{});
+  else
+    scan_rows(n);
 }
 
 // The distance from cy to the row strip [row, row + 1] (cell units).
