@@ -132,47 +132,49 @@ void scan_convex(std::span<const Vec2> polygon_m, int width, int height, double 
   // The rows, for `count` edges: a compile-time 4 for the common box (the edge loop then unrolls
   // and its values stay in registers), else n. The same operations either way.
   auto scan_rows = [&](auto count) {
-  for (int r = r_lo; r <= r_hi; ++r) {
-    const double s0 = r, s1 = r + 1.0;
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    double a = kInf, b = -kInf;
-    // Selects rather than branches (which edges meet which strip is different for every pose, so
-    // a branch here would be mispredicted often). For each edge: the part inside the closed
-    // strip, each end clipped to [s0, s1] (a horizontal edge inside the strip keeps both ends, its
-    // slope unused); an edge outside the strip adds nothing.
+    for (int r = r_lo; r <= r_hi; ++r) {
+      const double s0 = r, s1 = r + 1.0;
+      constexpr double kInf = std::numeric_limits<double>::infinity();
+      double a = kInf, b = -kInf;
+      // Selects rather than branches (which edges meet which strip is different for every pose, so
+      // a branch here would be mispredicted often). For each edge: the part inside the closed
+      // strip, each end clipped to [s0, s1] (a horizontal edge inside the strip keeps both ends, its
+      // slope unused); an edge outside the strip adds nothing.
 #if defined(__SSE2__)
-    // The same expressions in SSE2 registers (scalar lanes), so no value leaves them per edge.
-    const __m128d v_s0 = _mm_set_sd(s0), v_s1 = _mm_set_sd(s1);
-    const __m128d v_inf = _mm_set_sd(kInf), v_ninf = _mm_set_sd(-kInf);
-    __m128d va = v_inf, vb = v_ninf;
-    auto pick = [](__m128d mask, __m128d x, __m128d y) {
-      return _mm_or_pd(_mm_and_pd(mask, x), _mm_andnot_pd(mask, y));
-    };
-    for (std::size_t i = 0; i < count; ++i) {
-      const Edge& e = edges[i];
-      const __m128d epx = _mm_load_sd(&e.px), epy = _mm_load_sd(&e.py), eqx = _mm_load_sd(&e.qx);
-      const __m128d eqy = _mm_load_sd(&e.qy), slope = _mm_load_sd(&e.slope);
-      const __m128d xa = pick(_mm_cmpge_sd(epy, v_s0), epx, _mm_add_sd(epx, _mm_mul_sd(_mm_sub_sd(v_s0, epy), slope)));
-      const __m128d xb = pick(_mm_cmple_sd(eqy, v_s1), eqx, _mm_add_sd(epx, _mm_mul_sd(_mm_sub_sd(v_s1, epy), slope)));
-      const __m128d meets = _mm_and_pd(_mm_cmpge_sd(eqy, v_s0), _mm_cmple_sd(epy, v_s1));
-      // std::min(x, y) is (y < x) ? y : x, which MINSD computes with y first; std::max likewise.
-      va = _mm_min_sd(pick(meets, _mm_min_sd(xb, xa), v_inf), va);
-      vb = _mm_max_sd(pick(meets, _mm_max_sd(xb, xa), v_ninf), vb);
-    }
-    a = _mm_cvtsd_f64(va);
-    b = _mm_cvtsd_f64(vb);
+      // The same expressions in SSE2 registers (scalar lanes), so no value leaves them per edge.
+      const __m128d v_s0 = _mm_set_sd(s0), v_s1 = _mm_set_sd(s1);
+      const __m128d v_inf = _mm_set_sd(kInf), v_ninf = _mm_set_sd(-kInf);
+      __m128d va = v_inf, vb = v_ninf;
+      auto pick = [](__m128d mask, __m128d x, __m128d y) {
+        return _mm_or_pd(_mm_and_pd(mask, x), _mm_andnot_pd(mask, y));
+      };
+      for (std::size_t i = 0; i < count; ++i) {
+        const Edge& e = edges[i];
+        const __m128d epx = _mm_load_sd(&e.px), epy = _mm_load_sd(&e.py), eqx = _mm_load_sd(&e.qx);
+        const __m128d eqy = _mm_load_sd(&e.qy), slope = _mm_load_sd(&e.slope);
+        const __m128d xa =
+            pick(_mm_cmpge_sd(epy, v_s0), epx, _mm_add_sd(epx, _mm_mul_sd(_mm_sub_sd(v_s0, epy), slope)));
+        const __m128d xb =
+            pick(_mm_cmple_sd(eqy, v_s1), eqx, _mm_add_sd(epx, _mm_mul_sd(_mm_sub_sd(v_s1, epy), slope)));
+        const __m128d meets = _mm_and_pd(_mm_cmpge_sd(eqy, v_s0), _mm_cmple_sd(epy, v_s1));
+        // std::min(x, y) is (y < x) ? y : x, which MINSD computes with y first; std::max likewise.
+        va = _mm_min_sd(pick(meets, _mm_min_sd(xb, xa), v_inf), va);
+        vb = _mm_max_sd(pick(meets, _mm_max_sd(xb, xa), v_ninf), vb);
+      }
+      a = _mm_cvtsd_f64(va);
+      b = _mm_cvtsd_f64(vb);
 #else
-    for (std::size_t i = 0; i < count; ++i) {
-      const Edge& e = edges[i];
-      const double xa = select(ge(e.py, s0), e.px, e.px + (s0 - e.py) * e.slope);
-      const double xb = select(le(e.qy, s1), e.qx, e.px + (s1 - e.py) * e.slope);
-      const Mask meets = ge(e.qy, s0) & le(e.py, s1);
-      a = min_of(a, select(meets, min_of(xa, xb), kInf));
-      b = max_of(b, select(meets, max_of(xa, xb), -kInf));
-    }
+      for (std::size_t i = 0; i < count; ++i) {
+        const Edge& e = edges[i];
+        const double xa = select(ge(e.py, s0), e.px, e.px + (s0 - e.py) * e.slope);
+        const double xb = select(le(e.qy, s1), e.qx, e.px + (s1 - e.py) * e.slope);
+        const Mask meets = ge(e.qy, s0) & le(e.py, s1);
+        a = min_of(a, select(meets, min_of(xa, xb), kInf));
+        b = max_of(b, select(meets, max_of(xa, xb), -kInf));
+      }
 #endif
-    if (b > a) row_span(r, a, b, width, emit);
-  }
+      if (b > a) row_span(r, a, b, width, emit);
+    }
   };
   if (n == 4)
     scan_rows(std::integral_constant<std::size_t, 4>{});
