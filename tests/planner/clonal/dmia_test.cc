@@ -409,11 +409,15 @@ TEST(Dmia, HonoursTheEvaluationCap) {
         // scores two children, so it is skipped when only one evaluation is left), unless the
         // run ended first on the generation cap or on kIdleGenerations generations in a row in
         // which no clone changed.
-        if (cap >= 60 && r.stop == "evaluation_cap") EXPECT_GE(r.evaluations, cap - 1) << p.name;
+        if (cap >= 60 && r.stop == "evaluation_cap") {
+          EXPECT_GE(r.evaluations, cap - 1) << p.name;
+        }
         if (cap >= 60 && r.stop != "evaluation_cap") {
           EXPECT_TRUE(r.stop == "generation_cap" || r.stop == "idle") << p.name << ": " << r.stop;
         }
-        if (cap <= 7) EXPECT_TRUE(r.stop == "evaluation_cap" || r.stop == "none") << p.name << ": " << r.stop;
+        if (cap <= 7) {
+          EXPECT_TRUE(r.stop == "evaluation_cap" || r.stop == "none") << p.name << ": " << r.stop;
+        }
         if (cap == 1) {
           EXPECT_EQ(r.generations, 0);  // only P^M was scored
         }
