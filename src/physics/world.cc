@@ -367,7 +367,8 @@ struct PhysicsWorld::Impl {
     }
     for (const int i : cell_ids) {
       Obstacle& o = obs[static_cast<std::size_t>(i)];
-      for (std::size_t q = 0; q < o.squares.size(); ++q) drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
+      for (std::size_t q = 0; q < o.squares.size(); ++q)
+        drive(o.squares[q], cell_centre(o.state.crawler_cells[q]), 0.0);
     }
 
     world.Step(static_cast<float>(dt_s()), 8, 3);
