@@ -115,6 +115,29 @@ bool same_model(const CostModel& a, const CostModel& b) {
          a.weights.turn == b.weights.turn && a.weights.clearance == b.weights.clearance;
 }
 
+// Sets `near` on every cell of the padded grid g (rows of pw cells, the outer ring padding) that
+// has none of the bits `skip` and an 8-neighbour with the bit `src`: byte ORs of whole rows (which
+// the compiler vectorises) instead of 8 reads and branches per cell.
+void mark_near(std::vector<std::uint8_t>& g, std::size_t pw, std::uint8_t src, std::uint8_t skip, std::uint8_t near) {
+  const std::size_t rows = g.size() / pw;
+  std::vector<std::uint8_t> across(g.size(), 0);  // per cell: src of it or its left or right neighbour
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint8_t* row = g.data() + r * pw;
+    std::uint8_t* out = across.data() + r * pw;
+    for (std::size_t x = 1; x + 1 < pw; ++x) out[x] = static_cast<std::uint8_t>((row[x - 1] | row[x] | row[x + 1]) & src);
+  }
+  for (std::size_t r = 1; r + 1 < rows; ++r) {
+    std::uint8_t* row = g.data() + r * pw;
+    const std::uint8_t* up = across.data() + (r - 1) * pw;
+    const std::uint8_t* down = across.data() + (r + 1) * pw;
+    for (std::size_t x = 1; x + 1 < pw; ++x) {
+      // The cell itself is not its own neighbour: its row contributes only x - 1 and x + 1.
+      const bool hit = ((up[x] | down[x] | row[x - 1] | row[x + 1]) & src) != 0 && (row[x] & skip) == 0;
+      row[x] = static_cast<std::uint8_t>(row[x] | (hit ? near : 0));
+    }
+  }
+}
+
 }  // namespace
 
 template <class T>
@@ -296,93 +319,124 @@ bool DStarLitePlanner::build_potential(const Lattice& lat, Cell from, const Term
   const Stopwatch clock;
   const std::vector<std::uint8_t>& st = lat.static_cells();
   const std::size_t cells = grid_.size();
-  constexpr std::uint8_t kS = 1, kP = 2, kN = 4;  // static, padding, next to a static cell
+  constexpr std::uint8_t kS = 1, kP = 2, kN = 4, kDone = 8;  // static, padding, next to a static cell, settled
   std::vector<std::uint8_t> sg(cells, kP);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       sg[padded(Cell{x, y})] = st[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + x] ? kS : 0;
     }
   }
-  if (model_.weights.clearance != 0.0) {
-    for (std::size_t p = 0; p < cells; ++p) {
-      if (sg[p] != 0) continue;
-      for (int d = 0; d < 8; ++d) {
-        if (sg[p + static_cast<std::size_t>(offset_[d])] & kS) {
-          sg[p] |= kN;
-          break;
-        }
-      }
-    }
-  }
+  if (model_.weights.clearance != 0.0) mark_near(sg, static_cast<std::size_t>(pw_), kS, kS | kP, kN);
   potential_.assign(cells, kInf);
-  // Dial's buckets of the width of the cheapest move: a cell is never improved after it left its
-  // bucket (every move adds at least the width), so within a bucket any order serves and each
-  // is a stack. Improved cells are pushed again and stale entries skipped, so the distances are
-  // exact whatever the rounding (a label-correcting search).
-  double cheapest = kInf, dearest = 0.0;
-  for (int d = 0; d < 8; d += dir_step_) {
-    cheapest = std::min(cheapest, cost_[kNoDir][d][0]);
-    dearest = std::max(dearest, cost_[kNoDir][d][1]);
+  // The loop's fields in locals (its stores would make the compiler read them again).
+  int off[8];
+  std::copy_n(offset_, 8, off);
+  const int w = pw_;
+  const bool diagonals = dir_step_ == 1;
+  double clear_cost[8], near_cost[8];
+  for (int d = 0; d < 8; ++d) {
+    clear_cost[d] = cost_[kNoDir][d][0];
+    near_cost[d] = cost_[kNoDir][d][1];
   }
-  using Item = std::pair<double, std::uint32_t>;
-  const bool dial = cheapest > 0.0 && dearest / cheapest < 1024.0;
-  const double width = dial ? cheapest : 1.0;
-  std::vector<std::vector<Item>> ring(dial ? std::bit_ceil(static_cast<std::size_t>(dearest / width) + 2) : 1);
-  const std::size_t mask = ring.size() - 1;
-  std::int64_t cur = 0;
-  std::size_t count = 0;
-  auto later = [](const Item& a, const Item& b) { return a.first > b.first; };
-  auto push = [&](double v, std::size_t q) {
-    if (dial) {
-      const std::int64_t b = std::max(cur, static_cast<std::int64_t>(v / width));
-      ring[static_cast<std::size_t>(b) & mask].push_back({v, static_cast<std::uint32_t>(q)});
-    } else {  // a zero-cost move (w_distance = 0): one binary heap
-      ring[0].push_back({v, static_cast<std::uint32_t>(q)});
-      std::push_heap(ring[0].begin(), ring[0].end(), later);
+  const std::uint8_t* const band = band_.empty() ? nullptr : band_.data();
+  // The moves out of p on the static map, bit d for direction d: as open_moves() on grid_, less
+  // those into cells with `skip` set (a settled cell's label is final: no move can lower it).
+  auto moves_from = [&](std::size_t p, std::uint8_t skip) {
+    unsigned open = 0, settled = 0;
+    for (int d = 0; d < 8; ++d) {
+      const std::uint8_t c = sg[p + static_cast<std::size_t>(off[d])];
+      open |= static_cast<unsigned>((c & (kS | kP)) == 0) << d;
+      settled |= static_cast<unsigned>((c & skip) != 0) << d;
     }
-    ++count;
+    const unsigned left = ((open << 1) | (open >> 7)) & 0xFFu;
+    const unsigned right = ((open >> 1) | (open << 7)) & 0xFFu;
+    const unsigned mask = ((open & 0x55u) | (open & left & right & 0xAAu)) & ~settled;
+    return diagonals ? mask : mask & 0x55u;
   };
-  auto pop = [&]() {
-    Item it;
-    if (dial) {
-      while (ring[static_cast<std::size_t>(cur) & mask].empty()) ++cur;
-      std::vector<Item>& b = ring[static_cast<std::size_t>(cur) & mask];
-      it = b.back();
-      b.pop_back();
-    } else {
-      std::pop_heap(ring[0].begin(), ring[0].end(), later);
-      it = ring[0].back();
-      ring[0].pop_back();
-    }
-    --count;
-    return it;
-  };
-  const std::size_t s0 = padded(from);
-  potential_[s0] = 0.0;
-  push(0.0, s0);
-  long pops = 0;
-  while (count > 0) {
-    if (++pops % kCheckEvery == 0 && (term.interrupted() || clock.elapsed_ms() > term.budget_ms)) {
-      potential_.clear();
-      return false;  // the search goes on with the octile h
-    }
-    const Item it = pop();
-    const std::size_t p = it.second;
-    if (it.first > potential_[p]) continue;  // stale
-    for (int d = 0; d < 8; d += dir_step_) {
-      const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
-      if (sg[q] & (kS | kP)) continue;
-      if ((d & 1) && ((sg[p + static_cast<std::size_t>(kDirX[d])] |
-                       sg[p + static_cast<std::size_t>(kDirY[d] * pw_)]) & (kS | kP))) {
-        continue;
-      }
-      const double v = it.first + ((sg[q] & kN) ? cost_[kNoDir][d][1]
-                                                : band_.empty() ? cost_[kNoDir][d][0]
-                                                                : cost_[kNoDir][d][0] + band_charge_[band_[q]]);
+  // Relaxes the moves out of p, settled at g, except into cells with `skip` set; push(v, q)
+  // queues q at its new label v. The sums are the same in every variant below, so each gives the
+  // same labels to the bit.
+  auto relax_from = [&](std::size_t p, double g, std::uint8_t skip, auto&& push) {
+    for (unsigned m = moves_from(p, skip); m != 0; m &= m - 1) {
+      const int d = std::countr_zero(m);
+      const std::size_t q = p + static_cast<std::size_t>(off[d]);
+      const double v = g + ((sg[q] & kN) ? near_cost[d] : band ? clear_cost[d] + band_charge_[band[q]] : clear_cost[d]);
       if (v < potential_[q]) {
         potential_[q] = v;
         push(v, q);
       }
+    }
+  };
+  double cheapest = kInf, dearest = 0.0;
+  for (int d = 0; d < 8; d += dir_step_) {
+    cheapest = std::min(cheapest, clear_cost[d]);
+    dearest = std::max({dearest, near_cost[d], clear_cost[d] + (band ? band_charge_[255] : 0.0)});
+  }
+  const std::size_t s0 = padded(from);
+  potential_[s0] = 0.0;
+  long pops = 0;
+  auto stopped = [&] {
+    return ++pops % kCheckEvery == 0 && (term.interrupted() || clock.elapsed_ms() > term.budget_ms);
+  };
+  // Unsorted bands half the cheapest move wide, drained in order, each a stack: a cell popped
+  // from the band being drained is final, since whatever could still lower it lies at least one
+  // cheapest move below, in an earlier band (half a move wide, so that no rounding of v / width
+  // puts a successor into the band it came from). So a cell's first pop is its only expansion (a
+  // done bit skips the rest) and an entry is its cell alone. The labels are a sorted Dijkstra's to
+  // the bit: each is the least, over the cell's predecessors, of the predecessor's final label plus
+  // the same sums, and a minimum does not depend on the order it is taken in.
+  const double width = cheapest / 2.0;
+  if (width > 0.0 && dearest / width < 4096.0) {
+    std::vector<std::vector<std::uint32_t>> ring(std::bit_ceil(static_cast<std::size_t>(dearest / width) + 3));
+    const std::size_t mask = ring.size() - 1;
+    const double per_band = 1.0 / width;
+    std::int64_t cur = 0;
+    std::size_t count = 1;
+    ring[0].push_back(static_cast<std::uint32_t>(s0));
+    auto push = [&](double v, std::size_t q) {
+      const std::int64_t b = std::max(cur, static_cast<std::int64_t>(v * per_band));
+      ring[static_cast<std::size_t>(b) & mask].push_back(static_cast<std::uint32_t>(q));
+      ++count;
+      // The rows above and below q, which its expansion reads a few bands later: the wavefront
+      // reaches them first here, so they are not yet in cache.
+      __builtin_prefetch(&potential_[q - static_cast<std::size_t>(w)]);
+      __builtin_prefetch(&potential_[q + static_cast<std::size_t>(w)]);
+    };
+    while (count > 0) {
+      std::vector<std::uint32_t>* b = &ring[static_cast<std::size_t>(cur) & mask];
+      while (b->empty()) b = &ring[static_cast<std::size_t>(++cur) & mask];
+      const std::size_t p = b->back();
+      b->pop_back();
+      --count;
+      if (sg[p] & kDone) continue;  // an older entry of a cell already settled
+      if (stopped()) {
+        potential_.clear();
+        return false;  // the search goes on with the octile h
+      }
+      sg[p] |= kDone;
+      relax_from(p, potential_[p], kDone, push);
+    }
+  } else {
+    // A move that costs nothing (w_distance = 0), or one that spans too many bands: one binary
+    // heap, improved cells pushed again and stale entries skipped.
+    using Item = std::pair<double, std::uint32_t>;
+    std::vector<Item> heap;
+    auto later = [](const Item& a, const Item& b) { return a.first > b.first; };
+    auto push = [&](double v, std::size_t q) {
+      heap.push_back({v, static_cast<std::uint32_t>(q)});
+      std::push_heap(heap.begin(), heap.end(), later);
+    };
+    push(0.0, s0);
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), later);
+      const Item it = heap.back();
+      heap.pop_back();
+      if (it.first > potential_[it.second]) continue;  // stale
+      if (stopped()) {
+        potential_.clear();
+        return false;
+      }
+      relax_from(it.second, it.first, 0, push);
     }
   }
   for (std::size_t p = 0; p < cells; ++p) {
@@ -471,17 +525,7 @@ void DStarLitePlanner::initialise(const Lattice& lat, const CostModel& m, Cell s
   }
   // The near bit only selects the clearance term: without it, both cost_ columns are equal.
   // near_obstacle() on the padded grid (the padding is not an obstacle).
-  if (m.weights.clearance != 0.0) {
-    for (std::size_t p = 0; p < cells; ++p) {
-      if (grid_[p] & kPad) continue;
-      for (int d = 0; d < 8; ++d) {
-        if (grid_[p + static_cast<std::size_t>(offset_[d])] & kOcc) {
-          grid_[p] |= kNear;
-          break;
-        }
-      }
-    }
-  }
+  if (m.weights.clearance != 0.0) mark_near(grid_, static_cast<std::size_t>(pw_), kOcc, kPad, kNear);
   // nav2's inflation band, padded: static for the whole search (moving bodies do not add to it),
   // so changes never touch it; a lattice with another band starts the search afresh (solve()).
   band_.clear();
