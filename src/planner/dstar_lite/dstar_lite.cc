@@ -7,6 +7,8 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <deque>
+#include <unordered_map>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -116,8 +118,8 @@ bool same_model(const CostModel& a, const CostModel& b) {
 }
 
 // Sets `near` on every cell of the padded grid g (rows of pw cells, the outer ring padding) that
-// has none of the bits `skip` and an 8-neighbour with the bit `src`: byte ORs of whole rows (which
-// the compiler vectorises) instead of 8 reads and branches per cell.
+// has none of the bits `skip` and an 8-neighbour with the bit `src`: byte ORs along whole rows,
+// then of the rows above and below, instead of 8 reads and a branch per cell.
 void mark_near(std::vector<std::uint8_t>& g, std::size_t pw, std::uint8_t src, std::uint8_t skip, std::uint8_t near) {
   const std::size_t rows = g.size() / pw;
   std::vector<std::uint8_t> across(g.size(), 0);  // per cell: src of it or its left or right neighbour
@@ -991,13 +993,46 @@ bool DStarLitePlanner::compute_shortest_path(const Termination& term, long& expa
 // That successor is kept for every state as best_move_ (rhs(s) is that minimum, and every change
 // of a successor's g or of an edge updates rhs and the move together), so the walk reads one byte
 // per step instead of 8 successors' g. check_extraction compares it with the full search.
+// Moves that cost nothing (w_distance = 0, away from obstacles) leave neighbours with equal g,
+// and the lowest minimising moves can then run in a circle. Then the path is a breadth-first
+// search from the start over minimising moves only: each keeps c(s, s') + g(s') at the least
+// over s's successors, g(s) once the search is done, so any path of them to the goal costs
+// g(start), and one with fewest moves is found whatever the ties.
+bool DStarLitePlanner::extract_by_ties(Path& path) const {
+  std::unordered_map<std::uint32_t, std::uint32_t> parent{{start_state_, start_state_}};
+  std::deque<std::uint32_t> open{start_state_};
+  while (!open.empty()) {
+    const std::uint32_t t = open.front();
+    open.pop_front();
+    if (cell_index(t) == goal_p_) {
+      path.clear();
+      for (std::uint32_t u = t; u != start_state_; u = parent[u]) path.push_back(cell_of(cell_index(u)));
+      path.push_back(start_);
+      std::reverse(path.begin(), path.end());
+      return true;
+    }
+    std::uint8_t dir;
+    const double best = best_successor(t, dir);
+    if (best == kInf) continue;
+    const std::size_t p = cell_index(t);
+    for (unsigned moves = open_moves(p); moves != 0; moves &= moves - 1) {
+      const int d = std::countr_zero(moves);
+      const std::size_t q = p + static_cast<std::size_t>(offset_[d]);
+      const std::uint32_t next = state(q, d);
+      if (cost(dir_of(t), d, q) + node_[next].g != best || !parent.emplace(next, t).second) continue;
+      open.push_back(next);
+    }
+  }
+  return false;
+}
+
 bool DStarLitePlanner::extract_path(Path& path) const {
   path.clear();
   path.push_back(start_);
   std::uint32_t s = start_state_;
   const std::size_t max_steps = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   while (cell_index(s) != goal_p_) {
-    if (path.size() > max_steps) return false;
+    if (path.size() > max_steps) return extract_by_ties(path);  // the best moves run in a circle
     const int d = best_move_[s];
     if (d == kNoMove || node_[s].rhs == kInf) return false;
     s = state(cell_index(s) + static_cast<std::size_t>(offset_[d]), d);

@@ -70,6 +70,8 @@ class DStarLitePlanner final : public Planner {
   /// Returns false if the termination condition stopped it before the start was consistent.
   bool compute_shortest_path(const Termination& term, long& expansions);
   bool extract_path(Path& path) const;
+  /// The path when the best moves run in a circle (moves that cost nothing): see the .cc.
+  bool extract_by_ties(Path& path) const;
   void expand_direction_state(std::uint32_t u, std::size_t q);
   void prefetch_expansion(std::uint32_t s) const;
 

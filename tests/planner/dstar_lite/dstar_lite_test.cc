@@ -362,6 +362,37 @@ TEST(DStarLite, MatchesAStarFromScratch) {
   }
 }
 
+// With w_distance = 0 a move away from obstacles costs nothing: the potential's Dijkstra cannot
+// use bands a cheapest move wide and takes its binary heap instead. Its keys must still give the
+// brute force's optimum, with the potential in use.
+TEST(DStarLite, MovesThatCostNothingMatchBruteForce) {
+  Rng rng(23, "test.dstar.zero-distance");
+  for (int round = 0; round < 16; ++round) {
+    CostModel m;
+    m.connectivity = round % 2 ? Connectivity::Four : Connectivity::Eight;
+    m.metric = Metric::Octile;
+    m.weights.distance = 0.0;
+    m.weights.turn = round % 4 < 2 ? 0.0 : 0.5 + rng.uniform();
+    m.weights.clearance = 0.5 + rng.uniform();
+    const Lattice lat = random_lattice(rng, rng.uniform_int(8, 30), rng.uniform_int(8, 30), 0.2);
+    const Cell start = random_free_cell(rng, lat), goal = random_free_cell(rng, lat);
+    const std::string where = "round " + std::to_string(round);
+    DStarLitePlanner planner;
+    const PlanResult d = planner.solve(request(lat, m, start, goal));
+    EXPECT_TRUE(planner.uses_potential()) << where;
+    const double f = dijkstra_f(lat, m, start, goal);
+    if (f == kInf) {
+      EXPECT_TRUE(d.path.empty()) << where;
+      continue;
+    }
+    ASSERT_FALSE(d.path.empty()) << where << " " << to_string(d.status) << " f " << f;
+    EXPECT_EQ(to_string(check_path(m, lat, d.path)), to_string(PathCheck::Ok)) << where;
+    EXPECT_EQ(d.path.front(), start) << where;
+    EXPECT_EQ(d.path.back(), goal) << where;
+    EXPECT_NEAR(d.cost.total, f, kTol) << where;
+  }
+}
+
 TEST(DStarLite, InvalidRequestsAsAStar) {
   Lattice lat(10, 10, 1.0);
   lat.set_static({5, 5}, true);
