@@ -2,16 +2,16 @@
 
 #include <algorithm>
 #include <bit>
-#include <new>
-#include <type_traits>
 #include <cassert>
 #include <cmath>
 #include <cstring>
 #include <deque>
-#include <unordered_map>
 #include <limits>
+#include <new>
 #include <span>
 #include <stdexcept>
+#include <type_traits>
+#include <unordered_map>
 
 #include <sys/mman.h>
 
@@ -126,7 +126,8 @@ void mark_near(std::vector<std::uint8_t>& g, std::size_t pw, std::uint8_t src, s
   for (std::size_t r = 0; r < rows; ++r) {
     const std::uint8_t* row = g.data() + r * pw;
     std::uint8_t* out = across.data() + r * pw;
-    for (std::size_t x = 1; x + 1 < pw; ++x) out[x] = static_cast<std::uint8_t>((row[x - 1] | row[x] | row[x + 1]) & src);
+    for (std::size_t x = 1; x + 1 < pw; ++x)
+      out[x] = static_cast<std::uint8_t>((row[x - 1] | row[x] | row[x + 1]) & src);
   }
   for (std::size_t r = 1; r + 1 < rows; ++r) {
     std::uint8_t* row = g.data() + r * pw;

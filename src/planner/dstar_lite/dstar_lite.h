@@ -105,7 +105,7 @@ class DStarLitePlanner final : public Planner {
   int width_ = 0, height_ = 0, pw_ = 0;  // lattice size; pw_ = padded row length
   Cell goal_, start_;
   std::size_t goal_p_ = 0;
-  std::size_t start_p_ = 0;       // the padded cell of start_
+  std::size_t start_p_ = 0;        // the padded cell of start_
   std::uint32_t start_state_ = 0;  // with directions, always the last state (see the .cc, "Layout")
   double km_ = 0.0;  // k_m: the sum of h(s_last, s_start) over the start's moves
   std::vector<std::uint8_t> occ_copy_;  // lattice occupancy at the last solve, row-major
