@@ -749,11 +749,14 @@ struct Search {
         // every successor of this one a lower g already (the same move from it costs at most a
         // turn more): none of the tests below would pass, so they are skipped (the expansion still
         // counts, as it did when it was made in vain). The margin covers the rounding of the sums.
-        // The expanded states are those whose g is negated (a new g is stored positive).
+        // The expanded states are those whose g is negated (a new g is stored positive). The test
+        // is branch-free (& on the two comparisons, not &&): with a branch per direction the
+        // mispredictions made the closed loop's 256 x 256 plans 1.3x slower. A g of -0.0 (a
+        // state reached at no cost) does not count as expanded here: that only skips less.
         double* const gs = pool[e.aux].g;
         const double above = eg - turn - 1e-9 * (1.0 + eg);
         bool dominated = false;
-        for (int k = 0; k < 8; ++k) dominated |= std::signbit(gs[k]) && -gs[k] < above;
+        for (int k = 0; k < 8; ++k) dominated |= (gs[k] < 0.0) & (-gs[k] < above);
         gs[in_slot] = -eg;
         if (dominated) continue;
       }
