@@ -65,6 +65,35 @@ Lattice random_lattice(Rng& rng, int w, int h, double density) {
   return lat;
 }
 
+// The request of one query on `lat` under `m`, with no caps.
+PlanRequest query(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
+  PlanRequest req;
+  req.lattice = &lat;
+  req.cost = &m;
+  req.start = start;
+  req.goal = goal;
+  return req;
+}
+
+// Checks `r` against the brute force's optimum `want` (kInf: no path): then NoPath and no path;
+// else an exact status, F within `tol` of it and a path the cost model accepts. Returns whether
+// `r` is such an exact path, which the caller counts and may check further.
+bool expect_brute_force_optimum(const PlanResult& r, double want, const CostModel& m, const Lattice& lat, double tol,
+                                int trial) {
+  if (want == kInf) {
+    EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
+    EXPECT_TRUE(r.path.empty()) << "trial " << trial;
+    return false;
+  }
+  if (r.status != PlanStatus::Exact) {
+    ADD_FAILURE() << "trial " << trial << ": not an exact result, F* = " << want;
+    return false;
+  }
+  EXPECT_NEAR(r.cost.total, want, tol) << "trial " << trial;
+  EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
+  return true;
+}
+
 double random_weight(Rng& rng) {
   // A third of the weights are zero, so that the collapsed (no-turn) search is exercised too.
   if (rng.uniform() < 0.33) return 0.0;
@@ -86,26 +115,17 @@ TEST(AStar, MatchesBruteForceDijkstraOnRandomLattices) {
     const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};  // may be occupied
     Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     if (lat.occupied(goal)) continue;
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     const PlanResult r = planner.solve(req);
     const double want = dijkstra_f(lat, m, start, goal);
-    if (want == kInf) {
-      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
-      EXPECT_TRUE(r.path.empty());
-      ++no_path;
+    if (!expect_brute_force_optimum(r, want, m, lat, 1e-9, trial)) {
+      if (want == kInf) ++no_path;
       continue;
     }
     ++with_path;
-    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
-    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
     ASSERT_FALSE(r.path.empty());
     EXPECT_EQ(r.path.front(), start);
     EXPECT_EQ(r.path.back(), goal);
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
     EXPECT_DOUBLE_EQ(evaluate(m, lat, r.path).total, r.cost.total);
     if (start != goal) {
       EXPECT_GE(r.iterations, 1);
@@ -132,21 +152,11 @@ TEST(AStar, TurnWeightedOctileMatchesBruteForceOnLargerLattices) {
     const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     if (lat.occupied(goal)) continue;
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     const PlanResult r = planner.solve(req);
     const double want = dijkstra_f(lat, m, start, goal);
-    if (want == kInf) {
-      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
-      continue;
-    }
+    if (!expect_brute_force_optimum(r, want, m, lat, 1e-9, trial)) continue;
     ++with_path;
-    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
-    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
   }
   EXPECT_GT(with_path, 25);
 }
@@ -175,21 +185,11 @@ TEST(AStar, TurnWeightedBackwardQueuesAndPooledRecordsMatchBruteForce) {
     const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     if (lat.occupied(goal)) continue;
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     const PlanResult r = planner.solve(req);
     const double want = dijkstra_f(lat, m, start, goal);
-    if (want == kInf) {
-      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
-      continue;
-    }
+    if (!expect_brute_force_optimum(r, want, m, lat, 1e-9 * (1.0 + want), trial)) continue;
     ++with_path;
-    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
-    EXPECT_NEAR(r.cost.total, want, 1e-9 * (1.0 + want)) << "trial " << trial;
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
     // A fresh planner gives the same path and expansions as the reused one.
     const PlanResult fresh = AStarPlanner{}.solve(req);
     EXPECT_EQ(fresh.path, r.path) << "trial " << trial;
@@ -229,21 +229,11 @@ TEST(AStar, InflationBandMatchesBruteForce) {
     const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     if (lat.occupied(goal) || start == goal) continue;
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     const PlanResult r = planner.solve(req);
     const double want = dijkstra_f(lat, m, start, goal);
-    if (want == kInf) {
-      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
-      continue;
-    }
+    if (!expect_brute_force_optimum(r, want, m, lat, 1e-9, trial)) continue;
     ++with_path;
-    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
-    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
     const CostBreakdown b = evaluate(m, lat, r.path);
     EXPECT_TRUE(b.banded);
     EXPECT_NEAR(b.total, r.cost.total, 1e-12) << "trial " << trial;
@@ -316,11 +306,7 @@ TEST(AStar, TurnFreeCellSearchForgetsTheLastSolveAndStaysExact) {
     const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     if (lat.occupied(goal) || start == goal) continue;
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     if (trial % 5 == 2) {  // a solve stopped part-way first: its records must not leak
       req.termination.max_iterations = rng.uniform_int(1, 40);
       const PlanResult stopped = reused.solve(req);
@@ -334,14 +320,8 @@ TEST(AStar, TurnFreeCellSearchForgetsTheLastSolveAndStaysExact) {
     EXPECT_EQ(r.path, f.path) << "trial " << trial;
     EXPECT_EQ(r.iterations, f.iterations) << "trial " << trial;
     const double want = dijkstra_f(lat, m, start, goal);
-    if (want == kInf) {
-      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
-      continue;
-    }
+    if (!expect_brute_force_optimum(r, want, m, lat, 1e-9, trial)) continue;
     ++with_path;
-    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
-    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
   }
   std::filesystem::remove(pgm);
   EXPECT_GT(with_path, 120);
@@ -476,20 +456,10 @@ TEST(AStar, IntegralWeightsMatchBruteForce) {
     const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
     if (lat.occupied(goal)) continue;
     const double want = dijkstra_f(lat, m, start, goal);
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     const PlanResult r = planner.solve(req);
-    if (want == kInf) {
-      EXPECT_EQ(r.status, PlanStatus::NoPath) << "trial " << trial;
-      continue;
-    }
+    if (!expect_brute_force_optimum(r, want, m, lat, 1e-9, trial)) continue;
     ++with_path;
-    ASSERT_EQ(r.status, PlanStatus::Exact) << "trial " << trial;
-    EXPECT_NEAR(r.cost.total, want, 1e-9) << "trial " << trial;
-    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok) << "trial " << trial;
   }
   EXPECT_GT(with_path, 200);
 }
@@ -715,11 +685,7 @@ TEST(AStar, OctileDistanceOnlyIsExactInMoveCounts) {
         if (t.a < 0 || less(l, t)) t = l;
       }
     }
-    PlanRequest req;
-    req.lattice = &lat;
-    req.cost = &m;
-    req.start = start;
-    req.goal = goal;
+    PlanRequest req = query(lat, m, start, goal);
     const PlanResult r = reused.solve(req);
     const Len want = dist[static_cast<std::size_t>(lat.index(goal))];
     if (want.a < 0) {
