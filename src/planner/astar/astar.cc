@@ -17,6 +17,7 @@
 
 #include "lattice/lattice.h"
 #include "planner/astar/min_turns.h"
+#include "planner/half_move_bands.h"
 
 namespace dmiasim {
 namespace {
@@ -28,7 +29,6 @@ constexpr std::uint8_t kBlocked = 1;  // occupied, or the padding ring around th
 constexpr std::uint8_t kNear = 2;     // 8-adjacent to an occupied cell (clearance term B)
 constexpr long kCheckEvery = 1024;    // expansions between budget checks
 constexpr int kMaxBuckets = 1 << 16;
-constexpr double kMaxSettleBands = 4096.0;  // the backward phase's unsorted bands, at most
 constexpr double kBandsPerMove = 64.0;  // f-bands per cheapest move: small heaps per band
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -227,43 +227,15 @@ struct BandQueue {
   }
 };
 
-// The backward phase's queue (a Dijkstra over cells, f = g) when every move costs at least
-// `cheapest` > 0: a ring of unsorted bands of width cheapest / 2, drained in order, each band
-// last in, first out. Exact, though no band is sorted: an entry popped from the band being drained
-// is final, since every cell that could still lower it would have to lie at least one cheapest move
-// below it, in an earlier band (half a move wide, so that no rounding of g * per_band moves a
-// successor into the band it came from). The costs to go are then those a sorted Dijkstra gives,
-// to the bit: each is the least, over the cell's successors, of the successor's final cost plus
-// the same sums in the same order, and a minimum does not depend on the order it is taken in.
+// The backward phase's queue (a Dijkstra over cells, f = g) when every move costs something:
+// half-move bands (planner/half_move_bands.h), whose costs to go are a sorted Dijkstra's to the bit.
 struct SettleQueue {
-  using Item = AStarPlanner::SettleItem;
-  std::vector<std::vector<Item>>& ring;  // a power-of-two size, so a mask picks the slot
-  double per_band;
-  std::int64_t cur = 0;  // the band being drained
-  std::size_t count = 0;
-  std::vector<Item>* slots = nullptr;  // ring's, and its size - 1
-  std::size_t mask = 0;
-  std::vector<Item>& at(std::int64_t b) { return slots[static_cast<std::size_t>(b) & mask]; }
-  bool empty() const { return count == 0; }
-  void start(double f0) {
-    cur = static_cast<std::int64_t>(f0 * per_band);
-    count = 0;
-    for (auto& b : ring) b.clear();
-    slots = ring.data();
-    mask = ring.size() - 1;
-  }
-  [[gnu::always_inline]] void push(const Entry& e) {
-    const std::int64_t b = std::max(cur, static_cast<std::int64_t>(e.g * per_band));
-    assert(b - cur <= static_cast<std::int64_t>(mask));
-    at(b).push_back({e.g, e.state});
-    ++count;
-  }
+  HalfMoveBands<AStarPlanner::SettleItem> bands;
+  bool empty() const { return bands.empty(); }
+  void start(double f0) { bands.start(f0); }
+  [[gnu::always_inline]] void push(const Entry& e) { bands.push(e.g, {e.g, e.state}); }
   [[gnu::always_inline]] Entry pop() {
-    std::vector<Item>* b = &at(cur);
-    while (b->empty()) b = &at(++cur);
-    const Item it = b->back();
-    b->pop_back();
-    --count;
+    const AStarPlanner::SettleItem it = bands.pop();
     return {it.g, it.g, it.state};
   }
 };
@@ -1285,13 +1257,11 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         };
         // The backward phase in unsorted bands when every move costs something and a move's
         // dearest step spans few of them (else the sorted bands above).
-        const double settle_width = cheapest / 2.0;
-        const double settle_span = settle_width > 0.0 ? (widest + s.clear_cost) / settle_width + 3.0 : kInf;
-        if (settle_span <= kMaxSettleBands) {
-          const std::size_t settle_ring = std::bit_ceil(static_cast<std::size_t>(settle_span));
+        const std::size_t settle_ring = HalfMoveBands<SettleItem>::ring_slots(cheapest, widest + s.clear_cost);
+        if (settle_ring > 0) {
           if (settle_ring_.size() < settle_ring) settle_ring_.resize(settle_ring);
           auto make_settle = [&](double f0) {
-            SettleQueue q{settle_ring_, 1.0 / settle_width};
+            SettleQueue q{{settle_ring_, cheapest}};
             q.start(f0);
             return q;
           };

@@ -16,6 +16,7 @@
 #include <sys/mman.h>
 
 #include "lattice/lattice.h"
+#include "planner/half_move_bands.h"
 
 // The graph. A state is (cell, incoming direction d in 0..7), plus (start cell, kNoDir) for the
 // robot, exactly as A* searches. The edge (c, d_in) -> (c + dir(d), d) exists when move_allowed()
@@ -381,36 +382,23 @@ bool DStarLitePlanner::build_potential(const Lattice& lat, Cell from, const Term
   auto stopped = [&] {
     return ++pops % kCheckEvery == 0 && (term.interrupted() || clock.elapsed_ms() > term.budget_ms);
   };
-  // Unsorted bands half the cheapest move wide, drained in order, each a stack: a cell popped
-  // from the band being drained is final, since whatever could still lower it lies at least one
-  // cheapest move below, in an earlier band (half a move wide, so that no rounding of v / width
-  // puts a successor into the band it came from). So a cell's first pop is its only expansion (a
-  // done bit skips the rest) and an entry is its cell alone. The labels are a sorted Dijkstra's to
-  // the bit: each is the least, over the cell's predecessors, of the predecessor's final label plus
-  // the same sums, and a minimum does not depend on the order it is taken in.
-  const double width = cheapest / 2.0;
-  if (width > 0.0 && dearest / width < 4096.0) {
-    std::vector<std::vector<std::uint32_t>> ring(std::bit_ceil(static_cast<std::size_t>(dearest / width) + 3));
-    const std::size_t mask = ring.size() - 1;
-    const double per_band = 1.0 / width;
-    std::int64_t cur = 0;
-    std::size_t count = 1;
-    ring[0].push_back(static_cast<std::uint32_t>(s0));
+  // Half-move bands (planner/half_move_bands.h): a cell popped from the band being drained is
+  // final, so its first pop is its only expansion (a done bit skips the rest), an entry is its
+  // cell alone, and the labels are a sorted Dijkstra's to the bit.
+  if (const std::size_t slots = HalfMoveBands<std::uint32_t>::ring_slots(cheapest, dearest); slots > 0) {
+    std::vector<std::vector<std::uint32_t>> ring(slots);
+    HalfMoveBands<std::uint32_t> bands(ring, cheapest);
+    bands.start(0.0);
+    bands.push(0.0, static_cast<std::uint32_t>(s0));
     auto push = [&](double v, std::size_t q) {
-      const std::int64_t b = std::max(cur, static_cast<std::int64_t>(v * per_band));
-      ring[static_cast<std::size_t>(b) & mask].push_back(static_cast<std::uint32_t>(q));
-      ++count;
+      bands.push(v, static_cast<std::uint32_t>(q));
       // The rows above and below q, which its expansion reads a few bands later: the wavefront
       // reaches them first here, so they are not yet in cache.
       __builtin_prefetch(&potential_[q - static_cast<std::size_t>(w)]);
       __builtin_prefetch(&potential_[q + static_cast<std::size_t>(w)]);
     };
-    while (count > 0) {
-      std::vector<std::uint32_t>* b = &ring[static_cast<std::size_t>(cur) & mask];
-      while (b->empty()) b = &ring[static_cast<std::size_t>(++cur) & mask];
-      const std::size_t p = b->back();
-      b->pop_back();
-      --count;
+    while (!bands.empty()) {
+      const std::size_t p = bands.pop();
       if (sg[p] & kDone) continue;  // an older entry of a cell already settled
       if (stopped()) {
         potential_.clear();
