@@ -474,9 +474,20 @@ Scene build_scene(const Model& model, const Snapshot& snap, FrameSize size, cons
     b.cell_runs(area, faded(pal.danger_area), Layer::DangerArea);
   }
 
-  // Start (green) and goal (red) cells.
-  if (lat->inside(snap.start)) b.cell_rect(snap.start.x, snap.start.y, snap.start.x + 1, snap.start.y + 1, pal.start, Layer::Endpoints);
-  if (lat->inside(snap.goal)) b.cell_rect(snap.goal.x, snap.goal.y, snap.goal.x + 1, snap.goal.y + 1, pal.goal, Layer::Endpoints);
+  // Start (green) and goal (red) cells; on cells smaller than kMinEndpointPx, a square of that
+  // side centred on the cell.
+  auto endpoint = [&](Cell c, Rgba colour) {
+    if (!lat->inside(c)) return;
+    if (cell_px >= kMinEndpointPx) {
+      b.cell_rect(c.x, c.y, c.x + 1, c.y + 1, colour, Layer::Endpoints);
+      return;
+    }
+    const Px m = b.centre_px(c);
+    const float h = 0.5f * kMinEndpointPx;
+    b.rect(m.x - h, m.y - h, m.x + h, m.y + h, colour, Layer::Endpoints);
+  };
+  endpoint(snap.start, pal.start);
+  endpoint(snap.goal, pal.goal);
 
   // The robot's trail, thin.
   {

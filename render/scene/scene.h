@@ -108,6 +108,10 @@ struct Palette {
 /// would otherwise be a speck).
 inline constexpr float kMinRobotRadiusPx = 3.5f;
 
+/// The start and goal are drawn as their cells, but never smaller than a square of this side
+/// (on a real map a cell is a pixel or less, and the legend would name markers nobody can see).
+inline constexpr float kMinEndpointPx = 8.0f;
+
 /// Steps over which the latest event's danger area, danger points and old path fade on step
 /// frames, to kFadeFloor of their alpha, where they stay until the next event.
 inline constexpr int kFadeSteps = 30;

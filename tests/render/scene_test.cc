@@ -335,6 +335,27 @@ TEST(RenderScene, CellsBecomeRectanglesInPixelSpace) {
   expect_rect(*ends[1], 300, 100, 400, 200);
 }
 
+// On a map whose cells are about a pixel (a real map), the start and goal are squares of
+// kMinEndpointPx centred on their cells, not specks the legend names but nobody can see.
+TEST(RenderScene, EndpointsOnPixelSizedCellsAreDrawnAtTheirLeastSize) {
+  const samples::SampleFrame f = samples::cluttered(150, 150, 0, 3);  // square: the sample's paths need it
+  const FrameLayout l = make_layout(kTinySize, 150, 150, f.lattice->cell_m());
+  ASSERT_LT(std::min(l.cell_w_px, l.cell_h_px), kMinEndpointPx);
+  const Scene s = build_scene(f.model, f.snap, kTinySize);
+  const auto ends = on(s, Layer::Endpoints);
+  ASSERT_EQ(ends.size(), 2u);
+  const Palette pal;
+  EXPECT_EQ(ends[0]->colour, pal.start);
+  EXPECT_EQ(ends[1]->colour, pal.goal);
+  const Cell cells[2] = {f.snap.start, f.snap.goal};
+  for (int i = 0; i < 2; ++i) {
+    const Px m{static_cast<float>((cells[i].x + 0.5) * l.cell_w_px),
+               static_cast<float>(l.map_height_px - (cells[i].y + 0.5) * l.cell_h_px)};
+    const float h = 0.5f * kMinEndpointPx;
+    expect_rect(*ends[static_cast<std::size_t>(i)], m.x - h, m.y - h, m.x + h, m.y + h);
+  }
+}
+
 TEST(RenderScene, StaticRunsAreMergedPerRow) {
   samples::SampleFrame f = samples::tiny();
   f.lattice->set_static({1, 0}, true);  // (0,0) and (1,0): one run
