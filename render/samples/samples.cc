@@ -77,6 +77,24 @@ void fill_status(Snapshot& s, long step, int c, int g, const char* planner, doub
   s.event_step = step;
 }
 
+// The cells from `from` to `to` (both included, to.x >= from.x, to.y >= from.y) by unit steps that
+// keep to the diagonal: x first (a step in x while x - from.x <= y - from.y) or y first.
+std::vector<Cell> staircase(Cell from, Cell to, bool x_first) {
+  std::vector<Cell> cells{from};
+  Cell c = from;
+  while (c != to) {
+    const int dx = c.x - from.x, dy = c.y - from.y;
+    const bool step_x = c.y == to.y || (c.x < to.x && (x_first ? dx <= dy : dx < dy));
+    if (step_x) {
+      ++c.x;
+    } else {
+      ++c.y;
+    }
+    cells.push_back(c);
+  }
+  return cells;
+}
+
 }  // namespace
 
 SampleFrame tiny() {
@@ -166,18 +184,14 @@ SampleFrame cluttered(int width, int height, int obstacles, std::uint64_t seed) 
       f.snap.bodies.push_back(std::move(b));
     }
   }
-  // A staircase path from near bottom-left to near top-right (it need not avoid the boxes).
-  Cell c{2, 2};
-  f.snap.start = c;
+  // A staircase path from near bottom-left to near top-right (it need not avoid the boxes), and the
+  // old memory cell: the staircase that steps the other way first (on a square lattice, the path
+  // mirrored about the diagonal). Both stay inside a lattice of any shape and end at the goal.
+  f.snap.start = {2, 2};
   f.snap.goal = {width - 3, height - 3};
-  while (c != f.snap.goal) {
-    f.snap.path.push_back(c);
-    if (c.x < f.snap.goal.x && (c.x - 2) <= (c.y - 2)) ++c.x; else ++c.y;
-  }
-  f.snap.path.push_back(c);
-  // The old memory cell: the path mirrored about the diagonal (a square lattice keeps it inside).
-  f.snap.old_path = {f.snap.path.front()};
-  for (std::size_t i = 1; i < f.snap.path.size(); ++i) f.snap.old_path.push_back({f.snap.path[i].y, f.snap.path[i].x});
+  f.snap.path = staircase(f.snap.start, f.snap.goal, true);
+  f.snap.old_path = staircase(f.snap.start, f.snap.goal, false);
+  const Cell c = f.snap.goal;
   const std::size_t mid = f.snap.path.size() / 2;
   f.snap.danger.points = {f.snap.path[mid], f.snap.path[mid + 2]};
   f.snap.danger.path_indices = {static_cast<int>(mid), static_cast<int>(mid + 2)};

@@ -28,7 +28,8 @@ SampleFrame tiny();
 SampleFrame handmade();
 
 /// `width` x `height` cells with `obstacles` random boxes (half of them moving), a static border
-/// wall, a path around them, danger points: the benchmark frame. Deterministic in `seed`.
+/// wall, a staircase path across them and the old path beside it, danger points: the benchmark
+/// frame. Any shape of at least 7 x 7 cells. Deterministic in `seed`.
 SampleFrame cluttered(int width, int height, int obstacles, std::uint64_t seed);
 
 }  // namespace dmiasim::samples

@@ -338,7 +338,7 @@ TEST(RenderScene, CellsBecomeRectanglesInPixelSpace) {
 // On a map whose cells are about a pixel (a real map), the start and goal are squares of
 // kMinEndpointPx centred on their cells, not specks the legend names but nobody can see.
 TEST(RenderScene, EndpointsOnPixelSizedCellsAreDrawnAtTheirLeastSize) {
-  const samples::SampleFrame f = samples::cluttered(150, 150, 0, 3);  // square: the sample's paths need it
+  const samples::SampleFrame f = samples::cluttered(150, 150, 0, 3);
   const FrameLayout l = make_layout(kTinySize, 150, 150, f.lattice->cell_m());
   ASSERT_LT(std::min(l.cell_w_px, l.cell_h_px), kMinEndpointPx);
   const Scene s = build_scene(f.model, f.snap, kTinySize);
@@ -619,6 +619,34 @@ TEST(RenderScene, LayersAreSortedAndBuildingIsPure) {
   for (std::size_t i = 0; i < a.shapes.size(); ++i) {
     EXPECT_EQ(a.shapes[i].layer, b.shapes[i].layer);
     EXPECT_EQ(a.shapes[i].points.size(), b.shapes[i].points.size());
+  }
+}
+
+// The benchmark sample on lattices of any shape: its paths end (a wide or tall lattice once made
+// the staircase step past the goal forever), step by one cell inside the lattice, and on a square
+// lattice the old path is the new one mirrored about the diagonal.
+TEST(RenderSamples, ClutteredPathsStayInsideLatticesOfAnyShape) {
+  for (const auto& [w, h] : {std::pair{7, 7}, {40, 12}, {12, 40}, {64, 64}, {150, 7}}) {
+    SCOPED_TRACE(testing::Message() << w << " x " << h);
+    const samples::SampleFrame f = samples::cluttered(w, h, 6, 2);
+    for (const Path* p : {&f.snap.path, &f.snap.old_path}) {
+      ASSERT_FALSE(p->empty());
+      EXPECT_EQ(p->front(), f.snap.start);
+      EXPECT_EQ(p->back(), f.snap.goal);
+      EXPECT_EQ(static_cast<int>(p->size()), (w - 5) + (h - 5) + 1);
+      for (std::size_t i = 0; i < p->size(); ++i) {
+        EXPECT_TRUE(f.lattice->inside((*p)[i]));
+        if (i > 0) {
+          EXPECT_EQ(std::abs((*p)[i].x - (*p)[i - 1].x) + std::abs((*p)[i].y - (*p)[i - 1].y), 1);
+        }
+      }
+    }
+    if (w == h) {
+      ASSERT_EQ(f.snap.old_path.size(), f.snap.path.size());
+      for (std::size_t i = 0; i < f.snap.path.size(); ++i) {
+        EXPECT_EQ(f.snap.old_path[i], (Cell{f.snap.path[i].y, f.snap.path[i].x}));
+      }
+    }
   }
 }
 
