@@ -478,6 +478,7 @@ struct Search {
   static constexpr bool kCounts = kMetric == kOctileCounts;
   std::uint32_t* count_g = nullptr;
   bool overflow = false;
+  bool jumps = false;  // kCounts: search by jump points (run_jumps()) instead of every cell
   std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
   int pw;  // padded width
   bool clearance_on, diagonals;
@@ -907,6 +908,138 @@ struct Search {
     return found;
   }
 
+  // Octile distance only (kCounts), with jump points: A* over the cells where an optimal path
+  // may have to change direction, the rest of the lattice crossed by scans. Exact here because
+  // every move's cost is its length alone (no turn, clearance or per-cell charge), so among the
+  // optimal paths there is one that moves diagonally first and straight after, changing that
+  // only next to an obstacle; the rules below generate those paths and no others:
+  // - A straight scan in direction d stops at the goal, or at a cell with a free side neighbour
+  //   whose cell behind it (one back against d) is blocked: that neighbour, and the diagonal
+  //   towards it, are reached more cheaply through this cell than any other way ("forced").
+  // - A diagonal scan stops at the goal, or at a cell from which a straight scan along either of
+  //   its two components stops somewhere. With no corner cutting a diagonal move has no forced
+  //   neighbours (a blocked cell beside it would have forbidden the move).
+  // - A cell reached straight expands its direction and its forced neighbours' directions; one
+  //   reached diagonally its direction and the direction's two components; the start all eight.
+  // Each scan is capped at kMaxJump cells (the cell there is treated as a jump point: expanding
+  // it continues the same scan), which bounds a successor's f above its parent's for the band
+  // ring. A jump point's record is the counts of its path and the direction of the scan that
+  // reached it, the cells between its parent and itself left unwritten (walk_back_counts()).
+  static constexpr int kMaxJump = 64;
+  bool free_at(std::size_t p) const { return (grid[p] & kBlocked) == 0; }
+  // Whether a straight scan from padded cell p in direction d (even) stops within `cap` cells:
+  // at the returned distance (0: it does not).
+  [[gnu::always_inline]] int scan_straight(std::size_t p, unsigned d, std::size_t goal_p, int cap) const {
+    const std::ptrdiff_t o = offset[d], left = offset[(d + 2) & 7u], right = offset[(d + 6) & 7u];
+    std::size_t n = p;
+    for (int k = 1; k <= cap; ++k) {
+      n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(n) + o);
+      if (!free_at(n)) return 0;
+      if (n == goal_p) return k;
+      const std::size_t behind = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(n) - o);
+      if ((free_at(n + left) && !free_at(behind + left)) || (free_at(n + right) && !free_at(behind + right))) {
+        return k;
+      }
+      if (k == cap) return k;
+    }
+    return 0;
+  }
+  // A diagonal scan from p in direction d (odd): the distance to where it stops, 0 if nowhere.
+  [[gnu::always_inline]] int scan_diagonal(std::size_t p, unsigned d, std::size_t goal_p) const {
+    const unsigned d1 = (d + 7) & 7u, d2 = (d + 1) & 7u;
+    const std::ptrdiff_t o = offset[d], o1 = offset[d1], o2 = offset[d2];
+    std::size_t c = p;
+    for (int k = 1; k <= kMaxJump; ++k) {
+      // move_allowed(): the cell and both orthogonal ones beside the move free.
+      const std::size_t n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) + o);
+      if (!free_at(n) || !free_at(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) + o1)) ||
+          !free_at(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) + o2))) {
+        return 0;
+      }
+      c = n;
+      if (c == goal_p || k == kMaxJump) return k;
+      if (scan_straight(c, d1, goal_p, std::numeric_limits<int>::max()) != 0 ||
+          scan_straight(c, d2, goal_p, std::numeric_limits<int>::max()) != 0) {
+        return k;
+      }
+    }
+    return 0;
+  }
+  template <class Queue>
+  std::int64_t run_jumps(Queue& q, std::size_t goal_p) {
+    static_assert(kCounts);
+    std::uint32_t* const cs = count_g;
+    std::uint8_t* const par = free_parent;
+    const int w = pw;
+    const int gx = goal.x + 1, gy = goal.y + 1;  // padded
+    std::size_t written_lo = lo, written_hi = hi;
+    auto h_counts = [&](int px, int py, std::uint32_t a, std::uint32_t b) {
+      const int dx = std::abs(px - gx), dy = std::abs(py - gy);
+      return counts_length(a + static_cast<std::uint32_t>(std::abs(dx - dy)), b + static_cast<std::uint32_t>(std::min(dx, dy)));
+    };
+    const auto start_row = static_cast<std::uint32_t>(start_p / static_cast<std::size_t>(w));
+    q.push({h_counts(static_cast<int>(start_p - start_row * static_cast<std::size_t>(w)), static_cast<int>(start_row), 0, 0),
+            0.0, static_cast<std::uint32_t>(start_p), start_row * 16 + kNoMove});
+    std::int64_t found = -1;
+    while (!q.empty()) {
+      const Entry e = q.pop();
+      const std::size_t p = e.state;
+      const std::uint32_t rec = ~cs[p];
+      const std::uint32_t ca = rec & 0xFFFFu, cb = rec >> 16;
+      if (e.g > counts_length(ca, cb)) continue;  // stale: a cheaper entry came later
+      if (p == goal_p) {
+        found = e.state;
+        break;
+      }
+      if (out_of_budget()) break;
+      ++expansions;
+      const int py = static_cast<int>(e.aux >> 4), px = static_cast<int>(p) - py * w;
+      const unsigned in = e.aux & 15u;
+      const unsigned open = open_moves_at(grid, w, true, p);
+      unsigned dirs;  // the directions to scan, before open moves are applied
+      if (in == kNoMove) {
+        dirs = 0xFFu;
+      } else if (in & 1u) {
+        dirs = 1u << in | 1u << ((in + 7) & 7u) | 1u << ((in + 1) & 7u);
+      } else {
+        dirs = 1u << in;
+        const std::size_t behind = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) - offset[in]);
+        for (const unsigned s : {(in + 2) & 7u, (in + 6) & 7u}) {
+          if (free_at(p + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(offset[s]))) &&
+              !free_at(behind + static_cast<std::size_t>(static_cast<std::ptrdiff_t>(offset[s])))) {
+            dirs |= 1u << s | 1u << (s == ((in + 2) & 7u) ? (in + 1) & 7u : (in + 7) & 7u);
+          }
+        }
+      }
+      for (unsigned moves = dirs & open; moves != 0; moves &= moves - 1) {
+        const unsigned d = static_cast<unsigned>(std::countr_zero(moves));
+        const int k = d & 1u ? scan_diagonal(p, d, goal_p) : scan_straight(p, d, goal_p, kMaxJump);
+        if (k == 0) continue;
+        const std::uint32_t na = ca + (d & 1u ? 0u : static_cast<std::uint32_t>(k)),
+                            nb = cb + (d & 1u ? static_cast<std::uint32_t>(k) : 0u);
+        if (na > kMaxCount || nb > kMaxCount) [[unlikely]] {
+          overflow = true;
+          lo = written_lo;
+          hi = written_hi;
+          return -1;
+        }
+        const std::size_t nq = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + k * offset[d]);
+        const double ng = counts_length(na, nb);
+        if (load_counts_length(cs[nq]) <= ng) continue;  // (0xFFFF, 0xFFFF) where not yet reached
+        cs[nq] = store_counts(na, nb);
+        par[nq] = static_cast<std::uint8_t>(d);
+        written_lo = std::min(written_lo, nq);
+        written_hi = std::max(written_hi, nq + 1);
+        const int nx = px + k * kDirX[d], ny = py + k * kDirY[d];
+        q.push({h_counts(nx, ny, na, nb), ng, static_cast<std::uint32_t>(nq),
+                static_cast<std::uint32_t>(ny) * 16 + d});
+      }
+    }
+    lo = written_lo;
+    hi = written_hi;
+    return found;
+  }
+
   // The parent links walked back from the goal's state to the start.
   void walk_back(std::uint32_t found, Cell start, Path& path) const {
     auto cell = [this](std::size_t p) { return Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1}; };
@@ -918,6 +1051,22 @@ struct Search {
         path.push_back(cell(p));
         const int in = links[index[p]].parent[d];
         st = in == kNoDir ? kStartState : static_cast<std::uint32_t>((p - offset[d]) * 8 + static_cast<std::size_t>(in));
+      }
+    } else if constexpr (kCounts) {
+      // Back along each record's move until a cell whose record is the counts the path has
+      // there: a jump point's parent, or a cell between them reached as cheaply (its own path
+      // then serves as well). Counts only fall on the way, so this ends at the start.
+      std::uint32_t rec = ~count_g[st];
+      while (st != start_p) {
+        path.push_back(cell(st));
+        const unsigned d = free_parent[st];
+        st = static_cast<std::uint32_t>(st - offset[d]);
+        rec -= d & 1u ? 1u << 16 : 1u;
+        while (~count_g[st] != rec) {
+          path.push_back(cell(st));
+          st = static_cast<std::uint32_t>(st - offset[d]);
+          rec -= d & 1u ? 1u << 16 : 1u;
+        }
       }
     } else {
       while (st != start_p) {
@@ -1183,6 +1332,8 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
         // (far below 1e-9 of them) is popped before the goal.
         const double bound = s.path_bound(goal_p, cells);
         found = s.run(q, start_s, goal_p, bound + bound_slack + 1e-9 * bound);
+      } else if constexpr (std::remove_reference_t<decltype(s)>::kCounts) {
+        found = s.jumps ? s.run_jumps(q, goal_p) : s.run_cells(q, goal_p);
       } else {
         found = s.run_cells(q, goal_p);
       }
@@ -1212,6 +1363,12 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if (span > kMaxBuckets) {  // a few very large weights: wider bands, a bigger heap per band
         band *= span / kMaxBuckets;
         span = kMaxBuckets;
+      }
+      if constexpr (std::remove_reference_t<decltype(s)>::kCounts) {
+        // Jump points: a successor up to kMaxJump moves away, its f at most twice that above
+        // its parent's (the octile h falls by at most the jump's length), in bands of 1/64 move.
+        using S = std::remove_reference_t<decltype(s)>;
+        if (s.jumps) span = std::max(span, (2.0 * S::kMaxJump * kSqrt2 + 4.0) * kBandsPerMove);
       }
       const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(span) + 1);
       if (band_ring_.size() < ring) band_ring_.resize(ring);  // a larger ring from an earlier solve serves too
@@ -1314,6 +1471,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& request) {
       if constexpr (decltype(s)::kCounts) {
         count_g_.ensure(cells, true);
         s.count_g = count_g_.get();
+        s.jumps = jump_points_;
       } else {
         free_g_.ensure(cells, true);
         s.free_g = free_g_.get();

@@ -19,6 +19,10 @@ class AStarPlanner final : public Planner {
   /// weighted; a budget hit before the goal gives Timeout, checked every 1024 expansions; so is
   /// an interrupt (Termination::interrupted(), SIGINT/SIGTERM), checked from the first one).
   PlanResult solve(const PlanRequest& request) override;
+  /// Octile distance-only searches (8-connected, w_turn = w_clearance = 0) expand jump points
+  /// only (on by default; exact there, see src/planner/README.md); off: every cell, as before,
+  /// for comparisons. Other cost models never use them.
+  void set_jump_points(bool on) { jump_points_ = on; }
 
   /// A queue entry and the search records (public only so that astar.cc's helpers can name them).
   struct Entry {
@@ -119,6 +123,7 @@ class AStarPlanner final : public Planner {
   /// Octile distance-only searches: per padded cell the straight and diagonal move counts of its
   /// path (4 bytes; zero bytes mean not reached), and the range the last one wrote.
   ZeroedArray<std::uint32_t> count_g_;
+  bool jump_points_ = true;
   std::size_t count_lo_ = 0, count_hi_ = 0;
   /// The records when turns are weighted: per padded cell the number of its block in the pool
   /// (0: none yet; block 0 is never used), the pool of blocks and their links, and the blocks the

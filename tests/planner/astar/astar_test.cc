@@ -358,10 +358,21 @@ TEST(AStar, ZeroBandGivesTheBarePaths) {
 // (a + b * sqrt 2, so that two paths of the same counts tie exactly instead of by the rounding of
 // their sums): the 1844 other queries hash as before; of the 682 octile distance-only ones, 336
 // return another path of the same F and 429 other expansion counts (55,490 -> 47,375 in all).
+// The octile distance-only queries then began to expand jump points only: with those off
+// (set_jump_points(false)) the hash is the one above, so the search over every cell is unchanged;
+// with them on (the default) it is the second value (those 682 queries return other paths of
+// the same lengths, checked by OctileJumpPointsMatchTheSearchOverEveryCell, and far fewer
+// expansions; the 1844 others are the same queries of the same searches).
+std::uint64_t turn_free_tie_hash(bool jump_points);
 TEST(AStar, TurnFreeTieOrderPinned) {
+  EXPECT_EQ(turn_free_tie_hash(false), 0x8b1f360c66cc44caull);
+  EXPECT_EQ(turn_free_tie_hash(true), 0x7d5405fd95ba00ceull);
+}
+std::uint64_t turn_free_tie_hash(bool jump_points) {
   Rng rng(77, "eq");
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
   AStarPlanner planner;
+  planner.set_jump_points(jump_points);
   long n = 0;
   for (int t = 0; t < 3000; ++t) {
     const int w = rng.uniform_int(5, 70), h = rng.uniform_int(5, 70);
@@ -391,7 +402,7 @@ TEST(AStar, TurnFreeTieOrderPinned) {
     ++n;
   }
   EXPECT_EQ(n, 2526);
-  EXPECT_EQ(hash, 0x8b1f360c66cc44caull);
+  return hash;
 }
 
 // The turn-weighted queues' order pinned the same way: turn weight on, integral weights (Dial's
@@ -707,6 +718,74 @@ TEST(AStar, OctileDistanceOnlyIsExactInMoveCounts) {
   EXPECT_GT(with_path, 120);
 }
 
+// Jump points against the search over every cell, both exact in move counts (the latter checked
+// against an integer brute force above): on random lattices (scattered cells, rectangles, mazes of
+// walls with gaps, up to 300 cells a side, so that scans pass the 64-cell cap), random ends (the
+// start occupied at times), the same counts, a path the cost model accepts, and NoPath alike.
+// One planner per mode is reused throughout (records and written ranges carried over).
+TEST(AStar, OctileJumpPointsMatchTheSearchOverEveryCell) {
+  Rng rng(9090, "test.astar.jumps");
+  AStarPlanner jumps, every;
+  every.set_jump_points(false);
+  int with_path = 0, fewer = 0;
+  auto counts = [](const Path& p) {
+    std::pair<long, long> c{0, 0};
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      const bool diagonal = p[i].x != p[i - 1].x && p[i].y != p[i - 1].y;
+      (diagonal ? c.second : c.first) += 1;
+    }
+    return c;
+  };
+  for (int trial = 0; trial < 1500; ++trial) {
+    const int kind = trial % 3;
+    const int w = rng.uniform_int(2, trial % 10 == 0 ? 300 : 80), h = rng.uniform_int(2, trial % 10 == 0 ? 300 : 80);
+    Lattice lat(w, h, 1.0);
+    if (kind == 0) {
+      lat = random_lattice(rng, w, h, 0.45 * rng.uniform());
+    } else if (kind == 1) {
+      const int n = rng.uniform_int(0, 30);
+      for (int i = 0; i < n; ++i) {
+        const int x0 = rng.uniform_int(0, w - 1), y0 = rng.uniform_int(0, h - 1);
+        const int x1 = std::min(w - 1, x0 + rng.uniform_int(0, 12)), y1 = std::min(h - 1, y0 + rng.uniform_int(0, 12));
+        for (int y = y0; y <= y1; ++y) {
+          for (int x = x0; x <= x1; ++x) lat.set_static({x, y}, true);
+        }
+      }
+    } else {
+      // Walls every few rows or columns, each with a few gaps.
+      const bool rows = rng.uniform_int(0, 1) == 1;
+      const int step = rng.uniform_int(2, 6), len = rows ? w : h, count = rows ? h : w;
+      for (int k = 1; k < count; k += step) {
+        for (int i = 0; i < len; ++i) {
+          if (rng.uniform() < 0.9) lat.set_static(rows ? Cell{i, k} : Cell{k, i}, true);
+        }
+      }
+    }
+    CostModel m;
+    m.metric = Metric::Octile;
+    m.weights = {0.1 + 3.0 * rng.uniform(), 0.0, 0.0};
+    const Cell start{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    const Cell goal{rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1)};
+    if (lat.occupied(goal)) continue;
+    const PlanRequest req = query(lat, m, start, goal);
+    const PlanResult a = jumps.solve(req), b = every.solve(req);
+    ASSERT_EQ(a.status, b.status) << "trial " << trial;
+    if (b.status != PlanStatus::Exact) {
+      EXPECT_TRUE(a.path.empty()) << "trial " << trial;
+      continue;
+    }
+    ++with_path;
+    ASSERT_EQ(check_path(m, lat, a.path), PathCheck::Ok) << "trial " << trial;
+    ASSERT_EQ(a.path.front(), start) << "trial " << trial;
+    ASSERT_EQ(a.path.back(), goal) << "trial " << trial;
+    EXPECT_EQ(counts(a.path), counts(b.path)) << "trial " << trial;
+    EXPECT_NEAR(a.cost.total, b.cost.total, 1e-9 * (1.0 + b.cost.total)) << "trial " << trial;
+    fewer += a.iterations < b.iterations;
+  }
+  EXPECT_GT(with_path, 800);
+  EXPECT_GT(fewer, with_path / 2);
+}
+
 // The move counts are 16 bits each: a path of more than 65,534 straight moves (a serpentine
 // corridor of 256 rows of 260 cells) makes the search start again on doubles. The answer is
 // still the optimum, its expansions count both searches, and the planner stays reusable.
@@ -727,22 +806,30 @@ TEST(AStar, OctileDistanceOnlyPastTheCountsFallsBackExactly) {
   req.cost = &m;
   req.start = {0, 0};
   req.goal = {rows % 2 == 0 ? 0 : w - 1, h - 1};  // the far end of the last corridor
-  AStarPlanner planner;
-  const PlanResult r = planner.solve(req);
-  ASSERT_EQ(r.status, PlanStatus::Exact);
-  EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
   // Every corridor end to end, and one step through each gap: all straight (a diagonal through a
   // gap would cut a corner).
   const double moves = static_cast<double>(rows) * (w - 1) + (rows - 1) * 2;
   EXPECT_GT(moves, 65534.0);
-  EXPECT_DOUBLE_EQ(r.cost.total, moves);
-  EXPECT_EQ(r.path.size(), static_cast<std::size_t>(moves) + 1);
-  // Both searches expand nearly the whole corridor (more than 2 x 65,534 cells in all), and a
-  // budget one short of their sum stops the second.
-  EXPECT_GT(r.iterations, 2 * 65534);
-  req.termination.max_iterations = r.iterations - 1;
-  AStarPlanner capped;
-  EXPECT_EQ(capped.solve(req).status, PlanStatus::Timeout);
+  AStarPlanner planner;
+  for (const bool jump_points : {false, true}) {
+    planner.set_jump_points(jump_points);
+    const PlanResult r = planner.solve(req);
+    ASSERT_EQ(r.status, PlanStatus::Exact);
+    EXPECT_EQ(check_path(m, lat, r.path), PathCheck::Ok);
+    EXPECT_DOUBLE_EQ(r.cost.total, moves);
+    EXPECT_EQ(r.path.size(), static_cast<std::size_t>(moves) + 1);
+    // Over every cell both searches expand nearly the whole corridor (more than 2 x 65,534 cells
+    // in all); by jump points the first stops at a few jump points per corridor, and the search
+    // on doubles (over every cell) expands the corridor once. A budget one short of the sum stops
+    // the second.
+    EXPECT_GT(r.iterations, jump_points ? 65534 : 2 * 65534);
+    if (jump_points) EXPECT_LT(r.iterations, 2 * 65534);
+    req.termination.max_iterations = r.iterations - 1;
+    AStarPlanner capped;
+    capped.set_jump_points(jump_points);
+    EXPECT_EQ(capped.solve(req).status, PlanStatus::Timeout);
+    req.termination.max_iterations = std::numeric_limits<long>::max();
+  }
   // A reused planner answers a small query afterwards as a fresh one does.
   Lattice small(20, 20, 1.0);
   req.lattice = &small;
