@@ -10,7 +10,9 @@
 //    states in the same order: the expansion counts must match and every path must be the same,
 //    or the benchmark fails. One iteration = all 300 queries. The full cost
 //    (F = distance + turns + clearance over (cell, direction) states) runs too, for reference;
-//    it has no textbook twin (it searches 9 states per cell and a backward pass first).
+//    it has no textbook twin (it searches 9 states per cell and a backward pass first). The
+//    twin check runs with AStarPlanner's jump points off; a third benchmark runs them on (the
+//    default) and checks every path's move counts against the textbook's.
 // 2. nav2's warehouse ROS map (1006 x 1674 cells), full cost, the first plan from near the
 //    bottom-left corner (20, 20) to near the top-right one (985, 1653): A* and D* Lite, each from
 //    a fresh planner (a first plan pays for its buffers).
@@ -187,9 +189,14 @@ CostModel octile_model(double turn, double clearance) {
 }
 
 // All 300 queries with AStarPlanner; the path of each kept for the check against the textbook.
-void run_ours(benchmark::State& state, const CostModel& cost, std::vector<Path>* paths, long& expansions) {
+// jump_points: whether the octile distance-only search expands jump points only (the default) or
+// every cell (the textbook's twin).
+void run_ours(benchmark::State& state, const CostModel& cost, std::vector<Path>* paths, long& expansions,
+              bool jump_points = false) {
   const Lak303d& d = *lak303d();
-  static AStarPlanner planner;  // buffers kept across queries, as in a simulation
+  static AStarPlanner every_cell, jumping;  // buffers kept across queries, as in a simulation
+  every_cell.set_jump_points(false);
+  AStarPlanner& planner = jump_points ? jumping : every_cell;
   PlanRequest req;
   req.lattice = &d.lattice;
   req.cost = &cost;
@@ -254,6 +261,32 @@ void BM_Lak303d_AStar_OctileDistanceOnly(benchmark::State& state) {
   }
 }
 
+// The same queries by jump points (AStarPlanner's default for this cost model): other paths
+// among the equal-length ones and far fewer expansions, so the check against the textbook is
+// that every path has the textbook path's numbers of straight and diagonal moves.
+void BM_Lak303d_AStar_OctileDistanceOnly_JumpPoints(benchmark::State& state) {
+  const Lak303d* d = lak303d();
+  if (!d) {
+    state.SkipWithError("lak303d.map / .scen not found (set DMIASIM_MOVINGAI_DIR)");
+    return;
+  }
+  const CostModel cost = octile_model(0.0, 0.0);
+  std::vector<Path> paths(d->queries.size());
+  long expansions = 0;
+  for (auto _ : state) run_ours(state, cost, &paths, expansions, true);
+  state.counters["expansions"] = static_cast<double>(expansions);
+  auto counts = [](const Path& p) {
+    std::pair<long, long> c{0, 0};
+    for (std::size_t i = 1; i < p.size(); ++i) ++(p[i].x != p[i - 1].x && p[i].y != p[i - 1].y ? c.second : c.first);
+    return c;
+  };
+  if (textbook_expansions() >= 0) {
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      if (counts(paths[i]) != counts(textbook_paths()[i])) state.SkipWithError("a length differs from the textbook A*'s");
+    }
+  }
+}
+
 // Reference only: the full cost F over (cell, direction) states, weights 1.
 void BM_Lak303d_AStar_FullCost(benchmark::State& state) {
   if (!lak303d()) {
@@ -268,6 +301,7 @@ void BM_Lak303d_AStar_FullCost(benchmark::State& state) {
 
 BENCHMARK(BM_Lak303d_Textbook_OctileDistanceOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Lak303d_AStar_OctileDistanceOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Lak303d_AStar_OctileDistanceOnly_JumpPoints)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Lak303d_AStar_FullCost)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // ---------------------------------------------------------------------------------------------
@@ -288,7 +322,8 @@ const Lattice* warehouse() {
 
 // full: F with w_turn = w_clearance = 1; else distance only (octile, w_turn = w_clearance = 0),
 // the query nav2's NavFn answers (bench/peers.py runs it beside this one).
-template <class P, bool full = true>
+// every_cell: A* with its jump points off (the distance-only search over every cell).
+template <class P, bool full = true, bool every_cell = false>
 void first_plan(benchmark::State& state) {
   const Lattice* lat = warehouse();
   if (!lat) {
@@ -304,6 +339,7 @@ void first_plan(benchmark::State& state) {
   PlanResult r;
   for (auto _ : state) {
     P planner;  // a first plan: fresh buffers
+    if constexpr (every_cell) planner.set_jump_points(false);
     r = planner.solve(req);
     benchmark::DoNotOptimize(r.path.data());
   }
@@ -318,6 +354,14 @@ BENCHMARK(BM_Warehouse_FirstPlan_AStar)->Unit(benchmark::kMillisecond)->Iteratio
 BENCHMARK(BM_Warehouse_FirstPlan_DStarLite)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime();
 void BM_Warehouse_FirstPlan_AStar_DistanceOnly(benchmark::State& state) { first_plan<AStarPlanner, false>(state); }
 BENCHMARK(BM_Warehouse_FirstPlan_AStar_DistanceOnly)->Unit(benchmark::kMillisecond)->Iterations(5)->MeasureProcessCPUTime();
+// The same search over every cell (jump points off), as before them.
+void BM_Warehouse_FirstPlan_AStar_DistanceOnly_EveryCell(benchmark::State& state) {
+  first_plan<AStarPlanner, false, true>(state);
+}
+BENCHMARK(BM_Warehouse_FirstPlan_AStar_DistanceOnly_EveryCell)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->MeasureProcessCPUTime();
 
 fs::path dmiasim_binary() {
   if (const char* v = std::getenv("DMIASIM_BIN"); v && *v) return v;
