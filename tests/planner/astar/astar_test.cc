@@ -360,9 +360,9 @@ TEST(AStar, ZeroBandGivesTheBarePaths) {
 // return another path of the same F and 429 other expansion counts (55,490 -> 47,375 in all).
 // The octile distance-only queries then began to expand jump points only: with those off
 // (set_jump_points(false)) the hash is the one above, so the search over every cell is unchanged;
-// with them on (the default) it is the second value (those 682 queries return other paths of
-// the same lengths, checked by OctileJumpPointsMatchTheSearchOverEveryCell, and far fewer
-// expansions; the 1844 others are the same queries of the same searches).
+// with them on (the default) it is the second value (those 682 queries give the same lengths,
+// as OctileJumpPointsMatchTheSearchOverEveryCell checks, by paths that may be other ones among
+// the equal-length optima, and other expansion counts; the 1844 others run the same searches).
 std::uint64_t turn_free_tie_hash(bool jump_points);
 TEST(AStar, TurnFreeTieOrderPinned) {
   EXPECT_EQ(turn_free_tie_hash(false), 0x8b1f360c66cc44caull);
