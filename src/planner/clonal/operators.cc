@@ -409,12 +409,15 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
   if (nodes_.size() < states) {
     nodes_.resize(states);
     for (Node& n : nodes_) n.stamp = 0;
+    least_expanded_.assign(states / 9, {});
     epoch_ = 0;
   }
   if (++epoch_ == 0) {
     for (Node& n : nodes_) n.stamp = 0;
+    for (CellLeast& c : least_expanded_) c.stamp = 0;
     epoch_ = 1;
   }
+  CellLeast* least = least_expanded_.data();
   const std::uint32_t epoch = epoch_;
   Node* node = nodes_.data();
   constexpr int dir_step = kEight ? 1 : 2;
@@ -447,6 +450,15 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
   while (open_.pop(e, stale)) {
     const int p = static_cast<int>(e.state / 9);
     if (p == target) return e.state;
+    if constexpr (kTurns) {
+      // Another direction of this cell expanded with a g lower than this one's by more than a
+      // turn gave every successor of this state a g no higher than this one would (the same move
+      // from it costs at most one turn more), or saw it pruned at a lower f: every test below
+      // would fail, so they are skipped. The margin covers the rounding of the sums.
+      CellLeast& cl = least[p];
+      if (cl.stamp == epoch && cl.g < e.g - wt - 1e-9 * (1.0 + e.g)) continue;
+      if (cl.stamp != epoch || e.g < cl.g) cl = {e.g, epoch};
+    }
     const int d_in = static_cast<int>(e.state % 9);
     const int px = p % pw, py = p / pw;
     for (int d = 0; d < 8; d += dir_step) {

@@ -197,6 +197,13 @@ class Operators {
       return cost;
     }
   };
+  // Per box cell: the least g with which any of its (cell, direction) states was expanded in
+  // the search stamped `stamp` (the dominance test of search_states_in()).
+  struct CellLeast {
+    double g = 0.0;
+    std::uint32_t stamp = 0;
+  };
+  std::vector<CellLeast> least_expanded_;
   SearchCosts search_costs(const ScoreContext& sc) const;
   // The exact least cost from each box cell to `target` over cells (turns left out), by a
   // backward A* towards `start` that goes on past the start until its key exceeds the cost of
