@@ -114,7 +114,7 @@ bool Operators::free_route(int from, int to, bool eight, int pw) {
   return false;
 }
 
-std::int64_t Operators::OpenList::band_of(double f) const {
+[[gnu::always_inline]] inline std::int64_t Operators::OpenList::band_of(double f) const {
   const double x = f * per_band_;  // a product by a positive number keeps the order of f
   return x >= 0.0 ? static_cast<std::int64_t>(x) : static_cast<std::int64_t>(std::floor(x));
 }
@@ -136,7 +136,7 @@ void Operators::OpenList::start(double per_band, const Entry& first) {
   stack_.push_back(first);
 }
 
-void Operators::OpenList::push(const Entry& e) {
+[[gnu::always_inline]] inline void Operators::OpenList::push(const Entry& e) {
   // max(): an entry below the band being drained (rounding, or a heuristic that is not
   // consistent) joins that band, whose heap still gives it its place in the total order.
   const std::int64_t b = std::max(cur_, band_of(e.f));
@@ -302,22 +302,27 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
   };
   std::uint8_t* code = codes_.data();
   double* clear = clear_.data();
-  h_[static_cast<std::size_t>(target)] = 0.0;
-  h_stamp_[static_cast<std::size_t>(target)] = reached;
-  toward_[static_cast<std::size_t>(target)] = -1;
+  // The arrays in locals: the stores below would otherwise make the compiler read the vectors'
+  // pointers again after each.
+  double* const hv = h_.data();
+  std::uint32_t* const hs = h_stamp_.data();
+  int* const tw = toward_.data();
+  hv[static_cast<std::size_t>(target)] = 0.0;
+  hs[static_cast<std::size_t>(target)] = reached;
+  tw[static_cast<std::size_t>(target)] = -1;
   // The open list's order: least key, then the larger cost to the target (nearer the start).
   cell_open_.start(1.0 / (k.distance > 0.0 ? k.distance : 1.0),
                    {to_start(target % pw, target / pw), 0.0, static_cast<std::uint32_t>(target)});
   double bound = std::numeric_limits<double>::infinity(), stop_key = bound;
   Entry e;
   const auto stale = [&](const Entry& x) {  // settled already, or reached again more cheaply
-    return h_stamp_[x.state] == settled || x.g > h_[x.state];
+    return hs[x.state] == settled || x.g > hv[x.state];
   };
   while (cell_open_.pop(e, stale)) {
     if (e.f > stop_key) break;
     const int c = static_cast<int>(e.state);
     const auto q = static_cast<std::size_t>(c);
-    h_stamp_[q] = settled;
+    hs[q] = settled;
     if (c == start) {
       bound = route_cost(start, d0, out_dir, turn_states, k);
       // Every cell a route cheaper than `bound` passes has key <= bound (its cost from the start
@@ -333,16 +338,24 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
     }
     const double hq = e.g;
     const int cx = c % pw, cy = c / pw;
+    // What entering c costs besides the move's length, the same for every move into it; the sums
+    // below are SearchCosts::enter()'s, in its order, so the costs are its to the bit.
+    const double into_c = k.clearance * clear[c];
+    const double occupied_c = (code[c] & kOcc) ? k.penalty : 0.0;
     // Moves p -> c: c may be entered (or is the target), p is a cell the search may leave.
     for (int d = 0; d < 8; d += dir_step) {
       const int p = c - offset[d];
       if (p == target || (p != start && !(code[p] & kEnter))) continue;
-      const double ng = hq + k.enter(code, clear, p, c, d, pw);
       const auto pi = static_cast<std::size_t>(p);
-      if (h_stamp_[pi] == settled || (h_stamp_[pi] == reached && h_[pi] <= ng)) continue;
-      h_stamp_[pi] = reached;
-      h_[pi] = ng;
-      toward_[pi] = c;
+      const std::uint32_t stamp = hs[pi];
+      if (stamp == settled) continue;
+      double step = k.move[d] + into_c + occupied_c;
+      if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & kOcc)) step += k.penalty;  // corner cut
+      const double ng = hq + step;
+      if (stamp == reached && hv[pi] <= ng) continue;
+      hs[pi] = reached;
+      hv[pi] = ng;
+      tw[pi] = c;
       cell_open_.push({ng + to_start(cx - kDirX[d], cy - kDirY[d]), ng, static_cast<std::uint32_t>(p)});
     }
   }
