@@ -485,6 +485,12 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
       const double ng = e.g + cost;
       const double f = ng + h(q, px + kDirX[d], py + kDirY[d], dq);
       if (f > prune) continue;  // costs more than a route already known
+      if constexpr (kTurns) {
+        // Dominated when it would be popped (the least expanded g of a cell only falls): it would
+        // change nothing then, so it is neither recorded nor queued. Not the target: it ends the search.
+        const CellLeast& cq = least[q];
+        if (q != target && cq.stamp == epoch && cq.g < ng - wt - 1e-9 * (1.0 + ng)) continue;
+      }
       const auto ns = static_cast<std::uint32_t>(q * 9 + dq);
       Node& nq = node[ns];
       if (nq.stamp == epoch && nq.g <= ng) continue;
