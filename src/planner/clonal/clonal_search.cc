@@ -244,19 +244,29 @@ bool reachable(const Lattice& lat, const CostModel& cost, Cell start, Cell goal,
     std::fill(ws.seen_stamp.begin(), ws.seen_stamp.end(), 0);
     ws.seen_epoch = 1;
   }
+  if (start == goal) return true;
+  // move_allowed() over lattice indices: the neighbour inside and free, and for a diagonal both
+  // orthogonal neighbours free (no corner cut); the goal is recognised when it is first reached.
+  const int w = lat.width(), h = lat.height();
+  const int goal_i = lat.index(goal);
+  const int step = cost.connectivity == Connectivity::Eight ? 1 : 2;
+  std::uint32_t* const seen = ws.seen_stamp.data();
+  const std::uint32_t epoch = ws.seen_epoch;
   ws.queue.clear();
   ws.queue.push_back(lat.index(start));
-  ws.seen_stamp[static_cast<std::size_t>(lat.index(start))] = ws.seen_epoch;
-  const int step = cost.connectivity == Connectivity::Eight ? 1 : 2;
+  seen[static_cast<std::size_t>(lat.index(start))] = epoch;
   for (std::size_t head = 0; head < ws.queue.size(); ++head) {
-    const Cell c = lat.cell(ws.queue[head]);
-    if (c == goal) return true;
+    const int i = ws.queue[head];
+    const int x = i % w, y = i / w;
     for (int d = 0; d < 8; d += step) {
-      const Cell q{c.x + kDirX[d], c.y + kDirY[d]};
-      if (!move_allowed(cost, lat, c, q)) continue;
-      const int qi = lat.index(q);
-      if (ws.seen_stamp[static_cast<std::size_t>(qi)] == ws.seen_epoch) continue;
-      ws.seen_stamp[static_cast<std::size_t>(qi)] = ws.seen_epoch;
+      const int qx = x + kDirX[d], qy = y + kDirY[d];
+      if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+      const int qi = qy * w + qx;
+      if (lat.occupied(qi)) continue;
+      if ((d & 1) && (lat.occupied(y * w + qx) || lat.occupied(qy * w + x))) continue;  // corner cut
+      if (seen[static_cast<std::size_t>(qi)] == epoch) continue;
+      if (qi == goal_i) return true;
+      seen[static_cast<std::size_t>(qi)] = epoch;
       ws.queue.push_back(qi);
     }
   }

@@ -1,4 +1,5 @@
 #include "planner/clonal/operators.h"
+#include "planner/clonal/clonal_search.h"
 #include "planner/clonal/params.h"
 
 #include <gtest/gtest.h>
@@ -429,6 +430,28 @@ TEST(Crossover, SwapsTailsAndStaysAPath) {
   far.build(lat, pts, 2);
   EXPECT_FALSE(ops.crossover(x, y, MutationScope::DangerArea, far, sc, rng, false));
   EXPECT_FALSE(ops.crossover(x, y, MutationScope::DangerArea, far, sc, rng, true));
+}
+
+TEST(Reachability, AgreesWithTheExactPlannerOnConnectedAndCutMaps) {
+  // reachable() (the BFS behind status no_path) against the exact planner: dense random maps cut
+  // the goal off about half the time; 8-connected moves may not cut a corner, 4-connected have none.
+  int connected = 0, cut = 0;
+  for (const Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      const Cell start{0, 0}, goal{19, 13};
+      const Lattice lat = testing_maps::random_map(20, 14, 0.34, seed, start, goal);
+      CostModel m;
+      m.connectivity = conn;
+      const bool exact = has_path(plan_exact(lat, m, start, goal).status);
+      ClonalWorkspace ws;
+      SCOPED_TRACE(testing::Message() << "seed " << seed << " eight " << (conn == Connectivity::Eight));
+      EXPECT_EQ(reachable(lat, m, start, goal, ws), exact);
+      EXPECT_EQ(reachable(lat, m, goal, start, ws), exact);  // the same workspace again: stamps reset
+      ++(exact ? connected : cut);
+    }
+  }
+  EXPECT_GT(connected, 10);
+  EXPECT_GT(cut, 10);
 }
 
 TEST(CloneCounts, Eq4SumsToQ) {
