@@ -624,14 +624,20 @@ bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, con
     auto is_anchor = [&](int k) {
       return area.contains(p[k]) && (!occupied_mode || (k >= 1 && lat.occupied(p[k])));
     };
+    // One pass over the path: the occupied anchors are drawn from as they come; the indices in
+    // the area are kept, so that without occupied anchors the draw among them (the same draws in
+    // the same order) does not walk the whole path again.
     int count = 0;
-    for (int k = 1; k < n; ++k) {
-      if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j = k;
+    in_area_.clear();
+    for (int k = 0; k < n; ++k) {
+      if (!area.contains(p[k])) continue;
+      in_area_.push_back(k);
+      if (k >= 1 && lat.occupied(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
     }
     if (count == 0) {
       occupied_mode = false;
-      for (int k = 0; k < n; ++k) {
-        if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j = k;
+      for (const int k : in_area_) {
+        if (rng.uniform_int(0, count++) == 0) j = k;
       }
     }
     if (count == 0) return false;

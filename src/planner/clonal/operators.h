@@ -270,6 +270,7 @@ class Operators {
   std::uint64_t box_key_ = 0;
   Path segment_, spliced_, leg_;
   std::vector<int> seen_;          // remove_loops scratch
+  std::vector<int> in_area_;       // mutate_repair: the path indices inside the area
   std::vector<std::uint32_t> pos_stamp_;
   std::vector<int> pos_;           // crossover: position of a cell in the other parent
   std::vector<int> outside_before_;  // crossover: cells outside the area before each index
