@@ -483,6 +483,9 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
       if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
       const int dq = turn_states ? d : kNoDir;
       const double ng = e.g + cost;
+      // The turn term of h is not negative and a sum rounds monotonically: past the bound already
+      // without it, past the bound with it.
+      if (ng + exact[q] > prune) continue;
       const double f = ng + h(q, px + kDirX[d], py + kDirY[d], dq);
       if (f > prune) continue;  // costs more than a route already known
       if constexpr (kTurns) {
