@@ -459,17 +459,25 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
   const std::uint8_t* code = codes_.data();
   const double* clear = clear_.data();
   Entry e;
-  const auto stale = [&](const Entry& x) { return x.g > node[x.state].g; };  // reached again more cheaply
+  // Stale: reached again more cheaply, or (turn states) dominated: another direction of its cell
+  // was expanded with a g lower by more than a turn, which gave every successor of this state a g
+  // no higher than this one would (the same move from there costs at most one turn more) or saw
+  // it pruned at a lower f; the margin covers the rounding of the sums. Dropped before a band's
+  // sort and skipped when popped, it changes nothing. Not the target: it ends the search.
+  const auto stale = [&](const Entry& x) {
+    if (x.g > node[x.state].g) return true;
+    if constexpr (kTurns) {
+      const std::uint32_t c = x.state / 9;
+      const CellLeast& cl = least[c];
+      return static_cast<int>(c) != target && cl.stamp == epoch && cl.g < x.g - wt - 1e-9 * (1.0 + x.g);
+    }
+    return false;
+  };
   while (open_.pop(e, stale)) {
     const int p = static_cast<int>(e.state / 9);
     if (p == target) return e.state;
     if constexpr (kTurns) {
-      // Another direction of this cell expanded with a g lower than this one's by more than a
-      // turn gave every successor of this state a g no higher than this one would (the same move
-      // from it costs at most one turn more), or saw it pruned at a lower f: every test below
-      // would fail, so they are skipped. The margin covers the rounding of the sums.
-      CellLeast& cl = least[p];
-      if (cl.stamp == epoch && cl.g < e.g - wt - 1e-9 * (1.0 + e.g)) continue;
+      CellLeast& cl = least[p];  // not dominated (stale() says): the least expanded g of its cell
       if (cl.stamp != epoch || e.g < cl.g) cl = {e.g, epoch};
     }
     const int d_in = static_cast<int>(e.state % 9);
