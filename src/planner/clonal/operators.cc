@@ -541,15 +541,18 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   codes_.assign(static_cast<std::size_t>(pw) * ph, kOcc);  // the ring: never entered
   if (clear_.size() < codes_.size()) clear_.resize(codes_.size());  // filled as cells are settled
   const bool whole = scope != MutationScope::DangerArea;
+  // Raw pointers: the byte stores below may alias anything, so the compiler would otherwise read
+  // the lattice's and the area's arrays (and the area's epoch) again for every cell.
+  const std::uint8_t* const occ = lat.occupancy().data();
+  const std::uint32_t* const in_area = whole ? nullptr : area.stamps();
+  const std::uint32_t area_epoch = area.epoch();
   for (int y = y0; y <= y1; ++y) {
-    std::uint8_t* row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
-    const int row_index = lat.index({0, y});  // the box lies in the lattice: indices, no bounds tests
+    std::uint8_t* const row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
+    const std::size_t row_index = static_cast<std::size_t>(lat.index({0, y}));  // the box lies in the lattice
     for (int x = x0; x <= x1; ++x) {
-      const int i = row_index + x;
-      std::uint8_t v = 0;
-      if (whole || area.contains_index(i)) v |= kEnter;
-      if (lat.occupied(i)) v |= kOcc;
-      row[x - x0] = v;
+      const std::size_t i = row_index + static_cast<std::size_t>(x);
+      const std::uint8_t enter = (whole || in_area[i] == area_epoch) ? kEnter : 0;
+      row[x - x0] = static_cast<std::uint8_t>(enter | (occ[i] != 0 ? kOcc : 0));
     }
   }
   // Kept cells (index <= a or > b) may not be entered: the new part cannot loop with the rest.

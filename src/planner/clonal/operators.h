@@ -29,6 +29,9 @@ class DangerArea {
   bool contains_index(int index) const { return stamp_[static_cast<std::size_t>(index)] == epoch_; }
   int radius() const { return radius_; }
   const std::vector<Cell>& points() const { return points_; }
+  /// The mask's raw form: lattice index i lies in the area when stamps()[i] == epoch().
+  const std::uint32_t* stamps() const { return stamp_.data(); }
+  std::uint32_t epoch() const { return epoch_; }
 
  private:
   std::vector<std::uint32_t> stamp_;
