@@ -114,7 +114,7 @@ bool Operators::free_route(int from, int to, bool eight, int pw) {
   return false;
 }
 
-std::int64_t Operators::OpenList::band_of(double f) const {
+[[gnu::always_inline]] inline std::int64_t Operators::OpenList::band_of(double f) const {
   const double x = f * per_band_;  // a product by a positive number keeps the order of f
   return x >= 0.0 ? static_cast<std::int64_t>(x) : static_cast<std::int64_t>(std::floor(x));
 }
@@ -136,7 +136,7 @@ void Operators::OpenList::start(double per_band, const Entry& first) {
   stack_.push_back(first);
 }
 
-void Operators::OpenList::push(const Entry& e) {
+[[gnu::always_inline]] inline void Operators::OpenList::push(const Entry& e) {
   // max(): an entry below the band being drained (rounding, or a heuristic that is not
   // consistent) joins that band, whose heap still gives it its place in the total order.
   const std::int64_t b = std::max(cur_, band_of(e.f));
@@ -302,22 +302,27 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
   };
   std::uint8_t* code = codes_.data();
   double* clear = clear_.data();
-  h_[static_cast<std::size_t>(target)] = 0.0;
-  h_stamp_[static_cast<std::size_t>(target)] = reached;
-  toward_[static_cast<std::size_t>(target)] = -1;
+  // The arrays in locals: the stores below would otherwise make the compiler read the vectors'
+  // pointers again after each.
+  double* const hv = h_.data();
+  std::uint32_t* const hs = h_stamp_.data();
+  int* const tw = toward_.data();
+  hv[static_cast<std::size_t>(target)] = 0.0;
+  hs[static_cast<std::size_t>(target)] = reached;
+  tw[static_cast<std::size_t>(target)] = -1;
   // The open list's order: least key, then the larger cost to the target (nearer the start).
   cell_open_.start(1.0 / (k.distance > 0.0 ? k.distance : 1.0),
                    {to_start(target % pw, target / pw), 0.0, static_cast<std::uint32_t>(target)});
   double bound = std::numeric_limits<double>::infinity(), stop_key = bound;
   Entry e;
   const auto stale = [&](const Entry& x) {  // settled already, or reached again more cheaply
-    return h_stamp_[x.state] == settled || x.g > h_[x.state];
+    return hs[x.state] == settled || x.g > hv[x.state];
   };
   while (cell_open_.pop(e, stale)) {
     if (e.f > stop_key) break;
     const int c = static_cast<int>(e.state);
     const auto q = static_cast<std::size_t>(c);
-    h_stamp_[q] = settled;
+    hs[q] = settled;
     if (c == start) {
       bound = route_cost(start, d0, out_dir, turn_states, k);
       // Every cell a route cheaper than `bound` passes has key <= bound (its cost from the start
@@ -333,16 +338,24 @@ double Operators::cell_costs_to(int start, int d0, int target, int out_dir, bool
     }
     const double hq = e.g;
     const int cx = c % pw, cy = c / pw;
+    // What entering c costs besides the move's length, the same for every move into it; the sums
+    // below are SearchCosts::enter()'s, in its order, so the costs are its to the bit.
+    const double into_c = k.clearance * clear[c];
+    const double occupied_c = (code[c] & kOcc) ? k.penalty : 0.0;
     // Moves p -> c: c may be entered (or is the target), p is a cell the search may leave.
     for (int d = 0; d < 8; d += dir_step) {
       const int p = c - offset[d];
       if (p == target || (p != start && !(code[p] & kEnter))) continue;
-      const double ng = hq + k.enter(code, clear, p, c, d, pw);
       const auto pi = static_cast<std::size_t>(p);
-      if (h_stamp_[pi] == settled || (h_stamp_[pi] == reached && h_[pi] <= ng)) continue;
-      h_stamp_[pi] = reached;
-      h_[pi] = ng;
-      toward_[pi] = c;
+      const std::uint32_t stamp = hs[pi];
+      if (stamp == settled) continue;
+      double step = k.move[d] + into_c + occupied_c;
+      if ((d & 1) && ((code[p + kDirX[d]] | code[p + kDirY[d] * pw]) & kOcc)) step += k.penalty;  // corner cut
+      const double ng = hq + step;
+      if (stamp == reached && hv[pi] <= ng) continue;
+      hs[pi] = reached;
+      hv[pi] = ng;
+      tw[pi] = c;
       cell_open_.push({ng + to_start(cx - kDirX[d], cy - kDirY[d]), ng, static_cast<std::uint32_t>(p)});
     }
   }
@@ -409,12 +422,15 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
   if (nodes_.size() < states) {
     nodes_.resize(states);
     for (Node& n : nodes_) n.stamp = 0;
+    least_expanded_.assign(states / 9, {});
     epoch_ = 0;
   }
   if (++epoch_ == 0) {
     for (Node& n : nodes_) n.stamp = 0;
+    for (CellLeast& c : least_expanded_) c.stamp = 0;
     epoch_ = 1;
   }
+  CellLeast* least = least_expanded_.data();
   const std::uint32_t epoch = epoch_;
   Node* node = nodes_.data();
   constexpr int dir_step = kEight ? 1 : 2;
@@ -443,10 +459,27 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
   const std::uint8_t* code = codes_.data();
   const double* clear = clear_.data();
   Entry e;
-  const auto stale = [&](const Entry& x) { return x.g > node[x.state].g; };  // reached again more cheaply
+  // Stale: reached again more cheaply, or (turn states) dominated: another direction of its cell
+  // was expanded with a g lower by more than a turn, which gave every successor of this state a g
+  // no higher than this one would (the same move from there costs at most one turn more) or saw
+  // it pruned at a lower f; the margin covers the rounding of the sums. Dropped before a band's
+  // sort and skipped when popped, it changes nothing. Not the target: it ends the search.
+  const auto stale = [&](const Entry& x) {
+    if (x.g > node[x.state].g) return true;
+    if constexpr (kTurns) {
+      const std::uint32_t c = x.state / 9;
+      const CellLeast& cl = least[c];
+      return static_cast<int>(c) != target && cl.stamp == epoch && cl.g < x.g - wt - 1e-9 * (1.0 + x.g);
+    }
+    return false;
+  };
   while (open_.pop(e, stale)) {
     const int p = static_cast<int>(e.state / 9);
     if (p == target) return e.state;
+    if constexpr (kTurns) {
+      CellLeast& cl = least[p];  // not dominated (stale() says): the least expanded g of its cell
+      if (cl.stamp != epoch || e.g < cl.g) cl = {e.g, epoch};
+    }
     const int d_in = static_cast<int>(e.state % 9);
     const int px = p % pw, py = p / pw;
     for (int d = 0; d < 8; d += dir_step) {
@@ -458,8 +491,17 @@ std::int64_t Operators::search_states_in(int p0, int d0, int target, int out_dir
       if (q == target && out_dir >= 0 && out_dir != d) cost += wt;  // the fixed move after `to` turns
       const int dq = turn_states ? d : kNoDir;
       const double ng = e.g + cost;
+      // The turn term of h is not negative and a sum rounds monotonically: past the bound already
+      // without it, past the bound with it.
+      if (ng + exact[q] > prune) continue;
       const double f = ng + h(q, px + kDirX[d], py + kDirY[d], dq);
       if (f > prune) continue;  // costs more than a route already known
+      if constexpr (kTurns) {
+        // Dominated when it would be popped (the least expanded g of a cell only falls): it would
+        // change nothing then, so it is neither recorded nor queued. Not the target: it ends the search.
+        const CellLeast& cq = least[q];
+        if (q != target && cq.stamp == epoch && cq.g < ng - wt - 1e-9 * (1.0 + ng)) continue;
+      }
       const auto ns = static_cast<std::uint32_t>(q * 9 + dq);
       Node& nq = node[ns];
       if (nq.stamp == epoch && nq.g <= ng) continue;
@@ -499,15 +541,18 @@ bool Operators::reconnect(std::span<const Cell> path, int a, int b, Cell anchor,
   codes_.assign(static_cast<std::size_t>(pw) * ph, kOcc);  // the ring: never entered
   if (clear_.size() < codes_.size()) clear_.resize(codes_.size());  // filled as cells are settled
   const bool whole = scope != MutationScope::DangerArea;
+  // Raw pointers: the byte stores below may alias anything, so the compiler would otherwise read
+  // the lattice's and the area's arrays (and the area's epoch) again for every cell.
+  const std::uint8_t* const occ = lat.occupancy().data();
+  const std::uint32_t* const in_area = whole ? nullptr : area.stamps();
+  const std::uint32_t area_epoch = area.epoch();
   for (int y = y0; y <= y1; ++y) {
-    std::uint8_t* row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
-    const int row_index = lat.index({0, y});  // the box lies in the lattice: indices, no bounds tests
+    std::uint8_t* const row = codes_.data() + static_cast<std::size_t>(y - y0 + 1) * pw + 1;
+    const std::size_t row_index = static_cast<std::size_t>(lat.index({0, y}));  // the box lies in the lattice
     for (int x = x0; x <= x1; ++x) {
-      const int i = row_index + x;
-      std::uint8_t v = 0;
-      if (whole || area.contains_index(i)) v |= kEnter;
-      if (lat.occupied(i)) v |= kOcc;
-      row[x - x0] = v;
+      const std::size_t i = row_index + static_cast<std::size_t>(x);
+      const std::uint8_t enter = (whole || in_area[i] == area_epoch) ? kEnter : 0;
+      row[x - x0] = static_cast<std::uint8_t>(enter | (occ[i] != 0 ? kOcc : 0));
     }
   }
   // Kept cells (index <= a or > b) may not be entered: the new part cannot loop with the rest.
@@ -593,14 +638,20 @@ bool Operators::mutate_repair(Antibody& ab, MutationScope scope, int radius, con
     auto is_anchor = [&](int k) {
       return area.contains(p[k]) && (!occupied_mode || (k >= 1 && lat.occupied(p[k])));
     };
+    // One pass over the path: the occupied anchors are drawn from as they come; the indices in
+    // the area are kept, so that without occupied anchors the draw among them (the same draws in
+    // the same order) does not walk the whole path again.
     int count = 0;
-    for (int k = 1; k < n; ++k) {
-      if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j = k;
+    in_area_.clear();
+    for (int k = 0; k < n; ++k) {
+      if (!area.contains(p[k])) continue;
+      in_area_.push_back(k);
+      if (k >= 1 && lat.occupied(p[k]) && rng.uniform_int(0, count++) == 0) j = k;
     }
     if (count == 0) {
       occupied_mode = false;
-      for (int k = 0; k < n; ++k) {
-        if (is_anchor(k) && rng.uniform_int(0, count++) == 0) j = k;
+      for (const int k : in_area_) {
+        if (rng.uniform_int(0, count++) == 0) j = k;
       }
     }
     if (count == 0) return false;

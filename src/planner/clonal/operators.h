@@ -29,6 +29,9 @@ class DangerArea {
   bool contains_index(int index) const { return stamp_[static_cast<std::size_t>(index)] == epoch_; }
   int radius() const { return radius_; }
   const std::vector<Cell>& points() const { return points_; }
+  /// The mask's raw form: lattice index i lies in the area when stamps()[i] == epoch().
+  const std::uint32_t* stamps() const { return stamp_.data(); }
+  std::uint32_t epoch() const { return epoch_; }
 
  private:
   std::vector<std::uint32_t> stamp_;
@@ -197,6 +200,13 @@ class Operators {
       return cost;
     }
   };
+  // Per box cell: the least g with which any of its (cell, direction) states was expanded in
+  // the search stamped `stamp` (the dominance test of search_states_in()).
+  struct CellLeast {
+    double g = 0.0;
+    std::uint32_t stamp = 0;
+  };
+  std::vector<CellLeast> least_expanded_;
   SearchCosts search_costs(const ScoreContext& sc) const;
   // The exact least cost from each box cell to `target` over cells (turns left out), by a
   // backward A* towards `start` that goes on past the start until its key exceeds the cost of
@@ -263,6 +273,7 @@ class Operators {
   std::uint64_t box_key_ = 0;
   Path segment_, spliced_, leg_;
   std::vector<int> seen_;          // remove_loops scratch
+  std::vector<int> in_area_;       // mutate_repair: the path indices inside the area
   std::vector<std::uint32_t> pos_stamp_;
   std::vector<int> pos_;           // crossover: position of a cell in the other parent
   std::vector<int> outside_before_;  // crossover: cells outside the area before each index
