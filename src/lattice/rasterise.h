@@ -19,6 +19,11 @@ struct CellSpan {
   friend bool operator==(const CellSpan&, const CellSpan&) = default;
 };
 
+/// The cells x0..x1 by y0..y1 (inclusive).
+struct CellBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+
 /// Appends to `out` the in-lattice cells a convex polygon (world metres, counter-clockwise,
 /// >= 3 vertices, non-degenerate) overlaps with positive area. No duplicates for one call.
 void rasterise_convex(std::span<const Vec2> polygon_m, int width, int height, double cell_m,

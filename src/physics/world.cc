@@ -254,6 +254,16 @@ struct PhysicsWorld::Impl {
       o.scheduled = !o.spec->schedule.empty();
       o.circle = o.spec->shape.kind == ShapeKind::Circle;
       o.radius_m = o.spec->shape.radius_m;
+      // The farthest any point of the body lies from its origin (pieces_m are local); a crawler's
+      // cells are its shape (-1).
+      double reach_m = o.radius_m;
+      if (!o.circle) {
+        reach_m = 0.0;
+        for (const auto& piece : o.om->pieces_m) {
+          for (const Vec2& v : piece) reach_m = std::max(reach_m, v.norm());
+        }
+      }
+      o.state.reach_m = o.model == BodyModel::Cells ? -1.0 : reach_m;
     }
   }
 
@@ -472,6 +482,12 @@ struct PhysicsWorld::Impl {
     }
   }
 
+  bool cell_box(int i, CellBox& out) const {
+    const Obstacle& o = obs[i];
+    if (!o.finite) return false;
+    return body_cell_box(o.state, model.cell_m, model.width, model.height, out);
+  }
+
   // Pieces of one body may share cells: span_cells() lists each cell once, in increasing order.
   void cells(int i, std::vector<int>& out) const {
     piece_spans.clear();
@@ -595,6 +611,8 @@ void PhysicsWorld::outline(int i, BodyOutline& out) const { impl_->outline(i, ou
 void PhysicsWorld::cells(int i, std::vector<int>& out) const { impl_->cells(i, out); }
 
 void PhysicsWorld::spans(int i, std::vector<CellSpan>& out) const { impl_->spans(i, out); }
+
+bool PhysicsWorld::cell_box(int i, CellBox& out) const { return impl_->cell_box(i, out); }
 
 Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
 

@@ -3,6 +3,7 @@
 // fixed time steps and reports which obstacles overlap the robot.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,7 +28,39 @@ struct BodyState {
   /// The pose, presence or cells changed during the last step() (re-rasterise it).
   bool moved = true;
   std::vector<Cell> crawler_cells;  ///< crawlers only, head first
+  /// The radius round position_m that holds the body at every angle (fixed); -1 for a crawler,
+  /// whose crawler_cells are its shape.
+  double reach_m = 0.0;
 };
+
+/// A box of lattice cells (width x height cells of side cell_m) that holds every cell a body in
+/// state `b` (finite) overlaps, from the pose alone: more cells, never fewer. False when it holds
+/// none (absent, or outside the lattice). Inline: the loop asks it for every moved body every step.
+inline bool body_cell_box(const BodyState& b, double cell_m, int width, int height, CellBox& out) {
+  if (!b.present) return false;
+  int x0, y0, x1, y1;
+  if (b.reach_m < 0.0) {
+    if (b.crawler_cells.empty()) return false;
+    x0 = x1 = b.crawler_cells.front().x;
+    y0 = y1 = b.crawler_cells.front().y;
+    for (const Cell c : b.crawler_cells) {
+      x0 = std::min(x0, c.x), x1 = std::max(x1, c.x);
+      y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+    }
+  } else {
+    // The disc round the origin that holds the outline, a micrometre wider against rounding; a
+    // cell the disc only touches is taken in. Clamped to [-1, beyond] before converting (no int
+    // overflow far outside); there truncation and floor() agree once negatives are cut to 0.
+    const double r_m = b.reach_m + 1e-6, inv = 1.0 / cell_m;
+    const double beyond = static_cast<double>(std::max(width, height)) + 1.0;
+    auto to_cell = [&](double v_m) { return static_cast<int>(std::min(std::max(v_m * inv, -1.0), beyond)); };
+    x0 = to_cell(b.position_m.x() - r_m), x1 = to_cell(b.position_m.x() + r_m);
+    y0 = to_cell(b.position_m.y() - r_m), y1 = to_cell(b.position_m.y() + r_m);
+  }
+  out.x0 = std::max(x0, 0), out.y0 = std::max(y0, 0);
+  out.x1 = std::min(x1, width - 1), out.y1 = std::min(y1, height - 1);
+  return out.x0 <= out.x1 && out.y0 <= out.y1;
+}
 
 class PhysicsWorld {
  public:
@@ -56,6 +89,10 @@ class PhysicsWorld {
   /// The same cells as row spans, appended to out, piece after piece (pieces may share cells):
   /// cells() is span_cells() of them, so equal spans mean equal cells.
   void spans(int i, std::vector<CellSpan>& out) const;
+  /// A box of lattice cells that holds every cell spans() would give now (more, never fewer),
+  /// from the pose alone: no vertex posed, no scan. False (out untouched) when it holds none: the
+  /// body is absent, non-finite or outside the lattice.
+  bool cell_box(int i, CellBox& out) const;
 
   Vec2 robot_position() const;
   /// Indices of the obstacles whose bodies overlap the robot's disc now; -1 stands for the

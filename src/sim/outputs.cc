@@ -423,7 +423,7 @@ void RunWriter::on_event(const Simulation& sim, const PlanEvent& ev) {
 }
 
 void RunWriter::on_step(const Simulation& sim) {
-  const SimState& s = sim.state();
+  const SimProgress& s = sim.progress();  // a row reads no cell: the deferred bodies can wait
   // One row per step, so it is kept cheap: std::to_chars writes the characters printf's %ld, %.6f
   // and %d would, and the row stays in the stream's buffer (a flush per row was a write() system
   // call per step). A failed write shows when the buffer is written out, here or at the checked

@@ -68,6 +68,13 @@ Simulation::Simulation(const Model& model, std::unique_ptr<Planner> planner)
   if (model_.spec.robot.sensor_range_m > 0.0) state_.perceived = state_.lattice;
   state_.body_cells.resize(static_cast<std::size_t>(world_->body_count()));
   body_spans_.resize(state_.body_cells.size());
+  kept_box_.resize(state_.body_cells.size());
+  dirty_.assign(state_.body_cells.size(), 0);
+  watch_lo_.resize(static_cast<std::size_t>(model_.height));
+  watch_hi_.resize(static_cast<std::size_t>(model_.height));
+  for (const CellOffset& o : state_.lattice.footprint()) {
+    watch_margin_ = std::max(watch_margin_, std::max(std::abs(o.dx), std::abs(o.dy)) + 1);
+  }
   for (int i = 0; i < world_->body_count(); ++i) body_states_.push_back(&world_->body(i));
   for (const ObstacleModel& om : model_.obstacles) fixed_.push_back(om.fixed ? 1 : 0);
   state_.robot_cell = model_.spec.robot.start;
@@ -93,38 +100,123 @@ const Lattice& Simulation::known() const {
 }
 
 void Simulation::rasterise(bool all) {
-  const int width = state_.lattice.width();
+  const SimState& s = state_;
+  // Blocked, the loop plans or compares the whole known lattice every step; with a sensor range
+  // it rebuilds the perceived lattice from every body's cells: then nothing is deferred.
+  const bool everything = all || model_.spec.robot.sensor_range_m > 0.0 || !s.last_plan_ok || s.memory.empty();
+  if (!everything && !watch_valid_) build_watch();
   const int bodies = world_->body_count();
   for (int i = 0; i < bodies; ++i) {
-    if (fixed_[static_cast<std::size_t>(i)] != 0) continue;  // already static cells
-    const BodyState& b = *body_states_[static_cast<std::size_t>(i)];
-    if (!all && !b.moved) continue;
-    // A body that moved within its cells (most steps of most bodies) has the same row spans:
-    // equal spans are equal cells, so the lattice and body_cells stay as they are.
-    SpanList& spans = body_spans_[static_cast<std::size_t>(i)];
-    scratch_spans_.clear();
-    if (b.present) world_->spans(i, scratch_spans_);
-    if (spans.equals(scratch_spans_)) continue;
-    spans.assign(scratch_spans_);
-    auto& cells = state_.body_cells[static_cast<std::size_t>(i)];
-    scratch_cells_.clear();
-    span_cells(scratch_spans_, width, scratch_cells_);  // == world_->cells(i)
-    // Old and new cells are both sorted: only the cells the body entered or left touch the
-    // lattice. The entered ones go first, so that with a footprint no disc counter the body
-    // keeps drops to zero in between; the lattice ends as removing all and adding all would
-    // leave it, without flipping the cells the body stays on twice.
-    auto old_it = cells.begin();
-    for (const int c : scratch_cells_) {
-      while (old_it != cells.end() && *old_it < c) ++old_it;
-      if (old_it == cells.end() || *old_it != c) state_.lattice.add_dynamic(c);
+    const auto u = static_cast<std::size_t>(i);
+    if (fixed_[u] != 0) continue;  // already static cells
+    if (!all && !body_states_[u]->moved) continue;
+    if (!everything) {
+      CellBox now;
+      // Neither where it is nor where the lattice has it comes near a watched cell: later. (A
+      // step that left a body non-finite ended the run before this: every state here is finite.)
+      if (!(body_cell_box(*body_states_[u], model_.cell_m, model_.width, model_.height, now) && watched(now)) &&
+          !watched(kept_box_[u])) {
+        if (dirty_[u] == 0) {
+          dirty_[u] = 1;
+          ++dirty_count_;
+        }
+        continue;
+      }
     }
-    auto new_it = scratch_cells_.begin();
-    for (const int c : cells) {
-      while (new_it != scratch_cells_.end() && *new_it < c) ++new_it;
-      if (new_it == scratch_cells_.end() || *new_it != c) state_.lattice.remove_dynamic(c);
-    }
-    cells.swap(scratch_cells_);  // both buffers keep their capacity for the next steps
+    rasterise_body(i);
   }
+  if (everything) flush();
+}
+
+void Simulation::flush_dirty() const {
+  const int bodies = world_->body_count();
+  for (int i = 0; i < bodies && dirty_count_ != 0; ++i) {
+    if (dirty_[static_cast<std::size_t>(i)] != 0) rasterise_body(i);
+  }
+}
+
+void Simulation::rasterise_body(int i) const {
+  const auto u = static_cast<std::size_t>(i);
+  if (dirty_[u] != 0) {
+    dirty_[u] = 0;
+    --dirty_count_;
+  }
+  const BodyState& b = *body_states_[u];
+  // A body that moved within its cells (most steps of most bodies) has the same row spans:
+  // equal spans are equal cells, so the lattice and body_cells stay as they are.
+  SpanList& spans = body_spans_[u];
+  scratch_spans_.clear();
+  if (b.present) world_->spans(i, scratch_spans_);
+  if (spans.equals(scratch_spans_)) return;
+  spans.assign(scratch_spans_);
+  CellBox& box = kept_box_[u];
+  box = CellBox{};
+  for (const CellSpan& sp : scratch_spans_) {
+    if (box.x0 > box.x1) {
+      box = CellBox{sp.x_lo, sp.row, sp.x_hi, sp.row};
+      continue;
+    }
+    box.x0 = std::min(box.x0, sp.x_lo), box.x1 = std::max(box.x1, sp.x_hi);
+    box.y0 = std::min(box.y0, sp.row), box.y1 = std::max(box.y1, sp.row);
+  }
+  auto& cells = state_.body_cells[u];
+  scratch_cells_.clear();
+  span_cells(scratch_spans_, state_.lattice.width(), scratch_cells_);  // == world_->cells(i)
+  // Old and new cells are both sorted: only the cells the body entered or left touch the
+  // lattice. The entered ones go first, so that with a footprint no disc counter the body
+  // keeps drops to zero in between; the lattice ends as removing all and adding all would
+  // leave it, without flipping the cells the body stays on twice.
+  auto old_it = cells.begin();
+  for (const int c : scratch_cells_) {
+    while (old_it != cells.end() && *old_it < c) ++old_it;
+    if (old_it == cells.end() || *old_it != c) state_.lattice.add_dynamic(c);
+  }
+  auto new_it = scratch_cells_.begin();
+  for (const int c : cells) {
+    while (new_it != scratch_cells_.end() && *new_it < c) ++new_it;
+    if (new_it == scratch_cells_.end() || *new_it != c) state_.lattice.remove_dynamic(c);
+  }
+  cells.swap(scratch_cells_);  // both buffers keep their capacity for the next steps
+}
+
+void Simulation::build_watch() {
+  // Every cell the loop reads before its next plan (or drive()): the danger check over the
+  // remaining memory cell and the robot's stops (memory cells from path_index, the robot's cell,
+  // the cell ahead), and the executed cost of the cells it enters (memory cells, after the last
+  // two executed ones). Each reads the occupancy of cells up to watch_margin_ away.
+  const SimState& s = state_;
+  const int w = model_.width, h = model_.height, r = watch_margin_;
+  std::fill(watch_lo_.begin(), watch_lo_.end(), std::numeric_limits<int>::max());
+  std::fill(watch_hi_.begin(), watch_hi_.end(), std::numeric_limits<int>::min());
+  watch_y0_ = h;
+  watch_y1_ = -1;
+  auto add = [&](Cell c) {
+    const int y0 = std::max(0, c.y - r), y1 = std::min(h - 1, c.y + r);
+    const int x0 = std::max(0, c.x - r), x1 = std::min(w - 1, c.x + r);
+    if (y0 > y1 || x0 > x1) return;
+    watch_y0_ = std::min(watch_y0_, y0);
+    watch_y1_ = std::max(watch_y1_, y1);
+    for (int y = y0; y <= y1; ++y) {
+      const auto u = static_cast<std::size_t>(y);
+      watch_lo_[u] = std::min(watch_lo_[u], x0);
+      watch_hi_[u] = std::max(watch_hi_[u], x1);
+    }
+  };
+  for (std::size_t i = s.path_index; i < s.memory.size(); ++i) add(s.memory[i]);
+  add(s.robot_cell);
+  add(s.heading);
+  add(s.last_entered);
+  add(s.before_last_entered);
+  watch_valid_ = true;
+}
+
+bool Simulation::watched(const CellBox& box) const {
+  const int y0 = std::max(box.y0, watch_y0_), y1 = std::min(box.y1, watch_y1_);
+  for (int y = y0; y <= y1; ++y) {
+    const auto u = static_cast<std::size_t>(y);
+    if (watch_lo_[u] <= box.x1 && box.x0 <= watch_hi_[u]) return true;
+  }
+  return false;
 }
 
 void Simulation::SpanList::assign(const std::vector<CellSpan>& spans) {
@@ -205,6 +297,7 @@ bool Simulation::memory_may_be_occupied() const {
 }
 
 DangerInfo Simulation::danger_now() const {
+  flush();
   DangerInfo d;
   if (state_.last_plan_ok) d = detect_danger(remaining_from(replan_start()));
   d.radius = danger_radius_;
@@ -214,6 +307,8 @@ DangerInfo Simulation::danger_now() const {
 void Simulation::drive(Path path) {
   SimState& s = state_;
   assert(!done() && !path.empty() && path.front() == s.robot_cell);
+  flush();  // the next step reads the new path's cells, which no watch has covered
+  watch_valid_ = false;
   assert((s.robot_m - known().centre(s.robot_cell)).squaredNorm() < 1e-18);
   s.memory = std::move(path);
   s.held.clear();  // a driven path replaces a kept infeasible antibody
@@ -250,6 +345,8 @@ Simulation::RequestParts Simulation::request_parts(DangerInfo danger) const {
 
 void Simulation::plan(Trigger trigger, DangerInfo danger) {
   SimState& s = state_;
+  flush();  // a planner reads the whole lattice
+  watch_valid_ = false;  // and its answer is a new memory cell to watch
   const Lattice& lat = known();
   RequestParts parts = request_parts(std::move(danger));
   const Cell start = parts.start;
@@ -632,6 +729,7 @@ void Simulation::fail(std::string message) {
 }
 
 Snapshot Simulation::snapshot(const PlanEvent* event) const {
+  flush();  // a frame draws the whole lattice
   const SimState& s = state_;
   Snapshot snap;
   snap.lattice = &s.lattice;

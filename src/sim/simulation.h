@@ -35,6 +35,18 @@
 //   perceived lattice drives the danger check, the planner and the "next cell occupied" stop;
 //   the executed cost is scored on the true lattice.
 //
+// Deferred rasterisation. A body that moved is rasterised in its step only when the box of cells
+// it may cover now, or the box of the cells it was last rasterised on, reaches a cell the loop can
+// read before its next plan: the remaining memory cell with the robot's, heading and last two
+// executed cells, widened by the footprint's reach and one more cell (the clearance term reads a
+// cell's 8 neighbours). The others are marked dirty and rasterised, in obstacle order, before
+// anything reads the whole lattice: a plan, drive(), state(), snapshot(), danger_now() and
+// request_now() finish them first, so no caller can see a cell out of date. While the robot is
+// blocked (it plans or compares the whole lattice every step) and with a sensor range (the
+// perceived lattice is rebuilt from every body's cells) every moved body is rasterised at once.
+// The lattice's flip history then lists a deferred body's net change at the flush, not each
+// step's, in obstacle order: the same occupancy, fewer and differently ordered flips.
+//
 // Memory: a SimState holds counters, the current memory cell, one lattice (two with a sensor
 // range; the step-0 reachability test adds one byte a cell while it runs) and a trail of at
 // most kTrailMaxPoints positions; events are handed to the observer and forgotten unless
@@ -114,17 +126,15 @@ inline constexpr std::size_t kTrailMaxPoints = 8192;
 /// Collisions listed one by one (summary.json's collisions.list); all are counted.
 inline constexpr std::size_t kMaxListedCollisions = 1000;
 
-/// Everything a step changes.
-struct SimState {
+/// Everything a step changes but the lattices: what Simulation::progress() hands a caller that
+/// reads no cell (the trajectory writer, once a step) without finishing the deferred
+/// rasterisation.
+struct SimProgress {
   long step = 0;
   double time_s = 0.0;
   Outcome outcome = Outcome::Running;
   /// Why the run ended early: no_path at step 0 (start and goal never connect), or error.
   std::string outcome_reason;
-
-  Lattice lattice;    ///< true occupancy: static map + moving bodies
-  Lattice perceived;  ///< what the robot knows (== lattice when sensor_range_m is 0)
-  std::vector<std::vector<int>> body_cells;  ///< per obstacle: the lattice cells it overlaps now
 
   Path memory;            ///< P^M, the memory cell (empty while no path is known)
   /// The last event's best answer when it was infeasible (from that event's start): never driven,
@@ -179,6 +189,13 @@ struct SimState {
   std::string error;  ///< outcome planner_error: what the planner threw
 };
 
+/// Everything a step changes (Simulation::state(): the lattices rasterised up to now).
+struct SimState : SimProgress {
+  Lattice lattice;    ///< true occupancy: static map + moving bodies
+  Lattice perceived;  ///< what the robot knows (== lattice when sensor_range_m is 0)
+  std::vector<std::vector<int>> body_cells;  ///< per obstacle: the lattice cells it overlaps now
+};
+
 /// Sees every planning event and every step as they happen (the output writers).
 class SimObserver {
  public:
@@ -218,7 +235,15 @@ class Simulation {
   void fail(std::string message);
 
   const Model& model() const { return model_; }
-  const SimState& state() const { return state_; }
+  /// The whole state, its lattices and body cells rasterised up to this moment (the deferred
+  /// bodies are rasterised first; see "Deferred rasterisation").
+  const SimState& state() const {
+    flush();
+    return state_;
+  }
+  /// The state without its lattices, as it is (nothing is rasterised): for a caller that reads no
+  /// cell every step.
+  const SimProgress& progress() const { return state_; }
   const Planner& planner() const { return *planner_; }
   /// Keep every planning event in events() (default true). Off, only the last one is kept
   /// (last_event()); the observer sees them all as they happen.
@@ -248,7 +273,10 @@ class Simulation {
     Termination termination;
     long step = 0;
   };
-  RequestParts request_now() const { return request_parts(danger_now()); }
+  RequestParts request_now() const {
+    flush();
+    return request_parts(danger_now());
+  }
   /// Drives the robot along `path` from now on, as if a planner had answered it, without a
   /// planning event: for callers that steer the robot one move at a time (the Python action
   /// mode). Precondition: the run is going, the robot stands at the centre of path.front() ==
@@ -261,7 +289,21 @@ class Simulation {
  private:
   /// The lattice the robot knows: the perceived one with a sensor range, else the true one.
   const Lattice& known() const;
+  /// Rasterises the moving bodies: all of them (start()), or those that moved, at once or
+  /// deferred (see "Deferred rasterisation").
   void rasterise(bool all);
+  /// Brings body i's cells and the lattice to its pose now; clears its dirty flag.
+  void rasterise_body(int i) const;
+  /// Rasterises every deferred body, in obstacle order. Const: it completes the lattice that
+  /// state() shows, which the step that moved the bodies left unfinished.
+  void flush() const {
+    if (dirty_count_ != 0) flush_dirty();
+  }
+  void flush_dirty() const;
+  /// The cells the loop can read until its next plan, as per-row column ranges (watch_lo_, watch_hi_).
+  void build_watch();
+  /// True when `box` shares a row with the watched cells and overlaps its range there.
+  bool watched(const CellBox& box) const;
   void refresh_perceived();
   bool perceivable(int cell_index) const;
   void plan(Trigger trigger, DangerInfo danger);
@@ -287,12 +329,17 @@ class Simulation {
   void add_trail_point(const Vec2& p_m);
   Termination termination() const;
 
+  // Tests read the lattice as the loop keeps it, deferred bodies and all.
+  friend struct SimulationInternals;
+
   const Model& model_;
   std::unique_ptr<Planner> planner_;
   bool reads_danger_radius_ = true;  ///< the planner's registry entry: pass R in its requests
   int danger_radius_ = 0;            ///< R in cells, from the scenario's planner sections (the registry)
   std::unique_ptr<PhysicsWorld> world_;
-  SimState state_;
+  // Mutable, like the buffers of the deferred rasterisation below: state() and the other const
+  // readers finish rasterising the bodies a step deferred before handing the lattice out.
+  mutable SimState state_;
   std::vector<PlanEvent> events_;
   std::optional<PlanEvent> last_event_;
   bool keep_events_ = true;
@@ -301,7 +348,7 @@ class Simulation {
   std::uint64_t nopath_revision_ = 0;
   Cell nopath_start_;
   std::vector<SimObserver*> observers_;
-  std::vector<int> scratch_cells_;
+  mutable std::vector<int> scratch_cells_;
   /// A body's row spans, the first kInline of them in place: the loop compares every moving body's
   /// spans each step, and spans behind a pointer per body cost a cache miss each.
   struct SpanList {
@@ -320,8 +367,20 @@ class Simulation {
     void assign(const std::vector<CellSpan>& spans);
   };
   /// Per obstacle: the row spans (PhysicsWorld::spans) whose cells are state_.body_cells.
-  std::vector<SpanList> body_spans_;
-  std::vector<CellSpan> scratch_spans_;
+  mutable std::vector<SpanList> body_spans_;
+  mutable std::vector<CellSpan> scratch_spans_;
+  /// Per obstacle: the box round state_.body_cells (empty when it has none).
+  mutable std::vector<CellBox> kept_box_;
+  /// Per obstacle: 1 when it moved since it was last rasterised (its cells are out of date).
+  mutable std::vector<std::uint8_t> dirty_;
+  mutable int dirty_count_ = 0;
+  /// The watched cells (build_watch()): in row y, the columns watch_lo_[y] .. watch_hi_[y]
+  /// (none when lo > hi), rows watch_y0_ .. watch_y1_. Rebuilt after each plan and drive().
+  std::vector<int> watch_lo_, watch_hi_;
+  int watch_y0_ = 0, watch_y1_ = -1;
+  bool watch_valid_ = false;
+  /// How far, in cells, a cell's occupancy and clearance reach: the footprint disc's extent + 1.
+  int watch_margin_ = 1;
   /// Per obstacle: its state in the world (PhysicsWorld::body(), valid while world_ lives), read
   /// by the loop without a call per body per step.
   std::vector<const BodyState*> body_states_;
