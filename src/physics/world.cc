@@ -107,6 +107,7 @@ struct PhysicsWorld::Impl {
   Rng rng;
   std::vector<Obstacle> obs;
   std::string fault;  // the first non-finite body state, see PhysicsWorld::fault()
+  mutable std::vector<b2Fixture*> query_found;  // overlaps_at()'s candidates, reused
   // Each body's state before the step being taken, kept between steps so that a step allocates
   // nothing (a crawler's cells are copied into the capacity the last step left).
   struct Before {
@@ -520,13 +521,17 @@ struct PhysicsWorld::Impl {
     b2AABB box;
     box.lowerBound = to_b2(disc_m - Vec2(r_m, r_m));
     box.upperBound = to_b2(disc_m + Vec2(r_m, r_m));
+    // The candidates go into a buffer kept across calls: the loop asks every step, and the robot
+    // beside a wall finds the wall's fixture each time (an allocation a step otherwise).
     struct Collect : b2QueryCallback {
-      std::vector<b2Fixture*> found;
+      std::vector<b2Fixture*>& found;
+      explicit Collect(std::vector<b2Fixture*>& into) : found(into) {}
       bool ReportFixture(b2Fixture* f) override {
         found.push_back(f);
         return true;
       }
-    } collect;
+    } collect(query_found);
+    query_found.clear();
     world.QueryAABB(&collect, box);
 
     b2CircleShape disc;
