@@ -17,7 +17,7 @@ load of a shared machine): per plan inside the planners' solve() and NavFn's sea
 the whole programs. Times are printed with the load average they were measured under.
 A missing peer folder, map or tool skips its rows, saying why; the exit status is then still 0.
 
-usage: bench/peers.py [--build build/release] [--peers DIR] [--maps DIR] [--callgrind]
+usage: bench/peers.py [--build build/release] [--peers DIR] [--maps DIR] [--callgrind] [--only plans|loop]
 """
 import argparse
 import json
@@ -40,6 +40,8 @@ p.add_argument("--maps", default=os.environ.get("DMIASIM_ROS_MAPS_DIR",
 p.add_argument("--callgrind", action="store_true", help="also count instructions (slow: about 2 minutes)")
 p.add_argument("--short-steps", type=int, default=1000)
 p.add_argument("--long-steps", type=int, default=6000)
+p.add_argument("--only", choices=("all", "plans", "loop"), default="all",
+               help="plans: only the warehouse first plans; loop: only the Box2D loop")
 a = p.parse_args()
 
 
@@ -107,7 +109,9 @@ print(load())
 navfn_dir = os.path.join(a.peers, "navfn")
 pgm = os.path.join(a.maps, "warehouse.pgm")
 search_bench = os.path.join(a.build, "bench", "search_maps_bench")
-if not os.path.isdir(navfn_dir):
+if a.only == "loop":
+    pass  # asked for the loop only
+elif not os.path.isdir(navfn_dir):
     skip("NavFn", f"{navfn_dir} not found")
 elif not os.path.exists(pgm):
     skip("NavFn", f"{pgm} not found (give --maps or DMIASIM_ROS_MAPS_DIR)")
@@ -151,7 +155,9 @@ else:
 # ---- the loop against a plain Box2D loop ------------------------------------------------------
 loop_dir = os.path.join(a.peers, "box2d-loop")
 dmiasim = os.path.join(a.build, "src", "app", "dmiasim")
-if not os.path.isdir(loop_dir):
+if a.only == "plans":
+    pass  # asked for the plans only
+elif not os.path.isdir(loop_dir):
     skip("Box2D loop", f"{loop_dir} not found")
 elif not os.path.exists(dmiasim):
     skip("Box2D loop", f"{dmiasim} not built")
