@@ -669,6 +669,8 @@ bool Simulation::step() {
   }
   if (!world_->fault().empty()) {
     // Never rasterise a non-finite body (Box2D's state can turn NaN, e.g. friction 1e20): end the run with what it has.
+    // Bodies deferred in earlier steps are rasterised by the next reader at this step's poses (the failed one has no
+    // cells then), where rasterising every step would have left the last good step's cells.
     s.outcome = Outcome::Error;
     s.outcome_reason = world_->fault();
     for (SimObserver* o : observers_) o->on_step(*this);
