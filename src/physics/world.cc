@@ -107,6 +107,7 @@ struct PhysicsWorld::Impl {
   Rng rng;
   std::vector<Obstacle> obs;
   std::string fault;  // the first non-finite body state, see PhysicsWorld::fault()
+  mutable std::vector<b2Fixture*> query_found;  // overlaps_at()'s candidates, reused
   // Each body's state before the step being taken, kept between steps so that a step allocates
   // nothing (a crawler's cells are copied into the capacity the last step left).
   struct Before {
@@ -254,6 +255,16 @@ struct PhysicsWorld::Impl {
       o.scheduled = !o.spec->schedule.empty();
       o.circle = o.spec->shape.kind == ShapeKind::Circle;
       o.radius_m = o.spec->shape.radius_m;
+      // The farthest any point of the body lies from its origin (pieces_m are local); a crawler's
+      // cells are its shape (-1).
+      double reach_m = o.radius_m;
+      if (!o.circle) {
+        reach_m = 0.0;
+        for (const auto& piece : o.om->pieces_m) {
+          for (const Vec2& v : piece) reach_m = std::max(reach_m, v.norm());
+        }
+      }
+      o.state.reach_m = o.model == BodyModel::Cells ? -1.0 : reach_m;
     }
   }
 
@@ -472,6 +483,12 @@ struct PhysicsWorld::Impl {
     }
   }
 
+  bool cell_box(int i, CellBox& out) const {
+    const Obstacle& o = obs[i];
+    if (!o.finite) return false;
+    return body_cell_box(o.state, model.cell_m, model.width, model.height, out);
+  }
+
   // Pieces of one body may share cells: span_cells() lists each cell once, in increasing order.
   void cells(int i, std::vector<int>& out) const {
     piece_spans.clear();
@@ -504,13 +521,17 @@ struct PhysicsWorld::Impl {
     b2AABB box;
     box.lowerBound = to_b2(disc_m - Vec2(r_m, r_m));
     box.upperBound = to_b2(disc_m + Vec2(r_m, r_m));
+    // The candidates go into a buffer kept across calls: the loop asks every step, and the robot
+    // beside a wall finds the wall's fixture each time (an allocation a step otherwise).
     struct Collect : b2QueryCallback {
-      std::vector<b2Fixture*> found;
+      std::vector<b2Fixture*>& found;
+      explicit Collect(std::vector<b2Fixture*>& into) : found(into) {}
       bool ReportFixture(b2Fixture* f) override {
         found.push_back(f);
         return true;
       }
-    } collect;
+    } collect(query_found);
+    query_found.clear();
     world.QueryAABB(&collect, box);
 
     b2CircleShape disc;
@@ -595,6 +616,8 @@ void PhysicsWorld::outline(int i, BodyOutline& out) const { impl_->outline(i, ou
 void PhysicsWorld::cells(int i, std::vector<int>& out) const { impl_->cells(i, out); }
 
 void PhysicsWorld::spans(int i, std::vector<CellSpan>& out) const { impl_->spans(i, out); }
+
+bool PhysicsWorld::cell_box(int i, CellBox& out) const { return impl_->cell_box(i, out); }
 
 Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
 
