@@ -823,7 +823,9 @@ TEST(AStar, OctileDistanceOnlyPastTheCountsFallsBackExactly) {
     // on doubles (over every cell) expands the corridor once. A budget one short of the sum stops
     // the second.
     EXPECT_GT(r.iterations, jump_points ? 65534 : 2 * 65534);
-    if (jump_points) EXPECT_LT(r.iterations, 2 * 65534);
+    if (jump_points) {
+      EXPECT_LT(r.iterations, 2 * 65534);
+    }
     req.termination.max_iterations = r.iterations - 1;
     AStarPlanner capped;
     capped.set_jump_points(jump_points);
