@@ -4,13 +4,15 @@
 //
 // The main part is a radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) on the 128-bit number
 // bits(k1) : bits(k2); for non-negative doubles the order of the bit patterns is the order of the
-// values, so it orders exactly as (k1, k2) do, with no quantum. Its digits are 4 bits wide (32
-// levels of 16 buckets) rather than one: an entry whose highest digit differing from `last` (the
+// values, so it orders exactly as (k1, k2) do, with no quantum. Its digits are 8 bits wide (16
+// levels of 256 buckets) rather than one: an entry whose highest digit differing from `last` (the
 // last minimum it produced) is digit L, and whose digit L is v, sits in bucket (L, v); bucket 0
 // holds those equal to `last`, kept sorted by state so that equal keys leave lowest state first.
 // Buckets in the order (L, v) hold ever larger keys, and an entry moves at most once per level: on
-// D* Lite's keys (doubles that differ far down their mantissas) about 40% fewer moves than the
-// binary radix heap made in the closed loop's repairs (callgrind, the 256 scene). When
+// D* Lite's keys (doubles that differ far down their mantissas) 4-bit digits made about 40% fewer
+// moves than the binary radix heap in the closed loop's repairs, and 8-bit ones cut the queue's
+// instructions in warehouse's first plan by a further 18% (callgrind; the CPU time stayed the
+// same: that plan waits on memory, see docs/benchmarks.md). When
 // bucket 0 runs dry, the lowest non-empty bucket's minimum (each bucket keeps the least key pushed
 // into it, so no scan finds it) becomes `last`, and its entries fall into lower buckets: each entry
 // moves only downwards, a few times in all, through memory read once and in order (no sift through
@@ -152,9 +154,9 @@ class KeyQueue {
  private:
   __extension__ typedef unsigned __int128 U128;
   static constexpr std::size_t kRebuildLowMin = 4096;  // low part sizes never merged
-  static constexpr int kDigitBits = 4;
+  static constexpr int kDigitBits = 8;
   static constexpr std::size_t kDigits = std::size_t{1} << kDigitBits;     // buckets per level
-  static constexpr std::size_t kBuckets = 1 + 128 / kDigitBits * kDigits;  // bucket 0 and (L, v) at 1 + L * 16 + v
+  static constexpr std::size_t kBuckets = 1 + 128 / kDigitBits * kDigits;  // bucket 0 and (L, v) at 1 + L * 256 + v
   static constexpr std::size_t kMaskWords = (kBuckets + 63) / 64;
   // Buckets 1.. are stacks of fixed chunks from one pool: a bucket that is emptied gives its
   // chunks back as it is read, and the next pushes reuse them while they are in cache (no vector

@@ -168,6 +168,45 @@ TEST(KeyQueue, SearchPatternWithTiesAndRoundingBelow) {
   EXPECT_GT(last_k1, 10.0);
 }
 
+// Keys that differ only in the last bits of k1 (up to about 600 ulps apart), or not at all in
+// k1 and anywhere in k2: the highest digit where a key and the last minimum differ then falls on
+// both sides of the boundary between the two 64-bit words of the 128-bit key (k1's lowest byte,
+// k2's highest), where a digit is read from the other word. The order must stay the reference's.
+TEST(KeyQueue, KeysThatDifferAcrossTheWordBoundary) {
+  Rng rng(11, "test.key_queue.word_boundary");
+  constexpr int kStates = 3000;
+  auto ulps_above = [](double x, int n) {
+    for (int i = 0; i < n; ++i) x = std::nextafter(x, kInf);
+    return x;
+  };
+  const double k2_values[] = {0.0, 1e-300, 0.75, 3.0, 1e10, 1e300};
+  Reference ref;
+  Queue q;
+  q.attach(RefLive{&ref});
+  q.set(0, {100.0, 0.0});
+  ref.set(0, 100.0, 0.0);
+  long popped = 0, pushed = 0;
+  while (const auto* top = q.top()) {
+    const auto want = *ref.order.begin();
+    ASSERT_EQ(std::make_tuple(top->k1, top->k2, top->state), want) << "pop " << popped;
+    const double base1 = top->k1;
+    q.pop();
+    ref.remove(std::get<2>(want));
+    if (++popped > 30000) break;
+    for (int j = 0; j < 2; ++j) {
+      const auto s = static_cast<std::uint32_t>(rng.uniform_int(0, kStates - 1));
+      const double k1 = rng.uniform() < 0.3 ? base1 : ulps_above(base1, rng.uniform_int(1, 600));
+      const double k2 = rng.uniform() < 0.5 ? k2_values[rng.uniform_int(0, 5)]
+                                            : ulps_above(k2_values[rng.uniform_int(0, 5)], rng.uniform_int(0, 300));
+      q.set(s, {k1, k2});
+      ref.set(s, k1, k2);
+      ++pushed;
+    }
+  }
+  EXPECT_GT(popped, 1000);
+  EXPECT_GT(pushed, 2000);
+}
+
 // rekey() leaves stale entries in place (they stay stale) until the queue has doubled since it
 // last dropped them; then it drops them. Either way the order afterwards is exact.
 TEST(KeyQueue, RekeyDropsStaleEntriesOnlyOnceTheQueueHasGrown) {
