@@ -243,20 +243,30 @@ void BM_Lak303d_Textbook_OctileDistanceOnly(benchmark::State& state) {
   state.counters["queries"] = static_cast<double>(d->queries.size());
 }
 
-void BM_Lak303d_AStar_OctileDistanceOnly(benchmark::State& state) {
+// Our A* on the lak303d queries, octile distance only, over every cell or by jump points; the
+// paths are left in `paths` and the expansions are reported. False when the queries are absent.
+bool run_lak303d_octile(benchmark::State& state, bool jump_points, std::vector<Path>& paths) {
   const Lak303d* d = lak303d();
   if (!d) {
     state.SkipWithError("lak303d.map / .scen not found (set DMIASIM_MOVINGAI_DIR)");
-    return;
+    return false;
   }
   const CostModel cost = octile_model(0.0, 0.0);
-  std::vector<Path> paths(d->queries.size());
+  paths.assign(d->queries.size(), Path{});
   long expansions = 0;
-  for (auto _ : state) run_ours(state, cost, &paths, expansions);
+  for (auto _ : state) run_ours(state, cost, &paths, expansions, jump_points);
   state.counters["expansions"] = static_cast<double>(expansions);
+  return true;
+}
+
+void BM_Lak303d_AStar_OctileDistanceOnly(benchmark::State& state) {
+  std::vector<Path> paths;
+  if (!run_lak303d_octile(state, false, paths)) return;
   // The textbook runs first (registration order): the same expansions and the same paths.
   if (textbook_expansions() >= 0) {
-    if (expansions != textbook_expansions()) state.SkipWithError("expansions differ from the textbook A*");
+    if (static_cast<long>(state.counters["expansions"]) != textbook_expansions()) {
+      state.SkipWithError("expansions differ from the textbook A*");
+    }
     if (paths != textbook_paths()) state.SkipWithError("a path differs from the textbook A*");
   }
 }
@@ -265,16 +275,8 @@ void BM_Lak303d_AStar_OctileDistanceOnly(benchmark::State& state) {
 // among the equal-length ones and far fewer expansions, so the check against the textbook is
 // that every path has the textbook path's numbers of straight and diagonal moves.
 void BM_Lak303d_AStar_OctileDistanceOnly_JumpPoints(benchmark::State& state) {
-  const Lak303d* d = lak303d();
-  if (!d) {
-    state.SkipWithError("lak303d.map / .scen not found (set DMIASIM_MOVINGAI_DIR)");
-    return;
-  }
-  const CostModel cost = octile_model(0.0, 0.0);
-  std::vector<Path> paths(d->queries.size());
-  long expansions = 0;
-  for (auto _ : state) run_ours(state, cost, &paths, expansions, true);
-  state.counters["expansions"] = static_cast<double>(expansions);
+  std::vector<Path> paths;
+  if (!run_lak303d_octile(state, true, paths)) return;
   auto counts = [](const Path& p) {
     std::pair<long, long> c{0, 0};
     for (std::size_t i = 1; i < p.size(); ++i) ++(p[i].x != p[i - 1].x && p[i].y != p[i - 1].y ? c.second : c.first);
