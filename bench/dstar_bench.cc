@@ -60,12 +60,7 @@ double median(std::vector<double> v) {
 }
 
 PlanRequest request(const Lattice& lat, const CostModel& m, Cell start) {
-  PlanRequest r;
-  r.lattice = &lat;
-  r.cost = &m;
-  r.start = start;
-  r.goal = kGoal;
-  return r;
+  return {.lattice = &lat, .cost = &m, .start = start, .goal = kGoal};
 }
 
 void BM_LocalChangeReplan(benchmark::State& state) {

@@ -483,12 +483,6 @@ struct PhysicsWorld::Impl {
     }
   }
 
-  bool cell_box(int i, CellBox& out) const {
-    const Obstacle& o = obs[i];
-    if (!o.finite) return false;
-    return body_cell_box(o.state, model.cell_m, model.width, model.height, out);
-  }
-
   // Pieces of one body may share cells: span_cells() lists each cell once, in increasing order.
   void cells(int i, std::vector<int>& out) const {
     piece_spans.clear();
@@ -616,8 +610,6 @@ void PhysicsWorld::outline(int i, BodyOutline& out) const { impl_->outline(i, ou
 void PhysicsWorld::cells(int i, std::vector<int>& out) const { impl_->cells(i, out); }
 
 void PhysicsWorld::spans(int i, std::vector<CellSpan>& out) const { impl_->spans(i, out); }
-
-bool PhysicsWorld::cell_box(int i, CellBox& out) const { return impl_->cell_box(i, out); }
 
 Vec2 PhysicsWorld::robot_position() const { return impl_->robot_m; }
 

@@ -89,10 +89,6 @@ class PhysicsWorld {
   /// The same cells as row spans, appended to out, piece after piece (pieces may share cells):
   /// cells() is span_cells() of them, so equal spans mean equal cells.
   void spans(int i, std::vector<CellSpan>& out) const;
-  /// A box of lattice cells that holds every cell spans() would give now (more, never fewer),
-  /// from the pose alone: no vertex posed, no scan. False (out untouched) when it holds none: the
-  /// body is absent, non-finite or outside the lattice.
-  bool cell_box(int i, CellBox& out) const;
 
   Vec2 robot_position() const;
   /// Indices of the obstacles whose bodies overlap the robot's disc now; -1 stands for the

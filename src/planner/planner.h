@@ -65,8 +65,8 @@ struct PlanRequest {
   /// never driven, and the robot held its cell. Clonal planners start from it (Step 5: the best
   /// antibody "will become a new memory cell") unless their `memory: reset` ablation says not to.
   bool memory_infeasible = false;
-  DangerInfo danger;
-  Termination termination;
+  DangerInfo danger{};
+  Termination termination{};
   /// Step index of the simulation (for logging); -1 outside a simulation.
   long step = -1;
 };

@@ -67,12 +67,7 @@ Lattice random_lattice(Rng& rng, int w, int h, double density) {
 
 // The request of one query on `lat` under `m`, with no caps.
 PlanRequest query(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
-  PlanRequest req;
-  req.lattice = &lat;
-  req.cost = &m;
-  req.start = start;
-  req.goal = goal;
-  return req;
+  return {.lattice = &lat, .cost = &m, .start = start, .goal = goal};
 }
 
 // Checks `r` against the brute force's optimum `want` (kInf: no path): then NoPath and no path;

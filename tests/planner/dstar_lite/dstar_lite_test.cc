@@ -64,12 +64,7 @@ CostModel random_model(Rng& rng, Connectivity conn, Metric metric) {
 }
 
 PlanRequest request(const Lattice& lat, const CostModel& m, Cell start, Cell goal) {
-  PlanRequest r;
-  r.lattice = &lat;
-  r.cost = &m;
-  r.start = start;
-  r.goal = goal;
-  return r;
+  return {.lattice = &lat, .cost = &m, .start = start, .goal = goal};
 }
 
 void toggle(Lattice& lat, Cell c) {
